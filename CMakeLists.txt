@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.25)
+project(reachdb VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(REACHDB_NATIVE "Optimise for the host's instruction set (-march=native)" OFF)
+option(REACHDB_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(REACHDB_WERROR "Treat warnings as errors" ON)
+option(REACHDB_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports std::string appends at -O3 as overlapping memcpy (GCC bug 105329).
+  add_compile_options(-Wno-restrict)
+endif()
+if(REACHDB_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(REACHDB_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(REACHDB_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(Catch2 2.13 REQUIRED)
+
+add_compile_definitions(REACHDB_VERSION="${PROJECT_VERSION}")
+
+add_subdirectory(core)
+add_subdirectory(exporters)
+add_subdirectory(db)
+add_subdirectory(cli)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()
+add_subdirectory(bench)

@@ -1,0 +1,1 @@
+# Benchmark programs: run by hand, figures recorded in docs/ (not tests).

@@ -1,0 +1,16 @@
+#pragma once
+// Every subcommand registers itself on the app; main.cpp only lists them.
+#include <CLI/CLI.hpp>
+#include <stdexcept>
+#include <string>
+
+namespace reachdb::cli {
+
+// Bad input or a failed operation: main prints "reachdb: <message>" and exits 2.
+struct UsageError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+void add_skeleton_command(CLI::App& app);
+
+}  // namespace reachdb::cli

@@ -1,0 +1,12 @@
+# reachdb_core: math, skeleton, kinematics. Knows no files, formats or databases.
+add_library(reachdb_core
+  body_capsules.cpp
+  euler.cpp
+  forward_kinematics.cpp
+  joint_limits.cpp
+  pose.cpp
+  postures.cpp
+  skeleton.cpp
+)
+target_include_directories(reachdb_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(reachdb_core PUBLIC Eigen3::Eigen)

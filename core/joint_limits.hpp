@@ -1,0 +1,31 @@
+#pragma once
+// Anatomical range of motion of every joint, as Tait-Bryan angles of its
+// local rotation (axes in the T-pose frame). Sources: AAOS, Joint Motion:
+// Method of Measuring and Recording (1965); see docs/skeleton.md.
+#include "core/euler.hpp"
+#include "core/pose.hpp"
+
+namespace reachdb {
+
+struct JointLimits {
+    EulerOrder order;      // local rotation = R(order[0], a0) R(order[1], a1) R(order[2], a2)
+    EulerAngles min_rad;   // per angle of the order
+    EulerAngles max_rad;
+};
+
+const JointLimits& joint_limits(int joint);
+
+// How far (radians) a local rotation lies outside its joint's range; 0 inside.
+double limit_violation_rad(int joint, const Quat& local);
+// The largest violation over all joints of a pose, and the joint (-1 if none).
+struct PoseLimitViolation {
+    double angle_rad = 0;
+    int joint = -1;
+};
+PoseLimitViolation limit_violation(const Pose& pose);
+
+// The nearest rotation inside the range, by clamping each angle.
+Quat clamp_to_limits(int joint, const Quat& local);
+Pose clamp_to_limits(const Pose& pose);
+
+}  // namespace reachdb

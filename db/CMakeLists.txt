@@ -1,0 +1,3 @@
+# reachdb_db: the SQLite motion library on top of core.
+add_library(reachdb_db INTERFACE)
+target_link_libraries(reachdb_db INTERFACE reachdb_core)

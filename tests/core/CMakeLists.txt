@@ -1,0 +1,9 @@
+reachdb_add_tests(core_tests
+  body_capsules_test.cpp
+  euler_test.cpp
+  forward_kinematics_test.cpp
+  joint_limits_test.cpp
+  pose_test.cpp
+  skeleton_test.cpp
+  LIBS reachdb_core
+)
