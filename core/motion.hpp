@@ -1,0 +1,50 @@
+#pragma once
+// A reach motion as every part of reachdb passes it around: the parameters
+// that made it, its 11 keyframes, its dense frames and its quality metrics.
+#include <cmath>
+#include <string_view>
+#include <vector>
+
+#include "core/pose.hpp"
+
+namespace reachdb {
+
+// Keyframes: the start pose and the poses at t = 1/10 ... 10/10 of the
+// duration (the paper's f0..f9 network outputs follow the start pose).
+inline constexpr int kKeyframeCount = 11;
+inline constexpr int kNetworkCount = kKeyframeCount - 1;
+
+enum class MotionSource { kGroundTruth, kNetwork, kImported };
+
+inline std::string_view source_name(MotionSource s) {
+    switch (s) {
+        case MotionSource::kGroundTruth: return "ground-truth";
+        case MotionSource::kNetwork: return "network";
+        case MotionSource::kImported: return "imported";
+    }
+    return "";
+}
+
+// Quality of a motion; NaN where not measured.
+struct MotionMetrics {
+    double hand_position_error_m = NAN;  // palm centre to goal at the last frame
+    double hand_rotation_error_rad = NAN;
+    double min_clearance_m = NAN;        // smallest self-collision clearance over the frames
+    double max_foot_slide_m = NAN;       // largest heel or toe displacement from the start
+    double limit_violation_rad = NAN;    // largest joint-range excess over the frames
+    double com_margin_m = NAN;           // smallest distance of the COM projection inside the support polygon
+    double jerk = NAN;                   // RMS jerk of the palm path, m/s^3
+    double path_straightness = NAN;      // palm path length / straight distance, >= 1
+};
+
+struct Motion {
+    MotionSource source = MotionSource::kGroundTruth;
+    ReachParams params;
+    double duration_s = 0;
+    double fps = 30;
+    std::vector<PoseVector> keyframes;  // kKeyframeCount poses
+    std::vector<PoseVector> frames;     // dense, at fps, first = start pose, last = end pose
+    MotionMetrics metrics;
+};
+
+}  // namespace reachdb
