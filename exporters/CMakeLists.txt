@@ -1,5 +1,11 @@
 # reachdb_exporters: file formats (BVH, FBX, glTF) on top of core.
 add_library(reachdb_exporters
   atomic_file.cpp
+  body_mesh.cpp
+  export_rig.cpp
+  fbx_binary.cpp
+  fbx_writer.cpp
+  gltf_writer.cpp
 )
-target_link_libraries(reachdb_exporters PUBLIC reachdb_core)
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(reachdb_exporters PUBLIC reachdb_core PRIVATE nlohmann_json::nlohmann_json)

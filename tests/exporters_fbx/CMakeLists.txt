@@ -1,0 +1,35 @@
+find_package(assimp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_library(exporters_fbx_test_clip OBJECT test_clip.cpp)
+target_link_libraries(exporters_fbx_test_clip PUBLIC reachdb_core)
+
+reachdb_add_tests(exporters_fbx_tests
+  $<TARGET_OBJECTS:exporters_fbx_test_clip>
+  LIBS reachdb_exporters assimp::assimp nlohmann_json::nlohmann_json
+)
+
+# Interop: the tool writes the fixtures, real clients read them back.
+add_executable(interop_clip_tool interop_clip_tool.cpp $<TARGET_OBJECTS:exporters_fbx_test_clip>)
+target_link_libraries(interop_clip_tool PRIVATE reachdb_exporters nlohmann_json::nlohmann_json)
+set(interop_dir ${CMAKE_CURRENT_BINARY_DIR}/interop)
+add_test(NAME interop_fbx:write_clips COMMAND interop_clip_tool ${interop_dir})
+set_tests_properties(interop_fbx:write_clips PROPERTIES FIXTURES_SETUP interop_clips)
+
+find_program(BLENDER_EXECUTABLE blender)
+set(scripts ${PROJECT_SOURCE_DIR}/tests/interop_fbx)
+foreach(clip clip_cm_30.fbx clip_m_24.fbx clip_mesh_60.fbx clip_root_25.fbx clip_custom_45.fbx
+             clip_30.glb clip_root_24.glb)
+  if(BLENDER_EXECUTABLE)
+    add_test(NAME interop_fbx:blender:${clip}
+             COMMAND ${BLENDER_EXECUTABLE} -b --factory-startup --python-exit-code 1
+                     --python ${scripts}/blender_check_import.py -- ${interop_dir}/${clip}
+                     ${interop_dir}/reference.json)
+  else()
+    add_test(NAME interop_fbx:blender:${clip} COMMAND ${CMAKE_COMMAND} -E echo
+             "blender is not installed: run scripts/bootstrap")
+    set_tests_properties(interop_fbx:blender:${clip} PROPERTIES WILL_FAIL TRUE)
+  endif()
+  set_tests_properties(interop_fbx:blender:${clip} PROPERTIES FIXTURES_REQUIRED interop_clips
+                       PASS_REGULAR_EXPRESSION "OK: ${clip}" TIMEOUT 300)
+endforeach()
