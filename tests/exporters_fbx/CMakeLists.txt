@@ -5,6 +5,11 @@ add_library(exporters_fbx_test_clip OBJECT test_clip.cpp)
 target_link_libraries(exporters_fbx_test_clip PUBLIC reachdb_core)
 
 reachdb_add_tests(exporters_fbx_tests
+  assimp_sampling.cpp
+  body_mesh_test.cpp
+  fbx_binary_test.cpp
+  fbx_writer_test.cpp
+  gltf_writer_test.cpp
   $<TARGET_OBJECTS:exporters_fbx_test_clip>
   LIBS reachdb_exporters assimp::assimp nlohmann_json::nlohmann_json
 )
