@@ -31,10 +31,26 @@ foreach(clip clip_cm_30.fbx clip_m_24.fbx clip_mesh_60.fbx clip_root_25.fbx clip
                      --python ${scripts}/blender_check_import.py -- ${interop_dir}/${clip}
                      ${interop_dir}/reference.json)
   else()
+    # Fails: the pass expression below is never printed.
     add_test(NAME interop_fbx:blender:${clip} COMMAND ${CMAKE_COMMAND} -E echo
              "blender is not installed: run scripts/bootstrap")
-    set_tests_properties(interop_fbx:blender:${clip} PROPERTIES WILL_FAIL TRUE)
   endif()
   set_tests_properties(interop_fbx:blender:${clip} PROPERTIES FIXTURES_REQUIRED interop_clips
                        PASS_REGULAR_EXPRESSION "OK: ${clip}" TIMEOUT 300)
+endforeach()
+
+# Blender's reference FBX parser (Debian ships it in the blender package).
+find_file(FBX2JSON_SCRIPT fbx2json.py PATHS /usr/share/blender/scripts/addons/io_scene_fbx NO_DEFAULT_PATH)
+find_program(SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+foreach(clip clip_cm_30.fbx clip_m_24.fbx clip_mesh_60.fbx clip_root_25.fbx clip_custom_45.fbx)
+  if(FBX2JSON_SCRIPT AND SYSTEM_PYTHON)
+    add_test(NAME interop_fbx:fbx2json:${clip}
+             COMMAND ${SYSTEM_PYTHON} ${scripts}/fbx2json_check.py ${FBX2JSON_SCRIPT}
+                     ${interop_dir}/${clip} ${interop_dir}/reference.json)
+  else()
+    add_test(NAME interop_fbx:fbx2json:${clip} COMMAND ${CMAKE_COMMAND} -E echo
+             "fbx2json.py (package blender) or /usr/bin/python3 missing: run scripts/bootstrap")
+  endif()
+  set_tests_properties(interop_fbx:fbx2json:${clip} PROPERTIES FIXTURES_REQUIRED interop_clips
+                       PASS_REGULAR_EXPRESSION "OK: ${clip}")
 endforeach()
