@@ -54,3 +54,17 @@ foreach(clip clip_cm_30.fbx clip_m_24.fbx clip_mesh_60.fbx clip_root_25.fbx clip
   set_tests_properties(interop_fbx:fbx2json:${clip} PROPERTIES FIXTURES_REQUIRED interop_clips
                        PASS_REGULAR_EXPRESSION "OK: ${clip}")
 endforeach()
+
+# The same motion as FBX and as glTF gives the same joints in Blender (the BVH
+# file joins this list when exporters/bvh writes one; both already match FK).
+if(BLENDER_EXECUTABLE)
+  add_test(NAME interop_fbx:blender:fbx_equals_glb
+           COMMAND ${BLENDER_EXECUTABLE} -b --factory-startup --python-exit-code 1
+                   --python ${scripts}/blender_compare_formats.py -- 46 30
+                   ${interop_dir}/clip_cm_30.fbx ${interop_dir}/clip_30.glb)
+else()
+  add_test(NAME interop_fbx:blender:fbx_equals_glb COMMAND ${CMAKE_COMMAND} -E echo
+           "blender is not installed: run scripts/bootstrap")
+endif()
+set_tests_properties(interop_fbx:blender:fbx_equals_glb PROPERTIES FIXTURES_REQUIRED interop_clips
+                     PASS_REGULAR_EXPRESSION "OK: formats agree" TIMEOUT 300)
