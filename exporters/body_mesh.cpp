@@ -9,8 +9,8 @@
 namespace reachdb {
 
 namespace {
-constexpr int kSides = 10;          // vertices around the capsule axis
-constexpr int kCapRings = 3;        // rings per hemisphere, excluding the pole
+constexpr int kSides = 10;    // vertices around the capsule axis
+constexpr int kCapRings = 3;  // rings per hemisphere, excluding the pole
 
 // Unit vectors u, v perpendicular to axis (any pair will do: the capsule is round).
 void perpendiculars(const Vec3& axis, Vec3& u, Vec3& v) {
@@ -63,8 +63,8 @@ BodyMesh make_body_mesh(const Skeleton& skeleton) {
     const WorldPose rest = forward_kinematics(skeleton, rest_pose(skeleton));
     BodyMesh mesh;
     for (const Capsule& c : make_body_capsules(skeleton).capsules)
-        add_capsule(mesh, to_world(rest, c.joint, c.a_ls), to_world(rest, c.joint, c.b_ls), c.radius_m,
-                    c.joint);
+        add_capsule(mesh, to_world(rest, c.joint, c.a_ls), to_world(rest, c.joint, c.b_ls),
+                    c.radius_m, c.joint);
     return mesh;
 }
 

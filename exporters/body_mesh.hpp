@@ -10,9 +10,9 @@
 namespace reachdb {
 
 struct BodyMesh {
-    std::vector<Vec3> vertex_ws;            // #vertices, T-pose world space, metres
-    std::vector<int> vertex_joint;          // #vertices, the core Joint each follows (weight 1)
-    std::vector<std::vector<int>> faces;    // #faces lists of 3 or 4 vertex indices, outward CCW
+    std::vector<Vec3> vertex_ws;          // #vertices, T-pose world space, metres
+    std::vector<int> vertex_joint;        // #vertices, the core Joint each follows (weight 1)
+    std::vector<std::vector<int>> faces;  // #faces lists of 3 or 4 vertex indices, outward CCW
 };
 
 BodyMesh make_body_mesh(const Skeleton& skeleton);

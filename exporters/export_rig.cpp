@@ -30,7 +30,8 @@ ExportRig make_export_rig(const Skeleton& skeleton, bool with_root_joint) {
         // Below the turned root, the hips undo its turn so the T-pose stays the T-pose.
         const bool below_root = with_root_joint && parent < 0;
         const Quat undo = root_joint_rotation().conjugate();
-        rig.rest_offset_m.push_back(below_root ? Vec3(undo * skeleton.offset_ls[j]) : skeleton.offset_ls[j]);
+        rig.rest_offset_m.push_back(below_root ? Vec3(undo * skeleton.offset_ls[j])
+                                               : skeleton.offset_ls[j]);
         rig.rest_rotation.push_back(below_root ? undo : Quat::Identity());
         rig.humanoid_joint.push_back(j);
     }
@@ -101,8 +102,8 @@ Status validate_clip(std::span<const Pose> frames, double fps) {
         for (int j = 0; j < kJointCount; ++j) {
             const Quat& q = pose.local[j];
             if (!q.coeffs().allFinite() || std::abs(q.norm() - 1) > kUnitQuatTolerance)
-                return Error{cat("frame ", f, ", joint ", kJointNames[j], ": rotation (", q.w(), ", ",
-                                 q.x(), ", ", q.y(), ", ", q.z(),
+                return Error{cat("frame ", f, ", joint ", kJointNames[j], ": rotation (", q.w(),
+                                 ", ", q.x(), ", ", q.y(), ", ", q.z(),
                                  ") is not a unit quaternion: valid is |q| = 1 within ",
                                  kUnitQuatTolerance)};
         }

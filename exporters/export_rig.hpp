@@ -18,11 +18,11 @@
 namespace reachdb {
 
 struct ExportRig {
-    std::vector<std::string> names;  // #joints, unique
-    std::vector<int> parents;        // #joints, -1 for the top joint, parent < child
-    std::vector<Vec3> rest_offset_m; // #joints, T-pose offset in the parent's frame (top: world)
-    std::vector<Quat> rest_rotation; // #joints, T-pose rotation relative to the parent's frame
-    std::vector<int> humanoid_joint; // #joints, the core Joint index, -1 for "root"
+    std::vector<std::string> names;   // #joints, unique
+    std::vector<int> parents;         // #joints, -1 for the top joint, parent < child
+    std::vector<Vec3> rest_offset_m;  // #joints, T-pose offset in the parent's frame (top: world)
+    std::vector<Quat> rest_rotation;  // #joints, T-pose rotation relative to the parent's frame
+    std::vector<int> humanoid_joint;  // #joints, the core Joint index, -1 for "root"
     bool has_root_joint = false;
 
     int joint_count() const { return static_cast<int>(names.size()); }

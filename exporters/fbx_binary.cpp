@@ -25,7 +25,8 @@ constexpr std::size_t kFooterZeros = 120;
 constexpr std::uint64_t kMaxOffset = std::numeric_limits<std::uint32_t>::max();
 
 // Little-endian appends (x86 and ARM hosts are little-endian; checked below).
-static_assert(std::endian::native == std::endian::little, "the FBX encoder assumes a little-endian host");
+static_assert(std::endian::native == std::endian::little,
+              "the FBX encoder assumes a little-endian host");
 
 template <class T>
 void put(std::string& out, T value) {
@@ -73,12 +74,18 @@ std::size_t payload_size(const FbxProperty& property) {
     return std::visit(
         [](const auto& v) -> std::size_t {
             using T = std::decay_t<decltype(v)>;
-            if constexpr (std::is_same_v<T, bool>) return 1;
-            else if constexpr (std::is_same_v<T, std::string>) return 4 + v.size();
-            else if constexpr (std::is_same_v<T, FbxBytes>) return 4 + v.bytes.size();
-            else if constexpr (std::is_arithmetic_v<T>) return sizeof(T);
-            else if constexpr (std::is_same_v<T, std::vector<bool>>) return 12 + v.size();
-            else return 12 + v.size() * sizeof(typename T::value_type);
+            if constexpr (std::is_same_v<T, bool>)
+                return 1;
+            else if constexpr (std::is_same_v<T, std::string>)
+                return 4 + v.size();
+            else if constexpr (std::is_same_v<T, FbxBytes>)
+                return 4 + v.bytes.size();
+            else if constexpr (std::is_arithmetic_v<T>)
+                return sizeof(T);
+            else if constexpr (std::is_same_v<T, std::vector<bool>>)
+                return 12 + v.size();
+            else
+                return 12 + v.size() * sizeof(typename T::value_type);
         },
         property);
 }
@@ -101,7 +108,8 @@ Status check_sizes(const FbxNode& node, std::uint64_t& total) {
     for (const FbxProperty& p : node.properties) total += 1 + payload_size(p);
     for (const FbxNode& c : node.children) REACHDB_TRY(check_sizes(c, total));
     if (total > kMaxOffset)
-        return Error{cat("FBX file would exceed ", kMaxOffset, " bytes: valid is what FBX 7.4's "
+        return Error{cat("FBX file would exceed ", kMaxOffset,
+                         " bytes: valid is what FBX 7.4's "
                          "32-bit offsets address")};
     return Status::success();
 }
@@ -132,15 +140,18 @@ FbxNode& FbxNode::add(std::string child_name, std::vector<FbxProperty> child_pro
 }
 
 char fbx_type_code(const FbxProperty& property) {
-    static constexpr char kCodes[] = {'C', 'Y', 'I', 'L', 'F', 'D', 'S', 'R', 'b', 'i', 'l', 'f', 'd'};
+    static constexpr char kCodes[] = {'C', 'Y', 'I', 'L', 'F', 'D', 'S',
+                                      'R', 'b', 'i', 'l', 'f', 'd'};
     static_assert(sizeof(kCodes) == std::variant_size_v<FbxProperty>);
     return kCodes[property.index()];
 }
 
-Result<std::string> encode_fbx_binary(const std::vector<FbxNode>& top_level, std::uint32_t version) {
+Result<std::string> encode_fbx_binary(const std::vector<FbxNode>& top_level,
+                                      std::uint32_t version) {
     if (version < 7000 || version >= 7500)
         return Error{cat("FBX version ", version, ": valid is 7000 to 7499 (32-bit offsets)")};
-    std::uint64_t total = kHeadMagicSize + 4 + kNullRecordSize + 16 + 4 + 16 + 4 + kFooterZeros + 16;
+    std::uint64_t total =
+        kHeadMagicSize + 4 + kNullRecordSize + 16 + 4 + 16 + 4 + kFooterZeros + 16;
     for (const FbxNode& node : top_level) REACHDB_TRY(check_sizes(node, total));
 
     std::string out;

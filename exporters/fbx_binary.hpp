@@ -24,8 +24,8 @@ struct FbxBytes {
 // C bool, Y int16, I int32, L int64, F float, D double, S string, R bytes,
 // and the arrays b (bool), i (int32), l (int64), f (float), d (double).
 using FbxProperty =
-    std::variant<bool, std::int16_t, std::int32_t, std::int64_t, float, double, std::string, FbxBytes,
-                 std::vector<bool>, std::vector<std::int32_t>, std::vector<std::int64_t>,
+    std::variant<bool, std::int16_t, std::int32_t, std::int64_t, float, double, std::string,
+                 FbxBytes, std::vector<bool>, std::vector<std::int32_t>, std::vector<std::int64_t>,
                  std::vector<float>, std::vector<double>>;
 
 struct FbxNode {

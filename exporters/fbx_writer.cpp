@@ -22,8 +22,8 @@ struct TimeMode {
     double fps;
     int mode;
 };
-constexpr TimeMode kTimeModes[] = {{120, 1}, {100, 2}, {60, 3}, {50, 4}, {48, 5}, {30, 6},
-                                   {25, 10}, {24, 11}, {96, 15}, {72, 16}};
+constexpr TimeMode kTimeModes[] = {{120, 1}, {100, 2}, {60, 3},  {50, 4},  {48, 5},
+                                   {30, 6},  {25, 10}, {24, 11}, {96, 15}, {72, 16}};
 constexpr int kCustomTimeMode = 14;
 // Relative tolerance for recognising a standard rate (24.0000001 is 24).
 constexpr double kFpsMatchTolerance = 1e-9;
@@ -51,9 +51,10 @@ std::string name_class(std::string_view name, std::string_view cls) {
 }
 
 // A Properties70 entry: name, type, label, flags, then the values.
-void prop(FbxNode& props70, std::string name, std::string type, std::string label, std::string flags,
-          std::vector<FbxProperty> values = {}) {
-    std::vector<FbxProperty> p{std::move(name), std::move(type), std::move(label), std::move(flags)};
+void prop(FbxNode& props70, std::string name, std::string type, std::string label,
+          std::string flags, std::vector<FbxProperty> values = {}) {
+    std::vector<FbxProperty> p{std::move(name), std::move(type), std::move(label),
+                               std::move(flags)};
     for (auto& v : values) p.push_back(std::move(v));
     props70.add("P", std::move(p));
 }
@@ -106,13 +107,14 @@ void add_header(std::vector<FbxNode>& doc) {
     ext.add("FBXVersion", {static_cast<std::int32_t>(kFbxVersion)});
     ext.add("EncryptionType", {std::int32_t{0}});
     FbxNode& stamp = ext.add("CreationTimeStamp");
-    const std::pair<const char*, int> fields[] = {{"Version", 1000}, {"Year", 1970}, {"Month", 1},
-                                                  {"Day", 1},        {"Hour", 10},   {"Minute", 0},
-                                                  {"Second", 0},     {"Millisecond", 0}};
+    const std::pair<const char*, int> fields[] = {
+        {"Version", 1000}, {"Year", 1970}, {"Month", 1},  {"Day", 1},
+        {"Hour", 10},      {"Minute", 0},  {"Second", 0}, {"Millisecond", 0}};
     for (const auto& [name, value] : fields) stamp.add(name, {std::int32_t{value}});
     ext.add("Creator", {creator()});
     // SceneInfo: the FBX SDK refuses files without it (export_fbx_bin.py).
-    FbxNode& info = ext.add("SceneInfo", {name_class("GlobalInfo", "SceneInfo"), std::string("UserData")});
+    FbxNode& info =
+        ext.add("SceneInfo", {name_class("GlobalInfo", "SceneInfo"), std::string("UserData")});
     info.add("Type", {std::string("UserData")});
     info.add("Version", {std::int32_t{100}});
     FbxNode& meta = info.add("MetaData");
@@ -124,14 +126,17 @@ void add_header(std::vector<FbxNode>& doc) {
     prop_string(p70, "Original|ApplicationVendor", "reachdb");
     prop_string(p70, "Original|ApplicationName", "reachdb");
     prop_string(p70, "Original|ApplicationVersion", REACHDB_VERSION);
-    prop(p70, "Original|DateTime_GMT", "DateTime", "", "", {std::string("01/01/1970 00:00:00.000")});
+    prop(p70, "Original|DateTime_GMT", "DateTime", "", "",
+         {std::string("01/01/1970 00:00:00.000")});
     prop(p70, "LastSaved", "Compound", "", "");
     prop_string(p70, "LastSaved|ApplicationVendor", "reachdb");
     prop_string(p70, "LastSaved|ApplicationName", "reachdb");
     prop_string(p70, "LastSaved|ApplicationVersion", REACHDB_VERSION);
-    prop(p70, "LastSaved|DateTime_GMT", "DateTime", "", "", {std::string("01/01/1970 00:00:00.000")});
+    prop(p70, "LastSaved|DateTime_GMT", "DateTime", "", "",
+         {std::string("01/01/1970 00:00:00.000")});
 
-    doc.push_back(FbxNode{"FileId", {FbxBytes{std::string(reinterpret_cast<const char*>(kFileId), 16)}}, {}});
+    doc.push_back(
+        FbxNode{"FileId", {FbxBytes{std::string(reinterpret_cast<const char*>(kFileId), 16)}}, {}});
     doc.push_back(FbxNode{"CreationTime", {std::string(kCreationTime)}, {}});
     doc.push_back(FbxNode{"Creator", {creator()}, {}});
 }
@@ -167,17 +172,23 @@ struct Connection {
 };
 
 class Builder {
-public:
-    Builder(const Skeleton& skeleton, std::span<const Pose> frames, double fps, const FbxOptions& options)
-        : skeleton_(skeleton), frames_(frames), fps_(fps), options_(options),
+  public:
+    Builder(const Skeleton& skeleton, std::span<const Pose> frames, double fps,
+            const FbxOptions& options)
+        : skeleton_(skeleton),
+          frames_(frames),
+          fps_(fps),
+          options_(options),
           rig_(make_export_rig(skeleton, options.with_root_joint)),
           scale_(options.units == FbxUnits::kCentimetres ? 100.0 : 1.0) {}
 
     std::vector<FbxNode> build() {
-        const std::int64_t stop = fbx_frame_time(static_cast<std::int64_t>(frames_.size()) - 1, fps_);
+        const std::int64_t stop =
+            fbx_frame_time(static_cast<std::int64_t>(frames_.size()) - 1, fps_);
         std::vector<FbxNode> doc;
         add_header(doc);
-        add_global_settings(doc, options_.units == FbxUnits::kCentimetres ? 1.0 : 100.0, fps_, stop);
+        add_global_settings(doc, options_.units == FbxUnits::kCentimetres ? 1.0 : 100.0, fps_,
+                            stop);
         add_documents(doc);
         doc.push_back(FbxNode{"References", {}, {}});
         FbxNode objects{"Objects", {}, {}};
@@ -202,7 +213,7 @@ public:
         return doc;
     }
 
-private:
+  private:
     std::int64_t new_id() { return next_id_++; }
     void connect(std::int64_t child, std::int64_t parent, std::string property = {}) {
         connections_.push_back({child, parent, std::move(property)});
@@ -248,12 +259,14 @@ private:
         for (int r = 0; r < n; ++r) {
             const std::string& name = rig_.names[r];
             const std::int64_t attr = new_id();
-            FbxNode& na = add_object(objects, "NodeAttribute",
-                                     {attr, name_class(name, "NodeAttribute"), std::string("LimbNode")});
+            FbxNode& na =
+                add_object(objects, "NodeAttribute",
+                           {attr, name_class(name, "NodeAttribute"), std::string("LimbNode")});
             na.add("TypeFlags", {std::string("Skeleton")});
 
             const std::int64_t model = model_ids_[r] = new_id();
-            FbxNode& m = add_object(objects, "Model", {model, name_class(name, "Model"), std::string("LimbNode")});
+            FbxNode& m = add_object(objects, "Model",
+                                    {model, name_class(name, "Model"), std::string("LimbNode")});
             m.add("Version", {std::int32_t{kModelVersion}});
             FbxNode& p70 = m.add("Properties70");
             prop_enum(p70, "RotationOrder", 0);  // XYZ
@@ -261,7 +274,8 @@ private:
             prop_int(p70, "DefaultAttributeIndex", 0);
             const bool moves = rig_.parents[r] < 0 || rig_.humanoid_joint[r] == kHips;
             prop_vec3(p70, "Lcl Translation", scale_ * rig_.rest_offset_m[r], moves);
-            prop_vec3(p70, "Lcl Rotation", fbx_degrees(euler_from_quat(rig_.rest_rotation[r], kFbxXyz)), true);
+            prop_vec3(p70, "Lcl Rotation",
+                      fbx_degrees(euler_from_quat(rig_.rest_rotation[r], kFbxXyz)), true);
             prop_vec3(p70, "Lcl Scaling", Vec3::Ones(), false);
             m.add("MultiLayer", {std::int32_t{0}});
             m.add("MultiTake", {std::int32_t{0}});
@@ -276,7 +290,8 @@ private:
     void add_mesh(FbxNode& objects) {
         const BodyMesh mesh = make_body_mesh(skeleton_);
         const std::int64_t geometry = new_id();
-        FbxNode& g = add_object(objects, "Geometry", {geometry, name_class("Body", "Geometry"), std::string("Mesh")});
+        FbxNode& g = add_object(objects, "Geometry",
+                                {geometry, name_class("Body", "Geometry"), std::string("Mesh")});
         g.add("Properties70");
         g.add("GeometryVersion", {std::int32_t{kGeometryVersion}});
         std::vector<double> vertices;
@@ -285,12 +300,14 @@ private:
         std::vector<std::int32_t> polygons;
         for (const auto& face : mesh.faces)
             for (std::size_t k = 0; k < face.size(); ++k)
-                polygons.push_back(k + 1 == face.size() ? ~face[k] : face[k]);  // last index negated - 1
+                polygons.push_back(k + 1 == face.size() ? ~face[k]
+                                                        : face[k]);  // last index negated - 1
         g.add("Vertices", {std::move(vertices)});
         g.add("PolygonVertexIndex", {std::move(polygons)});
 
         const std::int64_t body = new_id();
-        FbxNode& m = add_object(objects, "Model", {body, name_class("Body", "Model"), std::string("Mesh")});
+        FbxNode& m =
+            add_object(objects, "Model", {body, name_class("Body", "Model"), std::string("Mesh")});
         m.add("Version", {std::int32_t{kModelVersion}});
         FbxNode& p70 = m.add("Properties70");
         prop_int(p70, "DefaultAttributeIndex", 0);
@@ -306,7 +323,8 @@ private:
         const std::vector<Eigen::Isometry3d> rest_ws = rig_rest_world(rig_);
 
         const std::int64_t skin = new_id();
-        FbxNode& s = add_object(objects, "Deformer", {skin, name_class("Body", "Deformer"), std::string("Skin")});
+        FbxNode& s = add_object(objects, "Deformer",
+                                {skin, name_class("Body", "Deformer"), std::string("Skin")});
         s.add("Version", {std::int32_t{101}});
         s.add("Link_DeformAcuracy", {50.0});
         connect(skin, geometry);
@@ -319,8 +337,9 @@ private:
                     weights.push_back(1.0);
                 }
             const std::int64_t cluster = new_id();
-            FbxNode& c = add_object(objects, "Deformer",
-                                    {cluster, name_class(rig_.names[r], "SubDeformer"), std::string("Cluster")});
+            FbxNode& c = add_object(
+                objects, "Deformer",
+                {cluster, name_class(rig_.names[r], "SubDeformer"), std::string("Cluster")});
             c.add("Version", {std::int32_t{100}});
             c.add("UserData", {std::string(), std::string()});
             if (!indexes.empty()) {
@@ -335,7 +354,8 @@ private:
         }
 
         const std::int64_t pose = new_id();
-        FbxNode& p = add_object(objects, "Pose", {pose, name_class("Body", "Pose"), std::string("BindPose")});
+        FbxNode& p = add_object(objects, "Pose",
+                                {pose, name_class("Body", "Pose"), std::string("BindPose")});
         p.add("Type", {std::string("BindPose")});
         p.add("Version", {std::int32_t{100}});
         p.add("NbPoseNodes", {std::int32_t{rig_.joint_count() + 1}});
@@ -349,8 +369,9 @@ private:
         }
     }
 
-    void add_curve_node(FbxNode& objects, std::int64_t layer, std::int64_t model, const char* short_name,
-                        const char* property, const std::vector<std::array<double, 3>>& values,
+    void add_curve_node(FbxNode& objects, std::int64_t layer, std::int64_t model,
+                        const char* short_name, const char* property,
+                        const std::vector<std::array<double, 3>>& values,
                         const std::vector<std::int64_t>& times) {
         const std::int64_t node = new_id();
         FbxNode& cn = add_object(objects, "AnimationCurveNode",
@@ -362,44 +383,51 @@ private:
         connect(node, model, property);
         for (int k = 0; k < 3; ++k) {
             const std::int64_t curve = new_id();
-            FbxNode& c = add_object(objects, "AnimationCurve", {curve, name_class("", "AnimCurve"), std::string()});
+            FbxNode& c = add_object(objects, "AnimationCurve",
+                                    {curve, name_class("", "AnimCurve"), std::string()});
             std::vector<float> keys(values.size());
-            for (std::size_t f = 0; f < values.size(); ++f) keys[f] = static_cast<float>(values[f][k]);
+            for (std::size_t f = 0; f < values.size(); ++f)
+                keys[f] = static_cast<float>(values[f][k]);
             c.add("Default", {values[0][k]});
             c.add("KeyVer", {std::int32_t{kAnimKeyVersion}});
             c.add("KeyTime", {times});
             c.add("KeyValueFloat", {std::move(keys)});
             c.add("KeyAttrFlags", {std::vector<std::int32_t>{kKeyFlagsLinear}});
             c.add("KeyAttrDataFloat", {std::vector<float>{0, 0, 0, 0}});
-            c.add("KeyAttrRefCount", {std::vector<std::int32_t>{static_cast<std::int32_t>(values.size())}});
+            c.add("KeyAttrRefCount",
+                  {std::vector<std::int32_t>{static_cast<std::int32_t>(values.size())}});
             connect(curve, node, axes[k]);
         }
     }
 
     void add_animation(FbxNode& objects, std::int64_t stop) {
         const std::int64_t stack = new_id();
-        FbxNode& st = add_object(objects, "AnimationStack",
-                                 {stack, name_class(options_.clip_name, "AnimStack"), std::string()});
+        FbxNode& st =
+            add_object(objects, "AnimationStack",
+                       {stack, name_class(options_.clip_name, "AnimStack"), std::string()});
         FbxNode& p70 = st.add("Properties70");
         prop_time(p70, "LocalStart", 0);
         prop_time(p70, "LocalStop", stop);
         prop_time(p70, "ReferenceStart", 0);
         prop_time(p70, "ReferenceStop", stop);
         const std::int64_t layer = new_id();
-        add_object(objects, "AnimationLayer", {layer, name_class("BaseLayer", "AnimLayer"), std::string()});
+        add_object(objects, "AnimationLayer",
+                   {layer, name_class("BaseLayer", "AnimLayer"), std::string()});
         connect(layer, stack);
 
         const int n = rig_.joint_count();
         const std::size_t count = frames_.size();
         std::vector<std::int64_t> times(count);
-        for (std::size_t f = 0; f < count; ++f) times[f] = fbx_frame_time(static_cast<std::int64_t>(f), fps_);
+        for (std::size_t f = 0; f < count; ++f)
+            times[f] = fbx_frame_time(static_cast<std::int64_t>(f), fps_);
         std::vector<std::vector<std::array<double, 3>>> rotation_deg(n), translation(n);
         std::vector<EulerAngles> previous(n);  // Z, Y, X angles of the last frame, for unwrapping
         for (std::size_t f = 0; f < count; ++f) {
             const RigFrame frame = rig_frame(rig_, skeleton_, frames_[f]);
             for (int r = 0; r < n; ++r) {
-                const EulerAngles zyx = f == 0 ? euler_from_quat(frame.rotation[r], kFbxXyz)
-                                               : euler_from_quat_near(frame.rotation[r], kFbxXyz, previous[r]);
+                const EulerAngles zyx =
+                    f == 0 ? euler_from_quat(frame.rotation[r], kFbxXyz)
+                           : euler_from_quat_near(frame.rotation[r], kFbxXyz, previous[r]);
                 previous[r] = zyx;
                 const Vec3 deg = fbx_degrees(zyx);
                 rotation_deg[r].push_back({deg.x(), deg.y(), deg.z()});
@@ -409,8 +437,11 @@ private:
         }
         for (int r = 0; r < n; ++r) {
             const bool moves = rig_.parents[r] < 0 || rig_.humanoid_joint[r] == kHips;
-            if (moves) add_curve_node(objects, layer, model_ids_[r], "T", "Lcl Translation", translation[r], times);
-            add_curve_node(objects, layer, model_ids_[r], "R", "Lcl Rotation", rotation_deg[r], times);
+            if (moves)
+                add_curve_node(objects, layer, model_ids_[r], "T", "Lcl Translation",
+                               translation[r], times);
+            add_curve_node(objects, layer, model_ids_[r], "R", "Lcl Rotation", rotation_deg[r],
+                           times);
         }
     }
 
@@ -437,7 +468,8 @@ Status FbxOptions::validate() const {
         return Error{cat("clip name '", clip_name, "': valid is 1 to 200 characters")};
     for (char c : clip_name)
         if (static_cast<unsigned char>(c) < 0x20)
-            return Error{cat("clip name '", clip_name, "' has a control character: valid is printable text")};
+            return Error{cat("clip name '", clip_name,
+                             "' has a control character: valid is printable text")};
     return Status::success();
 }
 

@@ -14,11 +14,11 @@ namespace {
 
 using nlohmann::json;
 
-constexpr std::uint32_t kGlbMagic = 0x46546C67;      // "glTF"
+constexpr std::uint32_t kGlbMagic = 0x46546C67;  // "glTF"
 constexpr std::uint32_t kGlbVersion = 2;
-constexpr std::uint32_t kChunkJson = 0x4E4F534A;     // "JSON"
-constexpr std::uint32_t kChunkBin = 0x004E4942;      // "BIN\0"
-constexpr int kFloat = 5126;                         // componentType FLOAT
+constexpr std::uint32_t kChunkJson = 0x4E4F534A;  // "JSON"
+constexpr std::uint32_t kChunkBin = 0x004E4942;   // "BIN\0"
+constexpr int kFloat = 5126;                      // componentType FLOAT
 
 void put_u32(std::string& out, std::uint32_t v) {
     char b[4];
@@ -28,7 +28,7 @@ void put_u32(std::string& out, std::uint32_t v) {
 
 // The binary chunk and the accessors that view it, one bufferView each.
 class BinBuilder {
-public:
+  public:
     explicit BinBuilder(json& doc) : doc_(doc) {
         doc_["accessors"] = json::array();
         doc_["bufferViews"] = json::array();
@@ -57,7 +57,7 @@ public:
 
     const std::string& bytes() const { return bin_; }
 
-private:
+  private:
     json& doc_;
     std::string bin_;  // every view is floats, so 4-byte alignment holds throughout
 };
@@ -126,7 +126,9 @@ Result<std::string> encode_glb(const Skeleton& skeleton, std::span<const Pose> f
         for (int k = 0; k < 16; ++k) inverse_bind.push_back(static_cast<float>(m.data()[k]));
         joints.push_back(r + 1);
     }
-    doc["skins"] = {{{"name", "Armature"}, {"joints", joints}, {"skeleton", 1},
+    doc["skins"] = {{{"name", "Armature"},
+                     {"joints", joints},
+                     {"skeleton", 1},
                      {"inverseBindMatrices", bin.add(inverse_bind, 16)}}};
 
     std::vector<float> times(frames.size());
@@ -140,14 +142,16 @@ Result<std::string> encode_glb(const Skeleton& skeleton, std::span<const Pose> f
             Quat q = frame.rotation[r].normalized();
             if (f > 0 && q.dot(previous[r]) < 0) q.coeffs() = -q.coeffs();  // continuous sign
             previous[r] = q;
-            rotation[r].insert(rotation[r].end(), {float(q.x()), float(q.y()), float(q.z()), float(q.w())});
+            rotation[r].insert(rotation[r].end(),
+                               {float(q.x()), float(q.y()), float(q.z()), float(q.w())});
             const Vec3& t = frame.translation_m[r];
             translation[r].insert(translation[r].end(), {float(t.x()), float(t.y()), float(t.z())});
         }
     }
     json samplers = json::array(), channels = json::array();
     auto channel = [&](int r, const char* path, int output) {
-        channels.push_back({{"sampler", samplers.size()}, {"target", {{"node", r + 1}, {"path", path}}}});
+        channels.push_back(
+            {{"sampler", samplers.size()}, {"target", {{"node", r + 1}, {"path", path}}}});
         samplers.push_back({{"input", input}, {"output", output}, {"interpolation", "LINEAR"}});
     };
     for (int r = 0; r < n; ++r) {
@@ -155,7 +159,8 @@ Result<std::string> encode_glb(const Skeleton& skeleton, std::span<const Pose> f
             channel(r, "translation", bin.add(translation[r], 3));
         channel(r, "rotation", bin.add(rotation[r], 4));
     }
-    doc["animations"] = {{{"name", options.clip_name}, {"samplers", samplers}, {"channels", channels}}};
+    doc["animations"] = {
+        {{"name", options.clip_name}, {"samplers", samplers}, {"channels", channels}}};
     doc["buffers"] = {{{"byteLength", bin.bytes().size()}}};
     return glb(doc, bin.bytes());
 }

@@ -34,19 +34,22 @@ Eigen::Affine3d local_at(const aiNode* node, const aiNodeAnim* channel, double t
             for (int c = 0; c < 4; ++c) m(r, c) = node->mTransformation[r][c];
         return Eigen::Affine3d(m);
     }
-    const Vec3 t = channel->mNumPositionKeys == 0
-                       ? Vec3::Zero()
-                       : sample<aiVectorKey, Vec3>(channel->mPositionKeys, channel->mNumPositionKeys, ticks,
-                                                   [](const aiVector3D& a, const aiVector3D& b, double s) {
-                                                       return Vec3(to_vec(a) * (1 - s) + to_vec(b) * s);
-                                                   });
-    const Quat q = channel->mNumRotationKeys == 0
-                       ? Quat::Identity()
-                       : sample<aiQuatKey, Quat>(channel->mRotationKeys, channel->mNumRotationKeys, ticks,
-                                                 [](const aiQuaternion& a, const aiQuaternion& b, double s) {
-                                                     return to_quat(a).slerp(s, to_quat(b));
-                                                 });
-    const Vec3 scale = channel->mNumScalingKeys == 0 ? Vec3::Ones() : to_vec(channel->mScalingKeys[0].mValue);
+    const Vec3 t =
+        channel->mNumPositionKeys == 0
+            ? Vec3::Zero()
+            : sample<aiVectorKey, Vec3>(channel->mPositionKeys, channel->mNumPositionKeys, ticks,
+                                        [](const aiVector3D& a, const aiVector3D& b, double s) {
+                                            return Vec3(to_vec(a) * (1 - s) + to_vec(b) * s);
+                                        });
+    const Quat q =
+        channel->mNumRotationKeys == 0
+            ? Quat::Identity()
+            : sample<aiQuatKey, Quat>(channel->mRotationKeys, channel->mNumRotationKeys, ticks,
+                                      [](const aiQuaternion& a, const aiQuaternion& b, double s) {
+                                          return to_quat(a).slerp(s, to_quat(b));
+                                      });
+    const Vec3 scale =
+        channel->mNumScalingKeys == 0 ? Vec3::Ones() : to_vec(channel->mScalingKeys[0].mValue);
     Eigen::Affine3d local = Eigen::Affine3d::Identity();
     local.translate(t).rotate(q.normalized()).scale(scale);
     return local;
@@ -59,12 +62,14 @@ void walk(const aiNode* node, const Eigen::Affine3d& parent, const aiAnimation* 
         if (anim->mChannels[c]->mNodeName == node->mName) channel = anim->mChannels[c];
     const Eigen::Affine3d world = parent * local_at(node, channel, ticks);
     out[node->mName.C_Str()] = world.translation();
-    for (unsigned i = 0; i < node->mNumChildren; ++i) walk(node->mChildren[i], world, anim, ticks, out);
+    for (unsigned i = 0; i < node->mNumChildren; ++i)
+        walk(node->mChildren[i], world, anim, ticks, out);
 }
 
 }  // namespace
 
-Result<AssimpClip> read_with_assimp(const std::filesystem::path& path, int frame_count, double fps) {
+Result<AssimpClip> read_with_assimp(const std::filesystem::path& path, int frame_count,
+                                    double fps) {
     Assimp::Importer importer;
     // Keep one node per FBX model: without pivots there is nothing to preserve.
     importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, false);
@@ -73,7 +78,8 @@ Result<AssimpClip> read_with_assimp(const std::filesystem::path& path, int frame
     AssimpClip clip;
     clip.animation_count = static_cast<int>(scene->mNumAnimations);
     clip.mesh_count = static_cast<int>(scene->mNumMeshes);
-    for (unsigned m = 0; m < scene->mNumMeshes; ++m) clip.bone_count += static_cast<int>(scene->mMeshes[m]->mNumBones);
+    for (unsigned m = 0; m < scene->mNumMeshes; ++m)
+        clip.bone_count += static_cast<int>(scene->mMeshes[m]->mNumBones);
     if (scene->mMetaData) {
         double factor = 0;
         float factor_f = 0;
@@ -91,7 +97,8 @@ Result<AssimpClip> read_with_assimp(const std::filesystem::path& path, int frame
     }
     for (int f = 0; f < frame_count; ++f) {
         std::map<std::string, Vec3> positions;
-        walk(scene->mRootNode, Eigen::Affine3d::Identity(), anim, f / fps * ticks_per_second, positions);
+        walk(scene->mRootNode, Eigen::Affine3d::Identity(), anim, f / fps * ticks_per_second,
+             positions);
         clip.frames.push_back(std::move(positions));
     }
     return clip;

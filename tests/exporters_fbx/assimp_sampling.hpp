@@ -15,10 +15,11 @@ namespace reachdb::test {
 struct AssimpClip {
     int animation_count = 0;
     int channel_count = 0;
-    double duration_s = 0;        // mDuration / mTicksPerSecond
+    double duration_s = 0;  // mDuration / mTicksPerSecond
     int mesh_count = 0;
-    int bone_count = 0;           // bones over all meshes
-    double unit_scale_factor = 1; // FBX UnitScaleFactor metadata (centimetres per file unit), 1 when absent
+    int bone_count = 0;  // bones over all meshes
+    double unit_scale_factor =
+        1;  // FBX UnitScaleFactor metadata (centimetres per file unit), 1 when absent
     // World positions per node name, in file units, at times frame / fps.
     std::vector<std::map<std::string, Vec3>> frames;
 };

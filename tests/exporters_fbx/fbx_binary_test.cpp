@@ -25,12 +25,15 @@ TEST_CASE("the header is Kaydara's magic and the version", "[exporters][fbx_bina
           std::string("\xf8\x5a\x8c\x6a\xde\xf5\xd9\x7e\xec\xe9\x0c\xe3\x75\x8f\x29\x0b", 16));
 }
 
-TEST_CASE("a node record holds its end offset, property count and lengths", "[exporters][fbx_binary]") {
+TEST_CASE("a node record holds its end offset, property count and lengths",
+          "[exporters][fbx_binary]") {
     FbxNode node{"Ab", {std::int32_t{7}, std::string("xy")}, {}};
     const std::string bytes = *encode_fbx_binary({node});
     const std::size_t start = kHeaderSize;
-    const std::size_t props_length = (1 + 4) + (1 + 4 + 2);  // I: code + int32; S: code + length + 2
-    const std::size_t end = start + 13 + 2 + props_length;    // last sibling with properties: no null record
+    const std::size_t props_length =
+        (1 + 4) + (1 + 4 + 2);  // I: code + int32; S: code + length + 2
+    const std::size_t end =
+        start + 13 + 2 + props_length;  // last sibling with properties: no null record
     CHECK(u32_at(bytes, start) == end);
     CHECK(u32_at(bytes, start + 4) == 2);
     CHECK(u32_at(bytes, start + 8) == props_length);
@@ -80,8 +83,10 @@ TEST_CASE("every property type has its code and payload size", "[exporters][fbx_
     }
 }
 
-TEST_CASE("arrays are stored raw: count, encoding 0, byte length, values", "[exporters][fbx_binary]") {
-    const std::string bytes = *encode_fbx_binary({FbxNode{"N", {std::vector<double>{0.5, -2}}, {}}});
+TEST_CASE("arrays are stored raw: count, encoding 0, byte length, values",
+          "[exporters][fbx_binary]") {
+    const std::string bytes =
+        *encode_fbx_binary({FbxNode{"N", {std::vector<double>{0.5, -2}}, {}}});
     const std::size_t p = kHeaderSize + 13 + 1;
     CHECK(bytes[p] == 'd');
     CHECK(u32_at(bytes, p + 1) == 2);
@@ -105,7 +110,8 @@ TEST_CASE("the footer pads the file to 16 bytes before the version", "[exporters
 TEST_CASE("bad trees are refused with the reason", "[exporters][fbx_binary]") {
     const auto long_name = encode_fbx_binary({FbxNode{std::string(256, 'n'), {}, {}}});
     REQUIRE_FALSE(long_name.ok());
-    CHECK_THAT(long_name.error().message, Catch::Contains("256 bytes") && Catch::Contains("at most 255"));
+    CHECK_THAT(long_name.error().message,
+               Catch::Contains("256 bytes") && Catch::Contains("at most 255"));
     FbxNode parent{"P", {}, {}};
     parent.add("");
     const auto empty = encode_fbx_binary({parent});

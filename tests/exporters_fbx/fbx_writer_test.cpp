@@ -18,7 +18,8 @@ constexpr double kInteropToleranceM = 1e-3;
 constexpr std::uint32_t kSeed = 7;
 
 std::filesystem::path temp_path(const std::string& name) {
-    const auto folder = std::filesystem::temp_directory_path() / ("reachdb_fbx_test_" + std::to_string(::getpid()));
+    const auto folder =
+        std::filesystem::temp_directory_path() / ("reachdb_fbx_test_" + std::to_string(::getpid()));
     std::filesystem::create_directories(folder);
     return folder / name;
 }
@@ -26,7 +27,8 @@ std::filesystem::path temp_path(const std::string& name) {
 // Compare Assimp's world positions of every joint with reachdb's FK.
 void check_against_fk(const std::filesystem::path& path, const Skeleton& skeleton,
                       const std::vector<Pose>& frames, double fps, double metres_per_unit) {
-    const Result<test::AssimpClip> clip = test::read_with_assimp(path, static_cast<int>(frames.size()), fps);
+    const Result<test::AssimpClip> clip =
+        test::read_with_assimp(path, static_cast<int>(frames.size()), fps);
     REQUIRE(clip.ok());
     CHECK(clip->animation_count == 1);
     CHECK(clip->duration_s == Approx((frames.size() - 1) / fps).epsilon(1e-6));
@@ -88,7 +90,8 @@ TEST_CASE("Assimp reads the FBX with reachdb's joint positions", "[exporters][fb
         CHECK(clip->channel_count == kJointCount + 1);
         for (std::size_t f = 0; f < frames.size(); ++f) {
             const Vec3 root = clip->frames[f].at("root") * 0.01;
-            CHECK((root - Vec3(frames[f].root_ws.x(), 0, frames[f].root_ws.z())).norm() < kInteropToleranceM);
+            CHECK((root - Vec3(frames[f].root_ws.x(), 0, frames[f].root_ws.z())).norm() <
+                  kInteropToleranceM);
         }
     }
 }
@@ -109,7 +112,8 @@ TEST_CASE("bad clips and options are refused with the reason", "[exporters][fbx]
 
     std::vector<Pose> bad(3, rest_pose(s));
     bad[2].local[kLeftForeArm] = Quat(0.5, 0, 0, 0);
-    CHECK_THAT(message(bad, 30), Catch::Contains("frame 2, joint LeftForeArm") && Catch::Contains("unit quaternion"));
+    CHECK_THAT(message(bad, 30),
+               Catch::Contains("frame 2, joint LeftForeArm") && Catch::Contains("unit quaternion"));
     bad[2] = rest_pose(s);
     bad[1].root_ws.y() = INFINITY;
     CHECK_THAT(message(bad, 30), Catch::Contains("frame 1: root position"));

@@ -39,7 +39,8 @@ TEST_CASE("the glb has the GLB header, a skin and one animation", "[exporters][g
     CHECK(doc["nodes"].size() == kJointCount + 1);
     CHECK(doc["skins"][0]["joints"].size() == kJointCount);
     REQUIRE(doc["animations"].size() == 1);
-    CHECK(doc["animations"][0]["channels"].size() == kJointCount + 1);  // rotations + hips translation
+    CHECK(doc["animations"][0]["channels"].size() ==
+          kJointCount + 1);  // rotations + hips translation
     const auto& input = doc["accessors"][doc["animations"][0]["samplers"][0]["input"].get<int>()];
     CHECK(input["count"] == 12);
     CHECK(input["max"][0].get<double>() == Approx(11.0 / 24));
@@ -51,7 +52,8 @@ TEST_CASE("Assimp reads the glb with reachdb's joint positions", "[exporters][gl
     for (bool root_joint : {false, true}) {
         GltfOptions options;
         options.with_root_joint = root_joint;
-        const auto folder = std::filesystem::temp_directory_path() / ("reachdb_gltf_test_" + std::to_string(::getpid()));
+        const auto folder = std::filesystem::temp_directory_path() /
+                            ("reachdb_gltf_test_" + std::to_string(::getpid()));
         std::filesystem::create_directories(folder);
         const auto path = folder / (root_joint ? "root.glb" : "plain.glb");
         REQUIRE(write_glb(path, s, frames, 30, options).ok());
@@ -63,7 +65,9 @@ TEST_CASE("Assimp reads the glb with reachdb's joint positions", "[exporters][gl
         for (std::size_t f = 0; f < frames.size(); ++f) {
             const WorldPose world = forward_kinematics(s, frames[f]);
             for (int j = 0; j < kJointCount; ++j)
-                worst = std::max(worst, (clip->frames[f].at(std::string(kJointNames[j])) - world.position_ws[j]).norm());
+                worst = std::max(
+                    worst, (clip->frames[f].at(std::string(kJointNames[j])) - world.position_ws[j])
+                               .norm());
         }
         INFO("root joint " << root_joint << ": worst joint error " << worst << " m");
         CHECK(worst < kInteropToleranceM);

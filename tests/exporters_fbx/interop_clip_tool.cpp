@@ -79,7 +79,9 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "%s: %s\n", v.file, status.error().message.c_str());
             return 1;
         }
-        nlohmann::json entry = {{"fps", v.fps}, {"frame_count", v.frames}, {"mesh", v.mesh},
+        nlohmann::json entry = {{"fps", v.fps},
+                                {"frame_count", v.frames},
+                                {"mesh", v.mesh},
                                 {"root_joint", v.root_joint}};
         nlohmann::json samples = nlohmann::json::object();
         for (int f : {0, 1, v.frames / 3, v.frames / 2, v.frames - 1})
