@@ -6,6 +6,7 @@ add_library(reachdb_exporters
   fbx_binary.cpp
   fbx_writer.cpp
   gltf_writer.cpp
+  motion_poses.cpp
 )
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(reachdb_exporters PUBLIC reachdb_core PRIVATE nlohmann_json::nlohmann_json)

@@ -10,6 +10,7 @@ reachdb_add_tests(exporters_fbx_tests
   fbx_binary_test.cpp
   fbx_writer_test.cpp
   gltf_writer_test.cpp
+  motion_poses_test.cpp
   $<TARGET_OBJECTS:exporters_fbx_test_clip>
   LIBS reachdb_exporters assimp::assimp nlohmann_json::nlohmann_json
 )
