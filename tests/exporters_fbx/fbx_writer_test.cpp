@@ -1,13 +1,12 @@
 #include "exporters/fbx_writer.hpp"
 
-#include <unistd.h>
-
 #include <catch2/catch.hpp>
 #include <filesystem>
 
 #include "core/forward_kinematics.hpp"
 #include "core/postures.hpp"
 #include "tests/exporters_fbx/assimp_sampling.hpp"
+#include "tests/exporters_fbx/scratch_file.hpp"
 #include "tests/exporters_fbx/test_clip.hpp"
 
 using namespace reachdb;
@@ -16,13 +15,6 @@ namespace {
 // The interop tolerance of the issue; float32 keys put the real error near 1e-5 m.
 constexpr double kInteropToleranceM = 1e-3;
 constexpr std::uint32_t kSeed = 7;
-
-std::filesystem::path temp_path(const std::string& name) {
-    const auto folder =
-        std::filesystem::temp_directory_path() / ("reachdb_fbx_test_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(folder);
-    return folder / name;
-}
 
 // Compare Assimp's world positions of every joint with reachdb's FK.
 void check_against_fk(const std::filesystem::path& path, const Skeleton& skeleton,
@@ -64,14 +56,16 @@ TEST_CASE("Assimp reads the FBX with reachdb's joint positions", "[exporters][fb
     const auto frames = test::make_test_clip(s, 31, kSeed);
 
     SECTION("centimetres at 30 fps") {
-        const auto path = temp_path("assimp_cm.fbx");
+        const test::ScratchFile scratch("assimp_cm.fbx");
+        const auto& path = scratch.path();
         REQUIRE(write_fbx(path, s, frames, 30).ok());
         check_against_fk(path, s, frames, 30, 0.01);
     }
     SECTION("metres at a custom 45 fps") {
         FbxOptions options;
         options.units = FbxUnits::kMetres;
-        const auto path = temp_path("assimp_m.fbx");
+        const test::ScratchFile scratch("assimp_m.fbx");
+        const auto& path = scratch.path();
         REQUIRE(write_fbx(path, s, frames, 45, options).ok());
         check_against_fk(path, s, frames, 45, 1.0);
         CHECK(test::read_with_assimp(path, 1, 45)->unit_scale_factor == Approx(100));
@@ -80,7 +74,8 @@ TEST_CASE("Assimp reads the FBX with reachdb's joint positions", "[exporters][fb
         FbxOptions options;
         options.with_root_joint = true;
         options.with_mesh = true;
-        const auto path = temp_path("assimp_root_mesh.fbx");
+        const test::ScratchFile scratch("assimp_root_mesh.fbx");
+        const auto& path = scratch.path();
         REQUIRE(write_fbx(path, s, frames, 60, options).ok());
         check_against_fk(path, s, frames, 60, 0.01);
         const auto clip = test::read_with_assimp(path, static_cast<int>(frames.size()), 60);

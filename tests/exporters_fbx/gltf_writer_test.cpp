@@ -1,7 +1,5 @@
 #include "exporters/gltf_writer.hpp"
 
-#include <unistd.h>
-
 #include <catch2/catch.hpp>
 #include <cstring>
 #include <filesystem>
@@ -10,6 +8,7 @@
 #include "core/forward_kinematics.hpp"
 #include "core/postures.hpp"
 #include "tests/exporters_fbx/assimp_sampling.hpp"
+#include "tests/exporters_fbx/scratch_file.hpp"
 #include "tests/exporters_fbx/test_clip.hpp"
 
 using namespace reachdb;
@@ -52,10 +51,8 @@ TEST_CASE("Assimp reads the glb with reachdb's joint positions", "[exporters][gl
     for (bool root_joint : {false, true}) {
         GltfOptions options;
         options.with_root_joint = root_joint;
-        const auto folder = std::filesystem::temp_directory_path() /
-                            ("reachdb_gltf_test_" + std::to_string(::getpid()));
-        std::filesystem::create_directories(folder);
-        const auto path = folder / (root_joint ? "root.glb" : "plain.glb");
+        const test::ScratchFile scratch(root_joint ? "root.glb" : "plain.glb");
+        const auto& path = scratch.path();
         REQUIRE(write_glb(path, s, frames, 30, options).ok());
         const auto clip = test::read_with_assimp(path, static_cast<int>(frames.size()), 30);
         REQUIRE(clip.ok());
