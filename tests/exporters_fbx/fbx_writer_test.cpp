@@ -12,7 +12,7 @@
 using namespace reachdb;
 
 namespace {
-// The interop tolerance of the issue; float32 keys put the real error near 1e-5 m.
+// The interop tolerance of the issue; the measured worst is below 1e-6 m (docs/fbx-gltf.md).
 constexpr double kInteropToleranceM = 1e-3;
 constexpr std::uint32_t kSeed = 7;
 

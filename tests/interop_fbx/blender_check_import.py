@@ -12,8 +12,8 @@ import bpy
 
 # Heads of pose bones are compared in world space: they do not depend on how
 # the importer orients bones (primary bone axis, roll), only on the joint
-# origins. 1 mm is the interop tolerance of the issue; float32 key values
-# put the real error near 1e-5 m.
+# origins. 1 mm is the interop tolerance of the issue; the measured worst,
+# from float32 key values, is below 1e-6 m (docs/fbx-gltf.md).
 TOLERANCE_M = 1e-3
 
 
