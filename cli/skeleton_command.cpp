@@ -1,16 +1,61 @@
-// reachdb skeleton: placeholder until the BVH writer lands.
+// reachdb skeleton: the humanoid of a body height as BVH, in the rest T-pose
+// or with a short demo motion (docs/bvh.md).
+#include <iostream>
+#include <map>
+#include <memory>
+
 #include "cli/commands.hpp"
+#include "core/demo_motion.hpp"
+#include "core/postures.hpp"
 #include "core/skeleton.hpp"
+#include "core/text.hpp"
+#include "exporters/atomic_file.hpp"
+#include "exporters/bvh.hpp"
 
 namespace reachdb::cli {
 
+namespace {
+constexpr double kMinFps = 1.0;
+constexpr double kMaxFps = 1000.0;
+
+struct SkeletonOptions {
+    double height_m = 1.75;
+    std::string output;
+    std::string units = "cm";
+    double fps = 30.0;
+    bool demo_motion = false;
+};
+
+void run_skeleton(const SkeletonOptions& o) {
+    auto skeleton = make_skeleton(o.height_m);
+    if (!skeleton) throw UsageError(skeleton.error().message);
+    if (!(o.fps >= kMinFps && o.fps <= kMaxFps))
+        throw UsageError(cat("--fps ", o.fps, " is out of range: valid is ", kMinFps, " to ", kMaxFps));
+    const BvhUnits units = o.units == "m" ? BvhUnits::kMetres : BvhUnits::kCentimetres;
+    const std::vector<Pose> poses =
+        o.demo_motion ? demo_motion(*skeleton, o.fps) : std::vector<Pose>{rest_pose(*skeleton)};
+    const BvhClip clip = humanoid_clip(*skeleton, poses, o.fps, units);
+    if (Status s = write_file_atomic(o.output, format_bvh(clip)); !s) throw UsageError(s.error().message);
+    std::cout << "reachdb: wrote " << o.output << " (" << clip.frames.size() << " frame"
+              << (clip.frames.size() == 1 ? "" : "s") << ", " << o.units << ")\n";
+}
+}  // namespace
+
 void add_skeleton_command(CLI::App& app) {
-    auto* cmd = app.add_subcommand("skeleton", "Write the rest skeleton of a body height");
-    auto height = std::make_shared<double>(1.75);
-    cmd->add_option("--height", *height, "Body height in metres (1.40 to 2.10)");
-    cmd->callback([height] {
-        if (auto s = make_skeleton(*height); !s) throw UsageError(s.error().message);
-    });
+    auto* cmd = app.add_subcommand("skeleton", "Write the humanoid of a body height as BVH");
+    auto o = std::make_shared<SkeletonOptions>();
+    cmd->add_option("--height", o->height_m,
+                    cat("Body height in metres (", kMinHeightM, " to ", kMaxHeightM, ")"))
+        ->capture_default_str();
+    cmd->add_option("-o,--output", o->output, "BVH file to write")->required();
+    cmd->add_option("--units", o->units, "Length unit of the file")
+        ->check(CLI::IsMember({"cm", "m"}))
+        ->capture_default_str();
+    cmd->add_option("--fps", o->fps, cat("Frames per second (", kMinFps, " to ", kMaxFps, ")"))
+        ->capture_default_str();
+    cmd->add_flag("--demo-motion", o->demo_motion,
+                  "Write a 1.5 s test motion (a right-arm forward reach) instead of the rest T-pose");
+    cmd->callback([o] { run_skeleton(*o); });
 }
 
 }  // namespace reachdb::cli

@@ -1,6 +1,7 @@
 # reachdb_core: math, skeleton, kinematics. Knows no files, formats or databases.
 add_library(reachdb_core
   body_capsules.cpp
+  demo_motion.cpp
   euler.cpp
   forward_kinematics.cpp
   joint_limits.cpp

@@ -1,5 +1,7 @@
 # reachdb_exporters: file formats (BVH, FBX, glTF) on top of core.
 add_library(reachdb_exporters
   atomic_file.cpp
+  bvh.cpp
+  bvh_humanoid.cpp
 )
 target_link_libraries(reachdb_exporters PUBLIC reachdb_core)

@@ -1,8 +1,16 @@
 #pragma once
-// BVH (Biovision Hierarchy) motion files, read and written.
+// BVH (Biovision Hierarchy) motion files, read and written (docs/bvh.md).
 // The reader takes any valid BVH: arbitrary hierarchies and names, any
-// channel order, 3 or 6 channels on any joint, CRLF, tabs. The writer writes
-// the reachdb humanoid with the root's 6 channels and 3 rotations elsewhere.
+// channel order, 0 to 6 channels on any joint, several roots, CRLF, tabs,
+// scientific notation. The writer writes the reachdb humanoid with the
+// root's 6 channels and 3 rotations elsewhere.
+//
+// Joint transform convention (the one Blender's and Assimp's importers use,
+// and Blender's exporter writes): a joint's local translation is its OFFSET,
+// unless it has position channels, which then give the translation and the
+// OFFSET only describes the rest pose. So the root's position channels hold
+// the absolute Hips position. Rotation channels compose in file order:
+// "Zrotation Xrotation Yrotation" is R = Rz * Rx * Ry (intrinsic).
 #include <optional>
 #include <span>
 #include <string>
@@ -18,11 +26,13 @@ namespace reachdb {
 
 enum class BvhChannel { kXposition, kYposition, kZposition, kXrotation, kYrotation, kZrotation };
 
+std::string_view channel_name(BvhChannel channel);
+
 struct BvhJoint {
     std::string name;
     int parent = -1;                      // index into BvhClip::joints, -1 for a root
     Vec3 offset = Vec3::Zero();           // file units, parent frame
-    std::vector<BvhChannel> channels;     // in file order
+    std::vector<BvhChannel> channels;     // in file order, each at most once
     std::optional<Vec3> end_site;         // file units, this joint's frame
 };
 
@@ -35,23 +45,48 @@ struct BvhClip {
     double metres_per_unit = 0.01;        // how to read the file's lengths
 
     int channel_count() const;
+    // Index in a frame of joint j's first channel.
+    int first_channel(int joint) const;
 };
 
 enum class BvhUnits { kCentimetres, kMetres };
 
+inline double metres_per_unit(BvhUnits units) { return units == BvhUnits::kMetres ? 1.0 : 0.01; }
+
+// Bounds of what the reader accepts (a fuzzer's input must not exhaust memory).
+inline constexpr int kBvhMaxJoints = 10000;
+inline constexpr long long kBvhMaxValues = 200'000'000;  // frames x channels
+
 // Parse BVH text. Errors name the line: "line 12: expected '{' after ROOT Hips".
 Result<BvhClip> parse_bvh(std::string_view text, double metres_per_unit = 0.01);
 
-// BVH text for a clip (Frame Time with 8+ significant digits).
+// BVH text for a clip (Frame Time with 10 significant digits, values with 6
+// decimals). The clip must be in depth-first order, as parse_bvh and
+// humanoid_clip make it.
 std::string format_bvh(const BvhClip& clip);
 
-// The humanoid as a clip: rest offsets from the skeleton, RightHand End Site
-// at the palm centre (the reach point), one frame per pose. Euler angles are
-// unwrapped frame to frame.
+// The humanoid as a clip: rest offsets from the skeleton, root OFFSET the
+// rest Hips position and root position channels the absolute Hips position,
+// End Sites on the leaves with RightHand's at the palm centre (the reach
+// point), one frame per pose. Euler angles (ZXY) are unwrapped frame to
+// frame, so a joint turning through 180 degrees does not jump. fps > 0.
 BvhClip humanoid_clip(const Skeleton& skeleton, std::span<const Pose> poses, double fps,
                       BvhUnits units = BvhUnits::kCentimetres);
 
+// The poses of a clip of the reachdb humanoid (any channel order, root with
+// or without position channels). Fails when the hierarchy is not ours (joint
+// names and parents) or a non-root joint has position channels. The rest
+// offsets are not checked: the poses are those of whatever skeleton the
+// caller applies them to.
+Result<std::vector<Pose>> humanoid_poses(const BvhClip& clip);
+
+// Local rotation and translation (metres) of a joint at a frame.
+Quat bvh_local_rotation(const BvhClip& clip, int joint, int frame);
+Vec3 bvh_local_translation_m(const BvhClip& clip, int joint, int frame);
+
 // World positions (metres) of every joint of a clip at one frame.
 std::vector<Vec3> bvh_world_positions(const BvhClip& clip, int frame);
+// World rotations of every joint of a clip at one frame.
+std::vector<Quat> bvh_world_rotations(const BvhClip& clip, int frame);
 
 }  // namespace reachdb

@@ -1,0 +1,85 @@
+// The reachdb humanoid as a BVH clip and back (declared in exporters/bvh.hpp).
+#include <cassert>
+
+#include "core/euler.hpp"
+#include "core/text.hpp"
+#include "exporters/bvh.hpp"
+
+namespace reachdb {
+
+namespace {
+// BVH's usual rotation order, "Zrotation Xrotation Yrotation": R = Rz Rx Ry.
+constexpr EulerOrder kZxy = {2, 0, 1};
+}  // namespace
+
+BvhClip humanoid_clip(const Skeleton& skeleton, std::span<const Pose> poses, double fps,
+                      BvhUnits units) {
+    assert(fps > 0);
+    BvhClip clip;
+    clip.metres_per_unit = metres_per_unit(units);
+    clip.frame_time_s = 1.0 / fps;
+    const double units_per_m = 1.0 / clip.metres_per_unit;
+    for (int j = 0; j < kJointCount; ++j) {
+        BvhJoint joint;
+        joint.name = std::string(kJointNames[j]);
+        joint.parent = kJointParents[j];
+        // The root OFFSET is the rest Hips position; readers that honour
+        // position channels (Blender, Assimp, ours) replace it by them.
+        joint.offset = skeleton.offset_ls[j] * units_per_m;
+        if (joint.parent < 0)
+            joint.channels = {BvhChannel::kXposition, BvhChannel::kYposition, BvhChannel::kZposition};
+        joint.channels.insert(joint.channels.end(),
+                              {BvhChannel::kZrotation, BvhChannel::kXrotation, BvhChannel::kYrotation});
+        if (is_leaf(j)) joint.end_site = skeleton.end_site_ls[j] * units_per_m;
+        clip.joints.push_back(std::move(joint));
+    }
+    std::array<EulerAngles, kJointCount> previous_rad;
+    previous_rad.fill(EulerAngles::Zero());
+    for (const Pose& pose : poses) {
+        std::vector<double> values;
+        values.reserve(3 + 3 * kJointCount);
+        for (int a = 0; a < 3; ++a) values.push_back(pose.root_ws[a] * units_per_m);
+        for (int j = 0; j < kJointCount; ++j) {
+            // Nearest to the previous frame's angles: no 360-degree jumps.
+            previous_rad[j] = euler_from_quat_near(pose.local[j], kZxy, previous_rad[j]);
+            for (int a = 0; a < 3; ++a) values.push_back(rad_to_deg(previous_rad[j][a]));
+        }
+        clip.frames.push_back(std::move(values));
+    }
+    return clip;
+}
+
+Result<std::vector<Pose>> humanoid_poses(const BvhClip& clip) {
+    if (clip.joints.size() != static_cast<size_t>(kJointCount))
+        return Error{cat("BVH has ", clip.joints.size(), " joints: valid is the ", kJointCount,
+                         " joints of the reachdb humanoid")};
+    for (int j = 0; j < kJointCount; ++j) {
+        const BvhJoint& joint = clip.joints[j];
+        if (joint.name != kJointNames[j])
+            return Error{cat("BVH joint ", j, " is '", joint.name, "': the reachdb humanoid has '",
+                             kJointNames[j], "' there")};
+        if (joint.parent != kJointParents[j]) {
+            const std::string parent = joint.parent < 0 ? "none" : clip.joints[joint.parent].name;
+            return Error{cat("BVH joint ", joint.name, " has parent ", parent,
+                             ": the reachdb humanoid has ",
+                             kJointParents[j] < 0 ? "none" : kJointNames[kJointParents[j]])};
+        }
+        if (j != kHips)
+            for (BvhChannel c : joint.channels)
+                if (static_cast<int>(c) <= static_cast<int>(BvhChannel::kZposition))
+                    return Error{cat("BVH joint ", joint.name, " has a ", channel_name(c),
+                                     " channel: only the root (Hips) may move")};
+    }
+    std::vector<Pose> poses;
+    poses.reserve(clip.frames.size());
+    for (int f = 0; f < static_cast<int>(clip.frames.size()); ++f) {
+        Pose pose;
+        pose.root_ws = bvh_local_translation_m(clip, kHips, f);
+        for (int j = 0; j < kJointCount; ++j)
+            pose.local[j] = canonical(bvh_local_rotation(clip, j, f).normalized());
+        poses.push_back(pose);
+    }
+    return poses;
+}
+
+}  // namespace reachdb
