@@ -3,21 +3,20 @@
 #include <cassert>
 #include <cmath>
 
-#include "core/euler.hpp"
 #include "core/postures.hpp"
 
 namespace reachdb {
 
 namespace {
-constexpr int X = 0, Y = 1, Z = 2;
+constexpr int X = 0, Y = 1;
 // Reach pose angles (degrees) in the orders of core/joint_limits.cpp: the
-// arm swings 85 forward (+Y) and stays 10 below horizontal (+Z), the clavicle
-// protracts 15, the elbow bends 15, the trunk leans 4 per spine joint.
+// arm swings 85 forward (+Y), horizontal in the chest frame, the clavicle
+// protracts 15, the elbow bends 15, the trunk leans 3 per spine joint (so the
+// arm points 9 below horizontal in the world).
 constexpr double kArmForwardDeg = 85.0;
-constexpr double kArmBelowHorizontalDeg = 10.0;
 constexpr double kClavicleProtractionDeg = 15.0;
 constexpr double kElbowBendDeg = 15.0;
-constexpr double kSpineLeanDeg = 4.0;
+constexpr double kSpineLeanDeg = 3.0;
 
 double smoothstep(double t) { return t * t * (3.0 - 2.0 * t); }
 }  // namespace
@@ -25,8 +24,7 @@ double smoothstep(double t) { return t * t * (3.0 - 2.0 * t); }
 Pose demo_reach_pose(const Skeleton& skeleton) {
     Pose pose = standing_pose(skeleton);
     pose.local[kRightShoulder] = axis_rotation(Y, deg_to_rad(kClavicleProtractionDeg));
-    pose.local[kRightArm] = quat_from_euler(
-        EulerAngles(deg_to_rad(kArmForwardDeg), deg_to_rad(kArmBelowHorizontalDeg), 0), {Y, Z, X});
+    pose.local[kRightArm] = axis_rotation(Y, deg_to_rad(kArmForwardDeg));
     pose.local[kRightForeArm] = axis_rotation(Y, deg_to_rad(kElbowBendDeg));
     for (int j : {kSpine, kSpine1, kSpine2}) pose.local[j] = axis_rotation(X, deg_to_rad(kSpineLeanDeg));
     return pose;

@@ -1,5 +1,6 @@
 reachdb_add_tests(core_tests
   body_capsules_test.cpp
+  demo_motion_test.cpp
   euler_test.cpp
   forward_kinematics_test.cpp
   joint_limits_test.cpp

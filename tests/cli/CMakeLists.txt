@@ -1,0 +1,55 @@
+# The real reachdb binary run by CTest: messages and exit codes.
+set(reachdb_exe $<TARGET_FILE:reachdb>)
+set(cli_out ${CMAKE_CURRENT_BINARY_DIR}/out)
+file(MAKE_DIRECTORY ${cli_out})
+
+add_test(NAME cli:version COMMAND ${reachdb_exe} --version)
+set_tests_properties(cli:version PROPERTIES PASS_REGULAR_EXPRESSION "^reachdb ${PROJECT_VERSION}")
+
+add_test(NAME cli:help COMMAND ${reachdb_exe} --help)
+set_tests_properties(cli:help PROPERTIES PASS_REGULAR_EXPRESSION "skeleton")
+
+add_test(NAME cli:skeleton-help COMMAND ${reachdb_exe} skeleton --help)
+set_tests_properties(cli:skeleton-help PROPERTIES PASS_REGULAR_EXPRESSION "--height.*--demo-motion")
+
+# Bad input: one line naming the value and what is valid, exit code 2. Each
+# check is two tests: the message, and the exit code (WILL_FAIL: non-zero).
+function(reachdb_cli_error name regex)
+  add_test(NAME cli:${name} COMMAND ${reachdb_exe} ${ARGN})
+  set_tests_properties(cli:${name} PROPERTIES PASS_REGULAR_EXPRESSION "${regex}")
+  add_test(NAME cli:${name}-exit-2
+    COMMAND ${CMAKE_COMMAND} -DEXE=${reachdb_exe} "-DARGS=${ARGN}" -DEXPECTED=2
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+endfunction()
+
+reachdb_cli_error(bad-height "^reachdb: body height 3 m is out of range: valid is 1.4 to 2.1 m\n$"
+  skeleton --height 3 -o ${cli_out}/never.bvh)
+reachdb_cli_error(bad-fps "^reachdb: --fps 0 is out of range: valid is 1 to 1000\n$"
+  skeleton --fps 0 -o ${cli_out}/never.bvh)
+reachdb_cli_error(bad-units "^reachdb: --units: mm not in [{]cm,m[}]\n$"
+  skeleton --units mm -o ${cli_out}/never.bvh)
+reachdb_cli_error(unknown-option "^reachdb: The following argument was not expected: --frobnicate\n$"
+  skeleton --frobnicate -o ${cli_out}/never.bvh)
+reachdb_cli_error(missing-output "^reachdb: --output is required\n$" skeleton --height 1.8)
+reachdb_cli_error(output-is-directory "^reachdb: output \"[^\n]*\" is a directory: valid is a file path\n$"
+  skeleton -o ${cli_out})
+reachdb_cli_error(output-folder-missing "does not exist"
+  skeleton -o ${cli_out}/no/such/folder/x.bvh)
+
+# Successful writes, then the file is checked for its header and frame count.
+add_test(NAME cli:skeleton-write COMMAND ${reachdb_exe} skeleton --height 1.80 -o ${cli_out}/skeleton.bvh)
+set_tests_properties(cli:skeleton-write PROPERTIES
+  PASS_REGULAR_EXPRESSION "wrote .*skeleton.bvh [(]1 frame, cm[)]" FIXTURES_SETUP cli_skeleton)
+add_test(NAME cli:skeleton-file
+  COMMAND ${CMAKE_COMMAND} -DFILE=${cli_out}/skeleton.bvh "-DEXPECT=^HIERARCHY\nROOT Hips.*Frames: 1\n"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_file.cmake)
+set_tests_properties(cli:skeleton-file PROPERTIES FIXTURES_REQUIRED cli_skeleton)
+
+add_test(NAME cli:demo-motion-write
+  COMMAND ${reachdb_exe} skeleton --height 1.80 --demo-motion --units m --fps 24 -o ${cli_out}/demo.bvh)
+set_tests_properties(cli:demo-motion-write PROPERTIES
+  PASS_REGULAR_EXPRESSION "[(]37 frames, m[)]" FIXTURES_SETUP cli_demo)
+add_test(NAME cli:demo-motion-file
+  COMMAND ${CMAKE_COMMAND} -DFILE=${cli_out}/demo.bvh "-DEXPECT=OFFSET 0.000000 0.981000 0.000000.*Frames: 37\nFrame Time: 0.04166666667\n"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_file.cmake)
+set_tests_properties(cli:demo-motion-file PROPERTIES FIXTURES_REQUIRED cli_demo)
