@@ -17,6 +17,9 @@ namespace {
 // A frame count beyond any real take (9 hours at 30 fps): bounds the memory
 // a hostile header can ask for even when the clip has no channels.
 constexpr long long kMaxFrames = 1'000'000;
+// Frame times from a microsecond (far above any capture rate) to an hour.
+constexpr double kMinFrameTimeS = 1e-6;
+constexpr double kMaxFrameTimeS = 3600.0;
 // CHANNELS takes each of the six channel kinds at most once.
 constexpr int kMaxChannelsPerJoint = 6;
 
@@ -303,8 +306,9 @@ Result<double> read_frame_time(Lexer& lx) {
         line = v->line;
     }
     const auto seconds = to_number(value);
-    if (!seconds || *seconds <= 0)
-        return at(line, cat("frame time ", shown(value), " is invalid: valid is a positive number of seconds"));
+    if (!seconds || !(*seconds >= kMinFrameTimeS && *seconds <= kMaxFrameTimeS))
+        return at(line, cat("frame time ", shown(value), " is invalid: valid is ", kMinFrameTimeS, " to ",
+                            kMaxFrameTimeS, " s"));
     return *seconds;
 }
 
