@@ -30,12 +30,14 @@ void run_skeleton(const SkeletonOptions& o) {
     auto skeleton = make_skeleton(o.height_m);
     if (!skeleton) throw UsageError(skeleton.error().message);
     if (!(o.fps >= kMinFps && o.fps <= kMaxFps))
-        throw UsageError(cat("--fps ", o.fps, " is out of range: valid is ", kMinFps, " to ", kMaxFps));
+        throw UsageError(
+            cat("--fps ", o.fps, " is out of range: valid is ", kMinFps, " to ", kMaxFps));
     const BvhUnits units = o.units == "m" ? BvhUnits::kMetres : BvhUnits::kCentimetres;
     const std::vector<Pose> poses =
         o.demo_motion ? demo_motion(*skeleton, o.fps) : std::vector<Pose>{rest_pose(*skeleton)};
     const BvhClip clip = humanoid_clip(*skeleton, poses, o.fps, units);
-    if (Status s = write_file_atomic(o.output, format_bvh(clip)); !s) throw UsageError(s.error().message);
+    if (Status s = write_file_atomic(o.output, format_bvh(clip)); !s)
+        throw UsageError(s.error().message);
     std::cout << "reachdb: wrote " << o.output << " (" << clip.frames.size() << " frame"
               << (clip.frames.size() == 1 ? "" : "s") << ", " << o.units << ")\n";
 }
@@ -53,8 +55,9 @@ void add_skeleton_command(CLI::App& app) {
         ->capture_default_str();
     cmd->add_option("--fps", o->fps, cat("Frames per second (", kMinFps, " to ", kMaxFps, ")"))
         ->capture_default_str();
-    cmd->add_flag("--demo-motion", o->demo_motion,
-                  "Write a 1.5 s test motion (a right-arm forward reach) instead of the rest T-pose");
+    cmd->add_flag(
+        "--demo-motion", o->demo_motion,
+        "Write a 1.5 s test motion (a right-arm forward reach) instead of the rest T-pose");
     cmd->callback([o] { run_skeleton(*o); });
 }
 

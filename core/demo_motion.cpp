@@ -10,10 +10,11 @@ namespace reachdb {
 namespace {
 constexpr int X = 0, Y = 1;
 // Reach pose angles (degrees) in the orders of core/joint_limits.cpp: the
-// arm swings 85 forward (+Y), horizontal in the chest frame, the clavicle
-// protracts 15, the elbow bends 15, the trunk leans 3 per spine joint (so the
-// arm points 9 below horizontal in the world).
-constexpr double kArmForwardDeg = 85.0;
+// arm swings 70 forward (+Y), horizontal in the chest frame, the clavicle
+// protracts 15 (85 in all: the hand ends in front of the right shoulder), the
+// elbow bends 15, the trunk leans 3 per spine joint (so the arm points 9
+// below horizontal in the world).
+constexpr double kArmForwardDeg = 70.0;
 constexpr double kClavicleProtractionDeg = 15.0;
 constexpr double kElbowBendDeg = 15.0;
 constexpr double kSpineLeanDeg = 3.0;
@@ -26,7 +27,8 @@ Pose demo_reach_pose(const Skeleton& skeleton) {
     pose.local[kRightShoulder] = axis_rotation(Y, deg_to_rad(kClavicleProtractionDeg));
     pose.local[kRightArm] = axis_rotation(Y, deg_to_rad(kArmForwardDeg));
     pose.local[kRightForeArm] = axis_rotation(Y, deg_to_rad(kElbowBendDeg));
-    for (int j : {kSpine, kSpine1, kSpine2}) pose.local[j] = axis_rotation(X, deg_to_rad(kSpineLeanDeg));
+    for (int j : {kSpine, kSpine1, kSpine2})
+        pose.local[j] = axis_rotation(X, deg_to_rad(kSpineLeanDeg));
     return pose;
 }
 

@@ -23,8 +23,8 @@ constexpr double kMaxFrameTimeS = 3600.0;
 // CHANNELS takes each of the six channel kinds at most once.
 constexpr int kMaxChannelsPerJoint = 6;
 
-constexpr std::array<std::string_view, 6> kChannelNames = {
-    "Xposition", "Yposition", "Zposition", "Xrotation", "Yrotation", "Zrotation"};
+constexpr std::array<std::string_view, 6> kChannelNames = {"Xposition", "Yposition", "Zposition",
+                                                           "Xrotation", "Yrotation", "Zrotation"};
 
 bool is_position(BvhChannel c) { return static_cast<int>(c) <= 2; }
 int channel_axis(BvhChannel c) { return static_cast<int>(c) % 3; }
@@ -32,7 +32,9 @@ int channel_axis(BvhChannel c) { return static_cast<int>(c) % 3; }
 bool iequals(std::string_view a, std::string_view b) {
     if (a.size() != b.size()) return false;
     for (size_t i = 0; i < a.size(); ++i) {
-        const auto lower = [](char ch) { return ch >= 'A' && ch <= 'Z' ? char(ch - 'A' + 'a') : ch; };
+        const auto lower = [](char ch) {
+            return ch >= 'A' && ch <= 'Z' ? char(ch - 'A' + 'a') : ch;
+        };
         if (lower(a[i]) != lower(b[i])) return false;
     }
     return true;
@@ -47,7 +49,7 @@ struct Token {
 // or a lone CR; '{' and '}' are tokens of their own only when set apart by
 // whitespace, as every BVH writer sets them (so are they for Assimp).
 class Lexer {
-public:
+  public:
     explicit Lexer(std::string_view text) : text_(text) {}
 
     std::optional<Token> next() {
@@ -67,7 +69,7 @@ public:
     }
     int line() const { return line_; }
 
-private:
+  private:
     static bool is_space(char c) {
         return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f';
     }
@@ -111,7 +113,8 @@ Result<double> read_number(Lexer& lx, std::string_view what) {
     const auto t = lx.next();
     if (!t) return at(lx.line(), cat("file ends where ", what, " was expected"));
     const auto v = to_number(t->text);
-    if (!v) return at(t->line, cat("expected ", what, " (a finite number), found ", shown(t->text)));
+    if (!v)
+        return at(t->line, cat("expected ", what, " (a finite number), found ", shown(t->text)));
     return *v;
 }
 
@@ -157,9 +160,9 @@ Status read_channels(Lexer& lx, BvhJoint& joint) {
     if (!count_token) return at(lx.line(), "file ends where a channel count was expected");
     const auto count = to_count(count_token->text);
     if (!count || *count > kMaxChannelsPerJoint)
-        return at(count_token->line, cat("channel count ", shown(count_token->text), " of joint ",
-                                         joint.name, " is invalid: valid is 0 to ",
-                                         kMaxChannelsPerJoint));
+        return at(count_token->line,
+                  cat("channel count ", shown(count_token->text), " of joint ", joint.name,
+                      " is invalid: valid is 0 to ", kMaxChannelsPerJoint));
     for (long long i = 0; i < *count; ++i) {
         const auto t = lx.next();
         if (!t) return at(lx.line(), cat("file ends inside the CHANNELS of joint ", joint.name));
@@ -187,8 +190,9 @@ Status read_hierarchy(Lexer& lx, BvhClip& clip) {
         if (!t) {
             if (open.empty()) return at(lx.line(), "file ends before MOTION");
             const BvhJoint& j = clip.joints[open.back().joint];
-            return at(lx.line(), cat("file ends inside ", open.back().end_site ? "the End Site of " : "joint ",
-                                     j.name, ": missing '}'"));
+            return at(lx.line(),
+                      cat("file ends inside ", open.back().end_site ? "the End Site of " : "joint ",
+                          j.name, ": missing '}'"));
         }
         const std::string_view word = t->text;
         if (iequals(word, "ROOT") || iequals(word, "JOINT")) {
@@ -227,7 +231,8 @@ Status read_hierarchy(Lexer& lx, BvhClip& clip) {
             if (open.empty()) return at(t->line, "CHANNELS outside any joint");
             if (open.back().end_site) return at(t->line, "CHANNELS inside an End Site");
             BvhJoint& joint = clip.joints[open.back().joint];
-            if (open.back().channels_seen) return at(t->line, cat("second CHANNELS in joint ", joint.name));
+            if (open.back().channels_seen)
+                return at(t->line, cat("second CHANNELS in joint ", joint.name));
             open.back().channels_seen = true;
             REACHDB_TRY(read_channels(lx, joint));
         } else if (iequals(word, "End")) {
@@ -259,8 +264,9 @@ Status read_hierarchy(Lexer& lx, BvhClip& clip) {
             if (clip.joints.empty()) return at(t->line, "the hierarchy has no ROOT");
             return {};
         } else {
-            return at(t->line, cat("unexpected ", shown(word),
-                                   ": valid here are ROOT, JOINT, OFFSET, CHANNELS, End Site, '}', MOTION"));
+            return at(t->line,
+                      cat("unexpected ", shown(word),
+                          ": valid here are ROOT, JOINT, OFFSET, CHANNELS, End Site, '}', MOTION"));
         }
     }
 }
@@ -285,7 +291,8 @@ Result<long long> read_frame_count(Lexer& lx) {
     }
     const auto count = to_count(rest);
     if (!count || *count > kMaxFrames)
-        return at(line, cat("frame count ", shown(rest), " is invalid: valid is 0 to ", kMaxFrames));
+        return at(line,
+                  cat("frame count ", shown(rest), " is invalid: valid is 0 to ", kMaxFrames));
     return *count;
 }
 
@@ -295,7 +302,8 @@ Result<double> read_frame_time(Lexer& lx) {
         return at(frame ? frame->line : lx.line(), "expected 'Frame Time:'");
     const auto time = lx.next();
     constexpr std::string_view kKey = "Time:";
-    if (!time || time->text.size() < kKey.size() || !iequals(time->text.substr(0, kKey.size()), kKey))
+    if (!time || time->text.size() < kKey.size() ||
+        !iequals(time->text.substr(0, kKey.size()), kKey))
         return at(frame->line, "expected 'Frame Time:'");
     std::string_view value = time->text.substr(kKey.size());
     int line = time->line;
@@ -307,8 +315,8 @@ Result<double> read_frame_time(Lexer& lx) {
     }
     const auto seconds = to_number(value);
     if (!seconds || !(*seconds >= kMinFrameTimeS && *seconds <= kMaxFrameTimeS))
-        return at(line, cat("frame time ", shown(value), " is invalid: valid is ", kMinFrameTimeS, " to ",
-                            kMaxFrameTimeS, " s"));
+        return at(line, cat("frame time ", shown(value), " is invalid: valid is ", kMinFrameTimeS,
+                            " to ", kMaxFrameTimeS, " s"));
     return *seconds;
 }
 
@@ -320,8 +328,8 @@ Status read_motion(Lexer& lx, BvhClip& clip) {
     clip.frame_time_s = *frame_time;
     const long long channels = clip.channel_count();
     if (channels * *frame_count > kBvhMaxValues)
-        return at(lx.line(), cat(*frame_count, " frames of ", channels, " channels exceed the limit of ",
-                                 kBvhMaxValues, " values"));
+        return at(lx.line(), cat(*frame_count, " frames of ", channels,
+                                 " channels exceed the limit of ", kBvhMaxValues, " values"));
     if (channels == 0) {
         // Frame lines would be empty: nothing to read.
         clip.frames.assign(static_cast<size_t>(*frame_count), {});
@@ -330,33 +338,40 @@ Status read_motion(Lexer& lx, BvhClip& clip) {
         for (long long f = 0; f < *frame_count; ++f) {
             auto first = lx.next();
             if (!first)
-                return at(lx.line(), cat("file ends after ", f, " of the ", *frame_count, " frames declared"));
+                return at(lx.line(),
+                          cat("file ends after ", f, " of the ", *frame_count, " frames declared"));
             std::vector<double> values;
             values.reserve(static_cast<size_t>(channels));
             const int line = first->line;
-            for (std::optional<Token> t = first; t; ) {
+            for (std::optional<Token> t = first; t;) {
                 if (static_cast<long long>(values.size()) >= channels)
-                    return at(line, cat("frame ", f, " has more than the ", channels, " values expected"));
+                    return at(line, cat("frame ", f, " has more than the ", channels,
+                                        " values expected"));
                 const auto v = to_number(t->text);
-                if (!v) return at(line, cat("frame ", f, ": expected a finite number, found ", shown(t->text)));
+                if (!v)
+                    return at(line, cat("frame ", f, ": expected a finite number, found ",
+                                        shown(t->text)));
                 values.push_back(*v);
                 const auto p = lx.peek();
                 if (!p || p->line != line) break;
                 t = lx.next();
             }
             if (static_cast<long long>(values.size()) != channels)
-                return at(line, cat("frame ", f, " has ", values.size(), " values, expected ", channels));
+                return at(line,
+                          cat("frame ", f, " has ", values.size(), " values, expected ", channels));
             clip.frames.push_back(std::move(values));
         }
     }
     if (const auto extra = lx.next())
-        return at(extra->line, cat("data after the ", *frame_count, " frames declared: ", shown(extra->text)));
+        return at(extra->line,
+                  cat("data after the ", *frame_count, " frames declared: ", shown(extra->text)));
     return {};
 }
 
 void append_fixed(std::string& out, double v) {
     char buf[400];  // the longest finite double in fixed notation fits
-    const auto r = std::to_chars(buf, buf + sizeof buf, v == 0 ? 0.0 : v, std::chars_format::fixed, 6);
+    const auto r =
+        std::to_chars(buf, buf + sizeof buf, v == 0 ? 0.0 : v, std::chars_format::fixed, 6);
     out.append(buf, r.ptr);
 }
 
@@ -370,7 +385,9 @@ std::string writable_name(const std::string& name, size_t index) {
 
 }  // namespace
 
-std::string_view channel_name(BvhChannel channel) { return kChannelNames[static_cast<int>(channel)]; }
+std::string_view channel_name(BvhChannel channel) {
+    return kChannelNames[static_cast<int>(channel)];
+}
 
 int BvhClip::channel_count() const {
     int n = 0;
@@ -386,7 +403,8 @@ int BvhClip::first_channel(int joint) const {
 
 Result<BvhClip> parse_bvh(std::string_view text, double metres_per_unit) {
     if (!std::isfinite(metres_per_unit) || metres_per_unit <= 0)
-        return Error{cat("metres per unit ", metres_per_unit, " is invalid: valid is a positive number")};
+        return Error{
+            cat("metres per unit ", metres_per_unit, " is invalid: valid is a positive number")};
     constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";
     if (text.substr(0, kUtf8Bom.size()) == kUtf8Bom) text.remove_prefix(kUtf8Bom.size());
     BvhClip clip;
@@ -444,8 +462,10 @@ std::string format_bvh(const BvhClip& clip) {
     while (!open.empty()) close();
 
     char time[64];
-    const auto r = std::to_chars(time, time + sizeof time, clip.frame_time_s, std::chars_format::general, 10);
-    out += cat("MOTION\nFrames: ", clip.frames.size(), "\nFrame Time: ", std::string_view(time, r.ptr - time), "\n");
+    const auto r =
+        std::to_chars(time, time + sizeof time, clip.frame_time_s, std::chars_format::general, 10);
+    out += cat("MOTION\nFrames: ", clip.frames.size(),
+               "\nFrame Time: ", std::string_view(time, r.ptr - time), "\n");
     for (const auto& frame : clip.frames) {
         for (size_t c = 0; c < frame.size(); ++c) {
             if (c) out += ' ';
@@ -519,12 +539,14 @@ WorldTransforms world_transforms(const BvhClip& clip, int frame) {
 
 Quat bvh_local_rotation(const BvhClip& clip, int joint, int frame) {
     const double* values = frame_values(clip, frame);
-    return local_rotation(clip.joints[joint], values ? values + clip.first_channel(joint) : nullptr);
+    return local_rotation(clip.joints[joint],
+                          values ? values + clip.first_channel(joint) : nullptr);
 }
 
 Vec3 bvh_local_translation_m(const BvhClip& clip, int joint, int frame) {
     const double* values = frame_values(clip, frame);
-    return local_translation(clip.joints[joint], values ? values + clip.first_channel(joint) : nullptr) *
+    return local_translation(clip.joints[joint],
+                             values ? values + clip.first_channel(joint) : nullptr) *
            clip.metres_per_unit;
 }
 

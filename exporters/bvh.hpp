@@ -30,19 +30,19 @@ std::string_view channel_name(BvhChannel channel);
 
 struct BvhJoint {
     std::string name;
-    int parent = -1;                      // index into BvhClip::joints, -1 for a root
-    Vec3 offset = Vec3::Zero();           // file units, parent frame
-    std::vector<BvhChannel> channels;     // in file order, each at most once
-    std::optional<Vec3> end_site;         // file units, this joint's frame
+    int parent = -1;                   // index into BvhClip::joints, -1 for a root
+    Vec3 offset = Vec3::Zero();        // file units, parent frame
+    std::vector<BvhChannel> channels;  // in file order, each at most once
+    std::optional<Vec3> end_site;      // file units, this joint's frame
 };
 
 struct BvhClip {
-    std::vector<BvhJoint> joints;         // in file (depth-first) order
+    std::vector<BvhJoint> joints;  // in file (depth-first) order
     double frame_time_s = 1.0 / 30.0;
     // frames[f] holds every channel value of frame f in file order: positions
     // in file units, rotations in degrees.
     std::vector<std::vector<double>> frames;
-    double metres_per_unit = 0.01;        // how to read the file's lengths
+    double metres_per_unit = 0.01;  // how to read the file's lengths
 
     int channel_count() const;
     // Index in a frame of joint j's first channel.

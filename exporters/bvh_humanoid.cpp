@@ -27,9 +27,10 @@ BvhClip humanoid_clip(const Skeleton& skeleton, std::span<const Pose> poses, dou
         // position channels (Blender, Assimp, ours) replace it by them.
         joint.offset = skeleton.offset_ls[j] * units_per_m;
         if (joint.parent < 0)
-            joint.channels = {BvhChannel::kXposition, BvhChannel::kYposition, BvhChannel::kZposition};
-        joint.channels.insert(joint.channels.end(),
-                              {BvhChannel::kZrotation, BvhChannel::kXrotation, BvhChannel::kYrotation});
+            joint.channels = {BvhChannel::kXposition, BvhChannel::kYposition,
+                              BvhChannel::kZposition};
+        joint.channels.insert(joint.channels.end(), {BvhChannel::kZrotation, BvhChannel::kXrotation,
+                                                     BvhChannel::kYrotation});
         if (is_leaf(j)) joint.end_site = skeleton.end_site_ls[j] * units_per_m;
         clip.joints.push_back(std::move(joint));
     }

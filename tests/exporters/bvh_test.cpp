@@ -28,10 +28,12 @@ double worst_joint_error_m(const Skeleton& s, const std::vector<Pose>& poses, co
     for (int f = 0; f < static_cast<int>(poses.size()); ++f) {
         const WorldPose w = forward_kinematics(s, poses[f]);
         const std::vector<Vec3> got = bvh_world_positions(clip, f);
-        for (int j = 0; j < kJointCount; ++j) worst = std::max(worst, (got[j] - w.position_ws[j]).norm());
+        for (int j = 0; j < kJointCount; ++j)
+            worst = std::max(worst, (got[j] - w.position_ws[j]).norm());
         // The RightHand End Site is the palm centre, the reach point.
         const Quat hand = bvh_world_rotations(clip, f)[kRightHand];
-        const Vec3 palm = got[kRightHand] + hand * (*clip.joints[kRightHand].end_site * clip.metres_per_unit);
+        const Vec3 palm =
+            got[kRightHand] + hand * (*clip.joints[kRightHand].end_site * clip.metres_per_unit);
         worst = std::max(worst, (palm - palm_position_ws(s, w)).norm());
     }
     return worst;
@@ -44,7 +46,8 @@ std::string error_of(std::string_view text) {
 
 constexpr std::string_view kSmallBvh =
     "HIERARCHY\n"
-    "ROOT root\n{\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+    "ROOT root\n{\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation "
+    "Yrotation\n"
     "\tJOINT child\n\t{\n\t\tOFFSET 0 10 0\n\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"
     "\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 0 5 0\n\t\t}\n\t}\n}\n"
     "MOTION\nFrames: 2\nFrame Time: 0.04\n"
@@ -81,7 +84,8 @@ TEST_CASE("bvh round trip through humanoid_poses gives back the poses", "[export
     for (size_t f = 0; f < poses.size(); ++f) {
         const WorldPose a = forward_kinematics(s, poses[f]);
         const WorldPose b = forward_kinematics(s, (*back)[f]);
-        for (int j = 0; j < kJointCount; ++j) CHECK((a.position_ws[j] - b.position_ws[j]).norm() < kRoundTripM);
+        for (int j = 0; j < kJointCount; ++j)
+            CHECK((a.position_ws[j] - b.position_ws[j]).norm() < kRoundTripM);
     }
 }
 
@@ -110,7 +114,8 @@ TEST_CASE("bvh angles crossing 180 degrees are unwrapped without jumps", "[expor
     double largest_step = 0;
     for (size_t f = 1; f < read->frames.size(); ++f)
         for (size_t c = 3; c < read->frames[f].size(); ++c)
-            largest_step = std::max(largest_step, std::abs(read->frames[f][c] - read->frames[f - 1][c]));
+            largest_step =
+                std::max(largest_step, std::abs(read->frames[f][c] - read->frames[f - 1][c]));
     CHECK(largest_step < kMaxStepDeg);
     // The Hips yaw channel (Yrotation, the root's 6th) really runs past 180.
     CHECK(std::abs(read->frames.back()[5]) > 360.0);
@@ -143,7 +148,8 @@ TEST_CASE("bvh reader takes any valid hierarchy and layout", "[exporters][bvh]")
         const std::string text =
             "HIERARCHY\r\nROOT\tPelvis Bone\r\n{\r\n OFFSET 1e1 0 -0.5E+0\r\n"
             " CHANNELS 3 Xrotation Yrotation Zrotation\r\n"
-            " JOINT arm\r\n {\r\n  OFFSET 0 +2 0\r\n  CHANNELS 6 Xrotation Zposition Yrotation Xposition Zrotation Yposition\r\n"
+            " JOINT arm\r\n {\r\n  OFFSET 0 +2 0\r\n  CHANNELS 6 Xrotation Zposition Yrotation "
+            "Xposition Zrotation Yposition\r\n"
             "  End Site tip\r\n  {\r\n   OFFSET 0 1 0\r\n  }\r\n }\r\n}\r\n"
             "MOTION\r\nFrames:\t1\r\nFrame Time:\t8.3333333e-03\r\n"
             "90 0 0\t0 5 0 1 0 2\r\n";
@@ -187,7 +193,8 @@ TEST_CASE("bvh reader takes any valid hierarchy and layout", "[exporters][bvh]")
 }
 
 TEST_CASE("bvh reader reports malformed input with its line", "[exporters][bvh]") {
-    const std::string head = "HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\nCHANNELS 3 Xrotation Yrotation Zrotation\n}\n";
+    const std::string head =
+        "HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\nCHANNELS 3 Xrotation Yrotation Zrotation\n}\n";
     const std::string motion = "MOTION\nFrames: 2\nFrame Time: 0.1\n";
     struct Case {
         std::string text;
@@ -200,15 +207,18 @@ TEST_CASE("bvh reader reports malformed input with its line", "[exporters][bvh]"
         {"HIERARCHY\nROOT r\nOFFSET 0 0 0\n", "line 3: expected '{' after ROOT r"},
         {"HIERARCHY\nROOT r\n{\nOFFSET 0 x 0\n", "line 4: expected an OFFSET coordinate"},
         {"HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\nCHANNELS 7", "line 5: channel count '7'"},
-        {"HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\nCHANNELS 2 Xrotation Wrotation\n", "line 5: unknown channel 'Wrotation'"},
-        {"HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\nCHANNELS 2 Xrotation Xrotation\n", "line 5: channel Xrotation appears twice"},
+        {"HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\nCHANNELS 2 Xrotation Wrotation\n",
+         "line 5: unknown channel 'Wrotation'"},
+        {"HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\nCHANNELS 2 Xrotation Xrotation\n",
+         "line 5: channel Xrotation appears twice"},
         {"HIERARCHY\nROOT r\n{\nCHANNELS 0\n}\n", "line 5: joint r has no OFFSET"},
         {"HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\n", "file ends inside joint r"},
         {"HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\nMOTION\n", "line 5: MOTION inside joint r"},
         {"HIERARCHY\n}\n", "line 2: '}' without an open joint"},
         {"HIERARCHY\nJOINT j\n{\n", "line 2: JOINT outside any ROOT"},
         {"HIERARCHY\nMOTION\n", "line 2: the hierarchy has no ROOT"},
-        {"HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\nEnd Site\n{\nCHANNELS 0\n", "line 7: CHANNELS inside an End Site"},
+        {"HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\nEnd Site\n{\nCHANNELS 0\n",
+         "line 7: CHANNELS inside an End Site"},
         {"HIERARCHY\nROOT r\n{\nbanana\n", "line 4: unexpected 'banana'"},
         {head + "MOTION\nFrames: -3\n", "line 8: frame count '-3'"},
         {head + "MOTION\nFrames: 99999999999999999999\n", "line 8: frame count"},
@@ -218,7 +228,8 @@ TEST_CASE("bvh reader reports malformed input with its line", "[exporters][bvh]"
         {head + motion + "1 2 3\n", "line 11: file ends after 1 of the 2 frames"},
         {head + motion + "1 2 3\n1 2\n", "line 11: frame 1 has 2 values, expected 3"},
         {head + motion + "1 2 3\n1 2 3 4\n", "line 11: frame 1 has more than the 3 values"},
-        {head + motion + "1 2 3\n1 inf 3\n", "line 11: frame 1: expected a finite number, found 'inf'"},
+        {head + motion + "1 2 3\n1 inf 3\n",
+         "line 11: frame 1: expected a finite number, found 'inf'"},
         {head + motion + "1 2 3\n1 2 3\n4\n", "line 12: data after the 2 frames"},
     };
     for (const Case& c : cases) {
@@ -231,16 +242,19 @@ TEST_CASE("bvh reader bounds what a header may ask for", "[exporters][bvh]") {
     // 1e6 frames of 6 channels is allowed by the header but the data is absent:
     // an error, not a 48 MB allocation per missing frame.
     const std::string text =
-        "HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\nCHANNELS 6 Xposition Yposition Zposition Xrotation Yrotation Zrotation\n}\n"
+        "HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\nCHANNELS 6 Xposition Yposition Zposition Xrotation "
+        "Yrotation Zrotation\n}\n"
         "MOTION\nFrames: 1000000\nFrame Time: 0.1\n0 0 0 0 0 0\n";
     CHECK_THAT(error_of(text), Catch::Contains("file ends after 1 of the 1000000 frames"));
     // Deep nesting is parsed without recursion.
     std::string deep = "HIERARCHY\n";
-    for (int i = 0; i < 5000; ++i) deep += (i ? "JOINT j\n{\nOFFSET 0 1 0\n" : "ROOT r\n{\nOFFSET 0 0 0\n");
+    for (int i = 0; i < 5000; ++i)
+        deep += (i ? "JOINT j\n{\nOFFSET 0 1 0\n" : "ROOT r\n{\nOFFSET 0 0 0\n");
     deep += std::string(5000, '}') + "\nMOTION\nFrames: 0\nFrame Time: 1\n";
     CHECK_THAT(error_of(deep), Catch::Contains("'}}}"));  // one token: braces must be apart
     std::string deep_ok = "HIERARCHY\n";
-    for (int i = 0; i < 5000; ++i) deep_ok += (i ? "JOINT j\n{\nOFFSET 0 1 0\n" : "ROOT r\n{\nOFFSET 0 0 0\n");
+    for (int i = 0; i < 5000; ++i)
+        deep_ok += (i ? "JOINT j\n{\nOFFSET 0 1 0\n" : "ROOT r\n{\nOFFSET 0 0 0\n");
     for (int i = 0; i < 5000; ++i) deep_ok += "}\n";
     deep_ok += "MOTION\nFrames: 0\nFrame Time: 1\n";
     auto clip = parse_bvh(deep_ok);

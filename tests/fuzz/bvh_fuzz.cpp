@@ -27,7 +27,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     const auto again = reachdb::parse_bvh(reachdb::format_bvh(*clip));
     if (!again) fail("formatted clip does not parse", again.error().message);
-    if (again->joints.size() != clip->joints.size() || again->frames.size() != clip->frames.size() ||
+    if (again->joints.size() != clip->joints.size() ||
+        again->frames.size() != clip->frames.size() ||
         again->channel_count() != clip->channel_count())
         fail("formatted clip changed shape", clip->joints.front().name);
     (void)reachdb::bvh_world_positions(*clip, -1);

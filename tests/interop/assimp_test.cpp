@@ -22,7 +22,8 @@ aiVector3D interpolate(const aiVectorKey* keys, unsigned count, double t) {
     for (unsigned i = 1; i < count; ++i)
         if (t <= keys[i].mTime) {
             const double u = (t - keys[i - 1].mTime) / (keys[i].mTime - keys[i - 1].mTime);
-            return keys[i - 1].mValue + static_cast<float>(u) * (keys[i].mValue - keys[i - 1].mValue);
+            return keys[i - 1].mValue +
+                   static_cast<float>(u) * (keys[i].mValue - keys[i - 1].mValue);
         }
     return keys[count - 1].mValue;
 }
@@ -40,8 +41,9 @@ aiQuaternion interpolate(const aiQuatKey* keys, unsigned count, double t) {
 }
 
 // World transforms of every node at animation time t (ticks).
-void evaluate(const aiNode* node, const aiMatrix4x4& parent, const std::map<std::string, const aiNodeAnim*>& channels,
-              double t, std::map<std::string, aiMatrix4x4>& world) {
+void evaluate(const aiNode* node, const aiMatrix4x4& parent,
+              const std::map<std::string, const aiNodeAnim*>& channels, double t,
+              std::map<std::string, aiMatrix4x4>& world) {
     aiMatrix4x4 local = node->mTransformation;
     if (auto it = channels.find(node->mName.C_Str()); it != channels.end()) {
         const aiNodeAnim* c = it->second;
@@ -52,7 +54,8 @@ void evaluate(const aiNode* node, const aiMatrix4x4& parent, const std::map<std:
         local = translation * aiMatrix4x4(q.GetMatrix());
     }
     world[node->mName.C_Str()] = parent * local;
-    for (unsigned i = 0; i < node->mNumChildren; ++i) evaluate(node->mChildren[i], world[node->mName.C_Str()], channels, t, world);
+    for (unsigned i = 0; i < node->mNumChildren; ++i)
+        evaluate(node->mChildren[i], world[node->mName.C_Str()], channels, t, world);
 }
 
 Vec3 translation_m(const aiMatrix4x4& m, double metres_per_unit) {
@@ -62,7 +65,8 @@ Vec3 translation_m(const aiMatrix4x4& m, double metres_per_unit) {
 }  // namespace
 
 TEST_CASE("assimp reads our BVH with our joint world positions", "[interop][assimp]") {
-    const std::filesystem::path folder = std::filesystem::temp_directory_path() / "reachdb-assimp-interop";
+    const std::filesystem::path folder =
+        std::filesystem::temp_directory_path() / "reachdb-assimp-interop";
     std::filesystem::create_directories(folder);
     for (const interop::InteropMotion& m : interop::interop_motions()) {
         INFO(m.name);
@@ -92,7 +96,8 @@ TEST_CASE("assimp reads our BVH with our joint world positions", "[interop][assi
             for (int j = 0; j < kJointCount; ++j) {
                 const std::string name(kJointNames[j]);
                 REQUIRE(world.count(name) == 1);
-                const double e = (translation_m(world[name], clip.metres_per_unit) - w.position_ws[j]).norm();
+                const double e =
+                    (translation_m(world[name], clip.metres_per_unit) - w.position_ws[j]).norm();
                 INFO("frame " << f << " joint " << name);
                 CHECK(e < interop::kInteropToleranceM);
                 worst = std::max(worst, e);
@@ -100,7 +105,8 @@ TEST_CASE("assimp reads our BVH with our joint world positions", "[interop][assi
             // Assimp names the End Site nodes after their joint.
             REQUIRE(world.count("EndSite_RightHand") == 1);
             const double e = (translation_m(world["EndSite_RightHand"], clip.metres_per_unit) -
-                              palm_position_ws(m.skeleton, w)).norm();
+                              palm_position_ws(m.skeleton, w))
+                                 .norm();
             CHECK(e < interop::kInteropToleranceM);
             worst = std::max(worst, e);
         }

@@ -25,11 +25,13 @@ std::vector<InteropMotion> interop_motions() {
     {
         InteropMotion m{"random", *make_skeleton(1.62), {}, 24, BvhUnits::kMetres, {0, 3, 5, 8, 9}};
         std::mt19937 rng(2024);
-        for (int i = 0; i < 10; ++i) m.poses.push_back(testing::random_pose_within_limits(m.skeleton, rng));
+        for (int i = 0; i < 10; ++i)
+            m.poses.push_back(testing::random_pose_within_limits(m.skeleton, rng));
         motions.push_back(std::move(m));
     }
     {
-        InteropMotion m{"turning", *make_skeleton(1.95), {}, 25, BvhUnits::kCentimetres, {0, 10, 20, 30, 40, 49}};
+        InteropMotion m{"turning", *make_skeleton(1.95),   {},
+                        25,        BvhUnits::kCentimetres, {0, 10, 20, 30, 40, 49}};
         constexpr int kFrames = 50;
         for (int f = 0; f < kFrames; ++f) {
             Pose p = standing_pose(m.skeleton);

@@ -34,8 +34,10 @@ int main(int argc, char** argv) {
         for (int f : m.checked_frames) {
             const WorldPose w = forward_kinematics(m.skeleton, m.poses[f]);
             nlohmann::json joints;
-            for (int j = 0; j < kJointCount; ++j) joints[std::string(kJointNames[j])] = xyz(w.position_ws[j]);
-            ref["frames"].push_back({{"frame", f}, {"joints", joints}, {"palm", xyz(palm_position_ws(m.skeleton, w))}});
+            for (int j = 0; j < kJointCount; ++j)
+                joints[std::string(kJointNames[j])] = xyz(w.position_ws[j]);
+            ref["frames"].push_back(
+                {{"frame", f}, {"joints", joints}, {"palm", xyz(palm_position_ws(m.skeleton, w))}});
         }
         for (const auto& [file, text] : {std::pair{folder / (m.name + ".bvh"), format_bvh(clip)},
                                          std::pair{folder / (m.name + ".json"), ref.dump(1)}}) {
@@ -45,6 +47,7 @@ int main(int argc, char** argv) {
             }
         }
     }
-    std::cout << "interop_writer: wrote " << interop::interop_motions().size() << " motions to " << folder << "\n";
+    std::cout << "interop_writer: wrote " << interop::interop_motions().size() << " motions to "
+              << folder << "\n";
     return 0;
 }
