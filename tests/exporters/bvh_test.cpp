@@ -69,6 +69,8 @@ TEST_CASE("bvh round trip keeps every joint world position in cm and m", "[expor
             const double worst = worst_joint_error_m(s, poses, *read);
             CHECK(worst < kRoundTripM);
             CHECK(worst < kWrittenPrecisionM);
+            WARN("round trip " << (units == BvhUnits::kMetres ? "m" : "cm") << " height " << height_m
+                               << ": worst error " << worst * 1000 << " mm");
         }
     }
 }
