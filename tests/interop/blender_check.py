@@ -2,7 +2,8 @@
 # compares every joint's world head position (and the palm, the RightHand
 # bone's tail, which the importer puts at the End Site) with our forward
 # kinematics at the checked frames. Exits 1 on any mismatch beyond the
-# tolerance in the JSON. Run:
+# tolerance in the JSON. Then exports each motion with Blender's BVH exporter
+# as <name>.blender.bvh for blender_export_check. Run:
 #   blender -b --factory-startup --python blender_check.py -- <folder>
 import builtins
 import glob
@@ -76,6 +77,14 @@ def check(ref_path):
                       f"{to_reachdb_axes(got)} vs {expected}, {error * 1000:.3f} mm")
     print(f"blender_check: {ref['name']}: {len(ref['frames'])} frames, worst error "
           f"{worst * 1000:.4f} mm, {failures} failures")
+    # Blender's exporter writes the motion back (metres, Blender's Z-up axes,
+    # its own channel layout): blender_export_check reads it with our reader.
+    for o in bpy.context.view_layer.objects:
+        o.select_set(o == arm)
+    bpy.context.view_layer.objects.active = arm
+    bpy.ops.export_anim.bvh(filepath=os.path.join(folder, ref['name'] + '.blender.bvh'),
+                            global_scale=1.0, frame_start=1, frame_end=ref['frame_count'],
+                            rotate_mode='NATIVE', root_transform_only=False)
     bpy.data.objects.remove(arm)
     return failures
 
