@@ -182,6 +182,18 @@ TEST_CASE("bvh reader takes any valid hierarchy and layout", "[exporters][bvh]")
         // Frame -1 is the rest pose from the OFFSETs.
         CHECK((bvh_world_positions(*clip, -1)[1] - Vec3(0.01, 0.02, 0.03)).norm() < 1e-12);
     }
+    SECTION("CMU style: leading-dot numbers, keywords in capitals, a BOM") {
+        const std::string text =
+            "\xEF\xBB\xBFHIERARCHY\nROOT Hips\n{\n\tOFFSET 0.00000 0.00000 0.00000\n"
+            "\tCHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n"
+            "\tEND SITE\n\t{\n\t\tOFFSET -.5 .25 0\n\t}\n}\nMOTION\nFRAMES: 1\nFRAME TIME: .0083333\n"
+            "9.3722 17.8693 -17.3198 -.8 -.1 -1.\n";
+        auto clip = parse_bvh(text);
+        REQUIRE(clip.ok());
+        CHECK(clip->frame_time_s == Approx(0.0083333));
+        CHECK(clip->joints[0].end_site->isApprox(Vec3(-0.5, 0.25, 0)));
+        CHECK((bvh_world_positions(*clip, 0)[0] - Vec3(0.093722, 0.178693, -0.173198)).norm() < 1e-12);
+    }
     SECTION("format then parse reproduces a foreign clip") {
         auto clip = parse_bvh(kSmallBvh);
         REQUIRE(clip.ok());
