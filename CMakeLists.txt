@@ -38,6 +38,7 @@ find_package(Catch2 2.13 REQUIRED)
 add_compile_definitions(REACHDB_VERSION="${PROJECT_VERSION}")
 
 add_subdirectory(core)
+add_subdirectory(core/generate)
 add_subdirectory(exporters)
 add_subdirectory(db)
 add_subdirectory(cli)

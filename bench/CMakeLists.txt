@@ -1,1 +1,3 @@
 # Benchmark programs: run by hand, figures recorded in docs/ (not tests).
+add_executable(generate_bench generate_bench.cpp)
+target_link_libraries(generate_bench PRIVATE reachdb_generate)

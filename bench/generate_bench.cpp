@@ -1,0 +1,115 @@
+// Throughput and quality of the ground-truth reach generator over N motions.
+// usage: generate_bench [count=10000] [threads=0 (all)] [seed=1]
+// Figures in docs/generator.md come from this program.
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/generate/batch.hpp"
+#include "core/generate/motion_metrics.hpp"
+
+using namespace reachdb;
+
+namespace {
+struct Series {
+    std::vector<double> v;
+    void add(double x) { v.push_back(x); }
+    double quantile(double q) {
+        if (v.empty()) return NAN;
+        std::sort(v.begin(), v.end());
+        return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
+    }
+    double max() { return v.empty() ? NAN : *std::max_element(v.begin(), v.end()); }
+    double min() { return v.empty() ? NAN : *std::min_element(v.begin(), v.end()); }
+};
+void row(const char* name, Series& s, double scale, const char* unit) {
+    std::printf("  %-28s median %9.4f  p99 %9.4f  max %9.4f  min %9.4f %s\n", name, s.quantile(0.5) * scale,
+                s.quantile(0.99) * scale, s.max() * scale, s.min() * scale, unit);
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+    const std::uint64_t count = argc > 1 ? std::strtoull(argv[1], nullptr, 10) : 10000;
+    const int threads = argc > 2 ? std::atoi(argv[2]) : 0;
+    const std::uint64_t seed = argc > 3 ? std::strtoull(argv[3], nullptr, 10) : 1;
+    constexpr std::uint64_t kChunk = 1000;  // bounds memory: frames are dropped after measuring
+
+    std::array<int, kRejectReasonCount> rejected{};
+    int accepted = 0, planned = 0, validation = 0;
+    Series pos, rot, clearance, slide, limit, com, jerk, straight_s, straight_p, peak, deviation, duration;
+    std::map<double, std::unique_ptr<ReachBody>> bodies;
+    double seconds = 0;
+    for (std::uint64_t first = 0; first < count; first += kChunk) {
+        BatchOptions o;
+        o.seed = seed;
+        o.first_index = first;
+        o.count = std::min(kChunk, count - first);
+        o.threads = threads;
+        const auto t0 = std::chrono::steady_clock::now();
+        auto items = generate_batch(o);
+        seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (!items) {
+            std::fprintf(stderr, "generate_bench: %s\n", items.error().message.c_str());
+            return 2;
+        }
+        for (const BatchItem& it : *items) {
+            validation += it.validation;
+            if (!it.outcome.accepted()) {
+                ++rejected[static_cast<int>(it.outcome.rejected().reason)];
+                continue;
+            }
+            ++accepted;
+            const Motion& m = it.outcome.motion();
+            const MotionMetrics& q = m.metrics;
+            pos.add(q.hand_position_error_m);
+            rot.add(q.hand_rotation_error_rad);
+            clearance.add(q.min_clearance_m);
+            slide.add(q.max_foot_slide_m);
+            limit.add(q.limit_violation_rad);
+            com.add(q.com_margin_m);
+            jerk.add(q.jerk);
+            duration.add(m.duration_s);
+            if (it.outcome.path_kind == PathKind::kPlanned) {
+                ++planned;
+                straight_p.add(q.path_straightness);
+            } else {
+                straight_s.add(q.path_straightness);
+            }
+            auto& body = bodies[m.params.height_m];
+            if (!body) body = std::make_unique<ReachBody>(*make_reach_body(m.params.height_m));
+            const auto palm = *palm_trajectory_ws(body->skeleton, m);
+            const SpeedProfile sp = measure_speed_profile(palm, m.fps, m.duration_s, m.params.speed_mps);
+            peak.add(sp.peak_error_fraction);
+            deviation.add(sp.max_deviation_fraction);
+        }
+    }
+    const int total = static_cast<int>(count);
+    std::printf("generate_bench: %d motions, seed %llu, threads %d\n", total, static_cast<unsigned long long>(seed),
+                threads);
+    std::printf("  accepted %d (%.1f %%), generated in %.2f s: %.0f motions/s, %.0f accepted/s\n", accepted,
+                100.0 * accepted / total, seconds, total / seconds, accepted / seconds);
+    std::printf("  validation split %d (%.1f %%); planned (RRT) paths %d (%.1f %% of accepted)\n", validation,
+                100.0 * validation / total, planned, 100.0 * planned / std::max(accepted, 1));
+    for (int r = 0; r < kRejectReasonCount; ++r)
+        std::printf("  rejected %-18s %6d (%.1f %%)\n", std::string(reject_reason_name(RejectReason(r))).c_str(),
+                    rejected[r], 100.0 * rejected[r] / total);
+    row("hand position error", pos, 1000, "mm");
+    row("hand rotation error", rot, 180 / kPi, "deg");
+    row("min clearance", clearance, 1000, "mm");
+    row("max foot slide", slide, 1000, "mm");
+    row("joint-limit violation", limit, 180 / kPi, "deg");
+    row("COM margin", com, 1000, "mm");
+    row("RMS palm jerk", jerk, 1, "m/s^3");
+    row("duration", duration, 1, "s");
+    row("straightness (straight line)", straight_s, 1, "");
+    row("straightness (planned)", straight_p, 1, "");
+    row("peak speed error", peak, 100, "% of requested");
+    row("speed vs min-jerk, max dev", deviation, 100, "% of peak");
+    return 0;
+}

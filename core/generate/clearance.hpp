@@ -1,0 +1,30 @@
+#pragma once
+// Self-collision clearance as core/body_capsules.hpp min_clearance measures
+// it, made cheap for the generator's inner loops: capsule axes are put in
+// world space once per pose, and pairs whose bounding spheres are already
+// farther apart than the best distance so far are skipped.
+#include <array>
+#include <utility>
+
+#include "core/body_capsules.hpp"
+
+namespace reachdb {
+
+inline constexpr int kMaxCapsules = 32;
+
+struct CapsulesWs {
+    int count = 0;
+    std::array<Vec3, kMaxCapsules> a, b, centre;  // axis ends and midpoint, world space
+    std::array<double, kMaxCapsules> bound_m;     // half axis length + radius
+};
+
+CapsulesWs capsules_ws(const BodyCapsules& body, const WorldPose& world);
+
+// The smallest clearance over the checked pairs (the same value as min_clearance).
+Clearance fast_min_clearance(const BodyCapsules& body, const CapsulesWs& ws);
+
+// Closest points of segments p0-p1 and q0-q1 (Ericson, Real-Time Collision
+// Detection, 5.1.9), the points behind core segment_distance.
+std::pair<Vec3, Vec3> segment_closest_points(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1);
+
+}  // namespace reachdb

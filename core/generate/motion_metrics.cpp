@@ -1,0 +1,103 @@
+#include "core/generate/motion_metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/generate/min_jerk.hpp"
+#include "core/generate/clearance.hpp"
+#include "core/joint_limits.hpp"
+#include "core/text.hpp"
+
+namespace reachdb {
+
+Result<std::vector<Vec3>> palm_trajectory_ws(const Skeleton& skeleton, const Motion& motion) {
+    std::vector<Vec3> palm;
+    palm.reserve(motion.frames.size());
+    for (const PoseVector& v : motion.frames) {
+        auto pose = unpack_pose(v);
+        REACHDB_TRY(pose);
+        palm.push_back(palm_position_ws(skeleton, forward_kinematics(skeleton, *pose)));
+    }
+    return palm;
+}
+
+namespace {
+// core limit_violation, with a fast path: a principal Euler decomposition
+// inside the box is no violation; only the others need the exact search.
+double pose_limit_violation_rad(const Pose& pose) {
+    double worst = 0;
+    for (int j = 0; j < kJointCount; ++j) {
+        const JointLimits& l = joint_limits(j);
+        const EulerAngles a = euler_from_quat(pose.local[j], l.order);
+        if ((a.array() >= l.min_rad.array()).all() && (a.array() <= l.max_rad.array()).all()) continue;
+        worst = std::max(worst, limit_violation_rad(j, pose.local[j]));
+    }
+    return worst;
+}
+}  // namespace
+
+Result<MotionMetrics> measure_motion(const ReachBody& body, const Motion& motion) {
+    if (motion.frames.size() < 2) return Error{cat("motion has ", motion.frames.size(), " frames: at least 2 are needed")};
+    if (!(motion.fps > 0)) return Error{cat("motion fps ", motion.fps, " must be positive")};
+    const Skeleton& s = body.skeleton;
+    MotionMetrics m;
+    m.min_clearance_m = INFINITY;
+    m.max_foot_slide_m = 0;
+    m.limit_violation_rad = 0;
+    m.com_margin_m = INFINITY;
+    std::vector<Vec3> palm;
+    palm.reserve(motion.frames.size());
+    std::array<Vec3, 4> contacts0;
+    contacts0.fill(Vec3::Zero());
+    WorldPose last;
+    for (std::size_t f = 0; f < motion.frames.size(); ++f) {
+        auto pose = unpack_pose(motion.frames[f]);
+        REACHDB_TRY(pose);
+        const WorldPose w = forward_kinematics(s, *pose);
+        palm.push_back(palm_position_ws(s, w));
+        m.min_clearance_m = std::min(m.min_clearance_m, fast_min_clearance(body.capsules, capsules_ws(body.capsules, w)).distance_m);
+        m.limit_violation_rad = std::max(m.limit_violation_rad, pose_limit_violation_rad(*pose));
+        m.com_margin_m = std::min(m.com_margin_m, support_margin_m(body, centre_of_mass_ws(s, w)));
+        const auto contacts = foot_contacts_ws(body, w);
+        if (f == 0) contacts0 = contacts;
+        for (int c = 0; c < 4; ++c)
+            m.max_foot_slide_m = std::max(m.max_foot_slide_m, (contacts[c] - contacts0[c]).norm());
+        last = w;
+    }
+    m.hand_position_error_m = (palm.back() - motion.params.goal_ws).norm();
+    m.hand_rotation_error_rad = rotation_angle_between(palm_rotation_ws(last), motion.params.goal_rot);
+    double length = 0;
+    for (std::size_t i = 1; i < palm.size(); ++i) length += (palm[i] - palm[i - 1]).norm();
+    const double straight = (palm.back() - palm.front()).norm();
+    constexpr double kNoTravelM = 1e-6;  // a reach that does not move has no straightness
+    m.path_straightness = straight > kNoTravelM ? length / straight : 1.0;
+    const double fps3 = motion.fps * motion.fps * motion.fps;
+    double jerk2 = 0;
+    int n = 0;
+    for (std::size_t i = 0; i + 3 < palm.size(); ++i, ++n)
+        jerk2 += ((palm[i + 3] - 3 * palm[i + 2] + 3 * palm[i + 1] - palm[i]) * fps3).squaredNorm();
+    m.jerk = n > 0 ? std::sqrt(jerk2 / n) : 0.0;
+    return m;
+}
+
+SpeedProfile measure_speed_profile(const std::vector<Vec3>& palm, double fps, double duration_s,
+                                   double requested_peak_mps) {
+    SpeedProfile p;
+    if (palm.size() < 3 || !(duration_s > 0)) return p;
+    double length = 0;
+    for (std::size_t i = 1; i < palm.size(); ++i) length += (palm[i] - palm[i - 1]).norm();
+    const double dt = 1.0 / fps;
+    for (std::size_t i = 1; i + 1 < palm.size(); ++i) {
+        // Central difference, compared with the exact bell at the same time.
+        const double speed = (palm[i + 1] - palm[i - 1]).norm() / (2 * dt);
+        const double t = static_cast<double>(i) * dt;
+        if (t + dt > duration_s) break;  // the last frame is clamped to the end
+        const double ideal = length / duration_s * min_jerk_rate(t / duration_s);
+        p.peak_speed_mps = std::max(p.peak_speed_mps, speed);
+        p.max_deviation_fraction = std::max(p.max_deviation_fraction, std::abs(speed - ideal) / requested_peak_mps);
+    }
+    p.peak_error_fraction = p.peak_speed_mps / requested_peak_mps - 1;
+    return p;
+}
+
+}  // namespace reachdb

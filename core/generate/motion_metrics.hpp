@@ -1,0 +1,27 @@
+#pragma once
+// Quality figures of a reach motion (core/motion.hpp MotionMetrics), measured
+// on its dense frames as stored (float pose vectors), so that generated and
+// network motions are judged the same way.
+#include <vector>
+
+#include "core/generate/reach_body.hpp"
+#include "core/motion.hpp"
+
+namespace reachdb {
+
+// Palm centre of every dense frame, world space. Fails on a bad pose vector.
+Result<std::vector<Vec3>> palm_trajectory_ws(const Skeleton& skeleton, const Motion& motion);
+
+Result<MotionMetrics> measure_motion(const ReachBody& body, const Motion& motion);
+
+// How closely the palm speed follows the minimum-jerk bell of the motion's
+// duration and path length (Flash & Hogan 1985).
+struct SpeedProfile {
+    double peak_speed_mps = 0;          // largest frame-to-frame palm speed
+    double peak_error_fraction = 0;     // peak / requested peak - 1
+    double max_deviation_fraction = 0;  // max |speed - min-jerk speed| / requested peak
+};
+SpeedProfile measure_speed_profile(const std::vector<Vec3>& palm_ws, double fps, double duration_s,
+                                   double requested_peak_mps);
+
+}  // namespace reachdb

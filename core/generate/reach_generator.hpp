@@ -1,0 +1,73 @@
+#pragma once
+// One ground-truth reach motion (the paper's training data, section 2.3):
+// standing start, whole-body IK goal posture, a collision-free path (straight
+// palm line, RRT-Connect where the body is in the way), minimum-jerk timing
+// with the requested peak palm speed, keyframes and dense frames.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <variant>
+
+#include "core/generate/reach_planner.hpp"
+#include "core/motion.hpp"
+
+namespace reachdb {
+
+struct GenerateOptions {
+    double fps = 30;                      // dense frame rate
+    double clearance_margin_m = 0.005;    // self-collision clearance every frame keeps
+    // Acceptance: the last frame's palm within these of the goal.
+    double position_tolerance_m = 0.001;
+    double rotation_tolerance_rad = deg_to_rad(0.5);
+    // The trunk joins beyond trunk_onset of the arm's reach and is fully
+    // free beyond trunk_full (Kaminski, Bock & Gentile 1995).
+    double trunk_onset = 0.75;
+    double trunk_full = 1.0;
+    IkOptions ik;
+    PlannerOptions planner;
+    PelvisTravel pelvis;
+
+    Status validate() const;
+};
+
+enum class RejectReason : int {
+    kUnreachable,      // beyond arm plus lean, or the IK stalls far from it
+    kIkNotConverged,   // close but not within tolerance
+    kGoalCollision,    // the goal posture cannot keep the clearance
+    kUnbalanced,       // the goal posture tips the COM out of the support polygon
+    kLegLimits,        // planting the feet would break a leg joint's range
+    kPlannerFailed,    // no collision-free path within the RRT budget
+    kFrameCheck,       // a dense frame broke the clearance or another bound
+};
+inline constexpr int kRejectReasonCount = 7;
+std::string_view reject_reason_name(RejectReason reason);
+
+struct Rejected {
+    RejectReason reason;
+    std::string detail;  // one line, the measured value that failed
+};
+
+struct ReachOutcome {
+    std::variant<Motion, Rejected> result;
+    PathKind path_kind = PathKind::kStraight;
+    double trunk_use = 0;
+
+    bool accepted() const { return std::holds_alternative<Motion>(result); }
+    const Motion& motion() const { return std::get<Motion>(result); }
+    const Rejected& rejected() const { return std::get<Rejected>(result); }
+};
+
+// Bad parameters or options are an Error; an unreachable or colliding reach is
+// a Rejected outcome. `seed` drives the RRT fallback only.
+Result<ReachOutcome> generate_reach(const ReachParams& params, const GenerateOptions& options,
+                                    std::uint64_t seed = 0);
+
+// The same for a prepared body (make_reach_body(params.height_m, options.pelvis)).
+ReachOutcome generate_reach(const ReachBody& body, const ReachParams& params, const GenerateOptions& options,
+                            std::uint64_t seed);
+
+// Distance from the standing shoulder to the fully stretched palm, metres.
+double arm_reach_m(const Skeleton& skeleton);
+
+}  // namespace reachdb

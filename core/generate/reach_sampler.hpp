@@ -1,0 +1,48 @@
+#pragma once
+// Random reach parameters as the paper samples them (section 2.3): body
+// height 1.50 to 2.00 m in 0.10 m steps, peak hand speed uniform in
+// [0.80, 2.00] m/s, goal positions uniform over the reachable workspace,
+// hand rotations random within the wrist's range. Motion i depends only on
+// (seed, i).
+#include <cstdint>
+
+#include "core/pose.hpp"
+
+namespace reachdb {
+
+struct SamplingOptions {
+    double min_height_m = 1.50;
+    double max_height_m = 2.00;
+    double height_step_m = 0.10;  // heights min, min + step, ... <= max
+    double min_speed_mps = 0.80;
+    double max_speed_mps = 2.00;
+    // Workspace, fractions of body height H (world frame of the standing body).
+    double min_goal_y_h = 0.285;   // knee height
+    double max_goal_y_h = 1.10;    // above the head
+    double max_left_x_h = 0.08;    // how far across the midline, to the left (+X)
+    double min_front_z_h = -0.05;  // how far behind the shoulders (-Z)
+    // Reachable: within arm_extension of the arm's reach of a shoulder that
+    // leans up to max_lean_deg about the hip joints toward the goal.
+    double arm_extension = 0.95;
+    double max_lean_deg = 50;
+    double body_gap_m = 0.04;      // goals closer than this to the standing body are skipped
+    // Hand rotation: fingers toward the goal, thumb up, then a random twist
+    // about the fingers and random wrist flexion and deviation, as fractions
+    // of the joint ranges.
+    double twist_range_deg = 50;
+    double wrist_range_fraction = 0.5;
+    double validation_fraction = 0.10;
+
+    Status validate() const;
+};
+
+// Deterministic: the same (seed, index, options) always give the same parameters.
+ReachParams sample_reach(std::uint64_t seed, std::uint64_t index, const SamplingOptions& options = {});
+
+// Whether motion i belongs to the held-out validation split.
+bool is_validation(std::uint64_t seed, std::uint64_t index, double validation_fraction = 0.10);
+
+// 64-bit mix of (seed, index, stream): the per-motion seed of every random choice.
+std::uint64_t motion_seed(std::uint64_t seed, std::uint64_t index, std::uint64_t stream);
+
+}  // namespace reachdb
