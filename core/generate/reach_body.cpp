@@ -86,14 +86,13 @@ bool plant_legs(const ReachBody& body, Pose& p) {
     const Skeleton& s = body.skeleton;
     const Quat& hips_ws = p.local[kHips];
     const double leg_m = body.thigh_m + body.shank_m;
-    constexpr double kStraightSlack = 1e-7;  // relative: keeps the knee solve off its edge
     bool planted = true;
     double drop = 0;
     std::array<Vec3, 2> hip_ws;
     for (int leg = 0; leg < 2; ++leg) {
         hip_ws[leg] = p.root_ws + hips_ws * s.offset_ls[kLegs[leg][0]];
         const Vec3 v = hip_ws[leg] - body.ankle_ws[leg];
-        const double reach2 = leg_m * leg_m * (1 - kStraightSlack) - v.x() * v.x() - v.z() * v.z();
+        const double reach2 = leg_m * leg_m - v.x() * v.x() - v.z() * v.z();
         if (reach2 <= 0) {
             planted = false;
             continue;

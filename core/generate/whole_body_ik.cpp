@@ -144,11 +144,9 @@ HandError hand_error(const ReachBody& body, const WorldPose& world, const IkTarg
     return e;
 }
 
-long g_ik_iters = 0, g_ik_calls = 0;
 IkResult solve_whole_body_ik(const ReachBody& body, const IkTarget& target, const ActiveConfig& seed,
                              const ActiveConfig& comfort, const IkOptions& o, int max_iterations) {
     if (max_iterations < 0) max_iterations = o.max_iterations;
-    ++g_ik_calls;
     const ActiveConfig base_weights = dof_weights(o, target.trunk_use);
     IkResult res;
     ActiveConfig q = clamp_to_bounds(body, seed);
@@ -168,14 +166,13 @@ IkResult solve_whole_body_ik(const ReachBody& body, const IkTarget& target, cons
         res.rotation_error_rad = he.rotation_rad.norm();
         res.com_margin_m = margin;
         res.iterations = it;
-        ++g_ik_iters;
         res.converged = st.feet_planted && res.position_error_m <= o.position_tolerance_m &&
                         res.rotation_error_rad <= o.rotation_tolerance_rad;
         if (res.converged || it >= max_iterations) break;
+        const double err = res.position_error_m + o.rotation_scale_m * res.rotation_error_rad;
         // Stalled: the error has not dropped by kStallGain over kStallWindow iterations.
         constexpr int kStallWindow = 12;
         constexpr double kStallGain = 0.98;
-        const double err = res.position_error_m + o.rotation_scale_m * res.rotation_error_rad;
         if (it % kStallWindow == 0) {
             if (it > 0 && err > kStallGain * window_error) break;
             window_error = err;
@@ -233,7 +230,10 @@ IkResult solve_whole_body_ik(const ReachBody& body, const IkTarget& target, cons
         // Weighted DLS with an active set: DOFs pushed against a bound are frozen.
         ActiveConfig w = base_weights;
         ActiveConfig dq;
-        const ActiveConfig pull = o.null_space_gain * (comfort - q);
+        // Damping lets part of the null-space pull leak into the task, which
+        // would leave a standing error; fading the pull near the goal removes it.
+        constexpr double kPullFadeM = 0.02;
+        const ActiveConfig pull = o.null_space_gain * std::min(1.0, err / kPullFadeM) * (comfort - q);
         for (int pass = 0; pass < 3; ++pass) {
             TaskMatrix a = j * w.asDiagonal() * j.transpose();
             a.diagonal().array() += o.damping_m * o.damping_m;

@@ -25,11 +25,11 @@ struct IkOptions {
     double pelvis_rotation_weight = 0.15;
     double pelvis_translation_weight = 0.05;  // per metre
     double min_trunk_use = 0.03;       // the trunk may always move a little
-    double null_space_gain = 0.05;     // per iteration, toward the comfort posture
-    double com_margin_m = 0.03;        // the balance task engages below this support margin
+    double null_space_gain = 0.02;     // per iteration, toward the comfort posture
+    double com_margin_m = 0.01;        // the balance task engages below this support margin
     // Self-collision avoidance: pairs of capsules nearer than this push apart
     // (Maciejewski & Klein 1985 style distance rows), at most max_collision_rows.
-    double clearance_target_m = 0.015;
+    double clearance_target_m = 0.008;
     int max_collision_rows = 2;
     double leg_limit_tolerance_rad = 1e-6;  // a step that bends a leg joint further is shortened
 

@@ -1,0 +1,11 @@
+reachdb_add_tests(generate_tests
+  batch_test.cpp
+  min_jerk_test.cpp
+  reach_body_test.cpp
+  reach_generator_test.cpp
+  reach_planner_test.cpp
+  reach_sampler_test.cpp
+  two_bone_ik_test.cpp
+  whole_body_ik_test.cpp
+  LIBS reachdb_generate
+)

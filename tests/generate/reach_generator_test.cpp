@@ -1,0 +1,107 @@
+#include "core/generate/reach_generator.hpp"
+
+#include <catch2/catch.hpp>
+
+#include "core/generate/motion_metrics.hpp"
+#include "core/generate/reach_sampler.hpp"
+#include "core/postures.hpp"
+
+using namespace reachdb;
+
+namespace {
+ReachParams forward_reach() {
+    ReachParams p;
+    p.height_m = 1.75;
+    p.speed_mps = 1.2;
+    const Skeleton s = *make_skeleton(p.height_m);
+    const WorldPose w = forward_kinematics(s, standing_pose(s));
+    p.goal_ws = w.position_ws[kRightArm] + Vec3(-0.1, -0.05, 0.45);
+    // Fingers forward (+Z), thumb up, palm facing the midline.
+    p.goal_rot = Quat(Eigen::AngleAxisd(kPi / 2, Vec3::UnitY())) * Quat(Eigen::AngleAxisd(-kPi / 2, Vec3::UnitX()));
+    return p;
+}
+}  // namespace
+
+TEST_CASE("a forward reach gives keyframes, frames and metrics within the targets", "[generate][reach]") {
+    const ReachParams p = forward_reach();
+    const GenerateOptions o;
+    const auto out = generate_reach(p, o, 1);
+    REQUIRE(out.ok());
+    REQUIRE(out->accepted());
+    const Motion& m = out->motion();
+    CHECK(m.keyframes.size() == std::size_t(kKeyframeCount));
+    CHECK(m.frames.size() == std::size_t(std::ceil(m.duration_s * o.fps - 1e-9)) + 1);
+    const Skeleton s = *make_skeleton(p.height_m);
+    CHECK(m.keyframes.front() == pack_pose(standing_pose(s)));
+    CHECK(m.frames.front() == m.keyframes.front());
+    CHECK(m.frames.back() == m.keyframes.back());
+    CHECK(m.metrics.hand_position_error_m < o.position_tolerance_m);
+    CHECK(m.metrics.hand_rotation_error_rad < o.rotation_tolerance_rad);
+    CHECK(m.metrics.min_clearance_m >= o.clearance_margin_m);
+    CHECK(m.metrics.limit_violation_rad < 1e-4);
+    CHECK(m.metrics.max_foot_slide_m < 1e-4);
+    CHECK(m.metrics.com_margin_m > 0);
+    // Nothing in the way: a near-straight palm path with a minimum-jerk bell.
+    CHECK(m.metrics.path_straightness < 1.02);
+    const ReachBody body = *make_reach_body(p.height_m);
+    const auto palm = *palm_trajectory_ws(body.skeleton, m);
+    const SpeedProfile sp = measure_speed_profile(palm, m.fps, m.duration_s, p.speed_mps);
+    CHECK(std::abs(sp.peak_error_fraction) < 0.03);
+    CHECK(sp.max_deviation_fraction < 0.05);
+}
+
+TEST_CASE("unreachable goals are rejected with a reason, not half-solved", "[generate][reach]") {
+    ReachParams p = forward_reach();
+    p.goal_ws = Vec3(-0.3, 1.2, 1.6);  // 1.6 m in front of a 1.75 m body
+    const auto out = generate_reach(p, {}, 1);
+    REQUIRE(out.ok());
+    REQUIRE_FALSE(out->accepted());
+    CHECK(out->rejected().reason == RejectReason::kUnreachable);
+    CHECK(reject_reason_name(out->rejected().reason) == "unreachable");
+    CHECK_FALSE(out->rejected().detail.empty());
+}
+
+TEST_CASE("bad reach parameters and options are clear errors", "[generate][reach]") {
+    ReachParams p = forward_reach();
+    p.height_m = 3.0;
+    auto r = generate_reach(p, {});
+    REQUIRE_FALSE(r.ok());
+    CHECK_THAT(r.error().message, Catch::Contains("body height 3 m is out of range"));
+
+    p = forward_reach();
+    p.speed_mps = -1;
+    r = generate_reach(p, {});
+    REQUIRE_FALSE(r.ok());
+    CHECK_THAT(r.error().message, Catch::Contains("reach velocity -1 m/s is out of range"));
+
+    p = forward_reach();
+    p.goal_ws.y() = NAN;
+    r = generate_reach(p, {});
+    REQUIRE_FALSE(r.ok());
+    CHECK_THAT(r.error().message, Catch::Contains("goal position") && Catch::Contains("not finite"));
+
+    GenerateOptions o;
+    o.fps = 0;
+    r = generate_reach(forward_reach(), o);
+    REQUIRE_FALSE(r.ok());
+    CHECK_THAT(r.error().message, Catch::Contains("fps 0 is out of range"));
+}
+
+TEST_CASE("every frame of sampled reaches keeps the clearance, limits and feet", "[generate][reach]") {
+    const GenerateOptions o;
+    int accepted = 0;
+    for (std::uint64_t i = 0; i < 40; ++i) {
+        const ReachParams p = sample_reach(5, i);
+        const auto out = generate_reach(p, o, i);
+        REQUIRE(out.ok());
+        if (!out->accepted()) continue;
+        ++accepted;
+        const MotionMetrics& m = out->motion().metrics;
+        CHECK(m.min_clearance_m >= o.clearance_margin_m);
+        CHECK(m.limit_violation_rad < 1e-4);
+        CHECK(m.max_foot_slide_m < 1e-4);
+        CHECK(m.com_margin_m >= 0);
+        CHECK(m.hand_position_error_m < o.position_tolerance_m);
+    }
+    CHECK(accepted >= 25);
+}
