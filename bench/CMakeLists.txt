@@ -1,3 +1,5 @@
 # Benchmark programs: run by hand, figures recorded in docs/ (not tests).
 add_executable(generate_bench generate_bench.cpp)
 target_link_libraries(generate_bench PRIVATE reachdb_generate)
+add_executable(generate_strip generate_strip.cpp)
+target_link_libraries(generate_strip PRIVATE reachdb_generate reachdb_preview)

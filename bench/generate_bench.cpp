@@ -109,7 +109,7 @@ int main(int argc, char** argv) {
     row("duration", duration, 1, "s");
     row("straightness (straight line)", straight_s, 1, "");
     row("straightness (planned)", straight_p, 1, "");
-    row("peak speed error", peak, 100, "% of requested");
-    row("speed vs min-jerk, max dev", deviation, 100, "% of peak");
+    row("peak speed error", peak, 100, "% (vs ideal bell at the frames)");
+    row("speed vs min-jerk, max dev", deviation, 100, "% of requested peak");
     return 0;
 }

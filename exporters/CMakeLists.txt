@@ -3,3 +3,9 @@ add_library(reachdb_exporters
   atomic_file.cpp
 )
 target_link_libraries(reachdb_exporters PUBLIC reachdb_core)
+
+# reachdb_preview: PNG pictures of motions (cairo), for docs and inspection.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+add_library(reachdb_preview preview_png.cpp)
+target_link_libraries(reachdb_preview PUBLIC reachdb_exporters PRIVATE PkgConfig::CAIRO)

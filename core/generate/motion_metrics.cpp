@@ -83,20 +83,21 @@ Result<MotionMetrics> measure_motion(const ReachBody& body, const Motion& motion
 SpeedProfile measure_speed_profile(const std::vector<Vec3>& palm, double fps, double duration_s,
                                    double requested_peak_mps) {
     SpeedProfile p;
-    if (palm.size() < 3 || !(duration_s > 0)) return p;
+    if (palm.size() < 3 || !(duration_s > 0) || !(fps > 0)) return p;
     double length = 0;
     for (std::size_t i = 1; i < palm.size(); ++i) length += (palm[i] - palm[i - 1]).norm();
     const double dt = 1.0 / fps;
+    auto ideal_arc = [&](double t) { return length * min_jerk_fraction(t / duration_s); };
+    double ideal_peak = 0;
     for (std::size_t i = 1; i + 1 < palm.size(); ++i) {
-        // Central difference, compared with the exact bell at the same time.
-        const double speed = (palm[i + 1] - palm[i - 1]).norm() / (2 * dt);
         const double t = static_cast<double>(i) * dt;
-        if (t + dt > duration_s) break;  // the last frame is clamped to the end
-        const double ideal = length / duration_s * min_jerk_rate(t / duration_s);
+        const double speed = (palm[i + 1] - palm[i - 1]).norm() / (2 * dt);
+        const double ideal = (ideal_arc(t + dt) - ideal_arc(t - dt)) / (2 * dt);
         p.peak_speed_mps = std::max(p.peak_speed_mps, speed);
+        ideal_peak = std::max(ideal_peak, ideal);
         p.max_deviation_fraction = std::max(p.max_deviation_fraction, std::abs(speed - ideal) / requested_peak_mps);
     }
-    p.peak_error_fraction = p.peak_speed_mps / requested_peak_mps - 1;
+    p.peak_error_fraction = ideal_peak > 0 ? p.peak_speed_mps / ideal_peak - 1 : 0;
     return p;
 }
 

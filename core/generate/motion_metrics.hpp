@@ -15,11 +15,13 @@ Result<std::vector<Vec3>> palm_trajectory_ws(const Skeleton& skeleton, const Mot
 Result<MotionMetrics> measure_motion(const ReachBody& body, const Motion& motion);
 
 // How closely the palm speed follows the minimum-jerk bell of the motion's
-// duration and path length (Flash & Hogan 1985).
+// duration and path length (Flash & Hogan 1985). Speeds are central
+// differences of the frames, compared with the same differences of the ideal
+// arc length L * s(t / T), so the frame rate's sampling does not count as error.
 struct SpeedProfile {
-    double peak_speed_mps = 0;          // largest frame-to-frame palm speed
-    double peak_error_fraction = 0;     // peak / requested peak - 1
-    double max_deviation_fraction = 0;  // max |speed - min-jerk speed| / requested peak
+    double peak_speed_mps = 0;          // largest central-difference palm speed
+    double peak_error_fraction = 0;     // peak / ideal sampled peak - 1 (ideal peak = requested)
+    double max_deviation_fraction = 0;  // max |speed - ideal speed| / requested peak
 };
 SpeedProfile measure_speed_profile(const std::vector<Vec3>& palm_ws, double fps, double duration_s,
                                    double requested_peak_mps);

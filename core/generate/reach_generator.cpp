@@ -176,8 +176,11 @@ ReachOutcome generate_reach(const ReachBody& body, const ReachParams& params, co
     }
 
     // Minimum-jerk timing along the palm path, peak speed as requested.
-    constexpr double kDensifyStep = 0.1;  // config-space units between retiming samples
-    const TimedPath timed = densify(body, path, kDensifyStep);
+    // Config-space step between retiming samples: tracked waypoints are
+    // already close together; planned paths have long segments whose palm
+    // speed must be resolved finely for the bell to come out right.
+    const double densify_step = out.path_kind == PathKind::kPlanned ? 0.02 : 0.1;
+    const TimedPath timed = densify(body, path, densify_step);
     const double length = timed.arc_m.back();
     constexpr double kMinTravelM = 1e-4;  // shorter reaches take no time
     const double duration = std::max(min_jerk_duration_s(std::max(length, kMinTravelM), params.speed_mps), 1.0 / o.fps);

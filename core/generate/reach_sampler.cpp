@@ -65,6 +65,8 @@ Status SamplingOptions::validate() const {
         return Error{cat("max lean ", max_lean_deg, " deg is out of range: valid is 0 to 90")};
     if (!std::isfinite(body_gap_m) || body_gap_m < 0 || body_gap_m > 0.5)
         return Error{cat("body gap ", body_gap_m, " m is out of range: valid is 0 to 0.5")};
+    if (!std::isfinite(min_travel_m) || min_travel_m < 0 || min_travel_m > 1)
+        return Error{cat("min travel ", min_travel_m, " m is out of range: valid is 0 to 1")};
     if (!std::isfinite(twist_range_deg) || twist_range_deg < 0 || twist_range_deg > 180)
         return Error{cat("twist range ", twist_range_deg, " deg is out of range: valid is 0 to 180")};
     if (!std::isfinite(wrist_range_fraction) || wrist_range_fraction < 0 || wrist_range_fraction > 1)
@@ -98,6 +100,7 @@ ReachParams sample_reach(std::uint64_t seed, std::uint64_t index, const Sampling
     const WorldPose w = forward_kinematics(s, standing_pose(s));
     const BodyCapsules capsules = make_body_capsules(s);
     const Vec3 shoulder = w.position_ws[kRightArm];
+    const Vec3 palm = palm_position_ws(s, w);
     const Vec3 hip_centre = 0.5 * (w.position_ws[kLeftUpLeg] + w.position_ws[kRightUpLeg]);
     const double reach = o.arm_extension * (s.offset_ls[kRightForeArm].norm() + s.offset_ls[kRightHand].norm() +
                                             s.end_site_ls[kRightHand].norm());
@@ -128,7 +131,7 @@ ReachParams sample_reach(std::uint64_t seed, std::uint64_t index, const Sampling
     for (int t = 0; t < kMaxTries; ++t) {
         const Vec3 g(uniform(max_lateral, o.max_left_x_h * h), uniform(o.min_goal_y_h, o.max_goal_y_h) * h,
                      uniform(o.min_front_z_h * h, shoulder.z() + reach + 0.5 * h));
-        if (reachable(g) && clear_of_body(g)) {
+        if ((g - palm).norm() >= o.min_travel_m && reachable(g) && clear_of_body(g)) {
             goal = g;
             break;
         }

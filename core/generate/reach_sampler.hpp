@@ -26,6 +26,7 @@ struct SamplingOptions {
     double arm_extension = 0.95;
     double max_lean_deg = 50;
     double body_gap_m = 0.04;      // goals closer than this to the standing body are skipped
+    double min_travel_m = 0.10;    // goals closer than this to the standing palm are skipped
     // Hand rotation: fingers toward the goal, thumb up, then a random twist
     // about the fingers and random wrist flexion and deviation, as fractions
     // of the joint ranges.

@@ -1,0 +1,55 @@
+// Draws a few generated reaches as keyframe strips (docs/img/generator-strip.png).
+// usage: generate_strip <out.png> [seed=1]
+// Picks, from motions 0, 1, 2, ... of the seed, the first accepted low reach,
+// overhead reach, far lateral reach and planned (RRT) reach.
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+#include "core/generate/batch.hpp"
+#include "exporters/preview_png.hpp"
+
+using namespace reachdb;
+
+int main(int argc, char** argv) {
+    if (argc < 2) {
+        std::fprintf(stderr, "usage: generate_strip <out.png> [seed]\n");
+        return 2;
+    }
+    BatchOptions o;
+    o.seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1;
+    o.count = 400;
+    auto items = generate_batch(o);
+    if (!items) {
+        std::fprintf(stderr, "generate_strip: %s\n", items.error().message.c_str());
+        return 2;
+    }
+    enum { kLow, kHigh, kSide, kPlanned, kKinds };
+    const char* names[kKinds] = {"low", "overhead", "lateral", "planned"};
+    std::vector<Motion> picked(kKinds);
+    std::vector<bool> have(kKinds, false);
+    for (const BatchItem& it : *items) {
+        if (!it.outcome.accepted()) continue;
+        const Motion& m = it.outcome.motion();
+        const double h = m.params.height_m;
+        int kind = -1;
+        if (it.outcome.path_kind == PathKind::kPlanned) kind = kPlanned;
+        else if (m.params.goal_ws.y() < 0.40 * h) kind = kLow;
+        else if (m.params.goal_ws.y() > 1.0 * h) kind = kHigh;
+        else if (m.params.goal_ws.x() < -0.40 * h) kind = kSide;
+        if (kind < 0 || have[kind]) continue;
+        have[kind] = true;
+        picked[kind] = m;
+        std::printf("%-9s motion %llu: height %.2f m, goal (%.3f %.3f %.3f) m, straightness %.3f\n", names[kind],
+                    static_cast<unsigned long long>(it.index), h, m.params.goal_ws.x(), m.params.goal_ws.y(),
+                    m.params.goal_ws.z(), m.metrics.path_straightness);
+    }
+    std::vector<Motion> rows;
+    for (int k = 0; k < kKinds; ++k)
+        if (have[k]) rows.push_back(picked[k]);
+    if (const Status s = write_keyframe_strip_png(argv[1], rows); !s.ok()) {
+        std::fprintf(stderr, "generate_strip: %s\n", s.error().message.c_str());
+        return 1;
+    }
+    return 0;
+}

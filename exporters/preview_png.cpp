@@ -1,0 +1,145 @@
+#include "exporters/preview_png.hpp"
+
+#include <cairo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "core/body_capsules.hpp"
+#include "core/forward_kinematics.hpp"
+#include "core/text.hpp"
+#include "exporters/atomic_file.hpp"
+
+namespace reachdb {
+
+namespace {
+struct Projection {
+    Vec3 right, toward_camera;
+    double px_per_m, origin_x, origin_y;
+    double x(const Vec3& p) const { return origin_x + px_per_m * p.dot(right); }
+    double y(const Vec3& p) const { return origin_y - px_per_m * p.y(); }
+    double depth(const Vec3& p) const { return -p.dot(toward_camera); }  // larger is farther
+};
+
+// Colours: the reaching arm stands out, the left side is darker (further away).
+void segment_colour(int joint, double& r, double& g, double& b) {
+    if (joint >= kRightShoulder && joint <= kRightHand) { r = 0.85; g = 0.45; b = 0.10; return; }
+    if ((joint >= kLeftShoulder && joint <= kLeftHand) || (joint >= kLeftUpLeg && joint <= kLeftToeBase)) {
+        r = 0.35; g = 0.45; b = 0.60; return;
+    }
+    r = 0.45; g = 0.60; b = 0.80;
+}
+
+cairo_status_t append_png(void* closure, const unsigned char* data, unsigned int length) {
+    static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+    return CAIRO_STATUS_SUCCESS;
+}
+
+struct CairoDeleter {
+    void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
+    void operator()(cairo_t* c) const { cairo_destroy(c); }
+};
+}  // namespace
+
+Status StripOptions::validate() const {
+    if (keyframes.empty()) return Error{"strip keyframes list is empty: give at least one of 0 to 10"};
+    for (int k : keyframes)
+        if (k < 0 || k >= kKeyframeCount) return Error{cat("strip keyframe ", k, " is out of range: valid is 0 to ", kKeyframeCount - 1)};
+    if (cell_width_px < 40 || cell_width_px > 2000 || cell_height_px < 60 || cell_height_px > 4000)
+        return Error{cat("strip cell ", cell_width_px, " x ", cell_height_px, " px is out of range: valid is 40..2000 x 60..4000")};
+    if (!std::isfinite(view_yaw_deg)) return Error{"strip view yaw is not finite"};
+    return {};
+}
+
+Status write_keyframe_strip_png(const std::filesystem::path& path, std::span<const Motion> motions,
+                                const StripOptions& o) {
+    REACHDB_TRY(o.validate());
+    if (motions.empty()) return Error{"no motions to draw"};
+    const int cols = static_cast<int>(o.keyframes.size());
+    const int rows = static_cast<int>(motions.size());
+    const int label_px = 18;
+    std::unique_ptr<cairo_surface_t, CairoDeleter> surface(
+        cairo_image_surface_create(CAIRO_FORMAT_RGB24, cols * o.cell_width_px, rows * (o.cell_height_px + label_px)));
+    std::unique_ptr<cairo_t, CairoDeleter> cr(cairo_create(surface.get()));
+    cairo_t* c = cr.get();
+    cairo_set_source_rgb(c, 1, 1, 1);
+    cairo_paint(c);
+    cairo_set_line_cap(c, CAIRO_LINE_CAP_ROUND);
+    cairo_select_font_face(c, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_font_size(c, 11);
+
+    const double yaw = deg_to_rad(o.view_yaw_deg);
+    for (int row = 0; row < rows; ++row) {
+        const Motion& m = motions[static_cast<std::size_t>(row)];
+        if (m.keyframes.size() != static_cast<std::size_t>(kKeyframeCount))
+            return Error{cat("motion ", row, " has ", m.keyframes.size(), " keyframes: ", kKeyframeCount, " are needed")};
+        auto skeleton = make_skeleton(m.params.height_m);
+        REACHDB_TRY(skeleton);
+        const BodyCapsules body = make_body_capsules(*skeleton);
+        const double top = row * (o.cell_height_px + label_px);
+        cairo_set_source_rgb(c, 0.1, 0.1, 0.1);
+        cairo_move_to(c, 4, top + 13);
+        cairo_show_text(c, cat("height ", m.params.height_m, " m, peak speed ", std::round(m.params.speed_mps * 100) / 100,
+                               " m/s, ", std::round(m.duration_s * 100) / 100, " s").c_str());
+        for (int col = 0; col < cols; ++col) {
+            const int k = o.keyframes[static_cast<std::size_t>(col)];
+            auto pose = unpack_pose(m.keyframes[static_cast<std::size_t>(k)]);
+            REACHDB_TRY(pose);
+            const WorldPose w = forward_kinematics(*skeleton, *pose);
+            // 2.3 m of height fits the cell; the figure stands a little left of centre.
+            Projection p{Vec3(std::cos(yaw), 0, -std::sin(yaw)), Vec3(std::sin(yaw), 0, std::cos(yaw)),
+                         o.cell_height_px / 2.3, col * o.cell_width_px + 0.45 * o.cell_width_px,
+                         top + label_px + o.cell_height_px * 0.96};
+            cairo_set_source_rgb(c, 0.8, 0.8, 0.8);
+            cairo_set_line_width(c, 1);
+            cairo_move_to(c, col * o.cell_width_px + 6, p.origin_y);
+            cairo_line_to(c, (col + 1) * o.cell_width_px - 6, p.origin_y);
+            cairo_stroke(c);
+            struct Stroke { double depth; int capsule; Vec3 a, b; };
+            std::vector<Stroke> strokes;
+            for (int i = 0; i < static_cast<int>(body.capsules.size()); ++i) {
+                const Capsule& cap = body.capsules[static_cast<std::size_t>(i)];
+                const Vec3 a = to_world(w, cap.joint, cap.a_ls), b = to_world(w, cap.joint, cap.b_ls);
+                strokes.push_back({p.depth(0.5 * (a + b)), i, a, b});
+            }
+            std::sort(strokes.begin(), strokes.end(), [](const Stroke& x, const Stroke& y) { return x.depth > y.depth; });
+            for (const Stroke& s : strokes) {
+                const Capsule& cap = body.capsules[static_cast<std::size_t>(s.capsule)];
+                double r, g, b;
+                segment_colour(cap.joint, r, g, b);
+                // Dark outline first, then the fill: reads as a solid limb.
+                cairo_set_source_rgb(c, 0.15, 0.15, 0.2);
+                cairo_set_line_width(c, 2 * cap.radius_m * p.px_per_m + 2);
+                cairo_move_to(c, p.x(s.a), p.y(s.a));
+                cairo_line_to(c, p.x(s.b), p.y(s.b));
+                cairo_stroke(c);
+                cairo_set_source_rgb(c, r, g, b);
+                cairo_set_line_width(c, 2 * cap.radius_m * p.px_per_m);
+                cairo_move_to(c, p.x(s.a), p.y(s.a));
+                cairo_line_to(c, p.x(s.b), p.y(s.b));
+                cairo_stroke(c);
+            }
+            if (o.draw_goal) {
+                const double gx = p.x(m.params.goal_ws), gy = p.y(m.params.goal_ws);
+                cairo_set_source_rgb(c, 0.85, 0.1, 0.1);
+                cairo_set_line_width(c, 2);
+                cairo_move_to(c, gx - 5, gy - 5);
+                cairo_line_to(c, gx + 5, gy + 5);
+                cairo_move_to(c, gx - 5, gy + 5);
+                cairo_line_to(c, gx + 5, gy - 5);
+                cairo_stroke(c);
+            }
+            cairo_set_source_rgb(c, 0.3, 0.3, 0.3);
+            cairo_move_to(c, col * o.cell_width_px + 6, top + label_px + 14);
+            cairo_show_text(c, cat("t = ", k, "/10").c_str());
+        }
+    }
+    std::string png;
+    if (cairo_surface_write_to_png_stream(surface.get(), append_png, &png) != CAIRO_STATUS_SUCCESS)
+        return Error{cat("cairo could not encode the PNG for ", path.string())};
+    return write_file_atomic(path, png);
+}
+
+}  // namespace reachdb
