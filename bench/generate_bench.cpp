@@ -45,6 +45,13 @@ int main(int argc, char** argv) {
     Series pos, rot, clearance, slide, limit, com, jerk, straight_s, straight_p, peak, deviation, duration;
     std::map<double, std::unique_ptr<ReachBody>> bodies;
     double seconds = 0;
+    std::uint64_t checksum = 1469598103934665603ull;  // FNV-1a over every stored float: same seed, same bytes
+    auto hash = [&](const std::vector<PoseVector>& poses) {
+        for (const PoseVector& v : poses)
+            for (const unsigned char* b = reinterpret_cast<const unsigned char*>(v.data());
+                 b != reinterpret_cast<const unsigned char*>(v.data() + v.size()); ++b)
+                checksum = (checksum ^ *b) * 1099511628211ull;
+    };
     for (std::uint64_t first = 0; first < count; first += kChunk) {
         BatchOptions o;
         o.seed = seed;
@@ -66,6 +73,8 @@ int main(int argc, char** argv) {
             }
             ++accepted;
             const Motion& m = it.outcome.motion();
+            hash(m.keyframes);
+            hash(m.frames);
             const MotionMetrics& q = m.metrics;
             pos.add(q.hand_position_error_m);
             rot.add(q.hand_rotation_error_rad);
@@ -94,6 +103,7 @@ int main(int argc, char** argv) {
                 threads);
     std::printf("  accepted %d (%.1f %%), generated in %.2f s: %.0f motions/s, %.0f accepted/s\n", accepted,
                 100.0 * accepted / total, seconds, total / seconds, accepted / seconds);
+    std::printf("  checksum of all keyframes and frames %016llx\n", static_cast<unsigned long long>(checksum));
     std::printf("  validation split %d (%.1f %%); planned (RRT) paths %d (%.1f %% of accepted)\n", validation,
                 100.0 * validation / total, planned, 100.0 * planned / std::max(accepted, 1));
     for (int r = 0; r < kRejectReasonCount; ++r)

@@ -1,6 +1,6 @@
 // Draws a few generated reaches as keyframe strips (docs/img/generator-strip.png).
 // usage: generate_strip <out.png> [seed=1]
-// Picks, from motions 0, 1, 2, ... of the seed, the first accepted low reach,
+// Picks, from motions 0, 1, 2, ... of the seed, the first accepted low front reach,
 // overhead reach, far lateral reach and planned (RRT) reach.
 #include <cstdio>
 #include <cstdlib>
@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
         const double h = m.params.height_m;
         int kind = -1;
         if (it.outcome.path_kind == PathKind::kPlanned) kind = kPlanned;
-        else if (m.params.goal_ws.y() < 0.40 * h) kind = kLow;
+        else if (m.params.goal_ws.y() < 0.45 * h && m.params.goal_ws.z() > 0.2 * h) kind = kLow;
         else if (m.params.goal_ws.y() > 1.0 * h) kind = kHigh;
         else if (m.params.goal_ws.x() < -0.40 * h) kind = kSide;
         if (kind < 0 || have[kind]) continue;

@@ -7,5 +7,6 @@ reachdb_add_tests(generate_tests
   reach_sampler_test.cpp
   two_bone_ik_test.cpp
   whole_body_ik_test.cpp
-  LIBS reachdb_generate
+  preview_png_test.cpp
+  LIBS reachdb_generate reachdb_preview
 )
