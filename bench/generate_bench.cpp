@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -44,7 +45,7 @@ int main(int argc, char** argv) {
     int accepted = 0, planned = 0, validation = 0;
     Series pos, rot, clearance, slide, limit, com, jerk, straight_s, straight_p, peak, deviation, duration;
     std::map<double, std::unique_ptr<ReachBody>> bodies;
-    double seconds = 0;
+    double seconds = 0, cpu_seconds = 0;  // wall clock; CPU time of all threads
     std::uint64_t checksum = 1469598103934665603ull;  // FNV-1a over every stored float: same seed, same bytes
     auto hash = [&](const std::vector<PoseVector>& poses) {
         for (const PoseVector& v : poses)
@@ -59,8 +60,10 @@ int main(int argc, char** argv) {
         o.count = std::min(kChunk, count - first);
         o.threads = threads;
         const auto t0 = std::chrono::steady_clock::now();
+        const std::clock_t c0 = std::clock();
         auto items = generate_batch(o);
         seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        cpu_seconds += static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
         if (!items) {
             std::fprintf(stderr, "generate_bench: %s\n", items.error().message.c_str());
             return 2;
@@ -103,6 +106,10 @@ int main(int argc, char** argv) {
                 threads);
     std::printf("  accepted %d (%.1f %%), generated in %.2f s: %.0f motions/s, %.0f accepted/s\n", accepted,
                 100.0 * accepted / total, seconds, total / seconds, accepted / seconds);
+    // On a shared machine the wall clock counts other jobs' time too; CPU
+    // time per motion says what the cores would do if they were free.
+    std::printf("  CPU time %.2f s: %.3f ms per motion per core; on 2 free cores about %.0f accepted/s\n",
+                cpu_seconds, 1000 * cpu_seconds / total, 2 * accepted / cpu_seconds);
     std::printf("  checksum of all keyframes and frames %016llx\n", static_cast<unsigned long long>(checksum));
     std::printf("  validation split %d (%.1f %%); planned (RRT) paths %d (%.1f %% of accepted)\n", validation,
                 100.0 * validation / total, planned, 100.0 * planned / std::max(accepted, 1));
