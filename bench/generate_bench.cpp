@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
-#include <ctime>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <map>
 #include <memory>
 #include <string>
@@ -30,8 +30,9 @@ struct Series {
     double min() { return v.empty() ? NAN : *std::min_element(v.begin(), v.end()); }
 };
 void row(const char* name, Series& s, double scale, const char* unit) {
-    std::printf("  %-28s median %9.4f  p99 %9.4f  max %9.4f  min %9.4f %s\n", name, s.quantile(0.5) * scale,
-                s.quantile(0.99) * scale, s.max() * scale, s.min() * scale, unit);
+    std::printf("  %-28s median %9.4f  p99 %9.4f  max %9.4f  min %9.4f %s\n", name,
+                s.quantile(0.5) * scale, s.quantile(0.99) * scale, s.max() * scale, s.min() * scale,
+                unit);
 }
 }  // namespace
 
@@ -43,10 +44,12 @@ int main(int argc, char** argv) {
 
     std::array<int, kRejectReasonCount> rejected{};
     int accepted = 0, planned = 0, validation = 0;
-    Series pos, rot, clearance, slide, limit, com, jerk, straight_s, straight_p, peak, deviation, duration;
+    Series pos, rot, clearance, slide, limit, com, jerk, straight_s, straight_p, peak, deviation,
+        duration;
     std::map<double, std::unique_ptr<ReachBody>> bodies;
     double seconds = 0, cpu_seconds = 0;  // wall clock; CPU time of all threads
-    std::uint64_t checksum = 1469598103934665603ull;  // FNV-1a over every stored float: same seed, same bytes
+    std::uint64_t checksum =
+        1469598103934665603ull;  // FNV-1a over every stored float: same seed, same bytes
     auto hash = [&](const std::vector<PoseVector>& poses) {
         for (const PoseVector& v : poses)
             for (const unsigned char* b = reinterpret_cast<const unsigned char*>(v.data());
@@ -96,26 +99,31 @@ int main(int argc, char** argv) {
             auto& body = bodies[m.params.height_m];
             if (!body) body = std::make_unique<ReachBody>(*make_reach_body(m.params.height_m));
             const auto palm = *palm_trajectory_ws(body->skeleton, m);
-            const SpeedProfile sp = measure_speed_profile(palm, m.fps, m.duration_s, m.params.speed_mps);
+            const SpeedProfile sp =
+                measure_speed_profile(palm, m.fps, m.duration_s, m.params.speed_mps);
             peak.add(sp.peak_error_fraction);
             deviation.add(sp.max_deviation_fraction);
         }
     }
     const int total = static_cast<int>(count);
-    std::printf("generate_bench: %d motions, seed %llu, threads %d\n", total, static_cast<unsigned long long>(seed),
-                threads);
-    std::printf("  accepted %d (%.1f %%), generated in %.2f s: %.0f motions/s, %.0f accepted/s\n", accepted,
-                100.0 * accepted / total, seconds, total / seconds, accepted / seconds);
+    std::printf("generate_bench: %d motions, seed %llu, threads %d\n", total,
+                static_cast<unsigned long long>(seed), threads);
+    std::printf("  accepted %d (%.1f %%), generated in %.2f s: %.0f motions/s, %.0f accepted/s\n",
+                accepted, 100.0 * accepted / total, seconds, total / seconds, accepted / seconds);
     // On a shared machine the wall clock counts other jobs' time too; CPU
     // time per motion says what the cores would do if they were free.
-    std::printf("  CPU time %.2f s: %.3f ms per motion per core; on 2 free cores about %.0f accepted/s\n",
-                cpu_seconds, 1000 * cpu_seconds / total, 2 * accepted / cpu_seconds);
-    std::printf("  checksum of all keyframes and frames %016llx\n", static_cast<unsigned long long>(checksum));
-    std::printf("  validation split %d (%.1f %%); planned (RRT) paths %d (%.1f %% of accepted)\n", validation,
-                100.0 * validation / total, planned, 100.0 * planned / std::max(accepted, 1));
+    std::printf(
+        "  CPU time %.2f s: %.3f ms per motion per core; on 2 free cores about %.0f accepted/s\n",
+        cpu_seconds, 1000 * cpu_seconds / total, 2 * accepted / cpu_seconds);
+    std::printf("  checksum of all keyframes and frames %016llx\n",
+                static_cast<unsigned long long>(checksum));
+    std::printf("  validation split %d (%.1f %%); planned (RRT) paths %d (%.1f %% of accepted)\n",
+                validation, 100.0 * validation / total, planned,
+                100.0 * planned / std::max(accepted, 1));
     for (int r = 0; r < kRejectReasonCount; ++r)
-        std::printf("  rejected %-18s %6d (%.1f %%)\n", std::string(reject_reason_name(RejectReason(r))).c_str(),
-                    rejected[r], 100.0 * rejected[r] / total);
+        std::printf("  rejected %-18s %6d (%.1f %%)\n",
+                    std::string(reject_reason_name(RejectReason(r))).c_str(), rejected[r],
+                    100.0 * rejected[r] / total);
     row("hand position error", pos, 1000, "mm");
     row("hand rotation error", rot, 180 / kPi, "deg");
     row("min clearance", clearance, 1000, "mm");

@@ -33,16 +33,20 @@ int main(int argc, char** argv) {
         const Motion& m = it.outcome.motion();
         const double h = m.params.height_m;
         int kind = -1;
-        if (it.outcome.path_kind == PathKind::kPlanned) kind = kPlanned;
-        else if (m.params.goal_ws.y() < 0.45 * h && m.params.goal_ws.z() > 0.2 * h) kind = kLow;
-        else if (m.params.goal_ws.y() > 1.0 * h) kind = kHigh;
-        else if (m.params.goal_ws.x() < -0.40 * h) kind = kSide;
+        if (it.outcome.path_kind == PathKind::kPlanned)
+            kind = kPlanned;
+        else if (m.params.goal_ws.y() < 0.45 * h && m.params.goal_ws.z() > 0.2 * h)
+            kind = kLow;
+        else if (m.params.goal_ws.y() > 1.0 * h)
+            kind = kHigh;
+        else if (m.params.goal_ws.x() < -0.40 * h)
+            kind = kSide;
         if (kind < 0 || have[kind]) continue;
         have[kind] = true;
         picked[kind] = m;
-        std::printf("%-9s motion %llu: height %.2f m, goal (%.3f %.3f %.3f) m, straightness %.3f\n", names[kind],
-                    static_cast<unsigned long long>(it.index), h, m.params.goal_ws.x(), m.params.goal_ws.y(),
-                    m.params.goal_ws.z(), m.metrics.path_straightness);
+        std::printf("%-9s motion %llu: height %.2f m, goal (%.3f %.3f %.3f) m, straightness %.3f\n",
+                    names[kind], static_cast<unsigned long long>(it.index), h, m.params.goal_ws.x(),
+                    m.params.goal_ws.y(), m.params.goal_ws.z(), m.metrics.path_straightness);
     }
     std::vector<Motion> rows;
     for (int k = 0; k < kKinds; ++k)

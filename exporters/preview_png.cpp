@@ -25,11 +25,22 @@ struct Projection {
 
 // Colours: the reaching arm stands out, the left side is darker (further away).
 void segment_colour(int joint, double& r, double& g, double& b) {
-    if (joint >= kRightShoulder && joint <= kRightHand) { r = 0.85; g = 0.45; b = 0.10; return; }
-    if ((joint >= kLeftShoulder && joint <= kLeftHand) || (joint >= kLeftUpLeg && joint <= kLeftToeBase)) {
-        r = 0.35; g = 0.45; b = 0.60; return;
+    if (joint >= kRightShoulder && joint <= kRightHand) {
+        r = 0.85;
+        g = 0.45;
+        b = 0.10;
+        return;
     }
-    r = 0.45; g = 0.60; b = 0.80;
+    if ((joint >= kLeftShoulder && joint <= kLeftHand) ||
+        (joint >= kLeftUpLeg && joint <= kLeftToeBase)) {
+        r = 0.35;
+        g = 0.45;
+        b = 0.60;
+        return;
+    }
+    r = 0.45;
+    g = 0.60;
+    b = 0.80;
 }
 
 cairo_status_t append_png(void* closure, const unsigned char* data, unsigned int length) {
@@ -44,11 +55,15 @@ struct CairoDeleter {
 }  // namespace
 
 Status StripOptions::validate() const {
-    if (keyframes.empty()) return Error{"strip keyframes list is empty: give at least one of 0 to 10"};
+    if (keyframes.empty())
+        return Error{"strip keyframes list is empty: give at least one of 0 to 10"};
     for (int k : keyframes)
-        if (k < 0 || k >= kKeyframeCount) return Error{cat("strip keyframe ", k, " is out of range: valid is 0 to ", kKeyframeCount - 1)};
+        if (k < 0 || k >= kKeyframeCount)
+            return Error{
+                cat("strip keyframe ", k, " is out of range: valid is 0 to ", kKeyframeCount - 1)};
     if (cell_width_px < 40 || cell_width_px > 2000 || cell_height_px < 60 || cell_height_px > 4000)
-        return Error{cat("strip cell ", cell_width_px, " x ", cell_height_px, " px is out of range: valid is 40..2000 x 60..4000")};
+        return Error{cat("strip cell ", cell_width_px, " x ", cell_height_px,
+                         " px is out of range: valid is 40..2000 x 60..4000")};
     if (!std::isfinite(view_yaw_deg)) return Error{"strip view yaw is not finite"};
     return {};
 }
@@ -60,8 +75,8 @@ Status write_keyframe_strip_png(const std::filesystem::path& path, std::span<con
     const int cols = static_cast<int>(o.keyframes.size());
     const int rows = static_cast<int>(motions.size());
     const int label_px = 18;
-    std::unique_ptr<cairo_surface_t, CairoDeleter> surface(
-        cairo_image_surface_create(CAIRO_FORMAT_RGB24, cols * o.cell_width_px, rows * (o.cell_height_px + label_px)));
+    std::unique_ptr<cairo_surface_t, CairoDeleter> surface(cairo_image_surface_create(
+        CAIRO_FORMAT_RGB24, cols * o.cell_width_px, rows * (o.cell_height_px + label_px)));
     std::unique_ptr<cairo_t, CairoDeleter> cr(cairo_create(surface.get()));
     cairo_t* c = cr.get();
     cairo_set_source_rgb(c, 1, 1, 1);
@@ -74,37 +89,47 @@ Status write_keyframe_strip_png(const std::filesystem::path& path, std::span<con
     for (int row = 0; row < rows; ++row) {
         const Motion& m = motions[static_cast<std::size_t>(row)];
         if (m.keyframes.size() != static_cast<std::size_t>(kKeyframeCount))
-            return Error{cat("motion ", row, " has ", m.keyframes.size(), " keyframes: ", kKeyframeCount, " are needed")};
+            return Error{cat("motion ", row, " has ", m.keyframes.size(),
+                             " keyframes: ", kKeyframeCount, " are needed")};
         auto skeleton = make_skeleton(m.params.height_m);
         REACHDB_TRY(skeleton);
         const BodyCapsules body = make_body_capsules(*skeleton);
         const double top = row * (o.cell_height_px + label_px);
         cairo_set_source_rgb(c, 0.1, 0.1, 0.1);
         cairo_move_to(c, 4, top + 13);
-        cairo_show_text(c, cat("height ", m.params.height_m, " m, peak speed ", std::round(m.params.speed_mps * 100) / 100,
-                               " m/s, ", std::round(m.duration_s * 100) / 100, " s").c_str());
+        cairo_show_text(c, cat("height ", m.params.height_m, " m, peak speed ",
+                               std::round(m.params.speed_mps * 100) / 100, " m/s, ",
+                               std::round(m.duration_s * 100) / 100, " s")
+                               .c_str());
         for (int col = 0; col < cols; ++col) {
             const int k = o.keyframes[static_cast<std::size_t>(col)];
             auto pose = unpack_pose(m.keyframes[static_cast<std::size_t>(k)]);
             REACHDB_TRY(pose);
             const WorldPose w = forward_kinematics(*skeleton, *pose);
             // 2.3 m of height fits the cell; the figure stands a little left of centre.
-            Projection p{Vec3(std::cos(yaw), 0, -std::sin(yaw)), Vec3(std::sin(yaw), 0, std::cos(yaw)),
-                         o.cell_height_px / 2.3, col * o.cell_width_px + 0.45 * o.cell_width_px,
+            Projection p{Vec3(std::cos(yaw), 0, -std::sin(yaw)),
+                         Vec3(std::sin(yaw), 0, std::cos(yaw)), o.cell_height_px / 2.3,
+                         col * o.cell_width_px + 0.45 * o.cell_width_px,
                          top + label_px + o.cell_height_px * 0.96};
             cairo_set_source_rgb(c, 0.8, 0.8, 0.8);
             cairo_set_line_width(c, 1);
             cairo_move_to(c, col * o.cell_width_px + 6, p.origin_y);
             cairo_line_to(c, (col + 1) * o.cell_width_px - 6, p.origin_y);
             cairo_stroke(c);
-            struct Stroke { double depth; int capsule; Vec3 a, b; };
+            struct Stroke {
+                double depth;
+                int capsule;
+                Vec3 a, b;
+            };
             std::vector<Stroke> strokes;
             for (int i = 0; i < static_cast<int>(body.capsules.size()); ++i) {
                 const Capsule& cap = body.capsules[static_cast<std::size_t>(i)];
-                const Vec3 a = to_world(w, cap.joint, cap.a_ls), b = to_world(w, cap.joint, cap.b_ls);
+                const Vec3 a = to_world(w, cap.joint, cap.a_ls),
+                           b = to_world(w, cap.joint, cap.b_ls);
                 strokes.push_back({p.depth(0.5 * (a + b)), i, a, b});
             }
-            std::sort(strokes.begin(), strokes.end(), [](const Stroke& x, const Stroke& y) { return x.depth > y.depth; });
+            std::sort(strokes.begin(), strokes.end(),
+                      [](const Stroke& x, const Stroke& y) { return x.depth > y.depth; });
             for (const Stroke& s : strokes) {
                 const Capsule& cap = body.capsules[static_cast<std::size_t>(s.capsule)];
                 double r, g, b;

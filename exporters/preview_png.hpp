@@ -15,8 +15,9 @@ struct StripOptions {
     std::vector<int> keyframes = {0, 2, 4, 6, 8, 10};  // which of the 11 keyframes, left to right
     int cell_width_px = 170;
     int cell_height_px = 300;
-    double view_yaw_deg = -50;  // camera around the vertical axis from the front; negative: from the right
-    bool draw_goal = true;      // the reach goal as a red cross
+    double view_yaw_deg =
+        -50;  // camera around the vertical axis from the front; negative: from the right
+    bool draw_goal = true;  // the reach goal as a red cross
 
     Status validate() const;
 };

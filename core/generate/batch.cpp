@@ -15,8 +15,10 @@ constexpr std::uint64_t kMaxBatch = 100'000'000;  // beyond this, memory runs ou
 }  // namespace
 
 Status BatchOptions::validate() const {
-    if (count > kMaxBatch) return Error{cat("batch count ", count, " is too large: valid is up to ", kMaxBatch)};
-    if (threads < 0 || threads > 1024) return Error{cat("thread count ", threads, " is out of range: valid is 0 (all) to 1024")};
+    if (count > kMaxBatch)
+        return Error{cat("batch count ", count, " is too large: valid is up to ", kMaxBatch)};
+    if (threads < 0 || threads > 1024)
+        return Error{cat("thread count ", threads, " is out of range: valid is 0 (all) to 1024")};
     REACHDB_TRY(sampling.validate());
     REACHDB_TRY(generate.validate());
     return {};
@@ -25,7 +27,8 @@ Status BatchOptions::validate() const {
 Result<std::vector<BatchItem>> generate_batch(const BatchOptions& o) {
     REACHDB_TRY(o.validate());
     std::vector<BatchItem> items(o.count);
-    const int threads = o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+    const int threads =
+        o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
     std::atomic<std::uint64_t> next{0};
     auto work = [&] {
         // Bodies depend only on the height: built once per thread and height.
@@ -36,8 +39,11 @@ Result<std::vector<BatchItem>> generate_batch(const BatchOptions& o) {
             item.params = sample_reach(o.seed, item.index, o.sampling);
             item.validation = is_validation(o.seed, item.index, o.sampling.validation_fraction);
             auto& body = bodies[item.params.height_m];
-            if (!body) body = std::make_unique<ReachBody>(*make_reach_body(item.params.height_m, o.generate.pelvis));
-            item.outcome = generate_reach(*body, item.params, o.generate, motion_seed(o.seed, item.index, kPlannerStream));
+            if (!body)
+                body = std::make_unique<ReachBody>(
+                    *make_reach_body(item.params.height_m, o.generate.pelvis));
+            item.outcome = generate_reach(*body, item.params, o.generate,
+                                          motion_seed(o.seed, item.index, kPlannerStream));
         }
     };
     std::vector<std::thread> pool;

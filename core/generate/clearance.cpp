@@ -25,14 +25,15 @@ Clearance fast_min_clearance(const BodyCapsules& body, const CapsulesWs& ws) {
         // Bounding spheres: no point of the pair is nearer than this.
         const double lower = (ws.centre[i] - ws.centre[k]).norm() - ws.bound_m[i] - ws.bound_m[k];
         if (lower >= best.distance_m) continue;
-        const double d = segment_distance(ws.a[i], ws.b[i], ws.a[k], ws.b[k]) - body.capsules[i].radius_m -
-                         body.capsules[k].radius_m;
+        const double d = segment_distance(ws.a[i], ws.b[i], ws.a[k], ws.b[k]) -
+                         body.capsules[i].radius_m - body.capsules[k].radius_m;
         if (d < best.distance_m) best = {d, i, k};
     }
     return best;
 }
 
-std::pair<Vec3, Vec3> segment_closest_points(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1) {
+std::pair<Vec3, Vec3> segment_closest_points(const Vec3& p0, const Vec3& p1, const Vec3& q0,
+                                             const Vec3& q1) {
     const Vec3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
     const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
     constexpr double kDegenerate = 1e-18;  // squared length of a point-like segment

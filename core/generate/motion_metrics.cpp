@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/generate/min_jerk.hpp"
 #include "core/generate/clearance.hpp"
+#include "core/generate/min_jerk.hpp"
 #include "core/joint_limits.hpp"
 #include "core/text.hpp"
 
@@ -29,7 +29,8 @@ double pose_limit_violation_rad(const Pose& pose) {
     for (int j = 0; j < kJointCount; ++j) {
         const JointLimits& l = joint_limits(j);
         const EulerAngles a = euler_from_quat(pose.local[j], l.order);
-        if ((a.array() >= l.min_rad.array()).all() && (a.array() <= l.max_rad.array()).all()) continue;
+        if ((a.array() >= l.min_rad.array()).all() && (a.array() <= l.max_rad.array()).all())
+            continue;
         worst = std::max(worst, limit_violation_rad(j, pose.local[j]));
     }
     return worst;
@@ -37,7 +38,8 @@ double pose_limit_violation_rad(const Pose& pose) {
 }  // namespace
 
 Result<MotionMetrics> measure_motion(const ReachBody& body, const Motion& motion) {
-    if (motion.frames.size() < 2) return Error{cat("motion has ", motion.frames.size(), " frames: at least 2 are needed")};
+    if (motion.frames.size() < 2)
+        return Error{cat("motion has ", motion.frames.size(), " frames: at least 2 are needed")};
     if (!(motion.fps > 0)) return Error{cat("motion fps ", motion.fps, " must be positive")};
     const Skeleton& s = body.skeleton;
     MotionMetrics m;
@@ -55,7 +57,9 @@ Result<MotionMetrics> measure_motion(const ReachBody& body, const Motion& motion
         REACHDB_TRY(pose);
         const WorldPose w = forward_kinematics(s, *pose);
         palm.push_back(palm_position_ws(s, w));
-        m.min_clearance_m = std::min(m.min_clearance_m, fast_min_clearance(body.capsules, capsules_ws(body.capsules, w)).distance_m);
+        m.min_clearance_m =
+            std::min(m.min_clearance_m,
+                     fast_min_clearance(body.capsules, capsules_ws(body.capsules, w)).distance_m);
         m.limit_violation_rad = std::max(m.limit_violation_rad, pose_limit_violation_rad(*pose));
         m.com_margin_m = std::min(m.com_margin_m, support_margin_m(body, centre_of_mass_ws(s, w)));
         const auto contacts = foot_contacts_ws(body, w);
@@ -65,7 +69,8 @@ Result<MotionMetrics> measure_motion(const ReachBody& body, const Motion& motion
         last = w;
     }
     m.hand_position_error_m = (palm.back() - motion.params.goal_ws).norm();
-    m.hand_rotation_error_rad = rotation_angle_between(palm_rotation_ws(last), motion.params.goal_rot);
+    m.hand_rotation_error_rad =
+        rotation_angle_between(palm_rotation_ws(last), motion.params.goal_rot);
     double length = 0;
     for (std::size_t i = 1; i < palm.size(); ++i) length += (palm[i] - palm[i - 1]).norm();
     const double straight = (palm.back() - palm.front()).norm();
@@ -95,7 +100,8 @@ SpeedProfile measure_speed_profile(const std::vector<Vec3>& palm, double fps, do
         const double ideal = (ideal_arc(t + dt) - ideal_arc(t - dt)) / (2 * dt);
         p.peak_speed_mps = std::max(p.peak_speed_mps, speed);
         ideal_peak = std::max(ideal_peak, ideal);
-        p.max_deviation_fraction = std::max(p.max_deviation_fraction, std::abs(speed - ideal) / requested_peak_mps);
+        p.max_deviation_fraction =
+            std::max(p.max_deviation_fraction, std::abs(speed - ideal) / requested_peak_mps);
     }
     p.peak_error_fraction = ideal_peak > 0 ? p.peak_speed_mps / ideal_peak - 1 : 0;
     return p;

@@ -28,7 +28,8 @@ Quat frame_from_axes(const Vec3& x, const Vec3& y, const Vec3& z) {
 Status PelvisTravel::validate() const {
     for (double v : {sideways_h, drop_h, back_h, forward_h})
         if (!std::isfinite(v) || v < 0 || v > 0.3)
-            return Error{cat("pelvis travel ", v, " (fraction of height) is out of range: valid is 0 to 0.3")};
+            return Error{cat("pelvis travel ", v,
+                             " (fraction of height) is out of range: valid is 0 to 0.3")};
     return {};
 }
 
@@ -57,7 +58,8 @@ Result<ReachBody> make_reach_body(double height_m, const PelvisTravel& travel) {
     b.upper.segment<3>(kDofRoot) = Vec3(travel.sideways_h, 0, travel.forward_h) * h;
     for (const DofGroup& g : kRotationGroups) {
         const JointLimits& l = joint_limits(g.joints[0]);
-        const EulerAngles a = euler_from_quat_near(b.standing.local[g.joints[0]], l.order, EulerAngles::Zero());
+        const EulerAngles a =
+            euler_from_quat_near(b.standing.local[g.joints[0]], l.order, EulerAngles::Zero());
         for (int i = 0; i < g.count; ++i) {
             b.standing_config[g.first_dof + i] = a[i];
             b.lower[g.first_dof + i] = l.min_rad[i];
@@ -104,7 +106,8 @@ bool plant_legs(const ReachBody& body, Pose& p) {
         const int up = kLegs[leg][0], knee = kLegs[leg][1], foot = kLegs[leg][2];
         const Vec3 hip = hip_ws[leg] - Vec3(0, drop, 0);
         const Vec3 pole = body.foot_ws[leg] * Vec3::UnitZ();  // knees over the toes
-        const TwoBoneResult r = solve_two_bone({hip, body.ankle_ws[leg], pole, body.thigh_m, body.shank_m});
+        const TwoBoneResult r =
+            solve_two_bone({hip, body.ankle_ws[leg], pole, body.thigh_m, body.shank_m});
         planted = planted && r.reached;
         const Vec3 u = (r.end_ws - hip).normalized();
         const Vec3 hinge = (-u).cross(r.side_ws).normalized();  // knee flexion axis, +X at rest
@@ -152,7 +155,8 @@ double leg_limit_violation_rad(const ReachBody& body, const ActiveConfig& q) {
             // means no violation; otherwise ask for the exact excess.
             const JointLimits& l = joint_limits(leg[k]);
             const EulerAngles a = euler_from_quat(p.local[leg[k]], l.order);
-            if ((a.array() >= l.min_rad.array()).all() && (a.array() <= l.max_rad.array()).all()) continue;
+            if ((a.array() >= l.min_rad.array()).all() && (a.array() <= l.max_rad.array()).all())
+                continue;
             worst = std::max(worst, limit_violation_rad(leg[k], p.local[leg[k]]));
         }
     return worst;

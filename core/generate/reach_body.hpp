@@ -45,8 +45,8 @@ inline constexpr std::array<DofGroup, 6> kRotationGroups = {{
 // How far the pelvis may travel from standing, as fractions of body height.
 struct PelvisTravel {
     double sideways_h = 0.04;
-    double drop_h = 0.12;     // knees bend to lower it
-    double back_h = 0.10;     // hips go back to balance a forward lean
+    double drop_h = 0.12;  // knees bend to lower it
+    double back_h = 0.10;  // hips go back to balance a forward lean
     double forward_h = 0.04;
 
     Status validate() const;
@@ -55,10 +55,10 @@ struct PelvisTravel {
 struct ReachBody {
     Skeleton skeleton;
     BodyCapsules capsules;
-    Pose standing;             // core/postures.hpp standing_pose
+    Pose standing;  // core/postures.hpp standing_pose
     WorldPose standing_world;
     ActiveConfig standing_config;
-    ActiveConfig lower, upper;  // hard bounds: joint limits and pelvis travel
+    ActiveConfig lower, upper;     // hard bounds: joint limits and pelvis travel
     std::array<Vec3, 2> ankle_ws;  // planted ankles (left, right), world space
     std::array<Quat, 2> foot_ws;   // planted foot frames
     double thigh_m = 0, shank_m = 0;

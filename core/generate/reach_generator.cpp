@@ -19,8 +19,8 @@ double smoothstep(double x) {
 // and the upper arm lowered a little forward, as in relaxed reaching.
 ActiveConfig comfort_config(const ReachBody& body) {
     ActiveConfig c = body.standing_config;
-    c[kDofShoulder + 0] = deg_to_rad(30);   // forward
-    c[kDofShoulder + 1] = deg_to_rad(50);   // down
+    c[kDofShoulder + 0] = deg_to_rad(30);  // forward
+    c[kDofShoulder + 1] = deg_to_rad(50);  // down
     c[kDofElbow + 0] = deg_to_rad(45);
     return clamp_to_bounds(body, c);
 }
@@ -36,8 +36,10 @@ struct TimedPath {
 TimedPath densify(const ReachBody& body, const std::vector<ActiveConfig>& path, double max_step) {
     TimedPath t;
     for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-        const int steps = std::max(1, static_cast<int>(std::ceil((path[i + 1] - path[i]).norm() / max_step)));
-        for (int k = 0; k < steps; ++k) t.configs.push_back(path[i] + (path[i + 1] - path[i]) * (double(k) / steps));
+        const int steps =
+            std::max(1, static_cast<int>(std::ceil((path[i + 1] - path[i]).norm() / max_step)));
+        for (int k = 0; k < steps; ++k)
+            t.configs.push_back(path[i] + (path[i + 1] - path[i]) * (double(k) / steps));
     }
     t.configs.push_back(path.back());
     Vec3 prev = Vec3::Zero();
@@ -64,13 +66,20 @@ ActiveConfig config_at_arc(const TimedPath& t, double arc) {
 
 std::string_view reject_reason_name(RejectReason r) {
     switch (r) {
-        case RejectReason::kUnreachable: return "unreachable";
-        case RejectReason::kIkNotConverged: return "ik-not-converged";
-        case RejectReason::kGoalCollision: return "goal-collision";
-        case RejectReason::kUnbalanced: return "unbalanced";
-        case RejectReason::kLegLimits: return "leg-limits";
-        case RejectReason::kPlannerFailed: return "planner-failed";
-        case RejectReason::kFrameCheck: return "frame-check";
+        case RejectReason::kUnreachable:
+            return "unreachable";
+        case RejectReason::kIkNotConverged:
+            return "ik-not-converged";
+        case RejectReason::kGoalCollision:
+            return "goal-collision";
+        case RejectReason::kUnbalanced:
+            return "unbalanced";
+        case RejectReason::kLegLimits:
+            return "leg-limits";
+        case RejectReason::kPlannerFailed:
+            return "planner-failed";
+        case RejectReason::kFrameCheck:
+            return "frame-check";
     }
     return "";
 }
@@ -79,12 +88,14 @@ Status GenerateOptions::validate() const {
     if (!std::isfinite(fps) || fps < 1 || fps > 1000)
         return Error{cat("fps ", fps, " is out of range: valid is 1 to 1000")};
     if (!std::isfinite(clearance_margin_m) || clearance_margin_m < 0 || clearance_margin_m > 0.05)
-        return Error{cat("clearance margin ", clearance_margin_m, " m is out of range: valid is 0 to 0.05 m")};
-    if (!(position_tolerance_m > 0) || !(rotation_tolerance_rad > 0) || !std::isfinite(position_tolerance_m) ||
-        !std::isfinite(rotation_tolerance_rad))
-        return Error{cat("acceptance tolerances (", position_tolerance_m, " m, ", rotation_tolerance_rad,
-                         " rad) must be positive")};
-    if (!std::isfinite(trunk_onset) || !std::isfinite(trunk_full) || trunk_onset < 0 || trunk_full <= trunk_onset)
+        return Error{cat("clearance margin ", clearance_margin_m,
+                         " m is out of range: valid is 0 to 0.05 m")};
+    if (!(position_tolerance_m > 0) || !(rotation_tolerance_rad > 0) ||
+        !std::isfinite(position_tolerance_m) || !std::isfinite(rotation_tolerance_rad))
+        return Error{cat("acceptance tolerances (", position_tolerance_m, " m, ",
+                         rotation_tolerance_rad, " rad) must be positive")};
+    if (!std::isfinite(trunk_onset) || !std::isfinite(trunk_full) || trunk_onset < 0 ||
+        trunk_full <= trunk_onset)
         return Error{cat("trunk onset ", trunk_onset, " and full ", trunk_full,
                          " must satisfy 0 <= onset < full (fractions of arm reach)")};
     REACHDB_TRY(ik.validate());
@@ -94,10 +105,12 @@ Status GenerateOptions::validate() const {
 }
 
 double arm_reach_m(const Skeleton& s) {
-    return s.offset_ls[kRightForeArm].norm() + s.offset_ls[kRightHand].norm() + s.end_site_ls[kRightHand].norm();
+    return s.offset_ls[kRightForeArm].norm() + s.offset_ls[kRightHand].norm() +
+           s.end_site_ls[kRightHand].norm();
 }
 
-Result<ReachOutcome> generate_reach(const ReachParams& params, const GenerateOptions& options, std::uint64_t seed) {
+Result<ReachOutcome> generate_reach(const ReachParams& params, const GenerateOptions& options,
+                                    std::uint64_t seed) {
     REACHDB_TRY(params.validate());
     REACHDB_TRY(options.validate());
     auto body = make_reach_body(params.height_m, options.pelvis);
@@ -105,8 +118,8 @@ Result<ReachOutcome> generate_reach(const ReachParams& params, const GenerateOpt
     return generate_reach(*body, params, options, seed);
 }
 
-ReachOutcome generate_reach(const ReachBody& body, const ReachParams& params, const GenerateOptions& o,
-                            std::uint64_t seed) {
+ReachOutcome generate_reach(const ReachBody& body, const ReachParams& params,
+                            const GenerateOptions& o, std::uint64_t seed) {
     ReachOutcome out;
     const Skeleton& s = body.skeleton;
     const Vec3 shoulder = body.standing_world.position_ws[kRightArm];
@@ -114,29 +127,36 @@ ReachOutcome generate_reach(const ReachBody& body, const ReachParams& params, co
     const double distance = (params.goal_ws - shoulder).norm();
     // Beyond the stretched arm plus what the trunk and pelvis can add, no
     // IK is tried: the shoulder can travel at most hip-to-shoulder plus the drop.
-    const double max_reach = reach + (shoulder.y() - s.offset_ls[kHips].y()) + o.pelvis.drop_h * s.height_m;
+    const double max_reach =
+        reach + (shoulder.y() - s.offset_ls[kHips].y()) + o.pelvis.drop_h * s.height_m;
     if (distance > max_reach) {
-        out.result = reject(RejectReason::kUnreachable, cat("goal ", distance, " m from the shoulder, beyond ", max_reach, " m"));
+        out.result =
+            reject(RejectReason::kUnreachable,
+                   cat("goal ", distance, " m from the shoulder, beyond ", max_reach, " m"));
         return out;
     }
     StateConstraints constraints;
     constraints.clearance_margin_m = o.clearance_margin_m;
     const ActiveConfig comfort = comfort_config(body);
     IkTarget target{params.goal_ws, params.goal_rot.normalized(), 0};
-    target.trunk_use = smoothstep((distance / reach - o.trunk_onset) / (o.trunk_full - o.trunk_onset));
+    target.trunk_use =
+        smoothstep((distance / reach - o.trunk_onset) / (o.trunk_full - o.trunk_onset));
 
     // Track the straight palm line; when the arm alone cannot get there, let
     // the whole trunk join and try again.
-    StraightTrack track = track_straight_line(body, body.standing_config, target, comfort, o.ik, o.planner, constraints);
+    StraightTrack track = track_straight_line(body, body.standing_config, target, comfort, o.ik,
+                                              o.planner, constraints);
     if (!track.goal.converged && target.trunk_use < 1) {
         target.trunk_use = 1;
-        track = track_straight_line(body, body.standing_config, target, comfort, o.ik, o.planner, constraints);
+        track = track_straight_line(body, body.standing_config, target, comfort, o.ik, o.planner,
+                                    constraints);
     }
     out.trunk_use = target.trunk_use;
     constexpr double kWorthRetryM = 0.02;  // a tracking that ends further off is out of reach
     if (!track.goal.converged && track.goal.position_error_m < kWorthRetryM) {
         // A fresh solve from standing can escape a local minimum of the tracking.
-        const IkResult direct = solve_whole_body_ik(body, target, body.standing_config, comfort, o.ik, 2 * o.ik.max_iterations);
+        const IkResult direct = solve_whole_body_ik(body, target, body.standing_config, comfort,
+                                                    o.ik, 2 * o.ik.max_iterations);
         if (direct.converged) {
             track.goal = direct;
             track.all_valid = false;  // the tracked line does not end at this posture
@@ -153,12 +173,18 @@ ReachOutcome generate_reach(const ReachBody& body, const ReachParams& params, co
     const ActiveConfig goal = track.goal.config;
     const StateCheck goal_check = check_state(body, goal, constraints);
     if (!goal_check.valid) {
-        if (!goal_check.feet_planted || goal_check.leg_limit_violation_rad > constraints.leg_limit_tolerance_rad)
-            out.result = reject(RejectReason::kLegLimits, cat("leg joint ", rad_to_deg(goal_check.leg_limit_violation_rad), " deg outside its range"));
+        if (!goal_check.feet_planted ||
+            goal_check.leg_limit_violation_rad > constraints.leg_limit_tolerance_rad)
+            out.result = reject(RejectReason::kLegLimits,
+                                cat("leg joint ", rad_to_deg(goal_check.leg_limit_violation_rad),
+                                    " deg outside its range"));
         else if (goal_check.com_margin_m < constraints.min_com_margin_m)
-            out.result = reject(RejectReason::kUnbalanced, cat("COM ", -goal_check.com_margin_m * 1000, " mm outside the feet"));
+            out.result =
+                reject(RejectReason::kUnbalanced,
+                       cat("COM ", -goal_check.com_margin_m * 1000, " mm outside the feet"));
         else
-            out.result = reject(RejectReason::kGoalCollision, cat("goal clearance ", goal_check.clearance_m * 1000, " mm"));
+            out.result = reject(RejectReason::kGoalCollision,
+                                cat("goal clearance ", goal_check.clearance_m * 1000, " mm"));
         return out;
     }
 
@@ -170,7 +196,9 @@ ReachOutcome generate_reach(const ReachBody& body, const ReachParams& params, co
         out.path_kind = PathKind::kPlanned;
         path = plan_joint_path(body, body.standing_config, goal, o.planner, constraints, seed);
         if (path.empty()) {
-            out.result = reject(RejectReason::kPlannerFailed, cat("no path within ", o.planner.rrt_max_iterations, " RRT iterations"));
+            out.result =
+                reject(RejectReason::kPlannerFailed,
+                       cat("no path within ", o.planner.rrt_max_iterations, " RRT iterations"));
             return out;
         }
     }
@@ -183,17 +211,20 @@ ReachOutcome generate_reach(const ReachBody& body, const ReachParams& params, co
     const TimedPath timed = densify(body, path, densify_step);
     const double length = timed.arc_m.back();
     constexpr double kMinTravelM = 1e-4;  // shorter reaches take no time
-    const double duration = std::max(min_jerk_duration_s(std::max(length, kMinTravelM), params.speed_mps), 1.0 / o.fps);
+    const double duration =
+        std::max(min_jerk_duration_s(std::max(length, kMinTravelM), params.speed_mps), 1.0 / o.fps);
     Motion m;
     m.source = MotionSource::kGroundTruth;
     m.params = params;
     m.duration_s = duration;
     m.fps = o.fps;
     auto pose_at = [&](double t) {
-        return pack_pose(pose_body(body, config_at_arc(timed, length * min_jerk_fraction(t / duration))).pose);
+        return pack_pose(
+            pose_body(body, config_at_arc(timed, length * min_jerk_fraction(t / duration))).pose);
     };
     m.keyframes.reserve(kKeyframeCount);
-    for (int k = 0; k < kKeyframeCount; ++k) m.keyframes.push_back(pose_at(duration * k / kNetworkCount));
+    for (int k = 0; k < kKeyframeCount; ++k)
+        m.keyframes.push_back(pose_at(duration * k / kNetworkCount));
     const int frames = static_cast<int>(std::ceil(duration * o.fps - 1e-9)) + 1;
     m.frames.reserve(frames);
     for (int f = 0; f < frames; ++f) m.frames.push_back(pose_at(std::min(f / o.fps, duration)));
@@ -208,12 +239,18 @@ ReachOutcome generate_reach(const ReachBody& body, const ReachParams& params, co
     constexpr double kFootSlideToleranceM = 1e-4;
     const MotionMetrics& q = m.metrics;
     std::string bad;
-    if (q.min_clearance_m < o.clearance_margin_m) bad = cat("frame clearance ", q.min_clearance_m * 1000, " mm");
-    else if (q.limit_violation_rad > kFrameLimitToleranceRad) bad = cat("frame limit violation ", rad_to_deg(q.limit_violation_rad), " deg");
-    else if (q.max_foot_slide_m > kFootSlideToleranceM) bad = cat("foot slide ", q.max_foot_slide_m * 1000, " mm");
-    else if (q.com_margin_m < 0) bad = cat("frame COM ", -q.com_margin_m * 1000, " mm outside the feet");
-    else if (q.hand_position_error_m > o.position_tolerance_m || q.hand_rotation_error_rad > o.rotation_tolerance_rad)
-        bad = cat("final hand error ", q.hand_position_error_m * 1000, " mm, ", rad_to_deg(q.hand_rotation_error_rad), " deg");
+    if (q.min_clearance_m < o.clearance_margin_m)
+        bad = cat("frame clearance ", q.min_clearance_m * 1000, " mm");
+    else if (q.limit_violation_rad > kFrameLimitToleranceRad)
+        bad = cat("frame limit violation ", rad_to_deg(q.limit_violation_rad), " deg");
+    else if (q.max_foot_slide_m > kFootSlideToleranceM)
+        bad = cat("foot slide ", q.max_foot_slide_m * 1000, " mm");
+    else if (q.com_margin_m < 0)
+        bad = cat("frame COM ", -q.com_margin_m * 1000, " mm outside the feet");
+    else if (q.hand_position_error_m > o.position_tolerance_m ||
+             q.hand_rotation_error_rad > o.rotation_tolerance_rad)
+        bad = cat("final hand error ", q.hand_position_error_m * 1000, " mm, ",
+                  rad_to_deg(q.hand_rotation_error_rad), " deg");
     if (!bad.empty()) {
         out.result = reject(RejectReason::kFrameCheck, bad);
         return out;

@@ -15,8 +15,8 @@
 namespace reachdb {
 
 struct GenerateOptions {
-    double fps = 30;                      // dense frame rate
-    double clearance_margin_m = 0.005;    // self-collision clearance every frame keeps
+    double fps = 30;                    // dense frame rate
+    double clearance_margin_m = 0.005;  // self-collision clearance every frame keeps
     // Acceptance: the last frame's palm within these of the goal.
     double position_tolerance_m = 0.001;
     double rotation_tolerance_rad = deg_to_rad(0.5);
@@ -32,13 +32,13 @@ struct GenerateOptions {
 };
 
 enum class RejectReason : int {
-    kUnreachable,      // beyond arm plus lean, or the IK stalls far from it
-    kIkNotConverged,   // close but not within tolerance
-    kGoalCollision,    // the goal posture cannot keep the clearance
-    kUnbalanced,       // the goal posture tips the COM out of the support polygon
-    kLegLimits,        // planting the feet would break a leg joint's range
-    kPlannerFailed,    // no collision-free path within the RRT budget
-    kFrameCheck,       // a dense frame broke the clearance or another bound
+    kUnreachable,     // beyond arm plus lean, or the IK stalls far from it
+    kIkNotConverged,  // close but not within tolerance
+    kGoalCollision,   // the goal posture cannot keep the clearance
+    kUnbalanced,      // the goal posture tips the COM out of the support polygon
+    kLegLimits,       // planting the feet would break a leg joint's range
+    kPlannerFailed,   // no collision-free path within the RRT budget
+    kFrameCheck,      // a dense frame broke the clearance or another bound
 };
 inline constexpr int kRejectReasonCount = 7;
 std::string_view reject_reason_name(RejectReason reason);
@@ -64,8 +64,8 @@ Result<ReachOutcome> generate_reach(const ReachParams& params, const GenerateOpt
                                     std::uint64_t seed = 0);
 
 // The same for a prepared body (make_reach_body(params.height_m, options.pelvis)).
-ReachOutcome generate_reach(const ReachBody& body, const ReachParams& params, const GenerateOptions& options,
-                            std::uint64_t seed);
+ReachOutcome generate_reach(const ReachBody& body, const ReachParams& params,
+                            const GenerateOptions& options, std::uint64_t seed);
 
 // Distance from the standing shoulder to the fully stretched palm, metres.
 double arm_reach_m(const Skeleton& skeleton);

@@ -13,14 +13,14 @@
 namespace reachdb {
 
 struct PlannerOptions {
-    double waypoint_spacing_m = 0.04;       // palm distance between tracked waypoints
-    int tracking_iterations = 10;           // IK iterations per waypoint, warm-started
-    double tracking_tolerance_m = 0.003;    // a waypoint further off the line breaks tracking
-    int rrt_max_iterations = 4000;          // planner loop budget: deterministic, not a clock
-    double rrt_range = 0.25;                // RRT-Connect step, config-space units (rad, m)
-    double check_resolution = 0.03;         // config-space step between validity checks
+    double waypoint_spacing_m = 0.04;     // palm distance between tracked waypoints
+    int tracking_iterations = 10;         // IK iterations per waypoint, warm-started
+    double tracking_tolerance_m = 0.003;  // a waypoint further off the line breaks tracking
+    int rrt_max_iterations = 4000;        // planner loop budget: deterministic, not a clock
+    double rrt_range = 0.25;              // RRT-Connect step, config-space units (rad, m)
+    double check_resolution = 0.03;       // config-space step between validity checks
     int shortcut_attempts = 40;
-    int smoothing_passes = 3;               // corner cuts of the shortcut path
+    int smoothing_passes = 3;  // corner cuts of the shortcut path
 
     Status validate() const;
 };
@@ -39,7 +39,8 @@ struct StateCheck {
     double leg_limit_violation_rad = 0;
     bool feet_planted = false;
 };
-StateCheck check_state(const ReachBody& body, const ActiveConfig& config, const StateConstraints& c);
+StateCheck check_state(const ReachBody& body, const ActiveConfig& config,
+                       const StateConstraints& c);
 
 enum class PathKind { kStraight, kPlanned };
 
@@ -52,9 +53,10 @@ struct StraightTrack {
 
 // Tracks the straight palm line (rotation slerped alongside) from the
 // configuration `start` to the target, then refines the goal posture.
-StraightTrack track_straight_line(const ReachBody& body, const ActiveConfig& start, const IkTarget& goal,
-                                  const ActiveConfig& comfort, const IkOptions& ik,
-                                  const PlannerOptions& options, const StateConstraints& constraints);
+StraightTrack track_straight_line(const ReachBody& body, const ActiveConfig& start,
+                                  const IkTarget& goal, const ActiveConfig& comfort,
+                                  const IkOptions& ik, const PlannerOptions& options,
+                                  const StateConstraints& constraints);
 
 // RRT-Connect from start to goal with a deterministic sampler seeded by
 // `seed` and an iteration budget, then shortcut and smoothing. Empty when no

@@ -26,7 +26,9 @@ constexpr std::uint64_t kParamsStream = 1, kValidationStream = 2;
 Quat neutral_hand(const Vec3& direction) {
     const Vec3 d = direction.normalized();
     constexpr double kNearVertical = 0.95;  // |cos| beyond which "up" gives no thumb direction
-    const Vec3 ref = std::abs(d.y()) < kNearVertical ? Vec3(Vec3::UnitY()) : Vec3(Vec3::UnitZ() * (d.y() > 0 ? -1.0 : 1.0));
+    const Vec3 ref = std::abs(d.y()) < kNearVertical
+                         ? Vec3(Vec3::UnitY())
+                         : Vec3(Vec3::UnitZ() * (d.y() > 0 ? -1.0 : 1.0));
     const Vec3 thumb = (ref - ref.dot(d) * d).normalized();
     const Vec3 palm = thumb.cross(d);
     Mat3 m;
@@ -42,23 +44,27 @@ std::uint64_t motion_seed(std::uint64_t seed, std::uint64_t index, std::uint64_t
 }
 
 Status SamplingOptions::validate() const {
-    if (!std::isfinite(min_height_m) || !std::isfinite(max_height_m) || min_height_m < kMinHeightM ||
-        max_height_m > kMaxHeightM || min_height_m > max_height_m)
-        return Error{cat("height range ", min_height_m, " to ", max_height_m, " m is invalid: valid is within ",
-                         kMinHeightM, " to ", kMaxHeightM, " m, min <= max")};
+    if (!std::isfinite(min_height_m) || !std::isfinite(max_height_m) ||
+        min_height_m < kMinHeightM || max_height_m > kMaxHeightM || min_height_m > max_height_m)
+        return Error{cat("height range ", min_height_m, " to ", max_height_m,
+                         " m is invalid: valid is within ", kMinHeightM, " to ", kMaxHeightM,
+                         " m, min <= max")};
     if (!std::isfinite(height_step_m) || height_step_m < 0)
         return Error{cat("height step ", height_step_m, " m must be >= 0 (0: continuous)")};
-    if (!std::isfinite(min_speed_mps) || !std::isfinite(max_speed_mps) || min_speed_mps < kMinSpeedMps ||
-        max_speed_mps > kMaxSpeedMps || min_speed_mps > max_speed_mps)
-        return Error{cat("velocity range ", min_speed_mps, " to ", max_speed_mps, " m/s is invalid: valid is within ",
-                         kMinSpeedMps, " to ", kMaxSpeedMps, " m/s, min <= max")};
-    if (!std::isfinite(min_goal_y_h) || !std::isfinite(max_goal_y_h) || min_goal_y_h < 0 || max_goal_y_h > 1.5 ||
-        min_goal_y_h >= max_goal_y_h)
+    if (!std::isfinite(min_speed_mps) || !std::isfinite(max_speed_mps) ||
+        min_speed_mps < kMinSpeedMps || max_speed_mps > kMaxSpeedMps ||
+        min_speed_mps > max_speed_mps)
+        return Error{cat("velocity range ", min_speed_mps, " to ", max_speed_mps,
+                         " m/s is invalid: valid is within ", kMinSpeedMps, " to ", kMaxSpeedMps,
+                         " m/s, min <= max")};
+    if (!std::isfinite(min_goal_y_h) || !std::isfinite(max_goal_y_h) || min_goal_y_h < 0 ||
+        max_goal_y_h > 1.5 || min_goal_y_h >= max_goal_y_h)
         return Error{cat("goal height range ", min_goal_y_h, " to ", max_goal_y_h,
                          " (fractions of body height) is invalid: valid is 0 <= min < max <= 1.5")};
     for (double v : {max_left_x_h, min_front_z_h})
         if (!std::isfinite(v) || std::abs(v) > 0.5)
-            return Error{cat("workspace bound ", v, " (fraction of body height) is out of range: valid is -0.5 to 0.5")};
+            return Error{cat("workspace bound ", v,
+                             " (fraction of body height) is out of range: valid is -0.5 to 0.5")};
     if (!std::isfinite(arm_extension) || arm_extension <= 0 || arm_extension > 1.2)
         return Error{cat("arm extension ", arm_extension, " is out of range: valid is (0, 1.2]")};
     if (!std::isfinite(max_lean_deg) || max_lean_deg < 0 || max_lean_deg > 90)
@@ -68,11 +74,15 @@ Status SamplingOptions::validate() const {
     if (!std::isfinite(min_travel_m) || min_travel_m < 0 || min_travel_m > 1)
         return Error{cat("min travel ", min_travel_m, " m is out of range: valid is 0 to 1")};
     if (!std::isfinite(twist_range_deg) || twist_range_deg < 0 || twist_range_deg > 180)
-        return Error{cat("twist range ", twist_range_deg, " deg is out of range: valid is 0 to 180")};
-    if (!std::isfinite(wrist_range_fraction) || wrist_range_fraction < 0 || wrist_range_fraction > 1)
-        return Error{cat("wrist range fraction ", wrist_range_fraction, " is out of range: valid is 0 to 1")};
+        return Error{
+            cat("twist range ", twist_range_deg, " deg is out of range: valid is 0 to 180")};
+    if (!std::isfinite(wrist_range_fraction) || wrist_range_fraction < 0 ||
+        wrist_range_fraction > 1)
+        return Error{cat("wrist range fraction ", wrist_range_fraction,
+                         " is out of range: valid is 0 to 1")};
     if (!std::isfinite(validation_fraction) || validation_fraction < 0 || validation_fraction > 1)
-        return Error{cat("validation fraction ", validation_fraction, " is out of range: valid is 0 to 1")};
+        return Error{
+            cat("validation fraction ", validation_fraction, " is out of range: valid is 0 to 1")};
     return {};
 }
 
@@ -88,8 +98,10 @@ ReachParams sample_reach(std::uint64_t seed, std::uint64_t index, const Sampling
     ReachParams p;
     if (o.height_step_m > 0) {
         constexpr double kStepRounding = 1e-9;  // 2.00 - 1.50 is 5 steps, not 4.999
-        const int steps = static_cast<int>(std::floor((o.max_height_m - o.min_height_m) / o.height_step_m + kStepRounding));
-        p.height_m = o.min_height_m + o.height_step_m * std::uniform_int_distribution<int>(0, steps)(rng);
+        const int steps = static_cast<int>(
+            std::floor((o.max_height_m - o.min_height_m) / o.height_step_m + kStepRounding));
+        p.height_m =
+            o.min_height_m + o.height_step_m * std::uniform_int_distribution<int>(0, steps)(rng);
     } else {
         p.height_m = uniform(o.min_height_m, o.max_height_m);
     }
@@ -102,13 +114,15 @@ ReachParams sample_reach(std::uint64_t seed, std::uint64_t index, const Sampling
     const Vec3 shoulder = w.position_ws[kRightArm];
     const Vec3 palm = palm_position_ws(s, w);
     const Vec3 hip_centre = 0.5 * (w.position_ws[kLeftUpLeg] + w.position_ws[kRightUpLeg]);
-    const double reach = o.arm_extension * (s.offset_ls[kRightForeArm].norm() + s.offset_ls[kRightHand].norm() +
-                                            s.end_site_ls[kRightHand].norm());
+    const double reach =
+        o.arm_extension * (s.offset_ls[kRightForeArm].norm() + s.offset_ls[kRightHand].norm() +
+                           s.end_site_ls[kRightHand].norm());
     auto reachable = [&](const Vec3& g) {
         // The shoulder swung about the hips toward the goal's horizontal direction.
         Vec3 toward = g - hip_centre;
         toward.y() = 0;
-        const Vec3 axis = toward.norm() > 1e-6 ? Vec3(Vec3::UnitY().cross(toward).normalized()) : Vec3::UnitX();
+        const Vec3 axis =
+            toward.norm() > 1e-6 ? Vec3(Vec3::UnitY().cross(toward).normalized()) : Vec3::UnitX();
         constexpr int kLeanSteps = 6;
         for (int k = 0; k <= kLeanSteps; ++k) {
             const double lean = deg_to_rad(o.max_lean_deg) * k / kLeanSteps;
@@ -119,8 +133,10 @@ ReachParams sample_reach(std::uint64_t seed, std::uint64_t index, const Sampling
     };
     auto clear_of_body = [&](const Vec3& g) {
         for (const Capsule& c : capsules.capsules) {
-            if (c.joint >= kRightShoulder && c.joint <= kRightHand) continue;  // the reaching arm itself
-            const double d = segment_distance(g, g, to_world(w, c.joint, c.a_ls), to_world(w, c.joint, c.b_ls));
+            if (c.joint >= kRightShoulder && c.joint <= kRightHand)
+                continue;  // the reaching arm itself
+            const double d =
+                segment_distance(g, g, to_world(w, c.joint, c.a_ls), to_world(w, c.joint, c.b_ls));
             if (d - c.radius_m < o.body_gap_m) return false;
         }
         return true;
@@ -129,7 +145,8 @@ ReachParams sample_reach(std::uint64_t seed, std::uint64_t index, const Sampling
     constexpr int kMaxTries = 10000;  // the region fills a good part of its box
     Vec3 goal = shoulder + Vec3(0, 0, 0.5 * reach);
     for (int t = 0; t < kMaxTries; ++t) {
-        const Vec3 g(uniform(max_lateral, o.max_left_x_h * h), uniform(o.min_goal_y_h, o.max_goal_y_h) * h,
+        const Vec3 g(uniform(max_lateral, o.max_left_x_h * h),
+                     uniform(o.min_goal_y_h, o.max_goal_y_h) * h,
                      uniform(o.min_front_z_h * h, shoulder.z() + reach + 0.5 * h));
         if ((g - palm).norm() >= o.min_travel_m && reachable(g) && clear_of_body(g)) {
             goal = g;
@@ -148,7 +165,8 @@ ReachParams sample_reach(std::uint64_t seed, std::uint64_t index, const Sampling
         bend[a] = uniform(mid - half, mid + half);
     }
     // Twist about the fingers (hand -X) in the hand frame, then the wrist bend.
-    p.goal_rot = canonical((base * axis_rotation(0, twist) * quat_from_euler(bend, wrist.order)).normalized());
+    p.goal_rot = canonical(
+        (base * axis_rotation(0, twist) * quat_from_euler(bend, wrist.order)).normalized());
     return p;
 }
 

@@ -25,8 +25,8 @@ struct SamplingOptions {
     // leans up to max_lean_deg about the hip joints toward the goal.
     double arm_extension = 0.95;
     double max_lean_deg = 50;
-    double body_gap_m = 0.04;      // goals closer than this to the standing body are skipped
-    double min_travel_m = 0.10;    // goals closer than this to the standing palm are skipped
+    double body_gap_m = 0.04;    // goals closer than this to the standing body are skipped
+    double min_travel_m = 0.10;  // goals closer than this to the standing palm are skipped
     // Hand rotation: fingers toward the goal, thumb up, then a random twist
     // about the fingers and random wrist flexion and deviation, as fractions
     // of the joint ranges.
@@ -38,7 +38,8 @@ struct SamplingOptions {
 };
 
 // Deterministic: the same (seed, index, options) always give the same parameters.
-ReachParams sample_reach(std::uint64_t seed, std::uint64_t index, const SamplingOptions& options = {});
+ReachParams sample_reach(std::uint64_t seed, std::uint64_t index,
+                         const SamplingOptions& options = {});
 
 // Whether motion i belongs to the held-out validation split.
 bool is_validation(std::uint64_t seed, std::uint64_t index, double validation_fraction = 0.10);

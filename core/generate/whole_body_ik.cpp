@@ -36,8 +36,8 @@ bool is_ancestor_or_self(int ancestor, int joint) {
 
 // d(point)/d(config) for a point moving with `joint` (world space). Leg
 // joints are re-solved onto the planted feet, so their points count as still.
-Eigen::Matrix<double, 3, kActiveDofs> point_jacobian(const ActiveConfig& q, const WorldPose& world, int joint,
-                                                     const Vec3& point_ws) {
+Eigen::Matrix<double, 3, kActiveDofs> point_jacobian(const ActiveConfig& q, const WorldPose& world,
+                                                     int joint, const Vec3& point_ws) {
     Eigen::Matrix<double, 3, kActiveDofs> j = Eigen::Matrix<double, 3, kActiveDofs>::Zero();
     if (joint >= kLeftUpLeg) return j;
     j.block<3, 3>(0, kDofRoot).setIdentity();
@@ -65,7 +65,8 @@ struct NearPair {
 };
 
 // The nearest checked capsule pairs below the target clearance, nearest first.
-int near_pairs(const ReachBody& body, const WorldPose& w, double target_m, int max_pairs, NearPair* out) {
+int near_pairs(const ReachBody& body, const WorldPose& w, double target_m, int max_pairs,
+               NearPair* out) {
     const CapsulesWs ws = capsules_ws(body.capsules, w);
     int n = 0;
     for (const auto& [i, k] : body.capsules.checked_pairs) {
@@ -73,7 +74,8 @@ int near_pairs(const ReachBody& body, const WorldPose& w, double target_m, int m
         const Capsule& b = body.capsules.capsules[k];
         // Only pairs the active joints can move apart: one side above the legs.
         if (a.joint >= kLeftUpLeg && b.joint >= kLeftUpLeg) continue;
-        if ((ws.centre[i] - ws.centre[k]).norm() - ws.bound_m[i] - ws.bound_m[k] >= target_m) continue;
+        if ((ws.centre[i] - ws.centre[k]).norm() - ws.bound_m[i] - ws.bound_m[k] >= target_m)
+            continue;
         const auto [pa, pb] = segment_closest_points(ws.a[i], ws.b[i], ws.a[k], ws.b[k]);
         const double d = (pa - pb).norm() - a.radius_m - b.radius_m;
         if (d >= target_m) continue;
@@ -86,7 +88,8 @@ int near_pairs(const ReachBody& body, const WorldPose& w, double target_m, int m
             continue;
         }
         out[at] = {d, pa, pb, a.joint, b.joint};
-        for (; at > 0 && out[at].clearance_m < out[at - 1].clearance_m; --at) std::swap(out[at], out[at - 1]);
+        for (; at > 0 && out[at].clearance_m < out[at - 1].clearance_m; --at)
+            std::swap(out[at], out[at - 1]);
     }
     return n;
 }
@@ -122,14 +125,17 @@ Status IkOptions::validate() const {
         return Error{cat("IK tolerances (", position_tolerance_m, " m, ", rotation_tolerance_rad,
                          " rad) must be positive")};
     if (max_iterations < 1 || max_iterations > 100000)
-        return Error{cat("IK max_iterations ", max_iterations, " is out of range: valid is 1 to 100000")};
-    for (double v : {damping_m, rotation_scale_m, max_step_rad, arm_weight, clavicle_weight, spine_weight,
-                     pelvis_rotation_weight, pelvis_translation_weight})
-        if (!positive(v)) return Error{cat("IK gain or weight ", v, " must be positive and finite")};
+        return Error{
+            cat("IK max_iterations ", max_iterations, " is out of range: valid is 1 to 100000")};
+    for (double v : {damping_m, rotation_scale_m, max_step_rad, arm_weight, clavicle_weight,
+                     spine_weight, pelvis_rotation_weight, pelvis_translation_weight})
+        if (!positive(v))
+            return Error{cat("IK gain or weight ", v, " must be positive and finite")};
     if (!std::isfinite(min_trunk_use) || min_trunk_use < 0 || min_trunk_use > 1)
         return Error{cat("IK min_trunk_use ", min_trunk_use, " is out of range: valid is 0 to 1")};
     if (!std::isfinite(null_space_gain) || null_space_gain < 0 || null_space_gain > 1)
-        return Error{cat("IK null_space_gain ", null_space_gain, " is out of range: valid is 0 to 1")};
+        return Error{
+            cat("IK null_space_gain ", null_space_gain, " is out of range: valid is 0 to 1")};
     if (!std::isfinite(com_margin_m) || com_margin_m < 0)
         return Error{cat("IK com_margin_m ", com_margin_m, " must be >= 0")};
     return {};
@@ -144,8 +150,9 @@ HandError hand_error(const ReachBody& body, const WorldPose& world, const IkTarg
     return e;
 }
 
-IkResult solve_whole_body_ik(const ReachBody& body, const IkTarget& target, const ActiveConfig& seed,
-                             const ActiveConfig& comfort, const IkOptions& o, int max_iterations) {
+IkResult solve_whole_body_ik(const ReachBody& body, const IkTarget& target,
+                             const ActiveConfig& seed, const ActiveConfig& comfort,
+                             const IkOptions& o, int max_iterations) {
     if (max_iterations < 0) max_iterations = o.max_iterations;
     const ActiveConfig base_weights = dof_weights(o, target.trunk_use);
     IkResult res;
@@ -180,14 +187,15 @@ IkResult solve_whole_body_ik(const ReachBody& body, const IkTarget& target, cons
 
         const bool balance = margin < o.com_margin_m;
         NearPair near[4];
-        const int collisions =
-            near_pairs(body, st.world, o.clearance_target_m, std::min(o.max_collision_rows, 2), near);
+        const int collisions = near_pairs(body, st.world, o.clearance_target_m,
+                                          std::min(o.max_collision_rows, 2), near);
         const int rows = 6 + (balance ? 2 : 0) + collisions;
         j.resize(rows, kActiveDofs);
         e.resize(rows);
         j.setZero();
         Jacobian hand(6, kActiveDofs);
-        hand_jacobian(body, q, st.world, palm_position_ws(body.skeleton, st.world), o.rotation_scale_m, hand);
+        hand_jacobian(body, q, st.world, palm_position_ws(body.skeleton, st.world),
+                      o.rotation_scale_m, hand);
         j.topRows(6) = hand;
         e.head<3>() = he.position_m;
         e.segment<3>(3) = o.rotation_scale_m * he.rotation_rad;
@@ -195,8 +203,10 @@ IkResult solve_whole_body_ik(const ReachBody& body, const IkTarget& target, cons
         if (balance) {
             // Pull the COM floor projection to the support rectangle shrunk by the margin.
             const double inset = o.com_margin_m;
-            const double x = std::clamp(com.x(), body.support_min_x + inset, body.support_max_x - inset);
-            const double z = std::clamp(com.z(), body.support_min_z + inset, body.support_max_z - inset);
+            const double x =
+                std::clamp(com.x(), body.support_min_x + inset, body.support_max_x - inset);
+            const double z =
+                std::clamp(com.z(), body.support_min_z + inset, body.support_max_z - inset);
             e[row] = x - com.x();
             e[row + 1] = z - com.z();
             // Finite differences (the legs re-plant), refreshed every few
@@ -233,7 +243,8 @@ IkResult solve_whole_body_ik(const ReachBody& body, const IkTarget& target, cons
         // Damping lets part of the null-space pull leak into the task, which
         // would leave a standing error; fading the pull near the goal removes it.
         constexpr double kPullFadeM = 0.02;
-        const ActiveConfig pull = o.null_space_gain * std::min(1.0, err / kPullFadeM) * (comfort - q);
+        const ActiveConfig pull =
+            o.null_space_gain * std::min(1.0, err / kPullFadeM) * (comfort - q);
         for (int pass = 0; pass < 3; ++pass) {
             TaskMatrix a = j * w.asDiagonal() * j.transpose();
             a.diagonal().array() += o.damping_m * o.damping_m;

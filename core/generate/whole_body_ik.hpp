@@ -14,9 +14,9 @@ struct IkOptions {
     double position_tolerance_m = 0.0002;
     double rotation_tolerance_rad = deg_to_rad(0.1);
     int max_iterations = 80;
-    double damping_m = 0.01;           // lambda of the damped least squares
-    double rotation_scale_m = 0.15;    // weight of a radian of hand rotation error, in metres
-    double max_step_rad = 0.2;         // largest change of one DOF per iteration
+    double damping_m = 0.01;         // lambda of the damped least squares
+    double rotation_scale_m = 0.15;  // weight of a radian of hand rotation error, in metres
+    double max_step_rad = 0.2;       // largest change of one DOF per iteration
     // Relative mobility of each DOF group: the arm does most of the work, the
     // trunk (pelvis, spine) joins as trunk_use rises (0..1, per target).
     double arm_weight = 1.0;
@@ -24,9 +24,9 @@ struct IkOptions {
     double spine_weight = 0.35;
     double pelvis_rotation_weight = 0.15;
     double pelvis_translation_weight = 0.05;  // per metre
-    double min_trunk_use = 0.03;       // the trunk may always move a little
-    double null_space_gain = 0.02;     // per iteration, toward the comfort posture
-    double com_margin_m = 0.01;        // the balance task engages below this support margin
+    double min_trunk_use = 0.03;              // the trunk may always move a little
+    double null_space_gain = 0.02;            // per iteration, toward the comfort posture
+    double com_margin_m = 0.01;               // the balance task engages below this support margin
     // Self-collision avoidance: pairs of capsules nearer than this push apart
     // (Maciejewski & Klein 1985 style distance rows), at most max_collision_rows.
     double clearance_target_m = 0.008;
@@ -54,14 +54,14 @@ struct IkResult {
 // Solves from `seed`; legs stay within their ranges throughout (a step that
 // would break one moves the pelvis less). for at most max_iterations (IkOptions::max_iterations
 // when negative). `comfort` is the null-space rest posture.
-IkResult solve_whole_body_ik(const ReachBody& body, const IkTarget& target, const ActiveConfig& seed,
-                             const ActiveConfig& comfort, const IkOptions& options,
-                             int max_iterations = -1);
+IkResult solve_whole_body_ik(const ReachBody& body, const IkTarget& target,
+                             const ActiveConfig& seed, const ActiveConfig& comfort,
+                             const IkOptions& options, int max_iterations = -1);
 
 // Palm position and hand rotation errors of a body state against a target.
 struct HandError {
-    Vec3 position_m;      // target - palm, world space
-    Vec3 rotation_rad;    // axis-angle from the hand to the target rotation, world space
+    Vec3 position_m;    // target - palm, world space
+    Vec3 rotation_rad;  // axis-angle from the hand to the target rotation, world space
 };
 HandError hand_error(const ReachBody& body, const WorldPose& world, const IkTarget& target);
 

@@ -4,7 +4,8 @@
 
 using namespace reachdb;
 
-TEST_CASE("minimum-jerk profile starts, ends and peaks as Flash and Hogan give it", "[generate][timing]") {
+TEST_CASE("minimum-jerk profile starts, ends and peaks as Flash and Hogan give it",
+          "[generate][timing]") {
     CHECK(min_jerk_fraction(0) == 0);
     CHECK(min_jerk_fraction(1) == Approx(1));
     CHECK(min_jerk_fraction(0.5) == Approx(0.5));

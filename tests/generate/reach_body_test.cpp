@@ -7,9 +7,9 @@
 using namespace reachdb;
 
 namespace {
-constexpr double kPoseTolM = 1e-9;      // the same pose rebuilt: rounding only
-constexpr double kFootTolM = 1e-7;      // the leg solve is exact up to its stretch slack
-}
+constexpr double kPoseTolM = 1e-9;  // the same pose rebuilt: rounding only
+constexpr double kFootTolM = 1e-7;  // the leg solve is exact up to its stretch slack
+}  // namespace
 
 TEST_CASE("the standing configuration reproduces the standing pose", "[generate][body]") {
     const ReachBody body = *make_reach_body(1.75);
@@ -19,15 +19,16 @@ TEST_CASE("the standing configuration reproduces the standing pose", "[generate]
     CHECK(st.feet_planted);
     for (int j = 0; j < kJointCount; ++j)
         CHECK((st.world.position_ws[j] - body.standing_world.position_ws[j]).norm() < 1e-6);
-    CHECK((palm_position_ws(body.skeleton, st.world) - palm_position_ws(body.skeleton, body.standing_world)).norm() <
-          kPoseTolM + 1e-6);
+    CHECK((palm_position_ws(body.skeleton, st.world) -
+           palm_position_ws(body.skeleton, body.standing_world))
+              .norm() < kPoseTolM + 1e-6);
 }
 
 TEST_CASE("a lowered, turned pelvis keeps both feet where they stand", "[generate][body]") {
     const ReachBody body = *make_reach_body(1.6);
     ActiveConfig q = body.standing_config;
-    q[kDofRoot + 1] = -0.04;         // drop
-    q[kDofRoot + 2] = -0.05;         // hips back
+    q[kDofRoot + 1] = -0.04;           // drop
+    q[kDofRoot + 2] = -0.05;           // hips back
     q[kDofHips + 0] = deg_to_rad(15);  // yaw
     q[kDofHips + 1] = deg_to_rad(30);  // bend forward
     const BodyState st = pose_body(body, q);
@@ -37,7 +38,8 @@ TEST_CASE("a lowered, turned pelvis keeps both feet where they stand", "[generat
     for (int c = 0; c < 4; ++c) CHECK((after[c] - before[c]).norm() < kFootTolM);
     CHECK(support_margin_m(body, centre_of_mass_ws(body.skeleton, st.world)) > 0);
     // The knees bend, never backward.
-    const EulerAngles knee = euler_from_quat(st.pose.local[kRightLeg], joint_limits(kRightLeg).order);
+    const EulerAngles knee =
+        euler_from_quat(st.pose.local[kRightLeg], joint_limits(kRightLeg).order);
     CHECK(knee[0] > 0);
 }
 

@@ -17,12 +17,14 @@ ReachParams forward_reach() {
     const WorldPose w = forward_kinematics(s, standing_pose(s));
     p.goal_ws = w.position_ws[kRightArm] + Vec3(-0.1, -0.05, 0.45);
     // Fingers forward (+Z), thumb up, palm facing the midline.
-    p.goal_rot = Quat(Eigen::AngleAxisd(kPi / 2, Vec3::UnitY())) * Quat(Eigen::AngleAxisd(-kPi / 2, Vec3::UnitX()));
+    p.goal_rot = Quat(Eigen::AngleAxisd(kPi / 2, Vec3::UnitY())) *
+                 Quat(Eigen::AngleAxisd(-kPi / 2, Vec3::UnitX()));
     return p;
 }
 }  // namespace
 
-TEST_CASE("a forward reach gives keyframes, frames and metrics within the targets", "[generate][reach]") {
+TEST_CASE("a forward reach gives keyframes, frames and metrics within the targets",
+          "[generate][reach]") {
     const ReachParams p = forward_reach();
     const GenerateOptions o;
     const auto out = generate_reach(p, o, 1);
@@ -78,7 +80,8 @@ TEST_CASE("bad reach parameters and options are clear errors", "[generate][reach
     p.goal_ws.y() = NAN;
     r = generate_reach(p, {});
     REQUIRE_FALSE(r.ok());
-    CHECK_THAT(r.error().message, Catch::Contains("goal position") && Catch::Contains("not finite"));
+    CHECK_THAT(r.error().message,
+               Catch::Contains("goal position") && Catch::Contains("not finite"));
 
     GenerateOptions o;
     o.fps = 0;
@@ -87,7 +90,8 @@ TEST_CASE("bad reach parameters and options are clear errors", "[generate][reach
     CHECK_THAT(r.error().message, Catch::Contains("fps 0 is out of range"));
 }
 
-TEST_CASE("every frame of sampled reaches keeps the clearance, limits and feet", "[generate][reach]") {
+TEST_CASE("every frame of sampled reaches keeps the clearance, limits and feet",
+          "[generate][reach]") {
     const GenerateOptions o;
     int accepted = 0;
     for (std::uint64_t i = 0; i < 40; ++i) {

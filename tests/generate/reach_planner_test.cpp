@@ -30,7 +30,8 @@ TEST_CASE("RRT-Connect paths keep the clearance in every state", "[generate][pla
     for (std::size_t i = 0; i + 1 < path.size(); ++i) {
         const int steps = std::max(1, int(std::ceil((path[i + 1] - path[i]).norm() / kDenseStep)));
         for (int s = 0; s <= steps; ++s) {
-            const StateCheck st = check_state(body, path[i] + (path[i + 1] - path[i]) * (double(s) / steps), c);
+            const StateCheck st =
+                check_state(body, path[i] + (path[i + 1] - path[i]) * (double(s) / steps), c);
             // The planner checks at its own resolution; between its checks a
             // state may dip by at most a millimetre below the margin.
             constexpr double kBetweenChecksM = 0.001;
@@ -49,11 +50,14 @@ TEST_CASE("the planner gives the same path for the same seed", "[generate][plann
     for (std::size_t i = 0; i < a.size(); ++i) CHECK(a[i] == b[i]);
 }
 
-TEST_CASE("a straight palm line away from the body is tracked collision-free", "[generate][planner]") {
+TEST_CASE("a straight palm line away from the body is tracked collision-free",
+          "[generate][planner]") {
     const ReachBody body = *make_reach_body(1.75);
     const Vec3 shoulder = body.standing_world.position_ws[kRightArm];
-    const IkTarget goal{shoulder + Vec3(-0.15, -0.1, 0.45), Quat(Eigen::AngleAxisd(kPi / 2, Vec3::UnitY())), 0.0};
-    const StraightTrack t = track_straight_line(body, body.standing_config, goal, body.standing_config, {}, {}, {});
+    const IkTarget goal{shoulder + Vec3(-0.15, -0.1, 0.45),
+                        Quat(Eigen::AngleAxisd(kPi / 2, Vec3::UnitY())), 0.0};
+    const StraightTrack t =
+        track_straight_line(body, body.standing_config, goal, body.standing_config, {}, {}, {});
     CHECK(t.goal.converged);
     CHECK(t.on_line);
     CHECK(t.all_valid);

@@ -33,10 +33,11 @@ TEST_CASE("sampling depends only on seed and index", "[generate][sampler]") {
     CHECK(sample_reach(11, 1235).goal_ws != a.goal_ws);
 }
 
-TEST_CASE("the validation split holds about a tenth, fixed by seed and index", "[generate][sampler]") {
+TEST_CASE("the validation split holds about a tenth, fixed by seed and index",
+          "[generate][sampler]") {
     int held_out = 0;
     for (std::uint64_t i = 0; i < 10000; ++i) held_out += is_validation(4, i);
-    CHECK(held_out > 900);   // binomial(10000, 0.1): sd 30
+    CHECK(held_out > 900);  // binomial(10000, 0.1): sd 30
     CHECK(held_out < 1100);
     CHECK(is_validation(4, 77) == is_validation(4, 77));
 }

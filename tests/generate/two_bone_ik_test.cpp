@@ -8,7 +8,8 @@ namespace {
 constexpr double kLengthTolM = 1e-9;  // exact geometry, double rounding only
 }
 
-TEST_CASE("two-bone IK puts the end on a reachable target with bone lengths kept", "[generate][ik]") {
+TEST_CASE("two-bone IK puts the end on a reachable target with bone lengths kept",
+          "[generate][ik]") {
     const TwoBoneInput in{Vec3(0, 1, 0), Vec3(0.1, 0.3, 0.05), Vec3(0, 0, 1), 0.45, 0.43};
     const TwoBoneResult r = solve_two_bone(in);
     CHECK(r.reached);

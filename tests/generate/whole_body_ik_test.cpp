@@ -25,7 +25,8 @@ ActiveConfig random_config(const ReachBody& body, std::mt19937_64& rng, double s
 }
 }  // namespace
 
-TEST_CASE("whole-body IK reaches goals made by reachable postures, within the limits", "[generate][ik]") {
+TEST_CASE("whole-body IK reaches goals made by reachable postures, within the limits",
+          "[generate][ik]") {
     const ReachBody body = *make_reach_body(1.75);
     const IkOptions options;
     std::mt19937_64 rng(7);
@@ -36,7 +37,8 @@ TEST_CASE("whole-body IK reaches goals made by reachable postures, within the li
         ++tried;
         const WorldPose w = pose_body(body, truth).world;
         const IkTarget target{palm_position_ws(body.skeleton, w), palm_rotation_ws(w), 1.0};
-        const IkResult r = solve_whole_body_ik(body, target, body.standing_config, body.standing_config, options, 400);
+        const IkResult r = solve_whole_body_ik(body, target, body.standing_config,
+                                               body.standing_config, options, 400);
         reached += r.converged;
         // Converged or not, the answer never leaves the joint ranges.
         CHECK((r.config.array() >= body.lower.array()).all());
@@ -57,7 +59,8 @@ TEST_CASE("whole-body IK reaches goals made by reachable postures, within the li
 TEST_CASE("whole-body IK does not claim a goal beyond reach", "[generate][ik]") {
     const ReachBody body = *make_reach_body(1.6);
     const IkTarget target{Vec3(-0.2, 1.2, 1.5), Quat::Identity(), 1.0};
-    const IkResult r = solve_whole_body_ik(body, target, body.standing_config, body.standing_config, {}, 200);
+    const IkResult r =
+        solve_whole_body_ik(body, target, body.standing_config, body.standing_config, {}, 200);
     CHECK_FALSE(r.converged);
     CHECK(r.position_error_m > 0.3);
     const BodyState st = pose_body(body, r.config);
