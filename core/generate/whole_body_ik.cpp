@@ -10,6 +10,7 @@
 namespace reachdb {
 
 namespace {
+constexpr int kMaxCollisionRows = 2;
 constexpr int kMaxRows = 10;  // 6 hand rows, 2 balance rows, up to 2 collision rows
 using Jacobian = Eigen::Matrix<double, Eigen::Dynamic, kActiveDofs, 0, kMaxRows, kActiveDofs>;
 using TaskVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxRows, 1>;
@@ -96,8 +97,8 @@ int near_pairs(const ReachBody& body, const WorldPose& w, double target_m, int m
 
 // Columns of d(palm, hand rotation)/d(config), analytic: each Euler angle
 // turns everything below it about its current world axis.
-void hand_jacobian(const ReachBody& body, const ActiveConfig& q, const WorldPose& world,
-                   const Vec3& palm_ws, double rotation_scale, Jacobian& j) {
+void hand_jacobian(const ActiveConfig& q, const WorldPose& world, const Vec3& palm_ws,
+                   double rotation_scale, Jacobian& j) {
     j.setZero();
     j.block<3, 3>(0, kDofRoot).setIdentity();
     for (const DofGroup& g : kRotationGroups) {
@@ -115,7 +116,6 @@ void hand_jacobian(const ReachBody& body, const ActiveConfig& q, const WorldPose
             }
         }
     }
-    (void)body;
 }
 }  // namespace
 
@@ -136,6 +136,13 @@ Status IkOptions::validate() const {
     if (!std::isfinite(null_space_gain) || null_space_gain < 0 || null_space_gain > 1)
         return Error{
             cat("IK null_space_gain ", null_space_gain, " is out of range: valid is 0 to 1")};
+    if (max_collision_rows < 0 || max_collision_rows > kMaxCollisionRows)
+        return Error{cat("IK max_collision_rows ", max_collision_rows,
+                         " is out of range: valid is 0 to ", kMaxCollisionRows)};
+    if (!std::isfinite(clearance_target_m) || clearance_target_m < 0)
+        return Error{cat("IK clearance_target_m ", clearance_target_m, " must be >= 0")};
+    if (!std::isfinite(leg_limit_tolerance_rad) || leg_limit_tolerance_rad < 0)
+        return Error{cat("IK leg_limit_tolerance_rad ", leg_limit_tolerance_rad, " must be >= 0")};
     if (!std::isfinite(com_margin_m) || com_margin_m < 0)
         return Error{cat("IK com_margin_m ", com_margin_m, " must be >= 0")};
     return {};
@@ -159,8 +166,8 @@ IkResult solve_whole_body_ik(const ReachBody& body, const IkTarget& target,
     ActiveConfig q = clamp_to_bounds(body, seed);
     double legs_now = leg_limit_violation_rad(body, q);
     Eigen::Matrix<double, 2, kActiveDofs> com_jacobian;
-    int com_age = -1;
-    double window_error = INFINITY;  // iterations since com_jacobian was computed, -1: never
+    int com_age = -1;                // iterations since com_jacobian was computed, -1: never
+    double window_error = INFINITY;  // error at the start of the current stall window
     Jacobian j;
     TaskVector e;
     for (int it = 0;; ++it) {
@@ -186,16 +193,16 @@ IkResult solve_whole_body_ik(const ReachBody& body, const IkTarget& target,
         }
 
         const bool balance = margin < o.com_margin_m;
-        NearPair near[4];
-        const int collisions = near_pairs(body, st.world, o.clearance_target_m,
-                                          std::min(o.max_collision_rows, 2), near);
+        NearPair near[kMaxCollisionRows];
+        const int collisions =
+            near_pairs(body, st.world, o.clearance_target_m, o.max_collision_rows, near);
         const int rows = 6 + (balance ? 2 : 0) + collisions;
         j.resize(rows, kActiveDofs);
         e.resize(rows);
         j.setZero();
         Jacobian hand(6, kActiveDofs);
-        hand_jacobian(body, q, st.world, palm_position_ws(body.skeleton, st.world),
-                      o.rotation_scale_m, hand);
+        hand_jacobian(q, st.world, palm_position_ws(body.skeleton, st.world), o.rotation_scale_m,
+                      hand);
         j.topRows(6) = hand;
         e.head<3>() = he.position_m;
         e.segment<3>(3) = o.rotation_scale_m * he.rotation_rad;
