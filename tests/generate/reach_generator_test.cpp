@@ -109,3 +109,25 @@ TEST_CASE("every frame of sampled reaches keeps the clearance, limits and feet",
     }
     CHECK(accepted >= 25);
 }
+
+TEST_CASE("near goals use the arm alone; low far goals bend the trunk", "[generate][reach]") {
+    auto trunk_bend_rad = [](const Motion& m) {
+        const Pose end = *unpack_pose(m.keyframes.back());
+        const Quat trunk = end.local[kHips] * end.local[kSpine] * end.local[kSpine1] * end.local[kSpine2];
+        return rotation_angle_between(trunk, Quat::Identity());
+    };
+    const auto near = generate_reach(forward_reach(), {}, 1);
+    REQUIRE(near.ok());
+    REQUIRE(near->accepted());
+    CHECK(near->trunk_use < 0.05);
+    CHECK(trunk_bend_rad(near->motion()) < deg_to_rad(3));
+
+    ReachParams low = forward_reach();
+    low.goal_ws = Vec3(-0.25, 0.55, 0.45);  // below the knees' height plus a bit, well in front
+    low.goal_rot = Quat(Eigen::AngleAxisd(kPi / 2, Vec3::UnitX())) * Quat(Eigen::AngleAxisd(kPi / 2, Vec3::UnitY()));
+    const auto far = generate_reach(low, {}, 1);
+    REQUIRE(far.ok());
+    if (!far->accepted()) FAIL(far->rejected().detail);
+    CHECK(far->trunk_use == Approx(1.0));
+    CHECK(trunk_bend_rad(far->motion()) > deg_to_rad(15));
+}
