@@ -24,7 +24,11 @@ struct IkOptions {
     double spine_weight = 0.35;
     double pelvis_rotation_weight = 0.15;
     double pelvis_translation_weight = 0.05;  // per metre
-    double min_trunk_use = 0.0;              // floor of trunk_use: 0 keeps near reaches arm-only
+    // Floor of trunk_use. The shoulder's Euler order (Y, Z, X) is near gimbal
+    // lock with the arm hanging, so the arm alone moves the hand forward badly
+    // at the start; this much trunk freedom keeps the tracking smooth (near
+    // reaches bend the trunk a few degrees; 0 makes 2 % of them kink).
+    double min_trunk_use = 0.005;
     double null_space_gain = 0.02;            // per iteration, toward the comfort posture
     double com_margin_m = 0.01;               // the balance task engages below this support margin
     // Self-collision avoidance: pairs of capsules nearer than this push apart

@@ -120,7 +120,8 @@ TEST_CASE("near goals use the arm alone; low far goals bend the trunk", "[genera
     REQUIRE(near.ok());
     REQUIRE(near->accepted());
     CHECK(near->trunk_use < 0.05);
-    CHECK(trunk_bend_rad(near->motion()) < deg_to_rad(3));
+    // A few degrees: see IkOptions::min_trunk_use.
+    CHECK(trunk_bend_rad(near->motion()) < deg_to_rad(5));
 
     ReachParams low = forward_reach();
     low.goal_ws = Vec3(-0.25, 0.55, 0.45);  // below the knees' height plus a bit, well in front
