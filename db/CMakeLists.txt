@@ -1,3 +1,16 @@
 # reachdb_db: the SQLite motion library on top of core.
-add_library(reachdb_db INTERFACE)
-target_link_libraries(reachdb_db INTERFACE reachdb_core)
+find_package(SQLite3 REQUIRED)
+add_library(reachdb_db
+  catalog.cpp
+  frame_blob.cpp
+  job.cpp
+  library.cpp
+  library_check.cpp
+  library_info.cpp
+  motion_store.cpp
+  query.cpp
+  schema.cpp
+  sha256.cpp
+  sqlite.cpp
+)
+target_link_libraries(reachdb_db PUBLIC reachdb_core SQLite::SQLite3)

@@ -1,0 +1,46 @@
+#pragma once
+// Resumable long writers (generation, sweeps). A job is keyed by the
+// command's identity: a canonical string of everything that decides its
+// output (command, options, seed), so re-running the same command finds the
+// same job. Its work is items 0..item_count-1; an item is marked done in the
+// same transaction that commits its rows, so after a crash or kill the job
+// knows exactly which items remain, and a deterministic generator (item i
+// seeded from the job seed and i) re-run over them produces the same rows as
+// an uninterrupted run.
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/result.hpp"
+#include "db/library.hpp"
+
+namespace reachdb::db {
+
+struct Job {
+    int64_t id = 0;
+    std::string key;
+    int64_t item_count = 0;
+};
+
+// The job for a key, created on first use. A later call with the same key
+// and a different item_count is an error: the command's identity is wrong.
+Result<Job> open_job(Library& library, std::string_view key, int64_t item_count,
+                     std::string_view description = "");
+
+// Items not yet done, ascending.
+Result<std::vector<int64_t>> remaining_items(Library& library, const Job& job);
+Result<int64_t> done_item_count(Library& library, const Job& job);
+
+// Items of a job to mark done with a batch; empty when no job.
+struct JobItems {
+    const Job* job = nullptr;
+    std::span<const int64_t> items;
+};
+
+// Mark items done inside the caller's WriteTransaction. An item out of
+// range or already done is an error (the batch then rolls back).
+Status mark_items_done(Library& library, const JobItems& job_items);
+
+}  // namespace reachdb::db

@@ -1,0 +1,155 @@
+#include "db/library.hpp"
+
+#include <chrono>
+#include <ctime>
+#include <system_error>
+
+#include "core/text.hpp"
+#include "db/schema.hpp"
+
+namespace reachdb::db {
+
+Status OpenOptions::validate() const {
+    if (busy_timeout_ms < 0)
+        return Error{cat("busy timeout ", busy_timeout_ms, " ms is negative: valid is 0 or more")};
+    return {};
+}
+
+Library::Library(Library&&) noexcept = default;
+Library& Library::operator=(Library&&) noexcept = default;
+Library::~Library() = default;
+
+Result<Library> Library::open(const std::filesystem::path& path, const OpenOptions& options) {
+    REACHDB_TRY(options.validate());
+    const std::string name = path.string();
+    std::error_code ec;
+    const bool exists = std::filesystem::exists(path, ec);
+    if (!exists && options.access != Access::kCreate)
+        return Error{cat("library '", name, "' does not exist")};
+    if (exists && std::filesystem::is_directory(path, ec))
+        return Error{cat("library '", name, "' is a directory, not a file")};
+
+    const auto mode = options.access == Access::kReadOnly ? Connection::Mode::kReadOnly
+                      : options.access == Access::kReadWrite ? Connection::Mode::kReadWrite
+                                                             : Connection::Mode::kReadWriteCreate;
+    auto conn = Connection::open(name, mode);
+    if (!conn) return conn.error();
+    Library lib;
+    lib.conn_ = std::move(*conn);
+    lib.options_ = options;
+    sqlite3_busy_timeout(lib.conn_.handle(), options.busy_timeout_ms);
+
+    // Read the header before writing anything: a file that is not a reachdb
+    // library, or of a newer schema, must be left exactly as it was.
+    auto not_ours = [&](std::string_view why) {
+        return Error{cat("'", name, "' is not a reachdb library (", why, ")")};
+    };
+    auto app_id = lib.conn_.query_int("PRAGMA application_id");
+    if (!app_id) return not_ours(sqlite3_errmsg(lib.conn_.handle()));
+    auto version = lib.conn_.query_int("PRAGMA user_version");
+    if (!version) return not_ours(sqlite3_errmsg(lib.conn_.handle()));
+    auto objects = lib.conn_.query_int("SELECT count(*) FROM sqlite_schema");
+    if (!objects) return not_ours(sqlite3_errmsg(lib.conn_.handle()));
+
+    const bool empty = *app_id == 0 && *version == 0 && *objects == 0;
+    if (empty) {
+        if (options.access != Access::kCreate) return not_ours("it is an empty database");
+    } else if (*app_id != kApplicationId) {
+        return not_ours(cat("its application_id is ", *app_id, ", a reachdb library has ",
+                            kApplicationId));
+    } else if (*version > kSchemaVersion) {
+        return Error{cat("library '", name, "' has schema version ", *version,
+                         ", newer than this reachdb supports (", kSchemaVersion,
+                         "): use a newer reachdb")};
+    } else if (*version < 1) {
+        return not_ours(cat("its schema version is ", *version));
+    }
+
+    if (options.access == Access::kReadOnly) {
+        if (*version < kSchemaVersion)
+            return Error{cat("library '", name, "' has schema version ", *version, ", older than ",
+                             kSchemaVersion, ": open it once with a writing command to migrate it")};
+        REACHDB_TRY(lib.conn_.exec("PRAGMA foreign_keys = ON; PRAGMA query_only = ON"));
+    } else {
+        {
+            auto journal = lib.conn_.prepare("PRAGMA journal_mode = WAL");
+            if (!journal) return journal.error();
+            auto row = journal->step();
+            if (!row) return row.error();
+            if (!*row || journal->column_text(0) != "wal")
+                return Error{cat("library '", name, "': cannot switch to WAL journal mode")};
+        }
+        REACHDB_TRY(lib.conn_.exec(options.durability == Durability::kFull
+                                       ? "PRAGMA synchronous = FULL"
+                                       : "PRAGMA synchronous = NORMAL"));
+        REACHDB_TRY(lib.conn_.exec("PRAGMA foreign_keys = ON"));
+        if (*version < kSchemaVersion)
+            REACHDB_TRY(migrate(lib.conn_, schema_migrations(), kSchemaVersion));
+    }
+    auto final_version = lib.conn_.query_int("PRAGMA user_version");
+    if (!final_version) return final_version.error();
+    lib.schema_version_ = static_cast<int>(*final_version);
+    return lib;
+}
+
+Result<Statement*> Library::cached(std::string_view sql) {
+    if (auto it = statements_.find(sql); it != statements_.end()) {
+        it->second->reset();
+        return it->second.get();
+    }
+    auto stmt = conn_.prepare(sql);
+    if (!stmt) return stmt.error();
+    auto owned = std::make_unique<Statement>(std::move(*stmt));
+    Statement* p = owned.get();
+    statements_.emplace(std::string(sql), std::move(owned));
+    return p;
+}
+
+void Library::forget_cached_ids() {
+    skeleton_cache_.clear();
+    tag_cache_.clear();
+}
+
+Result<WriteTransaction> WriteTransaction::begin(Library& library) {
+    if (library.read_only())
+        return Error{cat("library '", library.path(), "' is open read-only")};
+    if (auto s = library.connection().exec("BEGIN IMMEDIATE"); !s)
+        return Error{cat(s.error().message, " (could not take the write lock)")};
+    return WriteTransaction(&library);
+}
+
+WriteTransaction::~WriteTransaction() { rollback(); }
+
+Status WriteTransaction::commit() {
+    if (!library_) return Error{"transaction already finished"};
+    auto s = library_->connection().exec("COMMIT");
+    if (!s) {
+        rollback();
+        return s;
+    }
+    library_ = nullptr;
+    return {};
+}
+
+void WriteTransaction::rollback() {
+    if (!library_) return;
+    if (library_->connection().in_transaction()) (void)library_->connection().exec("ROLLBACK");
+    library_->forget_cached_ids();
+    library_ = nullptr;
+}
+
+std::string utc_timestamp() {
+    using namespace std::chrono;
+    const auto now = system_clock::now();
+    const auto ms = duration_cast<milliseconds>(now.time_since_epoch()).count() % 1000;
+    const std::time_t t = system_clock::to_time_t(now);
+    std::tm tm{};
+    gmtime_r(&t, &tm);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
+    char out[40];
+    std::snprintf(out, sizeof out, "%s.%03dZ", buf, static_cast<int>(ms));
+    return out;
+}
+
+}  // namespace reachdb::db

@@ -1,0 +1,117 @@
+#include "db/library_info.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/text.hpp"
+#include "db/query.hpp"
+
+namespace reachdb::db {
+
+Distribution distribution_of(std::vector<double>& values) {
+    Distribution d;
+    d.count = static_cast<int64_t>(values.size());
+    if (values.empty()) return d;
+    std::sort(values.begin(), values.end());
+    // Nearest rank: the smallest value with at least p of the values at or below it.
+    auto rank = [&](double p) {
+        const auto n = static_cast<double>(values.size());
+        const auto i = static_cast<size_t>(std::max(1.0, std::ceil(p * n))) - 1;
+        return values[std::min(i, values.size() - 1)];
+    };
+    d.min = values.front();
+    d.median = rank(0.5);
+    d.p95 = rank(0.95);
+    d.max = values.back();
+    return d;
+}
+
+namespace {
+
+Result<Distribution> column_distribution(Library& lib, std::string_view column) {
+    auto stmt = lib.connection().prepare(cat("SELECT ", column, " FROM motions WHERE ", column, " IS NOT NULL"));
+    if (!stmt) return stmt.error();
+    std::vector<double> values;
+    for (;;) {
+        auto row = stmt->step();
+        if (!row) return row.error();
+        if (!*row) break;
+        values.push_back(stmt->column_double(0));
+    }
+    return distribution_of(values);
+}
+
+Result<std::vector<LibraryInfo::Named>> named_rows(Library& lib, std::string_view sql) {
+    auto stmt = lib.connection().prepare(sql);
+    if (!stmt) return stmt.error();
+    std::vector<LibraryInfo::Named> out;
+    for (;;) {
+        auto row = stmt->step();
+        if (!row) return row.error();
+        if (!*row) break;
+        out.push_back({stmt->column_int(0), stmt->column_text(1), stmt->column_text(2), stmt->column_int(3)});
+    }
+    return out;
+}
+
+}  // namespace
+
+Result<LibraryInfo> library_info(Library& lib) {
+    LibraryInfo info;
+    info.path = lib.path();
+    info.schema_version = lib.schema_version();
+    // One read transaction, so every figure describes the same snapshot.
+    REACHDB_TRY(lib.connection().exec("BEGIN"));
+    struct End {
+        Library& lib;
+        ~End() { (void)lib.connection().exec("COMMIT"); }
+    } end{lib};
+
+    auto stmt = lib.connection().prepare("SELECT source, count(*) FROM motions GROUP BY source ORDER BY source");
+    if (!stmt) return stmt.error();
+    for (;;) {
+        auto row = stmt->step();
+        if (!row) return row.error();
+        if (!*row) break;
+        info.count_by_source[stmt->column_text(0)] = stmt->column_int(1);
+        info.motion_count += stmt->column_int(1);
+    }
+
+    const QueryField parameters[] = {QueryField::kHeight, QueryField::kVelocity, QueryField::kDuration,
+                                     QueryField::kFps, QueryField::kFrameCount, QueryField::kGoalX,
+                                     QueryField::kGoalY, QueryField::kGoalZ};
+    const QueryField metrics[] = {QueryField::kHandPositionError, QueryField::kHandRotationError,
+                                  QueryField::kMinClearance, QueryField::kMaxFootSlide,
+                                  QueryField::kLimitViolation, QueryField::kComMargin,
+                                  QueryField::kJerk, QueryField::kPathStraightness};
+    for (QueryField f : parameters) {
+        auto d = column_distribution(lib, field_info(f).column);
+        if (!d) return d.error();
+        info.parameters.emplace_back(std::string(field_info(f).name), *d);
+    }
+    for (QueryField f : metrics) {
+        auto d = column_distribution(lib, field_info(f).column);
+        if (!d) return d.error();
+        info.metrics.emplace_back(std::string(field_info(f).name), *d);
+    }
+
+    auto models = named_rows(lib, "SELECT id, name, file_sha256, (SELECT count(*) FROM motions m WHERE m.model_id = x.id) "
+                                  "FROM models x ORDER BY id");
+    if (!models) return models.error();
+    info.models = std::move(*models);
+    auto sweeps = named_rows(lib, "SELECT id, name, config, (SELECT count(*) FROM motions m WHERE m.sweep_id = x.id) "
+                                  "FROM sweeps x ORDER BY id");
+    if (!sweeps) return sweeps.error();
+    info.sweeps = std::move(*sweeps);
+    auto tags = named_rows(lib, "SELECT id, name, '', (SELECT count(*) FROM motion_tags t WHERE t.tag_id = x.id) "
+                                "FROM tags x ORDER BY name");
+    if (!tags) return tags.error();
+    info.tags = std::move(*tags);
+    auto jobs = named_rows(lib, "SELECT id, key, (SELECT count(*) FROM job_items i WHERE i.job_id = x.id) || ' of ' || "
+                                "item_count || ' items done', 0 FROM jobs x ORDER BY id");
+    if (!jobs) return jobs.error();
+    info.jobs = std::move(*jobs);
+    return info;
+}
+
+}  // namespace reachdb::db

@@ -1,0 +1,333 @@
+#include "db/query.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <variant>
+
+#include "core/text.hpp"
+#include "db/catalog.hpp"
+
+namespace reachdb::db {
+
+namespace {
+
+constexpr QueryFieldInfo kFields[] = {
+    {QueryField::kId, "id", "id", ""},
+    {QueryField::kHeight, "height", "height_m", "m"},
+    {QueryField::kVelocity, "velocity", "speed_mps", "m/s"},
+    {QueryField::kDuration, "duration", "duration_s", "s"},
+    {QueryField::kFps, "fps", "fps", "1/s"},
+    {QueryField::kFrameCount, "frames", "frame_count", ""},
+    {QueryField::kSeed, "seed", "seed", ""},
+    {QueryField::kGoalX, "goal-x", "goal_x", "m"},
+    {QueryField::kGoalY, "goal-y", "goal_y", "m"},
+    {QueryField::kGoalZ, "goal-z", "goal_z", "m"},
+    {QueryField::kHandPositionError, "goal-error", "hand_position_error_m", "m"},
+    {QueryField::kHandRotationError, "rotation-error", "hand_rotation_error_rad", "rad"},
+    {QueryField::kMinClearance, "clearance", "min_clearance_m", "m"},
+    {QueryField::kMaxFootSlide, "foot-slide", "max_foot_slide_m", "m"},
+    {QueryField::kLimitViolation, "limit-violation", "limit_violation_rad", "rad"},
+    {QueryField::kComMargin, "com-margin", "com_margin_m", "m"},
+    {QueryField::kJerk, "jerk", "jerk_mps3", "m/s^3"},
+    {QueryField::kPathStraightness, "straightness", "path_straightness", ""},
+    {QueryField::kGoalDistance, "distance", "", "m"},
+};
+
+constexpr std::string_view kSummaryColumns =
+    "m.id, m.source, m.skeleton_id, m.model_id, m.sweep_id, m.seed, m.height_m, m.speed_mps, "
+    "m.goal_x, m.goal_y, m.goal_z, m.goal_qw, m.goal_qx, m.goal_qy, m.goal_qz, m.duration_s, m.fps, "
+    "m.keyframe_count, m.frame_count, m.created_at, m.hand_position_error_m, "
+    "m.hand_rotation_error_rad, m.min_clearance_m, m.max_foot_slide_m, m.limit_violation_rad, "
+    "m.com_margin_m, m.jerk_mps3, m.path_straightness";
+
+MotionSummary read_summary(const Statement& s, bool has_distance) {
+    MotionSummary r;
+    r.id = s.column_int(0);
+    const std::string source = s.column_text(1);
+    r.source = source == "ground-truth" ? MotionSource::kGroundTruth
+               : source == "network"    ? MotionSource::kNetwork
+                                        : MotionSource::kImported;
+    r.skeleton_id = s.column_int(2);
+    r.model_id = s.column_optional_int(3);
+    r.sweep_id = s.column_optional_int(4);
+    r.seed = s.column_optional_int(5);
+    r.height_m = s.column_double(6);
+    r.speed_mps = s.column_double(7);
+    r.goal_ws = Vec3(s.column_double(8), s.column_double(9), s.column_double(10));
+    r.goal_rot = Quat(s.column_double(11), s.column_double(12), s.column_double(13), s.column_double(14));
+    r.duration_s = s.column_double(15);
+    r.fps = s.column_double(16);
+    r.keyframe_count = s.column_int(17);
+    r.frame_count = s.column_int(18);
+    r.created_at = s.column_text(19);
+    MotionMetrics& m = r.metrics;
+    m.hand_position_error_m = s.column_double(20);
+    m.hand_rotation_error_rad = s.column_double(21);
+    m.min_clearance_m = s.column_double(22);
+    m.max_foot_slide_m = s.column_double(23);
+    m.limit_violation_rad = s.column_double(24);
+    m.com_margin_m = s.column_double(25);
+    m.jerk = s.column_double(26);
+    m.path_straightness = s.column_double(27);
+    if (has_distance) r.goal_distance_m = std::sqrt(s.column_double(28));
+    return r;
+}
+
+// SQL text and its bound values, built together so every value is a parameter.
+class SqlBuilder {
+public:
+    std::string param(double v) { values_.emplace_back(v); return cat("?", values_.size()); }
+    std::string param(int64_t v) { values_.emplace_back(v); return cat("?", values_.size()); }
+    std::string param(std::string v) { values_.emplace_back(std::move(v)); return cat("?", values_.size()); }
+    void where(std::string clause) { where_.push_back(std::move(clause)); }
+
+    std::string where_sql() const {
+        std::string out;
+        for (size_t i = 0; i < where_.size(); ++i) out += (i ? " AND " : " WHERE ") + where_[i];
+        return out;
+    }
+    void bind(Statement& s) const {
+        for (size_t i = 0; i < values_.size(); ++i) {
+            const int index = static_cast<int>(i + 1);
+            std::visit([&](const auto& v) { s.bind(index, v); }, values_[i]);
+        }
+    }
+
+private:
+    std::vector<std::variant<double, int64_t, std::string>> values_;
+    std::vector<std::string> where_;
+};
+
+std::string_view source_sql_name(MotionSource s) { return source_name(s); }
+
+}  // namespace
+
+std::span<const QueryFieldInfo> query_fields() { return kFields; }
+
+const QueryFieldInfo& field_info(QueryField field) {
+    for (const auto& f : kFields)
+        if (f.field == field) return f;
+    assert(false && "every QueryField is listed in kFields");
+    return kFields[0];
+}
+
+std::string query_field_names() {
+    std::string out;
+    for (const auto& f : kFields) out += (out.empty() ? "" : ", ") + std::string(f.name);
+    return out;
+}
+
+Result<QueryField> parse_query_field(std::string_view name) {
+    for (const auto& f : kFields)
+        if (f.name == name) return f.field;
+    return Error{cat("unknown query field '", name, "': valid are ", query_field_names())};
+}
+
+double MotionSummary::value(QueryField field) const {
+    switch (field) {
+        case QueryField::kId: return static_cast<double>(id);
+        case QueryField::kHeight: return height_m;
+        case QueryField::kVelocity: return speed_mps;
+        case QueryField::kDuration: return duration_s;
+        case QueryField::kFps: return fps;
+        case QueryField::kFrameCount: return static_cast<double>(frame_count);
+        case QueryField::kSeed: return seed ? static_cast<double>(*seed) : NAN;
+        case QueryField::kGoalX: return goal_ws.x();
+        case QueryField::kGoalY: return goal_ws.y();
+        case QueryField::kGoalZ: return goal_ws.z();
+        case QueryField::kHandPositionError: return metrics.hand_position_error_m;
+        case QueryField::kHandRotationError: return metrics.hand_rotation_error_rad;
+        case QueryField::kMinClearance: return metrics.min_clearance_m;
+        case QueryField::kMaxFootSlide: return metrics.max_foot_slide_m;
+        case QueryField::kLimitViolation: return metrics.limit_violation_rad;
+        case QueryField::kComMargin: return metrics.com_margin_m;
+        case QueryField::kJerk: return metrics.jerk;
+        case QueryField::kPathStraightness: return metrics.path_straightness;
+        case QueryField::kGoalDistance: return goal_distance_m;
+    }
+    return NAN;
+}
+
+Status Query::validate() const {
+    for (const QueryRange& r : ranges) {
+        const auto& f = field_info(r.field);
+        if (r.field == QueryField::kGoalDistance)
+            return Error{"'distance' cannot be a range: use a goal radius (--goal-near with --radius)"};
+        if (std::isnan(r.min) || std::isnan(r.max))
+            return Error{cat("range of ", f.name, " has a NaN bound: valid are numbers or an open end")};
+        if (r.min > r.max)
+            return Error{cat("range of ", f.name, " is empty: minimum ", r.min, " is above maximum ", r.max)};
+    }
+    if (goal_box) {
+        if (!goal_box->min_ws.allFinite() || !goal_box->max_ws.allFinite())
+            return Error{"goal box corners must be finite"};
+        for (int a = 0; a < 3; ++a)
+            if (goal_box->min_ws[a] > goal_box->max_ws[a])
+                return Error{cat("goal box is empty along ", "xyz"[a], ": ", goal_box->min_ws[a],
+                                 " is above ", goal_box->max_ws[a])};
+    }
+    if (goal_near) {
+        if (!goal_near->point_ws.allFinite()) return Error{"goal point must be finite"};
+        if (goal_near->radius_m.has_value() == goal_near->k.has_value())
+            return Error{"a goal point needs exactly one of a radius or a count k of nearest goals"};
+        if (goal_near->radius_m && !(std::isfinite(*goal_near->radius_m) && *goal_near->radius_m > 0))
+            return Error{cat("goal radius ", *goal_near->radius_m, " m is not positive and finite")};
+        if (goal_near->k && (*goal_near->k < 1 || *goal_near->k > kMaxNearestK))
+            return Error{cat("nearest count k = ", *goal_near->k, " is out of range: valid is 1 to ",
+                             kMaxNearestK)};
+    }
+    if (order_by == QueryField::kGoalDistance && !goal_near)
+        return Error{"ordering by distance needs a goal point (--goal-near)"};
+    if (limit && *limit < 1) return Error{cat("limit ", *limit, " is not positive")};
+    for (const auto& t : tags)
+        if (t.empty()) return Error{"a tag filter is empty"};
+    if (model && model->empty()) return Error{"the model filter is empty"};
+    if (sweep && sweep->empty()) return Error{"the sweep filter is empty"};
+    return {};
+}
+
+namespace {
+
+// The SQL of a query with the goal point's squared distance as the last
+// column when there is one; spatial_half_m restricts goals to the cube and
+// sphere of that size around the point (k-nearest).
+Result<std::string> build_sql(Library& library, const Query& q, SqlBuilder& b,
+                              std::optional<double> spatial_half_m) {
+    std::string distance_sql;
+    if (q.goal_near) {
+        const Vec3& p = q.goal_near->point_ws;
+        const std::string px = b.param(p.x()), py = b.param(p.y()), pz = b.param(p.z());
+        distance_sql = cat("((m.goal_x - ", px, ") * (m.goal_x - ", px, ") + (m.goal_y - ", py,
+                           ") * (m.goal_y - ", py, ") + (m.goal_z - ", pz, ") * (m.goal_z - ", pz, "))");
+    }
+    for (const QueryRange& r : q.ranges) {
+        const std::string col = cat("m.", field_info(r.field).column);
+        if (std::isfinite(r.min)) b.where(cat(col, " >= ", b.param(r.min)));
+        if (std::isfinite(r.max)) b.where(cat(col, " <= ", b.param(r.max)));
+        if (!std::isfinite(r.min) && !std::isfinite(r.max)) b.where(cat(col, " IS NOT NULL"));
+    }
+    if (q.source) b.where(cat("m.source = ", b.param(std::string(source_sql_name(*q.source)))));
+    if (q.model) {
+        auto id = find_model(library, *q.model);
+        if (!id) return id.error();
+        if (!*id) return Error{cat("no model '", *q.model, "' in library '", library.path(), "'")};
+        b.where(cat("m.model_id = ", b.param(**id)));
+    }
+    if (q.sweep) {
+        auto id = find_sweep(library, *q.sweep);
+        if (!id) return id.error();
+        if (!*id) return Error{cat("no sweep '", *q.sweep, "' in library '", library.path(), "'")};
+        b.where(cat("m.sweep_id = ", b.param(**id)));
+    }
+    for (const std::string& tag : q.tags)
+        b.where(cat("m.id IN (SELECT mt.motion_id FROM motion_tags mt JOIN tags t ON t.id = mt.tag_id "
+                    "WHERE t.name = ", b.param(tag), ")"));
+
+    // Goal boxes for the R*Tree: the query box, and the cube around the point.
+    std::vector<std::pair<Vec3, Vec3>> boxes;
+    if (q.goal_box) {
+        boxes.emplace_back(q.goal_box->min_ws, q.goal_box->max_ws);
+        for (int a = 0; a < 3; ++a) {
+            const std::string col = cat("m.goal_", "xyz"[a]);
+            b.where(cat(col, " BETWEEN ", b.param(q.goal_box->min_ws[a]), " AND ",
+                        b.param(q.goal_box->max_ws[a])));
+        }
+    }
+    std::optional<double> radius = spatial_half_m;
+    if (q.goal_near && q.goal_near->radius_m) radius = q.goal_near->radius_m;
+    if (radius) {
+        const Vec3& p = q.goal_near->point_ws;
+        boxes.emplace_back(p.array() - *radius, p.array() + *radius);
+        b.where(cat(distance_sql, " <= ", b.param(*radius * *radius)));
+    }
+    if (q.goal_near) b.where("m.goal_x IS NOT NULL");
+
+    std::string from = " FROM motions m";
+    if (!boxes.empty()) {
+        // Intersect the boxes; the R*Tree then drives the loop (CROSS JOIN
+        // keeps SQLite from scanning motions first).
+        Vec3 lo = boxes[0].first, hi = boxes[0].second;
+        for (const auto& [l, h] : boxes) { lo = lo.cwiseMax(l); hi = hi.cwiseMin(h); }
+        std::string g;
+        for (int a = 0; a < 3; ++a) {
+            const char axis = "xyz"[a];
+            g += cat(a ? " AND " : "", "g.max_", axis, " >= ", b.param(lo[a]), " AND g.min_", axis,
+                     " <= ", b.param(hi[a]));
+        }
+        from = cat(" FROM motion_goals g CROSS JOIN motions m ON m.id = g.id AND ", g);
+    }
+
+    std::string sql = cat("SELECT ", kSummaryColumns, distance_sql.empty() ? "" : ", ", distance_sql,
+                          from, b.where_sql());
+    const bool knn = q.goal_near && q.goal_near->k;
+    const std::string dir = q.descending ? " DESC" : "";
+    if (knn) {
+        // The k nearest first; the requested order is applied to them afterwards.
+        sql += cat(" ORDER BY ", distance_sql, ", m.id LIMIT ", b.param(*q.goal_near->k));
+    } else {
+        const QueryField order = q.order_by.value_or(q.goal_near ? QueryField::kGoalDistance : QueryField::kId);
+        const std::string key =
+            order == QueryField::kGoalDistance ? distance_sql : cat("m.", field_info(order).column);
+        sql += cat(" ORDER BY ", key, dir, ", m.id", dir);
+        if (q.limit) sql += cat(" LIMIT ", b.param(*q.limit));
+    }
+    return sql;
+}
+
+Result<std::vector<MotionSummary>> run_sql(Library& library, const Query& q,
+                                           std::optional<double> spatial_half_m) {
+    SqlBuilder b;
+    auto sql = build_sql(library, q, b, spatial_half_m);
+    if (!sql) return sql.error();
+    // Not cached: every query shape is different SQL, and preparing is cheap.
+    auto stmt = library.connection().prepare(*sql);
+    if (!stmt) return stmt.error();
+    b.bind(*stmt);
+    std::vector<MotionSummary> rows;
+    for (;;) {
+        auto row = stmt->step();
+        if (!row) return row.error();
+        if (!*row) break;
+        rows.push_back(read_summary(*stmt, q.goal_near.has_value()));
+    }
+    return rows;
+}
+
+}  // namespace
+
+Result<std::vector<MotionSummary>> run_query(Library& library, const Query& q) {
+    REACHDB_TRY(q.validate());
+    if (!(q.goal_near && q.goal_near->k)) return run_sql(library, q, std::nullopt);
+
+    // k nearest: expanding cube, then a full scan when the cube grows past any reach.
+    const auto k = static_cast<size_t>(*q.goal_near->k);
+    std::vector<MotionSummary> rows;
+    bool found = false;
+    for (double half = kKnnStartRadiusM; half <= kKnnMaxRadiusM; half *= 2) {
+        auto r = run_sql(library, q, half);
+        if (!r) return r.error();
+        rows = std::move(*r);
+        if (rows.size() >= k) { found = true; break; }
+    }
+    if (!found) {
+        auto r = run_sql(library, q, std::nullopt);
+        if (!r) return r.error();
+        rows = std::move(*r);
+    }
+    if (q.order_by && *q.order_by != QueryField::kGoalDistance) {
+        const QueryField f = *q.order_by;
+        // NULLs (NaN) first as in SQLite's ascending order.
+        auto less = [f](const MotionSummary& a, const MotionSummary& b) {
+            const double va = a.value(f), vb = b.value(f);
+            if (std::isnan(va) != std::isnan(vb)) return std::isnan(va);
+            if (va != vb) return va < vb;
+            return a.id < b.id;
+        };
+        std::stable_sort(rows.begin(), rows.end(), less);
+    }
+    if (q.descending) std::reverse(rows.begin(), rows.end());
+    if (q.limit && rows.size() > static_cast<size_t>(*q.limit)) rows.resize(static_cast<size_t>(*q.limit));
+    return rows;
+}
+
+}  // namespace reachdb::db

@@ -1,0 +1,163 @@
+#include "db/schema.hpp"
+
+#include "core/text.hpp"
+
+namespace reachdb::db {
+
+namespace {
+
+// Version 1: skeletons, models, sweeps, motions with their frames, tags and
+// the R*Tree over goal positions (kept in step with motions by triggers).
+constexpr std::string_view kSchemaV1 = R"sql(
+CREATE TABLE skeletons (
+  id INTEGER PRIMARY KEY,
+  kind TEXT NOT NULL CHECK (kind IN ('humanoid', 'bvh')),
+  height_m REAL,                       -- body height; NULL when unknown (imported clips)
+  joint_count INTEGER NOT NULL CHECK (joint_count > 0),
+  joint_names TEXT NOT NULL,           -- one name per line, depth-first order
+  joint_parents TEXT NOT NULL,         -- comma-separated parent indices, -1 for a root
+  offsets BLOB NOT NULL                -- frame BLOB, joint_count x 3 floats, metres, parent frame
+);
+CREATE UNIQUE INDEX skeletons_humanoid_height ON skeletons(height_m) WHERE kind = 'humanoid';
+
+CREATE TABLE models (
+  id INTEGER PRIMARY KEY,
+  name TEXT NOT NULL,
+  file_sha256 TEXT NOT NULL,           -- hex SHA-256 of the weights file
+  training_config TEXT NOT NULL DEFAULT '{}',     -- JSON
+  validation_metrics TEXT NOT NULL DEFAULT '{}',  -- JSON
+  created_at TEXT NOT NULL,
+  UNIQUE (name, file_sha256)
+);
+
+CREATE TABLE sweeps (
+  id INTEGER PRIMARY KEY,
+  name TEXT NOT NULL UNIQUE,
+  description TEXT NOT NULL DEFAULT '',
+  config TEXT NOT NULL DEFAULT '{}',   -- JSON: the parameter grid or distribution and its seed
+  created_at TEXT NOT NULL
+);
+
+CREATE TABLE motions (
+  id INTEGER PRIMARY KEY,
+  source TEXT NOT NULL CHECK (source IN ('ground-truth', 'network', 'imported')),
+  skeleton_id INTEGER NOT NULL REFERENCES skeletons(id),
+  model_id INTEGER REFERENCES models(id),
+  sweep_id INTEGER REFERENCES sweeps(id),
+  seed INTEGER,
+  height_m REAL,
+  speed_mps REAL,                      -- reach velocity: peak hand speed
+  goal_x REAL, goal_y REAL, goal_z REAL,             -- palm centre at the end, start frame, metres
+  goal_qw REAL, goal_qx REAL, goal_qy REAL, goal_qz REAL,  -- RightHand world rotation at the end
+  duration_s REAL NOT NULL,
+  fps REAL NOT NULL,
+  keyframe_count INTEGER NOT NULL,
+  frame_count INTEGER NOT NULL,        -- dense frames
+  created_at TEXT NOT NULL,            -- ISO 8601 UTC
+  hand_position_error_m REAL,
+  hand_rotation_error_rad REAL,
+  min_clearance_m REAL,
+  max_foot_slide_m REAL,
+  limit_violation_rad REAL,
+  com_margin_m REAL,
+  jerk_mps3 REAL,
+  path_straightness REAL,
+  CHECK (source <> 'network' OR model_id IS NOT NULL),
+  CHECK (source = 'imported' OR (height_m IS NOT NULL AND speed_mps IS NOT NULL AND goal_x IS NOT NULL
+         AND goal_y IS NOT NULL AND goal_z IS NOT NULL AND goal_qw IS NOT NULL))
+);
+CREATE INDEX motions_height ON motions(height_m);
+CREATE INDEX motions_speed ON motions(speed_mps);
+CREATE INDEX motions_sweep ON motions(sweep_id);
+CREATE INDEX motions_model ON motions(model_id);
+
+-- Frames apart from the motion rows so that scans of motions stay small.
+CREATE TABLE motion_frames (
+  motion_id INTEGER PRIMARY KEY REFERENCES motions(id) ON DELETE CASCADE,
+  keyframes BLOB NOT NULL,             -- frame BLOB, keyframe_count x dims
+  frames BLOB NOT NULL                 -- frame BLOB, frame_count x dims
+);
+
+CREATE TABLE tags (
+  id INTEGER PRIMARY KEY,
+  name TEXT NOT NULL UNIQUE
+);
+CREATE TABLE motion_tags (
+  tag_id INTEGER NOT NULL REFERENCES tags(id) ON DELETE CASCADE,
+  motion_id INTEGER NOT NULL REFERENCES motions(id) ON DELETE CASCADE,
+  PRIMARY KEY (tag_id, motion_id)
+) WITHOUT ROWID;
+CREATE INDEX motion_tags_motion ON motion_tags(motion_id);
+
+-- Goal positions; the R*Tree stores float32 boxes rounded outwards, so
+-- queries use it to find candidates and test the exact REAL columns.
+CREATE VIRTUAL TABLE motion_goals USING rtree(id, min_x, max_x, min_y, max_y, min_z, max_z);
+CREATE TRIGGER motions_goal_insert AFTER INSERT ON motions WHEN NEW.goal_x IS NOT NULL BEGIN
+  INSERT INTO motion_goals VALUES (NEW.id, NEW.goal_x, NEW.goal_x, NEW.goal_y, NEW.goal_y, NEW.goal_z, NEW.goal_z);
+END;
+CREATE TRIGGER motions_goal_delete AFTER DELETE ON motions BEGIN
+  DELETE FROM motion_goals WHERE id = OLD.id;
+END;
+CREATE TRIGGER motions_goal_update AFTER UPDATE OF goal_x, goal_y, goal_z ON motions BEGIN
+  DELETE FROM motion_goals WHERE id = OLD.id;
+  INSERT INTO motion_goals SELECT NEW.id, NEW.goal_x, NEW.goal_x, NEW.goal_y, NEW.goal_y, NEW.goal_z, NEW.goal_z
+    WHERE NEW.goal_x IS NOT NULL;
+END;
+)sql";
+
+// Version 2: resumable jobs, and the original bytes of imported files.
+constexpr std::string_view kSchemaV2 = R"sql(
+CREATE TABLE jobs (
+  id INTEGER PRIMARY KEY,
+  key TEXT NOT NULL UNIQUE,            -- the command's identity: its canonical options
+  description TEXT NOT NULL DEFAULT '',
+  item_count INTEGER NOT NULL CHECK (item_count >= 0),
+  created_at TEXT NOT NULL
+);
+CREATE TABLE job_items (
+  job_id INTEGER NOT NULL REFERENCES jobs(id) ON DELETE CASCADE,
+  item_index INTEGER NOT NULL,
+  PRIMARY KEY (job_id, item_index)
+) WITHOUT ROWID;
+
+CREATE TABLE imported_files (
+  motion_id INTEGER PRIMARY KEY REFERENCES motions(id) ON DELETE CASCADE,
+  file_name TEXT NOT NULL,
+  format TEXT NOT NULL CHECK (format IN ('bvh')),
+  sha256 TEXT NOT NULL,
+  bytes BLOB NOT NULL                  -- the file exactly as imported
+);
+)sql";
+
+constexpr Migration kMigrations[] = {
+    {1, kSchemaV1},
+    {2, kSchemaV2},
+};
+
+}  // namespace
+
+std::span<const Migration> schema_migrations() { return kMigrations; }
+
+Status migrate(Connection& conn, std::span<const Migration> migrations, int target_version) {
+    REACHDB_TRY(conn.exec("BEGIN IMMEDIATE"));
+    auto fail = [&](Error e) -> Status {
+        (void)conn.exec("ROLLBACK");
+        return e;
+    };
+    auto current = conn.query_int("PRAGMA user_version");
+    if (!current) return fail(current.error());
+    for (const Migration& m : migrations) {
+        if (m.to_version <= *current || m.to_version > target_version) continue;
+        if (auto s = conn.exec(m.sql); !s)
+            return fail(Error{cat("migration to schema version ", m.to_version,
+                                  " failed, library unchanged: ", s.error().message)});
+        if (auto s = conn.exec(cat("PRAGMA user_version = ", m.to_version)); !s)
+            return fail(s.error());
+    }
+    if (auto s = conn.exec(cat("PRAGMA application_id = ", kApplicationId)); !s)
+        return fail(s.error());
+    if (auto s = conn.exec("COMMIT"); !s) return fail(s.error());
+    return {};
+}
+
+}  // namespace reachdb::db

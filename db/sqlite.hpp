@@ -1,0 +1,101 @@
+#pragma once
+// A thin RAII layer over the SQLite C API: a connection, prepared statements
+// with bound parameters, and every failure returned as a Result naming the
+// SQL that failed and SQLite's message. No exceptions, no user SQL.
+#include <sqlite3.h>
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <utility>
+
+#include "core/result.hpp"
+
+namespace reachdb::db {
+
+class Statement;
+
+// One open SQLite connection. Move-only; closes on destruction.
+class Connection {
+public:
+    enum class Mode { kReadOnly, kReadWrite, kReadWriteCreate };
+
+    static Result<Connection> open(const std::string& path, Mode mode);
+
+    Connection() = default;
+    Connection(Connection&& other) noexcept : db_(std::exchange(other.db_, nullptr)), path_(std::move(other.path_)) {}
+    Connection& operator=(Connection&& other) noexcept;
+    Connection(const Connection&) = delete;
+    Connection& operator=(const Connection&) = delete;
+    ~Connection();
+
+    // Run SQL without parameters or results (may hold several statements).
+    Status exec(std::string_view sql);
+    Result<Statement> prepare(std::string_view sql);
+    // The single integer a statement like "PRAGMA user_version" returns.
+    Result<int64_t> query_int(std::string_view sql);
+
+    int64_t last_insert_rowid() const { return sqlite3_last_insert_rowid(db_); }
+    bool in_transaction() const { return sqlite3_get_autocommit(db_) == 0; }
+    sqlite3* handle() const { return db_; }
+    const std::string& path() const { return path_; }
+
+    // An error value for the connection's last failure.
+    Error error(std::string_view what) const;
+
+private:
+    sqlite3* db_ = nullptr;
+    std::string path_;
+};
+
+// A prepared statement. Bind indices start at 1, column indices at 0.
+class Statement {
+public:
+    Statement() = default;
+    Statement(Statement&& other) noexcept : stmt_(std::exchange(other.stmt_, nullptr)), conn_(other.conn_) {}
+    Statement& operator=(Statement&& other) noexcept;
+    Statement(const Statement&) = delete;
+    Statement& operator=(const Statement&) = delete;
+    ~Statement();
+
+    void bind(int index, int64_t value) { sqlite3_bind_int64(stmt_, index, value); }
+    void bind(int index, int value) { sqlite3_bind_int64(stmt_, index, value); }
+    // NaN becomes NULL: SQLite stores NaN as NULL anyway, this makes it explicit.
+    void bind(int index, double value);
+    void bind(int index, std::string_view text) {
+        sqlite3_bind_text(stmt_, index, text.data(), static_cast<int>(text.size()), SQLITE_TRANSIENT);
+    }
+    void bind(int index, const char* text) { bind(index, std::string_view(text)); }
+    // The bytes must stay alive until the statement is stepped and reset.
+    void bind_blob_static(int index, std::span<const uint8_t> bytes);
+    void bind_null(int index) { sqlite3_bind_null(stmt_, index); }
+    template <class T>
+    void bind(int index, const std::optional<T>& value) {
+        if (value) bind(index, *value); else bind_null(index);
+    }
+
+    // Advance: true when a row is available, false when done.
+    Result<bool> step();
+    // Step a statement that returns no rows, then reset it for reuse.
+    Status run();
+    void reset() { sqlite3_reset(stmt_); sqlite3_clear_bindings(stmt_); }
+
+    bool is_null(int col) const { return sqlite3_column_type(stmt_, col) == SQLITE_NULL; }
+    int64_t column_int(int col) const { return sqlite3_column_int64(stmt_, col); }
+    // NULL reads back as NaN (the "not measured" value of MotionMetrics).
+    double column_double(int col) const;
+    std::optional<int64_t> column_optional_int(int col) const;
+    std::string column_text(int col) const;
+    std::span<const uint8_t> column_blob(int col) const;
+    std::string_view sql() const { return sqlite3_sql(stmt_); }
+
+private:
+    friend class Connection;
+    Statement(sqlite3_stmt* stmt, sqlite3* conn) : stmt_(stmt), conn_(conn) {}
+    sqlite3_stmt* stmt_ = nullptr;
+    sqlite3* conn_ = nullptr;
+};
+
+}  // namespace reachdb::db

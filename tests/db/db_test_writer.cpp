@@ -1,0 +1,61 @@
+// A writer for the durability test: inserts batches of synthetic motions as
+// a resumable job and prints "committed <done items>" after each commit, so
+// the test knows what must survive when it kills this process with SIGKILL.
+#include <charconv>
+#include <cstdio>
+#include <string>
+
+#include "db/job.hpp"
+#include "db/motion_store.hpp"
+#include "tests/db/synthetic_motion.hpp"
+
+using namespace reachdb;
+using namespace reachdb::db;
+
+namespace {
+int64_t to_int(const char* s) {
+    int64_t v = -1;
+    std::from_chars(s, s + std::char_traits<char>::length(s), v);
+    return v;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+    if (argc != 5) {
+        std::fprintf(stderr, "usage: db_test_writer LIBRARY BATCH_SIZE BATCHES DENSE_FRAMES\n");
+        return 2;
+    }
+    const int64_t batch = to_int(argv[2]), batches = to_int(argv[3]), dense = to_int(argv[4]);
+    if (batch < 1 || batches < 1 || dense < 0) {
+        std::fprintf(stderr, "db_test_writer: bad numbers\n");
+        return 2;
+    }
+    auto lib = Library::open(argv[1], {.access = Access::kCreate});
+    if (!lib) {
+        std::fprintf(stderr, "db_test_writer: %s\n", lib.error().message.c_str());
+        return 2;
+    }
+    auto job = open_job(*lib, "db_test_writer", batch * batches);
+    if (!job) return 2;
+    auto remaining = remaining_items(*lib, *job);
+    if (!remaining) return 2;
+    for (size_t start = 0; start < remaining->size(); start += static_cast<size_t>(batch)) {
+        std::vector<int64_t> items;
+        std::vector<MotionRecord> records;
+        for (size_t i = start; i < remaining->size() && i < start + static_cast<size_t>(batch); ++i) {
+            items.push_back((*remaining)[i]);
+            std::mt19937_64 rng(static_cast<uint64_t>((*remaining)[i]));
+            MotionRecord r;
+            r.motion = reachdb::testing::random_motion(rng, static_cast<int>(dense));
+            r.seed = (*remaining)[i];
+            records.push_back(std::move(r));
+        }
+        if (auto ids = insert_motions(*lib, records, {&*job, items}); !ids) {
+            std::fprintf(stderr, "db_test_writer: %s\n", ids.error().message.c_str());
+            return 1;
+        }
+        std::printf("committed %lld\n", static_cast<long long>(items.back() + 1));
+        std::fflush(stdout);
+    }
+    return 0;
+}

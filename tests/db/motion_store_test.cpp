@@ -1,0 +1,197 @@
+#include "db/motion_store.hpp"
+
+#include <catch2/catch.hpp>
+#include <cstring>
+
+#include "db/catalog.hpp"
+#include "db/sha256.hpp"
+#include "tests/db/synthetic_motion.hpp"
+#include "tests/db/temp_dir.hpp"
+
+using namespace reachdb;
+using namespace reachdb::db;
+using reachdb::testing::random_motion;
+using reachdb::testing::TempDir;
+
+namespace {
+
+Library create(const TempDir& dir, const char* name = "library.db") {
+    auto lib = Library::open(dir / name, {.access = Access::kCreate});
+    REQUIRE(lib.ok());
+    return std::move(*lib);
+}
+
+bool same_bits(const std::vector<PoseVector>& a, const std::vector<PoseVector>& b) {
+    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(PoseVector)) == 0);
+}
+
+}  // namespace
+
+TEST_CASE("motions read back with their metadata and bit-identical frames", "[db][store]") {
+    TempDir dir;
+    Library lib = create(dir);
+    std::mt19937_64 rng(11);
+    auto model = add_model(lib, {.name = "reach-mlp", .file_sha256 = sha256_hex(std::string_view("weights")),
+                                 .training_config_json = R"({"epochs": 200})",
+                                 .validation_metrics_json = R"({"val_loss": 0.01})"});
+    REQUIRE(model.ok());
+    auto sweep = add_sweep(lib, {.name = "grid-a", .description = "", .config_json = R"({"height": [1.6, 1.8]})"});
+    REQUIRE(sweep.ok());
+
+    std::vector<MotionRecord> records(3);
+    records[0].motion = random_motion(rng, 60);
+    records[0].seed = 1234;
+    records[0].sweep_id = *sweep;
+    records[0].tags = {"left", "reviewed"};
+    records[1].motion = random_motion(rng, 0);
+    records[1].motion.source = MotionSource::kNetwork;
+    records[1].model_id = *model;
+    records[2].motion = random_motion(rng, 5);
+    records[2].motion.metrics = {};  // nothing measured
+
+    auto ids = insert_motions(lib, records);
+    REQUIRE(ids.ok());
+    REQUIRE(ids->size() == 3);
+    for (size_t i = 0; i < 3; ++i) {
+        INFO("motion " << i);
+        auto back = read_motion(lib, (*ids)[i]);
+        REQUIRE(back.ok());
+        const Motion& want = records[i].motion;
+        const Motion& got = back->record.motion;
+        CHECK(got.source == want.source);
+        CHECK(got.params.height_m == want.params.height_m);
+        CHECK(got.params.speed_mps == want.params.speed_mps);
+        CHECK(got.params.goal_ws == want.params.goal_ws);
+        CHECK(got.params.goal_rot.coeffs() == want.params.goal_rot.coeffs());
+        CHECK(got.duration_s == want.duration_s);
+        CHECK(got.fps == want.fps);
+        CHECK(same_bits(got.keyframes, want.keyframes));
+        CHECK(same_bits(got.frames, want.frames));
+        CHECK(back->record.seed == records[i].seed);
+        CHECK(back->record.model_id == records[i].model_id);
+        CHECK(back->record.sweep_id == records[i].sweep_id);
+        CHECK(back->record.tags == records[i].tags);
+        CHECK(back->created_at.size() == 24);
+        const auto metric = [](const MotionMetrics& m) {
+            return std::vector<double>{m.hand_position_error_m, m.hand_rotation_error_rad, m.min_clearance_m,
+                                       m.max_foot_slide_m, m.limit_violation_rad, m.com_margin_m, m.jerk,
+                                       m.path_straightness};
+        };
+        const auto a = metric(got.metrics), b = metric(want.metrics);
+        for (size_t k = 0; k < a.size(); ++k) CHECK((a[k] == b[k] || (std::isnan(a[k]) && std::isnan(b[k]))));
+    }
+    // One humanoid skeleton row per distinct height, with the 22 joints.
+    auto sk = read_skeleton(lib, *read_motion(lib, (*ids)[0])->record.skeleton_id);
+    REQUIRE(sk.ok());
+    CHECK(sk->joint_names.size() == 22);
+    CHECK(sk->height_m == records[0].motion.params.height_m);
+    CHECK(sk->joint_names[kRightHand] == "RightHand");
+}
+
+TEST_CASE("a batch with a bad motion leaves the library as it was", "[db][store]") {
+    TempDir dir;
+    Library lib = create(dir);
+    std::mt19937_64 rng(5);
+    std::vector<MotionRecord> good(4);
+    for (auto& r : good) r.motion = random_motion(rng, 2);
+    REQUIRE(insert_motions(lib, good).ok());
+
+    std::vector<MotionRecord> batch(3);
+    for (auto& r : batch) r.motion = random_motion(rng, 2);
+    SECTION("NaN body height") {
+        batch[2].motion.params.height_m = NAN;
+        auto r = insert_motions(lib, batch);
+        REQUIRE_FALSE(r.ok());
+        CHECK_THAT(r.error().message, Catch::Contains("motion 2 of the batch: body height nan m is out of range"));
+    }
+    SECTION("NaN goal") {
+        batch[1].motion.params.goal_ws.y() = NAN;
+        auto r = insert_motions(lib, batch);
+        REQUIRE_FALSE(r.ok());
+        CHECK_THAT(r.error().message, Catch::Contains("goal position"));
+    }
+    SECTION("non-unit goal rotation") {
+        batch[0].motion.params.goal_rot = Quat(2, 0, 0, 0);
+        CHECK_FALSE(insert_motions(lib, batch).ok());
+    }
+    SECTION("NaN in a frame") {
+        batch[1].motion.frames[1][40] = NAN;
+        auto r = insert_motions(lib, batch);
+        REQUIRE_FALSE(r.ok());
+        CHECK_THAT(r.error().message, Catch::Contains("non-finite frame value"));
+    }
+    SECTION("infinite metric") {
+        batch[1].motion.metrics.jerk = INFINITY;
+        CHECK_FALSE(insert_motions(lib, batch).ok());
+    }
+    SECTION("wrong keyframe count") {
+        batch[1].motion.keyframes.pop_back();
+        auto r = insert_motions(lib, batch);
+        REQUIRE_FALSE(r.ok());
+        CHECK_THAT(r.error().message, Catch::Contains("10 keyframes: valid is 11"));
+    }
+    SECTION("network motion without a model") {
+        batch[1].motion.source = MotionSource::kNetwork;
+        CHECK_FALSE(insert_motions(lib, batch).ok());
+    }
+    SECTION("an unknown model id fails inside the transaction (foreign key)") {
+        batch[2].motion.source = MotionSource::kNetwork;
+        batch[2].model_id = 999;
+        auto r = insert_motions(lib, batch);
+        REQUIRE_FALSE(r.ok());
+        CHECK_THAT(r.error().message, Catch::Contains("FOREIGN KEY"));
+    }
+    CHECK(*motion_count(lib) == 4);
+    CHECK(*lib.connection().query_int("SELECT count(*) FROM motion_frames") == 4);
+    CHECK(*lib.connection().query_int("SELECT count(*) FROM motion_goals") == 4);
+    // And the library still takes a good batch afterwards (caches were reset).
+    for (auto& r : batch) {
+        r = MotionRecord();
+        r.motion = random_motion(rng, 2);
+    }
+    auto again = insert_motions(lib, batch);
+    INFO((again.ok() ? std::string() : again.error().message));
+    REQUIRE(again.ok());
+    CHECK(*motion_count(lib) == 7);
+}
+
+TEST_CASE("a frame BLOB of the wrong size is a clear read error", "[db][store]") {
+    TempDir dir;
+    Library lib = create(dir);
+    std::mt19937_64 rng(3);
+    std::vector<MotionRecord> one(1);
+    one[0].motion = random_motion(rng, 4);
+    auto ids = insert_motions(lib, one);
+    REQUIRE(ids.ok());
+    REQUIRE(lib.connection().exec("UPDATE motion_frames SET frames = substr(frames, 1, length(frames) - 4)").ok());
+    auto r = read_motion(lib, (*ids)[0]);
+    REQUIRE_FALSE(r.ok());
+    CHECK_THAT(r.error().message, Catch::Contains("motion 1 frames: frame BLOB of 1464 bytes does not match its header"));
+
+    REQUIRE(lib.connection().exec("UPDATE motion_frames SET frames = X'00'").ok());
+    CHECK_FALSE(read_motion(lib, (*ids)[0]).ok());
+    CHECK_THAT(read_motion(lib, 99).error().message, Catch::Contains("no motion with id 99"));
+}
+
+TEST_CASE("models and sweeps are get-or-create and validated", "[db][store][catalog]") {
+    TempDir dir;
+    Library lib = create(dir);
+    const ModelRecord m{.name = "mlp", .file_sha256 = sha256_hex(std::string_view("w1"))};
+    auto a = add_model(lib, m);
+    auto b = add_model(lib, m);
+    REQUIRE(a.ok());
+    REQUIRE(b.ok());
+    CHECK(*a == *b);
+    CHECK_THAT(add_model(lib, {.name = "mlp", .file_sha256 = "abc"}).error().message,
+               Catch::Contains("is not 64 lowercase hex digits"));
+    CHECK_THAT(add_model(lib, {.name = "mlp", .file_sha256 = m.file_sha256, .training_config_json = "epochs"})
+                   .error().message, Catch::Contains("not a JSON object"));
+    auto s = add_sweep(lib, {.name = "s", .description = "", .config_json = "{\"a\": 1}"});
+    REQUIRE(s.ok());
+    CHECK(*add_sweep(lib, {.name = "s", .description = "", .config_json = "{\"a\": 1}"}) == *s);
+    CHECK_THAT(add_sweep(lib, {.name = "s", .description = "", .config_json = "{\"a\": 2}"}).error().message,
+               Catch::Contains("already exists with another configuration"));
+    CHECK(*find_model(lib, "mlp") == *a);
+    CHECK(*find_model(lib, std::to_string(*a)) == *a);
+    CHECK_FALSE(find_sweep(lib, "nope")->has_value());
+}

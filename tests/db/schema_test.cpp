@@ -1,0 +1,171 @@
+#include "db/schema.hpp"
+
+#include <catch2/catch.hpp>
+
+#include "db/library.hpp"
+#include "db/motion_store.hpp"
+#include "tests/db/temp_dir.hpp"
+
+using namespace reachdb;
+using namespace reachdb::db;
+using reachdb::testing::read_bytes;
+using reachdb::testing::TempDir;
+using reachdb::testing::write_bytes;
+
+namespace {
+
+int64_t pragma(Library& lib, const char* sql) { return *lib.connection().query_int(sql); }
+
+std::string pragma_text(Library& lib, const char* sql) {
+    auto s = lib.connection().prepare(sql);
+    REQUIRE(s.ok());
+    REQUIRE(*s->step());
+    return s->column_text(0);
+}
+
+// A plain SQLite file made by the sqlite3 API, not by reachdb.
+void make_plain_sqlite(const std::filesystem::path& path, const std::string& sql) {
+    auto c = Connection::open(path.string(), Connection::Mode::kReadWriteCreate);
+    REQUIRE(c.ok());
+    REQUIRE(c->exec(sql).ok());
+}
+
+}  // namespace
+
+TEST_CASE("a new library is stamped and set up", "[db][schema]") {
+    TempDir dir;
+    auto lib = Library::open(dir / "library.db", {.access = Access::kCreate});
+    REQUIRE(lib.ok());
+    CHECK(lib->schema_version() == kSchemaVersion);
+    CHECK(pragma(*lib, "PRAGMA application_id") == kApplicationId);
+    CHECK(pragma(*lib, "PRAGMA user_version") == kSchemaVersion);
+    CHECK(pragma_text(*lib, "PRAGMA journal_mode") == "wal");
+    CHECK(pragma(*lib, "PRAGMA synchronous") == 2);  // FULL
+    CHECK(pragma(*lib, "PRAGMA foreign_keys") == 1);
+    for (const char* table : {"skeletons", "models", "sweeps", "motions", "motion_frames", "tags",
+                              "motion_tags", "motion_goals", "jobs", "job_items", "imported_files"}) {
+        INFO(table);
+        auto s = lib->connection().prepare("SELECT count(*) FROM sqlite_schema WHERE name = ?1");
+        REQUIRE(s.ok());
+        s->bind(1, table);
+        REQUIRE(*s->step());
+        CHECK(s->column_int(0) == 1);
+    }
+}
+
+TEST_CASE("reopening keeps the library; NORMAL durability is an option", "[db][schema]") {
+    TempDir dir;
+    { REQUIRE(Library::open(dir / "a.db", {.access = Access::kCreate}).ok()); }
+    auto lib = Library::open(dir / "a.db", {.durability = Durability::kNormal});
+    REQUIRE(lib.ok());
+    CHECK(pragma(*lib, "PRAGMA synchronous") == 1);
+    auto ro = Library::open(dir / "a.db", {.access = Access::kReadOnly});
+    REQUIRE(ro.ok());
+    CHECK(ro->read_only());
+    CHECK_FALSE(WriteTransaction::begin(*ro).ok());
+}
+
+TEST_CASE("opening what is not a reachdb library fails and changes nothing", "[db][schema]") {
+    TempDir dir;
+    SECTION("missing file without create") {
+        auto r = Library::open(dir / "missing.db");
+        REQUIRE_FALSE(r.ok());
+        CHECK_THAT(r.error().message, Catch::Contains("does not exist"));
+        CHECK_FALSE(std::filesystem::exists(dir / "missing.db"));
+    }
+    SECTION("another application's SQLite file") {
+        make_plain_sqlite(dir / "other.db", "CREATE TABLE t (x); INSERT INTO t VALUES (1); PRAGMA application_id = 42;");
+        const std::string before = read_bytes(dir / "other.db");
+        for (Access a : {Access::kReadOnly, Access::kReadWrite, Access::kCreate}) {
+            auto r = Library::open(dir / "other.db", {.access = a});
+            REQUIRE_FALSE(r.ok());
+            CHECK_THAT(r.error().message, Catch::Contains("is not a reachdb library") && Catch::Contains("42"));
+        }
+        CHECK(read_bytes(dir / "other.db") == before);
+        CHECK_FALSE(std::filesystem::exists(dir / "other.db-wal"));
+    }
+    SECTION("a plain SQLite file without an application id") {
+        make_plain_sqlite(dir / "plain.db", "CREATE TABLE t (x);");
+        const std::string before = read_bytes(dir / "plain.db");
+        auto r = Library::open(dir / "plain.db", {.access = Access::kCreate});
+        REQUIRE_FALSE(r.ok());
+        CHECK_THAT(r.error().message, Catch::Contains("is not a reachdb library"));
+        CHECK(read_bytes(dir / "plain.db") == before);
+    }
+    SECTION("a text file") {
+        write_bytes(dir / "notes.db", std::string(5000, 'x'));
+        auto r = Library::open(dir / "notes.db", {.access = Access::kCreate});
+        REQUIRE_FALSE(r.ok());
+        CHECK_THAT(r.error().message, Catch::Contains("is not a reachdb library") &&
+                                          Catch::Contains("file is not a database"));
+        CHECK(read_bytes(dir / "notes.db") == std::string(5000, 'x'));
+    }
+    SECTION("a directory") {
+        auto r = Library::open(dir.path(), {.access = Access::kCreate});
+        REQUIRE_FALSE(r.ok());
+        CHECK_THAT(r.error().message, Catch::Contains("is a directory"));
+    }
+}
+
+TEST_CASE("a library of a newer schema is refused untouched", "[db][schema]") {
+    TempDir dir;
+    { REQUIRE(Library::open(dir / "new.db", {.access = Access::kCreate}).ok()); }
+    {
+        auto c = Connection::open((dir / "new.db").string(), Connection::Mode::kReadWrite);
+        REQUIRE(c.ok());
+        REQUIRE(c->exec("PRAGMA user_version = 99; PRAGMA wal_checkpoint(TRUNCATE)").ok());
+    }
+    const std::string before = read_bytes(dir / "new.db");
+    for (Access a : {Access::kReadOnly, Access::kReadWrite, Access::kCreate}) {
+        auto r = Library::open(dir / "new.db", {.access = a});
+        REQUIRE_FALSE(r.ok());
+        CHECK_THAT(r.error().message, Catch::Contains("schema version 99, newer than this reachdb supports (2)"));
+    }
+    CHECK(read_bytes(dir / "new.db") == before);
+}
+
+TEST_CASE("the version 1 fixture migrates and keeps its motion", "[db][schema][migration]") {
+    TempDir dir;
+    const auto path = dir / "v1.db";
+    make_plain_sqlite(path, read_bytes(REACHDB_TEST_FIXTURES "/library_v1.sql"));
+
+    auto ro = Library::open(path, {.access = Access::kReadOnly});
+    REQUIRE_FALSE(ro.ok());
+    CHECK_THAT(ro.error().message, Catch::Contains("schema version 1, older than 2"));
+
+    auto lib = Library::open(path);
+    REQUIRE(lib.ok());
+    CHECK(lib->schema_version() == 2);
+    CHECK(pragma(*lib, "PRAGMA user_version") == 2);
+    CHECK(pragma(*lib, "SELECT count(*) FROM jobs") == 0);
+    auto m = read_motion(*lib, 7);
+    REQUIRE(m.ok());
+    CHECK(m->record.seed == 42);
+    CHECK(m->record.sweep_id == 1);
+    CHECK(m->record.motion.params.goal_ws.isApprox(Vec3(0.4, 1.2, 0.5)));
+    CHECK(m->record.motion.keyframes.size() == 11);
+    CHECK(m->record.motion.frames.size() == 3);
+    CHECK(m->record.motion.metrics.hand_position_error_m == 0.004);
+    CHECK(std::isnan(m->record.motion.metrics.jerk));
+}
+
+TEST_CASE("a failing migration rolls back to the version before", "[db][schema][migration]") {
+    TempDir dir;
+    auto c = Connection::open((dir / "m.db").string(), Connection::Mode::kReadWriteCreate);
+    REQUIRE(c.ok());
+    const auto real = schema_migrations();
+    REQUIRE(migrate(*c, real.first(1), 1).ok());
+    CHECK(*c->query_int("PRAGMA user_version") == 1);
+
+    const Migration broken[] = {real[0], {2, "CREATE TABLE jobs (id INTEGER PRIMARY KEY); CREATE TABLEX oops;"}};
+    auto s = migrate(*c, broken, 2);
+    REQUIRE_FALSE(s.ok());
+    CHECK_THAT(s.error().message, Catch::Contains("migration to schema version 2 failed, library unchanged"));
+    CHECK(*c->query_int("PRAGMA user_version") == 1);
+    CHECK(*c->query_int("SELECT count(*) FROM sqlite_schema WHERE name = 'jobs'") == 0);
+    CHECK_FALSE(c->in_transaction());
+
+    // The real migration then applies cleanly.
+    REQUIRE(migrate(*c, real, 2).ok());
+    CHECK(*c->query_int("PRAGMA user_version") == 2);
+}
