@@ -12,4 +12,8 @@ function(reachdb_add_tests name)
 endfunction()
 
 add_subdirectory(core)
+add_subdirectory(exporters)
+add_subdirectory(cli)
+add_subdirectory(fuzz)
+add_subdirectory(interop)
 add_subdirectory(db)
