@@ -12,5 +12,9 @@ struct UsageError : std::runtime_error {
 };
 
 void add_skeleton_command(CLI::App& app);
+void add_query_command(CLI::App& app);
+void add_info_command(CLI::App& app);
+void add_check_command(CLI::App& app);
+void add_import_command(CLI::App& app);
 
 }  // namespace reachdb::cli

@@ -13,6 +13,10 @@ int main(int argc, char** argv) {
     app.set_version_flag("--version", std::string("reachdb ") + REACHDB_VERSION);
     app.require_subcommand(1);
     reachdb::cli::add_skeleton_command(app);
+    reachdb::cli::add_query_command(app);
+    reachdb::cli::add_info_command(app);
+    reachdb::cli::add_check_command(app);
+    reachdb::cli::add_import_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

@@ -44,12 +44,19 @@ Result<Library> Library::open(const std::filesystem::path& path, const OpenOptio
     auto not_ours = [&](std::string_view why) {
         return Error{cat("'", name, "' is not a reachdb library (", why, ")")};
     };
+    auto unreadable = [&]() {
+        const int code = sqlite3_errcode(lib.conn_.handle()) & 0xff;
+        const std::string msg = sqlite3_errmsg(lib.conn_.handle());
+        if (code == SQLITE_CORRUPT)
+            return Error{cat("library '", name, "' is damaged (", msg, "): nothing was changed")};
+        return not_ours(msg);
+    };
     auto app_id = lib.conn_.query_int("PRAGMA application_id");
-    if (!app_id) return not_ours(sqlite3_errmsg(lib.conn_.handle()));
+    if (!app_id) return unreadable();
     auto version = lib.conn_.query_int("PRAGMA user_version");
-    if (!version) return not_ours(sqlite3_errmsg(lib.conn_.handle()));
+    if (!version) return unreadable();
     auto objects = lib.conn_.query_int("SELECT count(*) FROM sqlite_schema");
-    if (!objects) return not_ours(sqlite3_errmsg(lib.conn_.handle()));
+    if (!objects) return unreadable();
 
     const bool empty = *app_id == 0 && *version == 0 && *objects == 0;
     if (empty) {

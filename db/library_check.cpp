@@ -139,7 +139,7 @@ Result<CheckReport> check_library(Library& lib) {
                             cat("SELECT id FROM motions WHERE source <> 'imported' AND NOT (speed_mps BETWEEN ",
                                 kMinSpeedMps, " AND ", kMaxSpeedMps, ")")));
     REACHDB_TRY(report_rows(lib, problems, "duration or fps not positive",
-                            "SELECT id FROM motions WHERE NOT (duration_s > 0 AND fps > 0)"));
+                            "SELECT id FROM motions WHERE NOT ((duration_s > 0 OR (source = 'imported' AND duration_s = 0)) AND fps > 0)"));
     REACHDB_TRY(report_rows(lib, problems, "goal missing from the R*Tree",
                             "SELECT id FROM motions m WHERE goal_x IS NOT NULL AND "
                             "NOT EXISTS (SELECT 1 FROM motion_goals g WHERE g.id = m.id)"));

@@ -75,7 +75,8 @@ Status MotionRecord::validate() const {
     }
     if (m.source == MotionSource::kNetwork && !model_id)
         return Error{"a network motion needs the model that produced it (model_id)"};
-    if (!std::isfinite(m.duration_s) || m.duration_s <= 0)
+    // A one-frame imported clip lasts 0 s; a generated motion always moves.
+    if (!std::isfinite(m.duration_s) || m.duration_s < 0 || (!imported && m.duration_s == 0))
         return Error{cat("motion duration ", m.duration_s, " s is not positive and finite")};
     if (!std::isfinite(m.fps) || m.fps <= 0 || m.fps > kMaxFps)
         return Error{cat("motion fps ", m.fps, " is out of range: valid is above 0 to ", kMaxFps)};

@@ -1,0 +1,194 @@
+#include "cli/motion_filter_options.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+
+#include "core/text.hpp"
+
+namespace reachdb::cli {
+
+namespace {
+
+Result<double> parse_number(std::string_view option, std::string_view text) {
+    const std::string s(text);
+    char* end = nullptr;
+    const double v = std::strtod(s.c_str(), &end);
+    if (s.empty() || end != s.c_str() + s.size())
+        return Error{cat(option, " '", text, "' is not a number")};
+    if (!std::isfinite(v)) return Error{cat(option, " '", text, "' is not a finite number")};
+    return v;
+}
+
+Result<int64_t> parse_integer(std::string_view option, std::string_view text) {
+    int64_t v = 0;
+    auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (text.empty() || ec != std::errc() || p != text.data() + text.size())
+        return Error{cat(option, " '", text, "' is not a whole number")};
+    return v;
+}
+
+// "MIN:MAX" with optional ends.
+Result<db::QueryRange> parse_range(std::string_view option, db::QueryField field, std::string_view text) {
+    const auto colon = text.find(':');
+    if (colon == std::string_view::npos)
+        return Error{cat(option, " '", text, "' is not a range: valid is MIN:MAX, MIN: or :MAX")};
+    db::QueryRange r{field, -INFINITY, INFINITY};
+    const auto lo = text.substr(0, colon), hi = text.substr(colon + 1);
+    if (!lo.empty()) {
+        auto v = parse_number(option, lo);
+        if (!v) return v.error();
+        r.min = *v;
+    }
+    if (!hi.empty()) {
+        auto v = parse_number(option, hi);
+        if (!v) return v.error();
+        r.max = *v;
+    }
+    if (r.min > r.max)
+        return Error{cat(option, " '", text, "' is empty: the minimum is above the maximum")};
+    return r;
+}
+
+Result<Vec3> parse_point(std::string_view option, std::string_view text) {
+    Vec3 p;
+    size_t start = 0;
+    for (int a = 0; a < 3; ++a) {
+        const auto comma = text.find(',', start);
+        if ((a < 2) == (comma == std::string_view::npos))
+            return Error{cat(option, " '", text, "' is not a point: valid is X,Y,Z in metres")};
+        const auto part = text.substr(start, a < 2 ? comma - start : std::string_view::npos);
+        auto v = parse_number(option, part);
+        if (!v) return v.error();
+        p[a] = *v;
+        start = comma + 1;
+    }
+    return p;
+}
+
+}  // namespace
+
+std::shared_ptr<MotionFilterOptions> add_motion_filter_options(CLI::App* cmd) {
+    auto o = std::make_shared<MotionFilterOptions>();
+    const std::string g = "Filters";
+    cmd->add_option("--height", o->height, "Body height range in metres, MIN:MAX (either end may be empty)")->group(g);
+    cmd->add_option("--velocity", o->velocity, "Reach velocity range in m/s, MIN:MAX")->group(g);
+    cmd->add_option("--duration", o->duration, "Duration range in seconds, MIN:MAX")->group(g);
+    cmd->add_option("--range", o->ranges, "FIELD=MIN:MAX for any field: " + db::query_field_names())->group(g)->allow_extra_args(false);
+    cmd->add_option("--max-goal-error", o->max_goal_error, "Largest final hand position error, m")->group(g);
+    cmd->add_option("--max-rotation-error", o->max_rotation_error, "Largest final hand rotation error, rad")->group(g);
+    cmd->add_option("--min-clearance", o->min_clearance, "Smallest self-collision clearance, m")->group(g);
+    cmd->add_option("--max-foot-slide", o->max_foot_slide, "Largest foot slide, m")->group(g);
+    cmd->add_option("--max-limit-violation", o->max_limit_violation, "Largest joint-limit violation, rad")->group(g);
+    cmd->add_option("--min-com-margin", o->min_com_margin, "Smallest centre-of-mass support margin, m")->group(g);
+    cmd->add_option("--max-jerk", o->max_jerk, "Largest RMS palm jerk, m/s^3")->group(g);
+    cmd->add_option("--max-straightness", o->max_straightness, "Largest palm path length / straight distance")->group(g);
+    cmd->add_option("--goal-box", o->goal_box, "Goals inside the box X0,Y0,Z0:X1,Y1,Z1 (metres)")->group(g);
+    cmd->add_option("--goal-near", o->goal_near, "Goals near the point X,Y,Z (metres); with --radius or --k")->group(g);
+    cmd->add_option("--radius", o->radius, "With --goal-near: goals within this distance, m")->group(g);
+    cmd->add_option("--k", o->k, "With --goal-near: the k nearest goals")->group(g);
+    cmd->add_option("--source", o->source, "ground-truth, network or imported")->group(g);
+    cmd->add_option("--model", o->model, "Motions of this model (id or name)")->group(g);
+    cmd->add_option("--sweep", o->sweep, "Motions of this sweep (id or name)")->group(g);
+    cmd->add_option("--tag", o->tags, "Motions with this tag (repeat for all of several)")->group(g)->allow_extra_args(false);
+    cmd->add_option("--order", o->order, "Order by a field (default: distance with --goal-near, else id)")->group(g);
+    cmd->add_flag("--desc", o->descending, "Descending order")->group(g);
+    cmd->add_option("--limit", o->limit, "At most this many motions")->group(g);
+    return o;
+}
+
+Result<db::Query> to_query(const MotionFilterOptions& o) {
+    using db::QueryField;
+    db::Query q;
+    const struct { const char* option; const std::string* text; QueryField field; } range_options[] = {
+        {"--height", &o.height, QueryField::kHeight},
+        {"--velocity", &o.velocity, QueryField::kVelocity},
+        {"--duration", &o.duration, QueryField::kDuration},
+    };
+    for (const auto& r : range_options) {
+        if (r.text->empty()) continue;
+        auto range = parse_range(r.option, r.field, *r.text);
+        if (!range) return range.error();
+        q.ranges.push_back(*range);
+    }
+    for (const std::string& text : o.ranges) {
+        const auto eq = text.find('=');
+        if (eq == std::string::npos)
+            return Error{cat("--range '", text, "' is not FIELD=MIN:MAX")};
+        auto field = db::parse_query_field(text.substr(0, eq));
+        if (!field) return field.error();
+        auto range = parse_range(cat("--range ", text.substr(0, eq)), *field, text.substr(eq + 1));
+        if (!range) return range.error();
+        q.ranges.push_back(*range);
+    }
+    const struct { const char* option; const std::string* text; QueryField field; bool upper; } bounds[] = {
+        {"--max-goal-error", &o.max_goal_error, QueryField::kHandPositionError, true},
+        {"--max-rotation-error", &o.max_rotation_error, QueryField::kHandRotationError, true},
+        {"--min-clearance", &o.min_clearance, QueryField::kMinClearance, false},
+        {"--max-foot-slide", &o.max_foot_slide, QueryField::kMaxFootSlide, true},
+        {"--max-limit-violation", &o.max_limit_violation, QueryField::kLimitViolation, true},
+        {"--min-com-margin", &o.min_com_margin, QueryField::kComMargin, false},
+        {"--max-jerk", &o.max_jerk, QueryField::kJerk, true},
+        {"--max-straightness", &o.max_straightness, QueryField::kPathStraightness, true},
+    };
+    for (const auto& b : bounds) {
+        if (b.text->empty()) continue;
+        auto v = parse_number(b.option, *b.text);
+        if (!v) return v.error();
+        q.ranges.push_back(b.upper ? db::QueryRange{b.field, -INFINITY, *v} : db::QueryRange{b.field, *v, INFINITY});
+    }
+    if (!o.goal_box.empty()) {
+        const auto colon = o.goal_box.find(':');
+        if (colon == std::string::npos)
+            return Error{cat("--goal-box '", o.goal_box, "' is not X0,Y0,Z0:X1,Y1,Z1")};
+        auto lo = parse_point("--goal-box", std::string_view(o.goal_box).substr(0, colon));
+        if (!lo) return lo.error();
+        auto hi = parse_point("--goal-box", std::string_view(o.goal_box).substr(colon + 1));
+        if (!hi) return hi.error();
+        q.goal_box = db::GoalBox{*lo, *hi};
+    }
+    if (!o.goal_near.empty()) {
+        auto p = parse_point("--goal-near", o.goal_near);
+        if (!p) return p.error();
+        db::GoalNear near{*p, std::nullopt, std::nullopt};
+        if (!o.radius.empty()) {
+            auto r = parse_number("--radius", o.radius);
+            if (!r) return r.error();
+            near.radius_m = *r;
+        }
+        if (!o.k.empty()) {
+            auto k = parse_integer("--k", o.k);
+            if (!k) return k.error();
+            near.k = *k;
+        }
+        if (near.radius_m.has_value() == near.k.has_value())
+            return Error{"--goal-near needs exactly one of --radius or --k"};
+        q.goal_near = near;
+    } else if (!o.radius.empty() || !o.k.empty()) {
+        return Error{"--radius and --k need a point: --goal-near X,Y,Z"};
+    }
+    if (!o.source.empty()) {
+        if (o.source == "ground-truth") q.source = MotionSource::kGroundTruth;
+        else if (o.source == "network") q.source = MotionSource::kNetwork;
+        else if (o.source == "imported") q.source = MotionSource::kImported;
+        else return Error{cat("--source '", o.source, "' is unknown: valid are ground-truth, network, imported")};
+    }
+    if (!o.model.empty()) q.model = o.model;
+    if (!o.sweep.empty()) q.sweep = o.sweep;
+    q.tags = o.tags;
+    if (!o.order.empty()) {
+        auto f = db::parse_query_field(o.order);
+        if (!f) return Error{cat("--order: ", f.error().message)};
+        q.order_by = *f;
+    }
+    q.descending = o.descending;
+    if (!o.limit.empty()) {
+        auto n = parse_integer("--limit", o.limit);
+        if (!n) return n.error();
+        q.limit = *n;
+    }
+    REACHDB_TRY(q.validate());
+    return q;
+}
+
+}  // namespace reachdb::cli

@@ -1,0 +1,143 @@
+#include "cli/motion_output.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace reachdb::cli {
+
+namespace {
+
+// Every column of a summary, in output order; NaN means not set.
+struct Column {
+    const char* name;
+    double (*get)(const db::MotionSummary&);
+    int precision;  // digits after the point in the table
+};
+
+double opt(const std::optional<int64_t>& v) { return v ? static_cast<double>(*v) : NAN; }
+
+const std::vector<Column>& columns() {
+    static const std::vector<Column> c = {
+        {"height_m", [](const db::MotionSummary& r) { return r.height_m; }, 3},
+        {"velocity_mps", [](const db::MotionSummary& r) { return r.speed_mps; }, 3},
+        {"goal_x", [](const db::MotionSummary& r) { return r.goal_ws.x(); }, 3},
+        {"goal_y", [](const db::MotionSummary& r) { return r.goal_ws.y(); }, 3},
+        {"goal_z", [](const db::MotionSummary& r) { return r.goal_ws.z(); }, 3},
+        {"goal_qw", [](const db::MotionSummary& r) { return r.goal_rot.w(); }, 3},
+        {"goal_qx", [](const db::MotionSummary& r) { return r.goal_rot.x(); }, 3},
+        {"goal_qy", [](const db::MotionSummary& r) { return r.goal_rot.y(); }, 3},
+        {"goal_qz", [](const db::MotionSummary& r) { return r.goal_rot.z(); }, 3},
+        {"duration_s", [](const db::MotionSummary& r) { return r.duration_s; }, 3},
+        {"fps", [](const db::MotionSummary& r) { return r.fps; }, 1},
+        {"frames", [](const db::MotionSummary& r) { return static_cast<double>(r.frame_count); }, 0},
+        {"model_id", [](const db::MotionSummary& r) { return opt(r.model_id); }, 0},
+        {"sweep_id", [](const db::MotionSummary& r) { return opt(r.sweep_id); }, 0},
+        {"seed", [](const db::MotionSummary& r) { return opt(r.seed); }, 0},
+        {"goal_error_m", [](const db::MotionSummary& r) { return r.metrics.hand_position_error_m; }, 4},
+        {"rotation_error_rad", [](const db::MotionSummary& r) { return r.metrics.hand_rotation_error_rad; }, 4},
+        {"clearance_m", [](const db::MotionSummary& r) { return r.metrics.min_clearance_m; }, 4},
+        {"foot_slide_m", [](const db::MotionSummary& r) { return r.metrics.max_foot_slide_m; }, 4},
+        {"limit_violation_rad", [](const db::MotionSummary& r) { return r.metrics.limit_violation_rad; }, 4},
+        {"com_margin_m", [](const db::MotionSummary& r) { return r.metrics.com_margin_m; }, 4},
+        {"jerk_mps3", [](const db::MotionSummary& r) { return r.metrics.jerk; }, 2},
+        {"straightness", [](const db::MotionSummary& r) { return r.metrics.path_straightness; }, 3},
+    };
+    return c;
+}
+
+const Column kDistance = {"distance_m", [](const db::MotionSummary& r) { return r.goal_distance_m; }, 4};
+
+// The table shows the columns a reader scans for; CSV and JSON show all.
+constexpr const char* kTableColumns[] = {"height_m", "velocity_mps", "goal_x", "goal_y", "goal_z",
+                                         "duration_s", "frames", "goal_error_m", "clearance_m", "jerk_mps3"};
+
+std::string exact(double v) {
+    if (std::isnan(v)) return "";
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return buf;
+}
+
+std::string fixed(double v, int precision) {
+    if (std::isnan(v)) return "-";
+    char buf[48];
+    std::snprintf(buf, sizeof buf, "%.*f", precision, v);
+    return buf;
+}
+
+}  // namespace
+
+void write_motions(std::ostream& out, std::span<const db::MotionSummary> rows, MotionOutput format,
+                   bool with_distance) {
+    std::vector<Column> cols = columns();
+    if (with_distance) cols.push_back(kDistance);
+    switch (format) {
+        case MotionOutput::kIds:
+            for (const auto& r : rows) out << r.id << '\n';
+            return;
+        case MotionOutput::kCsv:
+            out << "id,source,skeleton_id,created_at";
+            for (const auto& c : cols) out << ',' << c.name;
+            out << '\n';
+            for (const auto& r : rows) {
+                out << r.id << ',' << source_name(r.source) << ',' << r.skeleton_id << ',' << r.created_at;
+                for (const auto& c : cols) out << ',' << exact(c.get(r));
+                out << '\n';
+            }
+            return;
+        case MotionOutput::kJson: {
+            nlohmann::ordered_json array = nlohmann::ordered_json::array();
+            for (const auto& r : rows) {
+                nlohmann::ordered_json o;
+                o["id"] = r.id;
+                o["source"] = std::string(source_name(r.source));
+                o["skeleton_id"] = r.skeleton_id;
+                o["created_at"] = r.created_at;
+                for (const auto& c : cols) {
+                    const double v = c.get(r);
+                    if (std::isnan(v)) o[c.name] = nullptr;
+                    else o[c.name] = v;
+                }
+                array.push_back(std::move(o));
+            }
+            out << array.dump(2) << '\n';
+            return;
+        }
+        case MotionOutput::kTable: {
+            std::vector<Column> shown;
+            for (const char* name : kTableColumns)
+                for (const auto& c : cols)
+                    if (std::string(c.name) == name) shown.push_back(c);
+            if (with_distance) shown.push_back(kDistance);
+            std::vector<std::vector<std::string>> cells;
+            std::vector<std::string> header = {"id", "source"};
+            for (const auto& c : shown) header.push_back(c.name);
+            cells.push_back(header);
+            for (const auto& r : rows) {
+                std::vector<std::string> line = {std::to_string(r.id), std::string(source_name(r.source))};
+                for (const auto& c : shown) line.push_back(fixed(c.get(r), c.precision));
+                cells.push_back(std::move(line));
+            }
+            std::vector<size_t> width(header.size(), 0);
+            for (const auto& line : cells)
+                for (size_t i = 0; i < line.size(); ++i) width[i] = std::max(width[i], line[i].size());
+            for (const auto& line : cells) {
+                for (size_t i = 0; i < line.size(); ++i) {
+                    const std::string pad(width[i] - line[i].size(), ' ');
+                    // Text left-aligned, numbers right-aligned.
+                    if (i == 1) out << line[i] << pad;
+                    else out << pad << line[i];
+                    out << (i + 1 < line.size() ? "  " : "\n");
+                }
+            }
+            out << rows.size() << " motion" << (rows.size() == 1 ? "" : "s") << '\n';
+            return;
+        }
+    }
+}
+
+}  // namespace reachdb::cli

@@ -1,0 +1,74 @@
+# The real reachdb binary on real libraries: query, info, check, import.
+find_program(SQLITE3_SHELL sqlite3 REQUIRED)
+set(exe $<TARGET_FILE:reachdb>)
+set(out ${CMAKE_CURRENT_BINARY_DIR}/out)
+file(MAKE_DIRECTORY ${out})
+set(lib ${out}/library.db)
+
+# reachdb_db_cli(<name> <expected exit> <regex> <args...>)
+function(reachdb_db_cli name expected regex)
+  add_test(NAME db_cli:${name}
+    COMMAND ${CMAKE_COMMAND} -DEXE=${exe} "-DARGS=${ARGN}" -DEXPECTED=${expected} "-DREGEX=${regex}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_expect.cmake)
+  set_tests_properties(db_cli:${name} PROPERTIES FIXTURES_REQUIRED db_cli_library)
+endfunction()
+
+# 200 synthetic motions with 5 dense frames, written as a job by the test
+# writer (a re-run resumes the finished job: nothing more is written).
+add_test(NAME db_cli:make-library COMMAND $<TARGET_FILE:db_test_writer> ${lib} 50 4 5)
+set_tests_properties(db_cli:make-library PROPERTIES FIXTURES_SETUP db_cli_library)
+
+reachdb_db_cli(query-table 0 "^ *id  source +height_m  velocity_mps.*distance_m\n.*\n8 motions\n$"
+  query ${lib} --height 1.5:1.95 --velocity 0.5:2.0 --goal-near 0.4,1.2,0.5 --k 8 --max-goal-error 0.02)
+reachdb_db_cli(query-json 0 "^\\[\n  {\n    \"id\": [0-9]+,\n    \"source\": \"ground-truth\""
+  query ${lib} --goal-near 0,1.2,0.4 --radius 0.5 --json)
+reachdb_db_cli(query-csv 0 "^id,source,skeleton_id,created_at,height_m,.*,straightness\n[0-9]+,ground-truth,"
+  query ${lib} --goal-box=-0.5,0.5,0:0.5,1.5,0.8 --order velocity --desc --csv)
+reachdb_db_cli(query-ids 0 "^1\n2\n3\n$" query ${lib} --limit 3 --ids)
+reachdb_db_cli(query-range 0 "\n[0-9]+ motions\n$" query ${lib} --range jerk=:20 --range seed=10:50 --min-clearance 0)
+reachdb_db_cli(query-unknown-field 2 "^reachdb: unknown query field 'colour': valid are id, height, velocity"
+  query ${lib} --range colour=1:2)
+reachdb_db_cli(query-unknown-order 2 "^reachdb: --order: unknown query field 'speed'" query ${lib} --order speed)
+reachdb_db_cli(query-nan 2 "^reachdb: --height 'nan' is not a finite number\n$" query ${lib} --height nan:1.8)
+reachdb_db_cli(query-bad-point 2 "^reachdb: --goal-near '1,2' is not a point: valid is X,Y,Z in metres\n$"
+  query ${lib} --goal-near 1,2 --k 3)
+reachdb_db_cli(query-near-needs-one 2 "^reachdb: --goal-near needs exactly one of --radius or --k\n$"
+  query ${lib} --goal-near 1,2,3)
+reachdb_db_cli(query-bad-source 2 "valid are ground-truth, network, imported" query ${lib} --source mocap)
+reachdb_db_cli(query-two-formats 2 "excludes" query ${lib} --json --csv)
+reachdb_db_cli(query-missing 2 "^reachdb: library '.*missing.db' does not exist\n$" query ${out}/missing.db)
+reachdb_db_cli(query-not-library 2 "is not a reachdb library \\(file is not a database\\)"
+  query ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt)
+reachdb_db_cli(info 0 "schema version 2, 200 motions\n  ground-truth: 200\n.*goal-error \\(m\\) +200 .*jobs: \n  1  db_test_writer  200 of 200 items done"
+  info ${lib})
+reachdb_db_cli(info-json 0 "\"motions\": 200,\n  \"by_source\": {\n    \"ground-truth\": 200" info ${lib} --json)
+reachdb_db_cli(check-ok 0 "ok \\(200 motions, 3200 frames checked\\)" check ${lib})
+
+# Damaged copies: check names the problem and exits 1, or 2 when the file
+# cannot be opened as a library.
+function(reachdb_db_damage name expected regex)
+  add_test(NAME db_cli:${name}
+    COMMAND ${CMAKE_COMMAND} -DEXE=${exe} -DSQLITE3=${SQLITE3_SHELL} -DLIBRARY=${lib}
+            -DWORK=${out}/${name}.db -DEXPECTED=${expected} "-DREGEX=${regex}" ${ARGN}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/damage_and_check.cmake)
+  set_tests_properties(db_cli:${name} PROPERTIES FIXTURES_REQUIRED db_cli_library)
+endfunction()
+reachdb_db_damage(check-quaternion 1 "motion 3: goal rotation is not a unit quaternion\n.*PROBLEMS FOUND"
+  -DMODE=sql "-DSQL=UPDATE motions SET goal_qw = 2 WHERE id = 3")
+reachdb_db_damage(check-blob-size 1 "motion 4: frames: frame BLOB of 20 bytes does not match its header"
+  -DMODE=sql "-DSQL=UPDATE motion_frames SET frames = substr(frames, 1, 20) WHERE motion_id = 4")
+reachdb_db_damage(check-frame-count 1 "motion 5: row says 6 frames, BLOB holds 5"
+  -DMODE=sql "-DSQL=UPDATE motions SET frame_count = 6 WHERE id = 5")
+reachdb_db_damage(check-infinite 1 "motion 6: speed_mps is not a finite number"
+  -DMODE=sql "-DSQL=UPDATE motions SET speed_mps = 9e999 WHERE id = 6")
+reachdb_db_damage(check-truncated 2 "^reachdb: library .* is damaged \\(database disk image is malformed\\)"
+  -DMODE=truncate -DBYTES=8192)
+reachdb_db_damage(check-header-only 2 "^reachdb: library .* is damaged" -DMODE=truncate -DBYTES=60)
+
+# BVH of a different skeleton: imported with its hierarchy, bytes unchanged.
+add_test(NAME db_cli:import-roundtrip
+  COMMAND ${CMAKE_COMMAND} -DEXE=${exe} -DSQLITE3=${SQLITE3_SHELL} -DWORK=${out}/imported.db
+          -DBVH=${CMAKE_CURRENT_SOURCE_DIR}/fixtures/mocap_arm.bvh
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/import_roundtrip.cmake)
+reachdb_db_cli(import-bad-file 2 "^reachdb: .*bad-nan.bvh: line 20: frame 1: expected a finite number"
+  import ${out}/never.db ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/bad-nan.bvh)

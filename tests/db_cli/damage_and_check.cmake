@@ -1,0 +1,20 @@
+# Copy LIBRARY to WORK, damage the copy (MODE: sql runs SQL with SQLITE3,
+# truncate keeps the first BYTES bytes), then `reachdb check` must exit
+# EXPECTED with output matching REGEX.
+file(REMOVE ${WORK} ${WORK}-wal ${WORK}-shm)
+if(MODE STREQUAL "sql")
+  file(COPY_FILE ${LIBRARY} ${WORK})
+  execute_process(COMMAND ${SQLITE3} ${WORK} "${SQL}" RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "sqlite3: ${err}")
+  endif()
+elseif(MODE STREQUAL "truncate")
+  execute_process(COMMAND head -c ${BYTES} ${LIBRARY} OUTPUT_FILE ${WORK})
+endif()
+execute_process(COMMAND ${EXE} check ${WORK} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL EXPECTED)
+  message(FATAL_ERROR "reachdb check ${WORK}: exit code ${rc}, expected ${EXPECTED}\n${out}${err}")
+endif()
+if(NOT "${out}${err}" MATCHES "${REGEX}")
+  message(FATAL_ERROR "reachdb check: output does not match '${REGEX}':\n${out}${err}")
+endif()

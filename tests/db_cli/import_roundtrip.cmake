@@ -1,0 +1,31 @@
+# Import a BVH of another skeleton, write the stored bytes back out with the
+# sqlite3 shell and compare them with the original; the library must check clean.
+file(REMOVE ${WORK} ${WORK}-wal ${WORK}-shm ${WORK}.out.bvh)
+execute_process(COMMAND ${EXE} import ${WORK} ${BVH} --tag mocap RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT out MATCHES "as motion 1 \\(6 joints, 4 frames at 120")
+  message(FATAL_ERROR "import: ${rc}\n${out}${err}")
+endif()
+execute_process(COMMAND ${SQLITE3} ${WORK}
+  "SELECT writefile('${WORK}.out.bvh', bytes) FROM imported_files WHERE motion_id = 1" RESULT_VARIABLE rc)
+execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${BVH} ${WORK}.out.bvh RESULT_VARIABLE same)
+if(NOT same EQUAL 0)
+  message(FATAL_ERROR "the stored file differs from ${BVH}")
+endif()
+execute_process(COMMAND ${SQLITE3} ${WORK}
+  "SELECT joint_count || ' ' || replace(joint_names, char(10), ',') FROM skeletons s JOIN motions m ON m.skeleton_id = s.id WHERE m.id = 1"
+  OUTPUT_VARIABLE skeleton)
+if(NOT skeleton MATCHES "^6 Pelvis,Chest,R_Clavicle,R_UpperArm,R_Forearm,L_Thigh")
+  message(FATAL_ERROR "the original hierarchy is not kept: ${skeleton}")
+endif()
+execute_process(COMMAND ${EXE} query ${WORK} --source imported --tag mocap --csv OUTPUT_VARIABLE out)
+if(NOT out MATCHES "\n1,imported,")
+  message(FATAL_ERROR "query --source imported:\n${out}")
+endif()
+execute_process(COMMAND ${EXE} import ${WORK} ${BVH} OUTPUT_VARIABLE out)
+if(NOT out MATCHES "is already motion 1, skipped")
+  message(FATAL_ERROR "re-import:\n${out}")
+endif()
+execute_process(COMMAND ${EXE} check ${WORK} RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "check after import: ${rc}\n${out}")
+endif()
