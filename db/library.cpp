@@ -9,6 +9,17 @@
 
 namespace reachdb::db {
 
+namespace {
+// Page size of new libraries. Frame BLOBs are 4 KB (11 keyframes) to 26 KB
+// (60 dense frames); larger pages pack them with fewer overflow pages and
+// write calls, smaller pages keep R*Tree nodes small for fast goal queries.
+// Measured with bench/db_bench (docs/database.md).
+constexpr int kPageSizeBytes = 8192;
+// Writers keep a batch's pages in memory instead of spilling them to the WAL
+// part-way (SQLite's default cache is 2 MB).
+constexpr int kWriterCacheKiB = 64 * 1024;
+}  // namespace
+
 Status OpenOptions::validate() const {
     if (busy_timeout_ms < 0)
         return Error{cat("busy timeout ", busy_timeout_ms, " ms is negative: valid is 0 or more")};
@@ -76,8 +87,9 @@ Result<Library> Library::open(const std::filesystem::path& path, const OpenOptio
         if (*version < kSchemaVersion)
             return Error{cat("library '", name, "' has schema version ", *version, ", older than ",
                              kSchemaVersion, ": open it once with a writing command to migrate it")};
-        REACHDB_TRY(lib.conn_.exec("PRAGMA foreign_keys = ON; PRAGMA query_only = ON"));
+        REACHDB_TRY(lib.conn_.exec("PRAGMA foreign_keys = ON; PRAGMA query_only = ON; PRAGMA temp_store = MEMORY"));
     } else {
+        if (empty) REACHDB_TRY(lib.conn_.exec(cat("PRAGMA page_size = ", kPageSizeBytes)));
         {
             auto journal = lib.conn_.prepare("PRAGMA journal_mode = WAL");
             if (!journal) return journal.error();
@@ -89,7 +101,8 @@ Result<Library> Library::open(const std::filesystem::path& path, const OpenOptio
         REACHDB_TRY(lib.conn_.exec(options.durability == Durability::kFull
                                        ? "PRAGMA synchronous = FULL"
                                        : "PRAGMA synchronous = NORMAL"));
-        REACHDB_TRY(lib.conn_.exec("PRAGMA foreign_keys = ON"));
+        REACHDB_TRY(lib.conn_.exec(cat("PRAGMA foreign_keys = ON; PRAGMA temp_store = MEMORY; PRAGMA cache_size = ",
+                                       -kWriterCacheKiB)));
         if (*version < kSchemaVersion)
             REACHDB_TRY(migrate(lib.conn_, schema_migrations(), kSchemaVersion));
     }

@@ -135,7 +135,8 @@ Result<int64_t> insert_validated(Library& library, const MotionRecord& record,
     const int64_t id = library.connection().last_insert_rowid();
 
     // Pose BLOBs have dims 91; imported clips have no keyframes (dims 1, 0 frames).
-    std::vector<uint8_t> keyframes_blob, frames_blob;
+    // Reused between motions: a batch would otherwise allocate two BLOBs each.
+    thread_local std::vector<uint8_t> keyframes_blob, frames_blob;
     if (imported) {
         encode_frame_blob_into({}, 1, keyframes_blob);
         encode_frame_blob_into(record.raw_frames, record.frame_dims, frames_blob);

@@ -1,0 +1,216 @@
+// Motion library benchmark: bulk insert rates (keyframes only, and with 60
+// dense frames) and goal query latencies (radius, k nearest) in a library of
+// 1,000,000 motions. Figures recorded in docs/database.md.
+//
+//   build/bench/db_bench [--dir DIR] [--motions N] [--dense-motions N]
+//                        [--query-library N] [--queries N] [--batch N]
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "db/library.hpp"
+#include "db/motion_store.hpp"
+#include "db/query.hpp"
+#include "tests/db/synthetic_motion.hpp"
+
+using namespace reachdb;
+using namespace reachdb::db;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+struct Options {
+    std::filesystem::path dir = std::filesystem::temp_directory_path() / "reachdb-bench";
+    int64_t motions = 200000;       // keyframes-only insert
+    int64_t dense_motions = 50000;  // insert with 60 dense frames
+    int64_t query_library = 1000000;
+    int queries = 500;
+    int64_t batch = 2000;
+    std::string pragmas;  // extra PRAGMAs after opening, for experiments
+};
+Options g_options;
+
+// CPU time of this process (user + system), seconds: the machine may be
+// shared, so rates are given per wall-clock and per CPU second.
+double cpu_seconds() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+           static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-6;
+}
+
+struct Timed {
+    double wall_s = 0, cpu_s = 0;
+};
+
+double seconds_since(Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+[[noreturn]] void die(const std::string& what) {
+    std::fprintf(stderr, "db_bench: %s\n", what.c_str());
+    std::exit(1);
+}
+
+Library open_fresh(const std::filesystem::path& path) {
+    for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path.string() + suffix);
+    auto lib = Library::open(path, {.access = Access::kCreate});
+    if (!lib) die(lib.error().message);
+    if (!g_options.pragmas.empty())
+        if (auto s = lib->connection().exec(g_options.pragmas); !s) die(s.error().message);
+    return std::move(*lib);
+}
+
+// Insert count motions in batches; a pool of pre-generated frames is reused
+// with fresh parameters so the timing is the store's, not the generator's.
+Timed insert_motions_timed(Library& lib, int64_t count, int dense_frames, int64_t batch, uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    constexpr int kPool = 64;
+    std::vector<Motion> pool;
+    for (int i = 0; i < kPool; ++i) pool.push_back(reachdb::testing::random_motion(rng, dense_frames));
+    std::vector<MotionRecord> records(static_cast<size_t>(batch));
+    Timed t;
+    for (int64_t done = 0; done < count;) {
+        const int64_t n = std::min(batch, count - done);
+        records.resize(static_cast<size_t>(n));
+        for (int64_t i = 0; i < n; ++i) {
+            MotionRecord& r = records[static_cast<size_t>(i)];
+            r.motion = pool[static_cast<size_t>((done + i) % kPool)];
+            r.motion.params = reachdb::testing::random_params(rng);
+            r.motion.metrics = reachdb::testing::random_metrics(rng);
+            r.seed = done + i;
+        }
+        const auto t0 = Clock::now();
+        const double c0 = cpu_seconds();
+        if (auto ids = insert_motions(lib, records); !ids) die(ids.error().message);
+        t.wall_s += seconds_since(t0);
+        t.cpu_s += cpu_seconds() - c0;
+        done += n;
+    }
+    return t;
+}
+
+void print_insert(const char* what, int64_t n, const Timed& t) {
+    std::printf("%-34s %8lld motions: %6.2f s wall = %7.0f motions/s; %6.2f s CPU = %7.0f motions/CPU-s\n", what,
+                static_cast<long long>(n), t.wall_s, static_cast<double>(n) / t.wall_s, t.cpu_s,
+                static_cast<double>(n) / t.cpu_s);
+}
+
+struct Latency {
+    double median_ms = 0, p95_ms = 0, max_ms = 0, mean_rows = 0;
+};
+
+template <class MakeQuery>
+Latency time_queries(Library& lib, int n, MakeQuery make) {
+    std::vector<double> ms;
+    double rows = 0;
+    for (int i = 0; i < n; ++i) {
+        const Query q = make(i);
+        const auto t0 = Clock::now();
+        auto r = run_query(lib, q);
+        ms.push_back(seconds_since(t0) * 1000.0);
+        if (!r) die(r.error().message);
+        rows += static_cast<double>(r->size());
+    }
+    std::sort(ms.begin(), ms.end());
+    return {ms[ms.size() / 2], ms[static_cast<size_t>(0.95 * static_cast<double>(ms.size() - 1))], ms.back(),
+            rows / n};
+}
+
+void print_latency(const char* what, const Latency& l) {
+    std::printf("  %-44s median %7.3f ms   p95 %7.3f ms   max %7.3f ms   mean rows %.1f\n", what, l.median_ms,
+                l.p95_ms, l.max_ms, l.mean_rows);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    Options o;
+    for (int i = 1; i + 1 < argc; i += 2) {
+        const std::string a = argv[i];
+        const char* v = argv[i + 1];
+        if (a == "--dir") o.dir = v;
+        else if (a == "--motions") o.motions = std::atoll(v);
+        else if (a == "--dense-motions") o.dense_motions = std::atoll(v);
+        else if (a == "--query-library") o.query_library = std::atoll(v);
+        else if (a == "--queries") o.queries = std::atoi(v);
+        else if (a == "--batch") o.batch = std::atoll(v);
+        else if (a == "--pragmas") o.pragmas = v;
+        else die("unknown option " + a);
+    }
+    if (o.motions < 1 || o.dense_motions < 1 || o.query_library < 1 || o.queries < 1 || o.batch < 1)
+        die("counts must be positive");
+    g_options = o;
+    std::filesystem::create_directories(o.dir);
+    std::printf("reachdb db_bench: SQLite %s, WAL, synchronous=FULL, batches of %lld motions, in %s\n",
+                sqlite3_libversion(), static_cast<long long>(o.batch), o.dir.c_str());
+
+    {
+        Library lib = open_fresh(o.dir / "insert-keyframes.db");
+        print_insert("insert, 11 keyframes only:", o.motions, insert_motions_timed(lib, o.motions, 0, o.batch, 1));
+    }
+    {
+        Library lib = open_fresh(o.dir / "insert-dense.db");
+        print_insert("insert, 11 keyframes + 60 dense:", o.dense_motions,
+                     insert_motions_timed(lib, o.dense_motions, 60, o.batch, 2));
+    }
+
+    // The query library: keyframes-only motions through the real insert path.
+    const auto qpath = o.dir / "query-library.db";
+    Library lib = open_fresh(qpath);
+    print_insert("query library, 11 keyframes only:", o.query_library,
+                 insert_motions_timed(lib, o.query_library, 0, 10000, 3));
+    if (auto s = lib.connection().exec("PRAGMA wal_checkpoint(TRUNCATE)"); !s) die(s.error().message);
+    std::printf("query library file: %.2f GB\n", static_cast<double>(std::filesystem::file_size(qpath)) / 1e9);
+
+    std::mt19937_64 rng(4);
+    std::vector<Vec3> points;
+    for (int i = 0; i < o.queries; ++i) points.push_back(reachdb::testing::random_goal(rng));
+    // Warm the page cache the way a second query would find it.
+    (void)time_queries(lib, std::min(o.queries, 50), [&](int i) {
+        Query q;
+        q.goal_near = GoalNear{points[static_cast<size_t>(i)], std::nullopt, int64_t{8}};
+        return q;
+    });
+    std::printf("goal queries, %d random points each:\n", o.queries);
+    for (double r : {0.02, 0.05, 0.1}) {
+        const Latency l = time_queries(lib, o.queries, [&](int i) {
+            Query q;
+            q.goal_near = GoalNear{points[static_cast<size_t>(i)], r, std::nullopt};
+            return q;
+        });
+        char label[64];
+        std::snprintf(label, sizeof label, "radius %.2f m", r);
+        print_latency(label, l);
+    }
+    for (int64_t k : {int64_t{1}, int64_t{8}, int64_t{64}}) {
+        const Latency l = time_queries(lib, o.queries, [&](int i) {
+            Query q;
+            q.goal_near = GoalNear{points[static_cast<size_t>(i)], std::nullopt, k};
+            return q;
+        });
+        char label[64];
+        std::snprintf(label, sizeof label, "k nearest, k = %lld", static_cast<long long>(k));
+        print_latency(label, l);
+    }
+    print_latency("k = 8 with height 1.7:1.8, velocity 1.0:1.5", time_queries(lib, o.queries, [&](int i) {
+        Query q;
+        q.goal_near = GoalNear{points[static_cast<size_t>(i)], std::nullopt, int64_t{8}};
+        q.ranges = {{QueryField::kHeight, 1.7, 1.8}, {QueryField::kVelocity, 1.0, 1.5}};
+        return q;
+    }));
+    print_latency("goal box 0.1 m cube", time_queries(lib, o.queries, [&](int i) {
+        Query q;
+        const Vec3& p = points[static_cast<size_t>(i)];
+        q.goal_box = GoalBox{p.array() - 0.05, p.array() + 0.05};
+        return q;
+    }));
+    return 0;
+}
