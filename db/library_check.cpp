@@ -7,6 +7,7 @@
 #include "core/skeleton.hpp"
 #include "core/text.hpp"
 #include "db/frame_blob.hpp"
+#include "db/sha256.hpp"
 
 namespace reachdb::db {
 
@@ -163,6 +164,21 @@ Result<CheckReport> check_library(Library& lib) {
             if (!*row) break;
             problems.add("job item", cat("job '", stmt->column_text(0), "' item ", stmt->column_int(1),
                                          " is outside 0 to ", stmt->column_int(2) - 1));
+        }
+    }
+
+    {
+        // Imported files must still be the bytes that were imported.
+        auto files = c.prepare("SELECT motion_id, file_name, sha256, bytes FROM imported_files ORDER BY motion_id");
+        if (!files) return files.error();
+        for (;;) {
+            auto row = files->step();
+            if (!row) return row.error();
+            if (!*row) break;
+            const auto blob = files->column_blob(3);
+            if (sha256_hex(std::span<const unsigned char>(blob.data(), blob.size())) != files->column_text(2))
+                problems.add("imported file checksum", cat("motion ", files->column_int(0), ": imported file '",
+                                                           files->column_text(1), "' does not match its SHA-256"));
         }
     }
 

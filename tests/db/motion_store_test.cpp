@@ -4,6 +4,8 @@
 #include <cstring>
 
 #include "db/catalog.hpp"
+#include "db/imported_clip.hpp"
+#include "db/library_check.hpp"
 #include "db/sha256.hpp"
 #include "tests/db/synthetic_motion.hpp"
 #include "tests/db/temp_dir.hpp"
@@ -194,4 +196,57 @@ TEST_CASE("models and sweeps are get-or-create and validated", "[db][store][cata
     CHECK(*find_model(lib, "mlp") == *a);
     CHECK(*find_model(lib, std::to_string(*a)) == *a);
     CHECK_FALSE(find_sweep(lib, "nope")->has_value());
+}
+
+TEST_CASE("imported clips keep their hierarchy, channels and exact bytes", "[db][store][import]") {
+    TempDir dir;
+    Library lib = create(dir);
+    ImportedClip clip;
+    clip.skeleton.kind = "bvh";
+    clip.skeleton.joint_names = {"Pelvis", "Chest", "L_Thigh"};
+    clip.skeleton.joint_parents = {-1, 0, 0};
+    clip.skeleton.offsets_m = {Vec3(0, 0.95, 0), Vec3(0, 0.3, 0), Vec3(0.09, -0.04, 0)};
+    clip.channel_count = 12;
+    clip.channel_values.assign(2 * 12, 0.25f);
+    clip.fps = 120;
+    clip.duration_s = 1.0 / 120;
+    clip.tags = {"mocap"};
+    clip.file = {"walk.bvh", "bvh", std::string("HIERARCHY\r\n\0binary-safe", 24)};
+    auto ids = import_clips(lib, std::span(&clip, 1));
+    REQUIRE(ids.ok());
+    auto file = read_imported_file(lib, (*ids)[0]);
+    REQUIRE(file.ok());
+    CHECK(file->bytes == clip.file.bytes);
+    CHECK(file->file_name == "walk.bvh");
+    CHECK(**find_imported(lib, clip.file.bytes) == (*ids)[0]);
+    auto m = read_motion(lib, (*ids)[0]);
+    REQUIRE(m.ok());
+    CHECK(m->record.motion.source == MotionSource::kImported);
+    CHECK(m->record.frame_dims == 12);
+    CHECK(m->record.raw_frames == clip.channel_values);
+    CHECK(m->record.motion.fps == 120);
+    CHECK(m->record.tags == std::vector<std::string>{"mocap"});
+    auto sk = read_skeleton(lib, *m->record.skeleton_id);
+    REQUIRE(sk.ok());
+    CHECK(sk->joint_names == clip.skeleton.joint_names);
+    CHECK(sk->joint_parents == clip.skeleton.joint_parents);
+    CHECK_FALSE(sk->height_m.has_value());
+    CHECK_THAT(read_imported_file(lib, 999).error().message, Catch::Contains("not an imported clip"));
+
+    // A clip with a bad hierarchy imports nothing, not even the good clip before it.
+    ImportedClip bad = clip;
+    bad.skeleton.joint_parents = {-1, 5, 0};
+    const ImportedClip both[] = {clip, bad};
+    auto r = import_clips(lib, both);
+    REQUIRE_FALSE(r.ok());
+    CHECK_THAT(r.error().message, Catch::Contains("walk.bvh: skeleton joint 1 'Chest' has parent 5"));
+    CHECK(*motion_count(lib) == 1);
+
+    // check_library sees the clip as sound, and a changed byte as a problem.
+    CHECK(check_library(lib)->ok());
+    REQUIRE(lib.connection().exec("UPDATE imported_files SET bytes = X'00' || substr(bytes, 2)").ok());
+    auto report = check_library(lib);
+    REQUIRE(report.ok());
+    REQUIRE(report->problems.size() == 1);
+    CHECK_THAT(report->problems[0], Catch::Contains("imported file 'walk.bvh' does not match its SHA-256"));
 }
