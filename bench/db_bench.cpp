@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -34,6 +35,7 @@ struct Options {
     int queries = 500;
     int64_t batch = 2000;
     std::string pragmas;  // extra PRAGMAs after opening, for experiments
+    bool reuse = false;   // query an existing query library in --dir instead of building it
 };
 Options g_options;
 
@@ -143,6 +145,7 @@ int main(int argc, char** argv) {
         else if (a == "--queries") o.queries = std::atoi(v);
         else if (a == "--batch") o.batch = std::atoll(v);
         else if (a == "--pragmas") o.pragmas = v;
+        else if (a == "--reuse") o.reuse = std::string(v) == "yes";
         else die("unknown option " + a);
     }
     if (o.motions < 1 || o.dense_motions < 1 || o.query_library < 1 || o.queries < 1 || o.batch < 1)
@@ -152,24 +155,38 @@ int main(int argc, char** argv) {
     std::printf("reachdb db_bench: SQLite %s, WAL, synchronous=FULL, batches of %lld motions, in %s\n",
                 sqlite3_libversion(), static_cast<long long>(o.batch), o.dir.c_str());
 
-    {
-        Library lib = open_fresh(o.dir / "insert-keyframes.db");
-        print_insert("insert, 11 keyframes only:", o.motions, insert_motions_timed(lib, o.motions, 0, o.batch, 1));
-    }
-    {
-        Library lib = open_fresh(o.dir / "insert-dense.db");
-        print_insert("insert, 11 keyframes + 60 dense:", o.dense_motions,
-                     insert_motions_timed(lib, o.dense_motions, 60, o.batch, 2));
-    }
-
-    // The query library: keyframes-only motions through the real insert path.
     const auto qpath = o.dir / "query-library.db";
-    Library lib = open_fresh(qpath);
-    print_insert("query library, 11 keyframes only:", o.query_library,
-                 insert_motions_timed(lib, o.query_library, 0, 10000, 3));
-    if (auto s = lib.connection().exec("PRAGMA wal_checkpoint(TRUNCATE)"); !s) die(s.error().message);
-    std::printf("query library file: %.2f GB\n", static_cast<double>(std::filesystem::file_size(qpath)) / 1e9);
+    std::optional<Library> reused;
+    if (o.reuse) {
+        auto lib = Library::open(qpath);
+        if (!lib) die(lib.error().message);
+        if (!g_options.pragmas.empty())
+            if (auto s = lib->connection().exec(g_options.pragmas); !s) die(s.error().message);
+        auto n = motion_count(*lib);
+        if (!n || *n != o.query_library) die("--reuse yes: the query library does not hold --query-library motions");
+        reused = std::move(*lib);
+    } else {
+        {
+            Library lib = open_fresh(o.dir / "insert-keyframes.db");
+            print_insert("insert, 11 keyframes only:", o.motions, insert_motions_timed(lib, o.motions, 0, o.batch, 1));
+        }
+        {
+            Library lib = open_fresh(o.dir / "insert-dense.db");
+            print_insert("insert, 11 keyframes + 60 dense:", o.dense_motions,
+                         insert_motions_timed(lib, o.dense_motions, 60, o.batch, 2));
+        }
 
+        // The query library: keyframes-only motions through the real insert path.
+        Library built = open_fresh(qpath);
+        print_insert("query library, 11 keyframes only:", o.query_library,
+                     insert_motions_timed(built, o.query_library, 0, 10000, 3));
+        if (auto s = built.connection().exec("PRAGMA wal_checkpoint(TRUNCATE)"); !s) die(s.error().message);
+        std::printf("query library file: %.2f GB\n", static_cast<double>(std::filesystem::file_size(qpath)) / 1e9);
+
+
+        reused = std::move(built);
+    }
+    Library& lib = *reused;
     std::mt19937_64 rng(4);
     std::vector<Vec3> points;
     for (int i = 0; i < o.queries; ++i) points.push_back(reachdb::testing::random_goal(rng));

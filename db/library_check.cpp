@@ -147,6 +147,9 @@ Result<CheckReport> check_library(Library& lib) {
     REACHDB_TRY(report_rows(lib, problems, "R*Tree entry without a motion goal",
                             "SELECT id FROM motion_goals g WHERE NOT EXISTS "
                             "(SELECT 1 FROM motions m WHERE m.id = g.id AND m.goal_x IS NOT NULL)"));
+    REACHDB_TRY(report_rows(lib, problems, "R*Tree goal differs from the motion's goal",
+                            "SELECT m.id FROM motions m JOIN motion_goals g ON g.id = m.id "
+                            "WHERE g.x <> m.goal_x OR g.y <> m.goal_y OR g.z <> m.goal_z"));
     REACHDB_TRY(report_rows(lib, problems, "no frames row",
                             "SELECT id FROM motions m WHERE NOT EXISTS "
                             "(SELECT 1 FROM motion_frames f WHERE f.motion_id = m.id)"));

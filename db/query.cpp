@@ -81,6 +81,11 @@ public:
     std::string param(std::string v) { values_.emplace_back(std::move(v)); return cat("?", values_.size()); }
     void where(std::string clause) { where_.push_back(std::move(clause)); }
 
+    std::string and_sql() const {
+        std::string out;
+        for (const auto& w : where_) out += " AND " + w;
+        return out;
+    }
     std::string where_sql() const {
         std::string out;
         for (size_t i = 0; i < where_.size(); ++i) out += (i ? " AND " : " WHERE ") + where_[i];
@@ -193,12 +198,17 @@ namespace {
 // sphere of that size around the point (k-nearest).
 Result<std::string> build_sql(Library& library, const Query& q, SqlBuilder& b,
                               std::optional<double> spatial_half_m) {
+    // With a goal box or a sphere the R*Tree drives the loop, and its exact
+    // goal columns (g.x, g.y, g.z) are tested before any motion row is read.
+    const bool use_rtree = q.goal_box || (q.goal_near && (q.goal_near->radius_m || spatial_half_m));
+    const std::string gx = use_rtree ? "g.x" : "m.goal_x", gy = use_rtree ? "g.y" : "m.goal_y",
+                      gz = use_rtree ? "g.z" : "m.goal_z";
     std::string distance_sql;
     if (q.goal_near) {
         const Vec3& p = q.goal_near->point_ws;
         const std::string px = b.param(p.x()), py = b.param(p.y()), pz = b.param(p.z());
-        distance_sql = cat("((m.goal_x - ", px, ") * (m.goal_x - ", px, ") + (m.goal_y - ", py,
-                           ") * (m.goal_y - ", py, ") + (m.goal_z - ", pz, ") * (m.goal_z - ", pz, "))");
+        distance_sql = cat("((", gx, " - ", px, ") * (", gx, " - ", px, ") + (", gy, " - ", py, ") * (", gy, " - ", py,
+                           ") + (", gz, " - ", pz, ") * (", gz, " - ", pz, "))");
     }
     for (const QueryRange& r : q.ranges) {
         const std::string col = cat("m.", field_info(r.field).column);
@@ -228,7 +238,7 @@ Result<std::string> build_sql(Library& library, const Query& q, SqlBuilder& b,
     if (q.goal_box) {
         boxes.emplace_back(q.goal_box->min_ws, q.goal_box->max_ws);
         for (int a = 0; a < 3; ++a) {
-            const std::string col = cat("m.goal_", "xyz"[a]);
+            const std::string col = cat("g.", "xyz"[a]);
             b.where(cat(col, " BETWEEN ", b.param(q.goal_box->min_ws[a]), " AND ",
                         b.param(q.goal_box->max_ws[a])));
         }
@@ -240,7 +250,7 @@ Result<std::string> build_sql(Library& library, const Query& q, SqlBuilder& b,
         boxes.emplace_back(p.array() - *radius, p.array() + *radius);
         b.where(cat(distance_sql, " <= ", b.param(*radius * *radius)));
     }
-    if (q.goal_near) b.where("m.goal_x IS NOT NULL");
+    if (q.goal_near && !use_rtree) b.where("m.goal_x IS NOT NULL");
 
     std::string from = " FROM motions m";
     if (!boxes.empty()) {
@@ -255,6 +265,14 @@ Result<std::string> build_sql(Library& library, const Query& q, SqlBuilder& b,
                      " <= ", b.param(hi[a]));
         }
         from = cat(" FROM motion_goals g CROSS JOIN motions m ON m.id = g.id AND ", g);
+        const bool goal_filters_only =
+            q.ranges.empty() && !q.source && !q.model && !q.sweep && q.tags.empty();
+        if (q.goal_near && q.goal_near->k && goal_filters_only) {
+            // k nearest by goal alone: pick them in the R*Tree, then read only k motion rows.
+            return cat("SELECT ", kSummaryColumns, ", n.d2 FROM (SELECT g.id AS id, ", distance_sql,
+                       " AS d2 FROM motion_goals g WHERE ", g, b.and_sql(), " ORDER BY d2, g.id LIMIT ",
+                       b.param(*q.goal_near->k), ") n CROSS JOIN motions m ON m.id = n.id ORDER BY n.d2, m.id");
+        }
     }
 
     std::string sql = cat("SELECT ", kSummaryColumns, distance_sql.empty() ? "" : ", ", distance_sql,

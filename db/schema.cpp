@@ -129,9 +129,35 @@ CREATE TABLE imported_files (
 );
 )sql";
 
+// Version 3: the goal R*Tree also carries the exact goals (auxiliary
+// columns), so radius and nearest queries test distances without reading
+// the motion rows of candidates they then reject.
+constexpr std::string_view kSchemaV3 = R"sql(
+DROP TRIGGER motions_goal_insert;
+DROP TRIGGER motions_goal_delete;
+DROP TRIGGER motions_goal_update;
+DROP TABLE motion_goals;
+CREATE VIRTUAL TABLE motion_goals USING rtree(id, min_x, max_x, min_y, max_y, min_z, max_z, +x, +y, +z);
+INSERT INTO motion_goals SELECT id, goal_x, goal_x, goal_y, goal_y, goal_z, goal_z, goal_x, goal_y, goal_z
+  FROM motions WHERE goal_x IS NOT NULL;
+CREATE TRIGGER motions_goal_insert AFTER INSERT ON motions WHEN NEW.goal_x IS NOT NULL BEGIN
+  INSERT INTO motion_goals VALUES (NEW.id, NEW.goal_x, NEW.goal_x, NEW.goal_y, NEW.goal_y, NEW.goal_z, NEW.goal_z,
+                                   NEW.goal_x, NEW.goal_y, NEW.goal_z);
+END;
+CREATE TRIGGER motions_goal_delete AFTER DELETE ON motions BEGIN
+  DELETE FROM motion_goals WHERE id = OLD.id;
+END;
+CREATE TRIGGER motions_goal_update AFTER UPDATE OF goal_x, goal_y, goal_z ON motions BEGIN
+  DELETE FROM motion_goals WHERE id = OLD.id;
+  INSERT INTO motion_goals SELECT NEW.id, NEW.goal_x, NEW.goal_x, NEW.goal_y, NEW.goal_y, NEW.goal_z, NEW.goal_z,
+                                  NEW.goal_x, NEW.goal_y, NEW.goal_z WHERE NEW.goal_x IS NOT NULL;
+END;
+)sql";
+
 constexpr Migration kMigrations[] = {
     {1, kSchemaV1},
     {2, kSchemaV2},
+    {3, kSchemaV3},
 };
 
 }  // namespace

@@ -119,7 +119,7 @@ TEST_CASE("a library of a newer schema is refused untouched", "[db][schema]") {
     for (Access a : {Access::kReadOnly, Access::kReadWrite, Access::kCreate}) {
         auto r = Library::open(dir / "new.db", {.access = a});
         REQUIRE_FALSE(r.ok());
-        CHECK_THAT(r.error().message, Catch::Contains("schema version 99, newer than this reachdb supports (2)"));
+        CHECK_THAT(r.error().message, Catch::Contains("schema version 99, newer than this reachdb supports (3)"));
     }
     CHECK(read_bytes(dir / "new.db") == before);
 }
@@ -131,13 +131,15 @@ TEST_CASE("the version 1 fixture migrates and keeps its motion", "[db][schema][m
 
     auto ro = Library::open(path, {.access = Access::kReadOnly});
     REQUIRE_FALSE(ro.ok());
-    CHECK_THAT(ro.error().message, Catch::Contains("schema version 1, older than 2"));
+    CHECK_THAT(ro.error().message, Catch::Contains("schema version 1, older than 3"));
 
     auto lib = Library::open(path);
     REQUIRE(lib.ok());
-    CHECK(lib->schema_version() == 2);
-    CHECK(pragma(*lib, "PRAGMA user_version") == 2);
+    CHECK(lib->schema_version() == kSchemaVersion);
+    CHECK(pragma(*lib, "PRAGMA user_version") == kSchemaVersion);
     CHECK(pragma(*lib, "SELECT count(*) FROM jobs") == 0);
+    // Version 3 rebuilt the goal R*Tree with the exact goal columns.
+    CHECK(pragma_text(*lib, "SELECT x || ',' || y || ',' || z FROM motion_goals WHERE id = 7") == "0.4,1.2,0.5");
     auto m = read_motion(*lib, 7);
     REQUIRE(m.ok());
     CHECK(m->record.seed == 42);
