@@ -5,6 +5,7 @@
 //   build/bench/db_bench [--dir DIR] [--motions N] [--dense-motions N]
 //                        [--query-library N] [--queries N] [--batch N]
 #include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -107,28 +108,38 @@ void print_insert(const char* what, int64_t n, const Timed& t) {
 
 struct Latency {
     double median_ms = 0, p95_ms = 0, max_ms = 0, mean_rows = 0;
+    double cpu_median_ms = 0;  // CPU time of the query's thread
 };
+
+double thread_cpu_ms() {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
+}
 
 template <class MakeQuery>
 Latency time_queries(Library& lib, int n, MakeQuery make) {
-    std::vector<double> ms;
+    std::vector<double> ms, cpu;
     double rows = 0;
     for (int i = 0; i < n; ++i) {
         const Query q = make(i);
         const auto t0 = Clock::now();
+        const double c0 = thread_cpu_ms();
         auto r = run_query(lib, q);
         ms.push_back(seconds_since(t0) * 1000.0);
+        cpu.push_back(thread_cpu_ms() - c0);
         if (!r) die(r.error().message);
         rows += static_cast<double>(r->size());
     }
     std::sort(ms.begin(), ms.end());
+    std::sort(cpu.begin(), cpu.end());
     return {ms[ms.size() / 2], ms[static_cast<size_t>(0.95 * static_cast<double>(ms.size() - 1))], ms.back(),
-            rows / n};
+            rows / n, cpu[cpu.size() / 2]};
 }
 
 void print_latency(const char* what, const Latency& l) {
-    std::printf("  %-44s median %7.3f ms   p95 %7.3f ms   max %7.3f ms   mean rows %.1f\n", what, l.median_ms,
-                l.p95_ms, l.max_ms, l.mean_rows);
+    std::printf("  %-44s median %7.3f ms  p95 %7.3f ms  max %7.3f ms  CPU median %6.3f ms  rows %.1f\n", what,
+                l.median_ms, l.p95_ms, l.max_ms, l.cpu_median_ms, l.mean_rows);
 }
 
 }  // namespace
