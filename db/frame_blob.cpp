@@ -25,6 +25,7 @@ uint32_t get_u32(const uint8_t* p) {
 
 // Copy floats to little-endian bytes: a plain copy on little-endian hosts.
 void floats_to_le(const float* src, size_t n, uint8_t* dst) {
+    if (n == 0) return;  // src may be null for no frames; memcpy must not see it
     if constexpr (std::endian::native == std::endian::little) {
         std::memcpy(dst, src, n * sizeof(float));
     } else {
@@ -32,6 +33,7 @@ void floats_to_le(const float* src, size_t n, uint8_t* dst) {
     }
 }
 void le_to_floats(const uint8_t* src, size_t n, float* dst) {
+    if (n == 0) return;
     if constexpr (std::endian::native == std::endian::little) {
         std::memcpy(dst, src, n * sizeof(float));
     } else {
