@@ -10,3 +10,4 @@ add_library(reachdb_core
 )
 target_include_directories(reachdb_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(reachdb_core PUBLIC Eigen3::Eigen)
+add_subdirectory(nn)

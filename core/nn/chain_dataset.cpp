@@ -1,0 +1,95 @@
+#include "core/nn/chain_dataset.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <numeric>
+
+#include "core/nn/random.hpp"
+#include "core/text.hpp"
+
+namespace reachdb::nn {
+
+namespace {
+constexpr std::uint64_t kSplitStream = 0x5350;
+
+std::uint64_t fnv1a(std::uint64_t h, const void* data, std::size_t bytes) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 0x100000001b3ull;
+    return h;
+}
+}  // namespace
+
+RowVector condition_row(const ReachParams& params) {
+    const NetworkInput in = pack_network_input(PoseVector{}, params);
+    RowVector row(kConditionDims);
+    for (int c = 0; c < kConditionDims; ++c) row[c] = in[std::size_t(kPoseDims + c)];
+    return row;
+}
+
+Result<ChainDataset> make_chain_dataset(std::span<const Motion> motions) {
+    ChainDataset d;
+    const long n = long(motions.size());
+    d.keyframes.resize(n, kKeyframeCount * kPoseDims);
+    d.conditions.resize(n, kConditionDims);
+    for (long m = 0; m < n; ++m) {
+        const Motion& motion = motions[std::size_t(m)];
+        if (int(motion.keyframes.size()) != kKeyframeCount)
+            return Error{cat("motion ", m, " has ", motion.keyframes.size(),
+                             " keyframes: valid is ", kKeyframeCount)};
+        if (Status s = motion.params.validate(); !s.ok())
+            return Error{cat("motion ", m, ": ", s.error().message)};
+        for (int k = 0; k < kKeyframeCount; ++k)
+            for (int c = 0; c < kPoseDims; ++c) {
+                const float v = motion.keyframes[std::size_t(k)][std::size_t(c)];
+                if (!std::isfinite(v))
+                    return Error{cat("motion ", m, " keyframe ", k, " entry ", c, " is not finite")};
+                d.keyframes(m, k * kPoseDims + c) = v;
+            }
+        d.conditions.row(m) = condition_row(motion.params);
+    }
+    return d;
+}
+
+std::uint64_t dataset_hash(const ChainDataset& d) {
+    std::uint64_t h = 0xcbf29ce484222325ull;
+    const long dims[2] = {d.keyframes.rows(), d.keyframes.cols()};
+    h = fnv1a(h, dims, sizeof dims);
+    h = fnv1a(h, d.keyframes.data(), std::size_t(d.keyframes.size()) * sizeof(float));
+    h = fnv1a(h, d.conditions.data(), std::size_t(d.conditions.size()) * sizeof(float));
+    return h;
+}
+
+DataSplit split_dataset(long count, double validation_fraction, std::uint64_t seed) {
+    std::vector<long> rows(static_cast<std::size_t>(std::max(0L, count)));
+    std::iota(rows.begin(), rows.end(), 0L);
+    Rng rng(seed, kSplitStream);
+    shuffle(std::span<long>(rows), rng);
+    // At least one validation motion when there are two or more, so early stopping has data.
+    long n_val = long(std::llround(validation_fraction * double(count)));
+    if (count >= 2) n_val = std::clamp(n_val, 1L, count - 1);
+    else n_val = 0;
+    DataSplit split;
+    split.validation.assign(rows.begin(), rows.begin() + n_val);
+    split.training.assign(rows.begin() + n_val, rows.end());
+    // Sorted rows read the dataset in memory order; the trainer shuffles anyway.
+    std::sort(split.validation.begin(), split.validation.end());
+    std::sort(split.training.begin(), split.training.end());
+    return split;
+}
+
+SupervisedSet network_set(const ChainDataset& d, int network, std::span<const long> rows) {
+    SupervisedSet s;
+    const long n = long(rows.size());
+    s.inputs.resize(n, kInputDims);
+    s.targets.resize(n, kPoseDims);
+    for (long r = 0; r < n; ++r) {
+        const long m = rows[std::size_t(r)];
+        s.inputs.row(r).head(kPoseDims) = d.keyframes.row(m).segment(network * kPoseDims, kPoseDims);
+        s.inputs.row(r).tail(kConditionDims) = d.conditions.row(m);
+        s.targets.row(r) = d.keyframes.row(m).segment((network + 1) * kPoseDims, kPoseDims);
+    }
+    return s;
+}
+
+}  // namespace reachdb::nn

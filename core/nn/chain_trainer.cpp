@@ -1,0 +1,99 @@
+#include "core/nn/chain_trainer.hpp"
+
+#include <chrono>
+#include <iomanip>
+
+#include "core/nn/random.hpp"
+#include "core/text.hpp"
+
+namespace reachdb::nn {
+
+namespace {
+constexpr std::uint64_t kNetworkStream = 0x4e45;
+
+std::string hex(std::uint64_t v) {
+    std::ostringstream out;
+    out << "0x" << std::hex << std::setw(16) << std::setfill('0') << v;
+    return out.str();
+}
+}  // namespace
+
+std::uint64_t network_seed(std::uint64_t seed, int network) {
+    return hash_combine(seed, kNetworkStream, std::uint64_t(network));
+}
+
+Result<ChainTrainingState> start_chain_training(const ChainDataset& dataset,
+                                                const TrainParams& params, std::string label) {
+    REACHDB_TRY(params.validate());
+    if (dataset.size() < 2)
+        return Error{cat("dataset has ", dataset.size(), " motions: valid is at least 2 (training and validation)")};
+    const DataSplit split = split_dataset(dataset.size(), params.validation_fraction, params.seed);
+    ChainTrainingState s;
+    s.params = params;
+    s.dataset = {dataset_hash(dataset), dataset.size(), long(split.training.size()),
+                 long(split.validation.size()), std::move(label)};
+    return s;
+}
+
+Status train_chain(const ChainDataset& dataset, ChainTrainingState& state,
+                   const ChainProgressFn& progress) {
+    REACHDB_TRY(state.params.validate());
+    const std::uint64_t hash = dataset_hash(dataset);
+    if (hash != state.dataset.hash || dataset.size() != state.dataset.motions)
+        return Error{cat("dataset (", dataset.size(), " motions, hash ", hex(hash),
+                         ") is not the one training started on (", state.dataset.motions,
+                         " motions, hash ", hex(state.dataset.hash), ")")};
+    const TrainParams& p = state.params;
+    const DataSplit split = split_dataset(dataset.size(), p.validation_fraction, p.seed);
+    double seconds = 0;
+    int epochs_run = 0;
+    while (!state.done()) {
+        const int i = state.current;
+        const SupervisedSet train = network_set(dataset, i, split.training);
+        const SupervisedSet validation = network_set(dataset, i, split.validation);
+        const std::uint64_t seed = network_seed(p.seed, i);
+        if (int(state.networks.size()) <= i) {
+            auto fresh = start_training(train, p, seed);
+            REACHDB_TRY(fresh);
+            state.networks.push_back(std::move(*fresh));
+        }
+        TrainerState& ts = state.networks[std::size_t(i)];
+        NetworkTrainer trainer(train, validation, p, seed, ts);
+        while (!ts.finished) {
+            ChainProgress report;
+            report.network = i;
+            report.epoch = trainer.run_epoch();
+            seconds += report.epoch.seconds;
+            ++epochs_run;
+            if (ts.finished) ++state.current;
+            const int remaining = (ts.finished ? 0 : p.epochs - ts.epochs_done) +
+                                  (kNetworkCount - state.current - (ts.finished ? 0 : 1)) * p.epochs;
+            report.eta_s = seconds / epochs_run * remaining;
+            if (progress && !progress(report)) return {};
+        }
+    }
+    return {};
+}
+
+Result<NetworkChain> finish_chain(const ChainTrainingState& state) {
+    if (!state.done() || int(state.networks.size()) != kNetworkCount)
+        return Error{cat("chain training is at network ", state.current, " of ", kNetworkCount,
+                         ": valid is a finished training")};
+    NetworkChain chain;
+    chain.params = state.params;
+    chain.dataset = state.dataset;
+    for (const TrainerState& ts : state.networks) {
+        chain.networks.push_back(ts.best);
+        NetworkMetrics m;
+        m.train_loss = ts.history.empty() ? NAN : ts.history.back().train_loss;
+        m.validation_loss = ts.best_validation_loss;
+        m.best_epoch = ts.best_epoch;
+        m.epochs_run = ts.epochs_done;
+        m.early_stopped = ts.early_stopped;
+        chain.metrics.push_back(m);
+    }
+    REACHDB_TRY(chain.validate());
+    return chain;
+}
+
+}  // namespace reachdb::nn

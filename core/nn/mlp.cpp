@@ -1,0 +1,157 @@
+#include "core/nn/mlp.hpp"
+
+#include <cmath>
+
+#include "core/nn/random.hpp"
+#include "core/text.hpp"
+
+namespace reachdb::nn {
+
+namespace {
+// Below this many elements an elementwise pass is not worth waking threads for.
+constexpr long kParallelMinElements = 1 << 14;
+
+// ELU with alpha = 1 (Clevert et al. 2015): z for z > 0, exp(z) - 1 otherwise.
+void elu_inplace(MatrixRM& z) {
+    const long rows = z.rows();
+#pragma omp parallel for schedule(static) if (z.size() >= kParallelMinElements)
+    for (long r = 0; r < rows; ++r) {
+        auto row = z.row(r).array();
+        row = (row > 0.0f).select(row, row.min(0.0f).exp() - 1.0f);
+    }
+}
+
+// delta *= elu'(z), written with the activation h = elu(z) = a * inv_scale (a is h after
+// inverted dropout, inv_scale = 1 - rate): 1 where h > 0, h + 1 otherwise.
+void mul_elu_derivative(MatrixRM& delta, const MatrixRM& a, float inv_scale) {
+    const long rows = delta.rows();
+#pragma omp parallel for schedule(static) if (delta.size() >= kParallelMinElements)
+    for (long r = 0; r < rows; ++r) {
+        auto ar = a.row(r).array();
+        delta.row(r).array() *= (ar > 0.0f).select(1.0f, ar * inv_scale + 1.0f);
+    }
+}
+
+// Inverted dropout: kept units scaled by 1/(1 - rate) so inference needs no scaling.
+void make_mask(MatrixRM& mask, long rows, long cols, float rate, std::uint64_t seed,
+               std::uint64_t stream) {
+    mask.resize(rows, cols);
+    const float keep_scale = 1.0f / (1.0f - rate);
+#pragma omp parallel for schedule(static) if (rows * cols >= kParallelMinElements)
+    for (long r = 0; r < rows; ++r)
+        for (long c = 0; c < cols; ++c) {
+            const float u = uniform_float(hash_combine(seed, stream, std::uint64_t(r * cols + c)));
+            mask(r, c) = u < rate ? 0.0f : keep_scale;
+        }
+}
+}  // namespace
+
+std::vector<int> Mlp::dims() const {
+    std::vector<int> d;
+    if (layers.empty()) return d;
+    d.push_back(input_dims());
+    for (const Layer& l : layers) d.push_back(int(l.weights.cols()));
+    return d;
+}
+
+long Mlp::parameter_count() const {
+    long n = 0;
+    for (const Layer& l : layers) n += l.weights.size() + l.bias.size();
+    return n;
+}
+
+Mlp Mlp::zeros_like() const {
+    Mlp z;
+    for (const Layer& l : layers)
+        z.layers.push_back({MatrixRM::Zero(l.weights.rows(), l.weights.cols()),
+                            RowVector::Zero(l.bias.size())});
+    return z;
+}
+
+Result<Mlp> make_mlp(std::span<const int> dims, WeightInit init, std::uint64_t seed) {
+    if (dims.size() < 2)
+        return Error{cat("network has ", dims.size(), " layer widths: valid is at least 2")};
+    for (int d : dims)
+        if (d < 1) return Error{cat("network layer width ", d, ": valid is at least 1")};
+    Mlp mlp;
+    Rng rng(seed, /*stream=*/0x1417);
+    for (std::size_t l = 0; l + 1 < dims.size(); ++l) {
+        const int in = dims[l], out = dims[l + 1];
+        Layer layer{MatrixRM(in, out), RowVector::Zero(out)};
+        if (init == WeightInit::kGlorotUniform) {
+            const double limit = std::sqrt(6.0 / double(in + out));
+            for (long i = 0; i < layer.weights.size(); ++i)
+                layer.weights.data()[i] = float((2.0 * rng.uniform() - 1.0) * limit);
+        } else {
+            const double stddev = std::sqrt(2.0 / double(in));
+            for (long i = 0; i < layer.weights.size(); ++i)
+                layer.weights.data()[i] = float(rng.normal() * stddev);
+        }
+        mlp.layers.push_back(std::move(layer));
+    }
+    return mlp;
+}
+
+void mlp_forward(const Mlp& mlp, const MatrixRM& x, MatrixRM& y) {
+    MatrixRM a = x, z;
+    for (std::size_t l = 0; l < mlp.layers.size(); ++l) {
+        const Layer& layer = mlp.layers[l];
+        z.noalias() = a * layer.weights;
+        z.rowwise() += layer.bias;
+        if (l + 1 < mlp.layers.size()) elu_inplace(z);
+        a.swap(z);
+    }
+    y.swap(a);
+}
+
+void mlp_forward_train(const Mlp& mlp, const MatrixRM& x, const DropoutParams& dropout,
+                       MlpWorkspace& ws) {
+    const std::size_t n_layers = mlp.layers.size();
+    ws.activations.resize(n_layers + 1);
+    ws.masks.resize(n_layers);  // masks[l] applies to the input of layer l
+    ws.activations[0] = x;
+    ws.hidden_rate = dropout.hidden_rate;
+    if (dropout.input_rate > 0) {
+        make_mask(ws.masks[0], x.rows(), x.cols(), dropout.input_rate, dropout.seed, 0);
+        ws.activations[0].array() *= ws.masks[0].array();
+    } else {
+        ws.masks[0].resize(0, 0);
+    }
+    for (std::size_t l = 0; l < n_layers; ++l) {
+        const Layer& layer = mlp.layers[l];
+        MatrixRM& z = ws.activations[l + 1];
+        z.noalias() = ws.activations[l] * layer.weights;
+        z.rowwise() += layer.bias;
+        if (l + 1 == n_layers) break;
+        elu_inplace(z);
+        MatrixRM& mask = ws.masks[l + 1];
+        if (dropout.hidden_rate > 0) {
+            make_mask(mask, z.rows(), z.cols(), dropout.hidden_rate, dropout.seed, l + 1);
+            // Kept units carry h / (1 - rate) > 0 iff h > 0, so the ELU derivative can be
+            // recovered from the dropped activation where it matters (mask != 0).
+            z.array() *= mask.array();
+        } else {
+            mask.resize(0, 0);
+        }
+    }
+}
+
+void mlp_backward(const Mlp& mlp, MlpWorkspace& ws, const MatrixRM& d_output, Mlp& grads) {
+    const std::size_t n_layers = mlp.layers.size();
+    ws.delta = d_output;  // dL/dZ of the linear output layer
+    for (std::size_t l = n_layers; l-- > 0;) {
+        const MatrixRM& a = ws.activations[l];
+        grads.layers[l].weights.noalias() = a.transpose() * ws.delta;
+        grads.layers[l].bias = ws.delta.colwise().sum();
+        if (l == 0) break;
+        ws.delta_next.noalias() = ws.delta * mlp.layers[l].weights.transpose();
+        const MatrixRM& mask = ws.masks[l];
+        // a = h * m with m in {0, 1/(1-rate)}: dL/dh = dL/da * m, and h = a (1 - rate) where
+        // the unit is kept (dropped units already have zero error).
+        if (mask.size() > 0) ws.delta_next.array() *= mask.array();
+        mul_elu_derivative(ws.delta_next, a, 1.0f - ws.hidden_rate);
+        ws.delta.swap(ws.delta_next);
+    }
+}
+
+}  // namespace reachdb::nn

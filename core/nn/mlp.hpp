@@ -1,0 +1,73 @@
+#pragma once
+// A fully connected network (multi-layer perceptron) on Eigen: ELU on the
+// hidden layers, linear output, inverted dropout during training. Matrices
+// are batch-major (one sample per row), row-major float32, so a layer is one
+// GEMM: Z = X W + b with W #inputs by #outputs.
+// Architecture of the paper (Gaisbauer et al., section 2.2): 100 -> 800 ->
+// 600 -> 91, ELU (Clevert et al. 2015), dropout 0.5 between layers.
+#include <Eigen/Core>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/result.hpp"
+
+namespace reachdb::nn {
+
+using MatrixRM = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using RowVector = Eigen::Matrix<float, 1, Eigen::Dynamic>;
+
+// Layer widths of the paper's networks, input first.
+inline constexpr int kPaperLayerDims[] = {100, 800, 600, 91};
+
+struct Layer {
+    MatrixRM weights;  // #inputs by #outputs
+    RowVector bias;    // 1 by #outputs
+};
+
+enum class WeightInit {
+    kGlorotUniform,  // Keras' default (Glorot & Bengio 2010), what the paper used
+    kHeNormal,       // He et al. 2015, scaled for ELU/ReLU-like units
+};
+
+struct Mlp {
+    std::vector<Layer> layers;
+
+    int input_dims() const { return layers.empty() ? 0 : int(layers.front().weights.rows()); }
+    int output_dims() const { return layers.empty() ? 0 : int(layers.back().weights.cols()); }
+    // Widths, input first: {100, 800, 600, 91} for the paper.
+    std::vector<int> dims() const;
+    long parameter_count() const;
+    // A network of the same shape with every parameter zero (gradients, moments).
+    Mlp zeros_like() const;
+};
+
+// A network with initialised weights and zero biases; dims has at least two entries.
+Result<Mlp> make_mlp(std::span<const int> dims, WeightInit init, std::uint64_t seed);
+
+// Inference: y = f(x), no dropout. x is #samples by input_dims.
+void mlp_forward(const Mlp& mlp, const MatrixRM& x, MatrixRM& y);
+
+// Everything a training step keeps between forward and backward.
+struct MlpWorkspace {
+    std::vector<MatrixRM> activations;  // [0] = input (after input dropout), [l] = output of layer l
+    std::vector<MatrixRM> masks;        // dropout mask per activation (0 or 1/(1-rate)); empty if off
+    MatrixRM delta, delta_next;         // backpropagated error, reused
+    float hidden_rate = 0.0f;           // dropout rate of the last forward pass
+};
+
+struct DropoutParams {
+    float input_rate = 0.0f;   // dropped fraction of the network inputs
+    float hidden_rate = 0.0f;  // dropped fraction of each hidden layer's outputs
+    std::uint64_t seed = 0;    // masks are a hash of (seed, layer, row, column)
+};
+
+// Training forward pass; the output is ws.activations.back().
+void mlp_forward_train(const Mlp& mlp, const MatrixRM& x, const DropoutParams& dropout,
+                       MlpWorkspace& ws);
+
+// Gradients of a loss from its gradient d_output wrt the network output of
+// the last mlp_forward_train. grads has the shape of mlp and is overwritten.
+void mlp_backward(const Mlp& mlp, MlpWorkspace& ws, const MatrixRM& d_output, Mlp& grads);
+
+}  // namespace reachdb::nn

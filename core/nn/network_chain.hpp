@@ -1,0 +1,39 @@
+#pragma once
+// The chain of kNetworkCount networks (paper, Figure 1): network i maps
+// keyframe i and the reach parameters to keyframe i + 1; evaluated in
+// sequence, each output (quaternions renormalised) feeds the next network.
+#include <vector>
+
+#include "core/nn/chain_dataset.hpp"
+
+namespace reachdb::nn {
+
+struct NetworkMetrics {
+    double train_loss = NAN;       // normalised MSE of the last epoch, with dropout
+    double validation_loss = NAN;  // normalised MSE of the kept (best) weights
+    int best_epoch = -1;           // 0-based
+    int epochs_run = 0;
+    bool early_stopped = false;
+};
+
+struct NetworkChain {
+    std::vector<NetworkModel> networks;   // kNetworkCount
+    std::vector<NetworkMetrics> metrics;  // one per network
+    TrainParams params;                   // how the networks were trained
+    DatasetIdentity dataset;              // on what
+
+    // kNetworkCount networks of kInputDims inputs and kPoseDims outputs with
+    // matching normalisers and finite parameters.
+    Status validate() const;
+};
+
+// In place, every pose row of a #rows by kPoseDims block: unit quaternions with w >= 0.
+void renormalize_quaternions(Eigen::Ref<MatrixRM> poses);
+
+// Chained evaluation of a batch: starts is #motions by kPoseDims, conditions
+// #motions by kConditionDims; keyframes becomes #motions by kKeyframeCount *
+// kPoseDims with keyframe 0 = the start pose.
+void run_chain(const NetworkChain& chain, const MatrixRM& starts, const MatrixRM& conditions,
+               MatrixRM& keyframes);
+
+}  // namespace reachdb::nn

@@ -1,0 +1,94 @@
+#pragma once
+// Training of one network by minibatch gradient descent on the mean squared
+// error of the normalised outputs, as in the paper (section 2.3: SGD, 100
+// epochs, batch 128, dropout 0.5), with early stopping on a validation set.
+// All state lives in TrainerState so a run can stop after any epoch and
+// resume from a checkpoint with the same result as an uninterrupted run.
+#include <cstdint>
+#include <vector>
+
+#include "core/nn/network_model.hpp"
+#include "core/nn/optimizer.hpp"
+
+namespace reachdb::nn {
+
+struct TrainParams {
+    std::vector<int> hidden_dims = {800, 600};  // paper, section 2.2
+    int epochs = 100;
+    int batch_size = 128;
+    float dropout_rate = 0.5f;        // on each hidden layer's output
+    float input_dropout_rate = 0.0f;  // on the network input
+    OptimizerParams optimizer;
+    WeightInit init = WeightInit::kGlorotUniform;
+    // Stop when the validation loss has not improved for this many epochs and
+    // keep the best weights; 0 trains all epochs (and still keeps the best).
+    int patience = 10;
+    double validation_fraction = 0.1;  // of the motions (paper: 60,000 of 600,000)
+    std::uint64_t seed = 1;
+    int threads = 0;  // 0 = OpenMP default
+
+    Status validate() const;
+};
+
+// Inputs and targets in raw units, one sample per row.
+struct SupervisedSet {
+    MatrixRM inputs;   // #samples by #inputs
+    MatrixRM targets;  // #samples by #outputs
+    long size() const { return inputs.rows(); }
+};
+
+struct EpochRecord {
+    double train_loss = 0;       // mean normalised MSE over the epoch's batches, with dropout
+    double validation_loss = 0;  // normalised MSE of the validation set, no dropout
+    double learning_rate = 0;
+};
+
+struct TrainerState {
+    NetworkModel model;  // current weights
+    NetworkModel best;   // weights of the best validation loss so far
+    OptimizerState optimizer;
+    int epochs_done = 0;
+    int best_epoch = -1;  // 0-based epoch of `best`
+    int epochs_since_best = 0;
+    double best_validation_loss = 0;
+    bool finished = false;  // all epochs run or stopped early
+    bool early_stopped = false;
+    std::vector<EpochRecord> history;
+};
+
+// A fresh state: normalisers fitted on the training set, weights initialised from the seed.
+Result<TrainerState> start_training(const SupervisedSet& train, const TrainParams& params,
+                                    std::uint64_t seed);
+
+struct EpochReport {
+    int epoch = 0;  // 1-based, of params.epochs
+    EpochRecord record;
+    bool improved = false;
+    double seconds = 0;
+    double samples_per_s = 0;
+};
+
+class NetworkTrainer {
+public:
+    // Keeps normalised copies of the sets; state is trained in place.
+    NetworkTrainer(const SupervisedSet& train, const SupervisedSet& validation,
+                   const TrainParams& params, std::uint64_t seed, TrainerState& state);
+    // One epoch; state.finished says when to stop calling.
+    EpochReport run_epoch();
+    // Normalised MSE of an Mlp on the normalised validation set.
+    double validation_loss(const Mlp& mlp) const;
+
+private:
+    MatrixRM train_x_, train_y_, val_x_, val_y_;
+    TrainParams params_;
+    std::uint64_t seed_;
+    TrainerState& state_;
+    Mlp grads_;
+    MlpWorkspace ws_;
+    MatrixRM batch_x_, batch_y_, d_out_;
+};
+
+// Mean over all entries of (a - b)^2, accumulated in double in a fixed order.
+double mean_squared_error(const MatrixRM& a, const MatrixRM& b);
+
+}  // namespace reachdb::nn
