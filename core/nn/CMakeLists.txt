@@ -4,11 +4,13 @@ add_library(reachdb_nn
   chain_dataset.cpp
   chain_evaluation.cpp
   chain_trainer.cpp
+  keyframe_spline.cpp
   mlp.cpp
   network_chain.cpp
   network_model.cpp
   normalizer.cpp
   optimizer.cpp
+  synthesis.cpp
   trainer.cpp
 )
 target_link_libraries(reachdb_nn PUBLIC reachdb_core OpenMP::OpenMP_CXX)

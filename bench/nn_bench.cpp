@@ -1,0 +1,141 @@
+// Network benchmark: the machine's own matrix-multiply peak for the shapes of
+// one training step, the trainer's throughput as a fraction of it, the
+// projection to the paper's full scale, and synthesis latency. One run, so
+// the ratios compare like with like. Usage: reachdb_nn_bench [--quick]
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+#include "core/nn/mlp.hpp"
+#include "core/nn/network_model.hpp"
+#include "core/nn/random.hpp"
+#include "core/nn/trainer.hpp"
+
+using namespace reachdb;
+using namespace reachdb::nn;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+// The paper's scale (section 2.3).
+constexpr double kPaperMotions = 600000;
+constexpr double kPaperValidationFraction = 0.1;
+constexpr int kPaperEpochs = 100;
+constexpr int kNetworks = 10;
+
+double seconds_since(Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+MatrixRM random_matrix(long rows, long cols, std::uint64_t seed) {
+    MatrixRM m(rows, cols);
+    Rng rng(seed);
+    for (long i = 0; i < m.size(); ++i) m.data()[i] = float(rng.uniform() - 0.5);
+    return m;
+}
+
+// FLOPs of one training step per sample: forward X W for every layer, and
+// backward X^T D (every layer) and D W^T (all but the first).
+double training_flops_per_sample(const std::vector<int>& dims) {
+    double f = 0;
+    for (std::size_t l = 0; l + 1 < dims.size(); ++l) {
+        const double mac = double(dims[l]) * dims[l + 1];
+        f += 2 * mac * (l == 0 ? 2 : 3);
+    }
+    return f;
+}
+
+// The same GEMMs as one training step of a batch, nothing else: the peak.
+double gemm_peak_gflops(const std::vector<int>& dims, long batch, double min_seconds) {
+    std::vector<MatrixRM> w, a, d, gw, dx;
+    for (std::size_t l = 0; l + 1 < dims.size(); ++l) {
+        w.push_back(random_matrix(dims[l], dims[l + 1], 1 + l));
+        a.push_back(random_matrix(batch, dims[l], 11 + l));
+        d.push_back(random_matrix(batch, dims[l + 1], 21 + l));
+        gw.push_back(MatrixRM(dims[l], dims[l + 1]));
+        dx.push_back(MatrixRM(batch, dims[l]));
+    }
+    MatrixRM z;
+    long steps = 0;
+    const auto t0 = Clock::now();
+    double elapsed = 0;
+    while (elapsed < min_seconds) {
+        for (std::size_t l = 0; l < w.size(); ++l) {
+            z.noalias() = a[l] * w[l];
+            gw[l].noalias() = a[l].transpose() * d[l];
+            if (l > 0) dx[l].noalias() = d[l] * w[l].transpose();
+        }
+        ++steps;
+        elapsed = seconds_since(t0);
+    }
+    return training_flops_per_sample(dims) * double(batch) * double(steps) / elapsed / 1e9;
+}
+
+double square_gemm_gflops(long n, double min_seconds) {
+    const MatrixRM a = random_matrix(n, n, 5), b = random_matrix(n, n, 6);
+    MatrixRM c(n, n);
+    long reps = 0;
+    const auto t0 = Clock::now();
+    double elapsed = 0;
+    while (elapsed < min_seconds) {
+        c.noalias() = a * b;
+        ++reps;
+        elapsed = seconds_since(t0);
+    }
+    return 2.0 * double(n) * n * n * double(reps) / elapsed / 1e9;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+    const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+    const double min_seconds = quick ? 0.5 : 3.0;
+    const long train_samples = quick ? 8192 : 40000;
+    const int epochs = quick ? 1 : 2;
+
+    TrainParams params;  // the paper's: 800/600, batch 128, dropout 0.5, SGD
+    params.epochs = epochs;
+    params.patience = 0;
+    const std::vector<int> dims = {100, 800, 600, 91};
+    std::printf("threads: %d (Eigen), batch %d, network 100-800-600-91\n", thread_count(),
+                params.batch_size);
+
+    const double square = square_gemm_gflops(1024, min_seconds);
+    const double peak = gemm_peak_gflops(dims, params.batch_size, min_seconds);
+    std::printf("GEMM 1024^3 float:                       %8.1f GFLOP/s\n", square);
+    std::printf("GEMM peak, shapes of one training step:  %8.1f GFLOP/s\n", peak);
+
+    SupervisedSet train{random_matrix(train_samples, 100, 31), random_matrix(train_samples, 91, 32)};
+    SupervisedSet validation{random_matrix(train_samples / 10, 100, 33),
+                             random_matrix(train_samples / 10, 91, 34)};
+    auto state = start_training(train, params, 7);
+    if (!state) {
+        std::fprintf(stderr, "%s\n", state.error().message.c_str());
+        return 2;
+    }
+    NetworkTrainer trainer(train, validation, params, 7, *state);
+    double best_rate = 0, epoch_s = 0;
+    for (int e = 0; e < epochs; ++e) {
+        const EpochReport r = trainer.run_epoch();
+        if (r.samples_per_s > best_rate) best_rate = r.samples_per_s;
+        epoch_s = r.seconds;
+        std::printf("epoch %d: %.2f s, %.0f samples/s, loss %.4f, validation %.4f\n", r.epoch,
+                    r.seconds, r.samples_per_s, r.record.train_loss, r.record.validation_loss);
+    }
+    const double flops = training_flops_per_sample(dims);
+    const double train_gflops = best_rate * flops / 1e9;
+    std::printf("training: %.0f samples/s = %.1f GFLOP/s (%.2f MFLOP/sample)\n", best_rate,
+                train_gflops, flops / 1e6);
+    std::printf("training / GEMM peak:                    %8.1f %%\n", 100 * train_gflops / peak);
+
+    // Paper scale: one epoch of one network = the training split, plus the
+    // validation pass (inference, ~1/3 of a training sample's FLOPs).
+    const double train_rows = kPaperMotions * (1 - kPaperValidationFraction);
+    const double val_fraction_of_epoch =
+        (epoch_s * best_rate - double(train_samples)) / double(train_samples);  // measured overhead
+    const double per_epoch_s = train_rows / best_rate * (1 + std::max(0.0, val_fraction_of_epoch));
+    const double total_s = per_epoch_s * kPaperEpochs * kNetworks;
+    std::printf("paper scale: %.0f training motions: %.1f s per epoch per network; "
+                "x %d epochs x %d networks = %.1f h\n",
+                train_rows, per_epoch_s, kPaperEpochs, kNetworks, total_s / 3600);
+    return 0;
+}

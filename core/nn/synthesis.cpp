@@ -1,0 +1,195 @@
+#include "core/nn/synthesis.hpp"
+
+#include <cmath>
+
+#include "core/forward_kinematics.hpp"
+#include "core/nn/keyframe_spline.hpp"
+#include "core/postures.hpp"
+#include "core/text.hpp"
+
+namespace reachdb::nn {
+
+namespace {
+constexpr double kMaxFps = 1000;
+
+struct Measured {
+    SynthesisResiduals residuals;
+    double path_length_m = 0;
+    double straight_m = 0;
+};
+
+// Heel and toe tip of both feet, world space.
+std::array<Vec3, 4> foot_points_ws(const Skeleton& sk, const WorldPose& w) {
+    return {to_world(w, kLeftFoot, sk.heel_ls), to_world(w, kLeftFoot, sk.toe_tip_ls),
+            to_world(w, kRightFoot, sk.heel_ls), to_world(w, kRightFoot, sk.toe_tip_ls)};
+}
+
+Result<WorldPose> world_of(const Skeleton& sk, const PoseVector& v) {
+    auto pose = unpack_pose(v);
+    REACHDB_TRY(pose);
+    return forward_kinematics(sk, *pose);
+}
+
+Result<SynthesisResiduals> residuals_of(const Skeleton& sk, const ReachParams& p,
+                                        const std::vector<PoseVector>& frames) {
+    SynthesisResiduals r;
+    auto first = world_of(sk, frames.front());
+    REACHDB_TRY(first);
+    const auto feet0 = foot_points_ws(sk, *first);
+    r.foot_slide_m = 0;
+    WorldPose last;
+    for (const PoseVector& f : frames) {
+        auto w = world_of(sk, f);
+        REACHDB_TRY(w);
+        const auto feet = foot_points_ws(sk, *w);
+        for (std::size_t i = 0; i < feet.size(); ++i)
+            r.foot_slide_m = std::max(r.foot_slide_m, (feet[i] - feet0[i]).norm());
+        last = *w;
+    }
+    r.hand_position_m = (palm_position_ws(sk, last) - p.goal_ws).norm();
+    r.hand_rotation_rad = rotation_angle_between(palm_rotation_ws(last), p.goal_rot);
+    return r;
+}
+
+Result<double> palm_path_length_m(const Skeleton& sk, const KeyframeSpline& spline, int samples,
+                                  double& straight_m) {
+    double length = 0;
+    Vec3 previous, first;
+    for (int s = 0; s <= samples; ++s) {
+        auto w = world_of(sk, evaluate_pose(spline, double(s) / samples));
+        REACHDB_TRY(w);
+        const Vec3 palm = palm_position_ws(sk, *w);
+        if (s == 0) first = palm;
+        else length += (palm - previous).norm();
+        previous = palm;
+    }
+    straight_m = (previous - first).norm();
+    return length;
+}
+
+Status synthesize_one(const Skeleton& sk, const ReachParams& p, const PoseVector* keyframes,
+                      const SynthesisParams& params, SynthesizedMotion& out) {
+    auto spline = fit_keyframe_spline(std::span<const PoseVector>(keyframes, kKeyframeCount));
+    REACHDB_TRY(spline);
+    double straight_m = 0;
+    auto length = palm_path_length_m(sk, *spline, params.path_samples, straight_m);
+    REACHDB_TRY(length);
+    const double t_s = min_jerk_duration_s(*length, p.speed_mps);
+    // Frames exactly 1/fps apart: the duration rounds up to a whole frame.
+    const int intervals = std::max(1, int(std::ceil(t_s * params.fps - 1e-9)));
+    Motion& m = out.motion;
+    m.source = MotionSource::kNetwork;
+    m.params = p;
+    m.fps = params.fps;
+    m.duration_s = intervals / params.fps;
+    m.keyframes.assign(keyframes, keyframes + kKeyframeCount);
+    m.frames = sample_frames(*spline, intervals + 1);
+
+    auto before = residuals_of(sk, p, m.frames);
+    REACHDB_TRY(before);
+    out.before = *before;
+    out.after = *before;
+    if (params.post_process && params.corrector) {
+        auto end_pose = unpack_pose(m.frames.back());
+        REACHDB_TRY(end_pose);
+        auto corrected = params.corrector(sk, p, *end_pose);
+        REACHDB_TRY(corrected);
+        blend_end_correction(m.frames, pack_pose(*corrected));
+        auto after = residuals_of(sk, p, m.frames);
+        REACHDB_TRY(after);
+        out.after = *after;
+        out.post_processed = true;
+    }
+    m.metrics.hand_position_error_m = out.after.hand_position_m;
+    m.metrics.hand_rotation_error_rad = out.after.hand_rotation_rad;
+    m.metrics.max_foot_slide_m = out.after.foot_slide_m;
+    if (straight_m > 0) m.metrics.path_straightness = *length / straight_m;
+    return {};
+}
+}  // namespace
+
+Status SynthesisParams::validate() const {
+    if (!(fps > 0 && fps <= kMaxFps))
+        return Error{cat("frame rate ", fps, " fps: valid is 0 < fps <= ", kMaxFps)};
+    if (path_samples < 1)
+        return Error{cat("path samples ", path_samples, ": valid is at least 1")};
+    return {};
+}
+
+double min_jerk_weight(double tau) {
+    const double t = std::clamp(tau, 0.0, 1.0);
+    return t * t * t * (10 - 15 * t + 6 * t * t);
+}
+
+double min_jerk_duration_s(double path_length_m, double peak_speed_mps) {
+    return std::max(kMinDurationS, kMinJerkPeakOverMean * path_length_m / peak_speed_mps);
+}
+
+void blend_end_correction(std::vector<PoseVector>& frames, const PoseVector& end_corrected) {
+    if (frames.empty()) return;
+    const PoseVector end = frames.back();
+    const int n = int(frames.size());
+    std::array<Quat, kJointCount> delta;  // world-of-parent delta: corrected = delta * original
+    for (int j = 0; j < kJointCount; ++j) {
+        const int q = joint_quat_index(j);
+        const Quat a(end[q], end[q + 1], end[q + 2], end[q + 3]);
+        const Quat b(end_corrected[q], end_corrected[q + 1], end_corrected[q + 2],
+                     end_corrected[q + 3]);
+        delta[std::size_t(j)] = (b.normalized() * a.normalized().conjugate()).normalized();
+    }
+    for (int f = 0; f < n; ++f) {
+        const double w = n > 1 ? min_jerk_weight(double(f) / (n - 1)) : 1.0;
+        PoseVector& v = frames[std::size_t(f)];
+        for (int c = 0; c < 3; ++c) v[c] += float(w * (end_corrected[c] - end[c]));
+        for (int j = 0; j < kJointCount; ++j) {
+            const int q = joint_quat_index(j);
+            const Quat orig(v[q], v[q + 1], v[q + 2], v[q + 3]);
+            const Quat r = canonical(
+                (Quat::Identity().slerp(w, delta[std::size_t(j)]) * orig.normalized()).normalized());
+            v[q] = float(r.w()), v[q + 1] = float(r.x()), v[q + 2] = float(r.y()),
+            v[q + 3] = float(r.z());
+        }
+    }
+    frames.back() = end_corrected;  // exactly, not up to the slerp's rounding
+}
+
+Result<std::vector<SynthesizedMotion>> synthesize(const NetworkChain& chain,
+                                                  std::span<const ReachParams> requests,
+                                                  const SynthesisParams& params) {
+    REACHDB_TRY(params.validate());
+    REACHDB_TRY(chain.validate());
+    const long n = long(requests.size());
+    std::vector<Skeleton> skeletons;
+    skeletons.reserve(requests.size());
+    MatrixRM starts(n, kPoseDims), conditions(n, kConditionDims);
+    for (long i = 0; i < n; ++i) {
+        const ReachParams& p = requests[std::size_t(i)];
+        if (Status s = p.validate(); !s.ok()) return Error{cat("request ", i, ": ", s.error().message)};
+        auto sk = make_skeleton(p.height_m);
+        REACHDB_TRY(sk);
+        const PoseVector start = pack_pose(standing_pose(*sk));
+        for (int c = 0; c < kPoseDims; ++c) starts(i, c) = start[std::size_t(c)];
+        conditions.row(i) = condition_row(p);
+        skeletons.push_back(std::move(*sk));
+    }
+    MatrixRM keyframes;
+    run_chain(chain, starts, conditions, keyframes);
+
+    std::vector<SynthesizedMotion> out(requests.size());
+    std::vector<Status> status(requests.size());
+    // Motions are independent; each is computed whole by one thread.
+#pragma omp parallel for schedule(dynamic, 16)
+    for (long i = 0; i < n; ++i) {
+        std::array<PoseVector, kKeyframeCount> kf;
+        for (int k = 0; k < kKeyframeCount; ++k)
+            for (int c = 0; c < kPoseDims; ++c) kf[std::size_t(k)][std::size_t(c)] = keyframes(i, k * kPoseDims + c);
+        status[std::size_t(i)] = synthesize_one(skeletons[std::size_t(i)], requests[std::size_t(i)],
+                                                kf.data(), params, out[std::size_t(i)]);
+    }
+    for (long i = 0; i < n; ++i)
+        if (!status[std::size_t(i)].ok())
+            return Error{cat("request ", i, ": ", status[std::size_t(i)].error().message)};
+    return out;
+}
+
+}  // namespace reachdb::nn

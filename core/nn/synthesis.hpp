@@ -1,0 +1,69 @@
+#pragma once
+// Reach motions from the network chain (paper, Figure 1): a batch of reach
+// parameters -> chained evaluation from the standing start pose -> cubic
+// B-spline through the 11 keyframes -> dense frames at the requested fps.
+// The duration follows from the synthesised palm path length L and the
+// requested peak speed v by the minimum-jerk rule T = 1.875 L / v (Flash &
+// Hogan 1985; shared/reference/human-body.md, "Reach kinematics").
+// Post-processing (paper, section 2.3: "can be further post-processed using
+// inverse kinematics") corrects the end pose so the palm meets the goal and
+// the feet stay planted, blended in over the motion with the minimum-jerk
+// weight so nothing pops.
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "core/nn/network_chain.hpp"
+#include "core/skeleton.hpp"
+
+namespace reachdb::nn {
+
+// The end-pose correction: given the body, the request and the synthesised
+// last pose, a pose whose palm meets params.goal_ws / goal_rot with the feet
+// on their start positions. Supplied by the whole-body IK (core/generate).
+using EndPoseCorrector =
+    std::function<Result<Pose>(const Skeleton& skeleton, const ReachParams& params, const Pose& end_pose)>;
+
+struct SynthesisParams {
+    double fps = 30;
+    bool post_process = true;   // on by default; applied when a corrector is given
+    EndPoseCorrector corrector;  // empty: no correction (residuals after = before)
+    int path_samples = 64;       // spline samples for the palm path length
+
+    Status validate() const;
+};
+
+// How far a motion is from its request.
+struct SynthesisResiduals {
+    double hand_position_m = NAN;    // palm centre to goal at the last frame
+    double hand_rotation_rad = NAN;  // RightHand to goal rotation at the last frame
+    double foot_slide_m = NAN;       // largest heel or toe-tip displacement from the start frame
+};
+
+struct SynthesizedMotion {
+    Motion motion;  // source kNetwork; metrics hold the residuals after post-processing
+    SynthesisResiduals before, after;
+    bool post_processed = false;
+};
+
+// Motions for a batch of requests, evaluated through the chain at once.
+Result<std::vector<SynthesizedMotion>> synthesize(const NetworkChain& chain,
+                                                  std::span<const ReachParams> requests,
+                                                  const SynthesisParams& params);
+
+// Minimum-jerk duration of a palm path length at a peak speed, at least kMinDurationS.
+double min_jerk_duration_s(double path_length_m, double peak_speed_mps);
+inline constexpr double kMinJerkPeakOverMean = 1.875;
+// Below this a reach is not a movement but a twitch (fewer than ~6 frames at
+// 30 fps); the shortest human reaches take several hundred milliseconds.
+inline constexpr double kMinDurationS = 0.2;
+
+// The minimum-jerk position profile s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5.
+double min_jerk_weight(double tau);
+
+// Blends the correction end_corrected vs frames.back() into every frame with
+// the weight min_jerk_weight(f / (n - 1)): the first frame is unchanged, the
+// last becomes end_corrected.
+void blend_end_correction(std::vector<PoseVector>& frames, const PoseVector& end_corrected);
+
+}  // namespace reachdb::nn
