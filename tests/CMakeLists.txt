@@ -12,3 +12,4 @@ function(reachdb_add_tests name)
 endfunction()
 
 add_subdirectory(core)
+add_subdirectory(nn)

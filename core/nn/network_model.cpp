@@ -23,4 +23,18 @@ void set_thread_count(int threads) {
 
 int thread_count() { return Eigen::nbThreads(); }
 
+ThreadScope::ThreadScope(int threads) : eigen_threads_(Eigen::nbThreads()), omp_threads_(1) {
+#ifdef _OPENMP
+    omp_threads_ = omp_get_max_threads();
+#endif
+    set_thread_count(threads);
+}
+
+ThreadScope::~ThreadScope() {
+#ifdef _OPENMP
+    omp_set_num_threads(omp_threads_);
+#endif
+    Eigen::setNbThreads(eigen_threads_);
+}
+
 }  // namespace reachdb::nn

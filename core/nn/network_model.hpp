@@ -20,4 +20,16 @@ void predict(const NetworkModel& model, const MatrixRM& inputs, MatrixRM& output
 void set_thread_count(int threads);
 int thread_count();
 
+// Sets the thread count for its lifetime and restores the previous one.
+class ThreadScope {
+public:
+    explicit ThreadScope(int threads);
+    ~ThreadScope();
+    ThreadScope(const ThreadScope&) = delete;
+    ThreadScope& operator=(const ThreadScope&) = delete;
+
+private:
+    int eigen_threads_, omp_threads_;
+};
+
 }  // namespace reachdb::nn

@@ -1,5 +1,6 @@
 #include "core/nn/normalizer.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace reachdb::nn {
@@ -25,7 +26,7 @@ Normalizer fit_normalizer(const MatrixRM& data) {
     Normalizer norm{mean.cast<float>(), RowVector::Ones(d)};
     for (long c = 0; c < d; ++c) {
         const double sd = n > 0 ? std::sqrt(sq[c] / double(n)) : 0.0;
-        norm.stddev[c] = sd >= kMinStandardDeviation ? float(sd) : 1.0f;
+        norm.stddev[c] = std::max(kMinStandardDeviation, float(sd));
     }
     return norm;
 }

@@ -5,15 +5,18 @@
 
 namespace reachdb::nn {
 
-// A dimension whose training values barely vary (a joint the generator never
-// moves, a height held fixed) would be divided by ~0; below this standard
-// deviation it is only centred. 1e-4 is far below any pose or parameter's
-// real spread (radians / metres), far above float noise.
-inline constexpr float kMinStandardDeviation = 1e-4f;
+// Floor of the standard deviation a dimension is divided by. A pose or
+// parameter that varies by less than 1 cm or ~1 degree (a quaternion
+// component of 0.01) over the training set carries no signal worth
+// amplifying: keyframe 1 of a minimum-jerk reach has moved under 1 % of the
+// way, so many of network 1's inputs vary by ~1e-4, and dividing by that
+// would blow the previous network's small prediction errors up ~100x in the
+// chain. Constant dimensions are then only centred.
+inline constexpr float kMinStandardDeviation = 1e-2f;
 
 struct Normalizer {
     RowVector mean;    // 1 by #dims
-    RowVector stddev;  // 1 by #dims, >= kMinStandardDeviation or exactly 1
+    RowVector stddev;  // 1 by #dims, >= kMinStandardDeviation
 
     int dims() const { return int(mean.size()); }
     // In place: (x - mean) / stddev, row by row.

@@ -84,6 +84,9 @@ Status synthesize_one(const Skeleton& sk, const ReachParams& p, const PoseVector
     m.duration_s = intervals / params.fps;
     m.keyframes.assign(keyframes, keyframes + kKeyframeCount);
     m.frames = sample_frames(*spline, intervals + 1);
+    // The spline passes through them up to the QR solve's rounding; make the ends exact.
+    m.frames.front() = keyframes[0];
+    m.frames.back() = keyframes[kKeyframeCount - 1];
 
     auto before = residuals_of(sk, p, m.frames);
     REACHDB_TRY(before);

@@ -4,6 +4,10 @@
 #include <cmath>
 #include <numeric>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include "core/nn/random.hpp"
 #include "core/text.hpp"
 
@@ -32,6 +36,19 @@ Status TrainParams::validate() const {
         return Error{cat("validation fraction ", validation_fraction, ": valid is 0 < f < 1")};
     if (threads < 0) return Error{cat("threads ", threads, ": valid is >= 0 (0 = all)")};
     return optimizer.validate();
+}
+
+int training_threads(const TrainParams& params, std::span<const int> dims) {
+    if (params.threads > 0) return params.threads;
+    double flops = 0;  // forward + backward GEMMs of one batch, as in bench/nn_bench.cpp
+    for (std::size_t l = 0; l + 1 < dims.size(); ++l)
+        flops += 6.0 * dims[l] * dims[l + 1] * params.batch_size;
+    if (flops < kMinParallelBatchFlops) return 1;
+#ifdef _OPENMP
+    return omp_get_num_procs();
+#else
+    return 1;
+#endif
 }
 
 double mean_squared_error(const MatrixRM& a, const MatrixRM& b) {
@@ -67,9 +84,9 @@ NetworkTrainer::NetworkTrainer(const SupervisedSet& train, const SupervisedSet& 
       val_x_(validation.inputs),
       val_y_(validation.targets),
       params_(params),
+      threads_(training_threads(params, state.model.mlp.dims())),
       seed_(seed),
       state_(state) {
-    set_thread_count(params.threads);
     state.model.input_norm.normalize(train_x_);
     state.model.output_norm.normalize(train_y_);
     state.model.input_norm.normalize(val_x_);

@@ -25,10 +25,21 @@ struct TrainParams {
     int patience = 10;
     double validation_fraction = 0.1;  // of the motions (paper: 60,000 of 600,000)
     std::uint64_t seed = 1;
-    int threads = 0;  // 0 = OpenMP default
+    // 0 = automatic: every core for networks big enough to gain from them
+    // (kMinParallelBatchFlops), one thread for small ones.
+    int threads = 0;
 
     Status validate() const;
 };
+
+// Below this many FLOPs per training batch, a second thread costs more in
+// synchronisation than it gains (measured: a 100-64-64-91 network with batch
+// 32, 2.6 MFLOP, ran 20x slower on two busy cores than on one). The paper's
+// network at batch 128 does 450 MFLOP.
+inline constexpr double kMinParallelBatchFlops = 5e7;
+
+// The thread count training uses for a network shape and batch (params.threads unless 0).
+int training_threads(const TrainParams& params, std::span<const int> dims);
 
 // Inputs and targets in raw units, one sample per row.
 struct SupervisedSet {
@@ -81,6 +92,7 @@ public:
 private:
     MatrixRM train_x_, train_y_, val_x_, val_y_;
     TrainParams params_;
+    ThreadScope threads_;
     std::uint64_t seed_;
     TrainerState& state_;
     Mlp grads_;

@@ -1,0 +1,9 @@
+reachdb_add_tests(nn_tests
+  chain_test.cpp
+  keyframe_spline_test.cpp
+  mlp_test.cpp
+  model_file_test.cpp
+  synthesis_test.cpp
+  trainer_test.cpp
+  LIBS reachdb_nn reachdb_exporters
+)

@@ -1,0 +1,151 @@
+// End to end on synthetic ground truth: dataset -> chain training (with
+// progress and resume) -> accuracy against the trivial baseline -> synthesis.
+#include <catch2/catch.hpp>
+
+#include "core/forward_kinematics.hpp"
+#include "core/nn/chain_evaluation.hpp"
+#include "core/nn/chain_trainer.hpp"
+#include "core/nn/synthesis.hpp"
+#include "exporters/model_file.hpp"
+#include "tests/nn/synthetic_motions.hpp"
+
+using namespace reachdb;
+using namespace reachdb::nn;
+
+namespace {
+TrainParams quick_params(int epochs) {
+    TrainParams p;
+    p.hidden_dims = {64, 64};
+    p.epochs = epochs;
+    p.batch_size = 32;
+    p.dropout_rate = 0.1f;
+    p.patience = 0;
+    p.optimizer.kind = OptimizerKind::kAdam;
+    p.optimizer.learning_rate = 2e-3;
+    p.seed = 5;
+    return p;
+}
+
+NetworkChain train_quick(const ChainDataset& d, const TrainParams& p) {
+    ChainTrainingState s = *start_chain_training(d, p, "synthetic");
+    REQUIRE(train_chain(d, s, {}).ok());
+    return *finish_chain(s);
+}
+}  // namespace
+
+TEST_CASE("a briefly trained chain beats predicting the mean", "[nn][chain]") {
+    const std::vector<Motion> motions = test::synthetic_motions(400, 21);
+    const ChainDataset d = *make_chain_dataset(motions);
+    const TrainParams p = quick_params(15);
+    ChainTrainingState s = *start_chain_training(d, p, "synthetic 400");
+    std::vector<ChainProgress> reports;
+    REQUIRE(train_chain(d, s, [&](const ChainProgress& r) {
+                reports.push_back(r);
+                return true;
+            }).ok());
+    REQUIRE(reports.size() == std::size_t(kNetworkCount * 15));
+    CHECK(reports.front().network == 0);
+    CHECK(reports.front().epoch.epoch == 1);
+    CHECK(reports.back().network == kNetworkCount - 1);
+    CHECK(reports.back().eta_s == 0);
+    CHECK(reports.front().eta_s > 0);
+    CHECK(reports.front().epoch.samples_per_s > 0);
+    const NetworkChain chain = *finish_chain(s);
+    CHECK(chain.dataset.motions == 400);
+    CHECK(chain.dataset.validation_motions == 40);
+
+    const DataSplit split = split_dataset(d.size(), p.validation_fraction, p.seed);
+    const ChainAccuracy acc = evaluate_accuracy(chain, d, split.validation);
+    const ChainAccuracy base = evaluate_mean_baseline(chain, d, split.validation);
+    INFO("teacher-forced " << acc.teacher_forced_normalized_mean << ", chained "
+                           << acc.chained_normalized_mean << ", mean baseline "
+                           << base.chained_normalized_mean);
+    // The map is smooth and noise-free: a quarter of the baseline error is a
+    // loose bar that 15 epochs of a small network clear with room to spare.
+    constexpr double kBeatsBaselineBy = 0.25;
+    CHECK(acc.teacher_forced_normalized_mean < kBeatsBaselineBy * base.teacher_forced_normalized_mean);
+    CHECK(acc.chained_normalized_mean < kBeatsBaselineBy * base.chained_normalized_mean);
+    CHECK(acc.chained_raw_mean < kBeatsBaselineBy * base.chained_raw_mean);
+    CHECK(acc.teacher_forced_raw.size() == std::size_t(kNetworkCount));
+
+    SECTION("synthesis produces motions following the minimum-jerk duration rule") {
+        Rng rng(99);
+        std::vector<ReachParams> requests;
+        for (int i = 0; i < 6; ++i) requests.push_back(test::random_request(rng));
+        SynthesisParams sp;
+        sp.fps = 60;
+        const auto out = synthesize(chain, requests, sp);
+        REQUIRE(out.ok());
+        REQUIRE(out->size() == requests.size());
+        for (std::size_t i = 0; i < out->size(); ++i) {
+            const SynthesizedMotion& m = (*out)[i];
+            CHECK(m.motion.source == MotionSource::kNetwork);
+            CHECK(int(m.motion.keyframes.size()) == kKeyframeCount);
+            CHECK(m.motion.frames.size() == std::size_t(std::lround(m.motion.duration_s * 60)) + 1);
+            CHECK(m.motion.frames.front() == m.motion.keyframes.front());
+            CHECK_FALSE(m.post_processed);  // no corrector given
+            CHECK(m.after.hand_position_m == m.before.hand_position_m);
+            // Duration from the palm path: T = 1.875 L / v, rounded up to a whole frame.
+            const Skeleton sk = *make_skeleton(requests[i].height_m);
+            double length = 0;
+            for (std::size_t f = 1; f < m.motion.frames.size(); ++f)
+                length += (palm_position_ws(sk, forward_kinematics(sk, *unpack_pose(m.motion.frames[f]))) -
+                           palm_position_ws(sk, forward_kinematics(sk, *unpack_pose(m.motion.frames[f - 1]))))
+                              .norm();
+            const double t = min_jerk_duration_s(length, requests[i].speed_mps);
+            // The path measured on 64 spline samples vs the dense frames differs by < 2 %.
+            constexpr double kPathSamplingTolerance = 0.02;
+            CHECK(m.motion.duration_s >= t * (1 - kPathSamplingTolerance));
+            CHECK(m.motion.duration_s <= t * (1 + kPathSamplingTolerance) + 1.0 / 60);
+            CHECK(std::isfinite(m.motion.metrics.hand_position_error_m));
+        }
+        // The same request alone gives the same motion as in the batch, up to
+        // float rounding: a 1-row product takes another kernel than a 6-row one.
+        const auto single = synthesize(chain, std::span(requests).subspan(2, 1), sp);
+        REQUIRE(single.ok());
+        const auto& a = (*single)[0].motion.frames;
+        const auto& b = (*out)[2].motion.frames;
+        REQUIRE(a.size() == b.size());
+        constexpr float kBatchRounding = 1e-4f;
+        for (std::size_t f = 0; f < a.size(); ++f)
+            for (int c = 0; c < kPoseDims; ++c) CHECK(std::abs(a[f][c] - b[f][c]) < kBatchRounding);
+    }
+}
+
+TEST_CASE("chain training resumes from a checkpoint file to the same model", "[nn][chain]") {
+    const std::vector<Motion> motions = test::synthetic_motions(60, 3);
+    const ChainDataset d = *make_chain_dataset(motions);
+    TrainParams p = quick_params(2);
+    p.hidden_dims = {16, 16};
+    const std::string straight = encode_model(train_quick(d, p));
+
+    ChainTrainingState s = *start_chain_training(d, p, "synthetic");
+    int calls = 0;
+    REQUIRE(train_chain(d, s, [&](const ChainProgress&) { return ++calls < 7; }).ok());
+    CHECK(calls == 7);
+    CHECK(s.current == 3);  // networks 0-2 done (6 epochs), network 3 after 1 epoch
+    auto restored = decode_checkpoint(encode_checkpoint(s), "checkpoint");
+    REQUIRE(restored.ok());
+    REQUIRE(train_chain(d, *restored, {}).ok());
+    CHECK(encode_model(*finish_chain(*restored)) == straight);
+
+    SECTION("but not on other data") {
+        const ChainDataset other = *make_chain_dataset(test::synthetic_motions(60, 4));
+        auto again = decode_checkpoint(encode_checkpoint(s), "checkpoint");
+        const Status st = train_chain(other, *again, {});
+        REQUIRE_FALSE(st.ok());
+        CHECK(st.error().message.find("is not the one training started on") != std::string::npos);
+    }
+    CHECK(finish_chain(s).error().message.find("network 3 of 10") != std::string::npos);
+}
+
+TEST_CASE("the dataset refuses motions without 11 keyframes", "[nn][chain]") {
+    std::vector<Motion> motions = test::synthetic_motions(3, 1);
+    motions[1].keyframes.pop_back();
+    const auto d = make_chain_dataset(motions);
+    REQUIRE_FALSE(d.ok());
+    CHECK(d.error().message == "motion 1 has 10 keyframes: valid is 11");
+    const DataSplit split = split_dataset(10, 0.1, 1);
+    CHECK(split.validation.size() == 1);
+    CHECK(split.training.size() == 9);
+}

@@ -1,0 +1,99 @@
+#include "core/nn/mlp.hpp"
+
+#include <catch2/catch.hpp>
+
+#include "core/nn/random.hpp"
+#include "core/nn/trainer.hpp"
+
+using namespace reachdb::nn;
+
+namespace {
+MatrixRM random_matrix(long rows, long cols, std::uint64_t seed) {
+    MatrixRM m(rows, cols);
+    Rng rng(seed);
+    for (long i = 0; i < m.size(); ++i) m.data()[i] = float(rng.normal());
+    return m;
+}
+
+double loss_of(const Mlp& mlp, const MatrixRM& x, const MatrixRM& y, const DropoutParams& d) {
+    MlpWorkspace ws;
+    mlp_forward_train(mlp, x, d, ws);
+    return mean_squared_error(ws.activations.back(), y);
+}
+
+// Central differences in float32: a step of 1e-2 keeps the rounding noise of
+// the loss (~1e-7 relative) below 1e-4 of the gradient; the ELU curvature
+// makes the truncation error ~h^2 |f'''| ~ 1e-4.
+constexpr float kStep = 1e-2f;
+constexpr double kAbsTolerance = 2e-3;
+constexpr double kRelTolerance = 2e-2;
+
+void check_gradients(const DropoutParams& dropout) {
+    const int dims[] = {5, 7, 6, 3};
+    Mlp mlp = *make_mlp(dims, WeightInit::kGlorotUniform, 3);
+    for (Layer& l : mlp.layers) l.bias = random_matrix(1, l.bias.size(), 4) * 0.3f;
+    const MatrixRM x = random_matrix(9, 5, 1), y = random_matrix(9, 3, 2);
+
+    MlpWorkspace ws;
+    mlp_forward_train(mlp, x, dropout, ws);
+    const MatrixRM d_out = (ws.activations.back() - y) * (2.0f / float(y.size()));
+    Mlp grads = mlp.zeros_like();
+    mlp_backward(mlp, ws, d_out, grads);
+
+    int checked = 0;
+    for (std::size_t l = 0; l < mlp.layers.size(); ++l)
+        for (int which = 0; which < 2; ++which) {
+            float* p = which == 0 ? mlp.layers[l].weights.data() : mlp.layers[l].bias.data();
+            const float* g = which == 0 ? grads.layers[l].weights.data() : grads.layers[l].bias.data();
+            const long n = which == 0 ? mlp.layers[l].weights.size() : mlp.layers[l].bias.size();
+            for (long i = 0; i < n; ++i) {
+                const float saved = p[i];
+                p[i] = saved + kStep;
+                const double up = loss_of(mlp, x, y, dropout);
+                p[i] = saved - kStep;
+                const double down = loss_of(mlp, x, y, dropout);
+                p[i] = saved;
+                const double numeric = (up - down) / (2.0 * kStep);
+                INFO("layer " << l << (which ? " bias " : " weight ") << i);
+                CHECK(std::abs(numeric - g[i]) <= kAbsTolerance + kRelTolerance * std::abs(numeric));
+                ++checked;
+            }
+        }
+    CHECK(checked == mlp.parameter_count());
+}
+}  // namespace
+
+TEST_CASE("backpropagation matches finite differences", "[nn][mlp]") {
+    SECTION("without dropout") { check_gradients({}); }
+    SECTION("with input and hidden dropout (fixed masks)") { check_gradients({0.2f, 0.5f, 99}); }
+}
+
+TEST_CASE("the paper's network has 100 -> 800 -> 600 -> 91 units", "[nn][mlp]") {
+    const Mlp mlp = *make_mlp(kPaperLayerDims, WeightInit::kGlorotUniform, 1);
+    CHECK(mlp.dims() == std::vector<int>{100, 800, 600, 91});
+    CHECK(mlp.parameter_count() == 100 * 800 + 800 + 800 * 600 + 600 + 600 * 91 + 91);
+    const int bad[] = {100};
+    CHECK_FALSE(make_mlp(bad, WeightInit::kHeNormal, 1).ok());
+}
+
+TEST_CASE("inference applies no dropout and training dropout keeps the mean", "[nn][mlp]") {
+    const int dims[] = {4, 64, 2};
+    const Mlp mlp = *make_mlp(dims, WeightInit::kHeNormal, 5);
+    const MatrixRM x = random_matrix(512, 4, 6);
+    MatrixRM a, b;
+    mlp_forward(mlp, x, a);
+    mlp_forward(mlp, x, b);
+    CHECK(a == b);
+    MlpWorkspace ws;
+    mlp_forward_train(mlp, x, {0.0f, 0.5f, 7}, ws);
+    const MatrixRM& mask = ws.masks[1];
+    const double kept = (mask.array() > 0).cast<double>().mean();
+    // 32768 Bernoulli(0.5) draws: 5 standard deviations is 0.014.
+    constexpr double kMaskFractionTolerance = 0.014;
+    CHECK(std::abs(kept - 0.5) < kMaskFractionTolerance);
+    CHECK(mask.maxCoeff() == 2.0f);
+    // Same seed, same masks.
+    MlpWorkspace ws2;
+    mlp_forward_train(mlp, x, {0.0f, 0.5f, 7}, ws2);
+    CHECK(ws2.activations.back() == ws.activations.back());
+}

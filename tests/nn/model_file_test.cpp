@@ -1,0 +1,128 @@
+#include "exporters/model_file.hpp"
+
+#include <catch2/catch.hpp>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+#include "tests/nn/synthetic_motions.hpp"
+
+using namespace reachdb;
+using namespace reachdb::nn;
+
+namespace {
+const NetworkChain& small_chain() {
+    static const NetworkChain chain = [] {
+        const ChainDataset d = *make_chain_dataset(test::synthetic_motions(40, 8));
+        TrainParams p;
+        p.hidden_dims = {16, 8};
+        p.epochs = 1;
+        ChainTrainingState s = *start_chain_training(d, p, "synthetic 40, seed 8");
+        REQUIRE(train_chain(d, s, {}).ok());
+        return *finish_chain(s);
+    }();
+    return chain;
+}
+
+std::filesystem::path temp_path(const std::string& name) {
+    return std::filesystem::temp_directory_path() /
+           ("reachdb_nn_test_" + std::to_string(::getpid()) + "_" + name);
+}
+
+std::string message_of(std::string_view bytes) {
+    auto r = decode_model(bytes, "m.rnn");
+    return r.ok() ? "" : r.error().message;
+}
+
+// Rewrite the checksum so a deliberate edit passes the integrity check.
+void fix_checksum(std::string& bytes) {
+    std::uint64_t h = 0xcbf29ce484222325ull;
+    for (std::size_t i = 0; i + 8 < bytes.size(); ++i)
+        h = (h ^ static_cast<unsigned char>(bytes[i])) * 0x100000001b3ull;
+    std::memcpy(bytes.data() + bytes.size() - 8, &h, 8);
+}
+}  // namespace
+
+TEST_CASE("a model saved and loaded gives the same outputs bit for bit", "[nn][model_file]") {
+    const NetworkChain& chain = small_chain();
+    const auto path = temp_path("model.rnn");
+    REQUIRE(save_model(path, chain).ok());
+    const auto loaded = load_model(path);
+    std::filesystem::remove(path);
+    REQUIRE(loaded.ok());
+    CHECK(loaded->dataset.label == "synthetic 40, seed 8");
+    CHECK(loaded->dataset.hash == chain.dataset.hash);
+    CHECK(loaded->params.hidden_dims == std::vector<int>{16, 8});
+    CHECK(loaded->metrics[4].validation_loss == chain.metrics[4].validation_loss);
+    CHECK(encode_model(*loaded) == encode_model(chain));
+
+    const ChainDataset d = *make_chain_dataset(test::synthetic_motions(5, 9));
+    MatrixRM a, b;
+    run_chain(chain, d.keyframes.leftCols(kPoseDims), d.conditions, a);
+    run_chain(*loaded, d.keyframes.leftCols(kPoseDims), d.conditions, b);
+    CHECK(a == b);
+}
+
+TEST_CASE("corrupt, truncated and mismatched model files are refused", "[nn][model_file]") {
+    const std::string good = encode_model(small_chain());
+    REQUIRE(message_of(good).empty());
+
+    std::string flipped = good;
+    flipped[good.size() / 2] ^= 0x10;
+    CHECK(message_of(flipped) == "m.rnn: is corrupt (checksum mismatch)");
+
+    CHECK(message_of(good.substr(0, good.size() - 100)).find("m.rnn: is truncated") == 0);
+    CHECK(message_of(good.substr(0, 5)).find("m.rnn: is truncated or not a reachdb network model") == 0);
+    CHECK(message_of(good + "x") == "m.rnn: has 1 bytes after the checksum");
+
+    std::string magic = good;
+    magic[0] = 'X';
+    CHECK(message_of(magic) == "m.rnn: is not a reachdb network model (bad magic number)");
+
+    std::string version = good;
+    version[8] = 9;
+    fix_checksum(version);
+    CHECK(message_of(version) ==
+          "m.rnn: is network model file version 9: this build reads version 1");
+
+    // A chain of 9 networks is well-formed but not what this build runs.
+    NetworkChain nine = small_chain();
+    nine.networks.pop_back();
+    nine.metrics.pop_back();
+    CHECK(message_of(encode_model(nine)) ==
+          "m.rnn: is a chain of 9 networks of 100 -> 91: this build uses 10 of 100 -> 91");
+
+    // Weights that disagree with the stored configuration.
+    NetworkChain wide = small_chain();
+    wide.params.hidden_dims = {16, 9};
+    CHECK(message_of(encode_model(wide)).find("not matching its configuration") !=
+          std::string::npos);
+
+    ChainTrainingState state;
+    state.current = 0;
+    CHECK(message_of(encode_checkpoint(state)) ==
+          "m.rnn: is a reachdb network training checkpoint, not a network model");
+    const auto missing = load_model(temp_path("missing.rnn"));
+    REQUIRE_FALSE(missing.ok());
+    CHECK(missing.error().message.find("cannot open") == 0);
+}
+
+TEST_CASE("checkpoints round-trip and refuse damage", "[nn][model_file]") {
+    const ChainDataset d = *make_chain_dataset(test::synthetic_motions(30, 2));
+    TrainParams p;
+    p.hidden_dims = {8, 8};
+    p.epochs = 2;
+    p.optimizer.kind = OptimizerKind::kAdam;
+    ChainTrainingState s = *start_chain_training(d, p, "cp");
+    REQUIRE(train_chain(d, s, [](const ChainProgress&) { return false; }).ok());
+    const std::string bytes = encode_checkpoint(s);
+    const auto back = decode_checkpoint(bytes, "c.ckpt");
+    REQUIRE(back.ok());
+    CHECK(encode_checkpoint(*back) == bytes);
+    CHECK(back->networks[0].optimizer.second.layers.size() == 3);
+    CHECK(decode_checkpoint(bytes.substr(0, bytes.size() - 1), "c.ckpt").error().message.find("truncated") !=
+          std::string::npos);
+    CHECK(decode_checkpoint(encode_model(small_chain()), "c.ckpt").error().message ==
+          "c.ckpt: is a reachdb network model, not a training checkpoint");
+}
