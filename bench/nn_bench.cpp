@@ -10,7 +10,11 @@
 #include "core/nn/mlp.hpp"
 #include "core/nn/network_model.hpp"
 #include "core/nn/random.hpp"
+#include "core/nn/chain_evaluation.hpp"
+#include "core/nn/chain_trainer.hpp"
+#include "core/nn/synthesis.hpp"
 #include "core/nn/trainer.hpp"
+#include "tests/nn/synthetic_motions.hpp"
 
 using namespace reachdb;
 using namespace reachdb::nn;
@@ -96,6 +100,11 @@ int main(int argc, char** argv) {
     params.epochs = epochs;
     params.patience = 0;
     const std::vector<int> dims = {100, 800, 600, 91};
+    if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {
+        char line[128] = {};
+        if (std::fgets(line, sizeof line, f)) std::printf("load average (1, 5, 15 min): %.14s\n", line);
+        std::fclose(f);
+    }
     std::printf("threads: %d (Eigen), batch %d, network 100-800-600-91\n", thread_count(),
                 params.batch_size);
 
@@ -137,5 +146,55 @@ int main(int argc, char** argv) {
     std::printf("paper scale: %.0f training motions: %.1f s per epoch per network; "
                 "x %d epochs x %d networks = %.1f h\n",
                 train_rows, per_epoch_s, kPaperEpochs, kNetworks, total_s / 3600);
+
+    // The whole chain at the paper's size on synthetic ground truth
+    // (tests/nn/synthetic_motions.hpp): data gathering, 10 networks, then synthesis.
+    const int motions_n = quick ? 1000 : 4000;
+    const ChainDataset data = *make_chain_dataset(test::synthetic_motions(motions_n, 3));
+    TrainParams chain_params;
+    chain_params.epochs = 1;
+    chain_params.optimizer.kind = OptimizerKind::kAdam;
+    chain_params.optimizer.learning_rate = 1e-3;
+    ChainTrainingState cs = *start_chain_training(data, chain_params, "bench");
+    double chain_rate = 0;
+    const auto tc = Clock::now();
+    if (Status st = train_chain(data, cs, [&](const ChainProgress& p) {
+            chain_rate += p.epoch.samples_per_s / kNetworks;
+            return true;
+        });
+        !st.ok()) {
+        std::fprintf(stderr, "%s\n", st.error().message.c_str());
+        return 2;
+    }
+    std::printf("chain training, %d motions x 10 networks x 1 epoch: %.1f s, %.0f samples/s mean\n",
+                motions_n, seconds_since(tc), chain_rate);
+    const NetworkChain chain = *finish_chain(cs);
+
+    Rng rng(17);
+    std::vector<ReachParams> requests;
+    const int batch_n = quick ? 256 : 2000;
+    for (int i = 0; i < batch_n; ++i) requests.push_back(test::random_request(rng));
+    SynthesisParams sp;  // 30 fps, no corrector
+    const int singles = quick ? 20 : 100;
+    auto t_single = Clock::now();
+    for (int i = 0; i < singles; ++i) (void)synthesize(chain, std::span(requests).subspan(i, 1), sp);
+    const double single_us = seconds_since(t_single) / singles * 1e6;
+    auto t_batch = Clock::now();
+    const auto batch = synthesize(chain, requests, sp);
+    const double batch_us = seconds_since(t_batch) / batch_n * 1e6;
+    double frames = 0;
+    for (const auto& m : *batch) frames += double(m.motion.frames.size());
+    // The chain alone, batched: 10 forward passes.
+    MatrixRM starts(batch_n, kPoseDims), conditions(batch_n, kConditionDims), keyframes;
+    for (int i = 0; i < batch_n; ++i) {
+        starts.row(i) = data.keyframes.row(i % data.size()).head(kPoseDims);
+        conditions.row(i) = condition_row(requests[std::size_t(i)]);
+    }
+    auto t_chain = Clock::now();
+    run_chain(chain, starts, conditions, keyframes);
+    const double chain_us = seconds_since(t_chain) / batch_n * 1e6;
+    std::printf("synthesis latency: single %.0f us/motion, batch of %d %.1f us/motion "
+                "(chain alone %.1f us/motion), %.0f frames/motion at 30 fps\n",
+                single_us, batch_n, batch_us, chain_us, frames / batch_n);
     return 0;
 }

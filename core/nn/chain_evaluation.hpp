@@ -23,6 +23,10 @@ struct ChainAccuracy {
     double chained_raw_mean = NAN, chained_normalized_mean = NAN;
 };
 
+// The validation motions of the dataset the chain was trained on (the same
+// seeded split); fails when the dataset is not that one (hash or size differ).
+Result<std::vector<long>> validation_rows(const NetworkChain& chain, const ChainDataset& dataset);
+
 // On the given motion rows of the dataset (e.g. the validation split).
 ChainAccuracy evaluate_accuracy(const NetworkChain& chain, const ChainDataset& dataset,
                                 std::span<const long> rows);

@@ -1,6 +1,7 @@
 #include "core/nn/chain_trainer.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <iomanip>
 
 #include "core/nn/random.hpp"
@@ -73,6 +74,19 @@ Status train_chain(const ChainDataset& dataset, ChainTrainingState& state,
         }
     }
     return {};
+}
+
+std::string format_progress(const ChainProgress& p, int epochs) {
+    std::ostringstream out;
+    out << "network " << p.network + 1 << "/" << kNetworkCount << " epoch " << p.epoch.epoch << "/"
+        << epochs << ": loss " << std::setprecision(4) << p.epoch.record.train_loss
+        << ", validation " << p.epoch.record.validation_loss << (p.epoch.improved ? " (best)" : "")
+        << ", " << std::fixed << std::setprecision(0) << p.epoch.samples_per_s << " samples/s, ETA ";
+    const long s = std::lround(p.eta_s);
+    if (s >= 3600) out << s / 3600 << "h" << std::setw(2) << std::setfill('0') << (s % 3600) / 60 << "m";
+    else if (s >= 60) out << s / 60 << "m" << std::setw(2) << std::setfill('0') << s % 60 << "s";
+    else out << s << "s";
+    return out.str();
 }
 
 Result<NetworkChain> finish_chain(const ChainTrainingState& state) {

@@ -37,6 +37,10 @@ Status train_chain(const ChainDataset& dataset, ChainTrainingState& state,
 // The trained chain (best weights of every network); fails unless done.
 Result<NetworkChain> finish_chain(const ChainTrainingState& state);
 
+// One line for a terminal: "network 3/10 epoch 12/100: loss 0.0123,
+// validation 0.0150 (best), 35000 samples/s, ETA 1h23m".
+std::string format_progress(const ChainProgress& progress, int epochs);
+
 // The seed of network i's initialisation, shuffles and dropout.
 std::uint64_t network_seed(std::uint64_t seed, int network);
 

@@ -50,13 +50,20 @@ TEST_CASE("a briefly trained chain beats predicting the mean", "[nn][chain]") {
     CHECK(reports.back().eta_s == 0);
     CHECK(reports.front().eta_s > 0);
     CHECK(reports.front().epoch.samples_per_s > 0);
+    ChainProgress sample = reports[16];
+    sample.eta_s = 3725;
+    CHECK(format_progress(sample, 15).find("network 2/10 epoch 2/15: loss ") == 0);
+    CHECK(format_progress(sample, 15).find("samples/s, ETA 1h02m") != std::string::npos);
     const NetworkChain chain = *finish_chain(s);
     CHECK(chain.dataset.motions == 400);
     CHECK(chain.dataset.validation_motions == 40);
 
-    const DataSplit split = split_dataset(d.size(), p.validation_fraction, p.seed);
-    const ChainAccuracy acc = evaluate_accuracy(chain, d, split.validation);
-    const ChainAccuracy base = evaluate_mean_baseline(chain, d, split.validation);
+    const std::vector<long> held_out = *validation_rows(chain, d);
+    CHECK(held_out == split_dataset(d.size(), p.validation_fraction, p.seed).validation);
+    CHECK(validation_rows(chain, *make_chain_dataset(test::synthetic_motions(400, 22)))
+              .error().message.find("is not the one the model was trained on") != std::string::npos);
+    const ChainAccuracy acc = evaluate_accuracy(chain, d, held_out);
+    const ChainAccuracy base = evaluate_mean_baseline(chain, d, held_out);
     INFO("teacher-forced " << acc.teacher_forced_normalized_mean << ", chained "
                            << acc.chained_normalized_mean << ", mean baseline "
                            << base.chained_normalized_mean);

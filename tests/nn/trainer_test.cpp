@@ -83,6 +83,21 @@ TEST_CASE("training is deterministic and resumes bit for bit", "[nn][trainer]") 
     CHECK(resumed.history.back().validation_loss == a.history.back().validation_loss);
 }
 
+TEST_CASE("two-thread training is deterministic", "[nn][trainer]") {
+    const SupervisedSet tr = known_function(400, 8), va = known_function(100, 9);
+    TrainParams p = small_params(OptimizerKind::kMomentum, 1e-2);
+    p.hidden_dims = {256, 256};  // big enough for Eigen to split its products
+    p.batch_size = 100;
+    p.epochs = 2;
+    p.dropout_rate = 0.5f;
+    p.threads = 2;
+    CHECK(training_threads(p, std::vector<int>{3, 256, 256, 2}) == 2);
+    const TrainerState a = train(tr, va, p), b = train(tr, va, p);
+    CHECK(same_weights(a.model.mlp, b.model.mlp));
+    p.threads = 0;
+    CHECK(training_threads(p, std::vector<int>{3, 32, 32, 2}) == 1);
+}
+
 TEST_CASE("early stopping keeps the best weights", "[nn][trainer]") {
     // Targets that are noise: the validation loss cannot keep improving.
     SupervisedSet tr = known_function(300, 5), va = known_function(300, 6);
