@@ -1,8 +1,14 @@
 // Network benchmark: the machine's own matrix-multiply peak for the shapes of
 // one training step, the trainer's throughput as a fraction of it, the
 // projection to the paper's full scale, and synthesis latency. One run, so
-// the ratios compare like with like. Usage: reachdb_nn_bench [--quick]
+// the ratios compare like with like.
+// Usage: reachdb_nn_bench [--quick] [--curve out.svg]
+//   --curve: also train network 5 of the chain at the paper's size on
+//   synthetic motions with SGD (the paper's) and Adam, and draw the loss curves.
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <string>
 #include <cstdio>
 #include <cstring>
 #include <vector>
@@ -90,8 +96,97 @@ double square_gemm_gflops(long n, double min_seconds) {
 }
 }  // namespace
 
+struct Curve {
+    std::string name;
+    const char* colour;
+    bool dashed;
+    std::vector<double> values;
+};
+
+// A log-scale line chart of loss per epoch as a standalone SVG.
+void write_curves_svg(const char* path, const std::vector<Curve>& curves, const char* title) {
+    const double w = 640, h = 360, left = 70, right = 170, top = 40, bottom = 50;
+    double lo = 1e30, hi = -1e30;
+    std::size_t epochs = 0;
+    for (const Curve& c : curves) {
+        epochs = std::max(epochs, c.values.size());
+        for (double v : c.values) lo = std::min(lo, std::log10(v)), hi = std::max(hi, std::log10(v));
+    }
+    lo = std::floor(lo), hi = std::ceil(hi);
+    if (hi <= lo) hi = lo + 1;
+    auto x = [&](double e) { return left + (w - left - right) * (epochs > 1 ? e / double(epochs - 1) : 0.0); };
+    auto y = [&](double v) { return top + (h - top - bottom) * (hi - std::log10(v)) / (hi - lo); };
+    std::FILE* f = std::fopen(path, "w");
+    if (!f) return;
+    std::fprintf(f, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" "
+                 "font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n", w, h);
+    std::fprintf(f, "<text x=\"%.0f\" y=\"22\" font-size=\"14\">%s</text>\n", left, title);
+    for (double d = lo; d <= hi + 1e-9; d += 1) {
+        std::fprintf(f, "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/>\n", left, w - right, y(std::pow(10, d)), y(std::pow(10, d)));
+        std::fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\">1e%d</text>\n", left - 6, y(std::pow(10, d)) + 4, int(d));
+    }
+    for (std::size_t e = 0; e < epochs; e += std::max<std::size_t>(1, epochs / 10))
+        std::fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%zu</text>\n", x(double(e)), h - bottom + 18, e + 1);
+    std::fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">epoch</text>\n", (left + w - right) / 2, h - 10);
+    std::fprintf(f, "<text transform=\"translate(18 %.1f) rotate(-90)\" text-anchor=\"middle\">normalised MSE</text>\n", (top + h - bottom) / 2);
+    for (std::size_t i = 0; i < curves.size(); ++i) {
+        const Curve& c = curves[i];
+        std::fprintf(f, "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"2\"%s points=\"", c.colour, c.dashed ? " stroke-dasharray=\"6 4\"" : "");
+        for (std::size_t e = 0; e < c.values.size(); ++e) std::fprintf(f, "%.1f,%.1f ", x(double(e)), y(c.values[e]));
+        std::fprintf(f, "\"/>\n");
+        const double ly = top + 18.0 * double(i);
+        std::fprintf(f, "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" stroke-width=\"2\"%s/>\n", w - right + 10, w - right + 34, ly, ly, c.colour, c.dashed ? " stroke-dasharray=\"6 4\"" : "");
+        std::fprintf(f, "<text x=\"%.1f\" y=\"%.1f\">%s</text>\n", w - right + 40, ly + 4, c.name.c_str());
+    }
+    std::fprintf(f, "</svg>\n");
+    std::fclose(f);
+}
+
+// Network 5 of the chain, paper size, synthetic motions: SGD (paper) vs Adam.
+void learning_curves(const char* path) {
+    const ChainDataset data = *make_chain_dataset(test::synthetic_motions(4000, 12));
+    const DataSplit split = split_dataset(data.size(), 0.1, 1);
+    const SupervisedSet tr = network_set(data, 5, split.training);
+    const SupervisedSet va = network_set(data, 5, split.validation);
+    std::vector<Curve> curves;
+    const struct { const char* name; OptimizerKind kind; double lr; const char* colour; } runs[] = {
+        {"SGD 0.01", OptimizerKind::kSgd, 0.01, "#1f77b4"},
+        {"Adam 1e-3", OptimizerKind::kAdam, 1e-3, "#d62728"}};
+    for (const auto& run : runs) {
+        TrainParams p;
+        p.epochs = 30;
+        p.patience = 0;
+        p.optimizer.kind = run.kind;
+        p.optimizer.learning_rate = run.lr;
+        TrainerState s = *start_training(tr, p, 3);
+        NetworkTrainer t(tr, va, p, 3, s);
+        while (!s.finished) t.run_epoch();
+        Curve train{std::string(run.name) + " train", run.colour, true, {}};
+        Curve val{std::string(run.name) + " validation", run.colour, false, {}};
+        for (const EpochRecord& e : s.history) {
+            train.values.push_back(e.train_loss);
+            val.values.push_back(e.validation_loss);
+        }
+        std::printf("curve %s: train %.5f, validation %.5f after %d epochs\n", run.name,
+                    train.values.back(), val.values.back(), p.epochs);
+        curves.push_back(train);
+        curves.push_back(val);
+    }
+    write_curves_svg(path, curves, "Network 5 (keyframe 5 -> 6), 100-800-600-91, dropout 0.5, 3600 synthetic motions");
+    std::printf("wrote %s\n", path);
+}
+
 int main(int argc, char** argv) {
-    const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+    bool quick = false;
+    const char* curve_path = nullptr;
+    for (int i = 1; i < argc; ++i) {
+        if (std::strcmp(argv[i], "--quick") == 0) quick = true;
+        else if (std::strcmp(argv[i], "--curve") == 0 && i + 1 < argc) curve_path = argv[++i];
+        else {
+            std::fprintf(stderr, "usage: reachdb_nn_bench [--quick] [--curve out.svg]\n");
+            return 2;
+        }
+    }
     const double min_seconds = quick ? 0.5 : 3.0;
     const long train_samples = quick ? 8192 : 40000;
     const int epochs = quick ? 1 : 2;
@@ -196,5 +291,6 @@ int main(int argc, char** argv) {
     std::printf("synthesis latency: single %.0f us/motion, batch of %d %.1f us/motion "
                 "(chain alone %.1f us/motion), %.0f frames/motion at 30 fps\n",
                 single_us, batch_n, batch_us, chain_us, frames / batch_n);
+    if (curve_path) learning_curves(curve_path);
     return 0;
 }
