@@ -137,6 +137,13 @@ nn::Mlp get_mlp(Reader& r) {
         dims.push_back(long(d));
     }
     for (std::size_t l = 0; l + 1 < dims.size() && !r.failed(); ++l) {
+        // Check the size before allocating: a damaged width must not ask for gigabytes.
+        const std::size_t bytes = std::size_t(dims[l] + 1) * std::size_t(dims[l + 1]) * 4;
+        if (bytes > r.remaining()) {
+            r.fail(cat("is truncated: layer ", l + 1, " of ", dims[l], " x ", dims[l + 1],
+                       " needs ", bytes, " bytes, ", r.remaining(), " left"));
+            break;
+        }
         nn::Layer layer{MatrixRM(dims[l], dims[l + 1]), RowVector(dims[l + 1])};
         r.floats(layer.weights.data(), layer.weights.size(), "weights");
         r.floats(layer.bias.data(), layer.bias.size(), "biases");

@@ -126,3 +126,28 @@ TEST_CASE("checkpoints round-trip and refuse damage", "[nn][model_file]") {
     CHECK(decode_checkpoint(encode_model(small_chain()), "c.ckpt").error().message ==
           "c.ckpt: is a reachdb network model, not a training checkpoint");
 }
+
+TEST_CASE("damaged model files never crash the reader", "[nn][model_file]") {
+    // Byte edits with the checksum rewritten reach the parser itself; every
+    // outcome must be a clean load or an error (run under REACHDB_SANITIZE).
+    const std::string good = encode_model(small_chain());
+    Rng rng(31);
+    int refused = 0;
+    for (int trial = 0; trial < 300; ++trial) {
+        std::string bytes = good;
+        const int edits = 1 + int(rng.below(4));
+        for (int e = 0; e < edits; ++e) {
+            // Mostly the header and the configuration, where counts live.
+            const std::size_t at = rng.uniform() < 0.7 ? 8 + rng.below(400) : rng.below(bytes.size() - 8);
+            bytes[at] = char(rng.below(256));
+        }
+        if (trial % 3 == 0) bytes.resize(std::size_t(rng.below(bytes.size())) + 8);
+        fix_checksum(bytes);
+        const auto r = decode_model(bytes, "fuzz");
+        if (!r.ok()) {
+            ++refused;
+            CHECK(r.error().message.find("fuzz: ") == 0);
+        }
+    }
+    CHECK(refused > 150);
+}
