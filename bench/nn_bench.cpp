@@ -55,6 +55,27 @@ double training_flops_per_sample(const std::vector<int>& dims) {
     return f;
 }
 
+// Machine load from other processes varies during a run, so every rate is
+// the best of several short windows (and the trainer's the best epoch).
+constexpr int kWindows = 5;
+
+template <class Step>
+double best_rate(Step&& step, double work_per_step, double min_seconds) {
+    double best = 0;
+    for (int w = 0; w < kWindows; ++w) {
+        long steps = 0;
+        const auto t0 = Clock::now();
+        double elapsed = 0;
+        while (elapsed < min_seconds / kWindows) {
+            step();
+            ++steps;
+            elapsed = seconds_since(t0);
+        }
+        best = std::max(best, work_per_step * double(steps) / elapsed);
+    }
+    return best;
+}
+
 // The same GEMMs as one training step of a batch, nothing else: the peak.
 double gemm_peak_gflops(const std::vector<int>& dims, long batch, double min_seconds) {
     std::vector<MatrixRM> w, a, d, gw, dx;
@@ -66,33 +87,20 @@ double gemm_peak_gflops(const std::vector<int>& dims, long batch, double min_sec
         dx.push_back(MatrixRM(batch, dims[l]));
     }
     MatrixRM z;
-    long steps = 0;
-    const auto t0 = Clock::now();
-    double elapsed = 0;
-    while (elapsed < min_seconds) {
+    auto step = [&] {
         for (std::size_t l = 0; l < w.size(); ++l) {
             z.noalias() = a[l] * w[l];
             gw[l].noalias() = a[l].transpose() * d[l];
             if (l > 0) dx[l].noalias() = d[l] * w[l].transpose();
         }
-        ++steps;
-        elapsed = seconds_since(t0);
-    }
-    return training_flops_per_sample(dims) * double(batch) * double(steps) / elapsed / 1e9;
+    };
+    return best_rate(step, training_flops_per_sample(dims) * double(batch), min_seconds) / 1e9;
 }
 
 double square_gemm_gflops(long n, double min_seconds) {
     const MatrixRM a = random_matrix(n, n, 5), b = random_matrix(n, n, 6);
     MatrixRM c(n, n);
-    long reps = 0;
-    const auto t0 = Clock::now();
-    double elapsed = 0;
-    while (elapsed < min_seconds) {
-        c.noalias() = a * b;
-        ++reps;
-        elapsed = seconds_since(t0);
-    }
-    return 2.0 * double(n) * n * n * double(reps) / elapsed / 1e9;
+    return best_rate([&] { c.noalias() = a * b; }, 2.0 * double(n) * n * n, min_seconds) / 1e9;
 }
 }  // namespace
 
@@ -189,7 +197,7 @@ int main(int argc, char** argv) {
     }
     const double min_seconds = quick ? 0.5 : 3.0;
     const long train_samples = quick ? 8192 : 40000;
-    const int epochs = quick ? 1 : 2;
+    const int epochs = quick ? 1 : 3;
 
     TrainParams params;  // the paper's: 800/600, batch 128, dropout 0.5, SGD
     params.epochs = epochs;

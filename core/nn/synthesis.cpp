@@ -11,6 +11,8 @@ namespace reachdb::nn {
 
 namespace {
 constexpr double kMaxFps = 1000;
+// A handful of motions takes well under a millisecond; threads would only add wake-up latency.
+constexpr long kParallelMinMotions = 16;
 
 struct Measured {
     SynthesisResiduals residuals;
@@ -181,7 +183,7 @@ Result<std::vector<SynthesizedMotion>> synthesize(const NetworkChain& chain,
     std::vector<SynthesizedMotion> out(requests.size());
     std::vector<Status> status(requests.size());
     // Motions are independent; each is computed whole by one thread.
-#pragma omp parallel for schedule(dynamic, 16)
+#pragma omp parallel for schedule(dynamic, 16) if (n >= kParallelMinMotions)
     for (long i = 0; i < n; ++i) {
         std::array<PoseVector, kKeyframeCount> kf;
         for (int k = 0; k < kKeyframeCount; ++k)
