@@ -52,7 +52,9 @@ public:
         u32(std::uint32_t(s.size()));
         out += s;
     }
-    void floats(const float* p, long n) { out.append(reinterpret_cast<const char*>(p), std::size_t(n) * 4); }
+    void floats(const float* p, long n) {
+        if (n > 0) out.append(reinterpret_cast<const char*>(p), std::size_t(n) * 4);
+    }
     std::string out;
 };
 
@@ -91,7 +93,7 @@ public:
         return s;
     }
     void floats(float* p, long n, const char* what) {
-        if (!need(std::size_t(n) * 4, what)) return;
+        if (n == 0 || !need(std::size_t(n) * 4, what)) return;  // memcpy of an empty matrix's null data is UB
         std::memcpy(p, b_.data() + pos_, std::size_t(n) * 4);
         pos_ += std::size_t(n) * 4;
     }
