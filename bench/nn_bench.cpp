@@ -180,7 +180,7 @@ void learning_curves(const char* path) {
         curves.push_back(train);
         curves.push_back(val);
     }
-    write_curves_svg(path, curves, "Network 5 (keyframe 5 -> 6), 100-800-600-91, dropout 0.5, 3600 synthetic motions");
+    write_curves_svg(path, curves, "Network 5, 100-800-600-91, dropout 0.5, 3600 synthetic motions");
     std::printf("wrote %s\n", path);
 }
 

@@ -15,6 +15,20 @@ bool finite(const Normalizer& n) { return n.mean.allFinite() && n.stddev.allFini
 }  // namespace
 
 Status NetworkChain::validate() const {
+    REACHDB_TRY(validate_shape());
+    for (int i = 0; i < kNetworkCount; ++i) {
+        const NetworkModel& m = networks[std::size_t(i)];
+        for (const Layer& layer : m.mlp.layers)
+            if (!layer.weights.allFinite() || !layer.bias.allFinite())
+                return Error{cat("network ", i, " has non-finite weights")};
+        if (!finite(m.input_norm) || !finite(m.output_norm) ||
+            (m.input_norm.stddev.array() <= 0).any() || (m.output_norm.stddev.array() <= 0).any())
+            return Error{cat("network ", i, " normalisers are not finite and positive")};
+    }
+    return {};
+}
+
+Status NetworkChain::validate_shape() const {
     if (int(networks.size()) != kNetworkCount)
         return Error{cat("network chain has ", networks.size(), " networks: valid is ",
                          kNetworkCount)};
@@ -32,18 +46,16 @@ Status NetworkChain::validate() const {
                 return Error{cat("network ", i, " layer ", l + 1, " has ",
                                  m.mlp.layers[l + 1].weights.rows(), " inputs after ",
                                  m.mlp.layers[l].weights.cols(), " outputs")};
-        for (const Layer& layer : m.mlp.layers)
-            if (layer.bias.size() != layer.weights.cols() || !layer.weights.allFinite() ||
-                !layer.bias.allFinite())
-                return Error{cat("network ", i, " has a bias of the wrong size or non-finite weights")};
+        for (std::size_t l = 0; l < m.mlp.layers.size(); ++l)
+            if (m.mlp.layers[l].bias.size() != m.mlp.layers[l].weights.cols())
+                return Error{cat("network ", i, " layer ", l + 1, " has ",
+                                 m.mlp.layers[l].bias.size(), " biases for ",
+                                 m.mlp.layers[l].weights.cols(), " outputs")};
         if (m.input_norm.dims() != kInputDims || m.output_norm.dims() != kPoseDims ||
             m.input_norm.stddev.size() != kInputDims || m.output_norm.stddev.size() != kPoseDims)
             return Error{cat("network ", i, " normalisers have ", m.input_norm.dims(), " and ",
                              m.output_norm.dims(), " dims: valid is ", kInputDims, " and ",
                              kPoseDims)};
-        if (!finite(m.input_norm) || !finite(m.output_norm) ||
-            (m.input_norm.stddev.array() <= 0).any() || (m.output_norm.stddev.array() <= 0).any())
-            return Error{cat("network ", i, " normalisers are not finite and positive")};
     }
     return {};
 }

@@ -23,8 +23,10 @@ struct NetworkChain {
     DatasetIdentity dataset;              // on what
 
     // kNetworkCount networks of kInputDims inputs and kPoseDims outputs with
-    // matching normalisers and finite parameters.
+    // matching normalisers and finite parameters (reads every weight).
     Status validate() const;
+    // The shapes only: cheap enough to run before every synthesis.
+    Status validate_shape() const;
 };
 
 // In place, every pose row of a #rows by kPoseDims block: unit quaternions with w >= 0.

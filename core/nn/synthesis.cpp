@@ -162,7 +162,7 @@ Result<std::vector<SynthesizedMotion>> synthesize(const NetworkChain& chain,
                                                   std::span<const ReachParams> requests,
                                                   const SynthesisParams& params) {
     REACHDB_TRY(params.validate());
-    REACHDB_TRY(chain.validate());
+    REACHDB_TRY(chain.validate_shape());  // weights are checked where a chain is made or loaded
     const long n = long(requests.size());
     std::vector<Skeleton> skeletons;
     skeletons.reserve(requests.size());
