@@ -95,11 +95,20 @@ Status synthesize_one(const Skeleton& sk, const ReachParams& p, const PoseVector
     out.before = *before;
     out.after = *before;
     if (params.post_process && params.corrector) {
+        auto corrector = params.corrector(sk, p);
+        if (!corrector.ok()) return corrector.error();  // REACHDB_TRY would copy the unique_ptr
         auto end_pose = unpack_pose(m.frames.back());
         REACHDB_TRY(end_pose);
-        auto corrected = params.corrector(sk, p, *end_pose);
+        auto corrected = (*corrector)->correct_end(*end_pose);
         REACHDB_TRY(corrected);
         blend_end_correction(m.frames, pack_pose(*corrected));
+        // The blend moves the hips; the legs follow so the feet stay put. The
+        // first frame is the standing start, already planted.
+        for (std::size_t f = 1; f < m.frames.size(); ++f) {
+            auto frame = unpack_pose(m.frames[f]);
+            REACHDB_TRY(frame);
+            m.frames[f] = pack_pose((*corrector)->plant_feet(*frame));
+        }
         auto after = residuals_of(sk, p, m.frames);
         REACHDB_TRY(after);
         out.after = *after;

@@ -6,10 +6,11 @@
 // requested peak speed v by the minimum-jerk rule T = 1.875 L / v (Flash &
 // Hogan 1985; shared/reference/human-body.md, "Reach kinematics").
 // Post-processing (paper, section 2.3: "can be further post-processed using
-// inverse kinematics") corrects the end pose so the palm meets the goal and
-// the feet stay planted, blended in over the motion with the minimum-jerk
-// weight so nothing pops.
+// inverse kinematics") corrects the end pose so the palm meets the goal,
+// blends that correction in over the motion with the minimum-jerk weight so
+// nothing pops, then re-plants the feet in every frame.
 #include <functional>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -18,16 +19,28 @@
 
 namespace reachdb::nn {
 
-// The end-pose correction: given the body, the request and the synthesised
-// last pose, a pose whose palm meets params.goal_ws / goal_rot with the feet
-// on their start positions. Supplied by the whole-body IK (core/generate).
-using EndPoseCorrector =
-    std::function<Result<Pose>(const Skeleton& skeleton, const ReachParams& params, const Pose& end_pose)>;
+// Post-processing of one motion, supplied by the whole-body IK
+// (core/nn/ik_correction.hpp wraps core/generate's). One corrector is made
+// per motion and used by one thread, so it may cache the body.
+class MotionCorrector {
+public:
+    virtual ~MotionCorrector() = default;
+    // The end pose moved so the palm meets the request's goal position and
+    // rotation, with the feet planted where they stand.
+    virtual Result<Pose> correct_end(const Pose& end_pose) = 0;
+    // A frame with its legs re-solved onto the planted feet (and the pelvis
+    // lowered where a leg could not reach); everything else unchanged.
+    virtual Pose plant_feet(const Pose& frame) = 0;
+};
+
+// Makes the corrector of one request; called from several threads at once.
+using CorrectorFactory =
+    std::function<Result<std::unique_ptr<MotionCorrector>>(const Skeleton& skeleton, const ReachParams& params)>;
 
 struct SynthesisParams {
     double fps = 30;
-    bool post_process = true;   // on by default; applied when a corrector is given
-    EndPoseCorrector corrector;  // empty: no correction (residuals after = before)
+    bool post_process = true;   // on by default; applied when a corrector factory is given
+    CorrectorFactory corrector;  // empty: no correction (residuals after = before)
     int path_samples = 64;       // spline samples for the palm path length
 
     Status validate() const;
