@@ -25,6 +25,11 @@ if(REACHDB_WERROR)
 endif()
 if(REACHDB_NATIVE)
   add_compile_options(-march=native)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    # GCC 12 with AVX-512 flags Eigen's packet code (_mm512 extract/unpack in its
+    # GEMM and reductions) as maybe-uninitialized / out of bounds: false positives.
+    add_compile_options(-Wno-maybe-uninitialized -Wno-array-bounds)
+  endif()
 endif()
 if(REACHDB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

@@ -14,9 +14,7 @@ add_library(reachdb_nn
   trainer.cpp
 )
 target_link_libraries(reachdb_nn PUBLIC reachdb_core OpenMP::OpenMP_CXX)
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-  # GCC 12 with AVX-512 (-march=native here) flags Eigen's float GEMM kernels
-  # (the _mm512_unpack*_ps of its transposes) as maybe-uninitialized and its
-  # small fixed-size packets as out of bounds: false positives inside Eigen.
-  target_compile_options(reachdb_nn PUBLIC -Wno-maybe-uninitialized -Wno-array-bounds)
-endif()
+
+# The synthesis post-processing on the generator's whole-body IK.
+add_library(reachdb_nn_ik ik_correction.cpp)
+target_link_libraries(reachdb_nn_ik PUBLIC reachdb_nn reachdb_generate)

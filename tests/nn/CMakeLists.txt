@@ -5,5 +5,5 @@ reachdb_add_tests(nn_tests
   model_file_test.cpp
   synthesis_test.cpp
   trainer_test.cpp
-  LIBS reachdb_nn reachdb_exporters
+  LIBS reachdb_nn reachdb_nn_ik reachdb_exporters
 )

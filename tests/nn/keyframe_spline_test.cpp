@@ -21,7 +21,7 @@ float max_difference(const PoseVector& a, const PoseVector& b) {
 
 TEST_CASE("the keyframe spline passes through the 11 keyframes", "[nn][spline]") {
     Rng rng(4);
-    const Motion m = test::synthetic_motion(test::random_request(rng));
+    const Motion m = test::synthetic_motion(test::random_reach(rng));
     const KeyframeSpline s = *fit_keyframe_spline(m.keyframes);
     for (int k = 0; k < kKeyframeCount; ++k)
         CHECK(max_difference(evaluate_pose(s, k / 10.0), m.keyframes[std::size_t(k)]) < kThroughKeyframe);
@@ -34,7 +34,7 @@ TEST_CASE("the keyframe spline passes through the 11 keyframes", "[nn][spline]")
 
 TEST_CASE("quaternion signs of the keyframes do not change the motion", "[nn][spline]") {
     Rng rng(5);
-    const Motion m = test::synthetic_motion(test::random_request(rng));
+    const Motion m = test::synthetic_motion(test::random_reach(rng));
     std::vector<PoseVector> flipped = m.keyframes;
     for (int k = 3; k < kKeyframeCount; k += 2)
         for (int c = 0; c < 4; ++c) flipped[std::size_t(k)][std::size_t(joint_quat_index(kRightArm) + c)] *= -1;

@@ -17,7 +17,7 @@ TEST_CASE("the minimum-jerk rule sets the duration", "[nn][synthesis]") {
 
 TEST_CASE("an end correction is blended in without a jump", "[nn][synthesis]") {
     Rng rng(2);
-    const Motion m = test::synthetic_motion(test::random_request(rng));
+    const Motion m = test::synthetic_motion(test::random_reach(rng));
     std::vector<PoseVector> frames(m.keyframes.begin(), m.keyframes.end());
     Pose end = *unpack_pose(frames.back());
     end.root_ws += Vec3(0.02, -0.01, 0.03);

@@ -1,10 +1,12 @@
 #pragma once
-// Synthetic ground truth for the network tests: a known smooth map from
-// reach parameters to an end pose, and keyframes that move from the standing
-// start to it along the minimum-jerk profile. Not a plausible reach, just a
-// function the chain can learn that depends on every parameter.
+// Synthetic ground truth for the network tests: an end pose from random
+// shoulder, elbow, spine and wrist angles (the spine lean also depends on the
+// speed), the goal where it puts the palm, and keyframes from the standing
+// start to it on the minimum-jerk profile. Not a planned, collision-free
+// reach, but a consistent one the chain can learn.
 #include <vector>
 
+#include "core/forward_kinematics.hpp"
 #include "core/motion.hpp"
 #include "core/nn/random.hpp"
 #include "core/nn/synthesis.hpp"
@@ -12,34 +14,44 @@
 
 namespace reachdb::test {
 
-inline ReachParams random_request(nn::Rng& rng) {
-    ReachParams p;
-    p.height_m = 1.5 + 0.5 * rng.uniform();
-    p.speed_mps = 0.8 + 1.2 * rng.uniform();
-    const double s = p.height_m / 1.75;
-    p.goal_ws = Vec3((-0.6 + 0.5 * rng.uniform()) * s, (0.8 + 0.7 * rng.uniform()) * s,
-                     (0.2 + 0.4 * rng.uniform()) * s);
-    p.goal_rot = axis_rotation(1, (rng.uniform() - 0.5) * kPi);
-    return p;
+// A reach drawn from random joint angles: the goal is where that end pose
+// puts the palm, so the request is reachable and consistent with its motion.
+struct SyntheticReach {
+    ReachParams params;
+    Pose start, end;
+};
+
+inline SyntheticReach random_reach(nn::Rng& rng) {
+    SyntheticReach r;
+    r.params.height_m = 1.5 + 0.5 * rng.uniform();
+    r.params.speed_mps = 0.8 + 1.2 * rng.uniform();
+    const Skeleton sk = *make_skeleton(r.params.height_m);
+    r.start = standing_pose(sk);
+    r.end = r.start;
+    const double lift = rng.uniform(), swing = rng.uniform(), bend = rng.uniform();
+    const double lean = rng.uniform(), twist = rng.uniform() - 0.5;
+    r.end.local[kRightArm] = axis_rotation(2, -1.4 * lift) * axis_rotation(1, 1.2 * swing);
+    r.end.local[kRightForeArm] = axis_rotation(1, 1.0 * bend);
+    r.end.local[kSpine] = axis_rotation(0, 0.3 * lean) * axis_rotation(1, 0.1 * r.params.speed_mps);
+    r.end.local[kRightHand] = axis_rotation(0, twist);
+    r.end.root_ws.y() -= 0.03 * lean;
+    const WorldPose w = forward_kinematics(sk, r.end);
+    r.params.goal_ws = palm_position_ws(sk, w);
+    r.params.goal_rot = palm_rotation_ws(w);
+    return r;
 }
 
-inline Motion synthetic_motion(const ReachParams& p) {
-    const Skeleton sk = *make_skeleton(p.height_m);
-    const Pose start = standing_pose(sk);
-    Pose end = start;
-    const Vec3 g = p.goal_ws / (p.height_m / 1.75);
-    end.local[kRightArm] = axis_rotation(2, -1.2 * (g.y() - 0.8)) * axis_rotation(1, 1.5 * g.z());
-    end.local[kRightForeArm] = axis_rotation(1, 0.8 * (0.6 + g.x()));
-    end.local[kSpine] = axis_rotation(0, 0.4 * g.z()) * axis_rotation(2, 0.3 * g.x());
-    end.local[kRightHand] = p.goal_rot * axis_rotation(0, 0.1 * p.speed_mps);
-    end.root_ws.y() -= 0.05 * g.z();
+inline ReachParams random_request(nn::Rng& rng) { return random_reach(rng).params; }
+
+// Keyframes from the start to the end pose on the minimum-jerk profile.
+inline Motion synthetic_motion(const SyntheticReach& r) {
     Motion m;
-    m.params = p;
+    m.params = r.params;
     for (int k = 0; k < kKeyframeCount; ++k) {
         const double w = nn::min_jerk_weight(double(k) / (kKeyframeCount - 1));
         Pose pose;
-        pose.root_ws = start.root_ws + w * (end.root_ws - start.root_ws);
-        for (int j = 0; j < kJointCount; ++j) pose.local[j] = start.local[j].slerp(w, end.local[j]);
+        pose.root_ws = r.start.root_ws + w * (r.end.root_ws - r.start.root_ws);
+        for (int j = 0; j < kJointCount; ++j) pose.local[j] = r.start.local[j].slerp(w, r.end.local[j]);
         m.keyframes.push_back(pack_pose(pose));
     }
     return m;
@@ -48,7 +60,7 @@ inline Motion synthetic_motion(const ReachParams& p) {
 inline std::vector<Motion> synthetic_motions(int count, std::uint64_t seed) {
     nn::Rng rng(seed);
     std::vector<Motion> motions;
-    for (int i = 0; i < count; ++i) motions.push_back(synthetic_motion(random_request(rng)));
+    for (int i = 0; i < count; ++i) motions.push_back(synthetic_motion(random_reach(rng)));
     return motions;
 }
 
