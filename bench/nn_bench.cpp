@@ -8,16 +8,16 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <string>
 #include <cstdio>
 #include <cstring>
+#include <string>
 #include <vector>
 
+#include "core/nn/chain_evaluation.hpp"
+#include "core/nn/chain_trainer.hpp"
 #include "core/nn/mlp.hpp"
 #include "core/nn/network_model.hpp"
 #include "core/nn/random.hpp"
-#include "core/nn/chain_evaluation.hpp"
-#include "core/nn/chain_trainer.hpp"
 #include "core/nn/synthesis.hpp"
 #include "core/nn/trainer.hpp"
 #include "tests/nn/synthetic_motions.hpp"
@@ -118,33 +118,53 @@ void write_curves_svg(const char* path, const std::vector<Curve>& curves, const 
     std::size_t epochs = 0;
     for (const Curve& c : curves) {
         epochs = std::max(epochs, c.values.size());
-        for (double v : c.values) lo = std::min(lo, std::log10(v)), hi = std::max(hi, std::log10(v));
+        for (double v : c.values)
+            lo = std::min(lo, std::log10(v)), hi = std::max(hi, std::log10(v));
     }
     lo = std::floor(lo), hi = std::ceil(hi);
     if (hi <= lo) hi = lo + 1;
-    auto x = [&](double e) { return left + (w - left - right) * (epochs > 1 ? e / double(epochs - 1) : 0.0); };
+    auto x = [&](double e) {
+        return left + (w - left - right) * (epochs > 1 ? e / double(epochs - 1) : 0.0);
+    };
     auto y = [&](double v) { return top + (h - top - bottom) * (hi - std::log10(v)) / (hi - lo); };
     std::FILE* f = std::fopen(path, "w");
     if (!f) return;
-    std::fprintf(f, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" "
-                 "font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n", w, h);
+    std::fprintf(f,
+                 "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" "
+                 "font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%%\" "
+                 "height=\"100%%\" fill=\"white\"/>\n",
+                 w, h);
     std::fprintf(f, "<text x=\"%.0f\" y=\"22\" font-size=\"14\">%s</text>\n", left, title);
     for (double d = lo; d <= hi + 1e-9; d += 1) {
-        std::fprintf(f, "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/>\n", left, w - right, y(std::pow(10, d)), y(std::pow(10, d)));
-        std::fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\">1e%d</text>\n", left - 6, y(std::pow(10, d)) + 4, int(d));
+        std::fprintf(f, "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/>\n",
+                     left, w - right, y(std::pow(10, d)), y(std::pow(10, d)));
+        std::fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\">1e%d</text>\n", left - 6,
+                     y(std::pow(10, d)) + 4, int(d));
     }
     for (std::size_t e = 0; e < epochs; e += std::max<std::size_t>(1, epochs / 10))
-        std::fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%zu</text>\n", x(double(e)), h - bottom + 18, e + 1);
-    std::fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">epoch</text>\n", (left + w - right) / 2, h - 10);
-    std::fprintf(f, "<text transform=\"translate(18 %.1f) rotate(-90)\" text-anchor=\"middle\">normalised MSE</text>\n", (top + h - bottom) / 2);
+        std::fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%zu</text>\n",
+                     x(double(e)), h - bottom + 18, e + 1);
+    std::fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">epoch</text>\n",
+                 (left + w - right) / 2, h - 10);
+    std::fprintf(f,
+                 "<text transform=\"translate(18 %.1f) rotate(-90)\" "
+                 "text-anchor=\"middle\">normalised MSE</text>\n",
+                 (top + h - bottom) / 2);
     for (std::size_t i = 0; i < curves.size(); ++i) {
         const Curve& c = curves[i];
-        std::fprintf(f, "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"2\"%s points=\"", c.colour, c.dashed ? " stroke-dasharray=\"6 4\"" : "");
-        for (std::size_t e = 0; e < c.values.size(); ++e) std::fprintf(f, "%.1f,%.1f ", x(double(e)), y(c.values[e]));
+        std::fprintf(f, "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"2\"%s points=\"",
+                     c.colour, c.dashed ? " stroke-dasharray=\"6 4\"" : "");
+        for (std::size_t e = 0; e < c.values.size(); ++e)
+            std::fprintf(f, "%.1f,%.1f ", x(double(e)), y(c.values[e]));
         std::fprintf(f, "\"/>\n");
         const double ly = top + 18.0 * double(i);
-        std::fprintf(f, "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" stroke-width=\"2\"%s/>\n", w - right + 10, w - right + 34, ly, ly, c.colour, c.dashed ? " stroke-dasharray=\"6 4\"" : "");
-        std::fprintf(f, "<text x=\"%.1f\" y=\"%.1f\">%s</text>\n", w - right + 40, ly + 4, c.name.c_str());
+        std::fprintf(f,
+                     "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" "
+                     "stroke-width=\"2\"%s/>\n",
+                     w - right + 10, w - right + 34, ly, ly, c.colour,
+                     c.dashed ? " stroke-dasharray=\"6 4\"" : "");
+        std::fprintf(f, "<text x=\"%.1f\" y=\"%.1f\">%s</text>\n", w - right + 40, ly + 4,
+                     c.name.c_str());
     }
     std::fprintf(f, "</svg>\n");
     std::fclose(f);
@@ -157,9 +177,13 @@ void learning_curves(const char* path) {
     const SupervisedSet tr = network_set(data, 5, split.training);
     const SupervisedSet va = network_set(data, 5, split.validation);
     std::vector<Curve> curves;
-    const struct { const char* name; OptimizerKind kind; double lr; const char* colour; } runs[] = {
-        {"SGD 0.01", OptimizerKind::kSgd, 0.01, "#1f77b4"},
-        {"Adam 1e-3", OptimizerKind::kAdam, 1e-3, "#d62728"}};
+    const struct {
+        const char* name;
+        OptimizerKind kind;
+        double lr;
+        const char* colour;
+    } runs[] = {{"SGD 0.01", OptimizerKind::kSgd, 0.01, "#1f77b4"},
+                {"Adam 1e-3", OptimizerKind::kAdam, 1e-3, "#d62728"}};
     for (const auto& run : runs) {
         TrainParams p;
         p.epochs = 30;
@@ -180,7 +204,8 @@ void learning_curves(const char* path) {
         curves.push_back(train);
         curves.push_back(val);
     }
-    write_curves_svg(path, curves, "Network 5, 100-800-600-91, dropout 0.5, 3600 synthetic motions");
+    write_curves_svg(path, curves,
+                     "Network 5, 100-800-600-91, dropout 0.5, 3600 synthetic motions");
     std::printf("wrote %s\n", path);
 }
 
@@ -188,8 +213,10 @@ int main(int argc, char** argv) {
     bool quick = false;
     const char* curve_path = nullptr;
     for (int i = 1; i < argc; ++i) {
-        if (std::strcmp(argv[i], "--quick") == 0) quick = true;
-        else if (std::strcmp(argv[i], "--curve") == 0 && i + 1 < argc) curve_path = argv[++i];
+        if (std::strcmp(argv[i], "--quick") == 0)
+            quick = true;
+        else if (std::strcmp(argv[i], "--curve") == 0 && i + 1 < argc)
+            curve_path = argv[++i];
         else {
             std::fprintf(stderr, "usage: reachdb_nn_bench [--quick] [--curve out.svg]\n");
             return 2;
@@ -205,7 +232,8 @@ int main(int argc, char** argv) {
     const std::vector<int> dims = {100, 800, 600, 91};
     if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {
         char line[128] = {};
-        if (std::fgets(line, sizeof line, f)) std::printf("load average (1, 5, 15 min): %.14s\n", line);
+        if (std::fgets(line, sizeof line, f))
+            std::printf("load average (1, 5, 15 min): %.14s\n", line);
         std::fclose(f);
     }
     std::printf("threads: %d (Eigen), batch %d, network 100-800-600-91\n", thread_count(),
@@ -216,7 +244,8 @@ int main(int argc, char** argv) {
     std::printf("GEMM 1024^3 float:                       %8.1f GFLOP/s\n", square);
     std::printf("GEMM peak, shapes of one training step:  %8.1f GFLOP/s\n", peak);
 
-    SupervisedSet train{random_matrix(train_samples, 100, 31), random_matrix(train_samples, 91, 32)};
+    SupervisedSet train{random_matrix(train_samples, 100, 31),
+                        random_matrix(train_samples, 91, 32)};
     SupervisedSet validation{random_matrix(train_samples / 10, 100, 33),
                              random_matrix(train_samples / 10, 91, 34)};
     auto state = start_training(train, params, 7);
@@ -246,9 +275,10 @@ int main(int argc, char** argv) {
         (epoch_s * best_rate - double(train_samples)) / double(train_samples);  // measured overhead
     const double per_epoch_s = train_rows / best_rate * (1 + std::max(0.0, val_fraction_of_epoch));
     const double total_s = per_epoch_s * kPaperEpochs * kNetworks;
-    std::printf("paper scale: %.0f training motions: %.1f s per epoch per network; "
-                "x %d epochs x %d networks = %.1f h\n",
-                train_rows, per_epoch_s, kPaperEpochs, kNetworks, total_s / 3600);
+    std::printf(
+        "paper scale: %.0f training motions: %.1f s per epoch per network; "
+        "x %d epochs x %d networks = %.1f h\n",
+        train_rows, per_epoch_s, kPaperEpochs, kNetworks, total_s / 3600);
 
     // The whole chain at the paper's size on synthetic ground truth
     // (tests/nn/synthetic_motions.hpp): data gathering, 10 networks, then synthesis.
@@ -261,10 +291,11 @@ int main(int argc, char** argv) {
     ChainTrainingState cs = *start_chain_training(data, chain_params, "bench");
     double chain_rate = 0;
     const auto tc = Clock::now();
-    if (Status st = train_chain(data, cs, [&](const ChainProgress& p) {
-            chain_rate += p.epoch.samples_per_s / kNetworks;
-            return true;
-        });
+    if (Status st = train_chain(data, cs,
+                                [&](const ChainProgress& p) {
+                                    chain_rate += p.epoch.samples_per_s / kNetworks;
+                                    return true;
+                                });
         !st.ok()) {
         std::fprintf(stderr, "%s\n", st.error().message.c_str());
         return 2;
@@ -280,7 +311,8 @@ int main(int argc, char** argv) {
     SynthesisParams sp;  // 30 fps, no corrector
     const int singles = quick ? 20 : 100;
     auto t_single = Clock::now();
-    for (int i = 0; i < singles; ++i) (void)synthesize(chain, std::span(requests).subspan(i, 1), sp);
+    for (int i = 0; i < singles; ++i)
+        (void)synthesize(chain, std::span(requests).subspan(i, 1), sp);
     const double single_us = seconds_since(t_single) / singles * 1e6;
     auto t_batch = Clock::now();
     const auto batch = synthesize(chain, requests, sp);
@@ -296,9 +328,10 @@ int main(int argc, char** argv) {
     auto t_chain = Clock::now();
     run_chain(chain, starts, conditions, keyframes);
     const double chain_us = seconds_since(t_chain) / batch_n * 1e6;
-    std::printf("synthesis latency: single %.0f us/motion, batch of %d %.1f us/motion "
-                "(chain alone %.1f us/motion), %.0f frames/motion at 30 fps\n",
-                single_us, batch_n, batch_us, chain_us, frames / batch_n);
+    std::printf(
+        "synthesis latency: single %.0f us/motion, batch of %d %.1f us/motion "
+        "(chain alone %.1f us/motion), %.0f frames/motion at 30 fps\n",
+        single_us, batch_n, batch_us, chain_us, frames / batch_n);
     if (curve_path) learning_curves(curve_path);
     return 0;
 }

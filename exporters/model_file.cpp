@@ -35,7 +35,7 @@ std::uint64_t fnv1a(std::string_view bytes) {
 }
 
 class Writer {
-public:
+  public:
     template <class T>
     void put(T v) {
         static_assert(std::is_trivially_copyable_v<T>);
@@ -59,7 +59,7 @@ public:
 };
 
 class Reader {
-public:
+  public:
     Reader(std::string_view bytes, std::string_view name) : b_(bytes), name_(name) {}
     bool failed() const { return !error_.empty(); }
     const std::string& error() const { return error_; }
@@ -93,13 +93,14 @@ public:
         return s;
     }
     void floats(float* p, long n, const char* what) {
-        if (n == 0 || !need(std::size_t(n) * 4, what)) return;  // memcpy of an empty matrix's null data is UB
+        if (n == 0 || !need(std::size_t(n) * 4, what))
+            return;  // memcpy of an empty matrix's null data is UB
         std::memcpy(p, b_.data() + pos_, std::size_t(n) * 4);
         pos_ += std::size_t(n) * 4;
     }
     std::size_t remaining() const { return b_.size() - pos_; }
 
-private:
+  private:
     bool need(std::size_t n, const char* what) {
         if (failed()) return false;
         if (b_.size() - pos_ < n) {
@@ -232,7 +233,8 @@ nn::TrainParams get_params(Reader& r) {
     p.seed = r.get<std::uint64_t>("seed");
     p.threads = r.i32("threads");
     if (!r.failed())
-        if (Status s = p.validate(); !s.ok()) r.fail(cat("training configuration: ", s.error().message));
+        if (Status s = p.validate(); !s.ok())
+            r.fail(cat("training configuration: ", s.error().message));
     return p;
 }
 
@@ -271,13 +273,14 @@ std::string frame(const char (&magic)[8], const std::string& payload) {
 Result<std::string_view> unframe(std::string_view bytes, std::string_view name,
                                  const char (&magic)[8], std::string_view kind) {
     if (bytes.size() < 8)
-        return Error{cat(name, ": is truncated or not a reachdb ", kind, " (", bytes.size(), " bytes)")};
+        return Error{
+            cat(name, ": is truncated or not a reachdb ", kind, " (", bytes.size(), " bytes)")};
     const bool is_model = std::memcmp(bytes.data(), kModelMagic, 8) == 0;
     const bool is_checkpoint = std::memcmp(bytes.data(), kCheckpointMagic, 8) == 0;
     if (std::memcmp(bytes.data(), magic, 8) != 0) {
         if (is_model || is_checkpoint)
-            return Error{cat(name, ": is a reachdb network ", is_model ? "model" : "training checkpoint",
-                             ", not a ", kind)};
+            return Error{cat(name, ": is a reachdb network ",
+                             is_model ? "model" : "training checkpoint", ", not a ", kind)};
         return Error{cat(name, ": is not a reachdb ", kind, " (bad magic number)")};
     }
     if (bytes.size() < kHeaderBytes + kChecksumBytes)
@@ -288,8 +291,8 @@ Result<std::string_view> unframe(std::string_view bytes, std::string_view name,
     r.u32("reserved");
     const std::uint64_t payload = r.get<std::uint64_t>("payload size");
     if (version != kModelFileVersion)
-        return Error{cat(name, ": is ", kind, " file version ", version, ": this build reads version ",
-                         kModelFileVersion)};
+        return Error{cat(name, ": is ", kind, " file version ", version,
+                         ": this build reads version ", kModelFileVersion)};
     const std::uint64_t expected = kHeaderBytes + payload + kChecksumBytes;
     if (bytes.size() < expected)
         return Error{cat(name, ": is truncated: ", bytes.size(), " bytes of ", expected)};
@@ -313,7 +316,8 @@ Result<std::string> read_file(const std::filesystem::path& path) {
 Status finish_reading(const Reader& r, std::string_view name) {
     if (r.failed()) return Error{r.error()};
     if (r.remaining() != 0)
-        return Error{cat(name, ": has ", r.remaining(), " unread payload bytes (mismatched layout)")};
+        return Error{
+            cat(name, ": has ", r.remaining(), " unread payload bytes (mismatched layout)")};
     return {};
 }
 
@@ -421,7 +425,8 @@ Result<nn::NetworkChain> decode_model(std::string_view bytes, std::string_view n
         m.early_stopped = r.u8("early-stop flag");
         chain.metrics.push_back(m);
         chain.networks.push_back(get_model(r));
-        if (!r.failed()) REACHDB_TRY(check_network_shape(chain.networks.back(), chain.params, int(i), name));
+        if (!r.failed())
+            REACHDB_TRY(check_network_shape(chain.networks.back(), chain.params, int(i), name));
     }
     REACHDB_TRY(finish_reading(r, name));
     if (Status s = chain.validate(); !s.ok()) return Error{cat(name, ": ", s.error().message)};

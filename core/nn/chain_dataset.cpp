@@ -43,7 +43,8 @@ Result<ChainDataset> make_chain_dataset(std::span<const Motion> motions) {
             for (int c = 0; c < kPoseDims; ++c) {
                 const float v = motion.keyframes[std::size_t(k)][std::size_t(c)];
                 if (!std::isfinite(v))
-                    return Error{cat("motion ", m, " keyframe ", k, " entry ", c, " is not finite")};
+                    return Error{
+                        cat("motion ", m, " keyframe ", k, " entry ", c, " is not finite")};
                 d.keyframes(m, k * kPoseDims + c) = v;
             }
         d.conditions.row(m) = condition_row(motion.params);
@@ -67,8 +68,10 @@ DataSplit split_dataset(long count, double validation_fraction, std::uint64_t se
     shuffle(std::span<long>(rows), rng);
     // At least one validation motion when there are two or more, so early stopping has data.
     long n_val = long(std::llround(validation_fraction * double(count)));
-    if (count >= 2) n_val = std::clamp(n_val, 1L, count - 1);
-    else n_val = 0;
+    if (count >= 2)
+        n_val = std::clamp(n_val, 1L, count - 1);
+    else
+        n_val = 0;
     DataSplit split;
     split.validation.assign(rows.begin(), rows.begin() + n_val);
     split.training.assign(rows.begin() + n_val, rows.end());
@@ -85,7 +88,8 @@ SupervisedSet network_set(const ChainDataset& d, int network, std::span<const lo
     s.targets.resize(n, kPoseDims);
     for (long r = 0; r < n; ++r) {
         const long m = rows[std::size_t(r)];
-        s.inputs.row(r).head(kPoseDims) = d.keyframes.row(m).segment(network * kPoseDims, kPoseDims);
+        s.inputs.row(r).head(kPoseDims) =
+            d.keyframes.row(m).segment(network * kPoseDims, kPoseDims);
         s.inputs.row(r).tail(kConditionDims) = d.conditions.row(m);
         s.targets.row(r) = d.keyframes.row(m).segment((network + 1) * kPoseDims, kPoseDims);
     }

@@ -56,10 +56,12 @@ void gather(const ChainDataset& d, std::span<const long> rows, MatrixRM& keyfram
 
 Result<std::vector<long>> validation_rows(const NetworkChain& chain, const ChainDataset& dataset) {
     if (dataset.size() != chain.dataset.motions || dataset_hash(dataset) != chain.dataset.hash)
-        return Error{cat("dataset of ", dataset.size(), " motions is not the one the model was trained on (",
+        return Error{cat("dataset of ", dataset.size(),
+                         " motions is not the one the model was trained on (",
                          chain.dataset.motions, " motions, '", chain.dataset.label,
                          "'): its validation split is unknown")};
-    return split_dataset(dataset.size(), chain.params.validation_fraction, chain.params.seed).validation;
+    return split_dataset(dataset.size(), chain.params.validation_fraction, chain.params.seed)
+        .validation;
 }
 
 ChainAccuracy evaluate_accuracy(const NetworkChain& chain, const ChainDataset& dataset,

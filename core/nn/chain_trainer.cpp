@@ -27,7 +27,8 @@ Result<ChainTrainingState> start_chain_training(const ChainDataset& dataset,
                                                 const TrainParams& params, std::string label) {
     REACHDB_TRY(params.validate());
     if (dataset.size() < 2)
-        return Error{cat("dataset has ", dataset.size(), " motions: valid is at least 2 (training and validation)")};
+        return Error{cat("dataset has ", dataset.size(),
+                         " motions: valid is at least 2 (training and validation)")};
     const DataSplit split = split_dataset(dataset.size(), params.validation_fraction, params.seed);
     ChainTrainingState s;
     s.params = params;
@@ -67,8 +68,9 @@ Status train_chain(const ChainDataset& dataset, ChainTrainingState& state,
             seconds += report.epoch.seconds;
             ++epochs_run;
             if (ts.finished) ++state.current;
-            const int remaining = (ts.finished ? 0 : p.epochs - ts.epochs_done) +
-                                  (kNetworkCount - state.current - (ts.finished ? 0 : 1)) * p.epochs;
+            const int remaining =
+                (ts.finished ? 0 : p.epochs - ts.epochs_done) +
+                (kNetworkCount - state.current - (ts.finished ? 0 : 1)) * p.epochs;
             report.eta_s = seconds / epochs_run * remaining;
             if (progress && !progress(report)) return {};
         }
@@ -81,11 +83,15 @@ std::string format_progress(const ChainProgress& p, int epochs) {
     out << "network " << p.network + 1 << "/" << kNetworkCount << " epoch " << p.epoch.epoch << "/"
         << epochs << ": loss " << std::setprecision(4) << p.epoch.record.train_loss
         << ", validation " << p.epoch.record.validation_loss << (p.epoch.improved ? " (best)" : "")
-        << ", " << std::fixed << std::setprecision(0) << p.epoch.samples_per_s << " samples/s, ETA ";
+        << ", " << std::fixed << std::setprecision(0) << p.epoch.samples_per_s
+        << " samples/s, ETA ";
     const long s = std::lround(p.eta_s);
-    if (s >= 3600) out << s / 3600 << "h" << std::setw(2) << std::setfill('0') << (s % 3600) / 60 << "m";
-    else if (s >= 60) out << s / 60 << "m" << std::setw(2) << std::setfill('0') << s % 60 << "s";
-    else out << s << "s";
+    if (s >= 3600)
+        out << s / 3600 << "h" << std::setw(2) << std::setfill('0') << (s % 3600) / 60 << "m";
+    else if (s >= 60)
+        out << s / 60 << "m" << std::setw(2) << std::setfill('0') << s % 60 << "s";
+    else
+        out << s << "s";
     return out.str();
 }
 

@@ -17,9 +17,10 @@ struct ChainTrainingState {
 };
 
 struct ChainProgress {
-    int network = 0;   // 0-based, of kNetworkCount
+    int network = 0;  // 0-based, of kNetworkCount
     EpochReport epoch;
-    double eta_s = 0;  // all remaining epochs at this run's mean epoch time (early stops shorten it)
+    double eta_s =
+        0;  // all remaining epochs at this run's mean epoch time (early stops shorten it)
 };
 
 // Called after every epoch; the state passed to train_chain is consistent at

@@ -16,7 +16,7 @@ void copy_legs(const Pose& from, Pose& to) {
 }
 
 class IkCorrector final : public MotionCorrector {
-public:
+  public:
     IkCorrector(ReachBody body, const ReachParams& params, const IkOptions& options)
         : body_(std::move(body)), options_(options) {
         target_.palm_ws = params.goal_ws;
@@ -33,7 +33,8 @@ public:
         Pose out = end_pose;
         copy_legs(st.pose, out);
         for (const DofGroup& g : kRotationGroups)
-            for (int k = 0; k < g.joint_count; ++k) out.local[g.joints[k]] = st.pose.local[g.joints[k]];
+            for (int k = 0; k < g.joint_count; ++k)
+                out.local[g.joints[k]] = st.pose.local[g.joints[k]];
         return out;
     }
 
@@ -44,7 +45,7 @@ public:
         return out;
     }
 
-private:
+  private:
     ReachBody body_;
     IkOptions options_;
     IkTarget target_;

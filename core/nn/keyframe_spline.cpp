@@ -33,8 +33,7 @@ Result<KeyframeSpline> fit_keyframe_spline(std::span<const PoseVector> keyframes
     }
     Eigen::Matrix<double, 1, kKeyframeCount> u;
     for (int k = 0; k < kKeyframeCount; ++k) u[k] = double(k) / (kKeyframeCount - 1);
-    return KeyframeSpline{
-        Eigen::SplineFitting<PoseSpline>::Interpolate(points, kSplineDegree, u)};
+    return KeyframeSpline{Eigen::SplineFitting<PoseSpline>::Interpolate(points, kSplineDegree, u)};
 }
 
 PoseVector evaluate_pose(const KeyframeSpline& s, double u) {
@@ -45,8 +44,10 @@ PoseVector evaluate_pose(const KeyframeSpline& s, double u) {
         const int q = joint_quat_index(j);
         Eigen::Vector4d quat = p.segment<4>(q);
         const double norm = quat.norm();
-        if (norm < kMinQuaternionNorm) quat = Eigen::Vector4d(1, 0, 0, 0);
-        else quat /= (quat[0] < 0 ? -norm : norm);
+        if (norm < kMinQuaternionNorm)
+            quat = Eigen::Vector4d(1, 0, 0, 0);
+        else
+            quat /= (quat[0] < 0 ? -norm : norm);
         for (int c = 0; c < 4; ++c) v[std::size_t(q + c)] = float(quat[c]);
     }
     return v;

@@ -26,7 +26,8 @@ Result<KeyframeSpline> fit_keyframe_spline(std::span<const PoseVector> keyframes
 // The pose at normalised time u in [0, 1] (clamped).
 PoseVector evaluate_pose(const KeyframeSpline& spline, double u);
 
-// frame_count >= 2 poses at u = f / (frame_count - 1): the first is keyframe 0, the last keyframe 10.
+// frame_count >= 2 poses at u = f / (frame_count - 1): the first is keyframe 0, the last
+// keyframe 10.
 std::vector<PoseVector> sample_frames(const KeyframeSpline& spline, int frame_count);
 
 }  // namespace reachdb::nn

@@ -63,8 +63,8 @@ long Mlp::parameter_count() const {
 Mlp Mlp::zeros_like() const {
     Mlp z;
     for (const Layer& l : layers)
-        z.layers.push_back({MatrixRM::Zero(l.weights.rows(), l.weights.cols()),
-                            RowVector::Zero(l.bias.size())});
+        z.layers.push_back(
+            {MatrixRM::Zero(l.weights.rows(), l.weights.cols()), RowVector::Zero(l.bias.size())});
     return z;
 }
 

@@ -50,10 +50,11 @@ void mlp_forward(const Mlp& mlp, const MatrixRM& x, MatrixRM& y);
 
 // Everything a training step keeps between forward and backward.
 struct MlpWorkspace {
-    std::vector<MatrixRM> activations;  // [0] = input (after input dropout), [l] = output of layer l
-    std::vector<MatrixRM> masks;        // dropout mask per activation (0 or 1/(1-rate)); empty if off
-    MatrixRM delta, delta_next;         // backpropagated error, reused
-    float hidden_rate = 0.0f;           // dropout rate of the last forward pass
+    std::vector<MatrixRM>
+        activations;              // [0] = input (after input dropout), [l] = output of layer l
+    std::vector<MatrixRM> masks;  // dropout mask per activation (0 or 1/(1-rate)); empty if off
+    MatrixRM delta, delta_next;   // backpropagated error, reused
+    float hidden_rate = 0.0f;     // dropout rate of the last forward pass
 };
 
 struct DropoutParams {

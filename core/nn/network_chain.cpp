@@ -30,8 +30,8 @@ Status NetworkChain::validate() const {
 
 Status NetworkChain::validate_shape() const {
     if (int(networks.size()) != kNetworkCount)
-        return Error{cat("network chain has ", networks.size(), " networks: valid is ",
-                         kNetworkCount)};
+        return Error{
+            cat("network chain has ", networks.size(), " networks: valid is ", kNetworkCount)};
     if (metrics.size() != networks.size())
         return Error{cat("network chain has ", metrics.size(), " metric records for ",
                          networks.size(), " networks")};

@@ -22,13 +22,13 @@ int thread_count();
 
 // Sets the thread count for its lifetime and restores the previous one.
 class ThreadScope {
-public:
+  public:
     explicit ThreadScope(int threads);
     ~ThreadScope();
     ThreadScope(const ThreadScope&) = delete;
     ThreadScope& operator=(const ThreadScope&) = delete;
 
-private:
+  private:
     int eigen_threads_, omp_threads_;
 };
 

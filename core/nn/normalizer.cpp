@@ -22,7 +22,8 @@ Normalizer fit_normalizer(const MatrixRM& data) {
     for (long r = 0; r < n; ++r) sum += data.row(r).cast<double>();
     const Eigen::RowVectorXd mean = n > 0 ? Eigen::RowVectorXd(sum / double(n)) : sum;
     // Two passes: the variance about the mean, not E[x^2] - E[x]^2, which cancels badly.
-    for (long r = 0; r < n; ++r) sq += (data.row(r).cast<double>() - mean).array().square().matrix();
+    for (long r = 0; r < n; ++r)
+        sq += (data.row(r).cast<double>() - mean).array().square().matrix();
     Normalizer norm{mean.cast<float>(), RowVector::Ones(d)};
     for (long c = 0; c < d; ++c) {
         const double sd = n > 0 ? std::sqrt(sq[c] / double(n)) : 0.0;
@@ -31,8 +32,6 @@ Normalizer fit_normalizer(const MatrixRM& data) {
     return norm;
 }
 
-Normalizer identity_normalizer(int dims) {
-    return {RowVector::Zero(dims), RowVector::Ones(dims)};
-}
+Normalizer identity_normalizer(int dims) { return {RowVector::Zero(dims), RowVector::Ones(dims)}; }
 
 }  // namespace reachdb::nn

@@ -36,18 +36,24 @@ void for_each_tensor(Mlp& mlp, const Mlp& grads, OptimizerState& state, Fn&& fn)
 
 std::string_view optimizer_name(OptimizerKind kind) {
     switch (kind) {
-        case OptimizerKind::kSgd: return "sgd";
-        case OptimizerKind::kMomentum: return "momentum";
-        case OptimizerKind::kAdam: return "adam";
+        case OptimizerKind::kSgd:
+            return "sgd";
+        case OptimizerKind::kMomentum:
+            return "momentum";
+        case OptimizerKind::kAdam:
+            return "adam";
     }
     return "";
 }
 
 std::string_view schedule_name(LearningRateSchedule schedule) {
     switch (schedule) {
-        case LearningRateSchedule::kConstant: return "constant";
-        case LearningRateSchedule::kStep: return "step";
-        case LearningRateSchedule::kCosine: return "cosine";
+        case LearningRateSchedule::kConstant:
+            return "constant";
+        case LearningRateSchedule::kStep:
+            return "step";
+        case LearningRateSchedule::kCosine:
+            return "cosine";
     }
     return "";
 }
@@ -62,8 +68,8 @@ Result<LearningRateSchedule> parse_schedule(std::string_view name) {
     for (LearningRateSchedule s : {LearningRateSchedule::kConstant, LearningRateSchedule::kStep,
                                    LearningRateSchedule::kCosine})
         if (schedule_name(s) == name) return s;
-    return Error{cat("learning-rate schedule '", name,
-                     "' is unknown: valid are constant, step, cosine")};
+    return Error{
+        cat("learning-rate schedule '", name, "' is unknown: valid are constant, step, cosine")};
 }
 
 Status OptimizerParams::validate() const {
@@ -84,7 +90,8 @@ Status OptimizerParams::validate() const {
 
 double OptimizerParams::rate_at(int epoch, int total_epochs) const {
     switch (schedule) {
-        case LearningRateSchedule::kConstant: return learning_rate;
+        case LearningRateSchedule::kConstant:
+            return learning_rate;
         case LearningRateSchedule::kStep:
             return learning_rate * std::pow(step_factor, epoch / step_epochs);
         case LearningRateSchedule::kCosine: {
@@ -109,19 +116,21 @@ void optimizer_step(const OptimizerParams& p, double learning_rate, const Mlp& g
     const float lr = float(learning_rate);
     switch (p.kind) {
         case OptimizerKind::kSgd:
-            for_each_tensor(mlp, grads, state, [&](float* w, const float* g, float*, float*, long n) {
-                for_each_index(n, [&](long i) { w[i] -= lr * g[i]; });
-            });
+            for_each_tensor(mlp, grads, state,
+                            [&](float* w, const float* g, float*, float*, long n) {
+                                for_each_index(n, [&](long i) { w[i] -= lr * g[i]; });
+                            });
             break;
         case OptimizerKind::kMomentum: {
             // Keras SGD(momentum): v = mu v - lr g; w += v.
             const float mu = float(p.momentum);
-            for_each_tensor(mlp, grads, state, [&](float* w, const float* g, float* v, float*, long n) {
-                for_each_index(n, [&](long i) {
-                    v[i] = mu * v[i] - lr * g[i];
-                    w[i] += v[i];
-                });
-            });
+            for_each_tensor(mlp, grads, state,
+                            [&](float* w, const float* g, float* v, float*, long n) {
+                                for_each_index(n, [&](long i) {
+                                    v[i] = mu * v[i] - lr * g[i];
+                                    w[i] += v[i];
+                                });
+                            });
             break;
         }
         case OptimizerKind::kAdam: {
@@ -131,13 +140,14 @@ void optimizer_step(const OptimizerParams& p, double learning_rate, const Mlp& g
             const float step = float(learning_rate * std::sqrt(1 - std::pow(p.beta2, t)) /
                                      (1 - std::pow(p.beta1, t)));
             const float eps = float(p.epsilon);
-            for_each_tensor(mlp, grads, state, [&](float* w, const float* g, float* m, float* v, long n) {
-                for_each_index(n, [&](long i) {
-                    m[i] = b1 * m[i] + (1 - b1) * g[i];
-                    v[i] = b2 * v[i] + (1 - b2) * g[i] * g[i];
-                    w[i] -= step * m[i] / (std::sqrt(v[i]) + eps);
-                });
-            });
+            for_each_tensor(mlp, grads, state,
+                            [&](float* w, const float* g, float* m, float* v, long n) {
+                                for_each_index(n, [&](long i) {
+                                    m[i] = b1 * m[i] + (1 - b1) * g[i];
+                                    v[i] = b2 * v[i] + (1 - b2) * g[i] * g[i];
+                                    w[i] -= step * m[i] / (std::sqrt(v[i]) + eps);
+                                });
+                            });
             break;
         }
     }

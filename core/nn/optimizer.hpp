@@ -24,7 +24,7 @@ Result<LearningRateSchedule> parse_schedule(std::string_view name);
 struct OptimizerParams {
     OptimizerKind kind = OptimizerKind::kSgd;
     double learning_rate = 0.01;
-    double momentum = 0.9;  // kMomentum only
+    double momentum = 0.9;                              // kMomentum only
     double beta1 = 0.9, beta2 = 0.999, epsilon = 1e-7;  // kAdam only (Keras defaults)
     LearningRateSchedule schedule = LearningRateSchedule::kConstant;
     int step_epochs = 30;        // kStep

@@ -27,7 +27,7 @@ inline float uniform_float(std::uint64_t h) { return float(h >> 40) * (1.0f / 16
 
 // A sequential generator on the same hash, for shuffles and initialisation.
 class Rng {
-public:
+  public:
     explicit Rng(std::uint64_t seed, std::uint64_t stream = 0) : seed_(seed), stream_(stream) {}
     std::uint64_t next() { return hash_combine(seed_, stream_, counter_++); }
     double uniform() { return double(next() >> 11) * (1.0 / 9007199254740992.0); }  // [0, 1)
@@ -39,7 +39,7 @@ public:
     // Uniform integer in [0, n); the modulo bias, below n / 2^64, is negligible here.
     std::uint64_t below(std::uint64_t n) { return next() % n; }
 
-private:
+  private:
     std::uint64_t seed_, stream_, counter_ = 0;
 };
 

@@ -61,8 +61,10 @@ Result<double> palm_path_length_m(const Skeleton& sk, const KeyframeSpline& spli
         auto w = world_of(sk, evaluate_pose(spline, double(s) / samples));
         REACHDB_TRY(w);
         const Vec3 palm = palm_position_ws(sk, *w);
-        if (s == 0) first = palm;
-        else length += (palm - previous).norm();
+        if (s == 0)
+            first = palm;
+        else
+            length += (palm - previous).norm();
         previous = palm;
     }
     straight_m = (previous - first).norm();
@@ -125,8 +127,7 @@ Status synthesize_one(const Skeleton& sk, const ReachParams& p, const PoseVector
 Status SynthesisParams::validate() const {
     if (!(fps > 0 && fps <= kMaxFps))
         return Error{cat("frame rate ", fps, " fps: valid is 0 < fps <= ", kMaxFps)};
-    if (path_samples < 1)
-        return Error{cat("path samples ", path_samples, ": valid is at least 1")};
+    if (path_samples < 1) return Error{cat("path samples ", path_samples, ": valid is at least 1")};
     return {};
 }
 
@@ -158,8 +159,9 @@ void blend_end_correction(std::vector<PoseVector>& frames, const PoseVector& end
         for (int j = 0; j < kJointCount; ++j) {
             const int q = joint_quat_index(j);
             const Quat orig(v[q], v[q + 1], v[q + 2], v[q + 3]);
-            const Quat r = canonical(
-                (Quat::Identity().slerp(w, delta[std::size_t(j)]) * orig.normalized()).normalized());
+            const Quat r =
+                canonical((Quat::Identity().slerp(w, delta[std::size_t(j)]) * orig.normalized())
+                              .normalized());
             v[q] = float(r.w()), v[q + 1] = float(r.x()), v[q + 2] = float(r.y()),
             v[q + 3] = float(r.z());
         }
@@ -178,7 +180,8 @@ Result<std::vector<SynthesizedMotion>> synthesize(const NetworkChain& chain,
     MatrixRM starts(n, kPoseDims), conditions(n, kConditionDims);
     for (long i = 0; i < n; ++i) {
         const ReachParams& p = requests[std::size_t(i)];
-        if (Status s = p.validate(); !s.ok()) return Error{cat("request ", i, ": ", s.error().message)};
+        if (Status s = p.validate(); !s.ok())
+            return Error{cat("request ", i, ": ", s.error().message)};
         auto sk = make_skeleton(p.height_m);
         REACHDB_TRY(sk);
         const PoseVector start = pack_pose(standing_pose(*sk));
@@ -196,7 +199,8 @@ Result<std::vector<SynthesizedMotion>> synthesize(const NetworkChain& chain,
     for (long i = 0; i < n; ++i) {
         std::array<PoseVector, kKeyframeCount> kf;
         for (int k = 0; k < kKeyframeCount; ++k)
-            for (int c = 0; c < kPoseDims; ++c) kf[std::size_t(k)][std::size_t(c)] = keyframes(i, k * kPoseDims + c);
+            for (int c = 0; c < kPoseDims; ++c)
+                kf[std::size_t(k)][std::size_t(c)] = keyframes(i, k * kPoseDims + c);
         status[std::size_t(i)] = synthesize_one(skeletons[std::size_t(i)], requests[std::size_t(i)],
                                                 kf.data(), params, out[std::size_t(i)]);
     }

@@ -23,7 +23,7 @@ namespace reachdb::nn {
 // (core/nn/ik_correction.hpp wraps core/generate's). One corrector is made
 // per motion and used by one thread, so it may cache the body.
 class MotionCorrector {
-public:
+  public:
     virtual ~MotionCorrector() = default;
     // The end pose moved so the palm meets the request's goal position and
     // rotation, with the feet planted where they stand.
@@ -34,12 +34,12 @@ public:
 };
 
 // Makes the corrector of one request; called from several threads at once.
-using CorrectorFactory =
-    std::function<Result<std::unique_ptr<MotionCorrector>>(const Skeleton& skeleton, const ReachParams& params)>;
+using CorrectorFactory = std::function<Result<std::unique_ptr<MotionCorrector>>(
+    const Skeleton& skeleton, const ReachParams& params)>;
 
 struct SynthesisParams {
     double fps = 30;
-    bool post_process = true;   // on by default; applied when a corrector factory is given
+    bool post_process = true;    // on by default; applied when a corrector factory is given
     CorrectorFactory corrector;  // empty: no correction (residuals after = before)
     int path_samples = 64;       // spline samples for the palm path length
 

@@ -131,9 +131,9 @@ EpochReport NetworkTrainer::run_epoch() {
             batch_x_.row(r) = train_x_.row(order[std::size_t(start + r)]);
             batch_y_.row(r) = train_y_.row(order[std::size_t(start + r)]);
         }
-        DropoutParams dropout{params_.input_dropout_rate, params_.dropout_rate,
-                              hash_combine(seed_, kDropoutStream + std::uint64_t(epoch),
-                                           std::uint64_t(batches))};
+        DropoutParams dropout{
+            params_.input_dropout_rate, params_.dropout_rate,
+            hash_combine(seed_, kDropoutStream + std::uint64_t(epoch), std::uint64_t(batches))};
         mlp_forward_train(s.model.mlp, batch_x_, dropout, ws_);
         const MatrixRM& out = ws_.activations.back();
         // Loss = mean over the batch and the outputs of the squared error (Keras 'mse').

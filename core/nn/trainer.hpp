@@ -80,7 +80,7 @@ struct EpochReport {
 };
 
 class NetworkTrainer {
-public:
+  public:
     // Keeps normalised copies of the sets; state is trained in place.
     NetworkTrainer(const SupervisedSet& train, const SupervisedSet& validation,
                    const TrainParams& params, std::uint64_t seed, TrainerState& state);
@@ -89,7 +89,7 @@ public:
     // Normalised MSE of an Mlp on the normalised validation set.
     double validation_loss(const Mlp& mlp) const;
 
-private:
+  private:
     MatrixRM train_x_, train_y_, val_x_, val_y_;
     TrainParams params_;
     ThreadScope threads_;

@@ -69,7 +69,8 @@ TEST_CASE("a briefly trained chain beats predicting the mean", "[nn][chain]") {
     const std::vector<long> held_out = *validation_rows(chain, d);
     CHECK(held_out == split_dataset(d.size(), p.validation_fraction, p.seed).validation);
     CHECK(validation_rows(chain, *make_chain_dataset(test::synthetic_motions(400, 22)))
-              .error().message.find("is not the one the model was trained on") != std::string::npos);
+              .error()
+              .message.find("is not the one the model was trained on") != std::string::npos);
     const ChainAccuracy acc = evaluate_accuracy(chain, d, held_out);
     const ChainAccuracy base = evaluate_mean_baseline(chain, d, held_out);
     INFO("teacher-forced " << acc.teacher_forced_normalized_mean << ", chained "
@@ -80,7 +81,8 @@ TEST_CASE("a briefly trained chain beats predicting the mean", "[nn][chain]") {
     // errors compound over 10 networks (measured 0.027 vs 0.097), so half.
     constexpr double kTeacherForcedBar = 0.25;
     constexpr double kChainedBar = 0.5;
-    CHECK(acc.teacher_forced_normalized_mean < kTeacherForcedBar * base.teacher_forced_normalized_mean);
+    CHECK(acc.teacher_forced_normalized_mean <
+          kTeacherForcedBar * base.teacher_forced_normalized_mean);
     CHECK(acc.chained_normalized_mean < kChainedBar * base.chained_normalized_mean);
     CHECK(acc.chained_raw_mean < kChainedBar * base.chained_raw_mean);
     CHECK(acc.teacher_forced_raw.size() == std::size_t(kNetworkCount));
@@ -106,8 +108,10 @@ TEST_CASE("a briefly trained chain beats predicting the mean", "[nn][chain]") {
             const Skeleton sk = *make_skeleton(requests[i].height_m);
             double length = 0;
             for (std::size_t f = 1; f < m.motion.frames.size(); ++f)
-                length += (palm_position_ws(sk, forward_kinematics(sk, *unpack_pose(m.motion.frames[f]))) -
-                           palm_position_ws(sk, forward_kinematics(sk, *unpack_pose(m.motion.frames[f - 1]))))
+                length += (palm_position_ws(
+                               sk, forward_kinematics(sk, *unpack_pose(m.motion.frames[f]))) -
+                           palm_position_ws(
+                               sk, forward_kinematics(sk, *unpack_pose(m.motion.frames[f - 1]))))
                               .norm();
             const double t = min_jerk_duration_s(length, requests[i].speed_mps);
             // The path measured on 64 spline samples vs the dense frames differs by < 2 %.

@@ -24,7 +24,8 @@ TEST_CASE("the keyframe spline passes through the 11 keyframes", "[nn][spline]")
     const Motion m = test::synthetic_motion(test::random_reach(rng));
     const KeyframeSpline s = *fit_keyframe_spline(m.keyframes);
     for (int k = 0; k < kKeyframeCount; ++k)
-        CHECK(max_difference(evaluate_pose(s, k / 10.0), m.keyframes[std::size_t(k)]) < kThroughKeyframe);
+        CHECK(max_difference(evaluate_pose(s, k / 10.0), m.keyframes[std::size_t(k)]) <
+              kThroughKeyframe);
     const std::vector<PoseVector> frames = sample_frames(s, 31);
     REQUIRE(frames.size() == 31);
     CHECK(max_difference(frames.front(), m.keyframes.front()) < kThroughKeyframe);
@@ -37,10 +38,12 @@ TEST_CASE("quaternion signs of the keyframes do not change the motion", "[nn][sp
     const Motion m = test::synthetic_motion(test::random_reach(rng));
     std::vector<PoseVector> flipped = m.keyframes;
     for (int k = 3; k < kKeyframeCount; k += 2)
-        for (int c = 0; c < 4; ++c) flipped[std::size_t(k)][std::size_t(joint_quat_index(kRightArm) + c)] *= -1;
+        for (int c = 0; c < 4; ++c)
+            flipped[std::size_t(k)][std::size_t(joint_quat_index(kRightArm) + c)] *= -1;
     const KeyframeSpline a = *fit_keyframe_spline(m.keyframes), b = *fit_keyframe_spline(flipped);
     for (int f = 0; f <= 20; ++f)
-        CHECK(max_difference(evaluate_pose(a, f / 20.0), evaluate_pose(b, f / 20.0)) < kThroughKeyframe);
+        CHECK(max_difference(evaluate_pose(a, f / 20.0), evaluate_pose(b, f / 20.0)) <
+              kThroughKeyframe);
 }
 
 TEST_CASE("the spline refuses the wrong keyframe count", "[nn][spline]") {

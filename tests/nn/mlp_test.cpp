@@ -44,7 +44,8 @@ void check_gradients(const DropoutParams& dropout) {
     for (std::size_t l = 0; l < mlp.layers.size(); ++l)
         for (int which = 0; which < 2; ++which) {
             float* p = which == 0 ? mlp.layers[l].weights.data() : mlp.layers[l].bias.data();
-            const float* g = which == 0 ? grads.layers[l].weights.data() : grads.layers[l].bias.data();
+            const float* g =
+                which == 0 ? grads.layers[l].weights.data() : grads.layers[l].bias.data();
             const long n = which == 0 ? mlp.layers[l].weights.size() : mlp.layers[l].bias.size();
             for (long i = 0; i < n; ++i) {
                 const float saved = p[i];
@@ -55,7 +56,8 @@ void check_gradients(const DropoutParams& dropout) {
                 p[i] = saved;
                 const double numeric = (up - down) / (2.0 * kStep);
                 INFO("layer " << l << (which ? " bias " : " weight ") << i);
-                CHECK(std::abs(numeric - g[i]) <= kAbsTolerance + kRelTolerance * std::abs(numeric));
+                CHECK(std::abs(numeric - g[i]) <=
+                      kAbsTolerance + kRelTolerance * std::abs(numeric));
                 ++checked;
             }
         }

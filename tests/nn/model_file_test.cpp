@@ -1,10 +1,11 @@
 #include "exporters/model_file.hpp"
 
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include "tests/nn/synthetic_motions.hpp"
 
@@ -73,7 +74,9 @@ TEST_CASE("corrupt, truncated and mismatched model files are refused", "[nn][mod
     CHECK(message_of(flipped) == "m.rnn: is corrupt (checksum mismatch)");
 
     CHECK(message_of(good.substr(0, good.size() - 100)).find("m.rnn: is truncated") == 0);
-    CHECK(message_of(good.substr(0, 5)).find("m.rnn: is truncated or not a reachdb network model") == 0);
+    CHECK(
+        message_of(good.substr(0, 5)).find("m.rnn: is truncated or not a reachdb network model") ==
+        0);
     CHECK(message_of(good + "x") == "m.rnn: has 1 bytes after the checksum");
 
     std::string magic = good;
@@ -121,8 +124,9 @@ TEST_CASE("checkpoints round-trip and refuse damage", "[nn][model_file]") {
     REQUIRE(back.ok());
     CHECK(encode_checkpoint(*back) == bytes);
     CHECK(back->networks[0].optimizer.second.layers.size() == 3);
-    CHECK(decode_checkpoint(bytes.substr(0, bytes.size() - 1), "c.ckpt").error().message.find("truncated") !=
-          std::string::npos);
+    CHECK(decode_checkpoint(bytes.substr(0, bytes.size() - 1), "c.ckpt")
+              .error()
+              .message.find("truncated") != std::string::npos);
     CHECK(decode_checkpoint(encode_model(small_chain()), "c.ckpt").error().message ==
           "c.ckpt: is a reachdb network model, not a training checkpoint");
 }
@@ -138,7 +142,8 @@ TEST_CASE("damaged model files never crash the reader", "[nn][model_file]") {
         const int edits = 1 + int(rng.below(4));
         for (int e = 0; e < edits; ++e) {
             // Mostly the header and the configuration, where counts live.
-            const std::size_t at = rng.uniform() < 0.7 ? 8 + rng.below(400) : rng.below(bytes.size() - 8);
+            const std::size_t at =
+                rng.uniform() < 0.7 ? 8 + rng.below(400) : rng.below(bytes.size() - 8);
             bytes[at] = char(rng.below(256));
         }
         if (trial % 3 == 0) bytes.resize(std::size_t(rng.below(bytes.size())) + 8);

@@ -51,7 +51,8 @@ inline Motion synthetic_motion(const SyntheticReach& r) {
         const double w = nn::min_jerk_weight(double(k) / (kKeyframeCount - 1));
         Pose pose;
         pose.root_ws = r.start.root_ws + w * (r.end.root_ws - r.start.root_ws);
-        for (int j = 0; j < kJointCount; ++j) pose.local[j] = r.start.local[j].slerp(w, r.end.local[j]);
+        for (int j = 0; j < kJointCount; ++j)
+            pose.local[j] = r.start.local[j].slerp(w, r.end.local[j]);
         m.keyframes.push_back(pack_pose(pose));
     }
     return m;

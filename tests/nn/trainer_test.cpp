@@ -54,9 +54,9 @@ TEST_CASE("a tiny network learns a known function with each optimizer", "[nn][tr
     // Normalised targets have variance 1, so predicting the mean scores 1;
     // a learned fit of this smooth map gets below 0.05 within 30 epochs.
     constexpr double kLearnedLoss = 0.05;
-    const auto [kind, lr] = GENERATE(std::pair{OptimizerKind::kSgd, 0.1},
-                                     std::pair{OptimizerKind::kMomentum, 0.02},
-                                     std::pair{OptimizerKind::kAdam, 3e-3});
+    const auto [kind, lr] =
+        GENERATE(std::pair{OptimizerKind::kSgd, 0.1}, std::pair{OptimizerKind::kMomentum, 0.02},
+                 std::pair{OptimizerKind::kAdam, 3e-3});
     INFO(optimizer_name(kind));
     const TrainerState s = train(tr, va, small_params(kind, lr));
     CHECK(s.epochs_done == 30);
