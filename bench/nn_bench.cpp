@@ -210,6 +210,7 @@ void learning_curves(const char* path) {
 }
 
 int main(int argc, char** argv) {
+    std::setvbuf(stdout, nullptr, _IOLBF, 0);  // lines appear as measured, even when cut short
     bool quick = false;
     const char* curve_path = nullptr;
     for (int i = 1; i < argc; ++i) {
