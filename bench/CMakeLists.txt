@@ -1,4 +1,6 @@
 # Benchmark programs: run by hand, figures recorded in docs/ (not tests).
+add_executable(reachdb_nn_bench nn_bench.cpp)
+target_link_libraries(reachdb_nn_bench PRIVATE reachdb_nn)
 add_executable(generate_bench generate_bench.cpp)
 target_link_libraries(generate_bench PRIVATE reachdb_generate)
 add_executable(generate_strip generate_strip.cpp)

@@ -1,0 +1,20 @@
+# reachdb_nn: the network chain of the paper on Eigen + OpenMP. Knows no files.
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+add_library(reachdb_nn
+  chain_dataset.cpp
+  chain_evaluation.cpp
+  chain_trainer.cpp
+  keyframe_spline.cpp
+  mlp.cpp
+  network_chain.cpp
+  network_model.cpp
+  normalizer.cpp
+  optimizer.cpp
+  synthesis.cpp
+  trainer.cpp
+)
+target_link_libraries(reachdb_nn PUBLIC reachdb_core OpenMP::OpenMP_CXX)
+
+# The synthesis post-processing on the generator's whole-body IK.
+add_library(reachdb_nn_ik ik_correction.cpp)
+target_link_libraries(reachdb_nn_ik PUBLIC reachdb_nn reachdb_generate)
