@@ -7,6 +7,8 @@ add_library(reachdb_exporters
   fbx_writer.cpp
   gltf_writer.cpp
   motion_poses.cpp
+  bvh.cpp
+  bvh_humanoid.cpp
 )
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(reachdb_exporters PUBLIC reachdb_core PRIVATE nlohmann_json::nlohmann_json)

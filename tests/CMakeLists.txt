@@ -13,3 +13,7 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(exporters_fbx)
+add_subdirectory(exporters)
+add_subdirectory(cli)
+add_subdirectory(fuzz)
+add_subdirectory(interop)
