@@ -12,3 +12,9 @@ add_library(reachdb_exporters
 )
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(reachdb_exporters PUBLIC reachdb_core PRIVATE nlohmann_json::nlohmann_json)
+
+# reachdb_preview: PNG pictures of motions (cairo), for docs and inspection.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+add_library(reachdb_preview preview_png.cpp)
+target_link_libraries(reachdb_preview PUBLIC reachdb_exporters PRIVATE PkgConfig::CAIRO)
