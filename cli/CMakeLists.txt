@@ -7,6 +7,9 @@ add_executable(reachdb
   motion_filter_options.cpp
   motion_output.cpp
   query_command.cpp
+  export_command.cpp
+  export_preset.cpp
+  blend_space.cpp
 )
 target_link_libraries(reachdb PRIVATE reachdb_db reachdb_exporters CLI11::CLI11)
 find_package(nlohmann_json 3 REQUIRED)

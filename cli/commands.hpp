@@ -16,5 +16,6 @@ void add_query_command(CLI::App& app);
 void add_info_command(CLI::App& app);
 void add_check_command(CLI::App& app);
 void add_import_command(CLI::App& app);
+void add_export_command(CLI::App& app);
 
 }  // namespace reachdb::cli

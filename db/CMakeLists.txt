@@ -9,6 +9,7 @@ add_library(reachdb_db
   library_check.cpp
   library_info.cpp
   motion_store.cpp
+  provenance.cpp
   query.cpp
   schema.cpp
   sha256.cpp

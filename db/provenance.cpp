@@ -1,0 +1,40 @@
+#include "db/provenance.hpp"
+
+#include "core/text.hpp"
+
+namespace reachdb::db {
+
+Result<ModelRecord> read_model(Library& library, int64_t model_id) {
+    auto find = library.cached(
+        "SELECT name, file_sha256, training_config, validation_metrics FROM models WHERE id = ?1");
+    if (!find) return find.error();
+    Statement& s = **find;
+    s.bind(1, model_id);
+    auto row = s.step();
+    if (!row) return row.error();
+    if (!*row) {
+        s.reset();
+        return Error{cat("model ", model_id, " does not exist")};
+    }
+    ModelRecord m{s.column_text(0), s.column_text(1), s.column_text(2), s.column_text(3)};
+    s.reset();
+    return m;
+}
+
+Result<SweepRecord> read_sweep(Library& library, int64_t sweep_id) {
+    auto find = library.cached("SELECT name, description, config FROM sweeps WHERE id = ?1");
+    if (!find) return find.error();
+    Statement& s = **find;
+    s.bind(1, sweep_id);
+    auto row = s.step();
+    if (!row) return row.error();
+    if (!*row) {
+        s.reset();
+        return Error{cat("sweep ", sweep_id, " does not exist")};
+    }
+    SweepRecord r{s.column_text(0), s.column_text(1), s.column_text(2)};
+    s.reset();
+    return r;
+}
+
+}  // namespace reachdb::db

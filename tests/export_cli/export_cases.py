@@ -1,0 +1,257 @@
+"""`reachdb export` test cases, one per CTest test (tests/export_cli/CMakeLists.txt).
+   /usr/bin/python3 export_cases.py CASE REACHDB TEST_LIBRARY_TOOL WORK SCHEMA MOCAP_BVH COMPARE_SCRIPT [BLENDER]
+The setup case builds WORK/library.db: export_test_library's synthetic
+humanoid motions (a 2 x 3 sweep grid + 2 loose ones) plus two imported BVH
+files: `reachdb skeleton --demo-motion` (our humanoid) and a 6-joint mocap arm.
+"""
+import json
+import os
+import re
+import shutil
+import stat
+import subprocess
+import sys
+
+import jsonschema  # Debian python3-jsonschema (scripts/bootstrap)
+
+CASE, EXE, TOOL, WORK, SCHEMA, MOCAP, COMPARE = sys.argv[1:8]
+BLENDER = sys.argv[8] if len(sys.argv) > 8 else None
+LIB = os.path.join(WORK, "library.db")
+DEMO = os.path.join(WORK, "demo.bvh")
+GRID_COUNT, LOOSE_COUNT = 6, 2
+NAME_RE = re.compile(r"^reach_[0-9]{6}_h[0-9]\.[0-9]{2}_v[0-9]\.[0-9]{2}_g[+-][0-9]\.[0-9]{2}[+-][0-9]\.[0-9]{2}[+-][0-9]\.[0-9]{2}\.(bvh|fbx|glb)$")
+
+
+def fail(message):
+    print("FAIL: " + message)
+    sys.exit(1)
+
+
+def run(args, expect=0, stdin=None, env=None):
+    p = subprocess.run([EXE] + args, input=stdin, capture_output=True, text=True,
+                       env=dict(os.environ, **(env or {})))
+    if p.returncode != expect:
+        fail("reachdb %s: exit %d, expected %d\n%s%s" % (" ".join(args), p.returncode, expect, p.stdout, p.stderr))
+    return p
+
+
+def fresh(name):
+    path = os.path.join(WORK, name)
+    shutil.rmtree(path, ignore_errors=True)
+    return path
+
+
+def manifest(out):
+    with open(os.path.join(out, "manifest.json")) as f:
+        m = json.load(f)
+    with open(SCHEMA) as f:
+        jsonschema.validate(m, json.load(f))
+    listed = sorted(c["file"] for c in m["clips"]) + ["manifest.json"]
+    present = sorted(os.listdir(out))
+    if listed != present:
+        fail("%s holds %s, the manifest lists %s" % (out, present, listed))
+    return m
+
+
+def case_setup():
+    shutil.rmtree(WORK, ignore_errors=True)
+    os.makedirs(WORK)
+    subprocess.run([TOOL, LIB], check=True)
+    run(["skeleton", "--demo-motion", "--height", "1.7", "-o", DEMO])
+    run(["import", LIB, DEMO, MOCAP, "--tag", "mocap"])
+
+
+def case_formats():
+    for fmt in ("bvh", "fbx", "glb"):
+        out = fresh("formats-" + fmt)
+        p = run(["export", LIB, "--format", fmt, "--out", out, "--source", "ground-truth"])
+        m = manifest(out)
+        if len(m["clips"]) != GRID_COUNT + LOOSE_COUNT or m["clip_format"] != fmt:
+            fail("%s: %d clips\n%s" % (fmt, len(m["clips"]), p.stdout))
+        for c in m["clips"]:
+            if not NAME_RE.match(c["file"]):
+                fail("file name %s does not say its parameters" % c["file"])
+            if c["frame_count"] != 7 or c["fps"] != 30:
+                fail("%s: %d frames at %g fps" % (c["file"], c["frame_count"], c["fps"]))
+        first = m["clips"][0]
+        if first["units"] != ("m" if fmt == "glb" else "cm") or first["source"] != "ground-truth":
+            fail("%s: units %s" % (fmt, first["units"]))
+        if len(m["sweeps"]) != 1 or m["sweeps"][0]["config"]["height_m"] != [1.6, 1.8]:
+            fail("sweeps: %s" % m["sweeps"])
+        with open(os.path.join(out, first["file"]), "rb") as f:
+            head = f.read(20)
+        magic = {"bvh": b"HIERARCHY", "fbx": b"Kaydara FBX Binary", "glb": b"glTF"}[fmt]
+        if not head.startswith(magic):
+            fail("%s does not start with %r" % (first["file"], magic))
+        print("ok %s: %d clips, manifest valid" % (fmt, len(m["clips"])))
+
+
+def case_ids_stdin():
+    ids = run(["query", LIB, "--tag", "grid", "--height", "1.7:", "--ids"]).stdout
+    out = fresh("ids")
+    run(["export", LIB, "--ids", "-", "--format", "glb", "--out", out], stdin=ids)
+    m = manifest(out)
+    got = [c["motion_id"] for c in m["clips"]]
+    if got != [int(i) for i in ids.split()] or len(got) != 3:
+        fail("exported %s for ids %s" % (got, ids.split()))
+    out = fresh("ids-list")
+    run(["export", LIB, "--ids", "1,2", "3", "--format", "bvh", "--out", out])
+    if [c["motion_id"] for c in manifest(out)["clips"]] != [1, 2, 3]:
+        fail("--ids 1,2 3")
+    print("ok: ids from stdin and arguments")
+
+
+def case_blend_space():
+    out = fresh("blend")
+    run(["export", LIB, "--sweep", "grid-h-gy", "--format", "fbx", "--out", out, "--blend-space", "height,goal.y",
+         "--preset", "unity"])
+    m = manifest(out)
+    b = m["blend_space"]
+    axes = {a["name"]: a for a in b["axes"]}
+    if not b["on_grid"] or axes["height"]["values"] != [1.6, 1.8] or axes["height"]["grid_divisions"] != 1:
+        fail("height axis: %s" % b)
+    if axes["goal.y"]["values"] != [1.0, 1.2, 1.4] or axes["goal.y"]["grid_divisions"] != 2:
+        fail("goal.y axis: %s" % axes["goal.y"])
+    for c in m["clips"]:
+        if c["blend_coordinates"] != [c["height_m"], c["goal"]["position_m"][1]]:
+            fail("coordinates of %s: %s" % (c["file"], c["blend_coordinates"]))
+    if "2D Freeform Cartesian" not in b["engines"]["unity"] or "BlendSpace2D" not in b["engines"]["godot"]:
+        fail("engine notes: %s" % b["engines"])
+    # Loose motions break the grid; imported clips have no parameters: skipped with a reason.
+    out = fresh("blend-all")
+    run(["export", LIB, "--format", "glb", "--out", out, "--blend-space", "velocity"])
+    m = manifest(out)
+    if m["blend_space"]["on_grid"] or m["blend_space"]["axes"][0]["values"] is not None:
+        fail("all motions are not a grid: %s" % m["blend_space"])
+    if len(m["skipped"]) != 2 or "blend space" not in m["skipped"][0]["reason"]:
+        fail("imported clips in a blend space: %s" % m["skipped"])
+    print("ok: blend space grid %s" % [a["distinct_values"] for a in b["axes"]])
+
+
+def case_imported():
+    out = fresh("imported-bvh")
+    run(["export", LIB, "--source", "imported", "--format", "bvh", "--out", out])
+    m = manifest(out)
+    originals = [DEMO, MOCAP]
+    if len(m["clips"]) != 2:
+        fail("imported clips: %s" % m["clips"])
+    for c, original in zip(m["clips"], originals):
+        with open(os.path.join(out, c["file"]), "rb") as a, open(original, "rb") as b:
+            if a.read() != b.read():
+                fail("%s is not byte for byte %s" % (c["file"], original))
+        if c["height_m"] is not None or c["axes"] is not None:
+            fail("imported clip parameters: %s" % c)
+    out = fresh("imported-fbx")
+    p = run(["export", LIB, "--source", "imported", "--format", "fbx", "--out", out])
+    m = manifest(out)
+    if len(m["clips"]) != 1 or not m["clips"][0]["file"].startswith("imported_000009_demo"):
+        fail("the demo humanoid is written to FBX: %s" % m["clips"])
+    if len(m["skipped"]) != 1 or "not the reachdb 22-joint humanoid" not in m["skipped"][0]["reason"]:
+        fail("the mocap arm is skipped with a reason: %s" % m["skipped"])
+    if "motion 10 skipped" not in p.stderr:
+        fail("no skip message: %s" % p.stderr)
+    print("ok: imported BVH byte for byte; non-humanoid skipped: %s" % m["skipped"][0]["reason"])
+
+
+def case_presets():
+    expected = {"unreal": ("fbx", "cm", 30), "unity": ("fbx", "m", 30), "godot": ("glb", "m", 30),
+                "blender": ("bvh", "m", 24)}
+    for preset, (fmt, units, fps) in expected.items():
+        out = fresh("preset-" + preset)
+        run(["export", LIB, "--ids", "1", "--format", fmt, "--preset", preset, "--out", out])
+        m = manifest(out)
+        c = m["clips"][0]
+        if m["preset"] != preset or c["units"] != units or c["fps"] != fps:
+            fail("%s: %s %s %g fps" % (preset, fmt, c["units"], c["fps"]))
+        # 7 frames at 30 fps span 0.2 s: 24 fps gives round(0.2 * 24) + 1 = 6 frames.
+        if c["frame_count"] != round(0.2 * fps) + 1:
+            fail("%s: %d frames" % (preset, c["frame_count"]))
+    print("ok: presets")
+
+
+def case_bad_arguments():
+    a_file = os.path.join(WORK, "a-file")
+    open(a_file, "w").close()
+    cases = [
+        (["--format", "obj", "--out", fresh("bad")], r"^reachdb: unknown format 'obj': valid are bvh, fbx, glb\n$"),
+        (["--format", "fbx", "--out", a_file], r"^reachdb: --out '.*a-file' is a file: valid is a folder"),
+        (["--format", "fbx", "--out", fresh("bad"), "--height", "2.5:"], r"^reachdb: no motions match the filters"),
+        (["--format", "fbx", "--out", fresh("bad"), "--blend-space", "height,colour"],
+         r"^reachdb: --blend-space: unknown axis 'colour': valid are height, velocity, goal.x"),
+        (["--format", "fbx", "--out", fresh("bad"), "--blend-space", "height,goal.x,goal.y,velocity"],
+         r"^reachdb: --blend-space 'height,goal.x,goal.y,velocity' has 4 axes: valid are 1 to 3\n$"),
+        (["--format", "fbx", "--out", fresh("bad"), "--ids", "7,x"], r"^reachdb: --ids: 'x' is not a motion id"),
+        (["--format", "fbx", "--out", fresh("bad"), "--ids", "999"], r"^reachdb: --ids: motion 999 is not in the library"),
+        (["--format", "fbx", "--out", fresh("bad"), "--preset", "maya"], r"^reachdb: unknown preset 'maya': valid are"),
+        (["--format", "fbx", "--out", fresh("bad"), "--range", "colour=1:2"], r"^reachdb: unknown query field 'colour'"),
+    ]
+    for args, regex in cases:
+        p = run(["export", LIB] + args, expect=2)
+        text = p.stdout + p.stderr
+        if not re.search(regex, text) or text.count("\n") != 1:
+            fail("export %s: %r does not match %r" % (" ".join(args), text, regex))
+        if os.path.exists(os.path.join(WORK, "bad")):
+            fail("a failed export created its --out folder")
+    print("ok: %d bad arguments, one line each, exit 2" % len(cases))
+
+
+def case_atomic():
+    # A forced failure after two clips: the new --out folder is removed again.
+    out = fresh("atomic-new")
+    p = run(["export", LIB, "--format", "fbx", "--out", out], expect=2,
+            env={"REACHDB_EXPORT_FAIL_AFTER_CLIPS": "2"})
+    if "forced failure after 2 clips" not in p.stderr or os.path.exists(out):
+        fail("forced failure left %s: %s" % (out, p.stderr))
+    # Into an existing folder with a file of its own: the file stays, nothing else appears.
+    out = fresh("atomic-existing")
+    os.makedirs(out)
+    with open(os.path.join(out, "keep.txt"), "w") as f:
+        f.write("mine")
+    run(["export", LIB, "--format", "glb", "--out", out], expect=2, env={"REACHDB_EXPORT_FAIL_AFTER_CLIPS": "5"})
+    if os.listdir(out) != ["keep.txt"]:
+        fail("after a failed export %s holds %s" % (out, os.listdir(out)))
+    # A folder that cannot be written (not as root: root writes anyway).
+    if os.geteuid() != 0:
+        os.chmod(out, stat.S_IRUSR | stat.S_IXUSR)
+        try:
+            run(["export", LIB, "--format", "glb", "--out", out], expect=2)
+        finally:
+            os.chmod(out, stat.S_IRWXU)
+        if os.listdir(out) != ["keep.txt"]:
+            fail("read-only folder changed: %s" % os.listdir(out))
+    print("ok: failed exports leave nothing")
+
+
+def case_existing_files():
+    out = fresh("existing")
+    run(["export", LIB, "--ids", "1,2", "--format", "bvh", "--out", out])
+    before = {f: os.path.getmtime(os.path.join(out, f)) for f in os.listdir(out)}
+    p = run(["export", LIB, "--ids", "2,3", "--format", "bvh", "--out", out], expect=2)
+    if "exists: export into an empty folder or pass --force" not in p.stderr:
+        fail("clash: %s" % p.stderr)
+    if {f: os.path.getmtime(os.path.join(out, f)) for f in os.listdir(out)} != before:
+        fail("a refused export changed %s" % out)
+    run(["export", LIB, "--ids", "2,3", "--format", "bvh", "--out", out, "--force"])
+    if len(os.listdir(out)) != 4:  # clips 1, 2, 3 and the new manifest
+        fail("--force: %s" % os.listdir(out))
+    print("ok: existing files refused without --force")
+
+
+def case_blender():
+    ids = "1,6,7"
+    files = {}
+    for fmt in ("bvh", "fbx", "glb"):
+        out = fresh("blender-" + fmt)
+        run(["export", LIB, "--ids", ids, "--format", fmt, "--out", out])
+        files[fmt] = [os.path.join(out, c["file"]) for c in manifest(out)["clips"]]
+    for i in range(len(files["bvh"])):
+        p = subprocess.run([BLENDER, "-b", "--factory-startup", "--python-exit-code", "1", "--python", COMPARE,
+                            "--", "7", "30", files["fbx"][i], files["bvh"][i], files["glb"][i]],
+                           capture_output=True, text=True)
+        lines = [l for l in p.stdout.splitlines() if l.startswith(("same:", "OK", "FAIL"))]
+        print("\n".join(lines))
+        if p.returncode != 0 or "OK: formats agree" not in p.stdout:
+            fail("Blender: %s\n%s" % (p.stdout[-3000:], p.stderr[-2000:]))
+
+
+globals()["case_" + CASE.replace("-", "_")]()
