@@ -94,7 +94,13 @@ BlendSpaceLayout blend_space_layout(std::span<const BlendAxis> axes,
         for (size_t a = 0; a < layout.axes.size(); ++a) cell.push_back(grid_index(layout.axes[a].values, c[a]));
         seen.insert(cell);
     }
-    layout.on_grid = !coordinates.empty() && combinations == coordinates.size() && seen.size() == combinations;
+    // Evenly spaced, as engine grids are (Unreal's Grid Divisions split the range equally).
+    bool even = true;
+    for (const auto& a : layout.axes)
+        for (size_t i = 1; i + 1 < a.values.size(); ++i)
+            if (std::abs((a.values[i + 1] - a.values[i]) - (a.values[1] - a.values[0])) > kGridValueTolerance) even = false;
+    layout.on_grid =
+        even && !coordinates.empty() && combinations == coordinates.size() && seen.size() == combinations;
     return layout;
 }
 

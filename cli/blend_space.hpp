@@ -36,7 +36,8 @@ struct BlendAxisLayout {
 
 struct BlendSpaceLayout {
     std::vector<BlendAxisLayout> axes;
-    // Every combination of the axes' distinct values is exactly one clip.
+    // Every combination of the axes' distinct values is exactly one clip,
+    // and each axis's values are evenly spaced.
     bool on_grid = false;
 };
 

@@ -58,6 +58,9 @@ constexpr const char* kFailAfterEnv = "REACHDB_EXPORT_FAIL_AFTER_CLIPS";
 // An imported file is in metres when its offsets read as metres match the
 // stored ones (stored in metres) to this relative error; else centimetres.
 constexpr double kUnitMatchRelTolerance = 1e-3;
+// BVH stores 1 / fps as Frame Time with 10 significant digits: a rate this
+// close to a whole number is that number (30.000000003 is 30).
+constexpr double kWholeFpsTolerance = 1e-6;
 
 struct ExportOptions {
     std::string library;
@@ -273,6 +276,7 @@ Result<WrittenClip> write_imported(db::Library& lib, const db::MotionSummary& m,
     }
     w.units = clip->metres_per_unit == 1.0 ? "m" : "cm";
     w.fps = 1.0 / clip->frame_time_s;
+    if (std::abs(w.fps - std::round(w.fps)) < kWholeFpsTolerance) w.fps = std::round(w.fps);
     w.frame_count = static_cast<int64_t>(clip->frames.size());
     if (s.format == ExportFormat::kBvh) {
         // Written back as imported, byte for byte: no unit, axis or rate change.

@@ -46,7 +46,7 @@ def manifest(out):
         m = json.load(f)
     with open(SCHEMA) as f:
         jsonschema.validate(m, json.load(f))
-    listed = sorted(c["file"] for c in m["clips"]) + ["manifest.json"]
+    listed = sorted([c["file"] for c in m["clips"]] + ["manifest.json"])
     present = sorted(os.listdir(out))
     if listed != present:
         fail("%s holds %s, the manifest lists %s" % (out, present, listed))
@@ -252,6 +252,20 @@ def case_blender():
         print("\n".join(lines))
         if p.returncode != 0 or "OK: formats agree" not in p.stdout:
             fail("Blender: %s\n%s" % (p.stdout[-3000:], p.stderr[-2000:]))
+    # The imported demo humanoid (motion 9): the original BVH against its FBX and glb exports.
+    converted = []
+    for fmt in ("fbx", "glb"):
+        out = fresh("blender-imported-" + fmt)
+        run(["export", LIB, "--ids", "9", "--format", fmt, "--out", out])
+        c = manifest(out)["clips"][0]
+        if c["fps"] != 30:
+            fail("imported demo fps %r" % c["fps"])
+        converted.append(os.path.join(out, c["file"]))
+    p = subprocess.run([BLENDER, "-b", "--factory-startup", "--python-exit-code", "1", "--python", COMPARE,
+                        "--", str(c["frame_count"]), "30", DEMO] + converted, capture_output=True, text=True)
+    print("\n".join(l for l in p.stdout.splitlines() if l.startswith(("same:", "OK", "FAIL"))))
+    if p.returncode != 0 or "OK: formats agree" not in p.stdout:
+        fail("Blender, imported: %s\n%s" % (p.stdout[-3000:], p.stderr[-2000:]))
 
 
 globals()["case_" + CASE.replace("-", "_")]()
