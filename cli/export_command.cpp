@@ -9,10 +9,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -105,10 +105,13 @@ std::vector<int64_t> parse_ids(const std::vector<std::string>& args) {
         int64_t v = 0;
         auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
         if (ec != std::errc() || end != t.data() + t.size() || v < 1)
-            throw UsageError(cat("--ids: '", t, "' is not a motion id: valid are positive integers, or - to read stdin"));
+            throw UsageError(
+                cat("--ids: '", t,
+                    "' is not a motion id: valid are positive integers, or - to read stdin"));
         ids.push_back(v);
     }
-    if (ids.empty()) throw UsageError("--ids: no motion ids given (valid: ids, or - to read them from stdin)");
+    if (ids.empty())
+        throw UsageError("--ids: no motion ids given (valid: ids, or - to read them from stdin)");
     return ids;
 }
 
@@ -126,8 +129,11 @@ ExportSettings to_settings(const ExportOptions& o) {
     if (!o.fps.empty()) {
         char* end = nullptr;
         const double fps = std::strtod(o.fps.c_str(), &end);
-        if (end != o.fps.c_str() + o.fps.size() || !std::isfinite(fps) || fps <= 0 || fps > kMaxExportFps)
-            throw UsageError(cat("--fps '", o.fps, "' is not a frame rate: valid are numbers in (0, ", kMaxExportFps, "]"));
+        if (end != o.fps.c_str() + o.fps.size() || !std::isfinite(fps) || fps <= 0 ||
+            fps > kMaxExportFps)
+            throw UsageError(cat("--fps '", o.fps,
+                                 "' is not a frame rate: valid are numbers in (0, ", kMaxExportFps,
+                                 "]"));
         s.fps = fps;
     }
     if (!o.blend_space.empty()) {
@@ -157,7 +163,9 @@ std::vector<db::MotionSummary> select_motions(db::Library& lib, const ExportOpti
         q.ranges.push_back({db::QueryField::kId, static_cast<double>(id), static_cast<double>(id)});
         auto rows = db::run_query(lib, q);
         if (!rows) throw UsageError(rows.error().message);
-        if (rows->empty()) throw UsageError(cat("--ids: motion ", id, " is not in the library or does not match the filters"));
+        if (rows->empty())
+            throw UsageError(
+                cat("--ids: motion ", id, " is not in the library or does not match the filters"));
         out.push_back(rows->front());
     }
     return out;
@@ -168,8 +176,9 @@ std::string extension(ExportFormat f) { return cat(".", format_name(f)); }
 // reach_000042_h1.80_v1.20_g+0.35+1.10+0.45.fbx: id, height, velocity, goal.
 std::string clip_file_name(const db::MotionSummary& m, ExportFormat f) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "reach_%06lld_h%.2f_v%.2f_g%+.2f%+.2f%+.2f", static_cast<long long>(m.id),
-                  m.height_m, m.speed_mps, m.goal_ws.x(), m.goal_ws.y(), m.goal_ws.z());
+    std::snprintf(buf, sizeof buf, "reach_%06lld_h%.2f_v%.2f_g%+.2f%+.2f%+.2f",
+                  static_cast<long long>(m.id), m.height_m, m.speed_mps, m.goal_ws.x(),
+                  m.goal_ws.y(), m.goal_ws.z());
     return buf + extension(f);
 }
 
@@ -191,7 +200,8 @@ std::vector<Pose> resample(const std::vector<Pose>& in, double fps_in, double fp
     const auto count = static_cast<size_t>(std::llround(span_s * fps_out)) + 1;
     std::vector<Pose> out(count);
     for (size_t i = 0; i < count; ++i) {
-        const double src = std::min(static_cast<double>(i) / fps_out * fps_in, static_cast<double>(in.size() - 1));
+        const double src =
+            std::min(static_cast<double>(i) / fps_out * fps_in, static_cast<double>(in.size() - 1));
         const auto k = std::min(static_cast<size_t>(src), in.size() - 2);
         const double a = src - static_cast<double>(k);
         out[i].root_ws = (1 - a) * in[k].root_ws + a * in[k + 1].root_ws;
@@ -212,20 +222,24 @@ struct WrittenClip {
     json units, axes;
 };
 
-Status write_poses(const fs::path& path, const Skeleton& skeleton, const std::vector<Pose>& poses, double fps,
-                   const ExportSettings& s, const std::string& clip_name, WrittenClip& w) {
+Status write_poses(const fs::path& path, const Skeleton& skeleton, const std::vector<Pose>& poses,
+                   double fps, const ExportSettings& s, const std::string& clip_name,
+                   WrittenClip& w) {
     w.fps = fps;
     w.frame_count = static_cast<int64_t>(poses.size());
     w.axes = world_axes();
     switch (s.format) {
         case ExportFormat::kBvh: {
-            const BvhUnits units = s.preset.bvh_units == LengthUnit::kMetres ? BvhUnits::kMetres : BvhUnits::kCentimetres;
+            const BvhUnits units = s.preset.bvh_units == LengthUnit::kMetres
+                                       ? BvhUnits::kMetres
+                                       : BvhUnits::kCentimetres;
             w.units = unit_name(s.preset.bvh_units);
             return write_file_atomic(path, format_bvh(humanoid_clip(skeleton, poses, fps, units)));
         }
         case ExportFormat::kFbx: {
             FbxOptions fo;
-            fo.units = s.preset.fbx_units == LengthUnit::kMetres ? FbxUnits::kMetres : FbxUnits::kCentimetres;
+            fo.units = s.preset.fbx_units == LengthUnit::kMetres ? FbxUnits::kMetres
+                                                                 : FbxUnits::kCentimetres;
             fo.clip_name = clip_name;
             fo.with_mesh = s.preset.fbx_mesh;
             fo.with_root_joint = s.preset.root_joint;
@@ -252,26 +266,30 @@ Skeleton imported_humanoid_skeleton(const BvhClip& clip) {
         const int j = joint_index(clip.joints[i].name);
         if (j < 0) continue;
         s.offset_ls[j] = clip.joints[i].offset * clip.metres_per_unit;
-        if (clip.joints[i].end_site) s.end_site_ls[j] = *clip.joints[i].end_site * clip.metres_per_unit;
+        if (clip.joints[i].end_site)
+            s.end_site_ls[j] = *clip.joints[i].end_site * clip.metres_per_unit;
     }
     return s;
 }
 
-Result<WrittenClip> write_imported(db::Library& lib, const db::MotionSummary& m, const ExportSettings& s,
-                                   const fs::path& dir) {
+Result<WrittenClip> write_imported(db::Library& lib, const db::MotionSummary& m,
+                                   const ExportSettings& s, const fs::path& dir) {
     auto file = db::read_imported_file(lib, m.id);
     if (!file) return file.error();
     WrittenClip w;
     w.file = imported_file_name(m.id, file->file_name, s.format);
     auto clip = parse_bvh(file->bytes, 0.01);
-    if (!clip) return Error{cat("motion ", m.id, ": stored file ", file->file_name, ": ", clip.error().message)};
+    if (!clip)
+        return Error{
+            cat("motion ", m.id, ": stored file ", file->file_name, ": ", clip.error().message)};
     // The import unit is not stored: the stored offsets (metres) tell it.
     auto skel = db::read_skeleton(lib, m.skeleton_id);
     if (!skel) return skel.error();
     for (size_t i = 0; i < clip->joints.size() && i < skel->offsets_m.size(); ++i) {
         const double file_units = clip->joints[i].offset.norm();
         if (file_units == 0) continue;
-        if (std::abs(skel->offsets_m[i].norm() / file_units - 1.0) < kUnitMatchRelTolerance) clip->metres_per_unit = 1.0;
+        if (std::abs(skel->offsets_m[i].norm() / file_units - 1.0) < kUnitMatchRelTolerance)
+            clip->metres_per_unit = 1.0;
         break;
     }
     w.units = clip->metres_per_unit == 1.0 ? "m" : "cm";
@@ -286,19 +304,20 @@ Result<WrittenClip> write_imported(db::Library& lib, const db::MotionSummary& m,
     }
     auto poses = humanoid_poses(*clip);
     if (!poses) {
-        w.skip_reason = cat("imported clip is not the reachdb 22-joint humanoid (", poses.error().message,
-                            "): only BVH export keeps it");
+        w.skip_reason = cat("imported clip is not the reachdb 22-joint humanoid (",
+                            poses.error().message, "): only BVH export keeps it");
         return w;
     }
     const double fps = s.fps.value_or(w.fps);
     const std::vector<Pose> frames = resample(*poses, w.fps, fps);
     const std::string name = fs::path(w.file).stem().string();
-    REACHDB_TRY(write_poses(dir / w.file, imported_humanoid_skeleton(*clip), frames, fps, s, name, w));
+    REACHDB_TRY(
+        write_poses(dir / w.file, imported_humanoid_skeleton(*clip), frames, fps, s, name, w));
     return w;
 }
 
-Result<WrittenClip> write_generated(db::Library& lib, const db::MotionSummary& m, const ExportSettings& s,
-                                    const fs::path& dir) {
+Result<WrittenClip> write_generated(db::Library& lib, const db::MotionSummary& m,
+                                    const ExportSettings& s, const fs::path& dir) {
     auto stored = db::read_motion(lib, m.id);
     if (!stored) return stored.error();
     const Motion& motion = stored->record.motion;
@@ -346,9 +365,11 @@ json clip_json(db::Library& lib, const db::MotionSummary& m, const WrittenClip& 
     c["seed"] = m.seed ? json(*m.seed) : json(nullptr);
     c["height_m"] = number(m.height_m);
     c["velocity_mps"] = number(m.speed_mps);
-    c["goal"] = {{"position_m", {number(m.goal_ws.x()), number(m.goal_ws.y()), number(m.goal_ws.z())}},
-                 {"rotation_wxyz", {number(m.goal_rot.w()), number(m.goal_rot.x()), number(m.goal_rot.y()),
-                                    number(m.goal_rot.z())}}};
+    c["goal"] = {
+        {"position_m", {number(m.goal_ws.x()), number(m.goal_ws.y()), number(m.goal_ws.z())}},
+        {"rotation_wxyz",
+         {number(m.goal_rot.w()), number(m.goal_rot.x()), number(m.goal_rot.y()),
+          number(m.goal_rot.z())}}};
     c["duration_s"] = number(m.duration_s);
     c["fps"] = w.fps;
     c["frame_count"] = w.frame_count;
@@ -368,18 +389,23 @@ json sweeps_json(db::Library& lib, const std::vector<db::MotionSummary>& rows) {
         if (!sweep) throw UsageError(sweep.error().message);
         json config = json::parse(sweep->config_json, nullptr, false);
         if (config.is_discarded()) config = sweep->config_json;
-        out.push_back({{"id", id}, {"name", sweep->name}, {"description", sweep->description}, {"config", config}});
+        out.push_back({{"id", id},
+                       {"name", sweep->name},
+                       {"description", sweep->description},
+                       {"config", config}});
     }
     return out;
 }
 
 // Moves the files of the temporary folder into --out, manifest last; undoes
 // the moves when one fails.
-Status publish(const fs::path& tmp, const fs::path& out, const std::vector<std::string>& files, bool force) {
+Status publish(const fs::path& tmp, const fs::path& out, const std::vector<std::string>& files,
+               bool force) {
     if (!force)
         for (const std::string& f : files)
             if (fs::exists(out / f))
-                return Error{cat("'", (out / f).string(), "' exists: export into an empty folder or pass --force")};
+                return Error{cat("'", (out / f).string(),
+                                 "' exists: export into an empty folder or pass --force")};
     std::vector<std::string> moved;
     for (const std::string& f : files) {
         std::error_code ec;
@@ -397,7 +423,8 @@ void run_export(const ExportOptions& o, const MotionFilterOptions& filters) {
     const ExportSettings settings = to_settings(o);
     const fs::path out(o.out);
     if (fs::exists(out) && !fs::is_directory(out))
-        throw UsageError(cat("--out '", o.out, "' is a file: valid is a folder (created when missing)"));
+        throw UsageError(
+            cat("--out '", o.out, "' is a file: valid is a folder (created when missing)"));
     auto lib = db::Library::open(o.library, {.access = db::Access::kReadOnly});
     if (!lib) throw UsageError(lib.error().message);
     std::vector<db::MotionSummary> rows = select_motions(*lib, o, filters);
@@ -431,11 +458,16 @@ void run_export(const ExportOptions& o, const MotionFilterOptions& filters) {
         std::string missing;
         for (BlendAxis a : settings.blend_axes) {
             coords.push_back(axis_value(a, m));
-            if (!std::isfinite(coords.back()) && missing.empty()) missing = std::string(axis_name(a));
+            if (!std::isfinite(coords.back()) && missing.empty())
+                missing = std::string(axis_name(a));
         }
         if (!missing.empty()) {
-            skipped.push_back({{"motion_id", m.id}, {"source", source_name(m.source)},
-                               {"reason", cat("no ", missing, " value for the blend space (imported clips have no reach parameters)")}});
+            skipped.push_back(
+                {{"motion_id", m.id},
+                 {"source", source_name(m.source)},
+                 {"reason",
+                  cat("no ", missing,
+                      " value for the blend space (imported clips have no reach parameters)")}});
             continue;
         }
         if (fail_after >= 0 && static_cast<long>(files.size()) >= fail_after)
@@ -444,7 +476,9 @@ void run_export(const ExportOptions& o, const MotionFilterOptions& filters) {
                                                      : write_generated(*lib, m, settings, tmp);
         if (!w) fail(w.error().message);
         if (w->skip_reason) {
-            skipped.push_back({{"motion_id", m.id}, {"source", source_name(m.source)}, {"reason", *w->skip_reason}});
+            skipped.push_back({{"motion_id", m.id},
+                               {"source", source_name(m.source)},
+                               {"reason", *w->skip_reason}});
             std::cerr << "reachdb: motion " << m.id << " skipped: " << *w->skip_reason << "\n";
             continue;
         }
@@ -463,10 +497,12 @@ void run_export(const ExportOptions& o, const MotionFilterOptions& filters) {
     manifest["library"] = o.library;
     manifest["clip_format"] = format_name(settings.format);
     manifest["preset"] = settings.preset.name.empty() ? json(nullptr) : json(settings.preset.name);
-    manifest["preset_note"] = settings.preset.note.empty() ? json(nullptr) : json(settings.preset.note);
+    manifest["preset_note"] =
+        settings.preset.note.empty() ? json(nullptr) : json(settings.preset.note);
     manifest["units"] = settings.format == ExportFormat::kGlb ? "m"
-                        : settings.format == ExportFormat::kFbx ? unit_name(settings.preset.fbx_units)
-                                                                : unit_name(settings.preset.bvh_units);
+                        : settings.format == ExportFormat::kFbx
+                            ? unit_name(settings.preset.fbx_units)
+                            : unit_name(settings.preset.bvh_units);
     manifest["axes"] = world_axes();
     manifest["fps"] = settings.fps ? json(*settings.fps) : json(nullptr);
     manifest["clips"] = std::move(clips);
@@ -477,22 +513,26 @@ void run_export(const ExportOptions& o, const MotionFilterOptions& filters) {
         fail(e.what());
     }
     if (!settings.blend_axes.empty())
-        manifest["blend_space"] = blend_space_json(blend_space_layout(settings.blend_axes, coordinates));
-    if (auto s = write_file_atomic(tmp / kManifestName, manifest.dump(2) + "\n"); !s) fail(s.error().message);
+        manifest["blend_space"] =
+            blend_space_json(blend_space_layout(settings.blend_axes, coordinates));
+    if (auto s = write_file_atomic(tmp / kManifestName, manifest.dump(2) + "\n"); !s)
+        fail(s.error().message);
 
     files.push_back(kManifestName);  // last: a manifest means every clip is there
     if (auto s = publish(tmp, out, files, o.force); !s) fail(s.error().message);
     fs::remove_all(tmp, ec);
-    std::cout << "reachdb: exported " << files.size() - 1 << " " << format_name(settings.format) << " clips and "
-              << kManifestName << " to " << out.string();
-    if (!manifest["skipped"].empty()) std::cout << " (" << manifest["skipped"].size() << " skipped, see the manifest)";
+    std::cout << "reachdb: exported " << files.size() - 1 << " " << format_name(settings.format)
+              << " clips and " << kManifestName << " to " << out.string();
+    if (!manifest["skipped"].empty())
+        std::cout << " (" << manifest["skipped"].size() << " skipped, see the manifest)";
     std::cout << "\n";
 }
 
 }  // namespace
 
 void add_export_command(CLI::App& app) {
-    auto* cmd = app.add_subcommand("export", "Export motions as BVH, FBX or glb clips with a manifest");
+    auto* cmd =
+        app.add_subcommand("export", "Export motions as BVH, FBX or glb clips with a manifest");
     auto o = std::make_shared<ExportOptions>();
     cmd->add_option("library", o->library, "Library file")->required();
     cmd->add_option("--format", o->format, "Clip format: bvh, fbx or glb")->required();

@@ -6,9 +6,12 @@ namespace reachdb::cli {
 
 std::string_view format_name(ExportFormat format) {
     switch (format) {
-        case ExportFormat::kBvh: return "bvh";
-        case ExportFormat::kFbx: return "fbx";
-        case ExportFormat::kGlb: return "glb";
+        case ExportFormat::kBvh:
+            return "bvh";
+        case ExportFormat::kFbx:
+            return "fbx";
+        case ExportFormat::kGlb:
+            return "glb";
     }
     return "";
 }
@@ -27,36 +30,44 @@ ExportPreset default_preset() { return ExportPreset{}; }
 Result<ExportPreset> find_preset(std::string_view name) {
     // Sources for each choice: docs/export.md, "Presets".
     if (name == "blender")
-        return ExportPreset{.name = "blender",
-                            .bvh_units = LengthUnit::kMetres,
-                            .fbx_units = LengthUnit::kMetres,
-                            .fps = 24.0,
-                            .note = "Blender: metres (scene unit scale 1), 24 fps (the default scene rate); "
-                                    "BVH import scale 1.0, FBX/glTF import defaults"};
+        return ExportPreset{
+            .name = "blender",
+            .bvh_units = LengthUnit::kMetres,
+            .fbx_units = LengthUnit::kMetres,
+            .fps = 24.0,
+            .note =
+                "Blender: metres (scene unit scale 1), 24 fps (the default scene rate); "
+                "BVH import scale 1.0, FBX/glTF import defaults"};
     if (name == "unity")
-        return ExportPreset{.name = "unity",
-                            .bvh_units = LengthUnit::kMetres,
-                            .fbx_units = LengthUnit::kMetres,
-                            .fps = 30.0,
-                            .note = "Unity: FBX in metres (1 unit = 1 m, Convert Units on, Scale Factor 1); "
-                                    "Rig: Humanoid; glb needs a glTF package (glTFast)"};
+        return ExportPreset{
+            .name = "unity",
+            .bvh_units = LengthUnit::kMetres,
+            .fbx_units = LengthUnit::kMetres,
+            .fps = 30.0,
+            .note =
+                "Unity: FBX in metres (1 unit = 1 m, Convert Units on, Scale Factor 1); "
+                "Rig: Humanoid; glb needs a glTF package (glTFast)"};
     if (name == "unreal")
-        return ExportPreset{.name = "unreal",
-                            .bvh_units = LengthUnit::kCentimetres,
-                            .fbx_units = LengthUnit::kCentimetres,
-                            .fps = 30.0,
-                            .fbx_mesh = true,
-                            .root_joint = true,
-                            .note = "Unreal: FBX in centimetres (1 uu = 1 cm), skinned mesh and ground root "
-                                    "joint so the first file makes the Skeleton asset; import the rest as "
-                                    "animations onto it"};
+        return ExportPreset{
+            .name = "unreal",
+            .bvh_units = LengthUnit::kCentimetres,
+            .fbx_units = LengthUnit::kCentimetres,
+            .fps = 30.0,
+            .fbx_mesh = true,
+            .root_joint = true,
+            .note =
+                "Unreal: FBX in centimetres (1 uu = 1 cm), skinned mesh and ground root "
+                "joint so the first file makes the Skeleton asset; import the rest as "
+                "animations onto it"};
     if (name == "godot")
-        return ExportPreset{.name = "godot",
-                            .bvh_units = LengthUnit::kMetres,
-                            .fbx_units = LengthUnit::kMetres,
-                            .fps = 30.0,
-                            .note = "Godot: glb in metres (1 unit = 1 m), import fps 30 (the scene importer's "
-                                    "default bake rate)"};
+        return ExportPreset{
+            .name = "godot",
+            .bvh_units = LengthUnit::kMetres,
+            .fbx_units = LengthUnit::kMetres,
+            .fps = 30.0,
+            .note =
+                "Godot: glb in metres (1 unit = 1 m), import fps 30 (the scene importer's "
+                "default bake rate)"};
     return Error{cat("unknown preset '", name, "': valid are blender, unity, unreal, godot")};
 }
 

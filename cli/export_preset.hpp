@@ -22,13 +22,13 @@ std::string_view unit_name(LengthUnit unit);  // "cm", "m"
 double metres_per_unit(LengthUnit unit);
 
 struct ExportPreset {
-    std::string name;               // "blender", "unity", "unreal", "godot"
+    std::string name;  // "blender", "unity", "unreal", "godot"
     LengthUnit bvh_units = LengthUnit::kCentimetres;
     LengthUnit fbx_units = LengthUnit::kCentimetres;  // glb is always metres (glTF 2.0 section 3.4)
-    std::optional<double> fps;      // resample to this rate; nullopt keeps each motion's
-    bool fbx_mesh = false;          // skinned capsule body (Unreal makes its Skeleton from a mesh)
-    bool root_joint = false;        // ground-level "root" joint for root motion
-    std::string note;               // one line for the manifest: how to import
+    std::optional<double> fps;  // resample to this rate; nullopt keeps each motion's
+    bool fbx_mesh = false;      // skinned capsule body (Unreal makes its Skeleton from a mesh)
+    bool root_joint = false;    // ground-level "root" joint for root motion
+    std::string note;           // one line for the manifest: how to import
 };
 
 // The defaults without a preset: BVH and FBX in centimetres (their common

@@ -29,9 +29,11 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "export_test_library: %s\n", lib.error().message.c_str());
         return 2;
     }
-    auto sweep = add_sweep(*lib, {.name = "grid-h-gy",
-                                  .description = "height x goal.y test grid",
-                                  .config_json = R"({"height_m":[1.6,1.8],"goal_y_m":[1.0,1.2,1.4],"seed":20261214})"});
+    auto sweep = add_sweep(
+        *lib,
+        {.name = "grid-h-gy",
+         .description = "height x goal.y test grid",
+         .config_json = R"({"height_m":[1.6,1.8],"goal_y_m":[1.0,1.2,1.4],"seed":20261214})"});
     if (!sweep) {
         std::fprintf(stderr, "export_test_library: %s\n", sweep.error().message.c_str());
         return 2;
