@@ -2,12 +2,15 @@ add_executable(reachdb
   main.cpp
   skeleton_command.cpp
   check_command.cpp
+  generate_command.cpp
+  generate_spec.cpp
+  merge_command.cpp
   import_command.cpp
   info_command.cpp
   motion_filter_options.cpp
   motion_output.cpp
   query_command.cpp
 )
-target_link_libraries(reachdb PRIVATE reachdb_db reachdb_exporters CLI11::CLI11)
+target_link_libraries(reachdb PRIVATE reachdb_db reachdb_exporters reachdb_generate CLI11::CLI11)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(reachdb PRIVATE nlohmann_json::nlohmann_json)

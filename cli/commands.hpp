@@ -16,5 +16,7 @@ void add_query_command(CLI::App& app);
 void add_info_command(CLI::App& app);
 void add_check_command(CLI::App& app);
 void add_import_command(CLI::App& app);
+void add_generate_command(CLI::App& app);
+void add_merge_command(CLI::App& app);
 
 }  // namespace reachdb::cli

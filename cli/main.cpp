@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
     reachdb::cli::add_info_command(app);
     reachdb::cli::add_check_command(app);
     reachdb::cli::add_import_command(app);
+    reachdb::cli::add_generate_command(app);
+    reachdb::cli::add_merge_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

@@ -42,16 +42,17 @@ constexpr std::string_view kInsertSql =
     "INSERT INTO motions (source, skeleton_id, model_id, sweep_id, seed, height_m, speed_mps, "
     "goal_x, goal_y, goal_z, goal_qw, goal_qx, goal_qy, goal_qz, duration_s, fps, keyframe_count, "
     "frame_count, created_at, hand_position_error_m, hand_rotation_error_rad, min_clearance_m, "
-    "max_foot_slide_m, limit_violation_rad, com_margin_m, jerk_mps3, path_straightness) VALUES "
+    "max_foot_slide_m, limit_violation_rad, com_margin_m, jerk_mps3, path_straightness, gen_index, is_validation) VALUES "
     "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, "
-    "?21, ?22, ?23, ?24, ?25, ?26, ?27)";
+    "?21, ?22, ?23, ?24, ?25, ?26, ?27, ?28, ?29)";
 
 constexpr std::string_view kSelectSql =
     "SELECT m.source, m.skeleton_id, m.model_id, m.sweep_id, m.seed, m.height_m, m.speed_mps, "
     "m.goal_x, m.goal_y, m.goal_z, m.goal_qw, m.goal_qx, m.goal_qy, m.goal_qz, m.duration_s, m.fps, "
     "m.keyframe_count, m.frame_count, m.created_at, m.hand_position_error_m, "
     "m.hand_rotation_error_rad, m.min_clearance_m, m.max_foot_slide_m, m.limit_violation_rad, "
-    "m.com_margin_m, m.jerk_mps3, m.path_straightness, f.keyframes, f.frames "
+    "m.com_margin_m, m.jerk_mps3, m.path_straightness, f.keyframes, f.frames, m.gen_index, "
+    "m.is_validation "
     "FROM motions m LEFT JOIN motion_frames f ON f.motion_id = m.id WHERE m.id = ?1";
 
 }  // namespace
@@ -131,6 +132,9 @@ Result<int64_t> insert_validated(Library& library, const MotionRecord& record,
     s.bind(18, static_cast<int64_t>(frame_count));
     s.bind(19, created_at);
     for (int i = 0; i < 8; ++i) s.bind(20 + i, m.metrics.*kMetricColumns[i].field);
+    s.bind(28, record.gen_index);
+    if (record.validation) s.bind(29, static_cast<int64_t>(*record.validation));
+    else s.bind_null(29);
     REACHDB_TRY(s.run());
     const int64_t id = library.connection().last_insert_rowid();
 
@@ -218,6 +222,8 @@ Result<StoredMotion> read_motion(Library& library, int64_t id) {
     const int64_t frame_count = s.column_int(17);
     out.created_at = s.column_text(18);
     for (int i = 0; i < 8; ++i) m.metrics.*kMetricColumns[i].field = s.column_double(19 + i);
+    r.gen_index = s.column_optional_int(29);
+    if (auto v = s.column_optional_int(30)) r.validation = *v != 0;
     if (s.is_null(27)) {
         s.reset();
         return Error{cat("motion ", id, " has no frames row")};

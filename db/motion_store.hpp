@@ -21,6 +21,8 @@ struct MotionRecord {
     std::optional<int64_t> model_id;     // required for network motions (see add_model)
     std::optional<int64_t> sweep_id;     // the sweep that produced it (see add_sweep)
     std::optional<int64_t> seed;         // the generator seed of this motion
+    std::optional<int64_t> gen_index;    // generated motions: index i, made from (seed, i) alone
+    std::optional<bool> validation;      // generated motions: in the held-out validation split
     std::vector<std::string> tags;
     // Imported clips: frames are the file's channel values, frame_dims per
     // frame, instead of pose vectors (see import_bvh).

@@ -154,10 +154,27 @@ CREATE TRIGGER motions_goal_update AFTER UPDATE OF goal_x, goal_y, goal_z ON mot
 END;
 )sql";
 
+// Version 4: generated motions record their index (motion i of a run is
+// made from (seed, i) alone, so shards and resumed runs can be checked and
+// merged in index order) and the validation split; generate jobs count
+// their rejections by reason in the transactions that mark their items done.
+constexpr std::string_view kSchemaV4 = R"sql(
+ALTER TABLE motions ADD COLUMN gen_index INTEGER CHECK (gen_index >= 0);
+ALTER TABLE motions ADD COLUMN is_validation INTEGER CHECK (is_validation IN (0, 1));
+CREATE UNIQUE INDEX motions_sweep_index ON motions(sweep_id, gen_index) WHERE gen_index IS NOT NULL;
+CREATE TABLE job_rejections (
+  job_id INTEGER NOT NULL REFERENCES jobs(id) ON DELETE CASCADE,
+  reason TEXT NOT NULL,                -- reject_reason_name, e.g. 'unreachable'
+  count INTEGER NOT NULL CHECK (count >= 0),
+  PRIMARY KEY (job_id, reason)
+) WITHOUT ROWID;
+)sql";
+
 constexpr Migration kMigrations[] = {
     {1, kSchemaV1},
     {2, kSchemaV2},
     {3, kSchemaV3},
+    {4, kSchemaV4},
 };
 
 }  // namespace

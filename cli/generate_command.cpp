@@ -1,0 +1,289 @@
+// reachdb generate: ground-truth reach motions sampled as the paper does
+// (section 2.3) into a library, on all cores, batch by batch in BEGIN
+// IMMEDIATE transactions, resumable. Motion i is made from (seed, i) alone,
+// so thread count, batch size, shards and interruptions never change the rows.
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <future>
+#include <iostream>
+#include <optional>
+
+#include "cli/commands.hpp"
+#include "cli/generate_spec.hpp"
+#include "core/generate/batch.hpp"
+#include "core/text.hpp"
+#include "db/catalog.hpp"
+#include "db/job.hpp"
+#include "db/library.hpp"
+#include "db/motion_store.hpp"
+
+namespace reachdb::cli {
+
+namespace {
+
+// Motions per transaction: large enough that commits cost little next to
+// generation, small enough that an interruption loses seconds of work.
+constexpr int kDefaultBatch = 512;
+constexpr int kMaxBatch = 100'000;
+// Progress redraws at most this often (seconds) on a terminal.
+constexpr double kProgressPeriodS = 0.5;
+
+struct GenerateCli {
+    std::string library = std::string(db::kDefaultLibraryPath);
+    std::int64_t count = 0;  // signed: CLI11 wraps -1 into an unsigned option
+    std::int64_t seed = 1;
+    std::string shard = "0/1";
+    int threads = 0;
+    int batch = kDefaultBatch;
+    std::string heights = "1.5:2.0:0.1";
+    std::string velocity = "0.8:2.0";
+    std::string goal_height_h = "0.285:1.10";
+    double rotation_tolerance_deg = 0.5;
+    SamplingOptions sampling;
+    GenerateOptions generate;
+    bool quiet = false;
+};
+
+std::string format_duration(double s) {
+    if (!std::isfinite(s) || s < 0) return "?";
+    const auto total = static_cast<long long>(s + 0.5);
+    if (total >= 3600) return cat(total / 3600, "h", (total / 60) % 60 < 10 ? "0" : "", (total / 60) % 60, "m");
+    return cat(total / 60, "m", total % 60 < 10 ? "0" : "", total % 60, "s");
+}
+
+std::string rejection_text(const std::array<std::int64_t, kRejectReasonCount>& rejected) {
+    std::string out;
+    for (int r = 0; r < kRejectReasonCount; ++r) {
+        if (rejected[r] == 0) continue;
+        out += cat(out.empty() ? "" : ", ", reject_reason_name(static_cast<RejectReason>(r)), " ",
+                   rejected[r]);
+    }
+    return out.empty() ? "none" : out;
+}
+
+// Counts stored by earlier runs of the job (the same transactions marked its items done).
+std::array<std::int64_t, kRejectReasonCount> stored_rejections(db::Library& lib, const db::Job& job) {
+    std::array<std::int64_t, kRejectReasonCount> out{};
+    auto stmt = lib.cached("SELECT reason, count FROM job_rejections WHERE job_id = ?1");
+    if (!stmt) throw UsageError(stmt.error().message);
+    (*stmt)->bind(1, job.id);
+    for (;;) {
+        auto row = (*stmt)->step();
+        if (!row) throw UsageError(row.error().message);
+        if (!*row) break;
+        const std::string reason = (*stmt)->column_text(0);
+        for (int r = 0; r < kRejectReasonCount; ++r)
+            if (reason == reject_reason_name(static_cast<RejectReason>(r))) out[r] += (*stmt)->column_int(1);
+    }
+    (*stmt)->reset();
+    return out;
+}
+
+// One batch's rows, its job items and its rejection counts, all in one
+// BEGIN IMMEDIATE transaction: after a kill either all of it is there or none.
+void write_batch(db::Library& lib, const db::Job& job, std::int64_t sweep_id, std::uint64_t seed,
+                 std::uint64_t first_item, const std::vector<BatchItem>& items,
+                 std::array<std::int64_t, kRejectReasonCount>& rejected) {
+    std::array<std::int64_t, kRejectReasonCount> batch_rejected{};
+    auto txn = db::WriteTransaction::begin(lib);
+    if (!txn) throw UsageError(txn.error().message);
+    const std::string created_at = db::utc_timestamp();
+    db::MotionRecord record;
+    record.sweep_id = sweep_id;
+    record.seed = static_cast<std::int64_t>(seed);
+    std::vector<std::int64_t> job_items;
+    job_items.reserve(items.size());
+    for (size_t k = 0; k < items.size(); ++k) {
+        const BatchItem& item = items[k];
+        job_items.push_back(static_cast<std::int64_t>(first_item + k));
+        if (!item.outcome.accepted()) {
+            ++batch_rejected[static_cast<int>(item.outcome.rejected().reason)];
+            continue;
+        }
+        record.motion = item.outcome.motion();
+        record.gen_index = static_cast<std::int64_t>(item.index);
+        record.validation = item.validation;
+        if (auto id = db::insert_motion(lib, record, created_at); !id)
+            throw UsageError(cat("motion index ", item.index, ": ", id.error().message));
+    }
+    if (auto s = db::mark_items_done(lib, {&job, job_items}); !s) throw UsageError(s.error().message);
+    auto up = lib.cached(
+        "INSERT INTO job_rejections (job_id, reason, count) VALUES (?1, ?2, ?3) "
+        "ON CONFLICT (job_id, reason) DO UPDATE SET count = count + excluded.count");
+    if (!up) throw UsageError(up.error().message);
+    for (int r = 0; r < kRejectReasonCount; ++r) {
+        if (batch_rejected[r] == 0) continue;
+        (*up)->bind(1, job.id);
+        (*up)->bind(2, reject_reason_name(static_cast<RejectReason>(r)));
+        (*up)->bind(3, batch_rejected[r]);
+        if (auto s = (*up)->run(); !s) throw UsageError(s.error().message);
+    }
+    if (auto s = txn->commit(); !s) throw UsageError(s.error().message);
+    for (int r = 0; r < kRejectReasonCount; ++r) rejected[r] += batch_rejected[r];
+}
+
+void run_generate(const GenerateCli& cli) {
+    if (cli.count < 1)
+        throw UsageError(cat("--count ", cli.count, " is invalid: valid is at least 1 motion index"));
+    if (cli.seed < 0) throw UsageError(cat("--seed ", cli.seed, " is invalid: valid is 0 or more"));
+    GenerateSpec spec = make_generate_spec(
+        static_cast<std::uint64_t>(cli.count), static_cast<std::uint64_t>(cli.seed), cli.shard,
+        cli.heights, cli.velocity, cli.goal_height_h, cli.rotation_tolerance_deg, cli.sampling,
+        cli.generate);
+    if (cli.batch < 1 || cli.batch > kMaxBatch)
+        throw UsageError(cat("--batch ", cli.batch, " is out of range: valid is 1 to ", kMaxBatch));
+    if (cli.threads < 0 || cli.threads > 1024)
+        throw UsageError(cat("--threads ", cli.threads, " is out of range: valid is 0 (all cores) to 1024"));
+
+    auto lib = db::Library::open(cli.library, {.access = db::Access::kCreate});
+    if (!lib) throw UsageError(lib.error().message);
+    const std::string config = spec.config_json();
+    const std::string sweep_name = spec.sweep_name();
+    auto sweep_id = db::add_sweep(*lib, {sweep_name, cat("reachdb generate --count ", spec.count,
+                                                         " --seed ", spec.seed), config});
+    if (!sweep_id) throw UsageError(sweep_id.error().message);
+    const std::string key = cat(config, " shard ", spec.shard_index, "/", spec.shard_count);
+    const std::uint64_t first_index = spec.shard_first();
+    const std::uint64_t item_count = spec.shard_end() - first_index;
+    auto job = db::open_job(*lib, key, static_cast<std::int64_t>(item_count),
+                            cat(sweep_name, " shard ", spec.shard_index, "/", spec.shard_count));
+    if (!job) throw UsageError(job.error().message);
+    auto remaining = db::remaining_items(*lib, *job);
+    if (!remaining) throw UsageError(remaining.error().message);
+    auto rejected = stored_rejections(*lib, *job);
+    const std::uint64_t done_before = item_count - remaining->size();
+
+    // Runs of consecutive remaining items, at most one batch each.
+    struct Run {
+        std::uint64_t first_item, count;
+    };
+    std::vector<Run> runs;
+    for (size_t k = 0; k < remaining->size();) {
+        size_t e = k + 1;
+        while (e < remaining->size() && e - k < static_cast<size_t>(cli.batch) &&
+               (*remaining)[e] == (*remaining)[e - 1] + 1)
+            ++e;
+        runs.push_back({static_cast<std::uint64_t>((*remaining)[k]), e - k});
+        k = e;
+    }
+    auto batch_options = [&](const Run& run) {
+        BatchOptions o;
+        o.seed = spec.seed;
+        o.first_index = first_index + run.first_item;
+        o.count = run.count;
+        o.threads = cli.threads;
+        o.sampling = spec.sampling;
+        o.generate = spec.generate;
+        return o;
+    };
+
+    const bool tty = !cli.quiet && isatty(STDERR_FILENO);
+    const auto start = std::chrono::steady_clock::now();
+    auto last_draw = start - std::chrono::hours(1);
+    std::uint64_t done_now = 0;
+    auto elapsed_s = [&] {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    };
+    // The next batch generates on the worker threads while this one is written.
+    std::future<Result<std::vector<BatchItem>>> next;
+    if (!runs.empty()) next = std::async(std::launch::async, generate_batch, batch_options(runs[0]));
+    for (size_t r = 0; r < runs.size(); ++r) {
+        auto items = next.get();
+        if (!items) throw UsageError(items.error().message);
+        if (r + 1 < runs.size())
+            next = std::async(std::launch::async, generate_batch, batch_options(runs[r + 1]));
+        write_batch(*lib, *job, *sweep_id, spec.seed, runs[r].first_item, *items, rejected);
+        done_now += runs[r].count;
+        const double t = elapsed_s();
+        if (tty && (t - std::chrono::duration<double>(last_draw - start).count() >= kProgressPeriodS ||
+                    r + 1 == runs.size())) {
+            last_draw = std::chrono::steady_clock::now();
+            const double rate = static_cast<double>(done_now) / t;
+            const double eta = static_cast<double>(remaining->size() - done_now) / rate;
+            std::cerr << "\r\033[K" << done_before + done_now << "/" << item_count << " ("
+                      << static_cast<int>(100.0 * static_cast<double>(done_before + done_now) /
+                                          static_cast<double>(item_count))
+                      << "%)  " << static_cast<long long>(rate) << " motions/s  ETA "
+                      << format_duration(eta) << "  rejected: " << rejection_text(rejected) << std::flush;
+        }
+    }
+    if (tty && !runs.empty()) std::cerr << "\n";
+    std::int64_t rejected_total = 0;
+    for (auto n : rejected) rejected_total += n;
+    const double t = elapsed_s();
+    const auto total_done = done_before + done_now;
+    std::cerr << "reachdb: " << (runs.empty() ? "job already complete: " : "generated ") << total_done
+              << " of " << item_count << " indices " << first_index << ".." << spec.shard_end()
+              << " (shard " << spec.shard_index << "/" << spec.shard_count << ", seed " << spec.seed
+              << ") into " << cli.library << ": "
+              << static_cast<std::int64_t>(total_done) - rejected_total << " accepted, " << rejected_total
+              << " rejected (" << rejection_text(rejected) << ")";
+    if (done_now > 0)
+        std::cerr << "; this run " << done_now << " in " << cat(std::round(t * 10) / 10) << " s, "
+                  << static_cast<long long>(static_cast<double>(done_now) / t) << " motions/s";
+    std::cerr << "\n";
+}
+
+}  // namespace
+
+void add_generate_command(CLI::App& app) {
+    auto* cmd = app.add_subcommand(
+        "generate",
+        "Generate ground-truth reach motions into a library (resumable: re-run the same command to "
+        "continue). --count is the number of sampled indices; rejected samples are counted by reason");
+    auto o = std::make_shared<GenerateCli>();
+    cmd->add_option("library", o->library, "Library file (created when missing)")->capture_default_str();
+    cmd->add_option("--count", o->count, "Sampled motion indices 0..count-1 (accepted + rejected)")->required();
+    cmd->add_option("--seed", o->seed, "Run seed: motion i depends only on (seed, i)")->capture_default_str();
+    cmd->add_option("--shard", o->shard,
+                    "K/N: only the contiguous index range [count*K/N, count*(K+1)/N); merge the N "
+                    "files with `reachdb merge`")
+        ->capture_default_str();
+    cmd->add_option("--threads", o->threads, "Worker threads, 0: all cores")->capture_default_str();
+    cmd->add_option("--batch", o->batch, "Motion indices per transaction")->capture_default_str();
+    cmd->add_flag("--quiet", o->quiet, "No progress line on a terminal");
+    SamplingOptions& s = o->sampling;
+    GenerateOptions& g = o->generate;
+    auto* sampling = "Sampling";
+    cmd->add_option("--heights", o->heights, "Body heights MIN:MAX:STEP in metres (STEP 0: uniform)")
+        ->capture_default_str()->group(sampling);
+    cmd->add_option("--velocity", o->velocity, "Peak hand speed MIN:MAX in m/s, uniform")
+        ->capture_default_str()->group(sampling);
+    cmd->add_option("--goal-height-h", o->goal_height_h,
+                    "Goal height MIN:MAX as fractions of body height")->capture_default_str()->group(sampling);
+    cmd->add_option("--max-left-h", s.max_left_x_h, "How far goals cross the midline to the left, fraction of height")
+        ->capture_default_str()->group(sampling);
+    cmd->add_option("--min-front-h", s.min_front_z_h, "How far goals lie behind the shoulders (-Z), fraction of height")
+        ->capture_default_str()->group(sampling);
+    cmd->add_option("--arm-extension", s.arm_extension, "Goals within this fraction of the arm's reach")
+        ->capture_default_str()->group(sampling);
+    cmd->add_option("--max-lean-deg", s.max_lean_deg, "Trunk lean about the hips the workspace assumes, degrees")
+        ->capture_default_str()->group(sampling);
+    cmd->add_option("--body-gap-m", s.body_gap_m, "Skip goals closer than this to the body, metres")
+        ->capture_default_str()->group(sampling);
+    cmd->add_option("--min-travel-m", s.min_travel_m, "Skip goals closer than this to the standing palm, metres")
+        ->capture_default_str()->group(sampling);
+    cmd->add_option("--twist-range-deg", s.twist_range_deg, "Random hand twist about the fingers, degrees")
+        ->capture_default_str()->group(sampling);
+    cmd->add_option("--wrist-range-fraction", s.wrist_range_fraction,
+                    "Random wrist flexion/deviation as a fraction of the joint ranges")->capture_default_str()->group(sampling);
+    cmd->add_option("--validation-fraction", s.validation_fraction, "Share of motions in the validation split")
+        ->capture_default_str()->group(sampling);
+    auto* generation = "Generation";
+    cmd->add_option("--fps", g.fps, "Dense frame rate, frames/s")->capture_default_str()->group(generation);
+    cmd->add_option("--clearance-margin-m", g.clearance_margin_m, "Self-collision clearance every frame keeps, metres")
+        ->capture_default_str()->group(generation);
+    cmd->add_option("--position-tolerance-m", g.position_tolerance_m, "Accept: final palm within this of the goal, metres")
+        ->capture_default_str()->group(generation);
+    cmd->add_option("--rotation-tolerance-deg", o->rotation_tolerance_deg, "Accept: final hand rotation error, degrees")
+        ->capture_default_str()->group(generation);
+    cmd->add_option("--trunk-onset", g.trunk_onset, "The trunk joins beyond this fraction of arm reach")
+        ->capture_default_str()->group(generation);
+    cmd->add_option("--trunk-full", g.trunk_full, "The trunk is fully free beyond this fraction of arm reach")
+        ->capture_default_str()->group(generation);
+    cmd->callback([o] { run_generate(*o); });
+}
+
+}  // namespace reachdb::cli

@@ -1,0 +1,41 @@
+# `reachdb generate` and `reachdb merge`, the real binary on real library
+# files: determinism (seed, threads, batch size), shards merged = one run,
+# kill -9 + resume = one run, and one-line errors for bad options.
+find_program(SQLITE3_SHELL sqlite3 REQUIRED)
+set(exe $<TARGET_FILE:reachdb>)
+set(work ${CMAKE_CURRENT_BINARY_DIR}/out)
+
+foreach(mode same-seed shards interrupt)
+  add_test(NAME generate_cli:${mode}
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/generate_cli_test.sh ${mode} ${exe} ${SQLITE3_SHELL} ${work}/${mode})
+  set_tests_properties(generate_cli:${mode} PROPERTIES TIMEOUT 600)
+endforeach()
+
+# reachdb_generate_error(<name> <regex> <args...>): exit 2 and one line naming the value.
+function(reachdb_generate_error name regex)
+  add_test(NAME generate_cli:${name}
+    COMMAND ${CMAKE_COMMAND} -DEXE=${exe} "-DARGS=${ARGN}" -DEXPECTED=2 "-DREGEX=${regex}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_expect.cmake)
+endfunction()
+set(never ${work}/never.db)
+reachdb_generate_error(height-3m "^reachdb: height range 1.5 to 3 m is invalid: valid is within .* m, min <= max\n$"
+  generate ${never} --count 10 --heights 1.5:3:0.1)
+reachdb_generate_error(velocity-negative "^reachdb: velocity range -1 to 2 m/s is invalid: valid is within .*\n$"
+  generate ${never} --count 10 --velocity=-1:2)
+reachdb_generate_error(count-0 "^reachdb: --count 0 is invalid: valid is at least 1 motion index\n$"
+  generate ${never} --count 0)
+reachdb_generate_error(nan-height "^reachdb: --heights 'nan' is not a finite number\n$"
+  generate ${never} --count 10 --heights nan:2.0)
+reachdb_generate_error(nan-fps "^reachdb: --fps nan is not a finite number\n$"
+  generate ${never} --count 10 --fps nan)
+reachdb_generate_error(bad-shard "^reachdb: --shard '3/2' is invalid: valid is K/N with 0 <= K < N <= 1000000\n$"
+  generate ${never} --count 10 --shard 3/2)
+reachdb_generate_error(bad-range "^reachdb: --velocity '1' is not MIN:MAX in m/s\n$"
+  generate ${never} --count 10 --velocity 1)
+reachdb_generate_error(merge-missing-part "^reachdb: .*missing.db' does not exist\n$"
+  merge ${work}/merged-never.db ${work}/missing.db)
+
+# The option checks and shard bounds without the binary.
+find_package(nlohmann_json 3 REQUIRED)
+reachdb_add_tests(generate_cli_tests generate_spec_test.cpp ${PROJECT_SOURCE_DIR}/cli/generate_spec.cpp
+  LIBS reachdb_db reachdb_generate CLI11::CLI11 nlohmann_json::nlohmann_json)

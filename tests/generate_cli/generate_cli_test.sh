@@ -1,0 +1,57 @@
+#!/bin/sh
+# generate_cli_test.sh MODE REACHDB SQLITE3 WORKDIR: the real binary on real
+# library files. Every mode compares against a reference single run of the
+# same command (--count 120 --seed 7, one thread; 400 for the kill, so that
+# the run lasts long enough to be killed part-way).
+set -eu
+mode=$1 exe=$2 sqlite3=$3 work=$4
+here=$(dirname "$0")
+mkdir -p "$work"
+rm -f "$work"/*.db "$work"/*.db-wal "$work"/*.db-shm "$work"/*.dump
+count=120
+[ "$mode" = interrupt ] && count=400
+run() { "$exe" generate "$@" --count $count --seed 7 --quiet; }
+compare() { sh "$here/compare_libraries.sh" "$sqlite3" "$1" "$2"; }
+run "$work/ref.db" --threads 1 --batch 50
+case $mode in
+  same-seed)
+    # Two threads and another batch size: the same rows and bytes.
+    run "$work/again.db" --threads 2 --batch 17
+    compare "$work/ref.db" "$work/again.db"
+    # Re-running a finished command writes nothing.
+    run "$work/again.db" --threads 2 2>&1 | grep -q "job already complete"
+    compare "$work/ref.db" "$work/again.db"
+    # Another seed gives other motions.
+    "$exe" generate "$work/other.db" --count $count --seed 8 --quiet
+    if compare "$work/ref.db" "$work/other.db" >/dev/null; then echo "seed 8 = seed 7"; exit 1; fi
+    ;;
+  shards)
+    for k in 0 1 2; do run "$work/part$k.db" --shard $k/3 --threads 2 --batch 16; done
+    "$exe" merge "$work/merged.db" "$work/part2.db" "$work/part0.db" "$work/part1.db"
+    compare "$work/ref.db" "$work/merged.db"
+    # The merged file is the finished single-run job.
+    run "$work/merged.db" 2>&1 | grep -q "job already complete"
+    # A missing shard is refused.
+    if "$exe" merge "$work/partial.db" "$work/part0.db" "$work/part1.db" 2>"$work/err.txt"; then exit 1; fi
+    grep -q "2 of 3 shards given: merge needs every shard" "$work/err.txt"
+    ;;
+  interrupt)
+    # kill -9 after the first committed batch, then resume: the same rows.
+    "$exe" generate "$work/killed.db" --count $count --seed 7 --quiet --threads 1 --batch 4 &
+    pid=$!
+    n=0
+    while [ "$n" -eq 0 ]; do
+      sleep 0.05
+      n=$("$sqlite3" "$work/killed.db" "SELECT count(*) FROM job_items" 2>/dev/null || echo 0)
+      kill -0 $pid 2>/dev/null || break
+    done
+    kill -9 $pid 2>/dev/null || { echo "run finished before it could be killed"; exit 1; }
+    wait $pid || true
+    done_items=$("$sqlite3" "$work/killed.db" "SELECT count(*) FROM job_items")
+    echo "killed after $done_items of $count indices"
+    [ "$done_items" -lt $count ] || { echo "not interrupted"; exit 1; }
+    run "$work/killed.db" --threads 2 --batch 32
+    compare "$work/ref.db" "$work/killed.db"
+    ;;
+  *) echo "unknown mode $mode"; exit 2 ;;
+esac
