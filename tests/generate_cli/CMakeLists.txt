@@ -24,6 +24,8 @@ reachdb_generate_error(velocity-negative "^reachdb: velocity range -1 to 2 m/s i
   generate ${never} --count 10 --velocity=-1:2)
 reachdb_generate_error(count-0 "^reachdb: --count 0 is invalid: valid is at least 1 motion index\n$"
   generate ${never} --count 0)
+reachdb_generate_error(count-negative "^reachdb: --count -1 is invalid: valid is at least 1 motion index\n$"
+  generate ${never} --count=-1)
 reachdb_generate_error(nan-height "^reachdb: --heights 'nan' is not a finite number\n$"
   generate ${never} --count 10 --heights nan:2.0)
 reachdb_generate_error(nan-fps "^reachdb: --fps nan is not a finite number\n$"
