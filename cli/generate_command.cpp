@@ -205,7 +205,7 @@ void run_generate(const GenerateCli& cli) {
             std::cerr << "\r\033[K" << done_before + done_now << "/" << item_count << " ("
                       << static_cast<int>(100.0 * static_cast<double>(done_before + done_now) /
                                           static_cast<double>(item_count))
-                      << "%)  " << static_cast<long long>(rate) << " motions/s  ETA "
+                      << "%)  " << static_cast<long long>(rate) << " indices/s  ETA "
                       << format_duration(eta) << "  rejected: " << rejection_text(rejected) << std::flush;
         }
     }
@@ -222,7 +222,7 @@ void run_generate(const GenerateCli& cli) {
               << " rejected (" << rejection_text(rejected) << ")";
     if (done_now > 0)
         std::cerr << "; this run " << done_now << " in " << cat(std::round(t * 10) / 10) << " s, "
-                  << static_cast<long long>(static_cast<double>(done_now) / t) << " motions/s";
+                  << static_cast<long long>(static_cast<double>(done_now) / t) << " indices/s";
     std::cerr << "\n";
 }
 

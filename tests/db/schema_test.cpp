@@ -149,6 +149,10 @@ TEST_CASE("the version 1 fixture migrates and keeps its motion", "[db][schema][m
     CHECK(m->record.motion.frames.size() == 3);
     CHECK(m->record.motion.metrics.hand_position_error_m == 0.004);
     CHECK(std::isnan(m->record.motion.metrics.jerk));
+    // Version 4: generated-motion index and split, unknown for older rows.
+    CHECK_FALSE(m->record.gen_index.has_value());
+    CHECK_FALSE(m->record.validation.has_value());
+    CHECK(pragma(*lib, "SELECT count(*) FROM job_rejections") == 0);
 }
 
 TEST_CASE("a failing migration rolls back to the version before", "[db][schema][migration]") {
