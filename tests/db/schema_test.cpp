@@ -119,7 +119,7 @@ TEST_CASE("a library of a newer schema is refused untouched", "[db][schema]") {
     for (Access a : {Access::kReadOnly, Access::kReadWrite, Access::kCreate}) {
         auto r = Library::open(dir / "new.db", {.access = a});
         REQUIRE_FALSE(r.ok());
-        CHECK_THAT(r.error().message, Catch::Contains("schema version 99, newer than this reachdb supports (3)"));
+        CHECK_THAT(r.error().message, Catch::Contains("schema version 99, newer than this reachdb supports (4)"));
     }
     CHECK(read_bytes(dir / "new.db") == before);
 }
@@ -131,7 +131,7 @@ TEST_CASE("the version 1 fixture migrates and keeps its motion", "[db][schema][m
 
     auto ro = Library::open(path, {.access = Access::kReadOnly});
     REQUIRE_FALSE(ro.ok());
-    CHECK_THAT(ro.error().message, Catch::Contains("schema version 1, older than 3"));
+    CHECK_THAT(ro.error().message, Catch::Contains("schema version 1, older than 4"));
 
     auto lib = Library::open(path);
     REQUIRE(lib.ok());
