@@ -2,6 +2,9 @@ add_executable(reachdb
   main.cpp
   skeleton_command.cpp
   check_command.cpp
+  generate_command.cpp
+  generate_spec.cpp
+  merge_command.cpp
   import_command.cpp
   info_command.cpp
   motion_filter_options.cpp
@@ -11,6 +14,6 @@ add_executable(reachdb
   export_preset.cpp
   blend_space.cpp
 )
-target_link_libraries(reachdb PRIVATE reachdb_db reachdb_exporters CLI11::CLI11)
+target_link_libraries(reachdb PRIVATE reachdb_db reachdb_exporters reachdb_generate CLI11::CLI11)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(reachdb PRIVATE nlohmann_json::nlohmann_json)
