@@ -56,7 +56,7 @@ Result<SynthesisResiduals> residuals_of(const Skeleton& sk, const ReachParams& p
 Result<double> palm_path_length_m(const Skeleton& sk, const KeyframeSpline& spline, int samples,
                                   double& straight_m) {
     double length = 0;
-    Vec3 previous, first;
+    Vec3 previous = Vec3::Zero(), first = Vec3::Zero();
     for (int s = 0; s <= samples; ++s) {
         auto w = world_of(sk, evaluate_pose(spline, double(s) / samples));
         REACHDB_TRY(w);
