@@ -1,7 +1,7 @@
 #!/bin/sh
 # generate_cli_test.sh MODE REACHDB SQLITE3 WORKDIR: the real binary on real
 # library files. Every mode compares against a reference single run of the
-# same command (--count 120 --seed 7, one thread; 400 for the kill, so that
+# same command (--count 120 --seed 7, one thread; 1500 for the kill, so that
 # the run lasts long enough to be killed part-way).
 set -eu
 mode=$1 exe=$2 sqlite3=$3 work=$4
@@ -9,7 +9,7 @@ here=$(dirname "$0")
 mkdir -p "$work"
 rm -f "$work"/*.db "$work"/*.db-wal "$work"/*.db-shm "$work"/*.dump
 count=120
-[ "$mode" = interrupt ] && count=400
+[ "$mode" = interrupt ] && count=1500
 run() { "$exe" generate "$@" --count $count --seed 7 --quiet; }
 compare() { sh "$here/compare_libraries.sh" "$sqlite3" "$1" "$2"; }
 run "$work/ref.db" --threads 1 --batch 50
