@@ -69,12 +69,13 @@ BodyCapsules make_body_capsules(const Skeleton& s) {
     return body;
 }
 
-double segment_distance(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1) {
+std::pair<Vec3, Vec3> segment_closest_points(const Vec3& p0, const Vec3& p1, const Vec3& q0,
+                                             const Vec3& q1) {
     const Vec3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
     const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
     constexpr double kDegenerate = 1e-18;  // squared length of a point-like segment
     double s = 0, t = 0;
-    if (a <= kDegenerate && e <= kDegenerate) return r.norm();
+    if (a <= kDegenerate && e <= kDegenerate) return {p0, q0};
     if (a <= kDegenerate) {
         t = std::clamp(f / e, 0.0, 1.0);
     } else {
@@ -94,7 +95,12 @@ double segment_distance(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Ve
             }
         }
     }
-    return ((p0 + d1 * s) - (q0 + d2 * t)).norm();
+    return {p0 + d1 * s, q0 + d2 * t};
+}
+
+double segment_distance(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1) {
+    const auto [p, q] = segment_closest_points(p0, p1, q0, q1);
+    return (p - q).norm();
 }
 
 namespace {

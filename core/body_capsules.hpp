@@ -3,6 +3,7 @@
 // clearance between segments that are not neighbours.
 #include <array>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "core/forward_kinematics.hpp"
@@ -38,8 +39,10 @@ Clearance min_clearance(const BodyCapsules& body, const WorldPose& world);
 Clearance min_clearance_involving(const BodyCapsules& body, const WorldPose& world,
                                   std::span<const int> joints);
 
-// Closest distance between segments p0-p1 and q0-q1 (Ericson, Real-Time
-// Collision Detection, 5.1.9).
+// Closest points of segments p0-p1 and q0-q1 (Ericson, Real-Time Collision
+// Detection, 5.1.9), and their distance.
+std::pair<Vec3, Vec3> segment_closest_points(const Vec3& p0, const Vec3& p1, const Vec3& q0,
+                                             const Vec3& q1);
 double segment_distance(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1);
 
 }  // namespace reachdb

@@ -23,9 +23,4 @@ CapsulesWs capsules_ws(const BodyCapsules& body, const WorldPose& world);
 // The smallest clearance over the checked pairs (the same value as min_clearance).
 Clearance fast_min_clearance(const BodyCapsules& body, const CapsulesWs& ws);
 
-// Closest points of segments p0-p1 and q0-q1 (Ericson, Real-Time Collision
-// Detection, 5.1.9), the points behind core segment_distance.
-std::pair<Vec3, Vec3> segment_closest_points(const Vec3& p0, const Vec3& p1, const Vec3& q0,
-                                             const Vec3& q1);
-
 }  // namespace reachdb
