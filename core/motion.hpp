@@ -35,11 +35,24 @@ struct MotionMetrics {
     double com_margin_m = NAN;           // smallest distance of the COM projection inside the support polygon
     double jerk = NAN;                   // RMS jerk of the palm path, m/s^3
     double path_straightness = NAN;      // palm path length / straight distance, >= 1
+    // Network motions: the residuals before the IK post-processing (the
+    // fields above are after it); NaN when not post-processed.
+    double uncorrected_hand_position_error_m = NAN;
+    double uncorrected_hand_rotation_error_rad = NAN;
+    double uncorrected_foot_slide_m = NAN;
 };
+
+// The reaching hand. Every solver and network works on right-hand reaches; a
+// left-hand motion is the mirror image (core/mirror.hpp) of the right-hand
+// reach toward the mirrored goal, stored with the real (left-hand) goal.
+enum class Hand { kRight, kLeft };
+
+inline std::string_view hand_name(Hand h) { return h == Hand::kLeft ? "left" : "right"; }
 
 struct Motion {
     MotionSource source = MotionSource::kGroundTruth;
-    ReachParams params;
+    Hand hand = Hand::kRight;
+    ReachParams params;  // goal of `hand`
     double duration_s = 0;
     double fps = 30;
     std::vector<PoseVector> keyframes;  // kKeyframeCount poses
