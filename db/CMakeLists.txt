@@ -8,6 +8,7 @@ add_library(reachdb_db
   library.cpp
   library_check.cpp
   library_info.cpp
+  model_registry.cpp
   motion_store.cpp
   provenance.cpp
   query.cpp
@@ -15,4 +16,5 @@ add_library(reachdb_db
   sha256.cpp
   sqlite.cpp
 )
-target_link_libraries(reachdb_db PUBLIC reachdb_core SQLite::SQLite3)
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(reachdb_db PUBLIC reachdb_core reachdb_nn SQLite::SQLite3 PRIVATE nlohmann_json::nlohmann_json)
