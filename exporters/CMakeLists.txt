@@ -6,6 +6,7 @@ add_library(reachdb_exporters
   bvh_humanoid.cpp
   export_rig.cpp
   fbx_binary.cpp
+  fbx_scene.cpp
   fbx_writer.cpp
   gltf_writer.cpp
   model_file.cpp

@@ -1,27 +1,39 @@
-// Runs the fuzz entry point over files given on the command line (a seed
-// corpus), so that every build exercises the harness without libFuzzer.
+// Runs a fuzz entry point over the files given on the command line, or the
+// files inside the folders given (a seed corpus), so that every build
+// exercises the harness without libFuzzer.
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <iterator>
 #include <string>
+#include <vector>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
 
 int main(int argc, char** argv) {
-    int count = 0;
+    const std::string self = std::filesystem::path(argv[0]).filename().string();
+    std::vector<std::filesystem::path> inputs;
     for (int i = 1; i < argc; ++i) {
-        std::ifstream in(argv[i], std::ios::binary);
+        if (std::filesystem::is_directory(argv[i])) {
+            for (const auto& entry : std::filesystem::directory_iterator(argv[i]))
+                if (entry.is_regular_file()) inputs.push_back(entry.path());
+        } else {
+            inputs.emplace_back(argv[i]);
+        }
+    }
+    std::sort(inputs.begin(), inputs.end());
+    for (const auto& path : inputs) {
+        std::ifstream in(path, std::ios::binary);
         if (!in) {
-            std::cerr << "bvh_fuzz_replay: cannot read " << argv[i] << "\n";
+            std::cerr << self << ": cannot read " << path.string() << "\n";
             return 2;
         }
         const std::string bytes((std::istreambuf_iterator<char>(in)),
                                 std::istreambuf_iterator<char>());
         LLVMFuzzerTestOneInput(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
-        ++count;
     }
-    std::cout << "bvh_fuzz_replay: " << count << " inputs, no failure\n";
-    return count > 0 ? 0 : 2;
+    std::cout << self << ": " << inputs.size() << " inputs, no failure\n";
+    return inputs.empty() ? 2 : 0;
 }
