@@ -1,7 +1,6 @@
 // reachdb check: SQLite's integrity check plus the domain checks of
 // db/library_check.hpp. Exit 0 when sound, 1 with the problems listed,
 // 2 when the file cannot be opened as a library at all.
-#include <cstdlib>
 #include <iostream>
 #include <memory>
 
@@ -39,11 +38,7 @@ void add_check_command(CLI::App& app) {
     auto o = std::make_shared<CheckOptions>();
     cmd->add_option("library", o->library, "Library file")->capture_default_str();
     cmd->callback([o] {
-        if (run_check(*o) > 0) {
-            // main has no channel for "ran fine, found problems"; exit here, output flushed.
-            std::cout.flush();
-            std::exit(kExitProblemsFound);
-        }
+        if (run_check(*o) > 0) throw CommandExit{kExitProblemsFound};
     });
 }
 

@@ -11,6 +11,12 @@ struct UsageError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
+// A command that ran to its end with an outcome for scripts (check: problems
+// found): main exits with `code` after everything printed.
+struct CommandExit {
+    int code;
+};
+
 void add_skeleton_command(CLI::App& app);
 void add_query_command(CLI::App& app);
 void add_info_command(CLI::App& app);

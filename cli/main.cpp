@@ -31,6 +31,8 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         std::cerr << "reachdb: " << e.what() << "\n";
         return kExitBadInput;
+    } catch (const reachdb::cli::CommandExit& e) {
+        return e.code;
     } catch (const reachdb::cli::UsageError& e) {
         std::cerr << "reachdb: " << e.what() << "\n";
         return kExitBadInput;
