@@ -91,6 +91,72 @@ bool is_validation(std::uint64_t seed, std::uint64_t index, double fraction) {
     return static_cast<double>(motion_seed(seed, index, kValidationStream)) / kTwoTo64 < fraction;
 }
 
+namespace {
+// sample_reach's options are checked by its callers (once, not per motion).
+ReachWorkspace workspace_of(Skeleton skeleton, const SamplingOptions& o) {
+    ReachWorkspace ws;
+    ws.skeleton = std::move(skeleton);
+    ws.options = o;
+    const Skeleton& sk = ws.skeleton;
+    const double h = sk.height_m;
+    ws.standing_ws = forward_kinematics(sk, standing_pose(sk));
+    ws.capsules = make_body_capsules(sk);
+    const WorldPose& w = ws.standing_ws;
+    ws.shoulder_ws = w.position_ws[kRightArm];
+    ws.palm_ws = palm_position_ws(sk, w);
+    ws.hip_centre_ws = 0.5 * (w.position_ws[kLeftUpLeg] + w.position_ws[kRightUpLeg]);
+    ws.reach_m = o.arm_extension * (sk.offset_ls[kRightForeArm].norm() +
+                                    sk.offset_ls[kRightHand].norm() + sk.end_site_ls[kRightHand].norm());
+    const double max_lateral = ws.shoulder_ws.x() - ws.reach_m - 0.5 * h;  // right is -X
+    ws.box_min_ws = Vec3(max_lateral, o.min_goal_y_h * h, o.min_front_z_h * h);
+    ws.box_max_ws = Vec3(o.max_left_x_h * h, o.max_goal_y_h * h, ws.shoulder_ws.z() + ws.reach_m + 0.5 * h);
+    return ws;
+}
+}  // namespace
+
+Result<ReachWorkspace> make_reach_workspace(double height_m, const SamplingOptions& o) {
+    REACHDB_TRY(o.validate());
+    auto s = make_skeleton(height_m);
+    REACHDB_TRY(s);
+    return workspace_of(std::move(*s), o);
+}
+
+bool ReachWorkspace::contains(const Vec3& g) const {
+    if ((g.array() < box_min_ws.array()).any() || (g.array() > box_max_ws.array()).any()) return false;
+    if ((g - palm_ws).norm() < options.min_travel_m) return false;
+    // The shoulder swung about the hips toward the goal's horizontal direction.
+    Vec3 toward = g - hip_centre_ws;
+    toward.y() = 0;
+    const Vec3 axis =
+        toward.norm() > 1e-6 ? Vec3(Vec3::UnitY().cross(toward).normalized()) : Vec3::UnitX();
+    constexpr int kLeanSteps = 6;
+    bool reachable = false;
+    for (int k = 0; k <= kLeanSteps && !reachable; ++k) {
+        const double lean = deg_to_rad(options.max_lean_deg) * k / kLeanSteps;
+        const Vec3 sh = hip_centre_ws + Eigen::AngleAxisd(lean, axis) * (shoulder_ws - hip_centre_ws);
+        reachable = (g - sh).norm() <= reach_m;
+    }
+    if (!reachable) return false;
+    for (const Capsule& c : capsules.capsules) {
+        if (c.joint >= kRightShoulder && c.joint <= kRightHand) continue;  // the reaching arm itself
+        const double d = segment_distance(g, g, to_world(standing_ws, c.joint, c.a_ls),
+                                          to_world(standing_ws, c.joint, c.b_ls));
+        if (d - c.radius_m < options.body_gap_m) return false;
+    }
+    return true;
+}
+
+namespace {
+const JointLimits& wrist_limits() { return joint_limits(kRightHand); }  // order Z (flexion), Y (deviation)
+}  // namespace
+
+Quat ReachWorkspace::natural_rotation(const Vec3& goal_ws) const {
+    const JointLimits& wrist = wrist_limits();
+    EulerAngles bend = EulerAngles::Zero();
+    for (int a = 0; a < 2; ++a) bend[a] = 0.5 * (wrist.min_rad[a] + wrist.max_rad[a]);
+    return canonical((neutral_hand(goal_ws - shoulder_ws) * quat_from_euler(bend, wrist.order)).normalized());
+}
+
 ReachParams sample_reach(std::uint64_t seed, std::uint64_t index, const SamplingOptions& o) {
     std::mt19937_64 rng(motion_seed(seed, index, kParamsStream));
     std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -107,56 +173,22 @@ ReachParams sample_reach(std::uint64_t seed, std::uint64_t index, const Sampling
     }
     p.speed_mps = uniform(o.min_speed_mps, o.max_speed_mps);
 
-    const Skeleton s = *make_skeleton(p.height_m);
-    const double h = s.height_m;
-    const WorldPose w = forward_kinematics(s, standing_pose(s));
-    const BodyCapsules capsules = make_body_capsules(s);
-    const Vec3 shoulder = w.position_ws[kRightArm];
-    const Vec3 palm = palm_position_ws(s, w);
-    const Vec3 hip_centre = 0.5 * (w.position_ws[kLeftUpLeg] + w.position_ws[kRightUpLeg]);
-    const double reach =
-        o.arm_extension * (s.offset_ls[kRightForeArm].norm() + s.offset_ls[kRightHand].norm() +
-                           s.end_site_ls[kRightHand].norm());
-    auto reachable = [&](const Vec3& g) {
-        // The shoulder swung about the hips toward the goal's horizontal direction.
-        Vec3 toward = g - hip_centre;
-        toward.y() = 0;
-        const Vec3 axis =
-            toward.norm() > 1e-6 ? Vec3(Vec3::UnitY().cross(toward).normalized()) : Vec3::UnitX();
-        constexpr int kLeanSteps = 6;
-        for (int k = 0; k <= kLeanSteps; ++k) {
-            const double lean = deg_to_rad(o.max_lean_deg) * k / kLeanSteps;
-            const Vec3 sh = hip_centre + Eigen::AngleAxisd(lean, axis) * (shoulder - hip_centre);
-            if ((g - sh).norm() <= reach) return true;
-        }
-        return false;
-    };
-    auto clear_of_body = [&](const Vec3& g) {
-        for (const Capsule& c : capsules.capsules) {
-            if (c.joint >= kRightShoulder && c.joint <= kRightHand)
-                continue;  // the reaching arm itself
-            const double d =
-                segment_distance(g, g, to_world(w, c.joint, c.a_ls), to_world(w, c.joint, c.b_ls));
-            if (d - c.radius_m < o.body_gap_m) return false;
-        }
-        return true;
-    };
-    const double max_lateral = shoulder.x() - reach - 0.5 * h;  // right is -X
+    const ReachWorkspace ws = workspace_of(*make_skeleton(p.height_m), o);
     constexpr int kMaxTries = 10000;  // the region fills a good part of its box
-    Vec3 goal = shoulder + Vec3(0, 0, 0.5 * reach);
+    Vec3 goal = ws.shoulder_ws + Vec3(0, 0, 0.5 * ws.reach_m);
     for (int t = 0; t < kMaxTries; ++t) {
-        const Vec3 g(uniform(max_lateral, o.max_left_x_h * h),
-                     uniform(o.min_goal_y_h, o.max_goal_y_h) * h,
-                     uniform(o.min_front_z_h * h, shoulder.z() + reach + 0.5 * h));
-        if ((g - palm).norm() >= o.min_travel_m && reachable(g) && clear_of_body(g)) {
+        const Vec3 g(uniform(ws.box_min_ws.x(), ws.box_max_ws.x()),
+                     uniform(ws.box_min_ws.y(), ws.box_max_ws.y()),
+                     uniform(ws.box_min_ws.z(), ws.box_max_ws.z()));
+        if (ws.contains(g)) {
             goal = g;
             break;
         }
     }
     p.goal_ws = goal;
 
-    const JointLimits& wrist = joint_limits(kRightHand);  // order Z (flexion), Y (deviation)
-    const Quat base = neutral_hand(goal - shoulder);
+    const JointLimits& wrist = wrist_limits();
+    const Quat base = neutral_hand(goal - ws.shoulder_ws);
     const double twist = deg_to_rad(uniform(-o.twist_range_deg, o.twist_range_deg));
     EulerAngles bend = EulerAngles::Zero();
     for (int a = 0; a < 2; ++a) {

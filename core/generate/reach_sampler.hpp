@@ -6,6 +6,8 @@
 // (seed, i).
 #include <cstdint>
 
+#include "core/body_capsules.hpp"
+#include "core/forward_kinematics.hpp"
 #include "core/pose.hpp"
 
 namespace reachdb {
@@ -40,6 +42,29 @@ struct SamplingOptions {
 // Deterministic: the same (seed, index, options) always give the same parameters.
 ReachParams sample_reach(std::uint64_t seed, std::uint64_t index,
                          const SamplingOptions& options = {});
+
+// The goals sample_reach draws from for one body height (world frame of the
+// standing body), and the hand rotation its random rotations centre on. A
+// goal outside it is one the training data never asked for.
+struct ReachWorkspace {
+    Skeleton skeleton;
+    WorldPose standing_ws;
+    BodyCapsules capsules;
+    SamplingOptions options;
+    Vec3 shoulder_ws, palm_ws, hip_centre_ws;
+    double reach_m = 0;  // arm_extension times the arm's length, shoulder to palm
+    Vec3 box_min_ws, box_max_ws;  // the box sample_reach draws candidates in
+
+    // Inside the box, within reach of the leaning shoulder, clear of the
+    // body and far enough from the standing palm: what sample_reach accepts.
+    bool contains(const Vec3& goal_ws) const;
+    // Fingers from the shoulder toward the goal, thumb as near up as can be,
+    // no twist, the wrist at the middle of its flexion and deviation ranges.
+    Quat natural_rotation(const Vec3& goal_ws) const;
+};
+
+// Fails on a height outside kMinHeightM .. kMaxHeightM or invalid options.
+Result<ReachWorkspace> make_reach_workspace(double height_m, const SamplingOptions& options = {});
 
 // Whether motion i belongs to the held-out validation split.
 bool is_validation(std::uint64_t seed, std::uint64_t index, double validation_fraction = 0.10);

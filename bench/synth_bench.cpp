@@ -1,0 +1,218 @@
+// Synthesis throughput of the network chain, in one run (docs/sweep.md):
+//   1. keyframes only: the chained evaluation of a batch (10 products);
+//   2. full synthesis at 30 fps dense frames, without and with the IK
+//      post-processing, each also with every quality metric measured
+//      (nn::synthesize_measured, what a sweep stores);
+//   3. written to a library: measured motions inserted in transactions of
+//      --batch (what `reachdb sweep` does, without its pipelining);
+//   4. single-motion latency;
+//   5. the ground-truth generator on the same requests, per motion.
+// The chain is the paper's 100-800-600-91 network, trained for one epoch on
+// ground-truth motions of the generator: speed does not depend on the
+// weights, but a random chain's poses would give unrealistic durations.
+//   synth_bench [--quick] [--motions N] [--threads T]
+#include <omp.h>
+
+#include <Eigen/Core>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <unistd.h>
+
+#include "core/generate/batch.hpp"
+#include "core/nn/chain_trainer.hpp"
+#include "core/nn/ik_correction.hpp"
+#include "core/nn/measured_synthesis.hpp"
+#include "core/postures.hpp"
+#include "db/library.hpp"
+#include "db/model_registry.hpp"
+#include "db/motion_store.hpp"
+#include "exporters/model_file.hpp"
+
+using namespace reachdb;
+using namespace reachdb::nn;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+void die(const std::string& m) {
+    std::fprintf(stderr, "synth_bench: %s\n", m.c_str());
+    std::exit(2);
+}
+
+template <typename T>
+T must(Result<T> r) {
+    if (!r) die(r.error().message);
+    return std::move(*r);
+}
+
+double mean_frames(const std::vector<MeasuredMotion>& ms) {
+    double f = 0, n = 0;
+    for (const auto& m : ms)
+        if (m.motion) f += double(m.motion->frames.size()), n += 1;
+    return n > 0 ? f / n : 0;
+}
+
+int failures(const std::vector<MeasuredMotion>& ms) {
+    int n = 0;
+    for (const auto& m : ms) n += m.motion ? 0 : 1;
+    return n;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    bool quick = false;
+    int motions_n = 4000, threads = 0, batch_n = 2000;
+    for (int i = 1; i < argc; ++i) {
+        if (!std::strcmp(argv[i], "--quick")) quick = true;
+        else if (!std::strcmp(argv[i], "--motions") && i + 1 < argc) motions_n = std::atoi(argv[++i]);
+        else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) threads = std::atoi(argv[++i]);
+        else die(std::string("unknown argument ") + argv[i]);
+    }
+    if (quick) motions_n = 500, batch_n = 250;
+    if (threads > 0) omp_set_num_threads(threads), Eigen::setNbThreads(threads);
+    std::printf("threads %d, load average at start: ", omp_get_max_threads());
+    if (FILE* f = std::fopen("/proc/loadavg", "r")) {
+        char buf[64] = {};
+        if (std::fgets(buf, sizeof buf, f)) std::printf("%s", buf);
+        std::fclose(f);
+    }
+
+    // Ground truth for training: the generator's motions of the paper's distribution.
+    BatchOptions gen;
+    gen.seed = 1;
+    gen.count = quick ? 150 : 600;
+    auto t0 = Clock::now();
+    const auto gt = must(generate_batch(gen));
+    const double gt_batch_s = seconds_since(t0);
+    std::vector<Motion> train_motions;
+    for (const BatchItem& it : gt)
+        if (it.outcome.accepted()) train_motions.push_back(it.outcome.motion());
+    std::printf("generator: %zu indices (%zu accepted) in %.2f s = %.2f ms per index\n", gt.size(),
+                train_motions.size(), gt_batch_s, gt_batch_s / double(gt.size()) * 1e3);
+    const ChainDataset data = must(make_chain_dataset(train_motions));
+    TrainParams tp;  // the paper's 100-800-600-91
+    tp.epochs = 1;
+    tp.optimizer.kind = OptimizerKind::kAdam;
+    tp.optimizer.learning_rate = 1e-3;
+    ChainTrainingState state = must(start_chain_training(data, tp, "synth_bench"));
+    if (Status s = train_chain(data, state, {}); !s) die(s.error().message);
+    const NetworkChain chain = must(finish_chain(state));
+
+    // Requests of the paper's distribution (another seed than the training data).
+    std::vector<ReachParams> requests;
+    for (int i = 0; i < motions_n; ++i) requests.push_back(sample_reach(2, std::uint64_t(i)));
+
+    // 1. Keyframes only.
+    MatrixRM starts(motions_n, kPoseDims), conditions(motions_n, kConditionDims), keyframes;
+    for (int i = 0; i < motions_n; ++i) {
+        const Skeleton sk = *make_skeleton(requests[std::size_t(i)].height_m);
+        const PoseVector start = pack_pose(standing_pose(sk));
+        for (int c = 0; c < kPoseDims; ++c) starts(i, c) = start[std::size_t(c)];
+        conditions.row(i) = condition_row(requests[std::size_t(i)]);
+    }
+    run_chain(chain, starts, conditions, keyframes);  // warm-up
+    t0 = Clock::now();
+    constexpr int kChainRepeats = 3;
+    for (int r = 0; r < kChainRepeats; ++r) run_chain(chain, starts, conditions, keyframes);
+    const double chain_s = seconds_since(t0) / kChainRepeats;
+    std::printf("keyframes only (chain, batch %d): %.0f motions/s\n", motions_n, motions_n / chain_s);
+
+    // 2. Full synthesis, 30 fps.
+    SynthesisParams plain;
+    plain.post_process = false;
+    SynthesisParams with_ik;
+    with_ik.corrector = make_ik_corrector();
+    t0 = Clock::now();
+    const auto raw = must(synthesize(chain, requests, plain));
+    const double raw_s = seconds_since(t0);
+    double frames = 0;
+    for (const auto& m : raw) frames += double(m.motion.frames.size());
+    std::printf("synthesis, 30 fps, no IK: %.0f motions/s (%.1f frames/motion)\n", motions_n / raw_s,
+                frames / motions_n);
+    t0 = Clock::now();
+    const auto measured_plain = must(synthesize_measured(chain, requests, plain));
+    const double mp_s = seconds_since(t0);
+    std::printf("synthesis + metrics, no IK: %.0f motions/s (%d failed)\n", motions_n / mp_s,
+                failures(measured_plain));
+    const int ik_n = quick ? motions_n : std::min(motions_n, 2000);
+    const std::span<const ReachParams> ik_requests(requests.data(), std::size_t(ik_n));
+    t0 = Clock::now();
+    const auto ik_raw = must(synthesize(chain, ik_requests, with_ik));
+    const double ik_s = seconds_since(t0);
+    std::printf("synthesis, 30 fps, with IK: %.0f motions/s (%d motions)\n", ik_n / ik_s, ik_n);
+    t0 = Clock::now();
+    const auto measured_ik = must(synthesize_measured(chain, ik_requests, with_ik));
+    const double mi_s = seconds_since(t0);
+    std::printf("synthesis + metrics, with IK: %.0f motions/s (%d failed, %.1f frames/motion)\n", ik_n / mi_s,
+                failures(measured_ik), mean_frames(measured_ik));
+
+    // 3. Into a library, as the sweep stores them.
+    const std::string path = "/tmp/synth_bench_" + std::to_string(getpid()) + ".db";
+    const std::string model_path = path + ".rdbn";
+    if (Status s = save_model(model_path, chain); !s) die(s.error().message);
+    for (bool ik : {false, true}) {
+        std::filesystem::remove(path);
+        db::Library lib = must(db::Library::open(path, {.access = db::Access::kCreate}));
+        const int64_t model_id = must(db::register_model(lib, model_path, chain));
+        const int n = ik ? ik_n : motions_n;
+        int stored = 0;
+        t0 = Clock::now();
+        for (int first = 0; first < n; first += batch_n) {
+            const int count = std::min(batch_n, n - first);
+            auto ms = must(synthesize_measured(chain, std::span(requests).subspan(std::size_t(first), std::size_t(count)),
+                                               ik ? with_ik : plain));
+            std::vector<db::MotionRecord> records;
+            records.reserve(ms.size());
+            for (auto& m : ms) {
+                if (!m.motion) continue;
+                db::MotionRecord r;
+                r.motion = std::move(*m.motion);
+                r.model_id = model_id;
+                records.push_back(std::move(r));
+            }
+            stored += int(must(db::insert_motions(lib, records)).size());
+        }
+        const double s = seconds_since(t0);
+        std::printf("written to a library (synthesis + metrics + insert, batches of %d), %s IK: %.0f motions/s "
+                    "(%d stored)\n",
+                    batch_n, ik ? "with" : "no", n / s, stored);
+    }
+    std::filesystem::remove(path);
+    std::filesystem::remove(path + "-wal");
+    std::filesystem::remove(path + "-shm");
+    std::filesystem::remove(model_path);
+
+    // 4. Single-motion latency (one thread's worth: a batch of one).
+    const int singles = quick ? 10 : 50;
+    for (bool ik : {false, true}) {
+        t0 = Clock::now();
+        for (int i = 0; i < singles; ++i)
+            (void)synthesize(chain, std::span(requests).subspan(std::size_t(i), 1), ik ? with_ik : plain);
+        std::printf("single motion, %s IK: %.2f ms\n", ik ? "with" : "no", seconds_since(t0) / singles * 1e3);
+    }
+
+    // 5. The ground-truth generator on the same requests, all threads.
+    const int gt_n = quick ? 50 : 200;
+    GenerateOptions go;
+    t0 = Clock::now();
+    int accepted = 0;
+#pragma omp parallel for schedule(dynamic, 1) reduction(+ : accepted)
+    for (int i = 0; i < gt_n; ++i) {
+        auto o = generate_reach(requests[std::size_t(i)], go, std::uint64_t(i));
+        if (o && o->accepted()) ++accepted;
+    }
+    const double gen_s = seconds_since(t0) / gt_n;
+    const double syn_ik_s = mi_s / ik_n, syn_plain_s = mp_s / motions_n;
+    std::printf("ground-truth generator, same requests: %.2f ms/motion (%d of %d accepted); "
+                "network with IK + metrics %.3f ms/motion = %.0fx faster, without IK %.3f ms = %.0fx\n",
+                gen_s * 1e3, accepted, gt_n, syn_ik_s * 1e3, gen_s / syn_ik_s, syn_plain_s * 1e3,
+                gen_s / syn_plain_s);
+    return 0;
+}

@@ -1,0 +1,260 @@
+// reachdb sweep: a parameter-swept set of network motions into a library
+// (docs/sweep.md): the model registered, the sweep recorded, a resumable job
+// over the sweep's items, each batch synthesized at once through the chain,
+// measured, and inserted with its job items in one transaction. Item i's
+// motion depends only on the spec, the model and i's synthesis chunk, so a
+// resumed run stores the same rows as an uninterrupted one.
+#include <unistd.h>
+
+#include <Eigen/Core>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <future>
+#include <iostream>
+#include <omp.h>
+#include <sstream>
+
+#include "cli/commands.hpp"
+#include "cli/sweep_spec.hpp"
+#include "core/nn/ik_correction.hpp"
+#include "core/nn/measured_synthesis.hpp"
+#include "core/text.hpp"
+#include "db/catalog.hpp"
+#include "db/job.hpp"
+#include "db/library.hpp"
+#include "db/model_registry.hpp"
+#include "db/motion_store.hpp"
+#include "db/sha256.hpp"
+#include "exporters/model_file.hpp"
+
+namespace reachdb::cli {
+
+namespace {
+
+constexpr int kDefaultBatch = 2000;
+constexpr int kMaxBatch = 100'000;
+constexpr double kProgressPeriodS = 0.5;  // progress redraws at most this often on a terminal
+
+struct SweepCli {
+    std::string library = std::string(db::kDefaultLibraryPath);
+    std::string model, name;
+    SweepOptions spec;
+    int batch = kDefaultBatch;
+    int threads = 0;
+    bool no_ik = false;
+    bool quiet = false;
+};
+
+std::string format_duration(double s) {
+    if (!std::isfinite(s) || s < 0) return "?";
+    const auto total = static_cast<long long>(s + 0.5);
+    if (total >= 3600) return cat(total / 3600, "h", (total / 60) % 60 < 10 ? "0" : "", (total / 60) % 60, "m");
+    return cat(total / 60, "m", total % 60 < 10 ? "0" : "", total % 60, "s");
+}
+
+// One transaction's work: the items it marks done and the rows it stores.
+struct PreparedBatch {
+    std::vector<int64_t> items;
+    std::vector<db::MotionRecord> records;
+    int64_t outside = 0, failed = 0;
+    std::string first_failure;
+};
+
+struct SweepContext {
+    const SweepSpec* spec;
+    const nn::NetworkChain* chain;
+    nn::SynthesisParams synthesis;
+    int64_t model_id = 0, sweep_id = 0;
+    int threads = 0;
+};
+
+// Synthesizes the batch's requests at once. The rows do not depend on which
+// other requests share the batch except in the last float bits of the
+// chain's matrix products (docs/sweep.md, "Determinism").
+PreparedBatch prepare(const SweepContext& c, std::vector<int64_t> items) {
+    if (c.threads > 0) omp_set_num_threads(c.threads);  // per thread: this may run on a worker
+    PreparedBatch b;
+    WorkspaceCache workspaces;
+    std::vector<ReachParams> requests;
+    std::vector<int64_t> request_items;
+    for (int64_t item : items) {
+        const ReachParams p = c.spec->request(static_cast<std::uint64_t>(item), workspaces);
+        if (!workspaces.at(p.height_m).contains(p.goal_ws)) {
+            ++b.outside;
+            continue;
+        }
+        requests.push_back(p);
+        request_items.push_back(item);
+    }
+    b.items = std::move(items);
+    auto measured = nn::synthesize_measured(*c.chain, requests, c.synthesis);
+    if (!measured) throw UsageError(measured.error().message);
+    for (std::size_t k = 0; k < measured->size(); ++k) {
+        nn::MeasuredMotion& m = (*measured)[k];
+        db::MotionRecord r;
+        if (m.motion) {
+            r.motion = std::move(*m.motion);
+            r.model_id = c.model_id;
+            r.sweep_id = c.sweep_id;
+            r.gen_index = request_items[k];
+            if (c.spec->random > 0) r.seed = static_cast<int64_t>(c.spec->seed);
+            if (auto s = r.validate(); !s) m.failure = s.error().message;
+        }
+        if (!m.failure.empty()) {
+            ++b.failed;
+            if (b.first_failure.empty()) b.first_failure = cat("item ", request_items[k], ": ", m.failure);
+            continue;
+        }
+        b.records.push_back(std::move(r));
+    }
+    return b;
+}
+
+int64_t sweep_motion_count(db::Library& lib, int64_t sweep_id) {
+    auto stmt = lib.cached("SELECT count(*) FROM motions WHERE sweep_id = ?1");
+    if (!stmt) throw UsageError(stmt.error().message);
+    (*stmt)->bind(1, sweep_id);
+    auto row = (*stmt)->step();
+    if (!row) throw UsageError(row.error().message);
+    const int64_t n = (*stmt)->column_int(0);
+    (*stmt)->reset();
+    return n;
+}
+
+std::string read_bytes(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw UsageError(cat("--model '", path, "' cannot be read"));
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+void run_sweep(const SweepCli& cli) {
+    SweepOptions so = cli.spec;
+    so.ik = !cli.no_ik;
+    SweepSpec spec = make_sweep_spec(so);
+    if (cli.batch < 1 || cli.batch > kMaxBatch)
+        throw UsageError(cat("--batch ", cli.batch, " is out of range: valid is 1 to ", kMaxBatch));
+    if (cli.threads < 0 || cli.threads > 1024)
+        throw UsageError(cat("--threads ", cli.threads, " is out of range: valid is 0 (all cores) to 1024"));
+    auto chain = load_model(cli.model);
+    if (!chain) throw UsageError(chain.error().message);
+    spec.model_sha256 = db::sha256_hex(read_bytes(cli.model));
+    if (cli.threads > 0) {
+        omp_set_num_threads(cli.threads);
+        Eigen::setNbThreads(cli.threads);
+    }
+
+    auto lib = db::Library::open(cli.library, {.access = db::Access::kCreate});
+    if (!lib) throw UsageError(lib.error().message);
+    auto model_id = db::register_model(*lib, cli.model, *chain);
+    if (!model_id) throw UsageError(model_id.error().message);
+    const std::string config = spec.config_json();
+    const std::string name = cli.name.empty() ? spec.default_name() : cli.name;
+    auto sweep_id = db::add_sweep(*lib, {name, cat("reachdb sweep --model ", cli.model), config});
+    if (!sweep_id) throw UsageError(sweep_id.error().message);
+    const auto item_count = static_cast<int64_t>(spec.item_count());
+    auto job = db::open_job(*lib, config, item_count, name);
+    if (!job) throw UsageError(job.error().message);
+    auto remaining = db::remaining_items(*lib, *job);
+    if (!remaining) throw UsageError(remaining.error().message);
+    const int64_t done_before = item_count - static_cast<int64_t>(remaining->size());
+
+    SweepContext ctx;
+    ctx.spec = &spec;
+    ctx.chain = &*chain;
+    ctx.synthesis.fps = spec.fps;
+    ctx.synthesis.post_process = spec.ik;
+    if (spec.ik) ctx.synthesis.corrector = nn::make_ik_corrector();
+    ctx.model_id = *model_id;
+    ctx.sweep_id = *sweep_id;
+    ctx.threads = cli.threads;
+    std::vector<std::vector<int64_t>> batches;
+    for (std::size_t k = 0; k < remaining->size(); k += static_cast<std::size_t>(cli.batch))
+        batches.emplace_back(remaining->begin() + static_cast<std::ptrdiff_t>(k),
+                             remaining->begin() + static_cast<std::ptrdiff_t>(
+                                 std::min(remaining->size(), k + static_cast<std::size_t>(cli.batch))));
+
+    const bool tty = !cli.quiet && isatty(STDERR_FILENO);
+    const auto start = std::chrono::steady_clock::now();
+    auto elapsed_s = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+    double last_draw_s = -1e9;
+    int64_t done_now = 0, stored_now = 0, outside_now = 0, failed_now = 0;
+    std::string first_failure;
+    // The next batch is synthesized on worker threads while this one is written.
+    std::future<PreparedBatch> next;
+    if (!batches.empty()) next = std::async(std::launch::async, prepare, std::cref(ctx), batches[0]);
+    for (std::size_t r = 0; r < batches.size(); ++r) {
+        PreparedBatch b = next.get();
+        if (r + 1 < batches.size()) next = std::async(std::launch::async, prepare, std::cref(ctx), batches[r + 1]);
+        auto ids = db::insert_motions(*lib, b.records, {&*job, b.items});
+        if (!ids) throw UsageError(ids.error().message);
+        done_now += static_cast<int64_t>(b.items.size());
+        stored_now += static_cast<int64_t>(b.records.size());
+        outside_now += b.outside;
+        failed_now += b.failed;
+        if (first_failure.empty()) first_failure = b.first_failure;
+        const double t = elapsed_s();
+        if (tty && (t - last_draw_s >= kProgressPeriodS || r + 1 == batches.size())) {
+            last_draw_s = t;
+            const double rate = static_cast<double>(done_now) / t;
+            const double eta = static_cast<double>(static_cast<int64_t>(remaining->size()) - done_now) / rate;
+            std::cerr << "\r\033[K" << done_before + done_now << "/" << item_count << " ("
+                      << 100 * (done_before + done_now) / std::max<int64_t>(1, item_count) << "%)  "
+                      << static_cast<long long>(rate) << " motions/s  ETA " << format_duration(eta)
+                      << "  skipped " << outside_now << " outside workspace, " << failed_now << " failed"
+                      << std::flush;
+        }
+    }
+    if (tty && !batches.empty()) std::cerr << "\n";
+    const double t = elapsed_s();
+    const int64_t in_sweep = sweep_motion_count(*lib, *sweep_id);
+    std::cerr << "reachdb: " << (batches.empty() ? "job already complete: " : "") << "sweep '" << name << "' in "
+              << cli.library << ": " << in_sweep << " motions stored of " << item_count << " items, "
+              << item_count - in_sweep - static_cast<int64_t>(remaining->size()) + done_now
+              << " skipped (goal outside the workspace or synthesis failed)";
+    if (done_now > 0)
+        std::cerr << "; this run " << stored_now << " stored, " << outside_now << " outside the workspace, "
+                  << failed_now << " failed, in " << cat(std::round(t * 10) / 10) << " s, "
+                  << static_cast<long long>(static_cast<double>(done_now) / t) << " items/s";
+    std::cerr << "\n";
+    if (!first_failure.empty()) std::cerr << "reachdb: first failure: " << first_failure << "\n";
+}
+
+}  // namespace
+
+void add_sweep_command(CLI::App& app) {
+    auto* cmd = app.add_subcommand(
+        "sweep",
+        "Synthesize a parameter-swept set of reach motions with a trained network chain into a library "
+        "(resumable: re-run the same command to continue). Each parameter is MIN:MAX:STEP, A,B,C or one "
+        "value; the sweep is their product, or --random N draws");
+    auto o = std::make_shared<SweepCli>();
+    SweepOptions& s = o->spec;
+    cmd->add_option("library", o->library, "Library file (created when missing)")->capture_default_str();
+    cmd->add_option("--model", o->model, "Model file (reachdb train)")->required();
+    cmd->add_option("--heights", s.heights, "Body heights, metres (1.40 to 2.10)")->required();
+    cmd->add_option("--velocities", s.velocities, "Peak hand speeds, m/s")->required();
+    cmd->add_option("--goal-x", s.goal_x, "Goal X, metres (+X is the character's left)");
+    cmd->add_option("--goal-y", s.goal_y, "Goal Y, metres above the floor");
+    cmd->add_option("--goal-z", s.goal_z, "Goal Z, metres in front (+Z)");
+    cmd->add_option("--goal-rot", s.goal_rot,
+                    "natural (fingers from the shoulder toward the goal, thumb up, wrist mid-range), sampled "
+                    "(--random without goal axes: the generator's random rotations) or W,X,Y,Z;W,X,Y,Z;...")
+        ->capture_default_str();
+    cmd->add_option("--random", s.random, "N random draws instead of the grid: MIN:MAX uniform, lists uniform "
+                                          "over their values; without --goal-x/y/z goals from the workspace");
+    cmd->add_option("--seed", s.seed, "Seed of the random draws")->capture_default_str();
+    cmd->add_option("--fps", s.fps, "Dense frame rate, frames/s")->capture_default_str();
+    cmd->add_flag("--no-ik", o->no_ik, "No IK post-processing");
+    cmd->add_flag("--yes", s.yes, cat("Allow more than ", kMaxSweepWithoutYes, " motions"));
+    cmd->add_option("--name", o->name, "Sweep name (default: sweep- and a hash of the configuration)");
+    cmd->add_option("--batch", o->batch, "Motions synthesized at once and committed per transaction")
+        ->capture_default_str();
+    cmd->add_option("--threads", o->threads, "Threads, 0: all cores")->capture_default_str();
+    cmd->add_flag("--quiet", o->quiet, "No progress line on a terminal");
+    cmd->callback([o] { run_sweep(*o); });
+}
+
+}  // namespace reachdb::cli

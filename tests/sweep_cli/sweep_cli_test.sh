@@ -1,0 +1,103 @@
+#!/bin/sh
+# sweep_cli_test.sh MODE REACHDB TOOL SQLITE3 WORKDIR: `reachdb synth` and
+# `reachdb sweep`, the real binary on real library files, with a tiny chain
+# trained (sweep_test_tool train) on motions from the real `reachdb generate`.
+set -eu
+mode=$1 exe=$2 tool=$3 sqlite3=$4 work=$5
+here=$(dirname "$0")
+model=$work/../model/model.rdbn
+mkdir -p "$work"
+rm -f "$work"/*.db "$work"/*.db-wal "$work"/*.db-shm "$work"/*.dump
+q() { "$sqlite3" "$1" "$2"; }
+fail() { echo "FAIL: $*"; exit 1; }
+# A grid of goals in front of the right shoulder (right is -X), inside the workspace of both bodies.
+grid="--heights 1.6,1.8 --velocities 1.0:1.4:0.4 --goal-x=-0.3,-0.2 --goal-y 1.1 --goal-z 0.35,0.45"
+case $mode in
+  model)
+    # Ground truth from the real generator, then a tiny chain trained on it.
+    "$exe" generate "$work/gt.db" --count 60 --seed 3 --quiet --threads 2
+    "$tool" train "$work/gt.db" "$model"
+    ;;
+  synth)
+    "$exe" synth "$model" --height 1.8 --velocity 1.2 --goal=-0.35,1.1,0.45 -o "$work/clip.bvh" \
+      --library "$work/synth.db" > "$work/synth.txt"
+    cat "$work/synth.txt"
+    frames=$(sed -n 's/^.*clip.bvh: \([0-9]*\) frames at 30 fps, \([0-9.]*\) s$/\1/p' "$work/synth.txt")
+    duration=$(sed -n 's/^.*clip.bvh: \([0-9]*\) frames at 30 fps, \([0-9.]*\) s$/\2/p' "$work/synth.txt")
+    [ -n "$frames" ] || fail "no frame count printed"
+    grep -q "before IK" "$work/synth.txt" || fail "no residuals before IK"
+    grep -q "after IK" "$work/synth.txt" || fail "no residuals after IK"
+    # The BVH reader reads the file back with the frames and the frame time printed.
+    read -r bvh_frames bvh_dt <<EOT
+$("$tool" bvh "$work/clip.bvh")
+EOT
+    [ "$bvh_frames" -eq "$frames" ] || fail "BVH has $bvh_frames frames, synth said $frames"
+    awk -v n="$bvh_frames" -v dt="$bvh_dt" -v d="$duration" \
+      'BEGIN { if ((n - 1) * dt - d > 1e-6 || d - (n - 1) * dt > 1e-6) exit 1 }' || fail "BVH lasts ($bvh_frames - 1) * $bvh_dt s, synth said $duration s"
+    # Stored: one network motion with its model row and the goal as given.
+    [ "$(q "$work/synth.db" "SELECT count(*) FROM motions m JOIN models d ON d.id = m.model_id WHERE m.source = 'network' AND m.frame_count = $frames AND abs(m.goal_x + 0.35) < 1e-12 AND m.height_m = 1.8")" = 1 ] \
+      || fail "synth --library did not store the motion"
+    # --no-ik, and the other formats.
+    "$exe" synth "$model" --height 1.7 --velocity 1.0 --goal=-0.3,1.0,0.4 --no-ik -o "$work/clip.glb" | grep -q "no IK"
+    "$exe" synth "$model" --height 1.7 --velocity 1.0 --goal=-0.3,1.0,0.4 -o "$work/clip.fbx" >/dev/null
+    [ -s "$work/clip.glb" ] && [ -s "$work/clip.fbx" ] || fail "no glb or fbx"
+    ;;
+  grid)
+    "$exe" sweep "$work/grid.db" --model "$model" $grid --name grid16 --quiet 2> "$work/err.txt"
+    cat "$work/err.txt"
+    db=$work/grid.db
+    sweep="(SELECT id FROM sweeps WHERE name = 'grid16')"
+    [ "$(q "$db" "SELECT count(*) FROM motions WHERE sweep_id = $sweep AND source = 'network' AND model_id IS NOT NULL")" = 16 ] \
+      || fail "not the 16 motions of the 2x2x2x1x2 grid"
+    [ "$(q "$db" "SELECT count(*) FROM models")" = 1 ] || fail "model not registered once"
+    [ "$(q "$db" "SELECT group_concat(v) FROM (SELECT DISTINCT height_m AS v FROM motions ORDER BY v)")" = "1.6,1.8" ] || fail heights
+    [ "$(q "$db" "SELECT group_concat(v) FROM (SELECT DISTINCT speed_mps AS v FROM motions ORDER BY v)")" = "1.0,1.4" ] || fail velocities
+    [ "$(q "$db" "SELECT group_concat(v) FROM (SELECT DISTINCT goal_x AS v FROM motions ORDER BY v)")" = "-0.3,-0.2" ] || fail goal_x
+    [ "$(q "$db" "SELECT group_concat(v) FROM (SELECT DISTINCT goal_y AS v FROM motions ORDER BY v)")" = "1.1" ] || fail goal_y
+    [ "$(q "$db" "SELECT group_concat(v) FROM (SELECT DISTINCT goal_z AS v FROM motions ORDER BY v)")" = "0.35,0.45" ] || fail goal_z
+    # Every quality metric measured and finite (SQLite stores NaN as NULL).
+    cols=$(q "$db" "SELECT group_concat(name || ' IS NULL', ' OR ') FROM pragma_table_info('motions') WHERE name IN ('hand_position_error_m','hand_rotation_error_rad','min_clearance_m','max_foot_slide_m','limit_violation_rad','com_margin_m','jerk_mps3','path_straightness') OR name LIKE 'uncorrected%'")
+    [ -n "$cols" ] || fail "no metric columns found"
+    [ "$(q "$db" "SELECT count(*) FROM motions WHERE $cols")" = 0 ] || fail "a metric is missing: $cols"
+    [ "$(q "$db" "SELECT count(*) FROM sweeps WHERE name = 'grid16' AND config LIKE '%\"heights_m\":[1.6,1.8]%'")" = 1 ] || fail "sweep config"
+    grep -q "16 motions stored of 16 items, 0 skipped" "$work/err.txt" || fail "summary"
+    # Re-running finds the finished job.
+    "$exe" sweep "$db" --model "$model" $grid --name grid16 --quiet 2>&1 | grep -q "job already complete"
+    [ "$(q "$db" "SELECT count(*) FROM motions")" = 16 ] || fail "re-run added rows"
+    # Goals beyond reach are skipped and counted, never stored.
+    "$exe" sweep "$db" --model "$model" --heights 1.7 --velocities 1.0 --goal-x=-0.3 --goal-y 1.1 \
+      --goal-z 0.4,2.5 --name far --quiet 2> "$work/far.txt"
+    grep -q "1 motions stored of 2 items, 1 skipped" "$work/far.txt" || { cat "$work/far.txt"; fail "far goal not skipped"; }
+    "$exe" check "$db" >/dev/null
+    ;;
+  interrupt)
+    big="--heights 1.5:1.9:0.1 --velocities 0.8,1.2,1.6,2.0 --goal-x=-0.35:-0.15:0.1 --goal-y 1.0,1.2 --goal-z 0.4"
+    "$exe" sweep "$work/ref.db" --model "$model" $big --quiet --threads 1 --batch 6
+    total=$(q "$work/ref.db" "SELECT item_count FROM jobs")
+    "$exe" sweep "$work/killed.db" --model "$model" $big --quiet --threads 1 --batch 6 &
+    pid=$!
+    n=0
+    while [ "$n" -eq 0 ]; do
+      sleep 0.05
+      n=$(q "$work/killed.db" "SELECT count(*) FROM job_items" 2>/dev/null || echo 0)
+      kill -0 $pid 2>/dev/null || break
+    done
+    kill -9 $pid 2>/dev/null || fail "run finished before it could be killed"
+    wait $pid || true
+    done_items=$(q "$work/killed.db" "SELECT count(*) FROM job_items")
+    echo "killed after $done_items of $total items"
+    [ "$done_items" -lt "$total" ] || fail "not interrupted"
+    "$exe" check "$work/killed.db" >/dev/null
+    "$exe" sweep "$work/killed.db" --model "$model" $big --quiet --threads 1 --batch 6
+    sh "$here/../generate_cli/compare_libraries.sh" "$sqlite3" "$work/ref.db" "$work/killed.db"
+    ;;
+  query-export)
+    "$exe" sweep "$work/qe.db" --model "$model" $grid --name qe --quiet
+    "$exe" query "$work/qe.db" --sweep qe --ids > "$work/ids.txt"
+    [ "$(wc -l < "$work/ids.txt")" -eq 16 ] || fail "query --sweep qe found $(wc -l < "$work/ids.txt") motions"
+    "$exe" export "$work/qe.db" --sweep qe --format bvh --out "$work/clips" --force >/dev/null
+    [ "$(ls "$work/clips"/*.bvh | wc -l)" -eq 16 ] || fail "export wrote $(ls "$work/clips"/*.bvh | wc -l) clips"
+    grep -q '"source": "network"' "$work/clips/manifest.json" || fail "manifest"
+    ;;
+  *) echo "unknown mode $mode"; exit 2 ;;
+esac
