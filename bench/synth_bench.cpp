@@ -10,7 +10,8 @@
 // The chain is the paper's 100-800-600-91 network, trained for one epoch on
 // ground-truth motions of the generator: speed does not depend on the
 // weights, but a random chain's poses would give unrealistic durations.
-//   synth_bench [--quick] [--motions N] [--threads T]
+//   synth_bench [--quick] [--motions N] [--threads T] [--save-model FILE]
+// --save-model keeps the trained chain, e.g. to time `reachdb sweep` with it.
 #include <omp.h>
 
 #include <Eigen/Core>
@@ -69,10 +70,12 @@ int failures(const std::vector<MeasuredMotion>& ms) {
 int main(int argc, char** argv) {
     bool quick = false;
     int motions_n = 4000, threads = 0, batch_n = 2000;
+    const char* keep_model = nullptr;
     for (int i = 1; i < argc; ++i) {
         if (!std::strcmp(argv[i], "--quick")) quick = true;
         else if (!std::strcmp(argv[i], "--motions") && i + 1 < argc) motions_n = std::atoi(argv[++i]);
         else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) threads = std::atoi(argv[++i]);
+        else if (!std::strcmp(argv[i], "--save-model") && i + 1 < argc) keep_model = argv[++i];
         else die(std::string("unknown argument ") + argv[i]);
     }
     if (quick) motions_n = 500, batch_n = 250;
@@ -104,6 +107,8 @@ int main(int argc, char** argv) {
     ChainTrainingState state = must(start_chain_training(data, tp, "synth_bench"));
     if (Status s = train_chain(data, state, {}); !s) die(s.error().message);
     const NetworkChain chain = must(finish_chain(state));
+    if (keep_model)
+        if (Status s = save_model(keep_model, chain); !s) die(s.error().message);
 
     // Requests of the paper's distribution (another seed than the training data).
     std::vector<ReachParams> requests;

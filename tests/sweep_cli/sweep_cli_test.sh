@@ -68,6 +68,12 @@ EOT
     "$exe" sweep "$db" --model "$model" --heights 1.7 --velocities 1.0 --goal-x=-0.3 --goal-y 1.1 \
       --goal-z 0.4,2.5 --name far --quiet 2> "$work/far.txt"
     grep -q "1 motions stored of 2 items, 1 skipped" "$work/far.txt" || { cat "$work/far.txt"; fail "far goal not skipped"; }
+    # Random draws: goals from the workspace, the sampler's rotations, the seed stored.
+    "$exe" sweep "$db" --model "$model" --random 20 --seed 3 --heights 1.6:1.9 --velocities 0.8:2.0 \
+      --goal-rot sampled --name random20 --quiet 2> "$work/random.txt"
+    grep -q "20 motions stored of 20 items, 0 skipped" "$work/random.txt" || { cat "$work/random.txt"; fail "random draws"; }
+    [ "$(q "$db" "SELECT count(*) FROM motions WHERE sweep_id = (SELECT id FROM sweeps WHERE name = 'random20') AND seed = 3 AND height_m BETWEEN 1.6 AND 1.9 AND speed_mps BETWEEN 0.8 AND 2.0")" = 20 ] \
+      || fail "random draws not stored with their seed and bounds"
     "$exe" check "$db" >/dev/null
     ;;
   interrupt)

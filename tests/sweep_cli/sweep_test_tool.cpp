@@ -25,6 +25,7 @@ int bvh_frames(const char* path) {
     text << in.rdbuf();
     auto clip = parse_bvh(text.str());
     if (!clip) return std::cerr << path << ": " << clip.error().message << "\n", 1;
+    std::cout.precision(12);
     std::cout << clip->frames.size() << " " << clip->frame_time_s << "\n";
     return 0;
 }
