@@ -177,7 +177,13 @@ Result<std::vector<SynthesizedMotion>> synthesize(const NetworkChain& chain,
     const long n = long(requests.size());
     std::vector<Skeleton> skeletons;
     skeletons.reserve(requests.size());
-    MatrixRM starts(n, kPoseDims), conditions(n, kConditionDims);
+    // Eigen computes the rows of a product beyond the last whole SIMD packet
+    // with another kernel whose sums differ in the last float bits (a batch of
+    // 5 or the 17th row of 17). Padded to whole packets with copies of row 0,
+    // a motion's keyframes do not depend on which requests share its batch.
+    constexpr long kChainRowMultiple = 16;  // floats per AVX-512 packet, a multiple of SSE's and AVX's
+    const long rows = n == 0 ? 0 : (n + kChainRowMultiple - 1) / kChainRowMultiple * kChainRowMultiple;
+    MatrixRM starts(rows, kPoseDims), conditions(rows, kConditionDims);
     for (long i = 0; i < n; ++i) {
         const ReachParams& p = requests[std::size_t(i)];
         if (Status s = p.validate(); !s.ok())
@@ -188,6 +194,10 @@ Result<std::vector<SynthesizedMotion>> synthesize(const NetworkChain& chain,
         for (int c = 0; c < kPoseDims; ++c) starts(i, c) = start[std::size_t(c)];
         conditions.row(i) = condition_row(p);
         skeletons.push_back(std::move(*sk));
+    }
+    for (long i = n; i < rows; ++i) {
+        starts.row(i) = starts.row(0);
+        conditions.row(i) = conditions.row(0);
     }
     MatrixRM keyframes;
     run_chain(chain, starts, conditions, keyframes);

@@ -80,7 +80,9 @@ EOT
     big="--heights 1.5:1.9:0.1 --velocities 0.8,1.2,1.6,2.0 --goal-x=-0.35:-0.15:0.1 --goal-y 1.0,1.2 --goal-z 0.4"
     "$exe" sweep "$work/ref.db" --model "$model" $big --quiet --threads 1 --batch 6
     total=$(q "$work/ref.db" "SELECT item_count FROM jobs")
-    "$exe" sweep "$work/killed.db" --model "$model" $big --quiet --threads 1 --batch 6 &
+    # Threads and batch size do not change the rows (synthesis pads the chain's
+    # products to whole SIMD packets): killed with one, resumed with others.
+    "$exe" sweep "$work/killed.db" --model "$model" $big --quiet --threads 1 --batch 4 &
     pid=$!
     n=0
     while [ "$n" -eq 0 ]; do
@@ -94,7 +96,7 @@ EOT
     echo "killed after $done_items of $total items"
     [ "$done_items" -lt "$total" ] || fail "not interrupted"
     "$exe" check "$work/killed.db" >/dev/null
-    "$exe" sweep "$work/killed.db" --model "$model" $big --quiet --threads 1 --batch 6
+    "$exe" sweep "$work/killed.db" --model "$model" $big --quiet --threads 2 --batch 37
     sh "$here/../generate_cli/compare_libraries.sh" "$sqlite3" "$work/ref.db" "$work/killed.db"
     ;;
   query-export)
