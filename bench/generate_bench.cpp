@@ -1,5 +1,6 @@
 // Throughput and quality of the ground-truth reach generator over N motions.
-// usage: generate_bench [count=10000] [threads=0 (all)] [seed=1]
+// usage: generate_bench [count=10000] [threads=0 (all)] [seed=1] [worst=0]
+// (worst N: also list the N motions furthest off the minimum-jerk speed profile)
 // Figures in docs/generator.md come from this program.
 #include <algorithm>
 #include <array>
@@ -40,12 +41,20 @@ int main(int argc, char** argv) {
     const std::uint64_t count = argc > 1 ? std::strtoull(argv[1], nullptr, 10) : 10000;
     const int threads = argc > 2 ? std::atoi(argv[2]) : 0;
     const std::uint64_t seed = argc > 3 ? std::strtoull(argv[3], nullptr, 10) : 1;
+    const int worst_count = argc > 4 ? std::atoi(argv[4]) : 0;
+    struct Worst {
+        double deviation;
+        std::uint64_t index;
+        PathKind kind;
+        double straightness, duration_s, speed_mps;
+    };
+    std::vector<Worst> worst;
     constexpr std::uint64_t kChunk = 1000;  // bounds memory: frames are dropped after measuring
 
     std::array<int, kRejectReasonCount> rejected{};
-    int accepted = 0, planned = 0, validation = 0;
-    Series pos, rot, clearance, slide, limit, com, jerk, straight_s, straight_p, peak, deviation,
-        duration;
+    int accepted = 0, planned = 0, detoured = 0, validation = 0;
+    Series pos, rot, clearance, slide, limit, com, jerk, straight_s, straight_d, straight_p, peak,
+        deviation, deviation_s, deviation_d, deviation_p, duration;
     std::map<double, std::unique_ptr<ReachBody>> bodies;
     double seconds = 0, cpu_seconds = 0;  // wall clock; CPU time of all threads
     std::uint64_t checksum =
@@ -90,12 +99,13 @@ int main(int argc, char** argv) {
             com.add(q.com_margin_m);
             jerk.add(q.jerk);
             duration.add(m.duration_s);
-            if (it.outcome.path_kind == PathKind::kPlanned) {
-                ++planned;
-                straight_p.add(q.path_straightness);
-            } else {
-                straight_s.add(q.path_straightness);
-            }
+            const PathKind kind = it.outcome.path_kind;
+            planned += kind == PathKind::kPlanned;
+            detoured += kind == PathKind::kDetour;
+            (kind == PathKind::kPlanned  ? straight_p
+             : kind == PathKind::kDetour ? straight_d
+                                         : straight_s)
+                .add(q.path_straightness);
             auto& body = bodies[m.params.height_m];
             if (!body) body = std::make_unique<ReachBody>(*make_reach_body(m.params.height_m));
             const auto palm = *palm_trajectory_ws(body->skeleton, m);
@@ -103,6 +113,13 @@ int main(int argc, char** argv) {
                 measure_speed_profile(palm, m.fps, m.duration_s, m.params.speed_mps);
             peak.add(sp.peak_error_fraction);
             deviation.add(sp.max_deviation_fraction);
+            (kind == PathKind::kPlanned  ? deviation_p
+             : kind == PathKind::kDetour ? deviation_d
+                                         : deviation_s)
+                .add(sp.max_deviation_fraction);
+            if (worst_count > 0)
+                worst.push_back({sp.max_deviation_fraction, it.index, kind, q.path_straightness,
+                                 m.duration_s, m.params.speed_mps});
         }
     }
     const int total = static_cast<int>(count);
@@ -117,8 +134,9 @@ int main(int argc, char** argv) {
         cpu_seconds, 1000 * cpu_seconds / total, 2 * accepted / cpu_seconds);
     std::printf("  checksum of all keyframes and frames %016llx\n",
                 static_cast<unsigned long long>(checksum));
-    std::printf("  validation split %d (%.1f %%); planned (RRT) paths %d (%.1f %% of accepted)\n",
-                validation, 100.0 * validation / total, planned,
+    std::printf("  validation split %d (%.1f %%); detours %d (%.1f %% of accepted), planned (RRT) paths %d (%.1f %%)\n",
+                validation, 100.0 * validation / total, detoured,
+                100.0 * detoured / std::max(accepted, 1), planned,
                 100.0 * planned / std::max(accepted, 1));
     for (int r = 0; r < kRejectReasonCount; ++r)
         std::printf("  rejected %-18s %6d (%.1f %%)\n",
@@ -133,8 +151,19 @@ int main(int argc, char** argv) {
     row("RMS palm jerk", jerk, 1, "m/s^3");
     row("duration", duration, 1, "s");
     row("straightness (straight line)", straight_s, 1, "");
+    row("straightness (detour)", straight_d, 1, "");
     row("straightness (planned)", straight_p, 1, "");
     row("peak speed error", peak, 100, "% (vs ideal bell at the frames)");
     row("speed vs min-jerk, max dev", deviation, 100, "% of requested peak");
+    row("  straight line", deviation_s, 100, "%");
+    row("  detour", deviation_d, 100, "%");
+    row("  planned", deviation_p, 100, "%");
+    std::sort(worst.begin(), worst.end(), [](const Worst& a, const Worst& b) { return a.deviation > b.deviation; });
+    static const char* const kKindNames[] = {"straight", "detour", "planned"};
+    for (int k = 0; k < worst_count && k < static_cast<int>(worst.size()); ++k)
+        std::printf("  worst speed %2d: index %llu %s, deviation %.1f %%, straightness %.4f, %.2f s at %.2f m/s\n",
+                    k + 1, static_cast<unsigned long long>(worst[k].index),
+                    kKindNames[static_cast<int>(worst[k].kind)], 100 * worst[k].deviation,
+                    worst[k].straightness, worst[k].duration_s, worst[k].speed_mps);
     return 0;
 }

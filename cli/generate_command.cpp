@@ -41,6 +41,7 @@ struct GenerateCli {
     std::string velocity = "0.8:2.0";
     std::string goal_height_h = "0.285:1.10";
     double rotation_tolerance_deg = 0.5;
+    std::string hand = "right";
     SamplingOptions sampling;
     GenerateOptions generate;
     bool quiet = false;
@@ -128,9 +129,13 @@ void run_generate(const GenerateCli& cli) {
     if (cli.count < 1)
         throw UsageError(cat("--count ", cli.count, " is invalid: valid is at least 1 motion index"));
     if (cli.seed < 0) throw UsageError(cat("--seed ", cli.seed, " is invalid: valid is 0 or more"));
+    SamplingOptions sampling = cli.sampling;
+    const auto hands = parse_hand_choice(cli.hand);
+    if (!hands) throw UsageError(cat("--hand '", cli.hand, "' is invalid: valid is right, left or both"));
+    sampling.hands = *hands;
     GenerateSpec spec = make_generate_spec(
         static_cast<std::uint64_t>(cli.count), static_cast<std::uint64_t>(cli.seed), cli.shard,
-        cli.heights, cli.velocity, cli.goal_height_h, cli.rotation_tolerance_deg, cli.sampling,
+        cli.heights, cli.velocity, cli.goal_height_h, cli.rotation_tolerance_deg, sampling,
         cli.generate);
     if (cli.batch < 1 || cli.batch > kMaxBatch)
         throw UsageError(cat("--batch ", cli.batch, " is out of range: valid is 1 to ", kMaxBatch));
@@ -253,6 +258,10 @@ void add_generate_command(CLI::App& app) {
         ->capture_default_str()->group(sampling);
     cmd->add_option("--goal-height-h", o->goal_height_h,
                     "Goal height MIN:MAX as fractions of body height")->capture_default_str()->group(sampling);
+    cmd->add_option("--hand", o->hand,
+                    "Reaching hand: right, left (mirror images of right-hand reaches) or both "
+                    "(index i's hand from (seed, i), half each)")
+        ->capture_default_str()->group(sampling);
     cmd->add_option("--max-left-h", s.max_left_x_h, "How far goals cross the midline to the left, fraction of height")
         ->capture_default_str()->group(sampling);
     cmd->add_option("--min-front-h", s.min_front_z_h, "How far goals lie behind the shoulders (-Z), fraction of height")
@@ -278,6 +287,9 @@ void add_generate_command(CLI::App& app) {
     cmd->add_option("--position-tolerance-m", g.position_tolerance_m, "Accept: final palm within this of the goal, metres")
         ->capture_default_str()->group(generation);
     cmd->add_option("--rotation-tolerance-deg", o->rotation_tolerance_deg, "Accept: final hand rotation error, degrees")
+        ->capture_default_str()->group(generation);
+    cmd->add_option("--max-speed-deviation", g.max_speed_deviation,
+                    "Accept: palm speed within this fraction of the peak of the minimum-jerk profile")
         ->capture_default_str()->group(generation);
     cmd->add_option("--trunk-onset", g.trunk_onset, "The trunk joins beyond this fraction of arm reach")
         ->capture_default_str()->group(generation);

@@ -81,12 +81,14 @@ std::string GenerateSpec::config_json() const {
         {"max_lean_deg", s.max_lean_deg}, {"body_gap_m", s.body_gap_m},
         {"min_travel_m", s.min_travel_m}, {"twist_range_deg", s.twist_range_deg},
         {"wrist_range_fraction", s.wrist_range_fraction}, {"validation_fraction", s.validation_fraction},
+        {"hand", hand_choice_name(s.hands)},
     };
     // IK, planner and pelvis options are this build's defaults (no options).
     j["generate"] = {
         {"fps", g.fps}, {"clearance_margin_m", g.clearance_margin_m},
         {"position_tolerance_m", g.position_tolerance_m}, {"rotation_tolerance_rad", g.rotation_tolerance_rad},
         {"trunk_onset", g.trunk_onset}, {"trunk_full", g.trunk_full},
+        {"max_speed_deviation", g.max_speed_deviation},
     };
     return j.dump();
 }
@@ -143,6 +145,7 @@ GenerateSpec make_generate_spec(std::uint64_t count, std::uint64_t seed, const s
         {"--rotation-tolerance-deg", rotation_tolerance_deg},
         {"--trunk-onset", generate.trunk_onset},
         {"--trunk-full", generate.trunk_full},
+        {"--max-speed-deviation", generate.max_speed_deviation},
     };
     for (const auto& [name, value] : scalars)
         if (!std::isfinite(value)) throw UsageError(cat(name, " ", value, " is not a finite number"));

@@ -5,6 +5,7 @@
 #include <memory>
 #include <thread>
 
+#include "core/mirror.hpp"
 #include "core/text.hpp"
 
 namespace reachdb {
@@ -36,14 +37,21 @@ Result<std::vector<BatchItem>> generate_batch(const BatchOptions& o) {
         for (std::uint64_t k; (k = next.fetch_add(1)) < o.count;) {
             BatchItem& item = items[k];
             item.index = o.first_index + k;
-            item.params = sample_reach(o.seed, item.index, o.sampling);
+            const ReachParams right = sample_reach(o.seed, item.index, o.sampling);
+            item.hand = sample_hand(o.seed, item.index, o.sampling.hands);
             item.validation = is_validation(o.seed, item.index, o.sampling.validation_fraction);
-            auto& body = bodies[item.params.height_m];
+            auto& body = bodies[right.height_m];
             if (!body)
                 body = std::make_unique<ReachBody>(
-                    *make_reach_body(item.params.height_m, o.generate.pelvis));
-            item.outcome = generate_reach(*body, item.params, o.generate,
+                    *make_reach_body(right.height_m, o.generate.pelvis));
+            item.outcome = generate_reach(*body, right, o.generate,
                                           motion_seed(o.seed, item.index, kPlannerStream));
+            item.params = right;
+            if (item.hand == Hand::kLeft) {
+                item.params = mirror_params(right);
+                if (item.outcome.accepted())
+                    item.outcome.result = mirror_motion(item.outcome.motion());
+            }
         }
     };
     std::vector<std::thread> pool;

@@ -1,7 +1,9 @@
 #pragma once
 // Many reach motions on N threads. Motion i is sampled and generated from
 // (seed, i) alone, and lands in slot i, so the output is the same whatever
-// the thread count or scheduling.
+// the thread count or scheduling. A left-hand motion is generated as the
+// right-hand reach toward the mirrored goal and then mirrored (core/mirror.hpp);
+// its metrics, measured before mirroring, hold for the mirror image.
 #include <cstdint>
 #include <vector>
 
@@ -23,7 +25,8 @@ struct BatchOptions {
 
 struct BatchItem {
     std::uint64_t index = 0;
-    ReachParams params;
+    Hand hand = Hand::kRight;  // sample_hand(seed, index, sampling.hands)
+    ReachParams params;        // the goal of `hand` (the mirrored sample for the left)
     bool validation = false;  // held-out split, is_validation(seed, index)
     ReachOutcome outcome;
 };

@@ -94,6 +94,9 @@ Status GenerateOptions::validate() const {
         !std::isfinite(position_tolerance_m) || !std::isfinite(rotation_tolerance_rad))
         return Error{cat("acceptance tolerances (", position_tolerance_m, " m, ",
                          rotation_tolerance_rad, " rad) must be positive")};
+    if (!std::isfinite(max_speed_deviation) || max_speed_deviation <= 0)
+        return Error{cat("speed deviation bound ", max_speed_deviation,
+                         " is invalid: valid is a positive fraction of the peak speed")};
     if (!std::isfinite(trunk_onset) || !std::isfinite(trunk_full) || trunk_onset < 0 ||
         trunk_full <= trunk_onset)
         return Error{cat("trunk onset ", trunk_onset, " and full ", trunk_full,
@@ -192,6 +195,13 @@ ReachOutcome generate_reach(const ReachBody& body, const ReachParams& params,
     if (track.all_valid) {
         path = std::move(track.configs);
         path.back() = goal;
+    } else if (auto detour = track_detour(body, body.standing_config, target, comfort, o.ik,
+                                          o.planner, constraints)) {
+        // Around the obstacle on the least curved palm path that stays clear;
+        // its goal posture is the detour's own (valid, converged) solve.
+        out.path_kind = PathKind::kDetour;
+        path = std::move(detour->configs);
+        path.back() = detour->goal.config;
     } else {
         out.path_kind = PathKind::kPlanned;
         path = plan_joint_path(body, body.standing_config, goal, o.planner, constraints, seed);
@@ -251,6 +261,15 @@ ReachOutcome generate_reach(const ReachBody& body, const ReachParams& params,
              q.hand_rotation_error_rad > o.rotation_tolerance_rad)
         bad = cat("final hand error ", q.hand_position_error_m * 1000, " mm, ",
                   rad_to_deg(q.hand_rotation_error_rad), " deg");
+    if (bad.empty()) {
+        const auto palm = palm_trajectory_ws(s, m);
+        const SpeedProfile sp = palm.ok() ? measure_speed_profile(*palm, m.fps, m.duration_s,
+                                                                   params.speed_mps)
+                                          : SpeedProfile{0, 0, INFINITY};
+        if (sp.max_deviation_fraction > o.max_speed_deviation)
+            bad = cat("palm speed ", sp.max_deviation_fraction * 100,
+                      " % of the peak off the minimum-jerk profile");
+    }
     if (!bad.empty()) {
         out.result = reject(RejectReason::kFrameCheck, bad);
         return out;

@@ -20,6 +20,11 @@ struct GenerateOptions {
     // Acceptance: the last frame's palm within these of the goal.
     double position_tolerance_m = 0.001;
     double rotation_tolerance_rad = deg_to_rad(0.5);
+    // Acceptance: the palm speed of every frame within this fraction of the
+    // requested peak of the minimum-jerk profile (measure_speed_profile). A
+    // few tracked paths (about 0.1 %) keep a kink where the redundant arm
+    // changes its solution and the palm stalls briefly; they are rejected.
+    double max_speed_deviation = 0.05;
     // The trunk joins beyond trunk_onset of the arm's reach and is fully
     // free beyond trunk_full (Kaminski, Bock & Gentile 1995).
     double trunk_onset = 0.75;

@@ -100,9 +100,20 @@ Status PlannerOptions::validate() const {
     if (rrt_max_iterations < 1 || rrt_max_iterations > 10000000)
         return Error{cat("RRT iteration budget ", rrt_max_iterations,
                          " is out of range: valid is 1 to 10000000")};
+    if (!positive(max_waypoint_jump))
+        return Error{cat("largest waypoint jump ", max_waypoint_jump, " must be positive")};
     if (!positive(rrt_range) || !positive(check_resolution))
         return Error{cat("RRT range ", rrt_range, " and check resolution ", check_resolution,
                          " must be positive")};
+    if (detour_directions < 0 || detour_directions > 64 || detour_steps < 0 || detour_steps > 64 ||
+        catch_up_iterations < 0 || catch_up_iterations > 1000)
+        return Error{cat("detour directions ", detour_directions, " and steps ", detour_steps,
+                         " must be within 0 to 64, catch-up iterations ", catch_up_iterations,
+                         " within 0 to 1000")};
+    if (!std::isfinite(max_detour_fraction) || max_detour_fraction < 0 || max_detour_fraction > 2 ||
+        !std::isfinite(min_max_detour_m) || min_max_detour_m < 0 || min_max_detour_m > 1)
+        return Error{cat("largest detour ", max_detour_fraction, " of the line, at least ",
+                         min_max_detour_m, " m, is out of range: valid is 0 to 2 and 0 to 1 m")};
     if (shortcut_attempts < 0 || smoothing_passes < 0 || smoothing_passes > 8)
         return Error{cat("shortcut attempts ", shortcut_attempts,
                          " must be >= 0 and smoothing passes ", smoothing_passes,
@@ -126,18 +137,39 @@ StateCheck check_state(const ReachBody& body, const ActiveConfig& q, const State
     return r;
 }
 
+Vec3 PalmCurve::at(double s) const {
+    if (!via) return from + s * (to - from);
+    return (1 - s) * (1 - s) * from + 2 * s * (1 - s) * *via + s * s * to;
+}
+
+double PalmCurve::length_m() const {
+    if (!via) return (to - from).norm();
+    constexpr int kSegments = 32;  // chord sum of a gentle Bezier: within 0.1 %
+    double length = 0;
+    for (int k = 0; k < kSegments; ++k) length += (at((k + 1.0) / kSegments) - at(double(k) / kSegments)).norm();
+    return length;
+}
+
 StraightTrack track_straight_line(const ReachBody& body, const ActiveConfig& start,
                                   const IkTarget& goal, const ActiveConfig& comfort,
                                   const IkOptions& ik, const PlannerOptions& o,
                                   const StateConstraints& c) {
+    const Vec3 palm0 = palm_position_ws(body.skeleton, pose_body(body, start).world);
+    return track_palm_curve(body, start, goal, comfort, ik, o, c, PalmCurve{palm0, goal.palm_ws, {}},
+                            false);
+}
+
+StraightTrack track_palm_curve(const ReachBody& body, const ActiveConfig& start,
+                               const IkTarget& goal, const ActiveConfig& comfort,
+                               const IkOptions& ik, const PlannerOptions& o,
+                               const StateConstraints& c, const PalmCurve& curve,
+                               bool stop_when_invalid) {
     StraightTrack t;
-    const BodyState st = pose_body(body, start);
-    const Vec3 palm0 = palm_position_ws(body.skeleton, st.world);
-    const Quat rot0 = palm_rotation_ws(st.world);
-    const double distance = (goal.palm_ws - palm0).norm();
+    const Quat rot0 = palm_rotation_ws(pose_body(body, start).world);
     constexpr int kMinWaypoints = 6;  // even short reaches turn the hand gradually
-    const int n =
-        std::max(kMinWaypoints, static_cast<int>(std::ceil(distance / o.waypoint_spacing_m)));
+    constexpr int kMaxPieces = 16;    // intermediate states of one jump, at most
+    const int n = std::max(kMinWaypoints,
+                           static_cast<int>(std::ceil(curve.length_m() / o.waypoint_spacing_m)));
     t.configs.reserve(n + 1);
     t.configs.push_back(start);
     ActiveConfig q = start;
@@ -145,24 +177,81 @@ StraightTrack track_straight_line(const ReachBody& body, const ActiveConfig& sta
     IkOptions loose = ik;
     loose.position_tolerance_m = 0.25 * o.tracking_tolerance_m;
     loose.rotation_tolerance_rad = deg_to_rad(0.5);
+    auto target_at = [&](double s) {
+        IkTarget target = goal;
+        target.palm_ws = curve.at(s);
+        target.hand_ws = rot0.slerp(s, goal.hand_ws);
+        return target;
+    };
     for (int k = 1; k <= n; ++k) {
         const double s = double(k) / n;
-        IkTarget target = goal;
-        target.palm_ws = palm0 + s * (goal.palm_ws - palm0);
-        target.hand_ws = rot0.slerp(s, goal.hand_ws);
+        const IkTarget target = target_at(s);
         IkResult r =
             k < n ? solve_whole_body_ik(body, target, q, comfort, loose, o.tracking_iterations)
                   : solve_whole_body_ik(body, target, q, comfort, ik);
+        if (k < n && r.position_error_m > o.tracking_tolerance_m && o.catch_up_iterations > 0)
+            r = solve_whole_body_ik(body, target, r.config, comfort, loose, o.catch_up_iterations);
+        // A large jump is made through intermediate states projected onto the path.
+        const double jump = (r.config - q).cwiseAbs().maxCoeff();
+        const int pieces = std::min(kMaxPieces, static_cast<int>(std::ceil(jump / o.max_waypoint_jump)));
+        for (int j = 1; j < pieces; ++j) {
+            const double f = double(j) / pieces;
+            const IkResult b = solve_whole_body_ik(body, target_at((k - 1 + f) / n),
+                                                   q + f * (r.config - q), comfort, loose,
+                                                   o.tracking_iterations);
+            t.on_line = t.on_line && b.position_error_m <= o.tracking_tolerance_m;
+            t.all_valid = t.all_valid && check_state(body, b.config, c).valid;
+            t.configs.push_back(b.config);
+        }
+        if (stop_when_invalid && !(t.on_line && t.all_valid)) return t;
         q = r.config;
         if (k < n) {
             t.on_line = t.on_line && r.position_error_m <= o.tracking_tolerance_m;
             t.all_valid = t.all_valid && check_state(body, q, c).valid;
+            if (stop_when_invalid && !(t.on_line && t.all_valid)) return t;
         } else {
             t.goal = r;
         }
         t.configs.push_back(q);
     }
     return t;
+}
+
+std::optional<StraightTrack> track_detour(const ReachBody& body, const ActiveConfig& start,
+                                          const IkTarget& goal, const ActiveConfig& comfort,
+                                          const IkOptions& ik, const PlannerOptions& o,
+                                          const StateConstraints& c) {
+    const Vec3 from = palm_position_ws(body.skeleton, pose_body(body, start).world);
+    const Vec3 chord = goal.palm_ws - from;
+    const double length = chord.norm();
+    constexpr double kShortestDetourM = 1e-3;  // no direction to go around
+    if (length < kShortestDetourM || o.detour_directions < 1 || o.detour_steps < 1) return std::nullopt;
+    const Vec3 d = chord / length;
+    const Vec3 mid = from + 0.5 * chord;
+    // First direction: horizontally away from the body's vertical axis (the
+    // obstacle is the body), else forward; the others turn around the line.
+    auto perpendicular = [&](const Vec3& v) -> Vec3 { return v - v.dot(d) * d; };
+    Vec3 away = perpendicular(Vec3(mid.x(), 0, mid.z()));
+    constexpr double kDegenerate = 1e-6;
+    if (away.norm() < kDegenerate) away = perpendicular(Vec3::UnitZ());
+    if (away.norm() < kDegenerate) away = perpendicular(Vec3::UnitX());
+    const Vec3 e1 = away.normalized(), e2 = d.cross(e1);
+    const double max_bulge = std::max(o.max_detour_fraction * length, o.min_max_detour_m);
+    for (int step = 1; step <= o.detour_steps; ++step) {
+        const double bulge = max_bulge * step / o.detour_steps;
+        for (int k = 0; k < o.detour_directions; ++k) {
+            // 0, +1, -1, +2, -2, ... steps around the line from e1.
+            const int turn = (k + 1) / 2 * (k % 2 == 1 ? 1 : -1);
+            const double angle = 2 * kPi * turn / o.detour_directions;
+            const Vec3 u = std::cos(angle) * e1 + std::sin(angle) * e2;
+            // A quadratic Bezier's control point lies twice the bulge off the chord.
+            const PalmCurve curve{from, goal.palm_ws, mid + 2 * bulge * u};
+            StraightTrack t = track_palm_curve(body, start, goal, comfort, ik, o, c, curve, true);
+            if (t.on_line && t.all_valid && t.goal.converged && check_state(body, t.goal.config, c).valid)
+                return t;
+        }
+    }
+    return std::nullopt;
 }
 
 std::vector<ActiveConfig> plan_joint_path(const ReachBody& body, const ActiveConfig& start,

@@ -20,6 +20,8 @@ std::uint64_t mix(std::uint64_t x) {
     return x ^ (x >> 31);
 }
 constexpr std::uint64_t kParamsStream = 1, kValidationStream = 2;
+constexpr std::uint64_t kHandStream = 4;  // 3 is the planner's (batch.cpp)
+constexpr double kTwoTo64 = 18446744073709551616.0;
 
 // Neutral hand frame for a reach direction: fingers (-X of the hand) along
 // it, thumb (+Z) as near up as can be, palm (-Y) facing the body's midline.
@@ -86,8 +88,34 @@ Status SamplingOptions::validate() const {
     return {};
 }
 
+std::string_view hand_choice_name(HandChoice c) {
+    switch (c) {
+        case HandChoice::kRight: return "right";
+        case HandChoice::kLeft: return "left";
+        case HandChoice::kBoth: return "both";
+    }
+    return "";
+}
+
+std::optional<HandChoice> parse_hand_choice(std::string_view name) {
+    for (HandChoice c : {HandChoice::kRight, HandChoice::kLeft, HandChoice::kBoth})
+        if (name == hand_choice_name(c)) return c;
+    return std::nullopt;
+}
+
+Hand sample_hand(std::uint64_t seed, std::uint64_t index, HandChoice choice) {
+    switch (choice) {
+        case HandChoice::kRight: return Hand::kRight;
+        case HandChoice::kLeft: return Hand::kLeft;
+        case HandChoice::kBoth:
+            return static_cast<double>(motion_seed(seed, index, kHandStream)) / kTwoTo64 < 0.5
+                       ? Hand::kLeft
+                       : Hand::kRight;
+    }
+    return Hand::kRight;
+}
+
 bool is_validation(std::uint64_t seed, std::uint64_t index, double fraction) {
-    constexpr double kTwoTo64 = 18446744073709551616.0;
     return static_cast<double>(motion_seed(seed, index, kValidationStream)) / kTwoTo64 < fraction;
 }
 

@@ -5,10 +5,19 @@
 // hand rotations random within the wrist's range. Motion i depends only on
 // (seed, i).
 #include <cstdint>
+#include <optional>
+#include <string_view>
 
+#include "core/motion.hpp"
 #include "core/pose.hpp"
 
 namespace reachdb {
+
+// Which hand reaches: always the right, always the left (the mirror image of
+// a right-hand reach, core/mirror.hpp), or each index's own choice, half each.
+enum class HandChoice { kRight, kLeft, kBoth };
+std::string_view hand_choice_name(HandChoice choice);
+std::optional<HandChoice> parse_hand_choice(std::string_view name);  // "right", "left", "both"
 
 struct SamplingOptions {
     double min_height_m = 1.50;
@@ -33,13 +42,20 @@ struct SamplingOptions {
     double twist_range_deg = 50;
     double wrist_range_fraction = 0.5;
     double validation_fraction = 0.10;
+    HandChoice hands = HandChoice::kRight;
 
     Status validate() const;
 };
 
-// Deterministic: the same (seed, index, options) always give the same parameters.
+// Deterministic: the same (seed, index, options) always give the same
+// parameters. Always a right-hand reach (goal to the right); sample_hand
+// says whether index i is made as its mirror image.
 ReachParams sample_reach(std::uint64_t seed, std::uint64_t index,
                          const SamplingOptions& options = {});
+
+// The hand of motion i: from its own hash stream for kBoth, so shards,
+// merges and resumes see the same choice.
+Hand sample_hand(std::uint64_t seed, std::uint64_t index, HandChoice choice);
 
 // Whether motion i belongs to the held-out validation split.
 bool is_validation(std::uint64_t seed, std::uint64_t index, double validation_fraction = 0.10);

@@ -5,9 +5,14 @@ find_program(SQLITE3_SHELL sqlite3 REQUIRED)
 set(exe $<TARGET_FILE:reachdb>)
 set(work ${CMAKE_CURRENT_BINARY_DIR}/out)
 
-foreach(mode same-seed shards interrupt)
+# hand_check: each motion's palm ends on its stored goal (the left palm for left-hand motions).
+add_executable(generate_cli_hand_check hand_check.cpp)
+target_link_libraries(generate_cli_hand_check PRIVATE reachdb_db reachdb_core)
+
+foreach(mode same-seed shards interrupt hands)
   add_test(NAME generate_cli:${mode}
-    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/generate_cli_test.sh ${mode} ${exe} ${SQLITE3_SHELL} ${work}/${mode})
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/generate_cli_test.sh ${mode} ${exe} ${SQLITE3_SHELL} ${work}/${mode}
+            $<TARGET_FILE:generate_cli_hand_check>)
   set_tests_properties(generate_cli:${mode} PROPERTIES TIMEOUT 600)
 endforeach()
 
@@ -34,6 +39,8 @@ reachdb_generate_error(bad-shard "^reachdb: --shard '3/2' is invalid: valid is K
   generate ${never} --count 10 --shard 3/2)
 reachdb_generate_error(bad-range "^reachdb: --velocity '1' is not MIN:MAX in m/s\n$"
   generate ${never} --count 10 --velocity 1)
+reachdb_generate_error(bad-hand "^reachdb: --hand 'up' is invalid: valid is right, left or both\n$"
+  generate ${never} --count 10 --hand up)
 reachdb_generate_error(merge-missing-part "^reachdb: .*missing.db' does not exist\n$"
   merge ${work}/merged-never.db ${work}/missing.db)
 

@@ -1,10 +1,10 @@
 #!/bin/sh
-# generate_cli_test.sh MODE REACHDB SQLITE3 WORKDIR: the real binary on real
+# generate_cli_test.sh MODE REACHDB SQLITE3 WORKDIR [HAND_CHECK]: the real binary on real
 # library files. Every mode compares against a reference single run of the
 # same command (--count 120 --seed 7, one thread; 1500 for the kill, so that
 # the run lasts long enough to be killed part-way).
 set -eu
-mode=$1 exe=$2 sqlite3=$3 work=$4
+mode=$1 exe=$2 sqlite3=$3 work=$4 hand_check=${5:-}
 here=$(dirname "$0")
 mkdir -p "$work"
 rm -f "$work"/*.db "$work"/*.db-wal "$work"/*.db-shm "$work"/*.dump
@@ -52,6 +52,26 @@ case $mode in
     [ "$done_items" -lt $count ] || { echo "not interrupted"; exit 1; }
     run "$work/killed.db" --threads 2 --batch 32
     compare "$work/ref.db" "$work/killed.db"
+    ;;
+  hands)
+    # --hand both: the same rows for any threads and batch size, some of each
+    # hand, each palm ending on its stored goal, as many accepted as right-only;
+    # --hand left: the left palm on goals that are the right goals mirrored.
+    run "$work/both.db" --hand both --threads 1 --batch 50
+    run "$work/both2.db" --hand both --threads 2 --batch 17
+    compare "$work/both.db" "$work/both2.db"
+    "$hand_check" "$work/both.db" both
+    "$hand_check" "$work/ref.db" right
+    run "$work/left.db" --hand left --threads 2
+    "$hand_check" "$work/left.db" left
+    "$sqlite3" "$work/left.db" "SELECT config FROM sweeps" | grep -q '"hand":"left"'
+    q="SELECT gen_index, quote(goal_x), quote(goal_y), quote(goal_z) FROM motions ORDER BY gen_index"
+    "$sqlite3" "$work/ref.db" "$q" > "$work/ref.goals"
+    "$sqlite3" "$work/left.db" "SELECT gen_index, quote(-goal_x), quote(goal_y), quote(goal_z) FROM motions ORDER BY gen_index" > "$work/left.goals"
+    cmp "$work/ref.goals" "$work/left.goals" || { echo "left goals are not the mirrored right goals"; exit 1; }
+    n_both=$("$sqlite3" "$work/both.db" "SELECT count(*) FROM motions")
+    n_ref=$("$sqlite3" "$work/ref.db" "SELECT count(*) FROM motions")
+    [ "$n_both" -eq "$n_ref" ] || { echo "--hand both accepted $n_both, right $n_ref"; exit 1; }
     ;;
   *) echo "unknown mode $mode"; exit 2 ;;
 esac

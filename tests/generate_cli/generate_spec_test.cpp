@@ -44,6 +44,17 @@ TEST_CASE("the paper's sampling is the default", "[generate_cli][config]") {
     CHECK(s.sampling.height_step_m == 0.1);
     CHECK(s.sampling.min_speed_mps == 0.8);
     CHECK(s.sampling.max_speed_mps == 2.0);
+    CHECK(s.sampling.hands == HandChoice::kRight);
+}
+
+TEST_CASE("the hand is part of the config and the job key", "[generate_cli][config]") {
+    const GenerateSpec right = spec_of(10, "0/1");
+    SamplingOptions both;
+    both.hands = HandChoice::kBoth;
+    const GenerateSpec b = make_generate_spec(10, 7, "0/1", "1.5:2.0:0.1", "0.8:2.0", "0.285:1.10", 0.5, both, {});
+    CHECK(right.config_json().find("\"hand\":\"right\"") != std::string::npos);
+    CHECK(b.config_json().find("\"hand\":\"both\"") != std::string::npos);
+    CHECK(right.sweep_name() != b.sweep_name());
 }
 
 TEST_CASE("bad options are usage errors", "[generate_cli][options]") {
