@@ -1,6 +1,8 @@
 // Throughput and quality of the ground-truth reach generator over N motions.
-// usage: generate_bench [count=10000] [threads=0 (all)] [seed=1] [worst=0]
-// (worst N: also list the N motions furthest off the minimum-jerk speed profile)
+// usage: generate_bench [count=10000] [threads=0 (all)] [seed=1] [worst=0] [baseline]
+// (worst N: also list the N motions furthest off the minimum-jerk speed
+// profile; baseline: the generator before detours, waypoint catch-up, jump
+// splitting and the speed check, for an A/B under the same machine load)
 // Figures in docs/generator.md come from this program.
 #include <algorithm>
 #include <array>
@@ -42,6 +44,7 @@ int main(int argc, char** argv) {
     const int threads = argc > 2 ? std::atoi(argv[2]) : 0;
     const std::uint64_t seed = argc > 3 ? std::strtoull(argv[3], nullptr, 10) : 1;
     const int worst_count = argc > 4 ? std::atoi(argv[4]) : 0;
+    const bool baseline = argc > 5 && std::string(argv[5]) == "baseline";
     struct Worst {
         double deviation;
         std::uint64_t index;
@@ -53,7 +56,7 @@ int main(int argc, char** argv) {
 
     std::array<int, kRejectReasonCount> rejected{};
     int accepted = 0, planned = 0, detoured = 0, validation = 0;
-    Series pos, rot, clearance, slide, limit, com, jerk, straight_s, straight_d, straight_p, peak,
+    Series pos, rot, clearance, slide, limit, com, jerk, straight_s, straight_d, straight_p, straight_b, peak,
         deviation, deviation_s, deviation_d, deviation_p, duration;
     std::map<double, std::unique_ptr<ReachBody>> bodies;
     double seconds = 0, cpu_seconds = 0;  // wall clock; CPU time of all threads
@@ -71,6 +74,13 @@ int main(int argc, char** argv) {
         o.first_index = first;
         o.count = std::min(kChunk, count - first);
         o.threads = threads;
+        if (baseline) {
+            constexpr double kOff = 1e9;  // a bound nothing reaches
+            o.generate.planner.detour_steps = 0;
+            o.generate.planner.catch_up_iterations = 0;
+            o.generate.planner.max_waypoint_jump = kOff;
+            o.generate.max_speed_deviation = kOff;
+        }
         const auto t0 = std::chrono::steady_clock::now();
         const std::clock_t c0 = std::clock();
         auto items = generate_batch(o);
@@ -106,6 +116,7 @@ int main(int argc, char** argv) {
              : kind == PathKind::kDetour ? straight_d
                                          : straight_s)
                 .add(q.path_straightness);
+            if (kind != PathKind::kStraight) straight_b.add(q.path_straightness);
             auto& body = bodies[m.params.height_m];
             if (!body) body = std::make_unique<ReachBody>(*make_reach_body(m.params.height_m));
             const auto palm = *palm_trajectory_ws(body->skeleton, m);
@@ -153,6 +164,7 @@ int main(int argc, char** argv) {
     row("straightness (straight line)", straight_s, 1, "");
     row("straightness (detour)", straight_d, 1, "");
     row("straightness (planned)", straight_p, 1, "");
+    row("straightness (all blocked)", straight_b, 1, "");
     row("peak speed error", peak, 100, "% (vs ideal bell at the frames)");
     row("speed vs min-jerk, max dev", deviation, 100, "% of requested peak");
     row("  straight line", deviation_s, 100, "%");

@@ -53,6 +53,15 @@ TimedPath densify(const ReachBody& body, const std::vector<ActiveConfig>& path, 
     return t;
 }
 
+// Palm path length over the straight distance of its ends.
+double palm_straightness(const ReachBody& body, const TimedPath& t) {
+    const Vec3 a = palm_position_ws(body.skeleton, pose_body(body, t.configs.front()).world);
+    const Vec3 b = palm_position_ws(body.skeleton, pose_body(body, t.configs.back()).world);
+    constexpr double kNoTravelM = 1e-6;  // as motion_metrics: no distance, no straightness
+    const double d = (b - a).norm();
+    return d > kNoTravelM ? t.arc_m.back() / d : 1.0;
+}
+
 ActiveConfig config_at_arc(const TimedPath& t, double arc) {
     const auto it = std::upper_bound(t.arc_m.begin(), t.arc_m.end(), arc);
     if (it == t.arc_m.begin()) return t.configs.front();
@@ -191,34 +200,48 @@ ReachOutcome generate_reach(const ReachBody& body, const ReachParams& params,
         return out;
     }
 
-    std::vector<ActiveConfig> path;
+    // Config-space step between retiming samples: tracked waypoints are
+    // already close together; planned paths have long segments whose palm
+    // speed must be resolved finely for the bell to come out right.
+    constexpr double kTrackedStep = 0.1, kPlannedStep = 0.02;
+    TimedPath timed;
     if (track.all_valid) {
-        path = std::move(track.configs);
-        path.back() = goal;
-    } else if (auto detour = track_detour(body, body.standing_config, target, comfort, o.ik,
-                                          o.planner, constraints)) {
-        // Around the obstacle on the least curved palm path that stays clear;
-        // its goal posture is the detour's own (valid, converged) solve.
-        out.path_kind = PathKind::kDetour;
-        path = std::move(detour->configs);
-        path.back() = detour->goal.config;
+        track.configs.back() = goal;
+        timed = densify(body, track.configs, kTrackedStep);
     } else {
-        out.path_kind = PathKind::kPlanned;
-        path = plan_joint_path(body, body.standing_config, goal, o.planner, constraints, seed);
-        if (path.empty()) {
-            out.result =
-                reject(RejectReason::kPlannerFailed,
-                       cat("no path within ", o.planner.rrt_max_iterations, " RRT iterations"));
-            return out;
+        // Around the obstacle on the least curved palm path that stays clear;
+        // its goal posture is the detour's own (valid, converged) solve. A
+        // detour that has to bulge far is compared with RRT-Connect, whose
+        // shortcut joint path sometimes finds a straighter way past (an
+        // obstacle near one end needs a big symmetric bulge).
+        auto detour = track_detour(body, body.standing_config, target, comfort, o.ik, o.planner,
+                                   constraints);
+        if (detour) {
+            out.path_kind = PathKind::kDetour;
+            detour->configs.back() = detour->goal.config;
+            timed = densify(body, detour->configs, kTrackedStep);
+        }
+        constexpr double kCompareAbove = 1.05;  // straightness beyond which RRT is also tried
+        if (!detour || palm_straightness(body, timed) > kCompareAbove) {
+            const auto path =
+                plan_joint_path(body, body.standing_config, goal, o.planner, constraints, seed);
+            if (path.empty() && !detour) {
+                out.result = reject(RejectReason::kPlannerFailed,
+                                    cat("no path within ", o.planner.rrt_max_iterations,
+                                        " RRT iterations"));
+                return out;
+            }
+            if (!path.empty()) {
+                TimedPath planned = densify(body, path, kPlannedStep);
+                if (!detour || palm_straightness(body, planned) < palm_straightness(body, timed)) {
+                    out.path_kind = PathKind::kPlanned;
+                    timed = std::move(planned);
+                }
+            }
         }
     }
 
     // Minimum-jerk timing along the palm path, peak speed as requested.
-    // Config-space step between retiming samples: tracked waypoints are
-    // already close together; planned paths have long segments whose palm
-    // speed must be resolved finely for the bell to come out right.
-    const double densify_step = out.path_kind == PathKind::kPlanned ? 0.02 : 0.1;
-    const TimedPath timed = densify(body, path, densify_step);
     const double length = timed.arc_m.back();
     constexpr double kMinTravelM = 1e-4;  // shorter reaches take no time
     const double duration =

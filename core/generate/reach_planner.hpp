@@ -36,7 +36,7 @@ struct PlannerOptions {
     // A tracked waypoint further off its path than the tracking tolerance
     // gets up to this many more IK iterations before it counts as off the path
     // (a lagging waypoint makes a kink in the palm path and the speed profile).
-    int catch_up_iterations = 30;
+    int catch_up_iterations = 10;
     // A waypoint whose solve moves a DOF further than this from the previous
     // one (the redundant arm changing its solution) is reached through
     // intermediate states: configurations interpolated between the two, each

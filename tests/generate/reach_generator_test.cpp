@@ -132,3 +132,35 @@ TEST_CASE("near goals use the arm alone; low far goals bend the trunk", "[genera
     CHECK(far->trunk_use == Approx(1.0));
     CHECK(trunk_bend_rad(far->motion()) > deg_to_rad(15));
 }
+
+TEST_CASE("where the body blocks the straight line, the palm goes around on a gentle curve",
+          "[generate][reach][detour]") {
+    // Sampled reaches (seed 1) whose straight palm line collides with the body.
+    int detours = 0, accepted = 0;
+    for (std::uint64_t i : {490u, 602u, 6834u, 8869u, 8932u, 9939u}) {
+        const ReachParams p = sample_reach(1, i);
+        const GenerateOptions o;
+        const auto out = generate_reach(p, o, i);
+        REQUIRE(out.ok());
+        if (!out->accepted()) continue;
+        ++accepted;
+        CHECK(out->path_kind != PathKind::kStraight);
+        detours += out->path_kind == PathKind::kDetour;
+        const MotionMetrics& m = out->motion().metrics;
+        CHECK(m.min_clearance_m >= o.clearance_margin_m);
+        // Never more curved than the joint-space planner alone.
+        GenerateOptions rrt_only = o;
+        rrt_only.planner.detour_steps = 0;
+        const auto planned = generate_reach(p, rrt_only, i);
+        REQUIRE(planned.ok());
+        if (!planned->accepted()) continue;
+        CHECK(planned->path_kind == PathKind::kPlanned);
+        INFO("index " << i << ": " << m.path_straightness << ", RRT alone "
+                      << planned->motion().metrics.path_straightness);
+        constexpr double kStraightnessSlack = 0.01;  // densified path vs float frames
+        CHECK(m.path_straightness <= planned->motion().metrics.path_straightness + kStraightnessSlack);
+        CHECK(m.path_straightness < 1.35);
+    }
+    CHECK(accepted >= 5);
+    CHECK(detours >= 3);
+}
