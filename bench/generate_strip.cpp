@@ -1,7 +1,9 @@
 // Draws a few generated reaches as keyframe strips (docs/img/generator-strip.png).
 // usage: generate_strip <out.png> [seed=1]
-// Picks, from motions 0, 1, 2, ... of the seed, the first accepted low front reach,
-// overhead reach, far lateral reach and planned (RRT) reach.
+// Picks, from motions 0, 1, 2, ... of the seed (hands chosen per index, as
+// `reachdb generate --hand both`), the first accepted right-hand low front
+// reach, overhead reach, far lateral reach and reach around the body (a
+// detour or an RRT path), and the first left-hand reach.
 #include <cstdio>
 #include <cstdlib>
 #include <vector>
@@ -19,13 +21,14 @@ int main(int argc, char** argv) {
     BatchOptions o;
     o.seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1;
     o.count = 400;
+    o.sampling.hands = HandChoice::kBoth;
     auto items = generate_batch(o);
     if (!items) {
         std::fprintf(stderr, "generate_strip: %s\n", items.error().message.c_str());
         return 2;
     }
-    enum { kLow, kHigh, kSide, kPlanned, kKinds };
-    const char* names[kKinds] = {"low", "overhead", "lateral", "planned"};
+    enum { kLow, kHigh, kSide, kAround, kLeft, kKinds };
+    const char* names[kKinds] = {"low", "overhead", "lateral", "around", "left"};
     std::vector<Motion> picked(kKinds);
     std::vector<bool> have(kKinds, false);
     for (const BatchItem& it : *items) {
@@ -33,8 +36,10 @@ int main(int argc, char** argv) {
         const Motion& m = it.outcome.motion();
         const double h = m.params.height_m;
         int kind = -1;
-        if (it.outcome.path_kind == PathKind::kPlanned)
-            kind = kPlanned;
+        if (it.hand == Hand::kLeft)
+            kind = it.outcome.path_kind == PathKind::kStraight ? kLeft : -1;
+        else if (it.outcome.path_kind != PathKind::kStraight)
+            kind = kAround;
         else if (m.params.goal_ws.y() < 0.45 * h && m.params.goal_ws.z() > 0.2 * h)
             kind = kLow;
         else if (m.params.goal_ws.y() > 1.0 * h)
@@ -44,9 +49,12 @@ int main(int argc, char** argv) {
         if (kind < 0 || have[kind]) continue;
         have[kind] = true;
         picked[kind] = m;
-        std::printf("%-9s motion %llu: height %.2f m, goal (%.3f %.3f %.3f) m, straightness %.3f\n",
+        std::printf("%-9s motion %llu: height %.2f m, goal (%.3f %.3f %.3f) m, straightness %.3f%s\n",
                     names[kind], static_cast<unsigned long long>(it.index), h, m.params.goal_ws.x(),
-                    m.params.goal_ws.y(), m.params.goal_ws.z(), m.metrics.path_straightness);
+                    m.params.goal_ws.y(), m.params.goal_ws.z(), m.metrics.path_straightness,
+                    it.outcome.path_kind == PathKind::kDetour    ? " (detour)"
+                    : it.outcome.path_kind == PathKind::kPlanned ? " (RRT)"
+                                                                 : "");
     }
     std::vector<Motion> rows;
     for (int k = 0; k < kKinds; ++k)
