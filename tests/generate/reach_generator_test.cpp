@@ -148,6 +148,13 @@ TEST_CASE("where the body blocks the straight line, the palm goes around on a ge
         detours += out->path_kind == PathKind::kDetour;
         const MotionMetrics& m = out->motion().metrics;
         CHECK(m.min_clearance_m >= o.clearance_margin_m);
+        CHECK(m.limit_violation_rad < 1e-4);
+        CHECK(m.max_foot_slide_m < 1e-4);
+        // Deterministic: the same bytes again.
+        const auto again = generate_reach(p, o, i);
+        REQUIRE(again.ok());
+        REQUIRE(again->accepted());
+        CHECK(again->motion().frames == out->motion().frames);
         // Never more curved than the joint-space planner alone.
         GenerateOptions rrt_only = o;
         rrt_only.planner.detour_steps = 0;
