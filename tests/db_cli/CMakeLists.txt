@@ -71,4 +71,4 @@ add_test(NAME db_cli:import-roundtrip
           -DBVH=${CMAKE_CURRENT_SOURCE_DIR}/fixtures/mocap_arm.bvh
           -P ${CMAKE_CURRENT_SOURCE_DIR}/import_roundtrip.cmake)
 reachdb_db_cli(import-bad-file 2 "^reachdb: .*bad-nan.bvh: line 20: frame 1: expected a finite number"
-  import ${out}/never.db ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/bad-nan.bvh)
+  import ${out}/never.db ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/bvh/bad-nan.bvh)

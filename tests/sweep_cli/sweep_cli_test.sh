@@ -32,8 +32,9 @@ case $mode in
 $("$tool" bvh "$work/clip.bvh")
 EOT
     [ "$bvh_frames" -eq "$frames" ] || fail "BVH has $bvh_frames frames, synth said $frames"
+    # synth prints 6 significant digits.
     awk -v n="$bvh_frames" -v dt="$bvh_dt" -v d="$duration" \
-      'BEGIN { if ((n - 1) * dt - d > 1e-6 || d - (n - 1) * dt > 1e-6) exit 1 }' || fail "BVH lasts ($bvh_frames - 1) * $bvh_dt s, synth said $duration s"
+      'BEGIN { if ((n - 1) * dt - d > 1e-5 * d || d - (n - 1) * dt > 1e-5 * d) exit 1 }' || fail "BVH lasts ($bvh_frames - 1) * $bvh_dt s, synth said $duration s"
     # Stored: one network motion with its model row and the goal as given.
     [ "$(q "$work/synth.db" "SELECT count(*) FROM motions m JOIN models d ON d.id = m.model_id WHERE m.source = 'network' AND m.frame_count = $frames AND abs(m.goal_x + 0.35) < 1e-12 AND m.height_m = 1.8")" = 1 ] \
       || fail "synth --library did not store the motion"
