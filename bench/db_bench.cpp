@@ -8,6 +8,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -49,8 +50,22 @@ double cpu_seconds() {
            static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-6;
 }
 
+// Bytes this process has passed to write calls so far (/proc/self/io
+// "wchar"): the WAL and the checkpoints into the library file.
+double written_bytes() {
+    std::FILE* f = std::fopen("/proc/self/io", "r");
+    if (!f) return NAN;
+    char key[64];
+    unsigned long long v = 0;
+    double out = NAN;
+    while (std::fscanf(f, "%63s %llu", key, &v) == 2)
+        if (std::string(key) == "wchar:") out = static_cast<double>(v);
+    std::fclose(f);
+    return out;
+}
+
 struct Timed {
-    double wall_s = 0, cpu_s = 0;
+    double wall_s = 0, cpu_s = 0, written = 0;
 };
 
 double seconds_since(Clock::time_point t0) {
@@ -91,19 +106,21 @@ Timed insert_motions_timed(Library& lib, int64_t count, int dense_frames, int64_
             r.seed = done + i;
         }
         const auto t0 = Clock::now();
-        const double c0 = cpu_seconds();
+        const double c0 = cpu_seconds(), w0 = written_bytes();
         if (auto ids = insert_motions(lib, records); !ids) die(ids.error().message);
         t.wall_s += seconds_since(t0);
         t.cpu_s += cpu_seconds() - c0;
+        t.written += written_bytes() - w0;
         done += n;
     }
     return t;
 }
 
 void print_insert(const char* what, int64_t n, const Timed& t) {
-    std::printf("%-34s %8lld motions: %6.2f s wall = %7.0f motions/s; %6.2f s CPU = %7.0f motions/CPU-s\n", what,
-                static_cast<long long>(n), t.wall_s, static_cast<double>(n) / t.wall_s, t.cpu_s,
-                static_cast<double>(n) / t.cpu_s);
+    std::printf("%-34s %8lld motions: %6.2f s wall = %7.0f motions/s; %6.2f s CPU = %7.0f motions/CPU-s; "
+                "%5.1f KB written/motion\n",
+                what, static_cast<long long>(n), t.wall_s, static_cast<double>(n) / t.wall_s, t.cpu_s,
+                static_cast<double>(n) / t.cpu_s, t.written / static_cast<double>(n) / 1e3);
 }
 
 struct Latency {

@@ -75,6 +75,7 @@ void run_info(const InfoOptions& o) {
         j["schema_version"] = info->schema_version;
         j["motions"] = info->motion_count;
         j["by_source"] = info->count_by_source;
+        j["by_hand"] = info->count_by_hand;
         j["parameters"] = to_json(info->parameters);
         j["metrics"] = to_json(info->metrics);
         j["models"] = to_json(info->models, "sha256");
@@ -89,6 +90,10 @@ void run_info(const InfoOptions& o) {
     for (const char* source : {"ground-truth", "network", "imported"}) {
         auto it = info->count_by_source.find(source);
         out << "  " << source << ": " << (it == info->count_by_source.end() ? 0 : it->second) << '\n';
+    }
+    for (const char* hand : {"right", "left"}) {
+        auto it = info->count_by_hand.find(hand);
+        out << "  " << hand << " hand: " << (it == info->count_by_hand.end() ? 0 : it->second) << '\n';
     }
     print_distributions(out, "parameters", info->parameters);
     print_distributions(out, "metrics", info->metrics);

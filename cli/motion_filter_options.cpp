@@ -88,6 +88,7 @@ std::shared_ptr<MotionFilterOptions> add_motion_filter_options(CLI::App* cmd) {
     cmd->add_option("--radius", o->radius, "With --goal-near: goals within this distance, m")->group(g);
     cmd->add_option("--k", o->k, "With --goal-near: the k nearest goals")->group(g);
     cmd->add_option("--source", o->source, "ground-truth, network or imported")->group(g);
+    cmd->add_option("--hand", o->hand, "right or left: the reaching hand")->group(g);
     cmd->add_option("--model", o->model, "Motions of this model (id or name)")->group(g);
     cmd->add_option("--sweep", o->sweep, "Motions of this sweep (id or name)")->group(g);
     cmd->add_option("--tag", o->tags, "Motions with this tag (repeat for all of several)")->group(g)->allow_extra_args(false);
@@ -172,6 +173,11 @@ Result<db::Query> to_query(const MotionFilterOptions& o) {
         else if (o.source == "network") q.source = MotionSource::kNetwork;
         else if (o.source == "imported") q.source = MotionSource::kImported;
         else return Error{cat("--source '", o.source, "' is unknown: valid are ground-truth, network, imported")};
+    }
+    if (!o.hand.empty()) {
+        if (o.hand == "right") q.hand = Hand::kRight;
+        else if (o.hand == "left") q.hand = Hand::kLeft;
+        else return Error{cat("--hand '", o.hand, "' is unknown: valid are right, left")};
     }
     if (!o.model.empty()) q.model = o.model;
     if (!o.sweep.empty()) q.sweep = o.sweep;

@@ -25,6 +25,7 @@ struct MotionFilterOptions {
     std::string radius;     // metres, with goal_near
     std::string k;          // count of nearest goals, with goal_near
     std::string source;     // ground-truth, network, imported
+    std::string hand;       // right, left
     std::string model, sweep;  // id or name
     std::vector<std::string> tags;
     std::string order;      // a query field

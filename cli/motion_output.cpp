@@ -45,6 +45,11 @@ const std::vector<Column>& columns() {
         {"com_margin_m", [](const db::MotionSummary& r) { return r.metrics.com_margin_m; }, 4},
         {"jerk_mps3", [](const db::MotionSummary& r) { return r.metrics.jerk; }, 2},
         {"straightness", [](const db::MotionSummary& r) { return r.metrics.path_straightness; }, 3},
+        {"uncorrected_goal_error_m",
+         [](const db::MotionSummary& r) { return r.metrics.uncorrected_hand_position_error_m; }, 4},
+        {"uncorrected_rotation_error_rad",
+         [](const db::MotionSummary& r) { return r.metrics.uncorrected_hand_rotation_error_rad; }, 4},
+        {"uncorrected_foot_slide_m", [](const db::MotionSummary& r) { return r.metrics.uncorrected_foot_slide_m; }, 4},
     };
     return c;
 }
@@ -80,11 +85,12 @@ void write_motions(std::ostream& out, std::span<const db::MotionSummary> rows, M
             for (const auto& r : rows) out << r.id << '\n';
             return;
         case MotionOutput::kCsv:
-            out << "id,source,skeleton_id,created_at";
+            out << "id,source,hand,skeleton_id,created_at";
             for (const auto& c : cols) out << ',' << c.name;
             out << '\n';
             for (const auto& r : rows) {
-                out << r.id << ',' << source_name(r.source) << ',' << r.skeleton_id << ',' << r.created_at;
+                out << r.id << ',' << source_name(r.source) << ',' << hand_name(r.hand) << ',' << r.skeleton_id << ','
+                    << r.created_at;
                 for (const auto& c : cols) out << ',' << exact(c.get(r));
                 out << '\n';
             }
@@ -95,6 +101,7 @@ void write_motions(std::ostream& out, std::span<const db::MotionSummary> rows, M
                 nlohmann::ordered_json o;
                 o["id"] = r.id;
                 o["source"] = std::string(source_name(r.source));
+                o["hand"] = std::string(hand_name(r.hand));
                 o["skeleton_id"] = r.skeleton_id;
                 o["created_at"] = r.created_at;
                 for (const auto& c : cols) {

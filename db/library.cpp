@@ -5,6 +5,7 @@
 #include <system_error>
 
 #include "core/text.hpp"
+#include "db/goal_sphere.hpp"
 #include "db/schema.hpp"
 
 namespace reachdb::db {
@@ -49,6 +50,7 @@ Result<Library> Library::open(const std::filesystem::path& path, const OpenOptio
     lib.conn_ = std::move(*conn);
     lib.options_ = options;
     sqlite3_busy_timeout(lib.conn_.handle(), options.busy_timeout_ms);
+    REACHDB_TRY(register_goal_sphere(lib.conn_));
 
     // Read the header before writing anything: a file that is not a reachdb
     // library, or of a newer schema, must be left exactly as it was.

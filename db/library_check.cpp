@@ -53,7 +53,8 @@ constexpr const char* kRealColumns[] = {
     "height_m", "speed_mps", "goal_x", "goal_y", "goal_z", "goal_qw", "goal_qx", "goal_qy",
     "goal_qz", "duration_s", "fps", "hand_position_error_m", "hand_rotation_error_rad",
     "min_clearance_m", "max_foot_slide_m", "limit_violation_rad", "com_margin_m", "jerk_mps3",
-    "path_straightness",
+    "path_straightness", "uncorrected_hand_position_error_m", "uncorrected_hand_rotation_error_rad",
+    "uncorrected_foot_slide_m",
 };
 
 // Finite values, and unit quaternions at every joint of each pose frame.
@@ -139,6 +140,11 @@ Result<CheckReport> check_library(Library& lib) {
     REACHDB_TRY(report_rows(lib, problems, cat("reach velocity outside ", kMinSpeedMps, " to ", kMaxSpeedMps, " m/s"),
                             cat("SELECT id FROM motions WHERE source <> 'imported' AND NOT (speed_mps BETWEEN ",
                                 kMinSpeedMps, " AND ", kMaxSpeedMps, ")")));
+    REACHDB_TRY(report_rows(lib, problems, "hand is neither 'right' nor 'left'",
+                            "SELECT id FROM motions WHERE hand IS NULL OR hand NOT IN ('right', 'left')"));
+    REACHDB_TRY(report_rows(lib, problems, "negative uncorrected residual",
+                            "SELECT id FROM motions WHERE uncorrected_hand_position_error_m < 0 OR "
+                            "uncorrected_hand_rotation_error_rad < 0 OR uncorrected_foot_slide_m < 0"));
     REACHDB_TRY(report_rows(lib, problems, "duration or fps not positive",
                             "SELECT id FROM motions WHERE NOT ((duration_s > 0 OR (source = 'imported' AND duration_s = 0)) AND fps > 0)"));
     REACHDB_TRY(report_rows(lib, problems, "goal missing from the R*Tree",

@@ -77,13 +77,26 @@ Result<LibraryInfo> library_info(Library& lib) {
         info.motion_count += stmt->column_int(1);
     }
 
+    {
+        auto hands = lib.connection().prepare("SELECT hand, count(*) FROM motions GROUP BY hand ORDER BY hand");
+        if (!hands) return hands.error();
+        for (;;) {
+            auto row = hands->step();
+            if (!row) return row.error();
+            if (!*row) break;
+            info.count_by_hand[hands->column_text(0)] = hands->column_int(1);
+        }
+    }
+
     const QueryField parameters[] = {QueryField::kHeight, QueryField::kVelocity, QueryField::kDuration,
                                      QueryField::kFps, QueryField::kFrameCount, QueryField::kGoalX,
                                      QueryField::kGoalY, QueryField::kGoalZ};
     const QueryField metrics[] = {QueryField::kHandPositionError, QueryField::kHandRotationError,
                                   QueryField::kMinClearance, QueryField::kMaxFootSlide,
                                   QueryField::kLimitViolation, QueryField::kComMargin,
-                                  QueryField::kJerk, QueryField::kPathStraightness};
+                                  QueryField::kJerk, QueryField::kPathStraightness,
+                                  QueryField::kUncorrectedHandPositionError,
+                                  QueryField::kUncorrectedHandRotationError, QueryField::kUncorrectedFootSlide};
     for (QueryField f : parameters) {
         auto d = column_distribution(lib, field_info(f).column);
         if (!d) return d.error();

@@ -1,5 +1,5 @@
 #pragma once
-// What a library holds: counts by source, the parameter ranges covered, the
+// What a library holds: counts by source and hand, the parameter ranges covered, the
 // distribution of every quality metric, models, sweeps, tags and jobs.
 #include <cmath>
 #include <cstdint>
@@ -26,6 +26,7 @@ struct LibraryInfo {
     int schema_version = 0;
     int64_t motion_count = 0;
     std::map<std::string, int64_t> count_by_source;  // "ground-truth", "network", "imported"
+    std::map<std::string, int64_t> count_by_hand;    // "right", "left"
     // Parameter ranges: name (height, velocity, duration, goal-x, ...) -> distribution.
     std::vector<std::pair<std::string, Distribution>> parameters;
     // Quality metrics by query field name (goal-error, clearance, ...).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 #include "core/text.hpp"
 #include "db/catalog.hpp"
@@ -36,23 +37,30 @@ constexpr MetricColumn kMetricColumns[] = {
     {"com_margin_m", &MotionMetrics::com_margin_m},
     {"jerk_mps3", &MotionMetrics::jerk},
     {"path_straightness", &MotionMetrics::path_straightness},
+    {"uncorrected_hand_position_error_m", &MotionMetrics::uncorrected_hand_position_error_m},
+    {"uncorrected_hand_rotation_error_rad", &MotionMetrics::uncorrected_hand_rotation_error_rad},
+    {"uncorrected_foot_slide_m", &MotionMetrics::uncorrected_foot_slide_m},
 };
+constexpr int kMetricCount = static_cast<int>(std::size(kMetricColumns));
 
 constexpr std::string_view kInsertSql =
     "INSERT INTO motions (source, skeleton_id, model_id, sweep_id, seed, height_m, speed_mps, "
     "goal_x, goal_y, goal_z, goal_qw, goal_qx, goal_qy, goal_qz, duration_s, fps, keyframe_count, "
     "frame_count, created_at, hand_position_error_m, hand_rotation_error_rad, min_clearance_m, "
-    "max_foot_slide_m, limit_violation_rad, com_margin_m, jerk_mps3, path_straightness, gen_index, is_validation) VALUES "
+    "max_foot_slide_m, limit_violation_rad, com_margin_m, jerk_mps3, path_straightness, "
+    "uncorrected_hand_position_error_m, uncorrected_hand_rotation_error_rad, uncorrected_foot_slide_m, "
+    "gen_index, is_validation, hand) VALUES "
     "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, "
-    "?21, ?22, ?23, ?24, ?25, ?26, ?27, ?28, ?29)";
+    "?21, ?22, ?23, ?24, ?25, ?26, ?27, ?28, ?29, ?30, ?31, ?32, ?33)";
 
 constexpr std::string_view kSelectSql =
     "SELECT m.source, m.skeleton_id, m.model_id, m.sweep_id, m.seed, m.height_m, m.speed_mps, "
     "m.goal_x, m.goal_y, m.goal_z, m.goal_qw, m.goal_qx, m.goal_qy, m.goal_qz, m.duration_s, m.fps, "
     "m.keyframe_count, m.frame_count, m.created_at, m.hand_position_error_m, "
     "m.hand_rotation_error_rad, m.min_clearance_m, m.max_foot_slide_m, m.limit_violation_rad, "
-    "m.com_margin_m, m.jerk_mps3, m.path_straightness, f.keyframes, f.frames, m.gen_index, "
-    "m.is_validation "
+    "m.com_margin_m, m.jerk_mps3, m.path_straightness, m.uncorrected_hand_position_error_m, "
+    "m.uncorrected_hand_rotation_error_rad, m.uncorrected_foot_slide_m, f.keyframes, f.frames, m.gen_index, "
+    "m.is_validation, m.hand "
     "FROM motions m LEFT JOIN motion_frames f ON f.motion_id = m.id WHERE m.id = ?1";
 
 }  // namespace
@@ -87,6 +95,13 @@ Status MotionRecord::validate() const {
         const double v = m.metrics.*c.field;
         if (std::isinf(v)) return Error{cat("motion metric ", c.name, " is ", v, ": valid is finite or NaN")};
     }
+    // The residuals before post-processing are distances and angles.
+    for (const double MotionMetrics::*f :
+         {&MotionMetrics::uncorrected_hand_position_error_m, &MotionMetrics::uncorrected_hand_rotation_error_rad,
+          &MotionMetrics::uncorrected_foot_slide_m})
+        if (m.metrics.*f < 0)
+            return Error{cat("motion residual before post-processing is ", m.metrics.*f,
+                             ": valid is 0 or more, or NaN (not measured)")};
     return {};
 }
 
@@ -131,10 +146,11 @@ Result<int64_t> insert_validated(Library& library, const MotionRecord& record,
         imported ? record.raw_frames.size() / static_cast<size_t>(record.frame_dims) : m.frames.size();
     s.bind(18, static_cast<int64_t>(frame_count));
     s.bind(19, created_at);
-    for (int i = 0; i < 8; ++i) s.bind(20 + i, m.metrics.*kMetricColumns[i].field);
-    s.bind(28, record.gen_index);
-    if (record.validation) s.bind(29, static_cast<int64_t>(*record.validation));
-    else s.bind_null(29);
+    for (int i = 0; i < kMetricCount; ++i) s.bind(20 + i, m.metrics.*kMetricColumns[i].field);
+    s.bind(31, record.gen_index);
+    if (record.validation) s.bind(32, static_cast<int64_t>(*record.validation));
+    else s.bind_null(32);
+    s.bind(33, hand_name(m.hand));
     REACHDB_TRY(s.run());
     const int64_t id = library.connection().last_insert_rowid();
 
@@ -221,10 +237,12 @@ Result<StoredMotion> read_motion(Library& library, int64_t id) {
     const int64_t keyframe_count = s.column_int(16);
     const int64_t frame_count = s.column_int(17);
     out.created_at = s.column_text(18);
-    for (int i = 0; i < 8; ++i) m.metrics.*kMetricColumns[i].field = s.column_double(19 + i);
-    r.gen_index = s.column_optional_int(29);
-    if (auto v = s.column_optional_int(30)) r.validation = *v != 0;
-    if (s.is_null(27)) {
+    for (int i = 0; i < kMetricCount; ++i) m.metrics.*kMetricColumns[i].field = s.column_double(19 + i);
+    constexpr int kKeyframesCol = 19 + kMetricCount, kFramesCol = kKeyframesCol + 1;
+    r.gen_index = s.column_optional_int(kFramesCol + 1);
+    if (auto v = s.column_optional_int(kFramesCol + 2)) r.validation = *v != 0;
+    m.hand = s.column_text(kFramesCol + 3) == "left" ? Hand::kLeft : Hand::kRight;
+    if (s.is_null(kKeyframesCol)) {
         s.reset();
         return Error{cat("motion ", id, " has no frames row")};
     }
@@ -233,16 +251,16 @@ Result<StoredMotion> read_motion(Library& library, int64_t id) {
         return Error{cat("motion ", id, " ", what, ": ", e.message)};
     };
     if (imported) {
-        auto h = read_frame_blob_header(s.column_blob(28));
+        auto h = read_frame_blob_header(s.column_blob(kFramesCol));
         if (!h) return fail("frames", h.error());
-        auto values = decode_frame_blob(s.column_blob(28));
+        auto values = decode_frame_blob(s.column_blob(kFramesCol));
         if (!values) return fail("frames", values.error());
         r.frame_dims = h->dims;
         r.raw_frames = std::move(*values);
     } else {
-        auto keys = decode_pose_frames(s.column_blob(27));
+        auto keys = decode_pose_frames(s.column_blob(kKeyframesCol));
         if (!keys) return fail("keyframes", keys.error());
-        auto frames = decode_pose_frames(s.column_blob(28));
+        auto frames = decode_pose_frames(s.column_blob(kFramesCol));
         if (!frames) return fail("frames", frames.error());
         m.keyframes = std::move(*keys);
         m.frames = std::move(*frames);

@@ -6,6 +6,7 @@
 
 #include "core/text.hpp"
 #include "db/catalog.hpp"
+#include "db/goal_sphere.hpp"
 
 namespace reachdb::db {
 
@@ -30,6 +31,9 @@ constexpr QueryFieldInfo kFields[] = {
     {QueryField::kComMargin, "com-margin", "com_margin_m", "m"},
     {QueryField::kJerk, "jerk", "jerk_mps3", "m/s^3"},
     {QueryField::kPathStraightness, "straightness", "path_straightness", ""},
+    {QueryField::kUncorrectedHandPositionError, "uncorrected-goal-error", "uncorrected_hand_position_error_m", "m"},
+    {QueryField::kUncorrectedHandRotationError, "uncorrected-rotation-error", "uncorrected_hand_rotation_error_rad", "rad"},
+    {QueryField::kUncorrectedFootSlide, "uncorrected-foot-slide", "uncorrected_foot_slide_m", "m"},
     {QueryField::kGoalDistance, "distance", "", "m"},
 };
 
@@ -38,7 +42,13 @@ constexpr std::string_view kSummaryColumns =
     "m.goal_x, m.goal_y, m.goal_z, m.goal_qw, m.goal_qx, m.goal_qy, m.goal_qz, m.duration_s, m.fps, "
     "m.keyframe_count, m.frame_count, m.created_at, m.hand_position_error_m, "
     "m.hand_rotation_error_rad, m.min_clearance_m, m.max_foot_slide_m, m.limit_violation_rad, "
-    "m.com_margin_m, m.jerk_mps3, m.path_straightness";
+    "m.com_margin_m, m.jerk_mps3, m.path_straightness, m.uncorrected_hand_position_error_m, "
+    "m.uncorrected_hand_rotation_error_rad, m.uncorrected_foot_slide_m, m.hand";
+
+// Columns after the summary: the squared distance to the goal point, then
+// (k nearest) the goal's R*Tree box, from which its visiting score follows.
+constexpr int kDistanceColumn = 32;
+constexpr int kBoxColumn = 33;
 
 MotionSummary read_summary(const Statement& s, bool has_distance) {
     MotionSummary r;
@@ -69,7 +79,11 @@ MotionSummary read_summary(const Statement& s, bool has_distance) {
     m.com_margin_m = s.column_double(25);
     m.jerk = s.column_double(26);
     m.path_straightness = s.column_double(27);
-    if (has_distance) r.goal_distance_m = std::sqrt(s.column_double(28));
+    m.uncorrected_hand_position_error_m = s.column_double(28);
+    m.uncorrected_hand_rotation_error_rad = s.column_double(29);
+    m.uncorrected_foot_slide_m = s.column_double(30);
+    r.hand = s.column_text(31) == "left" ? Hand::kLeft : Hand::kRight;
+    if (has_distance) r.goal_distance_m = std::sqrt(s.column_double(kDistanceColumn));
     return r;
 }
 
@@ -80,6 +94,14 @@ public:
     std::string param(int64_t v) { values_.emplace_back(v); return cat("?", values_.size()); }
     std::string param(std::string v) { values_.emplace_back(std::move(v)); return cat("?", values_.size()); }
     void where(std::string clause) { where_.push_back(std::move(clause)); }
+    // Constraints the R*Tree answers (motion_goals g): MATCH and box bounds.
+    void rtree(std::string clause) { rtree_.push_back(std::move(clause)); }
+    bool has_rtree() const { return !rtree_.empty(); }
+    std::string rtree_sql() const {
+        std::string out;
+        for (size_t i = 0; i < rtree_.size(); ++i) out += (i ? " AND " : "") + rtree_[i];
+        return out;
+    }
 
     std::string and_sql() const {
         std::string out;
@@ -100,7 +122,7 @@ public:
 
 private:
     std::vector<std::variant<double, int64_t, std::string>> values_;
-    std::vector<std::string> where_;
+    std::vector<std::string> where_, rtree_;
 };
 
 std::string_view source_sql_name(MotionSource s) { return source_name(s); }
@@ -148,6 +170,9 @@ double MotionSummary::value(QueryField field) const {
         case QueryField::kComMargin: return metrics.com_margin_m;
         case QueryField::kJerk: return metrics.jerk;
         case QueryField::kPathStraightness: return metrics.path_straightness;
+        case QueryField::kUncorrectedHandPositionError: return metrics.uncorrected_hand_position_error_m;
+        case QueryField::kUncorrectedHandRotationError: return metrics.uncorrected_hand_rotation_error_rad;
+        case QueryField::kUncorrectedFootSlide: return metrics.uncorrected_foot_slide_m;
         case QueryField::kGoalDistance: return goal_distance_m;
     }
     return NAN;
@@ -193,22 +218,32 @@ Status Query::validate() const {
 
 namespace {
 
-// The SQL of a query with the goal point's squared distance as the last
-// column when there is one; spatial_half_m restricts goals to the cube and
-// sphere of that size around the point (k-nearest).
-Result<std::string> build_sql(Library& library, const Query& q, SqlBuilder& b,
-                              std::optional<double> spatial_half_m) {
-    // With a goal box or a sphere the R*Tree drives the loop, and its exact
-    // goal columns (g.x, g.y, g.z) are tested before any motion row is read.
-    const bool use_rtree = q.goal_box || (q.goal_near && (q.goal_near->radius_m || spatial_half_m));
-    const std::string gx = use_rtree ? "g.x" : "m.goal_x", gy = use_rtree ? "g.y" : "m.goal_y",
-                      gz = use_rtree ? "g.z" : "m.goal_z";
+// The SQL of a query, with the goal point's squared distance as an extra
+// column when there is one. Goal boxes and spheres are answered by the
+// R*Tree, which drives the loop (CROSS JOIN); the exact goal of each
+// candidate is then tested on its motion row, which the summary reads anyway.
+// k nearest: no ORDER BY; rows come in R*Tree score order (see
+// goal_sphere.hpp) with the box columns, and run_query stops reading early.
+Result<std::string> build_sql(Library& library, const Query& q, SqlBuilder& b) {
     std::string distance_sql;
+    const bool knn = q.goal_near && q.goal_near->k;
     if (q.goal_near) {
         const Vec3& p = q.goal_near->point_ws;
         const std::string px = b.param(p.x()), py = b.param(p.y()), pz = b.param(p.z());
-        distance_sql = cat("((", gx, " - ", px, ") * (", gx, " - ", px, ") + (", gy, " - ", py, ") * (", gy, " - ", py,
-                           ") + (", gz, " - ", pz, ") * (", gz, " - ", pz, "))");
+        distance_sql = cat("((m.goal_x - ", px, ") * (m.goal_x - ", px, ") + (m.goal_y - ", py, ") * (m.goal_y - ", py,
+                           ") + (m.goal_z - ", pz, ") * (m.goal_z - ", pz, "))");
+        // The R*Tree's sphere; infinite for k nearest, which stops by itself.
+        const double r = q.goal_near->radius_m.value_or(INFINITY);
+        b.rtree(cat("g.id MATCH ", kGoalSphereFunction, "(", px, ", ", py, ", ", pz, ", ", b.param(r), ")"));
+        if (q.goal_near->radius_m) b.where(cat(distance_sql, " <= ", b.param(r * r)));
+    }
+    if (q.goal_box) {
+        for (int a = 0; a < 3; ++a) {
+            const char axis = "xyz"[a];
+            const std::string lo = b.param(q.goal_box->min_ws[a]), hi = b.param(q.goal_box->max_ws[a]);
+            b.rtree(cat("g.max_", axis, " >= ", lo, " AND g.min_", axis, " <= ", hi));
+            b.where(cat("m.goal_", axis, " BETWEEN ", lo, " AND ", hi));
+        }
     }
     for (const QueryRange& r : q.ranges) {
         const std::string col = cat("m.", field_info(r.field).column);
@@ -217,6 +252,7 @@ Result<std::string> build_sql(Library& library, const Query& q, SqlBuilder& b,
         if (!std::isfinite(r.min) && !std::isfinite(r.max)) b.where(cat(col, " IS NOT NULL"));
     }
     if (q.source) b.where(cat("m.source = ", b.param(std::string(source_sql_name(*q.source)))));
+    if (q.hand) b.where(cat("m.hand = ", b.param(std::string(hand_name(*q.hand)))));
     if (q.model) {
         auto id = find_model(library, *q.model);
         if (!id) return id.error();
@@ -233,105 +269,96 @@ Result<std::string> build_sql(Library& library, const Query& q, SqlBuilder& b,
         b.where(cat("m.id IN (SELECT mt.motion_id FROM motion_tags mt JOIN tags t ON t.id = mt.tag_id "
                     "WHERE t.name = ", b.param(tag), ")"));
 
-    // Goal boxes for the R*Tree: the query box, and the cube around the point.
-    std::vector<std::pair<Vec3, Vec3>> boxes;
-    if (q.goal_box) {
-        boxes.emplace_back(q.goal_box->min_ws, q.goal_box->max_ws);
-        for (int a = 0; a < 3; ++a) {
-            const std::string col = cat("g.", "xyz"[a]);
-            b.where(cat(col, " BETWEEN ", b.param(q.goal_box->min_ws[a]), " AND ",
-                        b.param(q.goal_box->max_ws[a])));
-        }
-    }
-    std::optional<double> radius = spatial_half_m;
-    if (q.goal_near && q.goal_near->radius_m) radius = q.goal_near->radius_m;
-    if (radius) {
-        const Vec3& p = q.goal_near->point_ws;
-        boxes.emplace_back(p.array() - *radius, p.array() + *radius);
-        b.where(cat(distance_sql, " <= ", b.param(*radius * *radius)));
-    }
-    if (q.goal_near && !use_rtree) b.where("m.goal_x IS NOT NULL");
-
-    std::string from = " FROM motions m";
-    if (!boxes.empty()) {
-        // Intersect the boxes; the R*Tree then drives the loop (CROSS JOIN
-        // keeps SQLite from scanning motions first).
-        Vec3 lo = boxes[0].first, hi = boxes[0].second;
-        for (const auto& [l, h] : boxes) { lo = lo.cwiseMax(l); hi = hi.cwiseMin(h); }
-        std::string g;
-        for (int a = 0; a < 3; ++a) {
-            const char axis = "xyz"[a];
-            g += cat(a ? " AND " : "", "g.max_", axis, " >= ", b.param(lo[a]), " AND g.min_", axis,
-                     " <= ", b.param(hi[a]));
-        }
-        from = cat(" FROM motion_goals g CROSS JOIN motions m ON m.id = g.id AND ", g);
-        const bool goal_filters_only =
-            q.ranges.empty() && !q.source && !q.model && !q.sweep && q.tags.empty();
-        if (q.goal_near && q.goal_near->k && goal_filters_only) {
-            // k nearest by goal alone: pick them in the R*Tree, then read only k motion rows.
-            return cat("SELECT ", kSummaryColumns, ", n.d2 FROM (SELECT g.id AS id, ", distance_sql,
-                       " AS d2 FROM motion_goals g WHERE ", g, b.and_sql(), " ORDER BY d2, g.id LIMIT ",
-                       b.param(*q.goal_near->k), ") n CROSS JOIN motions m ON m.id = n.id ORDER BY n.d2, m.id");
-        }
-    }
-
-    std::string sql = cat("SELECT ", kSummaryColumns, distance_sql.empty() ? "" : ", ", distance_sql,
-                          from, b.where_sql());
-    const bool knn = q.goal_near && q.goal_near->k;
+    std::string sql = cat("SELECT ", kSummaryColumns);
+    if (!distance_sql.empty()) sql += cat(", ", distance_sql);
+    if (knn) sql += ", g.min_x, g.max_x, g.min_y, g.max_y, g.min_z, g.max_z";
+    if (b.has_rtree())
+        sql += cat(" FROM motion_goals g CROSS JOIN motions m ON m.id = g.id AND ", b.rtree_sql(), b.and_sql());
+    else
+        sql += cat(" FROM motions m", b.where_sql());
+    if (knn) return sql;
+    const QueryField order = q.order_by.value_or(q.goal_near ? QueryField::kGoalDistance : QueryField::kId);
+    const std::string key = order == QueryField::kGoalDistance ? distance_sql : cat("m.", field_info(order).column);
     const std::string dir = q.descending ? " DESC" : "";
-    if (knn) {
-        // The k nearest first; the requested order is applied to them afterwards.
-        sql += cat(" ORDER BY ", distance_sql, ", m.id LIMIT ", b.param(*q.goal_near->k));
-    } else {
-        const QueryField order = q.order_by.value_or(q.goal_near ? QueryField::kGoalDistance : QueryField::kId);
-        const std::string key =
-            order == QueryField::kGoalDistance ? distance_sql : cat("m.", field_info(order).column);
-        sql += cat(" ORDER BY ", key, dir, ", m.id", dir);
-        if (q.limit) sql += cat(" LIMIT ", b.param(*q.limit));
-    }
+    sql += cat(" ORDER BY ", key, dir, ", m.id", dir);
+    if (q.limit) sql += cat(" LIMIT ", b.param(*q.limit));
     return sql;
 }
 
-Result<std::vector<MotionSummary>> run_sql(Library& library, const Query& q,
-                                           std::optional<double> spatial_half_m) {
-    SqlBuilder b;
-    auto sql = build_sql(library, q, b, spatial_half_m);
-    if (!sql) return sql.error();
-    // Not cached: every query shape is different SQL, and preparing is cheap.
-    auto stmt = library.connection().prepare(*sql);
-    if (!stmt) return stmt.error();
-    b.bind(*stmt);
-    std::vector<MotionSummary> rows;
+// goal_distance_m is a square root; squaring it again may come out a few
+// ulps below the squared distance, so the stop test allows this much.
+constexpr double kSquareSlack = 1e-12;
+
+struct Nearer {
+    bool operator()(const MotionSummary& a, const MotionSummary& b) const {
+        if (a.goal_distance_m != b.goal_distance_m) return a.goal_distance_m < b.goal_distance_m;
+        return a.id < b.id;
+    }
+};
+
+// k nearest from rows in R*Tree score order: keep the k nearest exact goals
+// seen, stop when the next box's score is above the k-th squared distance
+// (no later goal can be nearer). Should the scores ever not come in order,
+// every row is read instead, so the answer stays exact.
+Result<std::vector<MotionSummary>> nearest(Statement& stmt, const GoalNear& near) {
+    const auto k = static_cast<size_t>(*near.k);
+    std::vector<MotionSummary> best;  // a max-heap under Nearer: the k-th nearest on top
+    double last_score = 0;
+    bool ordered = true;
     for (;;) {
-        auto row = stmt->step();
+        auto row = stmt.step();
         if (!row) return row.error();
         if (!*row) break;
-        rows.push_back(read_summary(*stmt, q.goal_near.has_value()));
+        double box[6];
+        for (int i = 0; i < 6; ++i) box[i] = stmt.column_double(kBoxColumn + i);
+        const double score = box_distance2(box, near.point_ws);
+        if (score < last_score) ordered = false;
+        last_score = score;
+        if (ordered && best.size() == k) {
+            const double kth = best.front().goal_distance_m;
+            if (score > kth * kth * (1 + kSquareSlack)) break;
+        }
+        MotionSummary r = read_summary(stmt, true);
+        if (best.size() < k) {
+            best.push_back(std::move(r));
+            std::push_heap(best.begin(), best.end(), Nearer{});
+        } else if (Nearer{}(r, best.front())) {
+            std::pop_heap(best.begin(), best.end(), Nearer{});
+            best.back() = std::move(r);
+            std::push_heap(best.begin(), best.end(), Nearer{});
+        }
     }
-    return rows;
+    stmt.reset();
+    std::sort_heap(best.begin(), best.end(), Nearer{});
+    return best;
 }
 
 }  // namespace
 
 Result<std::vector<MotionSummary>> run_query(Library& library, const Query& q) {
     REACHDB_TRY(q.validate());
-    if (!(q.goal_near && q.goal_near->k)) return run_sql(library, q, std::nullopt);
-
-    // k nearest: expanding cube, then a full scan when the cube grows past any reach.
-    const auto k = static_cast<size_t>(*q.goal_near->k);
+    SqlBuilder b;
+    auto sql = build_sql(library, q, b);
+    if (!sql) return sql.error();
+    // Not cached: every query shape is different SQL, and preparing is cheap.
+    auto stmt = library.connection().prepare(*sql);
+    if (!stmt) return stmt.error();
+    b.bind(*stmt);
     std::vector<MotionSummary> rows;
-    bool found = false;
-    for (double half = kKnnStartRadiusM; half <= kKnnMaxRadiusM; half *= 2) {
-        auto r = run_sql(library, q, half);
+    if (q.goal_near && q.goal_near->k) {
+        auto r = nearest(*stmt, *q.goal_near);
         if (!r) return r.error();
         rows = std::move(*r);
-        if (rows.size() >= k) { found = true; break; }
+    } else {
+        for (;;) {
+            auto row = stmt->step();
+            if (!row) return row.error();
+            if (!*row) break;
+            rows.push_back(read_summary(*stmt, q.goal_near.has_value()));
+        }
+        return rows;
     }
-    if (!found) {
-        auto r = run_sql(library, q, std::nullopt);
-        if (!r) return r.error();
-        rows = std::move(*r);
-    }
+    // The k nearest, then in the order asked (default: by distance).
     if (q.order_by && *q.order_by != QueryField::kGoalDistance) {
         const QueryField f = *q.order_by;
         // NULLs (NaN) first as in SQLite's ascending order.

@@ -1,15 +1,14 @@
 #pragma once
 // Motion queries: ranges over parameters and metrics, goal positions inside a
-// box, within a radius or the k nearest, source / model / sweep / tags, order
+// box, within a radius or the k nearest, source / hand / model / sweep / tags, order
 // and limit. SQL is built only from the known fields below, values always
 // bound as parameters: a query never carries user SQL.
 //
 // Goal queries use the R*Tree (float32 boxes) for candidates and test the
-// exact REAL goal columns. SQLite's R*Tree has no nearest-neighbour search, so
-// k-nearest is an expanding box: query the cube of half-size r around the
-// point keeping goals within distance r (a sphere inside the cube, so nothing
-// nearer can be missed); stop when k are found, else double r. Past
-// kKnnMaxRadiusM it falls back to a scan of every goal.
+// exact REAL goal columns. Radius and k-nearest queries use the R*Tree query
+// function of db/goal_sphere.hpp, which visits goals nearest first: a radius
+// query reads only the nodes the sphere touches, and k nearest reads goals in
+// that order until the next one's box is farther than the k-th goal found.
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -29,6 +28,8 @@ enum class QueryField {
     kId, kHeight, kVelocity, kDuration, kFps, kFrameCount, kSeed, kGoalX, kGoalY, kGoalZ,
     kHandPositionError, kHandRotationError, kMinClearance, kMaxFootSlide, kLimitViolation,
     kComMargin, kJerk, kPathStraightness,
+    // Network motions: the residuals before IK post-processing (schema 5).
+    kUncorrectedHandPositionError, kUncorrectedHandRotationError, kUncorrectedFootSlide,
     kGoalDistance,  // distance of the goal to GoalNear::point_ws: order only
 };
 
@@ -67,14 +68,13 @@ struct GoalNear {
 };
 
 inline constexpr int64_t kMaxNearestK = 100000;
-inline constexpr double kKnnStartRadiusM = 0.05;  // about the spacing of goals in a 1M library
-inline constexpr double kKnnMaxRadiusM = 64.0;    // far beyond any reach: scan instead
 
 struct Query {
     std::vector<QueryRange> ranges;
     std::optional<GoalBox> goal_box;
     std::optional<GoalNear> goal_near;
     std::optional<MotionSource> source;
+    std::optional<Hand> hand;
     std::optional<std::string> model;  // id or name
     std::optional<std::string> sweep;  // id or name
     std::vector<std::string> tags;     // all of them
@@ -89,6 +89,7 @@ struct Query {
 struct MotionSummary {
     int64_t id = 0;
     MotionSource source = MotionSource::kGroundTruth;
+    Hand hand = Hand::kRight;
     int64_t skeleton_id = 0;
     std::optional<int64_t> model_id, sweep_id, seed;
     double height_m = NAN, speed_mps = NAN;

@@ -170,11 +170,24 @@ CREATE TABLE job_rejections (
 ) WITHOUT ROWID;
 )sql";
 
+// Version 5: the reaching hand (left-hand motions are mirrored right-hand
+// reaches, core/mirror.hpp), and the residuals of network motions before
+// their IK post-processing (NULL = not post-processed). No index on hand:
+// it has two values, about half the rows each, so an index would not narrow
+// a scan and would cost every insert.
+constexpr std::string_view kSchemaV5 = R"sql(
+ALTER TABLE motions ADD COLUMN hand TEXT NOT NULL DEFAULT 'right' CHECK (hand IN ('right', 'left'));
+ALTER TABLE motions ADD COLUMN uncorrected_hand_position_error_m REAL;
+ALTER TABLE motions ADD COLUMN uncorrected_hand_rotation_error_rad REAL;
+ALTER TABLE motions ADD COLUMN uncorrected_foot_slide_m REAL;
+)sql";
+
 constexpr Migration kMigrations[] = {
     {1, kSchemaV1},
     {2, kSchemaV2},
     {3, kSchemaV3},
     {4, kSchemaV4},
+    {5, kSchemaV5},
 };
 
 }  // namespace

@@ -13,7 +13,7 @@
 namespace reachdb::db {
 
 inline constexpr int32_t kApplicationId = 0x72656163;  // "reac"
-inline constexpr int kSchemaVersion = 4;
+inline constexpr int kSchemaVersion = 5;
 
 struct Migration {
     int to_version;

@@ -83,6 +83,18 @@ TEST_CASE("domain checks find bad values that SQL let in", "[db][check]") {
         REQUIRE(c.exec("DELETE FROM motion_goals WHERE id = 11").ok());
         expect = "motion 11: goal missing from the R*Tree";
     }
+    SECTION("negative residual before post-processing") {
+        REQUIRE(c.exec("UPDATE motions SET uncorrected_foot_slide_m = -0.5 WHERE id = 13").ok());
+        expect = "motion 13: negative uncorrected residual";
+    }
+    SECTION("infinite residual before post-processing") {
+        REQUIRE(c.exec("UPDATE motions SET uncorrected_hand_position_error_m = 9e999 WHERE id = 14").ok());
+        expect = "motion 14: uncorrected_hand_position_error_m is not a finite number";
+    }
+    SECTION("unknown hand, past the column's CHECK") {
+        REQUIRE(c.exec("PRAGMA ignore_check_constraints = ON; UPDATE motions SET hand = 'both' WHERE id = 15").ok());
+        expect = "motion 15: hand is neither 'right' nor 'left'";
+    }
     SECTION("body height out of range") {
         REQUIRE(c.exec("UPDATE motions SET height_m = 0.3 WHERE id = 12").ok());
         expect = "motion 12: body height outside";

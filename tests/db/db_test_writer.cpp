@@ -48,6 +48,14 @@ int main(int argc, char** argv) {
             MotionRecord r;
             r.motion = reachdb::testing::random_motion(rng, static_cast<int>(dense));
             r.seed = (*remaining)[i];
+            // Every fourth a left-hand reach with residuals before post-processing (schema 5).
+            if ((*remaining)[i] % 4 == 3) {
+                MotionMetrics& m = r.motion.metrics;
+                r.motion.hand = Hand::kLeft;
+                m.uncorrected_hand_position_error_m = 2 * m.hand_position_error_m;
+                m.uncorrected_hand_rotation_error_rad = 2 * m.hand_rotation_error_rad;
+                m.uncorrected_foot_slide_m = 2 * m.max_foot_slide_m;
+            }
             records.push_back(std::move(r));
         }
         if (auto ids = insert_motions(*lib, records, {&*job, items}); !ids) {

@@ -47,6 +47,10 @@ TEST_CASE("motions read back with their metadata and bit-identical frames", "[db
     records[0].tags = {"left", "reviewed"};
     records[1].motion = random_motion(rng, 0);
     records[1].motion.source = MotionSource::kNetwork;
+    records[1].motion.hand = Hand::kLeft;
+    records[1].motion.metrics.uncorrected_hand_position_error_m = 0.031;
+    records[1].motion.metrics.uncorrected_hand_rotation_error_rad = 0.25;
+    records[1].motion.metrics.uncorrected_foot_slide_m = 0.012;
     records[1].model_id = *model;
     records[2].motion = random_motion(rng, 5);
     records[2].motion.metrics = {};  // nothing measured
@@ -61,6 +65,7 @@ TEST_CASE("motions read back with their metadata and bit-identical frames", "[db
         const Motion& want = records[i].motion;
         const Motion& got = back->record.motion;
         CHECK(got.source == want.source);
+        CHECK(got.hand == want.hand);
         CHECK(got.params.height_m == want.params.height_m);
         CHECK(got.params.speed_mps == want.params.speed_mps);
         CHECK(got.params.goal_ws == want.params.goal_ws);
@@ -77,7 +82,8 @@ TEST_CASE("motions read back with their metadata and bit-identical frames", "[db
         const auto metric = [](const MotionMetrics& m) {
             return std::vector<double>{m.hand_position_error_m, m.hand_rotation_error_rad, m.min_clearance_m,
                                        m.max_foot_slide_m, m.limit_violation_rad, m.com_margin_m, m.jerk,
-                                       m.path_straightness};
+                                       m.path_straightness, m.uncorrected_hand_position_error_m,
+                                       m.uncorrected_hand_rotation_error_rad, m.uncorrected_foot_slide_m};
         };
         const auto a = metric(got.metrics), b = metric(want.metrics);
         for (size_t k = 0; k < a.size(); ++k) CHECK((a[k] == b[k] || (std::isnan(a[k]) && std::isnan(b[k]))));

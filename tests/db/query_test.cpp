@@ -48,6 +48,13 @@ struct Fixture {
             if (i % 5 == 0) r.tags.push_back("left");
             if (i % 7 == 0) r.tags.push_back("slow");
             if (i % 11 == 0) r.motion.metrics.jerk = NAN;
+            if (i % 6 == 5) r.motion.hand = Hand::kLeft;
+            if (r.motion.source == MotionSource::kNetwork) {
+                // Residuals before post-processing: larger than after, and measured for network motions only.
+                r.motion.metrics.uncorrected_hand_position_error_m = 3 * r.motion.metrics.hand_position_error_m;
+                r.motion.metrics.uncorrected_hand_rotation_error_rad = 2 * r.motion.metrics.hand_rotation_error_rad;
+                r.motion.metrics.uncorrected_foot_slide_m = 4 * r.motion.metrics.max_foot_slide_m;
+            }
         }
         ids = *insert_motions(lib, records);
     }
@@ -90,6 +97,29 @@ TEST_CASE("range queries over parameters and metrics", "[db][query]") {
     CHECK(ids_of(run_query(f.lib, m)) == f.expected([](const MotionRecord& r) {
               return r.motion.metrics.hand_position_error_m <= 0.01 && r.motion.metrics.jerk >= 10;
           }));
+
+    // Residuals before post-processing: only network motions have them.
+    Query u;
+    u.ranges = {{QueryField::kUncorrectedHandPositionError, -INFINITY, 0.03}};
+    auto want_u = f.expected([](const MotionRecord& r) {
+        return r.motion.source == MotionSource::kNetwork && r.motion.metrics.uncorrected_hand_position_error_m <= 0.03;
+    });
+    REQUIRE(want_u.size() > 10);
+    CHECK(ids_of(run_query(f.lib, u)) == want_u);
+    Query ur;
+    ur.ranges = {{QueryField::kUncorrectedHandRotationError, 0.1, INFINITY},
+                 {QueryField::kUncorrectedFootSlide, -INFINITY, 0.02}};
+    CHECK(ids_of(run_query(f.lib, ur)) == f.expected([](const MotionRecord& r) {
+              const auto& m = r.motion.metrics;
+              return m.uncorrected_hand_rotation_error_rad >= 0.1 && m.uncorrected_foot_slide_m <= 0.02;
+          }));
+    auto rows = run_query(f.lib, u);
+    REQUIRE(rows.ok());
+    for (const auto& row : *rows) {
+        const auto& want = f.records[static_cast<size_t>(row.id - f.ids[0])].motion.metrics;
+        CHECK(row.metrics.uncorrected_hand_position_error_m == want.uncorrected_hand_position_error_m);
+        CHECK(row.metrics.uncorrected_foot_slide_m == want.uncorrected_foot_slide_m);
+    }
 
     Query d;
     d.ranges = {{QueryField::kDuration, 0.5, 1.5}, {QueryField::kSeed, 100, 199}};
@@ -177,6 +207,27 @@ TEST_CASE("source, model, sweep and tag filters", "[db][query]") {
     Query t;
     t.tags = {"left", "slow"};
     CHECK(ids_of(run_query(f.lib, t)) == f.expected([](const MotionRecord& r) { return has_tag(r, "left") && has_tag(r, "slow"); }));
+    Query h;
+    h.hand = Hand::kLeft;
+    const auto left = f.expected([](const MotionRecord& r) { return r.motion.hand == Hand::kLeft; });
+    REQUIRE(left.size() == 100);
+    CHECK(ids_of(run_query(f.lib, h)) == left);
+    auto left_rows = run_query(f.lib, h);
+    REQUIRE(left_rows.ok());
+    CHECK(std::all_of(left_rows->begin(), left_rows->end(), [](const auto& r) { return r.hand == Hand::kLeft; }));
+    h.hand = Hand::kRight;
+    h.source = MotionSource::kGroundTruth;
+    CHECK(ids_of(run_query(f.lib, h)) == f.expected([](const MotionRecord& r) {
+              return r.motion.hand == Hand::kRight && r.motion.source == MotionSource::kGroundTruth;
+          }));
+    // With a goal: nearest left-hand reaches.
+    Query hk;
+    hk.hand = Hand::kLeft;
+    hk.goal_near = GoalNear{Vec3(0.3, 1.2, 0.4), std::nullopt, 5};
+    auto hk_rows = run_query(f.lib, hk);
+    REQUIRE(hk_rows.ok());
+    REQUIRE(hk_rows->size() == 5);
+    CHECK(std::all_of(hk_rows->begin(), hk_rows->end(), [](const auto& r) { return r.hand == Hand::kLeft; }));
     Query none;
     none.tags = {"never-used"};
     CHECK(ids_of(run_query(f.lib, none)).empty());
@@ -214,6 +265,9 @@ TEST_CASE("invalid queries are clear errors", "[db][query]") {
     CHECK_THAT(parse_query_field("colour").error().message,
                Catch::Contains("unknown query field 'colour': valid are id, height, velocity"));
     CHECK(*parse_query_field("goal-error") == QueryField::kHandPositionError);
+    CHECK(*parse_query_field("uncorrected-goal-error") == QueryField::kUncorrectedHandPositionError);
+    CHECK(*parse_query_field("uncorrected-rotation-error") == QueryField::kUncorrectedHandRotationError);
+    CHECK(*parse_query_field("uncorrected-foot-slide") == QueryField::kUncorrectedFootSlide);
     Query q;
     q.ranges = {{QueryField::kHeight, 1.9, 1.7}};
     CHECK_THAT(q.validate().error().message, Catch::Contains("range of height is empty"));

@@ -119,7 +119,7 @@ TEST_CASE("a library of a newer schema is refused untouched", "[db][schema]") {
     for (Access a : {Access::kReadOnly, Access::kReadWrite, Access::kCreate}) {
         auto r = Library::open(dir / "new.db", {.access = a});
         REQUIRE_FALSE(r.ok());
-        CHECK_THAT(r.error().message, Catch::Contains("schema version 99, newer than this reachdb supports (4)"));
+        CHECK_THAT(r.error().message, Catch::Contains("schema version 99, newer than this reachdb supports (5)"));
     }
     CHECK(read_bytes(dir / "new.db") == before);
 }
@@ -131,7 +131,7 @@ TEST_CASE("the version 1 fixture migrates and keeps its motion", "[db][schema][m
 
     auto ro = Library::open(path, {.access = Access::kReadOnly});
     REQUIRE_FALSE(ro.ok());
-    CHECK_THAT(ro.error().message, Catch::Contains("schema version 1, older than 4"));
+    CHECK_THAT(ro.error().message, Catch::Contains("schema version 1, older than 5"));
 
     auto lib = Library::open(path);
     REQUIRE(lib.ok());
@@ -153,6 +153,44 @@ TEST_CASE("the version 1 fixture migrates and keeps its motion", "[db][schema][m
     CHECK_FALSE(m->record.gen_index.has_value());
     CHECK_FALSE(m->record.validation.has_value());
     CHECK(pragma(*lib, "SELECT count(*) FROM job_rejections") == 0);
+    // Version 5: older motions are right-hand reaches with no residuals before post-processing.
+    CHECK(m->record.motion.hand == Hand::kRight);
+    CHECK(std::isnan(m->record.motion.metrics.uncorrected_hand_position_error_m));
+    CHECK(std::isnan(m->record.motion.metrics.uncorrected_hand_rotation_error_rad));
+    CHECK(std::isnan(m->record.motion.metrics.uncorrected_foot_slide_m));
+}
+
+TEST_CASE("a version 4 library migrates to 5 and keeps its rows", "[db][schema][migration]") {
+    TempDir dir;
+    const auto path = dir / "v4.db";
+    make_plain_sqlite(path, read_bytes(REACHDB_TEST_FIXTURES "/library_v4.sql"));
+    {
+        auto ro = Library::open(path, {.access = Access::kReadOnly});
+        REQUIRE_FALSE(ro.ok());
+        CHECK_THAT(ro.error().message, Catch::Contains("schema version 4, older than 5"));
+    }
+    auto lib = Library::open(path);
+    REQUIRE(lib.ok());
+    CHECK(pragma(*lib, "PRAGMA user_version") == 5);
+    auto m = read_motion(*lib, 8);
+    REQUIRE(m.ok());
+    CHECK(m->record.gen_index == 3);
+    CHECK(m->record.validation == true);
+    CHECK(m->record.motion.params.goal_ws.isApprox(Vec3(-0.3, 1.1, 0.45)));
+    CHECK(m->record.motion.metrics.jerk == 12.5);
+    CHECK(m->record.motion.hand == Hand::kRight);
+    CHECK(std::isnan(m->record.motion.metrics.uncorrected_foot_slide_m));
+    CHECK(pragma(*lib, "SELECT count FROM job_rejections WHERE reason = 'unreachable'") == 2);
+    CHECK(pragma(*lib, "SELECT count(*) FROM motion_goals") == 2);
+    // The new columns take values, and the hand column only right or left.
+    REQUIRE(lib->connection().exec("UPDATE motions SET hand = 'left', uncorrected_foot_slide_m = 0.02 WHERE id = 8").ok());
+    m = read_motion(*lib, 8);
+    REQUIRE(m.ok());
+    CHECK(m->record.motion.hand == Hand::kLeft);
+    CHECK(m->record.motion.metrics.uncorrected_foot_slide_m == 0.02);
+    auto bad = lib->connection().exec("UPDATE motions SET hand = 'both' WHERE id = 8");
+    REQUIRE_FALSE(bad.ok());
+    CHECK_THAT(bad.error().message, Catch::Contains("CHECK constraint failed"));
 }
 
 TEST_CASE("a failing migration rolls back to the version before", "[db][schema][migration]") {

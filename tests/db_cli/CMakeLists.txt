@@ -22,8 +22,12 @@ reachdb_db_cli(query-table 0 "^ *id  source +height_m  velocity_mps.*distance_m\
   query ${lib} --height 1.5:1.95 --velocity 0.5:2.0 --goal-near 0.4,1.2,0.5 --k 8 --max-goal-error 0.02)
 reachdb_db_cli(query-json 0 "^\\[\n  {\n    \"id\": [0-9]+,\n    \"source\": \"ground-truth\""
   query ${lib} --goal-near 0,1.2,0.4 --radius 0.5 --json)
-reachdb_db_cli(query-csv 0 "^id,source,skeleton_id,created_at,height_m,.*,straightness\n[0-9]+,ground-truth,"
+reachdb_db_cli(query-csv 0 "^id,source,hand,skeleton_id,created_at,height_m,.*,straightness,uncorrected_goal_error_m,uncorrected_rotation_error_rad,uncorrected_foot_slide_m\n[0-9]+,ground-truth,(right|left),"
   query ${lib} --goal-box=-0.5,0.5,0:0.5,1.5,0.8 --order velocity --desc --csv)
+reachdb_db_cli(query-hand 0 "^4\n8\n12\n$" query ${lib} --hand left --limit 3 --ids)
+reachdb_db_cli(query-hand-near 0 "\n8 motions\n$" query ${lib} --hand right --goal-near 0.4,1.2,0.5 --k 8)
+reachdb_db_cli(query-uncorrected 0 "\n50 motions\n$" query ${lib} --range uncorrected-goal-error=0:1)
+reachdb_db_cli(query-bad-hand 2 "^reachdb: --hand 'both' is unknown: valid are right, left\n$" query ${lib} --hand both)
 reachdb_db_cli(query-ids 0 "^1\n2\n3\n$" query ${lib} --limit 3 --ids)
 reachdb_db_cli(query-range 0 "\n[0-9]+ motions\n$" query ${lib} --range jerk=:20 --range seed=10:50 --min-clearance 0)
 reachdb_db_cli(query-unknown-field 2 "^reachdb: unknown query field 'colour': valid are id, height, velocity"
@@ -39,7 +43,7 @@ reachdb_db_cli(query-two-formats 2 "excludes" query ${lib} --json --csv)
 reachdb_db_cli(query-missing 2 "^reachdb: library '.*missing.db' does not exist\n$" query ${out}/missing.db)
 reachdb_db_cli(query-not-library 2 "is not a reachdb library \\(file is not a database\\)"
   query ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt)
-reachdb_db_cli(info 0 "schema version 4, 200 motions\n  ground-truth: 200\n.*goal-error \\(m\\) +200 .*jobs: \n  1  db_test_writer  200 of 200 items done"
+reachdb_db_cli(info 0 "schema version 5, 200 motions\n  ground-truth: 200\n.*  right hand: 150\n  left hand: 50\n.*goal-error \\(m\\) +200 .*uncorrected-foot-slide \\(m\\) +50 .*jobs: \n  1  db_test_writer  200 of 200 items done"
   info ${lib})
 reachdb_db_cli(info-json 0 "\"motions\": 200,\n  \"by_source\": {\n    \"ground-truth\": 200" info ${lib} --json)
 reachdb_db_cli(check-ok 0 "ok \\(200 motions, 3200 frames checked\\)" check ${lib})
