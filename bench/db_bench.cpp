@@ -77,12 +77,16 @@ double seconds_since(Clock::time_point t0) {
     std::exit(1);
 }
 
+void apply_extra_pragmas(Library& lib) {
+    if (!g_options.pragmas.empty())
+        if (auto s = lib.connection().exec(g_options.pragmas); !s) die(s.error().message);
+}
+
 Library open_fresh(const std::filesystem::path& path) {
     for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path.string() + suffix);
     auto lib = Library::open(path, {.access = Access::kCreate});
     if (!lib) die(lib.error().message);
-    if (!g_options.pragmas.empty())
-        if (auto s = lib->connection().exec(g_options.pragmas); !s) die(s.error().message);
+    apply_extra_pragmas(*lib);
     return std::move(*lib);
 }
 
@@ -186,10 +190,9 @@ int main(int argc, char** argv) {
     const auto qpath = o.dir / "query-library.db";
     std::optional<Library> reused;
     if (o.reuse) {
-        auto lib = Library::open(qpath);
+        auto lib = Library::open(qpath, {.access = Access::kReadOnly});
         if (!lib) die(lib.error().message);
-        if (!g_options.pragmas.empty())
-            if (auto s = lib->connection().exec(g_options.pragmas); !s) die(s.error().message);
+        apply_extra_pragmas(*lib);
         auto n = motion_count(*lib);
         if (!n || *n != o.query_library) die("--reuse yes: the query library does not hold --query-library motions");
         reused = std::move(*lib);
@@ -210,9 +213,13 @@ int main(int argc, char** argv) {
                      insert_motions_timed(built, o.query_library, 0, 10000, 3));
         if (auto s = built.connection().exec("PRAGMA wal_checkpoint(TRUNCATE)"); !s) die(s.error().message);
         std::printf("query library file: %.2f GB\n", static_cast<double>(std::filesystem::file_size(qpath)) / 1e9);
-
-
-        reused = std::move(built);
+    }
+    if (!reused) {
+        // Queries run in a read-only connection, as `reachdb query` opens one.
+        auto lib = Library::open(qpath, {.access = Access::kReadOnly});
+        if (!lib) die(lib.error().message);
+        apply_extra_pragmas(*lib);
+        reused = std::move(*lib);
     }
     Library& lib = *reused;
     std::mt19937_64 rng(4);

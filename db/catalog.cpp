@@ -264,12 +264,7 @@ Result<std::vector<std::string>> motion_tags(Library& library, int64_t motion_id
     if (!stmt) return stmt.error();
     (*stmt)->bind(1, motion_id);
     std::vector<std::string> tags;
-    for (;;) {
-        auto row = (*stmt)->step();
-        if (!row) return row.error();
-        if (!*row) break;
-        tags.push_back((*stmt)->column_text(0));
-    }
+    REACHDB_TRY((*stmt)->each_row([&](Statement& s) { tags.push_back(s.column_text(0)); }));
     (*stmt)->reset();
     return tags;
 }

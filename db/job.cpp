@@ -39,14 +39,11 @@ Result<std::vector<int64_t>> remaining_items(Library& library, const Job& job) {
     (*stmt)->bind(1, job.id);
     std::vector<int64_t> remaining;
     int64_t next = 0;
-    for (;;) {
-        auto row = (*stmt)->step();
-        if (!row) return row.error();
-        if (!*row) break;
-        const int64_t done = (*stmt)->column_int(0);
+    REACHDB_TRY((*stmt)->each_row([&](Statement& s) {
+        const int64_t done = s.column_int(0);
         for (; next < done && next < job.item_count; ++next) remaining.push_back(next);
         next = done + 1;
-    }
+    }));
     for (; next < job.item_count; ++next) remaining.push_back(next);
     return remaining;
 }

@@ -19,6 +19,18 @@ constexpr int kPageSizeBytes = 8192;
 // Writers keep a batch's pages in memory instead of spilling them to the WAL
 // part-way (SQLite's default cache is 2 MB).
 constexpr int kWriterCacheKiB = 64 * 1024;
+// Checkpoint the WAL into the file every 80 MB instead of SQLite's 8 MB:
+// every batch rewrites R*Tree and index pages at random places, and each
+// checkpoint copies a page once however many batches rewrote it. Measured:
+// 13.1 to 11.0 KB written per keyframes-only motion (bench/db_bench). Commits
+// still sync the WAL (synchronous=FULL); only the copy into the file waits.
+constexpr int kWalAutocheckpointPages = 10000;
+// Readers map the file instead of copying each page out of the OS cache
+// with a read call: goal queries read one random motion row per result, and
+// the copies were a third of their time (perf, docs/database.md). This is
+// the most Debian's SQLite allows (SQLITE_MAX_MMAP_SIZE 0x7fff0000); pages
+// past it are read as before. Writers keep plain I/O.
+constexpr int64_t kReaderMmapBytes = 0x7fff0000;
 }  // namespace
 
 Status OpenOptions::validate() const {
@@ -89,7 +101,8 @@ Result<Library> Library::open(const std::filesystem::path& path, const OpenOptio
         if (*version < kSchemaVersion)
             return Error{cat("library '", name, "' has schema version ", *version, ", older than ",
                              kSchemaVersion, ": open it once with a writing command to migrate it")};
-        REACHDB_TRY(lib.conn_.exec("PRAGMA foreign_keys = ON; PRAGMA query_only = ON; PRAGMA temp_store = MEMORY"));
+        REACHDB_TRY(lib.conn_.exec(cat("PRAGMA foreign_keys = ON; PRAGMA query_only = ON; PRAGMA temp_store = MEMORY; "
+                                       "PRAGMA mmap_size = ", kReaderMmapBytes)));
     } else {
         if (empty) REACHDB_TRY(lib.conn_.exec(cat("PRAGMA page_size = ", kPageSizeBytes)));
         {
@@ -104,7 +117,7 @@ Result<Library> Library::open(const std::filesystem::path& path, const OpenOptio
                                        ? "PRAGMA synchronous = FULL"
                                        : "PRAGMA synchronous = NORMAL"));
         REACHDB_TRY(lib.conn_.exec(cat("PRAGMA foreign_keys = ON; PRAGMA temp_store = MEMORY; PRAGMA cache_size = ",
-                                       -kWriterCacheKiB)));
+                                       -kWriterCacheKiB, "; PRAGMA wal_autocheckpoint = ", kWalAutocheckpointPages)));
         if (*version < kSchemaVersion)
             REACHDB_TRY(migrate(lib.conn_, schema_migrations(), kSchemaVersion));
     }

@@ -40,13 +40,7 @@ private:
 Status report_rows(Library& lib, Problems& problems, const std::string& kind, std::string_view sql) {
     auto stmt = lib.connection().prepare(sql);
     if (!stmt) return stmt.error();
-    for (;;) {
-        auto row = stmt->step();
-        if (!row) return row.error();
-        if (!*row) break;
-        problems.add(kind, cat("motion ", stmt->column_int(0), ": ", kind));
-    }
-    return {};
+    return stmt->each_row([&](Statement& s) { problems.add(kind, cat("motion ", s.column_int(0), ": ", kind)); });
 }
 
 constexpr const char* kRealColumns[] = {
@@ -92,13 +86,10 @@ Result<CheckReport> check_library(Library& lib) {
     {
         auto stmt = c.prepare("PRAGMA integrity_check(100)");
         if (!stmt) return stmt.error();
-        for (;;) {
-            auto row = stmt->step();
-            if (!row) return row.error();
-            if (!*row) break;
-            const std::string line = stmt->column_text(0);
+        REACHDB_TRY(stmt->each_row([&](Statement& s) {
+            const std::string line = s.column_text(0);
             if (line != "ok") problems.add("integrity", cat("integrity_check: ", line));
-        }
+        }));
     }
     if (!report.problems.empty()) {
         // The b-trees are damaged: domain checks on top would only add noise.
@@ -108,13 +99,10 @@ Result<CheckReport> check_library(Library& lib) {
     {
         auto stmt = c.prepare("PRAGMA foreign_key_check");
         if (!stmt) return stmt.error();
-        for (;;) {
-            auto row = stmt->step();
-            if (!row) return row.error();
-            if (!*row) break;
-            problems.add("foreign key", cat("table ", stmt->column_text(0), " row ", stmt->column_int(1),
-                                            " refers to a missing row of ", stmt->column_text(2)));
-        }
+        REACHDB_TRY(stmt->each_row([&](Statement& s) {
+            problems.add("foreign key", cat("table ", s.column_text(0), " row ", s.column_int(1),
+                                            " refers to a missing row of ", s.column_text(2)));
+        }));
     }
     {
         auto stmt = c.prepare("SELECT rtreecheck('motion_goals')");
@@ -167,28 +155,22 @@ Result<CheckReport> check_library(Library& lib) {
             "SELECT j.key, i.item_index, j.item_count FROM job_items i JOIN jobs j ON j.id = i.job_id "
             "WHERE i.item_index < 0 OR i.item_index >= j.item_count");
         if (!stmt) return stmt.error();
-        for (;;) {
-            auto row = stmt->step();
-            if (!row) return row.error();
-            if (!*row) break;
-            problems.add("job item", cat("job '", stmt->column_text(0), "' item ", stmt->column_int(1),
-                                         " is outside 0 to ", stmt->column_int(2) - 1));
-        }
+        REACHDB_TRY(stmt->each_row([&](Statement& s) {
+            problems.add("job item", cat("job '", s.column_text(0), "' item ", s.column_int(1),
+                                         " is outside 0 to ", s.column_int(2) - 1));
+        }));
     }
 
     {
         // Imported files must still be the bytes that were imported.
         auto files = c.prepare("SELECT motion_id, file_name, sha256, bytes FROM imported_files ORDER BY motion_id");
         if (!files) return files.error();
-        for (;;) {
-            auto row = files->step();
-            if (!row) return row.error();
-            if (!*row) break;
-            const auto blob = files->column_blob(3);
-            if (sha256_hex(std::span<const unsigned char>(blob.data(), blob.size())) != files->column_text(2))
-                problems.add("imported file checksum", cat("motion ", files->column_int(0), ": imported file '",
-                                                           files->column_text(1), "' does not match its SHA-256"));
-        }
+        REACHDB_TRY(files->each_row([&](Statement& s) {
+            const auto blob = s.column_blob(3);
+            if (sha256_hex(std::span<const unsigned char>(blob.data(), blob.size())) != s.column_text(2))
+                problems.add("imported file checksum", cat("motion ", s.column_int(0), ": imported file '",
+                                                           s.column_text(1), "' does not match its SHA-256"));
+        }));
     }
 
     // Frames: headers, sizes, counts against the row, finite unit-quaternion poses.

@@ -32,25 +32,26 @@ Result<Distribution> column_distribution(Library& lib, std::string_view column) 
     auto stmt = lib.connection().prepare(cat("SELECT ", column, " FROM motions WHERE ", column, " IS NOT NULL"));
     if (!stmt) return stmt.error();
     std::vector<double> values;
-    for (;;) {
-        auto row = stmt->step();
-        if (!row) return row.error();
-        if (!*row) break;
-        values.push_back(stmt->column_double(0));
-    }
+    REACHDB_TRY(stmt->each_row([&](Statement& s) { values.push_back(s.column_double(0)); }));
     return distribution_of(values);
+}
+
+// Motion counts by the values of a text column (source, hand).
+Result<std::map<std::string, int64_t>> counts_by(Library& lib, std::string_view column) {
+    auto stmt = lib.connection().prepare(cat("SELECT ", column, ", count(*) FROM motions GROUP BY ", column));
+    if (!stmt) return stmt.error();
+    std::map<std::string, int64_t> counts;
+    REACHDB_TRY(stmt->each_row([&](Statement& s) { counts[s.column_text(0)] = s.column_int(1); }));
+    return counts;
 }
 
 Result<std::vector<LibraryInfo::Named>> named_rows(Library& lib, std::string_view sql) {
     auto stmt = lib.connection().prepare(sql);
     if (!stmt) return stmt.error();
     std::vector<LibraryInfo::Named> out;
-    for (;;) {
-        auto row = stmt->step();
-        if (!row) return row.error();
-        if (!*row) break;
-        out.push_back({stmt->column_int(0), stmt->column_text(1), stmt->column_text(2), stmt->column_int(3)});
-    }
+    REACHDB_TRY(stmt->each_row([&](Statement& s) {
+        out.push_back({s.column_int(0), s.column_text(1), s.column_text(2), s.column_int(3)});
+    }));
     return out;
 }
 
@@ -67,26 +68,13 @@ Result<LibraryInfo> library_info(Library& lib) {
         ~End() { (void)lib.connection().exec("COMMIT"); }
     } end{lib};
 
-    auto stmt = lib.connection().prepare("SELECT source, count(*) FROM motions GROUP BY source ORDER BY source");
-    if (!stmt) return stmt.error();
-    for (;;) {
-        auto row = stmt->step();
-        if (!row) return row.error();
-        if (!*row) break;
-        info.count_by_source[stmt->column_text(0)] = stmt->column_int(1);
-        info.motion_count += stmt->column_int(1);
-    }
-
-    {
-        auto hands = lib.connection().prepare("SELECT hand, count(*) FROM motions GROUP BY hand ORDER BY hand");
-        if (!hands) return hands.error();
-        for (;;) {
-            auto row = hands->step();
-            if (!row) return row.error();
-            if (!*row) break;
-            info.count_by_hand[hands->column_text(0)] = hands->column_int(1);
-        }
-    }
+    auto by_source = counts_by(lib, "source");
+    if (!by_source) return by_source.error();
+    info.count_by_source = std::move(*by_source);
+    for (const auto& [source, n] : info.count_by_source) info.motion_count += n;
+    auto by_hand = counts_by(lib, "hand");
+    if (!by_hand) return by_hand.error();
+    info.count_by_hand = std::move(*by_hand);
 
     const QueryField parameters[] = {QueryField::kHeight, QueryField::kVelocity, QueryField::kDuration,
                                      QueryField::kFps, QueryField::kFrameCount, QueryField::kGoalX,

@@ -350,12 +350,7 @@ Result<std::vector<MotionSummary>> run_query(Library& library, const Query& q) {
         if (!r) return r.error();
         rows = std::move(*r);
     } else {
-        for (;;) {
-            auto row = stmt->step();
-            if (!row) return row.error();
-            if (!*row) break;
-            rows.push_back(read_summary(*stmt, q.goal_near.has_value()));
-        }
+        REACHDB_TRY(stmt->each_row([&](Statement& s) { rows.push_back(read_summary(s, q.goal_near.has_value())); }));
         return rows;
     }
     // The k nearest, then in the order asked (default: by distance).

@@ -9,6 +9,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 
 #include "core/result.hpp"
@@ -80,6 +81,18 @@ public:
     Result<bool> step();
     // Step a statement that returns no rows, then reset it for reuse.
     Status run();
+    // Step through every row, calling on_row(*this) for each (it returns
+    // void or a Status); the first failure, SQLite's or on_row's, ends it.
+    template <class F>
+    Status each_row(F&& on_row) {
+        for (;;) {
+            auto row = step();
+            if (!row) return row.error();
+            if (!*row) return {};
+            if constexpr (std::is_void_v<std::invoke_result_t<F&, Statement&>>) on_row(*this);
+            else REACHDB_TRY(on_row(*this));
+        }
+    }
     void reset() { sqlite3_reset(stmt_); sqlite3_clear_bindings(stmt_); }
 
     bool is_null(int col) const { return sqlite3_column_type(stmt_, col) == SQLITE_NULL; }
