@@ -1,12 +1,16 @@
 #include "db/library_check.hpp"
 
 #include <cmath>
+#include <iterator>
 #include <map>
+#include <string_view>
+#include <vector>
 
 #include "core/motion.hpp"
 #include "core/skeleton.hpp"
 #include "core/text.hpp"
 #include "db/frame_blob.hpp"
+#include "db/metric_columns.hpp"
 #include "db/sha256.hpp"
 
 namespace reachdb::db {
@@ -43,12 +47,10 @@ Status report_rows(Library& lib, Problems& problems, const std::string& kind, st
     return stmt->each_row([&](Statement& s) { problems.add(kind, cat("motion ", s.column_int(0), ": ", kind)); });
 }
 
-constexpr const char* kRealColumns[] = {
+// The REAL columns of motions besides the metrics (db/metric_columns.hpp).
+constexpr std::string_view kParameterColumns[] = {
     "height_m", "speed_mps", "goal_x", "goal_y", "goal_z", "goal_qw", "goal_qx", "goal_qy",
-    "goal_qz", "duration_s", "fps", "hand_position_error_m", "hand_rotation_error_rad",
-    "min_clearance_m", "max_foot_slide_m", "limit_violation_rad", "com_margin_m", "jerk_mps3",
-    "path_straightness", "uncorrected_hand_position_error_m", "uncorrected_hand_rotation_error_rad",
-    "uncorrected_foot_slide_m",
+    "goal_qz", "duration_s", "fps",
 };
 
 // Finite values, and unit quaternions at every joint of each pose frame.
@@ -113,7 +115,9 @@ Result<CheckReport> check_library(Library& lib) {
             problems.add("rtree", cat("goal R*Tree: ", stmt->column_text(0)));
     }
 
-    for (const char* col : kRealColumns) {
+    std::vector<std::string_view> real_columns(std::begin(kParameterColumns), std::end(kParameterColumns));
+    for (const MetricColumn& m : kMetricColumns) real_columns.push_back(m.column);
+    for (std::string_view col : real_columns) {
         REACHDB_TRY(report_rows(lib, problems, cat(col, " is not a finite number"),
                                 cat("SELECT id FROM motions WHERE ", col, " IS NOT NULL AND (typeof(", col,
                                     ") NOT IN ('real', 'integer') OR abs(", col, ") > 1.7976931348623157e308)")));

@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iterator>
 
 #include "core/text.hpp"
 #include "db/catalog.hpp"
 #include "db/frame_blob.hpp"
+#include "db/metric_columns.hpp"
 
 namespace reachdb::db {
 
@@ -23,25 +23,6 @@ std::span<const float> pose_floats(const std::vector<PoseVector>& frames) {
     return {frames.empty() ? nullptr : frames.front().data(), frames.size() * kPoseDims};
 }
 
-struct MetricColumn {
-    const char* name;
-    double MotionMetrics::*field;
-};
-
-constexpr MetricColumn kMetricColumns[] = {
-    {"hand_position_error_m", &MotionMetrics::hand_position_error_m},
-    {"hand_rotation_error_rad", &MotionMetrics::hand_rotation_error_rad},
-    {"min_clearance_m", &MotionMetrics::min_clearance_m},
-    {"max_foot_slide_m", &MotionMetrics::max_foot_slide_m},
-    {"limit_violation_rad", &MotionMetrics::limit_violation_rad},
-    {"com_margin_m", &MotionMetrics::com_margin_m},
-    {"jerk_mps3", &MotionMetrics::jerk},
-    {"path_straightness", &MotionMetrics::path_straightness},
-    {"uncorrected_hand_position_error_m", &MotionMetrics::uncorrected_hand_position_error_m},
-    {"uncorrected_hand_rotation_error_rad", &MotionMetrics::uncorrected_hand_rotation_error_rad},
-    {"uncorrected_foot_slide_m", &MotionMetrics::uncorrected_foot_slide_m},
-};
-constexpr int kMetricCount = static_cast<int>(std::size(kMetricColumns));
 
 constexpr std::string_view kInsertSql =
     "INSERT INTO motions (source, skeleton_id, model_id, sweep_id, seed, height_m, speed_mps, "
@@ -93,7 +74,7 @@ Status MotionRecord::validate() const {
     if (!all_finite(pose_floats(m.frames))) return Error{"motion has a non-finite frame value"};
     for (const MetricColumn& c : kMetricColumns) {
         const double v = m.metrics.*c.field;
-        if (std::isinf(v)) return Error{cat("motion metric ", c.name, " is ", v, ": valid is finite or NaN")};
+        if (std::isinf(v)) return Error{cat("motion metric ", c.column, " is ", v, ": valid is finite or NaN")};
     }
     // The residuals before post-processing are distances and angles.
     for (const double MotionMetrics::*f :

@@ -7,6 +7,7 @@
 #include "core/text.hpp"
 #include "db/catalog.hpp"
 #include "db/goal_sphere.hpp"
+#include "db/metric_columns.hpp"
 
 namespace reachdb::db {
 
@@ -47,8 +48,8 @@ constexpr std::string_view kSummaryColumns =
 
 // Columns after the summary: the squared distance to the goal point, then
 // (k nearest) the goal's R*Tree box, from which its visiting score follows.
-constexpr int kDistanceColumn = 32;
-constexpr int kBoxColumn = 33;
+constexpr int kDistanceColumn = 21 + kMetricCount;
+constexpr int kBoxColumn = kDistanceColumn + 1;
 
 MotionSummary read_summary(const Statement& s, bool has_distance) {
     MotionSummary r;
@@ -70,19 +71,9 @@ MotionSummary read_summary(const Statement& s, bool has_distance) {
     r.keyframe_count = s.column_int(17);
     r.frame_count = s.column_int(18);
     r.created_at = s.column_text(19);
-    MotionMetrics& m = r.metrics;
-    m.hand_position_error_m = s.column_double(20);
-    m.hand_rotation_error_rad = s.column_double(21);
-    m.min_clearance_m = s.column_double(22);
-    m.max_foot_slide_m = s.column_double(23);
-    m.limit_violation_rad = s.column_double(24);
-    m.com_margin_m = s.column_double(25);
-    m.jerk = s.column_double(26);
-    m.path_straightness = s.column_double(27);
-    m.uncorrected_hand_position_error_m = s.column_double(28);
-    m.uncorrected_hand_rotation_error_rad = s.column_double(29);
-    m.uncorrected_foot_slide_m = s.column_double(30);
-    r.hand = s.column_text(31) == "left" ? Hand::kLeft : Hand::kRight;
+    // kSummaryColumns lists the metric columns in kMetricColumns order.
+    for (int i = 0; i < kMetricCount; ++i) r.metrics.*kMetricColumns[i].field = s.column_double(20 + i);
+    r.hand = s.column_text(20 + kMetricCount) == "left" ? Hand::kLeft : Hand::kRight;
     if (has_distance) r.goal_distance_m = std::sqrt(s.column_double(kDistanceColumn));
     return r;
 }
