@@ -134,6 +134,14 @@ Result<int64_t> insert_validated(Library& library, const MotionRecord& record,
     s.bind(33, hand_name(m.hand));
     REACHDB_TRY(s.run());
     const int64_t id = library.connection().last_insert_rowid();
+    if (!imported) {
+        // The goal R*Tree: its box, then the exact goal (auxiliary columns).
+        auto g = library.cached("INSERT INTO motion_goals VALUES (?1, ?2, ?2, ?3, ?3, ?4, ?4, ?2, ?3, ?4)");
+        if (!g) return g.error();
+        (*g)->bind(1, id);
+        for (int a = 0; a < 3; ++a) (*g)->bind(2 + a, m.params.goal_ws[a]);
+        REACHDB_TRY((*g)->run());
+    }
 
     // Pose BLOBs have dims 91; imported clips have no keyframes (dims 1, 0 frames).
     // Reused between motions: a batch would otherwise allocate two BLOBs each.

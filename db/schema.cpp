@@ -174,8 +174,13 @@ CREATE TABLE job_rejections (
 // reaches, core/mirror.hpp), and the residuals of network motions before
 // their IK post-processing (NULL = not post-processed). No index on hand:
 // it has two values, about half the rows each, so an index would not narrow
-// a scan and would cost every insert.
+// a scan and would cost every insert. The store (db/motion_store.cpp) now
+// inserts each goal into motion_goals itself: through the trigger, every
+// motion insert ran as a statement writing a virtual table, which cost a
+// third of a keyframes-only insert (bench/db_bench, docs/database.md).
+// Updates and deletes of goals stay with their triggers.
 constexpr std::string_view kSchemaV5 = R"sql(
+DROP TRIGGER motions_goal_insert;
 ALTER TABLE motions ADD COLUMN hand TEXT NOT NULL DEFAULT 'right' CHECK (hand IN ('right', 'left'));
 ALTER TABLE motions ADD COLUMN uncorrected_hand_position_error_m REAL;
 ALTER TABLE motions ADD COLUMN uncorrected_hand_rotation_error_rad REAL;

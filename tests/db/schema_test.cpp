@@ -3,7 +3,9 @@
 #include <catch2/catch.hpp>
 
 #include "db/library.hpp"
+#include "db/library_check.hpp"
 #include "db/motion_store.hpp"
+#include "tests/db/synthetic_motion.hpp"
 #include "tests/db/temp_dir.hpp"
 
 using namespace reachdb;
@@ -191,6 +193,17 @@ TEST_CASE("a version 4 library migrates to 5 and keeps its rows", "[db][schema][
     auto bad = lib->connection().exec("UPDATE motions SET hand = 'both' WHERE id = 8");
     REQUIRE_FALSE(bad.ok());
     CHECK_THAT(bad.error().message, Catch::Contains("CHECK constraint failed"));
+    // Version 5 inserts goals from the store, not by trigger: a new motion lands in the R*Tree.
+    CHECK(pragma(*lib, "SELECT count(*) FROM sqlite_schema WHERE name = 'motions_goal_insert'") == 0);
+    std::mt19937_64 rng(5);
+    MotionRecord r;
+    r.motion = reachdb::testing::random_motion(rng, 2);
+    auto ids = insert_motions(*lib, std::span<const MotionRecord>(&r, 1));
+    REQUIRE(ids.ok());
+    CHECK(pragma(*lib, "SELECT count(*) FROM motion_goals") == 3);
+    auto report = check_library(*lib);
+    REQUIRE(report.ok());
+    CHECK(report->ok());
 }
 
 TEST_CASE("a failing migration rolls back to the version before", "[db][schema][migration]") {
