@@ -8,6 +8,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -49,8 +50,22 @@ double cpu_seconds() {
            static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-6;
 }
 
+// Bytes this process has passed to write calls so far (/proc/self/io
+// "wchar"): the WAL and the checkpoints into the library file.
+double written_bytes() {
+    std::FILE* f = std::fopen("/proc/self/io", "r");
+    if (!f) return NAN;
+    char key[64];
+    unsigned long long v = 0;
+    double out = NAN;
+    while (std::fscanf(f, "%63s %llu", key, &v) == 2)
+        if (std::string(key) == "wchar:") out = static_cast<double>(v);
+    std::fclose(f);
+    return out;
+}
+
 struct Timed {
-    double wall_s = 0, cpu_s = 0;
+    double wall_s = 0, cpu_s = 0, written = 0;
 };
 
 double seconds_since(Clock::time_point t0) {
@@ -62,12 +77,16 @@ double seconds_since(Clock::time_point t0) {
     std::exit(1);
 }
 
+void apply_extra_pragmas(Library& lib) {
+    if (!g_options.pragmas.empty())
+        if (auto s = lib.connection().exec(g_options.pragmas); !s) die(s.error().message);
+}
+
 Library open_fresh(const std::filesystem::path& path) {
     for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path.string() + suffix);
     auto lib = Library::open(path, {.access = Access::kCreate});
     if (!lib) die(lib.error().message);
-    if (!g_options.pragmas.empty())
-        if (auto s = lib->connection().exec(g_options.pragmas); !s) die(s.error().message);
+    apply_extra_pragmas(*lib);
     return std::move(*lib);
 }
 
@@ -91,19 +110,21 @@ Timed insert_motions_timed(Library& lib, int64_t count, int dense_frames, int64_
             r.seed = done + i;
         }
         const auto t0 = Clock::now();
-        const double c0 = cpu_seconds();
+        const double c0 = cpu_seconds(), w0 = written_bytes();
         if (auto ids = insert_motions(lib, records); !ids) die(ids.error().message);
         t.wall_s += seconds_since(t0);
         t.cpu_s += cpu_seconds() - c0;
+        t.written += written_bytes() - w0;
         done += n;
     }
     return t;
 }
 
 void print_insert(const char* what, int64_t n, const Timed& t) {
-    std::printf("%-34s %8lld motions: %6.2f s wall = %7.0f motions/s; %6.2f s CPU = %7.0f motions/CPU-s\n", what,
-                static_cast<long long>(n), t.wall_s, static_cast<double>(n) / t.wall_s, t.cpu_s,
-                static_cast<double>(n) / t.cpu_s);
+    std::printf("%-34s %8lld motions: %6.2f s wall = %7.0f motions/s; %6.2f s CPU = %7.0f motions/CPU-s; "
+                "%5.1f KB written/motion\n",
+                what, static_cast<long long>(n), t.wall_s, static_cast<double>(n) / t.wall_s, t.cpu_s,
+                static_cast<double>(n) / t.cpu_s, t.written / static_cast<double>(n) / 1e3);
 }
 
 struct Latency {
@@ -169,10 +190,9 @@ int main(int argc, char** argv) {
     const auto qpath = o.dir / "query-library.db";
     std::optional<Library> reused;
     if (o.reuse) {
-        auto lib = Library::open(qpath);
+        auto lib = Library::open(qpath, {.access = Access::kReadOnly});
         if (!lib) die(lib.error().message);
-        if (!g_options.pragmas.empty())
-            if (auto s = lib->connection().exec(g_options.pragmas); !s) die(s.error().message);
+        apply_extra_pragmas(*lib);
         auto n = motion_count(*lib);
         if (!n || *n != o.query_library) die("--reuse yes: the query library does not hold --query-library motions");
         reused = std::move(*lib);
@@ -193,9 +213,13 @@ int main(int argc, char** argv) {
                      insert_motions_timed(built, o.query_library, 0, 10000, 3));
         if (auto s = built.connection().exec("PRAGMA wal_checkpoint(TRUNCATE)"); !s) die(s.error().message);
         std::printf("query library file: %.2f GB\n", static_cast<double>(std::filesystem::file_size(qpath)) / 1e9);
-
-
-        reused = std::move(built);
+    }
+    if (!reused) {
+        // Queries run in a read-only connection, as `reachdb query` opens one.
+        auto lib = Library::open(qpath, {.access = Access::kReadOnly});
+        if (!lib) die(lib.error().message);
+        apply_extra_pragmas(*lib);
+        reused = std::move(*lib);
     }
     Library& lib = *reused;
     std::mt19937_64 rng(4);

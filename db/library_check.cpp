@@ -1,12 +1,16 @@
 #include "db/library_check.hpp"
 
 #include <cmath>
+#include <iterator>
 #include <map>
+#include <string_view>
+#include <vector>
 
 #include "core/motion.hpp"
 #include "core/skeleton.hpp"
 #include "core/text.hpp"
 #include "db/frame_blob.hpp"
+#include "db/metric_columns.hpp"
 #include "db/sha256.hpp"
 
 namespace reachdb::db {
@@ -40,20 +44,13 @@ private:
 Status report_rows(Library& lib, Problems& problems, const std::string& kind, std::string_view sql) {
     auto stmt = lib.connection().prepare(sql);
     if (!stmt) return stmt.error();
-    for (;;) {
-        auto row = stmt->step();
-        if (!row) return row.error();
-        if (!*row) break;
-        problems.add(kind, cat("motion ", stmt->column_int(0), ": ", kind));
-    }
-    return {};
+    return stmt->each_row([&](Statement& s) { problems.add(kind, cat("motion ", s.column_int(0), ": ", kind)); });
 }
 
-constexpr const char* kRealColumns[] = {
+// The REAL columns of motions besides the metrics (db/metric_columns.hpp).
+constexpr std::string_view kParameterColumns[] = {
     "height_m", "speed_mps", "goal_x", "goal_y", "goal_z", "goal_qw", "goal_qx", "goal_qy",
-    "goal_qz", "duration_s", "fps", "hand_position_error_m", "hand_rotation_error_rad",
-    "min_clearance_m", "max_foot_slide_m", "limit_violation_rad", "com_margin_m", "jerk_mps3",
-    "path_straightness",
+    "goal_qz", "duration_s", "fps",
 };
 
 // Finite values, and unit quaternions at every joint of each pose frame.
@@ -91,13 +88,10 @@ Result<CheckReport> check_library(Library& lib) {
     {
         auto stmt = c.prepare("PRAGMA integrity_check(100)");
         if (!stmt) return stmt.error();
-        for (;;) {
-            auto row = stmt->step();
-            if (!row) return row.error();
-            if (!*row) break;
-            const std::string line = stmt->column_text(0);
+        REACHDB_TRY(stmt->each_row([&](Statement& s) {
+            const std::string line = s.column_text(0);
             if (line != "ok") problems.add("integrity", cat("integrity_check: ", line));
-        }
+        }));
     }
     if (!report.problems.empty()) {
         // The b-trees are damaged: domain checks on top would only add noise.
@@ -107,13 +101,10 @@ Result<CheckReport> check_library(Library& lib) {
     {
         auto stmt = c.prepare("PRAGMA foreign_key_check");
         if (!stmt) return stmt.error();
-        for (;;) {
-            auto row = stmt->step();
-            if (!row) return row.error();
-            if (!*row) break;
-            problems.add("foreign key", cat("table ", stmt->column_text(0), " row ", stmt->column_int(1),
-                                            " refers to a missing row of ", stmt->column_text(2)));
-        }
+        REACHDB_TRY(stmt->each_row([&](Statement& s) {
+            problems.add("foreign key", cat("table ", s.column_text(0), " row ", s.column_int(1),
+                                            " refers to a missing row of ", s.column_text(2)));
+        }));
     }
     {
         auto stmt = c.prepare("SELECT rtreecheck('motion_goals')");
@@ -124,7 +115,9 @@ Result<CheckReport> check_library(Library& lib) {
             problems.add("rtree", cat("goal R*Tree: ", stmt->column_text(0)));
     }
 
-    for (const char* col : kRealColumns) {
+    std::vector<std::string_view> real_columns(std::begin(kParameterColumns), std::end(kParameterColumns));
+    for (const MetricColumn& m : kMetricColumns) real_columns.push_back(m.column);
+    for (std::string_view col : real_columns) {
         REACHDB_TRY(report_rows(lib, problems, cat(col, " is not a finite number"),
                                 cat("SELECT id FROM motions WHERE ", col, " IS NOT NULL AND (typeof(", col,
                                     ") NOT IN ('real', 'integer') OR abs(", col, ") > 1.7976931348623157e308)")));
@@ -139,6 +132,11 @@ Result<CheckReport> check_library(Library& lib) {
     REACHDB_TRY(report_rows(lib, problems, cat("reach velocity outside ", kMinSpeedMps, " to ", kMaxSpeedMps, " m/s"),
                             cat("SELECT id FROM motions WHERE source <> 'imported' AND NOT (speed_mps BETWEEN ",
                                 kMinSpeedMps, " AND ", kMaxSpeedMps, ")")));
+    REACHDB_TRY(report_rows(lib, problems, "hand is neither 'right' nor 'left'",
+                            "SELECT id FROM motions WHERE hand IS NULL OR hand NOT IN ('right', 'left')"));
+    REACHDB_TRY(report_rows(lib, problems, "negative uncorrected residual",
+                            "SELECT id FROM motions WHERE uncorrected_hand_position_error_m < 0 OR "
+                            "uncorrected_hand_rotation_error_rad < 0 OR uncorrected_foot_slide_m < 0"));
     REACHDB_TRY(report_rows(lib, problems, "duration or fps not positive",
                             "SELECT id FROM motions WHERE NOT ((duration_s > 0 OR (source = 'imported' AND duration_s = 0)) AND fps > 0)"));
     REACHDB_TRY(report_rows(lib, problems, "goal missing from the R*Tree",
@@ -161,28 +159,22 @@ Result<CheckReport> check_library(Library& lib) {
             "SELECT j.key, i.item_index, j.item_count FROM job_items i JOIN jobs j ON j.id = i.job_id "
             "WHERE i.item_index < 0 OR i.item_index >= j.item_count");
         if (!stmt) return stmt.error();
-        for (;;) {
-            auto row = stmt->step();
-            if (!row) return row.error();
-            if (!*row) break;
-            problems.add("job item", cat("job '", stmt->column_text(0), "' item ", stmt->column_int(1),
-                                         " is outside 0 to ", stmt->column_int(2) - 1));
-        }
+        REACHDB_TRY(stmt->each_row([&](Statement& s) {
+            problems.add("job item", cat("job '", s.column_text(0), "' item ", s.column_int(1),
+                                         " is outside 0 to ", s.column_int(2) - 1));
+        }));
     }
 
     {
         // Imported files must still be the bytes that were imported.
         auto files = c.prepare("SELECT motion_id, file_name, sha256, bytes FROM imported_files ORDER BY motion_id");
         if (!files) return files.error();
-        for (;;) {
-            auto row = files->step();
-            if (!row) return row.error();
-            if (!*row) break;
-            const auto blob = files->column_blob(3);
-            if (sha256_hex(std::span<const unsigned char>(blob.data(), blob.size())) != files->column_text(2))
-                problems.add("imported file checksum", cat("motion ", files->column_int(0), ": imported file '",
-                                                           files->column_text(1), "' does not match its SHA-256"));
-        }
+        REACHDB_TRY(files->each_row([&](Statement& s) {
+            const auto blob = s.column_blob(3);
+            if (sha256_hex(std::span<const unsigned char>(blob.data(), blob.size())) != s.column_text(2))
+                problems.add("imported file checksum", cat("motion ", s.column_int(0), ": imported file '",
+                                                           s.column_text(1), "' does not match its SHA-256"));
+        }));
     }
 
     // Frames: headers, sizes, counts against the row, finite unit-quaternion poses.
