@@ -13,7 +13,11 @@ add_executable(reachdb
   export_command.cpp
   export_preset.cpp
   blend_space.cpp
+  train_command.cpp
+  eval_command.cpp
+  training_source.cpp
 )
 target_link_libraries(reachdb PRIVATE reachdb_db reachdb_exporters reachdb_generate CLI11::CLI11)
+target_link_libraries(reachdb PRIVATE reachdb_nn_ik)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(reachdb PRIVATE nlohmann_json::nlohmann_json)

@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
     reachdb::cli::add_export_command(app);
     reachdb::cli::add_generate_command(app);
     reachdb::cli::add_merge_command(app);
+    reachdb::cli::add_train_command(app);
+    reachdb::cli::add_eval_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

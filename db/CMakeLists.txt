@@ -8,6 +8,7 @@ add_library(reachdb_db
   library.cpp
   library_check.cpp
   library_info.cpp
+  model_metrics.cpp
   model_registry.cpp
   motion_store.cpp
   provenance.cpp
@@ -15,6 +16,7 @@ add_library(reachdb_db
   schema.cpp
   sha256.cpp
   sqlite.cpp
+  training_data.cpp
 )
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(reachdb_db PUBLIC reachdb_core reachdb_nn SQLite::SQLite3 PRIVATE nlohmann_json::nlohmann_json)

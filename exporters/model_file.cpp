@@ -27,6 +27,7 @@ constexpr std::uint32_t kMaxWidth = 1u << 16;
 constexpr std::uint32_t kMaxNetworks = 1024;
 constexpr std::uint32_t kMaxLabelBytes = 1u << 20;
 constexpr std::uint32_t kMaxHistory = 1u << 24;
+constexpr std::uint32_t kMaxRows = 1u << 31;
 
 std::uint64_t fnv1a(std::string_view bytes) {
     std::uint64_t h = 0xcbf29ce484222325ull;
@@ -244,15 +245,30 @@ void put_dataset(Writer& w, const nn::DatasetIdentity& d) {
     w.i64(d.training_motions);
     w.i64(d.validation_motions);
     w.str(d.label);
+    w.u32(std::uint32_t(d.validation_rows.size()));
+    for (long row : d.validation_rows) w.u32(std::uint32_t(row));
 }
 
-nn::DatasetIdentity get_dataset(Reader& r) {
+nn::DatasetIdentity get_dataset(Reader& r, std::uint32_t version) {
     nn::DatasetIdentity d;
     d.hash = r.get<std::uint64_t>("dataset hash");
     d.motions = r.i64("dataset motions");
     d.training_motions = r.i64("training motions");
     d.validation_motions = r.i64("validation motions");
     d.label = r.str("dataset label");
+    if (version < 2) return d;
+    const std::uint32_t n = r.bounded("validation row count", kMaxRows);
+    if (!r.failed() && std::size_t(n) * 4 > r.remaining()) {
+        r.fail(cat("is truncated: ", n, " validation rows need ", std::size_t(n) * 4, " bytes, ",
+                   r.remaining(), " left"));
+        return d;
+    }
+    d.validation_rows.resize(n);
+    for (std::uint32_t i = 0; i < n && !r.failed(); ++i)
+        d.validation_rows[i] = long(r.u32("validation row"));
+    if (!r.failed() && n > 0)
+        if (auto split = nn::explicit_split(d.motions, d.validation_rows); !split)
+            r.fail(cat("dataset split: ", split.error().message));
     return d;
 }
 
@@ -269,8 +285,13 @@ std::string frame(const char (&magic)[8], const std::string& payload) {
     return w.out;
 }
 
+struct Payload {
+    std::string_view bytes;
+    std::uint32_t version = 0;
+};
+
 // The payload of a file after checking magic, version, size and checksum.
-Result<std::string_view> unframe(std::string_view bytes, std::string_view name,
+Result<Payload> unframe(std::string_view bytes, std::string_view name,
                                  const char (&magic)[8], std::string_view kind) {
     if (bytes.size() < 8)
         return Error{
@@ -290,9 +311,10 @@ Result<std::string_view> unframe(std::string_view bytes, std::string_view name,
     const std::uint32_t version = r.u32("version");
     r.u32("reserved");
     const std::uint64_t payload = r.get<std::uint64_t>("payload size");
-    if (version != kModelFileVersion)
+    if (version < kOldestModelFileVersion || version > kModelFileVersion)
         return Error{cat(name, ": is ", kind, " file version ", version,
-                         ": this build reads version ", kModelFileVersion)};
+                         ": this build reads versions ", kOldestModelFileVersion, " to ",
+                         kModelFileVersion)};
     const std::uint64_t expected = kHeaderBytes + payload + kChecksumBytes;
     if (bytes.size() < expected)
         return Error{cat(name, ": is truncated: ", bytes.size(), " bytes of ", expected)};
@@ -302,7 +324,7 @@ Result<std::string_view> unframe(std::string_view bytes, std::string_view name,
     std::memcpy(&stored, bytes.data() + kHeaderBytes + payload, 8);
     if (stored != fnv1a(bytes.substr(0, kHeaderBytes + payload)))
         return Error{cat(name, ": is corrupt (checksum mismatch)")};
-    return bytes.substr(kHeaderBytes, payload);
+    return Payload{bytes.substr(kHeaderBytes, payload), version};
 }
 
 Result<std::string> read_file(const std::filesystem::path& path) {
@@ -406,7 +428,7 @@ std::string encode_model(const nn::NetworkChain& chain) {
 Result<nn::NetworkChain> decode_model(std::string_view bytes, std::string_view name) {
     auto payload = unframe(bytes, name, kModelMagic, "network model");
     REACHDB_TRY(payload);
-    Reader r(*payload, name);
+    Reader r(payload->bytes, name);
     const std::uint32_t inputs = r.u32("input size"), outputs = r.u32("output size");
     const std::uint32_t networks = r.bounded("network count", kMaxNetworks);
     if (!r.failed() && (inputs != kInputDims || outputs != kPoseDims || networks != kNetworkCount))
@@ -415,7 +437,7 @@ Result<nn::NetworkChain> decode_model(std::string_view bytes, std::string_view n
                          kPoseDims)};
     nn::NetworkChain chain;
     chain.params = get_params(r);
-    chain.dataset = get_dataset(r);
+    chain.dataset = get_dataset(r, payload->version);
     for (std::uint32_t i = 0; i < networks && !r.failed(); ++i) {
         nn::NetworkMetrics m;
         m.train_loss = r.f64("train loss");
@@ -457,10 +479,10 @@ std::string encode_checkpoint(const nn::ChainTrainingState& s) {
 Result<nn::ChainTrainingState> decode_checkpoint(std::string_view bytes, std::string_view name) {
     auto payload = unframe(bytes, name, kCheckpointMagic, "training checkpoint");
     REACHDB_TRY(payload);
-    Reader r(*payload, name);
+    Reader r(payload->bytes, name);
     nn::ChainTrainingState s;
     s.params = get_params(r);
-    s.dataset = get_dataset(r);
+    s.dataset = get_dataset(r, payload->version);
     s.current = r.i32("current network");
     const std::uint32_t n = r.bounded("network count", kNetworkCount);
     if (!r.failed() && (s.current < 0 || s.current > kNetworkCount ||

@@ -16,7 +16,10 @@
 
 namespace reachdb {
 
-inline constexpr std::uint32_t kModelFileVersion = 1;
+// Version 2 added the dataset's held-out rows (a split given by the caller);
+// version 1 files still load (their split is the seeded one).
+inline constexpr std::uint32_t kModelFileVersion = 2;
+inline constexpr std::uint32_t kOldestModelFileVersion = 1;
 
 std::string encode_model(const nn::NetworkChain& chain);
 // `name` labels messages (the file path).

@@ -16,5 +16,5 @@ add_library(reachdb_nn
 target_link_libraries(reachdb_nn PUBLIC reachdb_core OpenMP::OpenMP_CXX)
 
 # The synthesis post-processing on the generator's whole-body IK.
-add_library(reachdb_nn_ik ik_correction.cpp)
+add_library(reachdb_nn_ik ik_correction.cpp synthesis_evaluation.cpp)
 target_link_libraries(reachdb_nn_ik PUBLIC reachdb_nn reachdb_generate)

@@ -81,6 +81,29 @@ DataSplit split_dataset(long count, double validation_fraction, std::uint64_t se
     return split;
 }
 
+Result<DataSplit> explicit_split(long count, std::vector<long> validation_rows) {
+    const long n_val = long(validation_rows.size());
+    if (n_val < 1 || n_val >= count)
+        return Error{cat("split of ", count, " motions with ", n_val,
+                         " held out: valid is at least one motion for training and one for "
+                         "validation")};
+    DataSplit split;
+    split.training.reserve(std::size_t(count - n_val));
+    long next = 0;
+    for (long i = 0; i < n_val; ++i) {
+        const long row = validation_rows[std::size_t(i)];
+        if (row < next || row >= count)
+            return Error{cat("validation row ", row, " at position ", i,
+                             " is out of order or range: valid rows are sorted, unique, 0 to ",
+                             count - 1)};
+        for (; next < row; ++next) split.training.push_back(next);
+        next = row + 1;
+    }
+    for (; next < count; ++next) split.training.push_back(next);
+    split.validation = std::move(validation_rows);
+    return split;
+}
+
 SupervisedSet network_set(const ChainDataset& d, int network, std::span<const long> rows) {
     SupervisedSet s;
     const long n = long(rows.size());

@@ -35,6 +35,10 @@ struct DatasetIdentity {
     long training_motions = 0;
     long validation_motions = 0;
     std::string label;  // free text from the caller, e.g. the database and its query
+    // The held-out rows (sorted) when the caller gave the split, e.g. the
+    // library's own validation flags; empty: the seeded split_dataset of the
+    // training configuration.
+    std::vector<long> validation_rows;
 };
 
 std::uint64_t dataset_hash(const ChainDataset& dataset);
@@ -45,6 +49,11 @@ struct DataSplit {
     std::vector<long> training, validation;
 };
 DataSplit split_dataset(long count, double validation_fraction, std::uint64_t seed);
+
+// The split of a dataset of `count` rows whose validation rows are given
+// (sorted, unique, in range, at least one row on each side); the training
+// rows are all the others.
+Result<DataSplit> explicit_split(long count, std::vector<long> validation_rows);
 
 // Inputs (keyframe i, parameters) and targets (keyframe i + 1) of network i for some motions.
 SupervisedSet network_set(const ChainDataset& dataset, int network, std::span<const long> rows);

@@ -1,5 +1,6 @@
 #include "core/nn/chain_evaluation.hpp"
 
+#include "core/nn/chain_trainer.hpp"
 #include "core/text.hpp"
 
 namespace reachdb::nn {
@@ -60,8 +61,7 @@ Result<std::vector<long>> validation_rows(const NetworkChain& chain, const Chain
                          " motions is not the one the model was trained on (",
                          chain.dataset.motions, " motions, '", chain.dataset.label,
                          "'): its validation split is unknown")};
-    return split_dataset(dataset.size(), chain.params.validation_fraction, chain.params.seed)
-        .validation;
+    return training_split(chain.dataset, chain.params).validation;
 }
 
 ChainAccuracy evaluate_accuracy(const NetworkChain& chain, const ChainDataset& dataset,

@@ -33,8 +33,32 @@ Result<ChainTrainingState> start_chain_training(const ChainDataset& dataset,
     ChainTrainingState s;
     s.params = params;
     s.dataset = {dataset_hash(dataset), dataset.size(), long(split.training.size()),
-                 long(split.validation.size()), std::move(label)};
+                 long(split.validation.size()), std::move(label), {}};
     return s;
+}
+
+Result<ChainTrainingState> start_chain_training(const ChainDataset& dataset,
+                                                const TrainParams& params, std::string label,
+                                                const DataSplit& split) {
+    REACHDB_TRY(params.validate());
+    auto checked = explicit_split(dataset.size(), split.validation);
+    REACHDB_TRY(checked);
+    if (checked->training != split.training)
+        return Error{cat("split has ", split.training.size(), " training and ",
+                         split.validation.size(), " validation rows of ", dataset.size(),
+                         ": valid is every other row in training")};
+    ChainTrainingState s;
+    s.params = params;
+    s.dataset = {dataset_hash(dataset), dataset.size(), long(split.training.size()),
+                 long(split.validation.size()), std::move(label), split.validation};
+    return s;
+}
+
+DataSplit training_split(const DatasetIdentity& dataset, const TrainParams& params) {
+    if (dataset.validation_rows.empty())
+        return split_dataset(dataset.motions, params.validation_fraction, params.seed);
+    auto split = explicit_split(dataset.motions, dataset.validation_rows);
+    return split ? std::move(*split) : DataSplit{};
 }
 
 Status train_chain(const ChainDataset& dataset, ChainTrainingState& state,
@@ -46,7 +70,9 @@ Status train_chain(const ChainDataset& dataset, ChainTrainingState& state,
                          ") is not the one training started on (", state.dataset.motions,
                          " motions, hash ", hex(state.dataset.hash), ")")};
     const TrainParams& p = state.params;
-    const DataSplit split = split_dataset(dataset.size(), p.validation_fraction, p.seed);
+    const DataSplit split = training_split(state.dataset, p);
+    if (split.validation.empty())
+        return Error{cat("the stored split of ", state.dataset.motions, " motions is invalid")};
     double seconds = 0;
     int epochs_run = 0;
     while (!state.done()) {

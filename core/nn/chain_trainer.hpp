@@ -29,6 +29,16 @@ using ChainProgressFn = std::function<bool(const ChainProgress&)>;
 
 Result<ChainTrainingState> start_chain_training(const ChainDataset& dataset,
                                                 const TrainParams& params, std::string label);
+// With the caller's split (e.g. the library's validation flags) instead of
+// the seeded one; params.validation_fraction is then unused. The held-out
+// rows are kept in the dataset identity, so the model knows its split.
+Result<ChainTrainingState> start_chain_training(const ChainDataset& dataset,
+                                                const TrainParams& params, std::string label,
+                                                const DataSplit& split);
+
+// The split training used: the stored validation rows when given, else the
+// seeded split of the configuration.
+DataSplit training_split(const DatasetIdentity& dataset, const TrainParams& params);
 
 // Trains from where state is until done or the callback says stop. Fails if
 // the dataset is not the one the state was started on.

@@ -206,3 +206,29 @@ TEST_CASE("the dataset refuses motions without 11 keyframes", "[nn][chain]") {
     CHECK(split.validation.size() == 1);
     CHECK(split.training.size() == 9);
 }
+
+TEST_CASE("an explicit split holds out exactly the given rows", "[nn][chain]") {
+    const DataSplit split = *explicit_split(6, {0, 3});
+    CHECK(split.training == std::vector<long>{1, 2, 4, 5});
+    CHECK(split.validation == std::vector<long>{0, 3});
+    CHECK(explicit_split(6, {}).error().message ==
+          "split of 6 motions with 0 held out: valid is at least one motion for training and one "
+          "for validation");
+    CHECK(explicit_split(3, {0, 1, 2}).error().message.find("valid is at least one") !=
+          std::string::npos);
+    CHECK(explicit_split(6, {3, 3}).error().message ==
+          "validation row 3 at position 1 is out of order or range: valid rows are sorted, "
+          "unique, 0 to 5");
+    CHECK(explicit_split(6, {6}).error().message.find("validation row 6") == 0);
+
+    const ChainDataset d = *make_chain_dataset(test::synthetic_motions(10, 2));
+    TrainParams p = quick_params(1);
+    p.hidden_dims = {8};
+    DataSplit bad = *explicit_split(10, {2, 5});
+    bad.training.pop_back();
+    CHECK_FALSE(start_chain_training(d, p, "x", bad).ok());
+    const ChainTrainingState s = *start_chain_training(d, p, "x", *explicit_split(10, {2, 5}));
+    CHECK(s.dataset.validation_motions == 2);
+    CHECK(s.dataset.training_motions == 8);
+    CHECK(training_split(s.dataset, s.params).training == std::vector<long>{0, 1, 3, 4, 6, 7, 8, 9});
+}

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/nn/chain_evaluation.hpp"
 #include "tests/nn/synthetic_motions.hpp"
 
 using namespace reachdb;
@@ -87,7 +88,7 @@ TEST_CASE("corrupt, truncated and mismatched model files are refused", "[nn][mod
     version[8] = 9;
     fix_checksum(version);
     CHECK(message_of(version) ==
-          "m.rnn: is network model file version 9: this build reads version 1");
+          "m.rnn: is network model file version 9: this build reads versions 1 to 2");
 
     // A chain of 9 networks is well-formed but not what this build runs.
     NetworkChain nine = small_chain();
@@ -155,4 +156,41 @@ TEST_CASE("damaged model files never crash the reader", "[nn][model_file]") {
         }
     }
     CHECK(refused > 150);
+}
+
+TEST_CASE("a given split is stored with the model; version 1 files still load", "[nn][model_file]") {
+    const ChainDataset d = *make_chain_dataset(test::synthetic_motions(20, 5));
+    TrainParams p;
+    p.hidden_dims = {8, 8};
+    p.epochs = 1;
+    const DataSplit split = *explicit_split(d.size(), {1, 4, 9});
+    ChainTrainingState s = *start_chain_training(d, p, "given split", split);
+    REQUIRE(train_chain(d, s, {}).ok());
+    const NetworkChain chain = *finish_chain(s);
+    const auto loaded = decode_model(encode_model(chain), "m.rnn");
+    REQUIRE(loaded.ok());
+    CHECK(loaded->dataset.validation_rows == std::vector<long>{1, 4, 9});
+    CHECK(*validation_rows(*loaded, d) == std::vector<long>{1, 4, 9});
+    const auto ckpt = decode_checkpoint(encode_checkpoint(s), "c.ckpt");
+    REQUIRE(ckpt.ok());
+    CHECK(ckpt->dataset.validation_rows == std::vector<long>{1, 4, 9});
+
+    // Version 1 = version 2 without the row count after the label (a seeded split).
+    std::string v2 = encode_model(small_chain());
+    const std::string label = "synthetic 40, seed 8";
+    const std::size_t at = v2.find(label) + label.size();
+    std::uint32_t rows = 1;
+    std::memcpy(&rows, v2.data() + at, 4);
+    REQUIRE(rows == 0);
+    std::string v1 = v2.substr(0, at) + v2.substr(at + 4);
+    v1[8] = 1;
+    std::uint64_t payload = 0;
+    std::memcpy(&payload, v1.data() + 16, 8);
+    payload -= 4;
+    std::memcpy(v1.data() + 16, &payload, 8);
+    fix_checksum(v1);
+    const auto old = decode_model(v1, "v1.rnn");
+    REQUIRE(old.ok());
+    CHECK(old->dataset.validation_rows.empty());
+    CHECK(encode_model(*old) == v2);
 }

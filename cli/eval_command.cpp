@@ -1,0 +1,240 @@
+// reachdb eval: a trained chain on the held-out split of the library it was
+// trained on: the output-vector MSE (teacher-forced and chained, raw and
+// normalised, against the mean-motion baseline and the paper's 0.0002), and
+// synthesized motions against the ground truth of the same parameters,
+// before and after the IK post-processing. The summary is stored in the
+// model's validation_metrics in the library.
+#include <chrono>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.hpp"
+#include "cli/training_source.hpp"
+#include "core/nn/chain_evaluation.hpp"
+#include "core/nn/ik_correction.hpp"
+#include "core/nn/synthesis_evaluation.hpp"
+#include "core/text.hpp"
+#include "db/model_metrics.hpp"
+#include "db/model_registry.hpp"
+#include "db/sha256.hpp"
+#include "exporters/model_file.hpp"
+
+namespace reachdb::cli {
+
+namespace {
+
+// Paper, section 2.3: "the mean squared error of the overall output vector".
+constexpr double kPaperMse = 0.0002;
+
+struct EvalCli {
+    std::string library;
+    std::string model;
+    bool json = false;
+    std::int64_t limit = 0;  // 0: every held-out motion
+    bool no_ik = false;
+    double fps = 30;
+};
+
+using nlohmann::json;
+
+json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json mse_json(double raw, double normalized, const std::vector<double>& per_raw,
+              const std::vector<double>& per_norm) {
+    json a = json::array(), b = json::array();
+    for (double v : per_raw) a.push_back(number(v));
+    for (double v : per_norm) b.push_back(number(v));
+    return {{"raw", number(raw)}, {"normalized", number(normalized)}, {"per_network_raw", a},
+            {"per_network_normalized", b}};
+}
+
+json spread_json(const nn::Spread& s) {
+    return {{"mean", number(s.mean)}, {"min", number(s.min)}, {"p5", number(s.p5)},
+            {"p95", number(s.p95)}, {"max", number(s.max)}};
+}
+
+json summary_json(const nn::MotionErrorSummary& s) {
+    return {{"motions", s.motions},
+            {"failed", s.failed},
+            {"hand_position_m", spread_json(s.hand_position_m)},
+            {"hand_rotation_rad", spread_json(s.hand_rotation_rad)},
+            {"joint_position_m", spread_json(s.joint_position_m)},
+            {"foot_slide_m", spread_json(s.foot_slide_m)},
+            {"min_clearance_m", spread_json(s.min_clearance_m)},
+            {"limit_violation_rad", spread_json(s.limit_violation_rad)},
+            {"collision_rate", number(s.collision_rate)},
+            {"limit_violation_rate", number(s.limit_violation_rate)}};
+}
+
+std::string fixed(double v, int digits) {
+    if (!std::isfinite(v)) return "-";
+    std::ostringstream out;
+    out << std::fixed << std::setprecision(digits) << v;
+    return out.str();
+}
+
+std::string sci(double v) {
+    if (!std::isfinite(v)) return "-";
+    std::ostringstream out;
+    out << std::scientific << std::setprecision(3) << v;
+    return out.str();
+}
+
+// "mean / p95 / max" in a unit (errors: large is bad).
+std::string spread_text(const nn::Spread& s, double scale, int digits) {
+    return cat(fixed(s.mean * scale, digits), " / ", fixed(s.p95 * scale, digits), " / ",
+               fixed(s.max * scale, digits));
+}
+// "mean / p5 / min" (margins: small is bad).
+std::string low_spread_text(const nn::Spread& s, double scale, int digits) {
+    return cat(fixed(s.mean * scale, digits), " / ", fixed(s.p5 * scale, digits), " / ",
+               fixed(s.min * scale, digits));
+}
+
+void print_table(const json& j, const nn::ChainAccuracy& acc, const nn::ChainAccuracy& base,
+                 const nn::SynthesisEvaluation& syn, bool with_ik, const nn::SynthesisEvaluationParams& sp) {
+    std::ostream& out = std::cout;
+    out << "model " << j["model"].get<std::string>() << " on " << j["held_out_motions"].get<long>()
+        << " held-out motions of " << j["library"].get<std::string>() << " (the library's split)\n\n";
+    out << std::left << std::setw(34) << "MSE of the output vector" << std::setw(14) << "raw"
+        << "normalised\n";
+    auto row = [&](const std::string& name, double raw, double norm) {
+        out << "  " << std::setw(32) << name << std::setw(14) << sci(raw) << sci(norm) << "\n";
+    };
+    row("teacher-forced", acc.teacher_forced_raw_mean, acc.teacher_forced_normalized_mean);
+    row("chained (as synthesized)", acc.chained_raw_mean, acc.chained_normalized_mean);
+    row("mean-motion baseline", base.chained_raw_mean, base.chained_normalized_mean);
+    row("paper (section 2.3)", kPaperMse, kPaperMse);
+    out << "\nper network, normalised MSE:  teacher-forced  chained     baseline\n";
+    for (int i = 0; i < kNetworkCount; ++i)
+        out << "  network " << std::setw(21) << i + 1 << std::setw(16)
+            << sci(acc.teacher_forced_normalized[std::size_t(i)]) << std::setw(12)
+            << sci(acc.chained_normalized[std::size_t(i)]) << sci(base.chained_normalized[std::size_t(i)])
+            << "\n";
+    out << "\nsynthesized vs ground truth, mean / p95 / max over motions\n";
+    out << "  " << std::setw(40) << "" << std::setw(26) << "before IK" << std::setw(26)
+        << (with_ik ? "after IK" : "") << "ground truth\n";
+    auto line = [&](const std::string& name, auto figure) {
+        out << "  " << std::setw(40) << name << std::setw(26) << figure(syn.before) << std::setw(26)
+            << (with_ik ? figure(syn.after) : std::string()) << figure(syn.ground_truth) << "\n";
+    };
+    const double deg = 180.0 / 3.14159265358979323846;
+    line("final hand position error, mm", [](const auto& s) { return spread_text(s.hand_position_m, 1e3, 1); });
+    line("final hand rotation error, deg", [&](const auto& s) { return spread_text(s.hand_rotation_rad, deg, 2); });
+    line("mean joint position error, mm", [](const auto& s) { return spread_text(s.joint_position_m, 1e3, 1); });
+    line("max foot slide, mm", [](const auto& s) { return spread_text(s.foot_slide_m, 1e3, 2); });
+    line("min self-clearance, mm (mean/p5/min)",
+         [](const auto& s) { return low_spread_text(s.min_clearance_m, 1e3, 1); });
+    line("joint-limit excess, deg", [&](const auto& s) { return spread_text(s.limit_violation_rad, deg, 2); });
+    line(cat("self-collision rate (< ", sp.clearance_margin_m * 1e3, " mm)"),
+         [](const auto& s) { return cat(fixed(100 * s.collision_rate, 1), " %"); });
+    line(cat("joint-limit violation rate (> ", fixed(sp.limit_tolerance_rad * deg, 1), " deg)"),
+         [](const auto& s) { return cat(fixed(100 * s.limit_violation_rate, 1), " %"); });
+    line("motions measured / failed", [](const auto& s) { return cat(s.motions, " / ", s.failed); });
+    out << "(joint position error: at the 11 keyframe times of each motion's own duration)\n";
+}
+
+// The model's row (by the file's SHA-256, registered when missing) gets the
+// summary under "eval", next to the per-network losses training stored.
+int64_t store_summary(const EvalCli& cli, const nn::NetworkChain& chain, const json& summary) {
+    std::ifstream in(cli.model, std::ios::binary);
+    const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    auto lib = db::Library::open(cli.library, {.access = db::Access::kReadWrite});
+    if (!lib) throw UsageError(lib.error().message);
+    auto found = db::find_model_by_sha256(*lib, db::sha256_hex(bytes));
+    if (!found) throw UsageError(found.error().message);
+    int64_t id = 0;
+    if (*found) {
+        id = **found;
+    } else {
+        auto added = db::register_model(*lib, cli.model, chain);
+        if (!added) throw UsageError(added.error().message);
+        id = *added;
+    }
+    auto text = db::model_validation_metrics(*lib, id);
+    if (!text) throw UsageError(text.error().message);
+    json metrics = json::accept(*text) ? json::parse(*text) : json::object();
+    if (!metrics.is_object()) metrics = json::object();
+    metrics["eval"] = summary;
+    if (Status s = db::set_model_validation_metrics(*lib, id, metrics.dump()); !s.ok())
+        throw UsageError(s.error().message);
+    return id;
+}
+
+void run_eval(const EvalCli& cli) {
+    if (cli.limit < 0) throw UsageError(cat("--limit ", cli.limit, " is invalid: valid is 0 (all) or more"));
+    if (!(cli.fps > 0) || !std::isfinite(cli.fps))
+        throw UsageError(cat("--fps ", cli.fps, " is invalid: valid is a positive number"));
+    auto chain = load_model(cli.model);
+    if (!chain) throw UsageError(chain.error().message);
+    const TrainingSet set = load_training_set(cli.library, filter_from_label(chain->dataset.label));
+    auto rows = nn::validation_rows(*chain, set.dataset);
+    if (!rows)
+        throw UsageError(cat(cli.library, ": ", rows.error().message,
+                             " (evaluate on the library the model was trained on)"));
+    if (cli.limit > 0 && std::size_t(cli.limit) < rows->size()) rows->resize(std::size_t(cli.limit));
+    const auto start = std::chrono::steady_clock::now();
+    std::cerr << "reachdb: evaluating on " << rows->size() << " held-out motions\n";
+    const nn::ChainAccuracy acc = nn::evaluate_accuracy(*chain, set.dataset, *rows);
+    const nn::ChainAccuracy base = nn::evaluate_mean_baseline(*chain, set.dataset, *rows);
+    std::vector<Motion> truth;
+    truth.reserve(rows->size());
+    for (long r : *rows) truth.push_back(set.data.motions[std::size_t(r)]);
+    nn::SynthesisEvaluationParams sp;
+    sp.fps = cli.fps;
+    auto syn = nn::evaluate_synthesis(*chain, truth, cli.no_ik ? nn::CorrectorFactory{} : nn::make_ik_corrector(), sp);
+    if (!syn) throw UsageError(syn.error().message);
+    const double eval_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+    json j = {
+        {"model", cli.model},
+        {"library", cli.library},
+        {"held_out_motions", long(rows->size())},
+        {"paper_mse", kPaperMse},
+        {"mse",
+         {{"teacher_forced", mse_json(acc.teacher_forced_raw_mean, acc.teacher_forced_normalized_mean,
+                                      acc.teacher_forced_raw, acc.teacher_forced_normalized)},
+          {"chained", mse_json(acc.chained_raw_mean, acc.chained_normalized_mean, acc.chained_raw,
+                               acc.chained_normalized)},
+          {"mean_baseline", mse_json(base.chained_raw_mean, base.chained_normalized_mean,
+                                     base.chained_raw, base.chained_normalized)}}},
+        {"synthesis",
+         {{"fps", cli.fps},
+          {"clearance_margin_m", sp.clearance_margin_m},
+          {"limit_tolerance_rad", sp.limit_tolerance_rad},
+          {"joint_error_times", "the 11 keyframe times of each motion's own duration"},
+          {"before_ik", summary_json(syn->before)},
+          {"after_ik", cli.no_ik ? json(nullptr) : summary_json(syn->after)},
+          {"ground_truth", summary_json(syn->ground_truth)}}},
+        {"seconds", eval_s},
+    };
+    const int64_t id = store_summary(cli, *chain, j);
+    if (cli.json)
+        std::cout << j.dump(2) << "\n";
+    else
+        print_table(j, acc, base, *syn, !cli.no_ik, sp);
+    std::cerr << "reachdb: evaluated in " << fixed(eval_s, 1) << " s; summary stored in model " << id
+              << "'s validation_metrics in " << cli.library << "\n";
+}
+
+}  // namespace
+
+void add_eval_command(CLI::App& app) {
+    auto* cmd = app.add_subcommand(
+        "eval",
+        "Evaluate a trained chain on the held-out split of the library it was trained on: output "
+        "MSE and synthesized motions against the ground truth, before and after the IK correction");
+    auto o = std::make_shared<EvalCli>();
+    cmd->add_option("library", o->library, "Library the model was trained on")->required();
+    cmd->add_option("--model", o->model, "Model file (.rdbn)")->required();
+    cmd->add_flag("--json", o->json, "Print the summary as JSON");
+    cmd->add_option("--limit", o->limit, "Evaluate only the first N held-out motions (0: all)")->capture_default_str();
+    cmd->add_flag("--no-ik", o->no_ik, "Skip the figures after the IK post-processing");
+    cmd->add_option("--fps", o->fps, "Frame rate of the synthesized motions")->capture_default_str();
+    cmd->callback([o] { run_eval(*o); });
+}
+
+}  // namespace reachdb::cli

@@ -1,0 +1,214 @@
+#include "core/nn/synthesis_evaluation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "core/forward_kinematics.hpp"
+#include "core/generate/motion_metrics.hpp"
+#include "core/text.hpp"
+
+namespace reachdb::nn {
+
+namespace {
+
+struct MotionFigures {
+    bool ok = false;
+    double hand_position_m = NAN, hand_rotation_rad = NAN, joint_position_m = NAN,
+           foot_slide_m = NAN, min_clearance_m = NAN, limit_violation_rad = NAN;
+};
+
+Spread spread_of(std::vector<double> v) {
+    Spread s;
+    v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+    if (v.empty()) return s;
+    std::sort(v.begin(), v.end());
+    double sum = 0;
+    for (double x : v) sum += x;
+    s.mean = sum / double(v.size());
+    auto at = [&](double q) {
+        const auto rank = std::size_t(std::ceil(q * double(v.size())));
+        return v[std::max<std::size_t>(rank, 1) - 1];
+    };
+    s.min = v.front();
+    s.p5 = at(0.05);
+    s.p95 = at(0.95);
+    s.max = v.back();
+    return s;
+}
+
+MotionErrorSummary summarise(const std::vector<MotionFigures>& figures,
+                             const SynthesisEvaluationParams& p) {
+    MotionErrorSummary s;
+    std::vector<double> hand, rot, joint, slide, clearance, limit;
+    long collisions = 0, violations = 0;
+    for (const MotionFigures& f : figures) {
+        if (!f.ok) {
+            ++s.failed;
+            continue;
+        }
+        ++s.motions;
+        hand.push_back(f.hand_position_m);
+        rot.push_back(f.hand_rotation_rad);
+        joint.push_back(f.joint_position_m);
+        slide.push_back(f.foot_slide_m);
+        clearance.push_back(f.min_clearance_m);
+        limit.push_back(f.limit_violation_rad);
+        collisions += f.min_clearance_m < p.clearance_margin_m;
+        violations += f.limit_violation_rad > p.limit_tolerance_rad;
+    }
+    s.hand_position_m = spread_of(hand);
+    s.hand_rotation_rad = spread_of(rot);
+    s.joint_position_m = spread_of(joint);
+    s.foot_slide_m = spread_of(slide);
+    s.min_clearance_m = spread_of(clearance);
+    s.limit_violation_rad = spread_of(limit);
+    if (s.motions > 0) {
+        s.collision_rate = double(collisions) / double(s.motions);
+        s.limit_violation_rate = double(violations) / double(s.motions);
+    }
+    return s;
+}
+
+Result<WorldPose> world_of(const Skeleton& sk, const PoseVector& v) {
+    auto pose = unpack_pose(v);
+    REACHDB_TRY(pose);
+    return forward_kinematics(sk, *pose);
+}
+
+// Mean joint distance at the keyframe times (see the header).
+Result<double> joint_position_error_m(const Skeleton& sk, const Motion& truth, const Motion& synth) {
+    const std::size_t n = synth.frames.size();
+    double sum = 0;
+    for (int k = 0; k < kKeyframeCount; ++k) {
+        auto gt = world_of(sk, truth.keyframes[std::size_t(k)]);
+        REACHDB_TRY(gt);
+        const double at = double(k) / double(kKeyframeCount - 1) * double(n - 1);
+        const std::size_t f0 = std::min(std::size_t(std::floor(at)), n - 1);
+        const std::size_t f1 = std::min(f0 + 1, n - 1);
+        const double w = at - double(f0);
+        auto a = world_of(sk, synth.frames[f0]);
+        REACHDB_TRY(a);
+        auto b = world_of(sk, synth.frames[f1]);
+        REACHDB_TRY(b);
+        for (int j = 0; j < kJointCount; ++j) {
+            const Vec3 p = (1 - w) * a->position_ws[std::size_t(j)] + w * b->position_ws[std::size_t(j)];
+            sum += (p - gt->position_ws[std::size_t(j)]).norm();
+        }
+    }
+    return sum / double(kKeyframeCount * kJointCount);
+}
+
+Result<MotionFigures> measure(const Motion& truth, const Motion& synth) {
+    auto body = make_reach_body(truth.params.height_m);
+    REACHDB_TRY(body);
+    auto metrics = measure_motion(*body, synth);
+    REACHDB_TRY(metrics);
+    auto joint = joint_position_error_m(body->skeleton, truth, synth);
+    REACHDB_TRY(joint);
+    MotionFigures f;
+    f.ok = true;
+    f.hand_position_m = metrics->hand_position_error_m;
+    f.hand_rotation_rad = metrics->hand_rotation_error_rad;
+    f.joint_position_m = *joint;
+    f.foot_slide_m = metrics->max_foot_slide_m;
+    f.min_clearance_m = metrics->min_clearance_m;
+    f.limit_violation_rad = metrics->limit_violation_rad;
+    return f;
+}
+
+// Synthesized motions of a batch of requests; a batch the corrector refuses
+// is redone one motion at a time, so one hard request costs only itself.
+std::vector<std::optional<SynthesizedMotion>> synthesize_each(const NetworkChain& chain,
+                                                             std::span<const ReachParams> requests,
+                                                             const SynthesisParams& sp) {
+    std::vector<std::optional<SynthesizedMotion>> out(requests.size());
+    auto all = synthesize(chain, requests, sp);
+    if (all) {
+        for (std::size_t i = 0; i < requests.size(); ++i) out[i] = std::move((*all)[i]);
+        return out;
+    }
+    for (std::size_t i = 0; i < requests.size(); ++i)
+        if (auto one = synthesize(chain, requests.subspan(i, 1), sp)) out[i] = std::move((*one)[0]);
+    return out;
+}
+
+Result<MotionErrorSummary> evaluate_one_way(const NetworkChain& chain, std::span<const Motion> truth,
+                                            const CorrectorFactory& corrector,
+                                            const SynthesisEvaluationParams& p) {
+    SynthesisParams sp;
+    sp.fps = p.fps;
+    sp.corrector = corrector;
+    sp.post_process = bool(corrector);
+    std::vector<MotionFigures> figures(truth.size());
+    for (std::size_t start = 0; start < truth.size(); start += std::size_t(p.batch)) {
+        const std::size_t n = std::min(std::size_t(p.batch), truth.size() - start);
+        std::vector<ReachParams> requests;
+        for (std::size_t i = 0; i < n; ++i) requests.push_back(truth[start + i].params);
+        const auto synth = synthesize_each(chain, requests, sp);
+        std::vector<Status> status(n);
+#pragma omp parallel for schedule(dynamic, 8)
+        for (long i = 0; i < long(n); ++i) {
+            const auto& s = synth[std::size_t(i)];
+            if (!s) continue;  // counted as failed
+            auto f = measure(truth[start + std::size_t(i)], s->motion);
+            if (f)
+                figures[start + std::size_t(i)] = *f;
+            else
+                status[std::size_t(i)] = f.error();
+        }
+        for (std::size_t i = 0; i < n; ++i)
+            if (!status[i].ok())
+                return Error{cat("motion ", start + i, ": ", status[i].error().message)};
+    }
+    return summarise(figures, p);
+}
+
+}  // namespace
+
+Status SynthesisEvaluationParams::validate() const {
+    if (!(fps > 0) || !std::isfinite(fps))
+        return Error{cat("fps ", fps, " is invalid: valid is a positive number")};
+    if (!(clearance_margin_m >= 0) || !std::isfinite(clearance_margin_m))
+        return Error{cat("clearance margin ", clearance_margin_m, " m is invalid: valid is 0 or more")};
+    if (!(limit_tolerance_rad >= 0) || !std::isfinite(limit_tolerance_rad))
+        return Error{cat("limit tolerance ", limit_tolerance_rad, " rad is invalid: valid is 0 or more")};
+    if (batch < 1) return Error{cat("batch ", batch, " is invalid: valid is at least 1")};
+    return {};
+}
+
+Result<SynthesisEvaluation> evaluate_synthesis(const NetworkChain& chain,
+                                               std::span<const Motion> truth,
+                                               const CorrectorFactory& corrector,
+                                               const SynthesisEvaluationParams& params) {
+    REACHDB_TRY(params.validate());
+    for (std::size_t i = 0; i < truth.size(); ++i)
+        if (truth[i].keyframes.size() != std::size_t(kKeyframeCount))
+            return Error{cat("motion ", i, " has ", truth[i].keyframes.size(),
+                             " keyframes: valid is ", kKeyframeCount)};
+    SynthesisEvaluation e;
+    auto before = evaluate_one_way(chain, truth, {}, params);
+    REACHDB_TRY(before);
+    e.before = *before;
+    if (corrector) {
+        auto after = evaluate_one_way(chain, truth, corrector, params);
+        REACHDB_TRY(after);
+        e.after = *after;
+    }
+    std::vector<MotionFigures> reference;
+    for (const Motion& m : truth) {
+        MotionFigures f;
+        f.ok = true;
+        f.hand_position_m = m.metrics.hand_position_error_m;
+        f.hand_rotation_rad = m.metrics.hand_rotation_error_rad;
+        f.joint_position_m = 0;
+        f.foot_slide_m = m.metrics.max_foot_slide_m;
+        f.min_clearance_m = m.metrics.min_clearance_m;
+        f.limit_violation_rad = m.metrics.limit_violation_rad;
+        reference.push_back(f);
+    }
+    e.ground_truth = summarise(reference, params);
+    return e;
+}
+
+}  // namespace reachdb::nn

@@ -1,0 +1,62 @@
+#pragma once
+// Synthesized motions against the ground truth of the same parameters: for
+// each held-out ground-truth motion, the chain synthesizes a motion for its
+// parameters, measured as the generator measures its own (core/generate
+// motion_metrics) plus the mean joint position error against the ground
+// truth, before and after the IK post-processing.
+//
+// Joint position error: both motions are compared at the 11 keyframe times
+// t = k/10 of their own duration (equal normalised time; the durations
+// differ). The ground truth's keyframes are exactly those poses; the
+// synthesized motion's dense frames are sampled at frame k/10 * (n - 1),
+// joint world positions interpolated linearly between the two nearest frames.
+// The error is the mean over those 11 times and the 22 joints of the
+// distance between the joint origins, world space.
+#include <span>
+
+#include "core/nn/synthesis.hpp"
+
+namespace reachdb::nn {
+
+struct SynthesisEvaluationParams {
+    double fps = 30;  // dense frames of the synthesized motions
+    // The generator's self-collision margin (GenerateOptions::clearance_margin_m):
+    // a motion whose smallest capsule clearance is below it collides.
+    double clearance_margin_m = 0.005;
+    // A joint beyond its range by more than this counts as a violation:
+    // 0.1 degree, above float rounding of a quaternion (~1e-6 rad) and the
+    // generator's leg tolerance, small next to any visible over-bend.
+    double limit_tolerance_rad = 1.745e-3;
+    int batch = 512;  // motions synthesized at once
+
+    Status validate() const;
+};
+
+// A figure over motions (percentiles by rank, nearest-rank method).
+struct Spread {
+    double mean = NAN, min = NAN, p5 = NAN, p95 = NAN, max = NAN;
+};
+
+struct MotionErrorSummary {
+    long motions = 0;  // measured
+    long failed = 0;   // synthesis or post-processing refused
+    Spread hand_position_m, hand_rotation_rad, joint_position_m, foot_slide_m, min_clearance_m,
+        limit_violation_rad;
+    double collision_rate = NAN;        // share of motions with min clearance < margin
+    double limit_violation_rate = NAN;  // share of motions with a violation > tolerance
+};
+
+struct SynthesisEvaluation {
+    MotionErrorSummary before;        // the chain and spline alone
+    MotionErrorSummary after;         // with the corrector (motions = 0 when none)
+    MotionErrorSummary ground_truth;  // the ground truth's own stored metrics, for reference
+};
+
+// `truth` are ground-truth motions with keyframes, params and metrics (dense
+// frames are not needed). An empty corrector skips the `after` figures.
+Result<SynthesisEvaluation> evaluate_synthesis(const NetworkChain& chain,
+                                               std::span<const Motion> truth,
+                                               const CorrectorFactory& corrector,
+                                               const SynthesisEvaluationParams& params);
+
+}  // namespace reachdb::nn

@@ -1,0 +1,43 @@
+# `reachdb train` and `reachdb eval`, the real binary on real library files:
+# model written and registered, resume after --stop-after-epochs or SIGINT
+# gives the same bytes, eval beats the mean-motion baseline and stores its
+# summary, and one-line errors for bad input.
+find_program(SQLITE3_SHELL sqlite3 REQUIRED)
+# Debian's python (the pyenv one first on PATH may lack nothing here, but
+# the suite uses the system interpreter throughout).
+find_program(SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+set(exe $<TARGET_FILE:reachdb>)
+set(work ${CMAKE_CURRENT_BINARY_DIR}/out)
+
+foreach(mode train signal eval bad-data)
+  add_test(NAME train_cli:${mode}
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/train_cli_test.sh ${mode} ${exe} ${SQLITE3_SHELL}
+            ${SYSTEM_PYTHON3} ${work}/${mode})
+  set_tests_properties(train_cli:${mode} PROPERTIES TIMEOUT 600)
+endforeach()
+
+# reachdb_train_error(<name> <regex> <args...>): exit 2 and one line naming the value.
+function(reachdb_train_error name regex)
+  add_test(NAME train_cli:${name}
+    COMMAND ${CMAKE_COMMAND} -DEXE=${exe} "-DARGS=${ARGN}" -DEXPECTED=2 "-DREGEX=${regex}"
+            -P ${PROJECT_SOURCE_DIR}/tests/generate_cli/run_expect.cmake)
+endfunction()
+set(never ${work}/never)
+reachdb_train_error(missing-library "^reachdb: library '.*missing.db' does not exist\n$"
+  train ${work}/missing.db -o ${never}.rdbn)
+reachdb_train_error(epochs-0 "^reachdb: --epochs 0 is invalid: valid is at least 1\n$"
+  train ${work}/missing.db -o ${never}.rdbn --epochs 0)
+reachdb_train_error(bad-optimizer "^reachdb: --optimizer: optimizer 'rmsprop' is unknown: valid are sgd, momentum, adam\n$"
+  train ${work}/missing.db -o ${never}.rdbn --optimizer rmsprop)
+reachdb_train_error(bad-schedule "^reachdb: --schedule: learning-rate schedule 'linear' is unknown: valid are constant, step, cosine\n$"
+  train ${work}/missing.db -o ${never}.rdbn --schedule linear)
+reachdb_train_error(bad-hidden "^reachdb: --hidden '64,x' is invalid: valid is comma-separated widths 1 to 65536, e.g. 800,600\n$"
+  train ${work}/missing.db -o ${never}.rdbn --hidden 64,x)
+reachdb_train_error(bad-rate "^reachdb: --learning-rate -1 is invalid: valid is a positive number\n$"
+  train ${work}/missing.db -o ${never}.rdbn --learning-rate=-1)
+reachdb_train_error(bad-dropout "^reachdb: --dropout 1 is invalid: valid is 0 to below 1\n$"
+  train ${work}/missing.db -o ${never}.rdbn --dropout 1)
+reachdb_train_error(unwritable-output "^reachdb: -o '/nonexistent/m.rdbn' cannot be written: folder '/nonexistent' does not exist or is not writable\n$"
+  train ${work}/missing.db -o /nonexistent/m.rdbn)
+reachdb_train_error(eval-missing-model "^reachdb: cannot open .*missing.rdbn.*: no such file or not readable\n$"
+  eval ${work}/missing.db --model ${work}/missing.rdbn)

@@ -1,0 +1,112 @@
+#!/bin/sh
+# train_cli_test.sh MODE REACHDB SQLITE3 PYTHON3 WORKDIR: `reachdb train` and
+# `reachdb eval`, the real binary on a real library made by `reachdb
+# generate` (400 indices, seed 3: 384 motions, 43 held out).
+set -eu
+mode=$1 exe=$2 sqlite3=$3 python3=$4 work=$5
+mkdir -p "$work"
+rm -f "$work"/*
+lib="$work/lib.db"
+"$exe" generate "$lib" --count 400 --seed 3 --quiet
+net="--hidden 64,64 --optimizer adam --threads 1 --quiet"
+small="$net --epochs 20"
+case $mode in
+  train)
+    # shellcheck disable=SC2086
+    "$exe" train "$lib" -o "$work/a.rdbn" $small > "$work/summary.txt"
+    grep -q "registered as model 1" "$work/summary.txt"
+    [ ! -e "$work/a.rdbn.ckpt" ] || { echo "checkpoint left behind"; exit 1; }
+    sha=$(sha256sum "$work/a.rdbn" | cut -d' ' -f1)
+    row=$("$sqlite3" "$lib" "SELECT name || ' ' || file_sha256 FROM models")
+    [ "$row" = "a $sha" ] || { echo "models row '$row', file $sha"; exit 1; }
+    # Stopped after 27 epochs (network 1 done, network 2 part-way), then resumed: the same bytes.
+    # shellcheck disable=SC2086
+    "$exe" train "$lib" -o "$work/b.rdbn" $small --stop-after-epochs 27 2> "$work/stop.txt"
+    grep -q "stopped after 27 epochs (--stop-after-epochs) at network [0-9]*/10: checkpoint saved to '$work/b.rdbn.ckpt'; re-run the same command to resume" "$work/stop.txt"
+    [ ! -e "$work/b.rdbn" ] && [ -e "$work/b.rdbn.ckpt" ]
+    # Another configuration refuses the checkpoint and writes nothing.
+    # shellcheck disable=SC2086
+    if "$exe" train "$lib" -o "$work/b.rdbn" $net --epochs 21 2> "$work/other.txt"; then exit 1; fi
+    grep -q "^reachdb: checkpoint '$work/b.rdbn.ckpt' was made with another configuration (epochs 20 vs 21): re-run with the same options, or delete it to start afresh$" "$work/other.txt"
+    [ ! -e "$work/b.rdbn" ]
+    # shellcheck disable=SC2086
+    "$exe" train "$lib" -o "$work/b.rdbn" $small > /dev/null 2> "$work/resume.txt"
+    grep -q "resuming from '$work/b.rdbn.ckpt' at network" "$work/resume.txt"
+    cmp "$work/a.rdbn" "$work/b.rdbn"
+    [ ! -e "$work/b.rdbn.ckpt" ]
+    ;;
+  signal)
+    # SIGINT after the first checkpoint: stops after that epoch with the
+    # checkpoint saved, exit 2 and how to resume; the resumed run equals an
+    # uninterrupted one.
+    long="--hidden 64,64 --epochs 15 --patience 0 --optimizer adam --threads 1"
+    # shellcheck disable=SC2086
+    "$exe" train "$lib" -o "$work/ref.rdbn" $long --quiet > /dev/null
+    # shellcheck disable=SC2086
+    "$exe" train "$lib" -o "$work/int.rdbn" $long 2> "$work/int.txt" > /dev/null &
+    pid=$!
+    while [ ! -e "$work/int.rdbn.ckpt" ]; do
+      kill -0 $pid 2>/dev/null || break
+      sleep 0.02
+    done
+    kill -INT $pid 2>/dev/null || { echo "finished before the signal"; exit 1; }
+    rc=0
+    wait $pid || rc=$?
+    [ "$rc" -eq 2 ] || { echo "exit code $rc after SIGINT, expected 2"; cat "$work/int.txt"; exit 1; }
+    grep -q "^reachdb: interrupted by signal 2 at network .*: checkpoint saved to '$work/int.rdbn.ckpt'; re-run the same command to resume$" "$work/int.txt"
+    [ ! -e "$work/int.rdbn" ]
+    # shellcheck disable=SC2086
+    "$exe" train "$lib" -o "$work/int.rdbn" $long --quiet > /dev/null
+    cmp "$work/ref.rdbn" "$work/int.rdbn"
+    ;;
+  eval)
+    # Batch 16: 20 epochs of 341 training motions make 440 updates, enough to learn.
+    # shellcheck disable=SC2086
+    "$exe" train "$lib" -o "$work/m.rdbn" $small --batch 16 > /dev/null
+    "$exe" eval "$lib" --model "$work/m.rdbn" > "$work/table.txt"
+    grep -q "^  chained (as synthesized) " "$work/table.txt"
+    grep -q "^  final hand position error, mm " "$work/table.txt"
+    "$exe" eval "$lib" --model "$work/m.rdbn" --json --limit 30 > "$work/eval.json"
+    "$sqlite3" "$lib" "SELECT validation_metrics FROM models" > "$work/stored.json"
+    "$python3" - "$work/eval.json" "$work/stored.json" <<'PY'
+import json, sys
+e = json.load(open(sys.argv[1]))
+stored = json.load(open(sys.argv[2]))
+assert e["held_out_motions"] == 30, e["held_out_motions"]
+mse = e["mse"]
+# The chain must beat predicting the mean motion, chained as in synthesis.
+for unit in ("raw", "normalized"):
+    ch, base = mse["chained"][unit], mse["mean_baseline"][unit]
+    print(f"chained {unit} {ch:.4g} vs mean baseline {base:.4g}")
+    assert ch < 0.85 * base, (unit, ch, base)  # measured: 0.71 raw, 0.75 normalised
+    assert mse["teacher_forced"][unit] < ch, unit
+syn = e["synthesis"]
+before, after = syn["before_ik"], syn["after_ik"]
+assert before["motions"] + before["failed"] == 30
+print("hand error before", before["hand_position_m"]["mean"], "after", after["hand_position_m"]["mean"])
+# The IK correction meets the goal (generator acceptance: 1 mm) and plants the feet.
+assert after["hand_position_m"]["p95"] < 0.001, after["hand_position_m"]
+assert after["hand_position_m"]["mean"] < before["hand_position_m"]["mean"]
+assert after["foot_slide_m"]["max"] < 0.001, after["foot_slide_m"]
+assert syn["ground_truth"]["collision_rate"] == 0
+assert stored["eval"] == e, "eval summary not stored in the models row"
+assert len(stored["networks"]) == 10
+PY
+    # Another library (another dataset) has no known split for this model.
+    "$exe" generate "$work/other.db" --count 300 --seed 4 --quiet
+    if "$exe" eval "$work/other.db" --model "$work/m.rdbn" 2> "$work/err.txt"; then exit 1; fi
+    grep -q "is not the one the model was trained on .*(evaluate on the library the model was trained on)$" "$work/err.txt"
+    ;;
+  bad-data)
+    # No ground-truth motions, then a single one (no split possible): one line, exit 2, nothing written.
+    "$sqlite3" "$lib" "DELETE FROM motion_frames WHERE motion_id > (SELECT min(id) FROM motions); DELETE FROM motions WHERE id > (SELECT min(id) FROM motions);"
+    if "$exe" train "$lib" -o "$work/x.rdbn" 2> "$work/one.txt"; then exit 1; fi
+    grep -q "^reachdb: .*lib.db: 1 ground-truth motions: the library's split: split of 1 motions with [01] held out: valid is at least one motion for training and one for validation$" "$work/one.txt"
+    "$sqlite3" "$lib" "DELETE FROM motion_frames; DELETE FROM motions;"
+    if "$exe" train "$lib" -o "$work/x.rdbn" 2> "$work/none.txt"; then exit 1; fi
+    grep -q "^reachdb: .*lib.db has no ground-truth motions: generate some with \`reachdb generate\`$" "$work/none.txt"
+    [ "$(wc -l < "$work/none.txt")" -eq 1 ]
+    [ ! -e "$work/x.rdbn" ] && [ ! -e "$work/x.rdbn.ckpt" ]
+    ;;
+  *) echo "unknown mode $mode"; exit 2 ;;
+esac
