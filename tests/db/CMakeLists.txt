@@ -8,8 +8,11 @@ reachdb_add_tests(db_tests
   query_test.cpp
   schema_test.cpp
   sha256_test.cpp
+  training_data_test.cpp
   LIBS reachdb_db
 )
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(db_tests PRIVATE nlohmann_json::nlohmann_json)
 # The writer the durability test kills with SIGKILL, and the real CLI it checks with.
 add_executable(db_test_writer db_test_writer.cpp)
 target_link_libraries(db_test_writer PRIVATE reachdb_db)
