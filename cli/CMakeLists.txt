@@ -16,6 +16,9 @@ add_executable(reachdb
   synth_command.cpp
   sweep_command.cpp
   sweep_spec.cpp
+  train_command.cpp
+  eval_command.cpp
+  training_source.cpp
 )
 target_link_libraries(reachdb PRIVATE reachdb_db reachdb_exporters reachdb_generate CLI11::CLI11)
 target_link_libraries(reachdb PRIVATE reachdb_nn_ik)
