@@ -216,7 +216,8 @@ int main(int argc, char** argv) {
     const double gen_s = seconds_since(t0) / gt_n;
     const double syn_ik_s = mi_s / ik_n, syn_plain_s = mp_s / motions_n;
     std::printf("ground-truth generator, same requests: %.2f ms/motion (%d of %d accepted); "
-                "network with IK + metrics %.3f ms/motion = %.0fx faster, without IK %.3f ms = %.0fx\n",
+                "network with IK + metrics %.3f ms/motion (generator / network = %.2f), without IK "
+                "%.3f ms (%.2f)\n",
                 gen_s * 1e3, accepted, gt_n, syn_ik_s * 1e3, gen_s / syn_ik_s, syn_plain_s * 1e3,
                 gen_s / syn_plain_s);
     return 0;
