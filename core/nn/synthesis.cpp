@@ -1,9 +1,11 @@
 #include "core/nn/synthesis.hpp"
 
 #include <cmath>
+#include <optional>
 
 #include "core/forward_kinematics.hpp"
 #include "core/nn/keyframe_spline.hpp"
+#include "core/nn/network_model.hpp"
 #include "core/postures.hpp"
 #include "core/text.hpp"
 
@@ -200,7 +202,16 @@ Result<std::vector<SynthesizedMotion>> synthesize(const NetworkChain& chain,
         conditions.row(i) = conditions.row(0);
     }
     MatrixRM keyframes;
-    run_chain(chain, starts, conditions, keyframes);
+    {
+        // A few rows are no work for two threads, but Eigen splits each
+        // product anyway, and on busy cores every split waits for the slower
+        // thread: a padded single motion took 870 ms instead of 10 ms at load
+        // 13. Below ~5e7 FLOP per product one thread is faster (docs/network.md).
+        constexpr long kParallelChainMinRows = 64;
+        std::optional<ThreadScope> serial;
+        if (rows < kParallelChainMinRows) serial.emplace(1);
+        run_chain(chain, starts, conditions, keyframes);
+    }
 
     std::vector<SynthesizedMotion> out(requests.size());
     std::vector<Status> status(requests.size());
