@@ -202,7 +202,7 @@ void run_sweep(const SweepCli& cli) {
             const double eta = static_cast<double>(static_cast<int64_t>(remaining->size()) - done_now) / rate;
             std::cerr << "\r\033[K" << done_before + done_now << "/" << item_count << " ("
                       << 100 * (done_before + done_now) / std::max<int64_t>(1, item_count) << "%)  "
-                      << static_cast<long long>(rate) << " motions/s  ETA " << format_duration(eta)
+                      << static_cast<long long>(rate) << " items/s  ETA " << format_duration(eta)
                       << "  skipped " << outside_now << " outside workspace, " << failed_now << " failed"
                       << std::flush;
         }
