@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "core/text.hpp"
 #include "db/library.hpp"
 #include "db/library_check.hpp"
 #include "db/motion_store.hpp"
@@ -30,6 +31,20 @@ void make_plain_sqlite(const std::filesystem::path& path, const std::string& sql
     auto c = Connection::open(path.string(), Connection::Mode::kReadWriteCreate);
     REQUIRE(c.ok());
     REQUIRE(c->exec(sql).ok());
+}
+
+// A library built from tests/db/fixtures/library_v<version>.sql: refused
+// read-only (it must be migrated first), then migrated by a writing open.
+Result<Library> open_fixture(const TempDir& dir, int version) {
+    const auto path = dir / cat("v", version, ".db");
+    make_plain_sqlite(path, read_bytes(cat(REACHDB_TEST_FIXTURES "/library_v", version, ".sql")));
+    auto ro = Library::open(path, {.access = Access::kReadOnly});
+    REQUIRE_FALSE(ro.ok());
+    CHECK_THAT(ro.error().message,
+               Catch::Contains(cat("schema version ", version, ", older than ", kSchemaVersion)));
+    auto lib = Library::open(path);
+    REQUIRE(lib.ok());
+    return lib;
 }
 
 }  // namespace
@@ -128,15 +143,7 @@ TEST_CASE("a library of a newer schema is refused untouched", "[db][schema]") {
 
 TEST_CASE("the version 1 fixture migrates and keeps its motion", "[db][schema][migration]") {
     TempDir dir;
-    const auto path = dir / "v1.db";
-    make_plain_sqlite(path, read_bytes(REACHDB_TEST_FIXTURES "/library_v1.sql"));
-
-    auto ro = Library::open(path, {.access = Access::kReadOnly});
-    REQUIRE_FALSE(ro.ok());
-    CHECK_THAT(ro.error().message, Catch::Contains("schema version 1, older than 5"));
-
-    auto lib = Library::open(path);
-    REQUIRE(lib.ok());
+    auto lib = open_fixture(dir, 1);
     CHECK(lib->schema_version() == kSchemaVersion);
     CHECK(pragma(*lib, "PRAGMA user_version") == kSchemaVersion);
     CHECK(pragma(*lib, "SELECT count(*) FROM jobs") == 0);
@@ -164,15 +171,7 @@ TEST_CASE("the version 1 fixture migrates and keeps its motion", "[db][schema][m
 
 TEST_CASE("a version 4 library migrates to 5 and keeps its rows", "[db][schema][migration]") {
     TempDir dir;
-    const auto path = dir / "v4.db";
-    make_plain_sqlite(path, read_bytes(REACHDB_TEST_FIXTURES "/library_v4.sql"));
-    {
-        auto ro = Library::open(path, {.access = Access::kReadOnly});
-        REQUIRE_FALSE(ro.ok());
-        CHECK_THAT(ro.error().message, Catch::Contains("schema version 4, older than 5"));
-    }
-    auto lib = Library::open(path);
-    REQUIRE(lib.ok());
+    auto lib = open_fixture(dir, 4);
     CHECK(pragma(*lib, "PRAGMA user_version") == 5);
     auto m = read_motion(*lib, 8);
     REQUIRE(m.ok());
