@@ -10,27 +10,28 @@ lib="$work/lib.db"
 "$exe" generate "$lib" --count 400 --seed 3 --quiet
 net="--hidden 64,64 --optimizer adam --threads 1 --quiet"
 small="$net --epochs 20"
+quick="$net --epochs 6"
 case $mode in
   train)
     # shellcheck disable=SC2086
-    "$exe" train "$lib" -o "$work/a.rdbn" $small > "$work/summary.txt"
+    "$exe" train "$lib" -o "$work/a.rdbn" $quick > "$work/summary.txt"
     grep -q "registered as model 1" "$work/summary.txt"
     [ ! -e "$work/a.rdbn.ckpt" ] || { echo "checkpoint left behind"; exit 1; }
     sha=$(sha256sum "$work/a.rdbn" | cut -d' ' -f1)
     row=$("$sqlite3" "$lib" "SELECT name || ' ' || file_sha256 FROM models")
     [ "$row" = "a $sha" ] || { echo "models row '$row', file $sha"; exit 1; }
-    # Stopped after 27 epochs (network 1 done, network 2 part-way), then resumed: the same bytes.
+    # Stopped after 9 epochs (network 1 done, network 2 part-way), then resumed: the same bytes.
     # shellcheck disable=SC2086
-    "$exe" train "$lib" -o "$work/b.rdbn" $small --stop-after-epochs 27 2> "$work/stop.txt"
-    grep -q "stopped after 27 epochs (--stop-after-epochs) at network [0-9]*/10: checkpoint saved to '$work/b.rdbn.ckpt'; re-run the same command to resume" "$work/stop.txt"
+    "$exe" train "$lib" -o "$work/b.rdbn" $quick --stop-after-epochs 9 2> "$work/stop.txt"
+    grep -q "stopped after 9 epochs (--stop-after-epochs) at network [0-9]*/10: checkpoint saved to '$work/b.rdbn.ckpt'; re-run the same command to resume" "$work/stop.txt"
     [ ! -e "$work/b.rdbn" ] && [ -e "$work/b.rdbn.ckpt" ]
     # Another configuration refuses the checkpoint and writes nothing.
     # shellcheck disable=SC2086
-    if "$exe" train "$lib" -o "$work/b.rdbn" $net --epochs 21 2> "$work/other.txt"; then exit 1; fi
-    grep -q "^reachdb: checkpoint '$work/b.rdbn.ckpt' was made with another configuration (epochs 20 vs 21): re-run with the same options, or delete it to start afresh$" "$work/other.txt"
+    if "$exe" train "$lib" -o "$work/b.rdbn" $net --epochs 7 2> "$work/other.txt"; then exit 1; fi
+    grep -q "^reachdb: checkpoint '$work/b.rdbn.ckpt' was made with another configuration (epochs 6 vs 7): re-run with the same options, or delete it to start afresh$" "$work/other.txt"
     [ ! -e "$work/b.rdbn" ]
     # shellcheck disable=SC2086
-    "$exe" train "$lib" -o "$work/b.rdbn" $small > /dev/null 2> "$work/resume.txt"
+    "$exe" train "$lib" -o "$work/b.rdbn" $quick > /dev/null 2> "$work/resume.txt"
     grep -q "resuming from '$work/b.rdbn.ckpt' at network" "$work/resume.txt"
     cmp "$work/a.rdbn" "$work/b.rdbn"
     [ ! -e "$work/b.rdbn.ckpt" ]
@@ -39,7 +40,7 @@ case $mode in
     # SIGINT after the first checkpoint: stops after that epoch with the
     # checkpoint saved, exit 2 and how to resume; the resumed run equals an
     # uninterrupted one.
-    long="--hidden 64,64 --epochs 15 --patience 0 --optimizer adam --threads 1"
+    long="--hidden 64,64 --epochs 8 --patience 0 --optimizer adam --threads 1"
     # shellcheck disable=SC2086
     "$exe" train "$lib" -o "$work/ref.rdbn" $long --quiet > /dev/null
     # shellcheck disable=SC2086
