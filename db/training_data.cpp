@@ -17,7 +17,18 @@ constexpr std::string_view kScanSql =
     "m.goal_qy, m.goal_qz, m.is_validation, m.duration_s, m.fps, m.hand_position_error_m, "
     "m.hand_rotation_error_rad, m.min_clearance_m, m.max_foot_slide_m, m.limit_violation_rad, "
     "f.keyframes FROM motions m JOIN motion_frames f ON f.motion_id = m.id "
-    "WHERE m.source = 'ground-truth' ORDER BY m.id";
+    "WHERE m.source = 'ground-truth'";
+
+// Libraries of schema 5 on record the reaching hand; the chain is trained on
+// right-hand reaches (a left-hand motion is the mirror image of one, stored
+// with its real goal: core/motion.hpp), so left-hand motions are left out.
+Result<bool> has_hand_column(Library& library) {
+    auto stmt = library.connection().prepare("SELECT count(*) FROM pragma_table_info('motions') WHERE name = 'hand'");
+    if (!stmt.ok()) return stmt.error();
+    auto row = stmt->step();
+    REACHDB_TRY(row);
+    return *row && stmt->column_int(0) > 0;
+}
 
 Result<std::vector<int64_t>> selected_ids(Library& library, Query query) {
     if (query.source && *query.source != MotionSource::kGroundTruth)
@@ -43,7 +54,10 @@ Result<TrainingData> load_training_data(Library& library, const std::optional<Qu
         REACHDB_TRY(ids);
         wanted = std::move(*ids);
     }
-    auto stmt = library.connection().prepare(kScanSql);
+    auto hand = has_hand_column(library);
+    REACHDB_TRY(hand);
+    auto stmt = library.connection().prepare(
+        cat(kScanSql, *hand ? " AND m.hand = 'right'" : "", " ORDER BY m.id"));
     if (!stmt.ok()) return stmt.error();  // REACHDB_TRY would copy the statement
     TrainingData data;
     if (wanted) {

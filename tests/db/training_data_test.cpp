@@ -74,6 +74,14 @@ TEST_CASE("training data: ground-truth keyframes, params and the library's split
         CHECK(library_split(*again).error().message.find(
                   "has no validation flag (is_validation is NULL)") != std::string::npos);
     }
+    SECTION("left-hand reaches are left out where the library records the hand") {
+        REQUIRE(lib->connection().exec("ALTER TABLE motions ADD COLUMN hand TEXT NOT NULL DEFAULT 'right'").ok());
+        REQUIRE(lib->connection().exec("UPDATE motions SET hand = 'left' WHERE id = " +
+                                       std::to_string((*ids)[0])).ok());
+        auto right = load_training_data(*lib);
+        REQUIRE(right.ok());
+        CHECK(right->ids == std::vector<int64_t>{(*ids)[1], (*ids)[3], (*ids)[4]});
+    }
     SECTION("a model's validation metrics are found by checksum and replaced") {
         auto found = find_model_by_sha256(*lib, sha256_hex(std::string_view("w")));
         REQUIRE(found.ok());
