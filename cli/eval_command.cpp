@@ -47,13 +47,18 @@ json mse_json(double raw, double normalized, const std::vector<double>& per_raw,
     json a = json::array(), b = json::array();
     for (double v : per_raw) a.push_back(number(v));
     for (double v : per_norm) b.push_back(number(v));
-    return {{"raw", number(raw)}, {"normalized", number(normalized)}, {"per_network_raw", a},
+    return {{"raw", number(raw)},
+            {"normalized", number(normalized)},
+            {"per_network_raw", a},
             {"per_network_normalized", b}};
 }
 
 json spread_json(const nn::Spread& s) {
-    return {{"mean", number(s.mean)}, {"min", number(s.min)}, {"p5", number(s.p5)},
-            {"p95", number(s.p95)}, {"max", number(s.max)}};
+    return {{"mean", number(s.mean)},
+            {"min", number(s.min)},
+            {"p5", number(s.p5)},
+            {"p95", number(s.p95)},
+            {"max", number(s.max)}};
 }
 
 json summary_json(const nn::MotionErrorSummary& s) {
@@ -95,10 +100,12 @@ std::string low_spread_text(const nn::Spread& s, double scale, int digits) {
 }
 
 void print_table(const json& j, const nn::ChainAccuracy& acc, const nn::ChainAccuracy& base,
-                 const nn::SynthesisEvaluation& syn, bool with_ik, const nn::SynthesisEvaluationParams& sp) {
+                 const nn::SynthesisEvaluation& syn, bool with_ik,
+                 const nn::SynthesisEvaluationParams& sp) {
     std::ostream& out = std::cout;
     out << "model " << j["model"].get<std::string>() << " on " << j["held_out_motions"].get<long>()
-        << " held-out motions of " << j["library"].get<std::string>() << " (the library's split)\n\n";
+        << " held-out motions of " << j["library"].get<std::string>()
+        << " (the library's split)\n\n";
     out << std::left << std::setw(34) << "MSE of the output vector" << std::setw(14) << "raw"
         << "normalised\n";
     auto row = [&](const std::string& name, double raw, double norm) {
@@ -112,8 +119,8 @@ void print_table(const json& j, const nn::ChainAccuracy& acc, const nn::ChainAcc
     for (int i = 0; i < kNetworkCount; ++i)
         out << "  network " << std::setw(21) << i + 1 << std::setw(16)
             << sci(acc.teacher_forced_normalized[std::size_t(i)]) << std::setw(12)
-            << sci(acc.chained_normalized[std::size_t(i)]) << sci(base.chained_normalized[std::size_t(i)])
-            << "\n";
+            << sci(acc.chained_normalized[std::size_t(i)])
+            << sci(base.chained_normalized[std::size_t(i)]) << "\n";
     out << "\nsynthesized vs ground truth, mean / p95 / max over motions\n";
     out << "  " << std::setw(40) << "" << std::setw(26) << "before IK" << std::setw(26)
         << (with_ik ? "after IK" : "") << "ground truth\n";
@@ -122,18 +129,23 @@ void print_table(const json& j, const nn::ChainAccuracy& acc, const nn::ChainAcc
             << (with_ik ? figure(syn.after) : std::string()) << figure(syn.ground_truth) << "\n";
     };
     const double deg = 180.0 / 3.14159265358979323846;
-    line("final hand position error, mm", [](const auto& s) { return spread_text(s.hand_position_m, 1e3, 1); });
-    line("final hand rotation error, deg", [&](const auto& s) { return spread_text(s.hand_rotation_rad, deg, 2); });
-    line("mean joint position error, mm", [](const auto& s) { return spread_text(s.joint_position_m, 1e3, 1); });
+    line("final hand position error, mm",
+         [](const auto& s) { return spread_text(s.hand_position_m, 1e3, 1); });
+    line("final hand rotation error, deg",
+         [&](const auto& s) { return spread_text(s.hand_rotation_rad, deg, 2); });
+    line("mean joint position error, mm",
+         [](const auto& s) { return spread_text(s.joint_position_m, 1e3, 1); });
     line("max foot slide, mm", [](const auto& s) { return spread_text(s.foot_slide_m, 1e3, 2); });
     line("min self-clearance, mm (mean/p5/min)",
          [](const auto& s) { return low_spread_text(s.min_clearance_m, 1e3, 1); });
-    line("joint-limit excess, deg", [&](const auto& s) { return spread_text(s.limit_violation_rad, deg, 2); });
+    line("joint-limit excess, deg",
+         [&](const auto& s) { return spread_text(s.limit_violation_rad, deg, 2); });
     line(cat("self-collision rate (< ", sp.clearance_margin_m * 1e3, " mm)"),
          [](const auto& s) { return cat(fixed(100 * s.collision_rate, 1), " %"); });
     line(cat("joint-limit violation rate (> ", fixed(sp.limit_tolerance_rad * deg, 1), " deg)"),
          [](const auto& s) { return cat(fixed(100 * s.limit_violation_rate, 1), " %"); });
-    line("motions measured / failed", [](const auto& s) { return cat(s.motions, " / ", s.failed); });
+    line("motions measured / failed",
+         [](const auto& s) { return cat(s.motions, " / ", s.failed); });
     out << "(joint position error: at the 11 keyframe times of each motion's own duration)\n";
 }
 
@@ -165,7 +177,8 @@ int64_t store_summary(const EvalCli& cli, const nn::NetworkChain& chain, const j
 }
 
 void run_eval(const EvalCli& cli) {
-    if (cli.limit < 0) throw UsageError(cat("--limit ", cli.limit, " is invalid: valid is 0 (all) or more"));
+    if (cli.limit < 0)
+        throw UsageError(cat("--limit ", cli.limit, " is invalid: valid is 0 (all) or more"));
     if (!(cli.fps > 0) || !std::isfinite(cli.fps))
         throw UsageError(cat("--fps ", cli.fps, " is invalid: valid is a positive number"));
     auto chain = load_model(cli.model);
@@ -175,7 +188,8 @@ void run_eval(const EvalCli& cli) {
     if (!rows)
         throw UsageError(cat(cli.library, ": ", rows.error().message,
                              " (evaluate on the library the model was trained on)"));
-    if (cli.limit > 0 && std::size_t(cli.limit) < rows->size()) rows->resize(std::size_t(cli.limit));
+    if (cli.limit > 0 && std::size_t(cli.limit) < rows->size())
+        rows->resize(std::size_t(cli.limit));
     const auto start = std::chrono::steady_clock::now();
     std::cerr << "reachdb: evaluating on " << rows->size() << " held-out motions\n";
     const nn::ChainAccuracy acc = nn::evaluate_accuracy(*chain, set.dataset, *rows);
@@ -185,9 +199,11 @@ void run_eval(const EvalCli& cli) {
     for (long r : *rows) truth.push_back(set.data.motions[std::size_t(r)]);
     nn::SynthesisEvaluationParams sp;
     sp.fps = cli.fps;
-    auto syn = nn::evaluate_synthesis(*chain, truth, cli.no_ik ? nn::CorrectorFactory{} : nn::make_ik_corrector(), sp);
+    auto syn = nn::evaluate_synthesis(
+        *chain, truth, cli.no_ik ? nn::CorrectorFactory{} : nn::make_ik_corrector(), sp);
     if (!syn) throw UsageError(syn.error().message);
-    const double eval_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double eval_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
     json j = {
         {"model", cli.model},
@@ -195,8 +211,9 @@ void run_eval(const EvalCli& cli) {
         {"held_out_motions", long(rows->size())},
         {"paper_mse", kPaperMse},
         {"mse",
-         {{"teacher_forced", mse_json(acc.teacher_forced_raw_mean, acc.teacher_forced_normalized_mean,
-                                      acc.teacher_forced_raw, acc.teacher_forced_normalized)},
+         {{"teacher_forced",
+           mse_json(acc.teacher_forced_raw_mean, acc.teacher_forced_normalized_mean,
+                    acc.teacher_forced_raw, acc.teacher_forced_normalized)},
           {"chained", mse_json(acc.chained_raw_mean, acc.chained_normalized_mean, acc.chained_raw,
                                acc.chained_normalized)},
           {"mean_baseline", mse_json(base.chained_raw_mean, base.chained_normalized_mean,
@@ -216,8 +233,8 @@ void run_eval(const EvalCli& cli) {
         std::cout << j.dump(2) << "\n";
     else
         print_table(j, acc, base, *syn, !cli.no_ik, sp);
-    std::cerr << "reachdb: evaluated in " << fixed(eval_s, 1) << " s; summary stored in model " << id
-              << "'s validation_metrics in " << cli.library << "\n";
+    std::cerr << "reachdb: evaluated in " << fixed(eval_s, 1) << " s; summary stored in model "
+              << id << "'s validation_metrics in " << cli.library << "\n";
 }
 
 }  // namespace
@@ -231,9 +248,11 @@ void add_eval_command(CLI::App& app) {
     cmd->add_option("library", o->library, "Library the model was trained on")->required();
     cmd->add_option("--model", o->model, "Model file (.rdbn)")->required();
     cmd->add_flag("--json", o->json, "Print the summary as JSON");
-    cmd->add_option("--limit", o->limit, "Evaluate only the first N held-out motions (0: all)")->capture_default_str();
+    cmd->add_option("--limit", o->limit, "Evaluate only the first N held-out motions (0: all)")
+        ->capture_default_str();
     cmd->add_flag("--no-ik", o->no_ik, "Skip the figures after the IK post-processing");
-    cmd->add_option("--fps", o->fps, "Frame rate of the synthesized motions")->capture_default_str();
+    cmd->add_option("--fps", o->fps, "Frame rate of the synthesized motions")
+        ->capture_default_str();
     cmd->callback([o] { run_eval(*o); });
 }
 

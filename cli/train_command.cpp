@@ -70,12 +70,14 @@ std::vector<int> parse_hidden(const std::string& text) {
             used = 0;
         }
         if (used == 0 || used != part.size() || v < 1 || v > kMaxWidth)
-            throw UsageError(cat("--hidden '", text, "' is invalid: valid is comma-separated widths 1 to ",
-                                 kMaxWidth, ", e.g. 800,600"));
+            throw UsageError(cat("--hidden '", text,
+                                 "' is invalid: valid is comma-separated widths 1 to ", kMaxWidth,
+                                 ", e.g. 800,600"));
         dims.push_back(v);
     }
     if (dims.empty() || text.back() == ',')
-        throw UsageError(cat("--hidden '", text, "' is invalid: valid is comma-separated widths, e.g. 800,600"));
+        throw UsageError(
+            cat("--hidden '", text, "' is invalid: valid is comma-separated widths, e.g. 800,600"));
     return dims;
 }
 
@@ -86,23 +88,29 @@ nn::TrainParams train_params(const TrainCli& cli) {
     if (!kind) throw UsageError(cat("--optimizer: ", kind.error().message));
     auto schedule = nn::parse_schedule(cli.schedule);
     if (!schedule) throw UsageError(cat("--schedule: ", schedule.error().message));
-    if (cli.epochs < 1) throw UsageError(cat("--epochs ", cli.epochs, " is invalid: valid is at least 1"));
-    if (cli.batch < 1) throw UsageError(cat("--batch ", cli.batch, " is invalid: valid is at least 1"));
+    if (cli.epochs < 1)
+        throw UsageError(cat("--epochs ", cli.epochs, " is invalid: valid is at least 1"));
+    if (cli.batch < 1)
+        throw UsageError(cat("--batch ", cli.batch, " is invalid: valid is at least 1"));
     if (cli.patience < 0)
-        throw UsageError(cat("--patience ", cli.patience, " is invalid: valid is 0 (off) or more epochs"));
+        throw UsageError(
+            cat("--patience ", cli.patience, " is invalid: valid is 0 (off) or more epochs"));
     if (!(cli.dropout >= 0 && cli.dropout < 1))
         throw UsageError(cat("--dropout ", cli.dropout, " is invalid: valid is 0 to below 1"));
     if (cli.seed < 0) throw UsageError(cat("--seed ", cli.seed, " is invalid: valid is 0 or more"));
     if (cli.threads < 0 || cli.threads > 1024)
-        throw UsageError(cat("--threads ", cli.threads, " is out of range: valid is 0 (automatic) to 1024"));
+        throw UsageError(
+            cat("--threads ", cli.threads, " is out of range: valid is 0 (automatic) to 1024"));
     if (cli.stop_after_epochs < 0)
-        throw UsageError(cat("--stop-after-epochs ", cli.stop_after_epochs, " is invalid: valid is 0 (off) or more"));
+        throw UsageError(cat("--stop-after-epochs ", cli.stop_after_epochs,
+                             " is invalid: valid is 0 (off) or more"));
     p.optimizer.kind = *kind;
     p.optimizer.schedule = *schedule;
     p.optimizer.learning_rate =
         std::isnan(cli.learning_rate) ? default_learning_rate(*kind) : cli.learning_rate;
     if (!(p.optimizer.learning_rate > 0) || !std::isfinite(p.optimizer.learning_rate))
-        throw UsageError(cat("--learning-rate ", p.optimizer.learning_rate, " is invalid: valid is a positive number"));
+        throw UsageError(cat("--learning-rate ", p.optimizer.learning_rate,
+                             " is invalid: valid is a positive number"));
     p.epochs = cli.epochs;
     p.batch_size = cli.batch;
     p.patience = cli.patience;
@@ -117,11 +125,12 @@ nn::TrainParams train_params(const TrainCli& cli) {
 void check_writable(const std::string& option, const std::filesystem::path& path) {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec))
-        throw UsageError(cat(option, " '", path.string(), "' is a directory: valid is a file path"));
+        throw UsageError(
+            cat(option, " '", path.string(), "' is a directory: valid is a file path"));
     const std::filesystem::path dir = path.parent_path().empty() ? "." : path.parent_path();
     if (!std::filesystem::is_directory(dir, ec) || ::access(dir.c_str(), W_OK) != 0)
-        throw UsageError(cat(option, " '", path.string(), "' cannot be written: folder '", dir.string(),
-                             "' does not exist or is not writable"));
+        throw UsageError(cat(option, " '", path.string(), "' cannot be written: folder '",
+                             dir.string(), "' does not exist or is not writable"));
 }
 
 // The first configuration field two runs disagree on, as "epochs 5 vs 10"; empty when equal.
@@ -154,14 +163,18 @@ nn::ChainTrainingState start_or_resume(const TrainCli& cli, const std::string& c
     std::error_code ec;
     if (!std::filesystem::exists(checkpoint, ec)) return std::move(*fresh);
     auto state = load_checkpoint(checkpoint);
-    if (!state) throw UsageError(cat("cannot resume: ", state.error().message, " (delete it to start afresh)"));
+    if (!state)
+        throw UsageError(
+            cat("cannot resume: ", state.error().message, " (delete it to start afresh)"));
     const nn::DatasetIdentity &was = state->dataset, &now = fresh->dataset;
-    if (was.hash != now.hash || was.motions != now.motions || was.validation_rows != now.validation_rows)
-        throw UsageError(cat("checkpoint '", checkpoint, "' was made from another dataset (", was.motions,
-                             " motions, ", was.label, "; now ", now.motions,
+    if (was.hash != now.hash || was.motions != now.motions ||
+        was.validation_rows != now.validation_rows)
+        throw UsageError(cat("checkpoint '", checkpoint, "' was made from another dataset (",
+                             was.motions, " motions, ", was.label, "; now ", now.motions,
                              "): delete it or give another --checkpoint to start afresh"));
     if (const std::string diff = config_difference(state->params, params); !diff.empty())
-        throw UsageError(cat("checkpoint '", checkpoint, "' was made with another configuration (", diff,
+        throw UsageError(cat("checkpoint '", checkpoint, "' was made with another configuration (",
+                             diff,
                              "): re-run with the same options, or delete it to start afresh"));
     return std::move(*state);
 }
@@ -171,8 +184,8 @@ void print_summary(const nn::NetworkChain& chain, std::ostream& out) {
     for (std::size_t i = 0; i < chain.metrics.size(); ++i) {
         const nn::NetworkMetrics& m = chain.metrics[i];
         out << std::setw(7) << i + 1 << "  " << std::setw(20) << std::setprecision(5)
-            << m.validation_loss << "  " << std::setw(10) << m.best_epoch + 1 << "  " << std::setw(10)
-            << m.epochs_run << "  " << (m.early_stopped ? "yes" : "no") << "\n";
+            << m.validation_loss << "  " << std::setw(10) << m.best_epoch + 1 << "  "
+            << std::setw(10) << m.epochs_run << "  " << (m.early_stopped ? "yes" : "no") << "\n";
     }
 }
 
@@ -183,18 +196,19 @@ void run_train(const TrainCli& cli) {
     check_writable("-o", cli.output);
     check_writable("--checkpoint", checkpoint);
     if (std::filesystem::path(checkpoint) == std::filesystem::path(cli.output))
-        throw UsageError(cat("--checkpoint '", checkpoint, "' is the output file: valid is another path"));
+        throw UsageError(
+            cat("--checkpoint '", checkpoint, "' is the output file: valid is another path"));
 
     const TrainingSet set = load_training_set(cli.library, cli.filter);
     nn::ChainTrainingState state = start_or_resume(cli, checkpoint, set, params);
     const bool resumed = state.current > 0 || !state.networks.empty();
-    std::cerr << "reachdb: " << set.data.motions.size() << " ground-truth motions from " << cli.library
-              << " (" << set.split.training.size() << " training, " << set.split.validation.size()
-              << " held out by the library) loaded in " << std::fixed << std::setprecision(1)
-              << set.load_s << " s" << std::defaultfloat;
+    std::cerr << "reachdb: " << set.data.motions.size() << " ground-truth motions from "
+              << cli.library << " (" << set.split.training.size() << " training, "
+              << set.split.validation.size() << " held out by the library) loaded in " << std::fixed
+              << std::setprecision(1) << set.load_s << " s" << std::defaultfloat;
     if (resumed)
-        std::cerr << "; resuming from '" << checkpoint << "' at network " << state.current + 1 << "/"
-                  << kNetworkCount;
+        std::cerr << "; resuming from '" << checkpoint << "' at network " << state.current + 1
+                  << "/" << kNetworkCount;
     std::cerr << "\n";
 
     g_stop_signal = 0;
@@ -230,10 +244,11 @@ void run_train(const TrainCli& cli) {
         const std::string where = cat("network ", state.current + 1, "/", kNetworkCount);
         if (g_stop_signal != 0)
             throw UsageError(cat("interrupted by signal ", int(g_stop_signal), " at ", where,
-                                 ": checkpoint saved to '", checkpoint, "'; re-run the same command to resume"));
-        std::cerr << "reachdb: stopped after " << epochs_this_run << " epochs (--stop-after-epochs) at "
-                  << where << ": checkpoint saved to '" << checkpoint
-                  << "'; re-run the same command to resume\n";
+                                 ": checkpoint saved to '", checkpoint,
+                                 "'; re-run the same command to resume"));
+        std::cerr << "reachdb: stopped after " << epochs_this_run
+                  << " epochs (--stop-after-epochs) at " << where << ": checkpoint saved to '"
+                  << checkpoint << "'; re-run the same command to resume\n";
         return;
     }
 
@@ -243,16 +258,17 @@ void run_train(const TrainCli& cli) {
     auto lib = db::Library::open(cli.library, {.access = db::Access::kReadWrite});
     if (!lib) throw UsageError(lib.error().message);
     auto id = db::register_model(*lib, cli.output, *chain, cli.name);
-    if (!id) throw UsageError(cat("cannot register the model in ", cli.library, ": ", id.error().message));
+    if (!id)
+        throw UsageError(
+            cat("cannot register the model in ", cli.library, ": ", id.error().message));
     std::error_code ec;
     std::filesystem::remove(checkpoint, ec);
 
     print_summary(*chain, std::cout);
     std::cout << "trained " << epochs_this_run << " epochs in this run, " << std::fixed
-              << std::setprecision(1) << seconds << " s of training, "
-              << std::setprecision(0) << (seconds > 0 ? samples / seconds : 0.0)
-              << " samples/s; model written to " << cli.output << ", registered as model " << *id
-              << " in " << cli.library << "\n";
+              << std::setprecision(1) << seconds << " s of training, " << std::setprecision(0)
+              << (seconds > 0 ? samples / seconds : 0.0) << " samples/s; model written to "
+              << cli.output << ", registered as model " << *id << " in " << cli.library << "\n";
 }
 
 }  // namespace
@@ -265,20 +281,31 @@ void add_train_command(CLI::App& app) {
     auto o = std::make_shared<TrainCli>();
     cmd->add_option("library", o->library, "Library file with ground-truth motions")->required();
     cmd->add_option("-o,--output", o->output, "Model file to write (.rdbn)")->required();
-    cmd->add_option("--checkpoint", o->checkpoint, "Checkpoint file, saved after every epoch (default: <output>.ckpt)");
-    cmd->add_option("--epochs", o->epochs, "Epochs per network (paper: 100)")->capture_default_str();
+    cmd->add_option("--checkpoint", o->checkpoint,
+                    "Checkpoint file, saved after every epoch (default: <output>.ckpt)");
+    cmd->add_option("--epochs", o->epochs, "Epochs per network (paper: 100)")
+        ->capture_default_str();
     cmd->add_option("--batch", o->batch, "Minibatch size (paper: 128)")->capture_default_str();
-    cmd->add_option("--optimizer", o->optimizer, "sgd (the paper's), momentum or adam")->capture_default_str();
-    cmd->add_option("--learning-rate", o->learning_rate, "Base learning rate (default: sgd/momentum 0.01, adam 0.001)");
-    cmd->add_option("--schedule", o->schedule, "Learning-rate schedule: constant, step or cosine")->capture_default_str();
-    cmd->add_option("--patience", o->patience, "Early stopping: epochs without a better validation loss, 0 = off")
+    cmd->add_option("--optimizer", o->optimizer, "sgd (the paper's), momentum or adam")
         ->capture_default_str();
-    cmd->add_option("--hidden", o->hidden, "Hidden layer widths (paper: 800,600)")->capture_default_str();
-    cmd->add_option("--dropout", o->dropout, "Dropout rate on the hidden layers (paper: 0.5)")->capture_default_str();
-    cmd->add_option("--seed", o->seed, "Seed of initialisation, shuffles and dropout")->capture_default_str();
-    cmd->add_option("--threads", o->threads, "Threads, 0: automatic (deterministic per seed and thread count)")
+    cmd->add_option("--learning-rate", o->learning_rate,
+                    "Base learning rate (default: sgd/momentum 0.01, adam 0.001)");
+    cmd->add_option("--schedule", o->schedule, "Learning-rate schedule: constant, step or cosine")
         ->capture_default_str();
-    cmd->add_option("--name", o->name, "Name of the models row (default: the file name without extension)");
+    cmd->add_option("--patience", o->patience,
+                    "Early stopping: epochs without a better validation loss, 0 = off")
+        ->capture_default_str();
+    cmd->add_option("--hidden", o->hidden, "Hidden layer widths (paper: 800,600)")
+        ->capture_default_str();
+    cmd->add_option("--dropout", o->dropout, "Dropout rate on the hidden layers (paper: 0.5)")
+        ->capture_default_str();
+    cmd->add_option("--seed", o->seed, "Seed of initialisation, shuffles and dropout")
+        ->capture_default_str();
+    cmd->add_option("--threads", o->threads,
+                    "Threads, 0: automatic (deterministic per seed and thread count)")
+        ->capture_default_str();
+    cmd->add_option("--name", o->name,
+                    "Name of the models row (default: the file name without extension)");
     cmd->add_option("--stop-after-epochs", o->stop_after_epochs,
                     "Stop after this many epochs in this run, checkpoint saved (0: run to the end)")
         ->capture_default_str();

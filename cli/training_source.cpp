@@ -10,7 +10,9 @@ namespace reachdb::cli {
 
 void add_training_filter_options(CLI::App* cmd, TrainingFilter& f) {
     const std::string g = "Training data";
-    cmd->add_option("--height", f.height, "Only body heights in MIN:MAX metres (either end may be empty)")->group(g);
+    cmd->add_option("--height", f.height,
+                    "Only body heights in MIN:MAX metres (either end may be empty)")
+        ->group(g);
     cmd->add_option("--velocity", f.velocity, "Only reach velocities in MIN:MAX m/s")->group(g);
     cmd->add_option("--tag", f.tags, "Only motions with this tag (repeat for all of several)")
         ->group(g)
@@ -19,7 +21,8 @@ void add_training_filter_options(CLI::App* cmd, TrainingFilter& f) {
 }
 
 std::string training_label(const std::string& library_path, const TrainingFilter& f) {
-    nlohmann::json j = {{"library", library_path}, {"source", "ground-truth"}, {"split", "library"}};
+    nlohmann::json j = {
+        {"library", library_path}, {"source", "ground-truth"}, {"split", "library"}};
     if (!f.height.empty()) j["height"] = f.height;
     if (!f.velocity.empty()) j["velocity"] = f.velocity;
     if (!f.tags.empty()) j["tags"] = f.tags;
@@ -67,8 +70,8 @@ TrainingSet load_training_set(const std::string& library_path, const TrainingFil
                              ": generate some with `reachdb generate`"));
     auto split = db::library_split(*data);
     if (!split)
-        throw UsageError(cat(library_path, ": ", data->motions.size(), " ground-truth motions: ",
-                             split.error().message));
+        throw UsageError(cat(library_path, ": ", data->motions.size(),
+                             " ground-truth motions: ", split.error().message));
     auto dataset = nn::make_chain_dataset(data->motions);
     if (!dataset) throw UsageError(cat(library_path, ": ", dataset.error().message));
     TrainingSet set{std::move(*data), std::move(*dataset), std::move(*split), 0};

@@ -19,7 +19,9 @@ struct TrainingFilter {
     std::vector<std::string> tags;
     std::string limit;  // the first N motions by id
 
-    bool empty() const { return height.empty() && velocity.empty() && tags.empty() && limit.empty(); }
+    bool empty() const {
+        return height.empty() && velocity.empty() && tags.empty() && limit.empty();
+    }
 };
 
 // --height, --velocity, --tag, --limit on a subcommand.

@@ -6,7 +6,8 @@
 
 namespace reachdb::db {
 
-Result<std::optional<int64_t>> find_model_by_sha256(Library& library, const std::string& sha256_hex) {
+Result<std::optional<int64_t>> find_model_by_sha256(Library& library,
+                                                    const std::string& sha256_hex) {
     auto stmt = library.cached("SELECT id FROM models WHERE file_sha256 = ?1 ORDER BY id LIMIT 1");
     REACHDB_TRY(stmt);
     (*stmt)->bind(1, sha256_hex);

@@ -12,7 +12,8 @@
 namespace reachdb::db {
 
 // The id of the (first) models row with this file checksum; nullopt when none.
-Result<std::optional<int64_t>> find_model_by_sha256(Library& library, const std::string& sha256_hex);
+Result<std::optional<int64_t>> find_model_by_sha256(Library& library,
+                                                    const std::string& sha256_hex);
 
 Result<std::string> model_validation_metrics(Library& library, int64_t model_id);
 // Fails when there is no such model or the text is not a JSON object.

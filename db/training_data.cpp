@@ -23,7 +23,8 @@ constexpr std::string_view kScanSql =
 // right-hand reaches (a left-hand motion is the mirror image of one, stored
 // with its real goal: core/motion.hpp), so left-hand motions are left out.
 Result<bool> has_hand_column(Library& library) {
-    auto stmt = library.connection().prepare("SELECT count(*) FROM pragma_table_info('motions') WHERE name = 'hand'");
+    auto stmt = library.connection().prepare(
+        "SELECT count(*) FROM pragma_table_info('motions') WHERE name = 'hand'");
     if (!stmt.ok()) return stmt.error();
     auto row = stmt->step();
     REACHDB_TRY(row);
@@ -75,7 +76,8 @@ Result<TrainingData> load_training_data(Library& library, const std::optional<Qu
         m.source = MotionSource::kGroundTruth;
         m.params.height_m = stmt->column_double(1);
         m.params.speed_mps = stmt->column_double(2);
-        m.params.goal_ws = Vec3(stmt->column_double(3), stmt->column_double(4), stmt->column_double(5));
+        m.params.goal_ws =
+            Vec3(stmt->column_double(3), stmt->column_double(4), stmt->column_double(5));
         m.params.goal_rot = Quat(stmt->column_double(6), stmt->column_double(7),
                                  stmt->column_double(8), stmt->column_double(9));
         const int8_t flag = stmt->is_null(10) ? int8_t(-1) : int8_t(stmt->column_int(10) != 0);

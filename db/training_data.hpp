@@ -22,8 +22,8 @@ struct TrainingData {
     std::vector<int8_t> validation;  // per motion: 1 held out, 0 training, -1 not recorded
 };
 
-// Every ground-truth right-hand motion (libraries that record the hand), or those a query selects (its source must be
-// ground-truth or unset; the rows keep id order whatever the query's order).
+// Every ground-truth right-hand motion (libraries that record the hand), or those a query selects
+// (its source must be ground-truth or unset; the rows keep id order whatever the query's order).
 Result<TrainingData> load_training_data(Library& library, const std::optional<Query>& filter = {});
 
 // The library's split as rows of the data; fails when a motion has no flag

@@ -20,7 +20,8 @@ struct MotionFigures {
 
 Spread spread_of(std::vector<double> v) {
     Spread s;
-    v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+    v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }),
+            v.end());
     if (v.empty()) return s;
     std::sort(v.begin(), v.end());
     double sum = 0;
@@ -77,7 +78,8 @@ Result<WorldPose> world_of(const Skeleton& sk, const PoseVector& v) {
 }
 
 // Mean joint distance at the keyframe times (see the header).
-Result<double> joint_position_error_m(const Skeleton& sk, const Motion& truth, const Motion& synth) {
+Result<double> joint_position_error_m(const Skeleton& sk, const Motion& truth,
+                                      const Motion& synth) {
     const std::size_t n = synth.frames.size();
     double sum = 0;
     for (int k = 0; k < kKeyframeCount; ++k) {
@@ -92,7 +94,8 @@ Result<double> joint_position_error_m(const Skeleton& sk, const Motion& truth, c
         auto b = world_of(sk, synth.frames[f1]);
         REACHDB_TRY(b);
         for (int j = 0; j < kJointCount; ++j) {
-            const Vec3 p = (1 - w) * a->position_ws[std::size_t(j)] + w * b->position_ws[std::size_t(j)];
+            const Vec3 p =
+                (1 - w) * a->position_ws[std::size_t(j)] + w * b->position_ws[std::size_t(j)];
             sum += (p - gt->position_ws[std::size_t(j)]).norm();
         }
     }
@@ -120,8 +123,8 @@ Result<MotionFigures> measure(const Motion& truth, const Motion& synth) {
 // Synthesized motions of a batch of requests; a batch the corrector refuses
 // is redone one motion at a time, so one hard request costs only itself.
 std::vector<std::optional<SynthesizedMotion>> synthesize_each(const NetworkChain& chain,
-                                                             std::span<const ReachParams> requests,
-                                                             const SynthesisParams& sp) {
+                                                              std::span<const ReachParams> requests,
+                                                              const SynthesisParams& sp) {
     std::vector<std::optional<SynthesizedMotion>> out(requests.size());
     auto all = synthesize(chain, requests, sp);
     if (all) {
@@ -133,7 +136,8 @@ std::vector<std::optional<SynthesizedMotion>> synthesize_each(const NetworkChain
     return out;
 }
 
-Result<MotionErrorSummary> evaluate_one_way(const NetworkChain& chain, std::span<const Motion> truth,
+Result<MotionErrorSummary> evaluate_one_way(const NetworkChain& chain,
+                                            std::span<const Motion> truth,
                                             const CorrectorFactory& corrector,
                                             const SynthesisEvaluationParams& p) {
     SynthesisParams sp;
@@ -170,9 +174,11 @@ Status SynthesisEvaluationParams::validate() const {
     if (!(fps > 0) || !std::isfinite(fps))
         return Error{cat("fps ", fps, " is invalid: valid is a positive number")};
     if (!(clearance_margin_m >= 0) || !std::isfinite(clearance_margin_m))
-        return Error{cat("clearance margin ", clearance_margin_m, " m is invalid: valid is 0 or more")};
+        return Error{
+            cat("clearance margin ", clearance_margin_m, " m is invalid: valid is 0 or more")};
     if (!(limit_tolerance_rad >= 0) || !std::isfinite(limit_tolerance_rad))
-        return Error{cat("limit tolerance ", limit_tolerance_rad, " rad is invalid: valid is 0 or more")};
+        return Error{
+            cat("limit tolerance ", limit_tolerance_rad, " rad is invalid: valid is 0 or more")};
     if (batch < 1) return Error{cat("batch ", batch, " is invalid: valid is at least 1")};
     return {};
 }

@@ -16,7 +16,8 @@ using namespace reachdb::db;
 using reachdb::testing::random_motion;
 using reachdb::testing::TempDir;
 
-TEST_CASE("training data: ground-truth keyframes, params and the library's split", "[db][training]") {
+TEST_CASE("training data: ground-truth keyframes, params and the library's split",
+          "[db][training]") {
     TempDir dir;
     auto lib = Library::open(dir / "library.db", {.access = Access::kCreate});
     REQUIRE(lib.ok());
@@ -67,17 +68,23 @@ TEST_CASE("training data: ground-truth keyframes, params and the library's split
           "training data are ground-truth motions: source 'network' is not valid here");
 
     SECTION("a motion without a flag has no known split") {
-        REQUIRE(lib->connection().exec("UPDATE motions SET is_validation = NULL WHERE id = " +
-                                       std::to_string((*ids)[3])).ok());
+        REQUIRE(lib->connection()
+                    .exec("UPDATE motions SET is_validation = NULL WHERE id = " +
+                          std::to_string((*ids)[3]))
+                    .ok());
         auto again = load_training_data(*lib);
         REQUIRE(again.ok());
         CHECK(library_split(*again).error().message.find(
                   "has no validation flag (is_validation is NULL)") != std::string::npos);
     }
     SECTION("left-hand reaches are left out where the library records the hand") {
-        REQUIRE(lib->connection().exec("ALTER TABLE motions ADD COLUMN hand TEXT NOT NULL DEFAULT 'right'").ok());
-        REQUIRE(lib->connection().exec("UPDATE motions SET hand = 'left' WHERE id = " +
-                                       std::to_string((*ids)[0])).ok());
+        REQUIRE(lib->connection()
+                    .exec("ALTER TABLE motions ADD COLUMN hand TEXT NOT NULL DEFAULT 'right'")
+                    .ok());
+        REQUIRE(
+            lib->connection()
+                .exec("UPDATE motions SET hand = 'left' WHERE id = " + std::to_string((*ids)[0]))
+                .ok());
         auto right = load_training_data(*lib);
         REQUIRE(right.ok());
         CHECK(right->ids == std::vector<int64_t>{(*ids)[1], (*ids)[3], (*ids)[4]});
