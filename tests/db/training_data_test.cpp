@@ -77,10 +77,7 @@ TEST_CASE("training data: ground-truth keyframes, params and the library's split
         CHECK(library_split(*again).error().message.find(
                   "has no validation flag (is_validation is NULL)") != std::string::npos);
     }
-    SECTION("left-hand reaches are left out where the library records the hand") {
-        REQUIRE(lib->connection()
-                    .exec("ALTER TABLE motions ADD COLUMN hand TEXT NOT NULL DEFAULT 'right'")
-                    .ok());
+    SECTION("left-hand reaches are left out") {
         REQUIRE(
             lib->connection()
                 .exec("UPDATE motions SET hand = 'left' WHERE id = " + std::to_string((*ids)[0]))

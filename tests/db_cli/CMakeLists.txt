@@ -15,8 +15,12 @@ endfunction()
 
 # 200 synthetic motions with 5 dense frames, written as a job by the test
 # writer (a re-run resumes the finished job: nothing more is written).
+# A fresh library every run: the writer resumes a finished job in an old one.
+add_test(NAME db_cli:clean-library COMMAND ${CMAKE_COMMAND} -E rm -f ${lib} ${lib}-wal ${lib}-shm)
 add_test(NAME db_cli:make-library COMMAND $<TARGET_FILE:db_test_writer> ${lib} 50 4 5)
-set_tests_properties(db_cli:make-library PROPERTIES FIXTURES_SETUP db_cli_library)
+set_tests_properties(db_cli:clean-library PROPERTIES FIXTURES_SETUP db_cli_clean)
+set_tests_properties(db_cli:make-library PROPERTIES FIXTURES_SETUP db_cli_library
+  FIXTURES_REQUIRED db_cli_clean)
 
 reachdb_db_cli(query-table 0 "^ *id  source +height_m  velocity_mps.*distance_m\n.*\n8 motions\n$"
   query ${lib} --height 1.5:1.95 --velocity 0.5:2.0 --goal-near 0.4,1.2,0.5 --k 8 --max-goal-error 0.02)
