@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "cli/commands.hpp"
+#include "cli/duration_text.hpp"
 #include "cli/generate_spec.hpp"
 #include "core/generate/batch.hpp"
 #include "core/text.hpp"
@@ -46,13 +47,6 @@ struct GenerateCli {
     GenerateOptions generate;
     bool quiet = false;
 };
-
-std::string format_duration(double s) {
-    if (!std::isfinite(s) || s < 0) return "?";
-    const auto total = static_cast<long long>(s + 0.5);
-    if (total >= 3600) return cat(total / 3600, "h", (total / 60) % 60 < 10 ? "0" : "", (total / 60) % 60, "m");
-    return cat(total / 60, "m", total % 60 < 10 ? "0" : "", total % 60, "s");
-}
 
 std::string rejection_text(const std::array<std::int64_t, kRejectReasonCount>& rejected) {
     std::string out;

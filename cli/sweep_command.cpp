@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "cli/commands.hpp"
+#include "cli/duration_text.hpp"
 #include "cli/sweep_spec.hpp"
 #include "core/nn/ik_correction.hpp"
 #include "core/nn/measured_synthesis.hpp"
@@ -45,13 +46,6 @@ struct SweepCli {
     bool no_ik = false;
     bool quiet = false;
 };
-
-std::string format_duration(double s) {
-    if (!std::isfinite(s) || s < 0) return "?";
-    const auto total = static_cast<long long>(s + 0.5);
-    if (total >= 3600) return cat(total / 3600, "h", (total / 60) % 60 < 10 ? "0" : "", (total / 60) % 60, "m");
-    return cat(total / 60, "m", total % 60 < 10 ? "0" : "", total % 60, "s");
-}
 
 // One transaction's work: the items it marks done and the rows it stores.
 struct PreparedBatch {
