@@ -8,8 +8,8 @@
 #include <time.h>
 
 #include <algorithm>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -92,11 +92,13 @@ Library open_fresh(const std::filesystem::path& path) {
 
 // Insert count motions in batches; a pool of pre-generated frames is reused
 // with fresh parameters so the timing is the store's, not the generator's.
-Timed insert_motions_timed(Library& lib, int64_t count, int dense_frames, int64_t batch, uint64_t seed) {
+Timed insert_motions_timed(Library& lib, int64_t count, int dense_frames, int64_t batch,
+                           uint64_t seed) {
     std::mt19937_64 rng(seed);
     constexpr int kPool = 64;
     std::vector<Motion> pool;
-    for (int i = 0; i < kPool; ++i) pool.push_back(reachdb::testing::random_motion(rng, dense_frames));
+    for (int i = 0; i < kPool; ++i)
+        pool.push_back(reachdb::testing::random_motion(rng, dense_frames));
     std::vector<MotionRecord> records(static_cast<size_t>(batch));
     Timed t;
     for (int64_t done = 0; done < count;) {
@@ -121,10 +123,11 @@ Timed insert_motions_timed(Library& lib, int64_t count, int dense_frames, int64_
 }
 
 void print_insert(const char* what, int64_t n, const Timed& t) {
-    std::printf("%-34s %8lld motions: %6.2f s wall = %7.0f motions/s; %6.2f s CPU = %7.0f motions/CPU-s; "
-                "%5.1f KB written/motion\n",
-                what, static_cast<long long>(n), t.wall_s, static_cast<double>(n) / t.wall_s, t.cpu_s,
-                static_cast<double>(n) / t.cpu_s, t.written / static_cast<double>(n) / 1e3);
+    std::printf(
+        "%-34s %8lld motions: %6.2f s wall = %7.0f motions/s; %6.2f s CPU = %7.0f motions/CPU-s; "
+        "%5.1f KB written/motion\n",
+        what, static_cast<long long>(n), t.wall_s, static_cast<double>(n) / t.wall_s, t.cpu_s,
+        static_cast<double>(n) / t.cpu_s, t.written / static_cast<double>(n) / 1e3);
 }
 
 struct Latency {
@@ -154,13 +157,14 @@ Latency time_queries(Library& lib, int n, MakeQuery make) {
     }
     std::sort(ms.begin(), ms.end());
     std::sort(cpu.begin(), cpu.end());
-    return {ms[ms.size() / 2], ms[static_cast<size_t>(0.95 * static_cast<double>(ms.size() - 1))], ms.back(),
-            rows / n, cpu[cpu.size() / 2]};
+    return {ms[ms.size() / 2], ms[static_cast<size_t>(0.95 * static_cast<double>(ms.size() - 1))],
+            ms.back(), rows / n, cpu[cpu.size() / 2]};
 }
 
 void print_latency(const char* what, const Latency& l) {
-    std::printf("  %-44s median %7.3f ms  p95 %7.3f ms  max %7.3f ms  CPU median %6.3f ms  rows %.1f\n", what,
-                l.median_ms, l.p95_ms, l.max_ms, l.cpu_median_ms, l.mean_rows);
+    std::printf(
+        "  %-44s median %7.3f ms  p95 %7.3f ms  max %7.3f ms  CPU median %6.3f ms  rows %.1f\n",
+        what, l.median_ms, l.p95_ms, l.max_ms, l.cpu_median_ms, l.mean_rows);
 }
 
 }  // namespace
@@ -170,22 +174,32 @@ int main(int argc, char** argv) {
     for (int i = 1; i + 1 < argc; i += 2) {
         const std::string a = argv[i];
         const char* v = argv[i + 1];
-        if (a == "--dir") o.dir = v;
-        else if (a == "--motions") o.motions = std::atoll(v);
-        else if (a == "--dense-motions") o.dense_motions = std::atoll(v);
-        else if (a == "--query-library") o.query_library = std::atoll(v);
-        else if (a == "--queries") o.queries = std::atoi(v);
-        else if (a == "--batch") o.batch = std::atoll(v);
-        else if (a == "--pragmas") o.pragmas = v;
-        else if (a == "--reuse") o.reuse = std::string(v) == "yes";
-        else die("unknown option " + a);
+        if (a == "--dir")
+            o.dir = v;
+        else if (a == "--motions")
+            o.motions = std::atoll(v);
+        else if (a == "--dense-motions")
+            o.dense_motions = std::atoll(v);
+        else if (a == "--query-library")
+            o.query_library = std::atoll(v);
+        else if (a == "--queries")
+            o.queries = std::atoi(v);
+        else if (a == "--batch")
+            o.batch = std::atoll(v);
+        else if (a == "--pragmas")
+            o.pragmas = v;
+        else if (a == "--reuse")
+            o.reuse = std::string(v) == "yes";
+        else
+            die("unknown option " + a);
     }
     if (o.motions < 1 || o.dense_motions < 1 || o.query_library < 1 || o.queries < 1 || o.batch < 1)
         die("counts must be positive");
     g_options = o;
     std::filesystem::create_directories(o.dir);
-    std::printf("reachdb db_bench: SQLite %s, WAL, synchronous=FULL, batches of %lld motions, in %s\n",
-                sqlite3_libversion(), static_cast<long long>(o.batch), o.dir.c_str());
+    std::printf(
+        "reachdb db_bench: SQLite %s, WAL, synchronous=FULL, batches of %lld motions, in %s\n",
+        sqlite3_libversion(), static_cast<long long>(o.batch), o.dir.c_str());
 
     const auto qpath = o.dir / "query-library.db";
     std::optional<Library> reused;
@@ -194,12 +208,14 @@ int main(int argc, char** argv) {
         if (!lib) die(lib.error().message);
         apply_extra_pragmas(*lib);
         auto n = motion_count(*lib);
-        if (!n || *n != o.query_library) die("--reuse yes: the query library does not hold --query-library motions");
+        if (!n || *n != o.query_library)
+            die("--reuse yes: the query library does not hold --query-library motions");
         reused = std::move(*lib);
     } else {
         {
             Library lib = open_fresh(o.dir / "insert-keyframes.db");
-            print_insert("insert, 11 keyframes only:", o.motions, insert_motions_timed(lib, o.motions, 0, o.batch, 1));
+            print_insert("insert, 11 keyframes only:", o.motions,
+                         insert_motions_timed(lib, o.motions, 0, o.batch, 1));
         }
         {
             Library lib = open_fresh(o.dir / "insert-dense.db");
@@ -211,8 +227,10 @@ int main(int argc, char** argv) {
         Library built = open_fresh(qpath);
         print_insert("query library, 11 keyframes only:", o.query_library,
                      insert_motions_timed(built, o.query_library, 0, 10000, 3));
-        if (auto s = built.connection().exec("PRAGMA wal_checkpoint(TRUNCATE)"); !s) die(s.error().message);
-        std::printf("query library file: %.2f GB\n", static_cast<double>(std::filesystem::file_size(qpath)) / 1e9);
+        if (auto s = built.connection().exec("PRAGMA wal_checkpoint(TRUNCATE)"); !s)
+            die(s.error().message);
+        std::printf("query library file: %.2f GB\n",
+                    static_cast<double>(std::filesystem::file_size(qpath)) / 1e9);
     }
     if (!reused) {
         // Queries run in a read-only connection, as `reachdb query` opens one.
@@ -252,17 +270,18 @@ int main(int argc, char** argv) {
         std::snprintf(label, sizeof label, "k nearest, k = %lld", static_cast<long long>(k));
         print_latency(label, l);
     }
-    print_latency("k = 8 with height 1.7:1.8, velocity 1.0:1.5", time_queries(lib, o.queries, [&](int i) {
-        Query q;
-        q.goal_near = GoalNear{points[static_cast<size_t>(i)], std::nullopt, int64_t{8}};
-        q.ranges = {{QueryField::kHeight, 1.7, 1.8}, {QueryField::kVelocity, 1.0, 1.5}};
-        return q;
-    }));
+    print_latency(
+        "k = 8 with height 1.7:1.8, velocity 1.0:1.5", time_queries(lib, o.queries, [&](int i) {
+            Query q;
+            q.goal_near = GoalNear{points[static_cast<size_t>(i)], std::nullopt, int64_t{8}};
+            q.ranges = {{QueryField::kHeight, 1.7, 1.8}, {QueryField::kVelocity, 1.0, 1.5}};
+            return q;
+        }));
     print_latency("goal box 0.1 m cube", time_queries(lib, o.queries, [&](int i) {
-        Query q;
-        const Vec3& p = points[static_cast<size_t>(i)];
-        q.goal_box = GoalBox{p.array() - 0.05, p.array() + 0.05};
-        return q;
-    }));
+                      Query q;
+                      const Vec3& p = points[static_cast<size_t>(i)];
+                      q.goal_box = GoalBox{p.array() - 0.05, p.array() + 0.05};
+                      return q;
+                  }));
     return 0;
 }

@@ -56,8 +56,8 @@ int main(int argc, char** argv) {
 
     std::array<int, kRejectReasonCount> rejected{};
     int accepted = 0, planned = 0, detoured = 0, validation = 0;
-    Series pos, rot, clearance, slide, limit, com, jerk, straight_s, straight_d, straight_p, straight_b, peak,
-        deviation, deviation_s, deviation_d, deviation_p, duration;
+    Series pos, rot, clearance, slide, limit, com, jerk, straight_s, straight_d, straight_p,
+        straight_b, peak, deviation, deviation_s, deviation_d, deviation_p, duration;
     std::map<double, std::unique_ptr<ReachBody>> bodies;
     double seconds = 0, cpu_seconds = 0;  // wall clock; CPU time of all threads
     std::uint64_t checksum =
@@ -145,10 +145,11 @@ int main(int argc, char** argv) {
         cpu_seconds, 1000 * cpu_seconds / total, 2 * accepted / cpu_seconds);
     std::printf("  checksum of all keyframes and frames %016llx\n",
                 static_cast<unsigned long long>(checksum));
-    std::printf("  validation split %d (%.1f %%); detours %d (%.1f %% of accepted), planned (RRT) paths %d (%.1f %%)\n",
-                validation, 100.0 * validation / total, detoured,
-                100.0 * detoured / std::max(accepted, 1), planned,
-                100.0 * planned / std::max(accepted, 1));
+    std::printf(
+        "  validation split %d (%.1f %%); detours %d (%.1f %% of accepted), planned (RRT) paths %d "
+        "(%.1f %%)\n",
+        validation, 100.0 * validation / total, detoured, 100.0 * detoured / std::max(accepted, 1),
+        planned, 100.0 * planned / std::max(accepted, 1));
     for (int r = 0; r < kRejectReasonCount; ++r)
         std::printf("  rejected %-18s %6d (%.1f %%)\n",
                     std::string(reject_reason_name(RejectReason(r))).c_str(), rejected[r],
@@ -170,12 +171,15 @@ int main(int argc, char** argv) {
     row("  straight line", deviation_s, 100, "%");
     row("  detour", deviation_d, 100, "%");
     row("  planned", deviation_p, 100, "%");
-    std::sort(worst.begin(), worst.end(), [](const Worst& a, const Worst& b) { return a.deviation > b.deviation; });
+    std::sort(worst.begin(), worst.end(),
+              [](const Worst& a, const Worst& b) { return a.deviation > b.deviation; });
     static const char* const kKindNames[] = {"straight", "detour", "planned"};
     for (int k = 0; k < worst_count && k < static_cast<int>(worst.size()); ++k)
-        std::printf("  worst speed %2d: index %llu %s, deviation %.1f %%, straightness %.4f, %.2f s at %.2f m/s\n",
-                    k + 1, static_cast<unsigned long long>(worst[k].index),
-                    kKindNames[static_cast<int>(worst[k].kind)], 100 * worst[k].deviation,
-                    worst[k].straightness, worst[k].duration_s, worst[k].speed_mps);
+        std::printf(
+            "  worst speed %2d: index %llu %s, deviation %.1f %%, straightness %.4f, %.2f s at "
+            "%.2f m/s\n",
+            k + 1, static_cast<unsigned long long>(worst[k].index),
+            kKindNames[static_cast<int>(worst[k].kind)], 100 * worst[k].deviation,
+            worst[k].straightness, worst[k].duration_s, worst[k].speed_mps);
     return 0;
 }

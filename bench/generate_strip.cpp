@@ -49,12 +49,13 @@ int main(int argc, char** argv) {
         if (kind < 0 || have[kind]) continue;
         have[kind] = true;
         picked[kind] = m;
-        std::printf("%-9s motion %llu: height %.2f m, goal (%.3f %.3f %.3f) m, straightness %.3f%s\n",
-                    names[kind], static_cast<unsigned long long>(it.index), h, m.params.goal_ws.x(),
-                    m.params.goal_ws.y(), m.params.goal_ws.z(), m.metrics.path_straightness,
-                    it.outcome.path_kind == PathKind::kDetour    ? " (detour)"
-                    : it.outcome.path_kind == PathKind::kPlanned ? " (RRT)"
-                                                                 : "");
+        std::printf(
+            "%-9s motion %llu: height %.2f m, goal (%.3f %.3f %.3f) m, straightness %.3f%s\n",
+            names[kind], static_cast<unsigned long long>(it.index), h, m.params.goal_ws.x(),
+            m.params.goal_ws.y(), m.params.goal_ws.z(), m.metrics.path_straightness,
+            it.outcome.path_kind == PathKind::kDetour    ? " (detour)"
+            : it.outcome.path_kind == PathKind::kPlanned ? " (RRT)"
+                                                         : "");
     }
     std::vector<Motion> rows;
     for (int k = 0; k < kKinds; ++k)

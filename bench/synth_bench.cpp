@@ -13,6 +13,8 @@
 //   synth_bench [--quick] [--motions N] [--threads T] [--save-model FILE]
 // --save-model keeps the trained chain, e.g. to time `reachdb sweep` with it.
 #include <omp.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <Eigen/Core>
 #include <chrono>
@@ -21,8 +23,6 @@
 #include <cstring>
 #include <filesystem>
 #include <string>
-#include <sys/resource.h>
-#include <unistd.h>
 
 #include "core/generate/batch.hpp"
 #include "core/nn/chain_trainer.hpp"
@@ -40,7 +40,9 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double seconds_since(Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 // Process CPU time (user + system, all threads), seconds. On a shared machine
 // motions per CPU-second say more than wall-clock rates: times the idle
@@ -49,7 +51,8 @@ double seconds_since(Clock::time_point t) { return std::chrono::duration<double>
 double cpu_now() {
     rusage u{};
     getrusage(RUSAGE_SELF, &u);
-    return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+    return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+           1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 void die(const std::string& m) {
@@ -83,11 +86,16 @@ int main(int argc, char** argv) {
     int motions_n = 4000, threads = 0, batch_n = 2000;
     const char* keep_model = nullptr;
     for (int i = 1; i < argc; ++i) {
-        if (!std::strcmp(argv[i], "--quick")) quick = true;
-        else if (!std::strcmp(argv[i], "--motions") && i + 1 < argc) motions_n = std::atoi(argv[++i]);
-        else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) threads = std::atoi(argv[++i]);
-        else if (!std::strcmp(argv[i], "--save-model") && i + 1 < argc) keep_model = argv[++i];
-        else die(std::string("unknown argument ") + argv[i]);
+        if (!std::strcmp(argv[i], "--quick"))
+            quick = true;
+        else if (!std::strcmp(argv[i], "--motions") && i + 1 < argc)
+            motions_n = std::atoi(argv[++i]);
+        else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc)
+            threads = std::atoi(argv[++i]);
+        else if (!std::strcmp(argv[i], "--save-model") && i + 1 < argc)
+            keep_model = argv[++i];
+        else
+            die(std::string("unknown argument ") + argv[i]);
     }
     if (quick) motions_n = 500, batch_n = 250;
     if (threads > 0) omp_set_num_threads(threads), Eigen::setNbThreads(threads);
@@ -139,9 +147,10 @@ int main(int argc, char** argv) {
     c0 = cpu_now();
     constexpr int kChainRepeats = 3;
     for (int r = 0; r < kChainRepeats; ++r) run_chain(chain, starts, conditions, keyframes);
-    const double chain_s = seconds_since(t0) / kChainRepeats, chain_cpu = (cpu_now() - c0) / kChainRepeats;
-    std::printf("keyframes only (chain, batch %d): %.0f motions/s, %.0f per CPU-s\n", motions_n, motions_n / chain_s,
-                motions_n / chain_cpu);
+    const double chain_s = seconds_since(t0) / kChainRepeats,
+                 chain_cpu = (cpu_now() - c0) / kChainRepeats;
+    std::printf("keyframes only (chain, batch %d): %.0f motions/s, %.0f per CPU-s\n", motions_n,
+                motions_n / chain_s, motions_n / chain_cpu);
 
     // 2. Full synthesis, 30 fps.
     SynthesisParams plain;
@@ -160,22 +169,24 @@ int main(int argc, char** argv) {
     c0 = cpu_now();
     const auto measured_plain = must(synthesize_measured(chain, requests, plain));
     const double mp_s = seconds_since(t0), mp_cpu = cpu_now() - c0;
-    std::printf("synthesis + metrics, no IK: %.0f motions/s, %.0f per CPU-s (%d failed)\n", motions_n / mp_s,
-                motions_n / mp_cpu, failures(measured_plain));
+    std::printf("synthesis + metrics, no IK: %.0f motions/s, %.0f per CPU-s (%d failed)\n",
+                motions_n / mp_s, motions_n / mp_cpu, failures(measured_plain));
     const int ik_n = quick ? motions_n : std::min(motions_n, 2000);
     const std::span<const ReachParams> ik_requests(requests.data(), std::size_t(ik_n));
     t0 = Clock::now();
     c0 = cpu_now();
     const auto ik_raw = must(synthesize(chain, ik_requests, with_ik));
     const double ik_s = seconds_since(t0), ik_cpu = cpu_now() - c0;
-    std::printf("synthesis, 30 fps, with IK: %.0f motions/s, %.0f per CPU-s (%d motions)\n", ik_n / ik_s,
-                ik_n / ik_cpu, ik_n);
+    std::printf("synthesis, 30 fps, with IK: %.0f motions/s, %.0f per CPU-s (%d motions)\n",
+                ik_n / ik_s, ik_n / ik_cpu, ik_n);
     t0 = Clock::now();
     c0 = cpu_now();
     const auto measured_ik = must(synthesize_measured(chain, ik_requests, with_ik));
     const double mi_s = seconds_since(t0), mi_cpu = cpu_now() - c0;
-    std::printf("synthesis + metrics, with IK: %.0f motions/s, %.0f per CPU-s (%d failed, %.1f frames/motion)\n",
-                ik_n / mi_s, ik_n / mi_cpu, failures(measured_ik), mean_frames(measured_ik));
+    std::printf(
+        "synthesis + metrics, with IK: %.0f motions/s, %.0f per CPU-s (%d failed, %.1f "
+        "frames/motion)\n",
+        ik_n / mi_s, ik_n / mi_cpu, failures(measured_ik), mean_frames(measured_ik));
 
     // 3. Into a library, as the sweep stores them.
     const std::string path = "/tmp/synth_bench_" + std::to_string(getpid()) + ".db";
@@ -191,8 +202,9 @@ int main(int argc, char** argv) {
         c0 = cpu_now();
         for (int first = 0; first < n; first += batch_n) {
             const int count = std::min(batch_n, n - first);
-            auto ms = must(synthesize_measured(chain, std::span(requests).subspan(std::size_t(first), std::size_t(count)),
-                                               ik ? with_ik : plain));
+            auto ms = must(synthesize_measured(
+                chain, std::span(requests).subspan(std::size_t(first), std::size_t(count)),
+                ik ? with_ik : plain));
             std::vector<db::MotionRecord> records;
             records.reserve(ms.size());
             for (auto& m : ms) {
@@ -205,9 +217,11 @@ int main(int argc, char** argv) {
             stored += int(must(db::insert_motions(lib, records)).size());
         }
         const double s = seconds_since(t0), cpu = cpu_now() - c0;
-        std::printf("written to a library (synthesis + metrics + insert, batches of %d), %s IK: %.0f motions/s, "
-                    "%.0f per CPU-s (%d stored)\n",
-                    batch_n, ik ? "with" : "no", n / s, n / cpu, stored);
+        std::printf(
+            "written to a library (synthesis + metrics + insert, batches of %d), %s IK: %.0f "
+            "motions/s, "
+            "%.0f per CPU-s (%d stored)\n",
+            batch_n, ik ? "with" : "no", n / s, n / cpu, stored);
     }
     std::filesystem::remove(path);
     std::filesystem::remove(path + "-wal");
@@ -220,7 +234,8 @@ int main(int argc, char** argv) {
         t0 = Clock::now();
         c0 = cpu_now();
         for (int i = 0; i < singles; ++i)
-            (void)synthesize(chain, std::span(requests).subspan(std::size_t(i), 1), ik ? with_ik : plain);
+            (void)synthesize(chain, std::span(requests).subspan(std::size_t(i), 1),
+                             ik ? with_ik : plain);
         std::printf("single motion, %s IK: %.2f ms, %.2f CPU-ms\n", ik ? "with" : "no",
                     seconds_since(t0) / singles * 1e3, (cpu_now() - c0) / singles * 1e3);
     }
@@ -238,10 +253,12 @@ int main(int argc, char** argv) {
     }
     const double gen_s = seconds_since(t0) / gt_n, gen_cpu = (cpu_now() - c0) / gt_n;
     const double syn_ik_s = mi_s / ik_n, syn_plain_s = mp_s / motions_n;
-    std::printf("ground-truth generator, same requests: %.2f ms/motion, %.2f CPU-ms/motion (%d of %d accepted); "
-                "network with IK + metrics %.3f ms/motion (generator / network = %.2f), without IK "
-                "%.3f ms (%.2f)\n",
-                gen_s * 1e3, gen_cpu * 1e3, accepted, gt_n, syn_ik_s * 1e3, gen_s / syn_ik_s, syn_plain_s * 1e3,
-                gen_s / syn_plain_s);
+    std::printf(
+        "ground-truth generator, same requests: %.2f ms/motion, %.2f CPU-ms/motion (%d of %d "
+        "accepted); "
+        "network with IK + metrics %.3f ms/motion (generator / network = %.2f), without IK "
+        "%.3f ms (%.2f)\n",
+        gen_s * 1e3, gen_cpu * 1e3, accepted, gt_n, syn_ik_s * 1e3, gen_s / syn_ik_s,
+        syn_plain_s * 1e3, gen_s / syn_plain_s);
     return 0;
 }

@@ -52,12 +52,18 @@ Options parse(int argc, char** argv) {
     for (int i = 1; i + 1 < argc; i += 2) {
         const std::string a = argv[i];
         const char* v = argv[i + 1];
-        if (a == "--motions") o.motions = std::atol(v);
-        else if (a == "--network") o.network = std::atoi(v);
-        else if (a == "--epochs") o.epochs = std::atoi(v);
-        else if (a == "--threads") o.threads = std::atoi(v);
-        else if (a == "--dir") o.dir = v;
-        else die("unknown option " + a + ": valid are --motions --network --epochs --threads --dir");
+        if (a == "--motions")
+            o.motions = std::atol(v);
+        else if (a == "--network")
+            o.network = std::atoi(v);
+        else if (a == "--epochs")
+            o.epochs = std::atoi(v);
+        else if (a == "--threads")
+            o.threads = std::atoi(v);
+        else if (a == "--dir")
+            o.dir = v;
+        else
+            die("unknown option " + a + ": valid are --motions --network --epochs --threads --dir");
     }
     if (o.motions < 100 || o.network < 0 || o.network >= kNetworkCount || o.epochs < 1 ||
         o.threads < 1)
@@ -85,9 +91,10 @@ int main(int argc, char** argv) {
     if (!data) die(data.error().message);
     const SupervisedSet train = network_set(*data, o.network, training);
     const SupervisedSet val = network_set(*data, o.network, validation);
-    std::printf("data: %zu ground-truth motions (core/generate, seed 11), network %d: %ld training, "
-                "%ld validation samples; %d threads, %d epochs\n",
-                motions.size(), o.network, train.size(), val.size(), o.threads, o.epochs);
+    std::printf(
+        "data: %zu ground-truth motions (core/generate, seed 11), network %d: %ld training, "
+        "%ld validation samples; %d threads, %d epochs\n",
+        motions.size(), o.network, train.size(), val.size(), o.threads, o.epochs);
 
     TrainParams params;  // the paper's: 800/600, SGD 0.01, batch 128, dropout 0.5, Glorot
     params.epochs = o.epochs;
@@ -124,12 +131,10 @@ int main(int argc, char** argv) {
         shape << tx.rows() << " " << vx.rows() << " " << tx.cols() << " " << ty.cols();
         for (int h : params.hidden_dims) shape << " " << h;
     }
-    const std::string command = std::string("/usr/bin/python3 ") + REACHDB_SOURCE_DIR +
-                                "/bench/torch_train.py " + o.dir.string() + " " +
-                                std::to_string(o.epochs) + " " +
-                                std::to_string(params.batch_size) + " 0.01 " +
-                                std::to_string(params.dropout_rate) + " " +
-                                std::to_string(o.threads) + " 7";
+    const std::string command =
+        std::string("/usr/bin/python3 ") + REACHDB_SOURCE_DIR + "/bench/torch_train.py " +
+        o.dir.string() + " " + std::to_string(o.epochs) + " " + std::to_string(params.batch_size) +
+        " 0.01 " + std::to_string(params.dropout_rate) + " " + std::to_string(o.threads) + " 7";
     std::FILE* pipe = ::popen(command.c_str(), "r");
     if (!pipe) die("cannot run " + command);
     std::vector<EpochFigures> torch;

@@ -26,15 +26,19 @@ size_t run_check(const CheckOptions& o) {
     if (!report) throw UsageError(report.error().message);
     for (const auto& p : report->problems) std::cout << o.library << ": " << p << '\n';
     std::cout << o.library << ": " << (report->ok() ? "ok" : "PROBLEMS FOUND") << " ("
-              << report->motions_checked << " motions, " << report->frames_checked << " frames checked"
-              << (report->ok() ? "" : ", " + std::to_string(report->problems.size()) + " problem lines") << ")\n";
+              << report->motions_checked << " motions, " << report->frames_checked
+              << " frames checked"
+              << (report->ok() ? ""
+                               : ", " + std::to_string(report->problems.size()) + " problem lines")
+              << ")\n";
     return report->problems.size();
 }
 
 }  // namespace
 
 void add_check_command(CLI::App& app) {
-    auto* cmd = app.add_subcommand("check", "Check a library: integrity, finite values, unit quaternions, frame BLOBs");
+    auto* cmd = app.add_subcommand(
+        "check", "Check a library: integrity, finite values, unit quaternions, frame BLOBs");
     auto o = std::make_shared<CheckOptions>();
     cmd->add_option("library", o->library, "Library file")->capture_default_str();
     cmd->callback([o] {

@@ -59,7 +59,8 @@ std::string rejection_text(const std::array<std::int64_t, kRejectReasonCount>& r
 }
 
 // Counts stored by earlier runs of the job (the same transactions marked its items done).
-std::array<std::int64_t, kRejectReasonCount> stored_rejections(db::Library& lib, const db::Job& job) {
+std::array<std::int64_t, kRejectReasonCount> stored_rejections(db::Library& lib,
+                                                               const db::Job& job) {
     std::array<std::int64_t, kRejectReasonCount> out{};
     auto stmt = lib.cached("SELECT reason, count FROM job_rejections WHERE job_id = ?1");
     if (!stmt) throw UsageError(stmt.error().message);
@@ -70,7 +71,8 @@ std::array<std::int64_t, kRejectReasonCount> stored_rejections(db::Library& lib,
         if (!*row) break;
         const std::string reason = (*stmt)->column_text(0);
         for (int r = 0; r < kRejectReasonCount; ++r)
-            if (reason == reject_reason_name(static_cast<RejectReason>(r))) out[r] += (*stmt)->column_int(1);
+            if (reason == reject_reason_name(static_cast<RejectReason>(r)))
+                out[r] += (*stmt)->column_int(1);
     }
     (*stmt)->reset();
     return out;
@@ -103,7 +105,8 @@ void write_batch(db::Library& lib, const db::Job& job, std::int64_t sweep_id, st
         if (auto id = db::insert_motion(lib, record, created_at); !id)
             throw UsageError(cat("motion index ", item.index, ": ", id.error().message));
     }
-    if (auto s = db::mark_items_done(lib, {&job, job_items}); !s) throw UsageError(s.error().message);
+    if (auto s = db::mark_items_done(lib, {&job, job_items}); !s)
+        throw UsageError(s.error().message);
     auto up = lib.cached(
         "INSERT INTO job_rejections (job_id, reason, count) VALUES (?1, ?2, ?3) "
         "ON CONFLICT (job_id, reason) DO UPDATE SET count = count + excluded.count");
@@ -121,27 +124,31 @@ void write_batch(db::Library& lib, const db::Job& job, std::int64_t sweep_id, st
 
 void run_generate(const GenerateCli& cli) {
     if (cli.count < 1)
-        throw UsageError(cat("--count ", cli.count, " is invalid: valid is at least 1 motion index"));
+        throw UsageError(
+            cat("--count ", cli.count, " is invalid: valid is at least 1 motion index"));
     if (cli.seed < 0) throw UsageError(cat("--seed ", cli.seed, " is invalid: valid is 0 or more"));
     SamplingOptions sampling = cli.sampling;
     const auto hands = parse_hand_choice(cli.hand);
-    if (!hands) throw UsageError(cat("--hand '", cli.hand, "' is invalid: valid is right, left or both"));
+    if (!hands)
+        throw UsageError(cat("--hand '", cli.hand, "' is invalid: valid is right, left or both"));
     sampling.hands = *hands;
-    GenerateSpec spec = make_generate_spec(
-        static_cast<std::uint64_t>(cli.count), static_cast<std::uint64_t>(cli.seed), cli.shard,
-        cli.heights, cli.velocity, cli.goal_height_h, cli.rotation_tolerance_deg, sampling,
-        cli.generate);
+    GenerateSpec spec = make_generate_spec(static_cast<std::uint64_t>(cli.count),
+                                           static_cast<std::uint64_t>(cli.seed), cli.shard,
+                                           cli.heights, cli.velocity, cli.goal_height_h,
+                                           cli.rotation_tolerance_deg, sampling, cli.generate);
     if (cli.batch < 1 || cli.batch > kMaxBatch)
         throw UsageError(cat("--batch ", cli.batch, " is out of range: valid is 1 to ", kMaxBatch));
     if (cli.threads < 0 || cli.threads > 1024)
-        throw UsageError(cat("--threads ", cli.threads, " is out of range: valid is 0 (all cores) to 1024"));
+        throw UsageError(
+            cat("--threads ", cli.threads, " is out of range: valid is 0 (all cores) to 1024"));
 
     auto lib = db::Library::open(cli.library, {.access = db::Access::kCreate});
     if (!lib) throw UsageError(lib.error().message);
     const std::string config = spec.config_json();
     const std::string sweep_name = spec.sweep_name();
-    auto sweep_id = db::add_sweep(*lib, {sweep_name, cat("reachdb generate --count ", spec.count,
-                                                         " --seed ", spec.seed), config});
+    auto sweep_id = db::add_sweep(
+        *lib,
+        {sweep_name, cat("reachdb generate --count ", spec.count, " --seed ", spec.seed), config});
     if (!sweep_id) throw UsageError(sweep_id.error().message);
     const std::string key = cat(config, " shard ", spec.shard_index, "/", spec.shard_count);
     const std::uint64_t first_index = spec.shard_first();
@@ -187,7 +194,8 @@ void run_generate(const GenerateCli& cli) {
     };
     // The next batch generates on the worker threads while this one is written.
     std::future<Result<std::vector<BatchItem>>> next;
-    if (!runs.empty()) next = std::async(std::launch::async, generate_batch, batch_options(runs[0]));
+    if (!runs.empty())
+        next = std::async(std::launch::async, generate_batch, batch_options(runs[0]));
     for (size_t r = 0; r < runs.size(); ++r) {
         auto items = next.get();
         if (!items) throw UsageError(items.error().message);
@@ -196,8 +204,9 @@ void run_generate(const GenerateCli& cli) {
         write_batch(*lib, *job, *sweep_id, spec.seed, runs[r].first_item, *items, rejected);
         done_now += runs[r].count;
         const double t = elapsed_s();
-        if (tty && (t - std::chrono::duration<double>(last_draw - start).count() >= kProgressPeriodS ||
-                    r + 1 == runs.size())) {
+        if (tty &&
+            (t - std::chrono::duration<double>(last_draw - start).count() >= kProgressPeriodS ||
+             r + 1 == runs.size())) {
             last_draw = std::chrono::steady_clock::now();
             const double rate = static_cast<double>(done_now) / t;
             const double eta = static_cast<double>(remaining->size() - done_now) / rate;
@@ -205,7 +214,8 @@ void run_generate(const GenerateCli& cli) {
                       << static_cast<int>(100.0 * static_cast<double>(done_before + done_now) /
                                           static_cast<double>(item_count))
                       << "%)  " << static_cast<long long>(rate) << " indices/s  ETA "
-                      << format_duration(eta) << "  rejected: " << rejection_text(rejected) << std::flush;
+                      << format_duration(eta) << "  rejected: " << rejection_text(rejected)
+                      << std::flush;
         }
     }
     if (tty && !runs.empty()) std::cerr << "\n";
@@ -213,12 +223,12 @@ void run_generate(const GenerateCli& cli) {
     for (auto n : rejected) rejected_total += n;
     const double t = elapsed_s();
     const auto total_done = done_before + done_now;
-    std::cerr << "reachdb: " << (runs.empty() ? "job already complete: " : "generated ") << total_done
-              << " of " << item_count << " indices " << first_index << ".." << spec.shard_end()
-              << " (shard " << spec.shard_index << "/" << spec.shard_count << ", seed " << spec.seed
-              << ") into " << cli.library << ": "
-              << static_cast<std::int64_t>(total_done) - rejected_total << " accepted, " << rejected_total
-              << " rejected (" << rejection_text(rejected) << ")";
+    std::cerr << "reachdb: " << (runs.empty() ? "job already complete: " : "generated ")
+              << total_done << " of " << item_count << " indices " << first_index << ".."
+              << spec.shard_end() << " (shard " << spec.shard_index << "/" << spec.shard_count
+              << ", seed " << spec.seed << ") into " << cli.library << ": "
+              << static_cast<std::int64_t>(total_done) - rejected_total << " accepted, "
+              << rejected_total << " rejected (" << rejection_text(rejected) << ")";
     if (done_now > 0)
         std::cerr << "; this run " << done_now << " in " << cat(std::round(t * 10) / 10) << " s, "
                   << static_cast<long long>(static_cast<double>(done_now) / t) << " indices/s";
@@ -231,11 +241,15 @@ void add_generate_command(CLI::App& app) {
     auto* cmd = app.add_subcommand(
         "generate",
         "Generate ground-truth reach motions into a library (resumable: re-run the same command to "
-        "continue). --count is the number of sampled indices; rejected samples are counted by reason");
+        "continue). --count is the number of sampled indices; rejected samples are counted by "
+        "reason");
     auto o = std::make_shared<GenerateCli>();
-    cmd->add_option("library", o->library, "Library file (created when missing)")->capture_default_str();
-    cmd->add_option("--count", o->count, "Sampled motion indices 0..count-1 (accepted + rejected)")->required();
-    cmd->add_option("--seed", o->seed, "Run seed: motion i depends only on (seed, i)")->capture_default_str();
+    cmd->add_option("library", o->library, "Library file (created when missing)")
+        ->capture_default_str();
+    cmd->add_option("--count", o->count, "Sampled motion indices 0..count-1 (accepted + rejected)")
+        ->required();
+    cmd->add_option("--seed", o->seed, "Run seed: motion i depends only on (seed, i)")
+        ->capture_default_str();
     cmd->add_option("--shard", o->shard,
                     "K/N: only the contiguous index range [count*K/N, count*(K+1)/N); merge the N "
                     "files with `reachdb merge`")
@@ -246,49 +260,86 @@ void add_generate_command(CLI::App& app) {
     SamplingOptions& s = o->sampling;
     GenerateOptions& g = o->generate;
     auto* sampling = "Sampling";
-    cmd->add_option("--heights", o->heights, "Body heights MIN:MAX:STEP in metres (STEP 0: uniform)")
-        ->capture_default_str()->group(sampling);
+    cmd->add_option("--heights", o->heights,
+                    "Body heights MIN:MAX:STEP in metres (STEP 0: uniform)")
+        ->capture_default_str()
+        ->group(sampling);
     cmd->add_option("--velocity", o->velocity, "Peak hand speed MIN:MAX in m/s, uniform")
-        ->capture_default_str()->group(sampling);
+        ->capture_default_str()
+        ->group(sampling);
     cmd->add_option("--goal-height-h", o->goal_height_h,
-                    "Goal height MIN:MAX as fractions of body height")->capture_default_str()->group(sampling);
+                    "Goal height MIN:MAX as fractions of body height")
+        ->capture_default_str()
+        ->group(sampling);
     cmd->add_option("--hand", o->hand,
                     "Reaching hand: right, left (mirror images of right-hand reaches) or both "
                     "(index i's hand from (seed, i), half each)")
-        ->capture_default_str()->group(sampling);
-    cmd->add_option("--max-left-h", s.max_left_x_h, "How far goals cross the midline to the left, fraction of height")
-        ->capture_default_str()->group(sampling);
-    cmd->add_option("--min-front-h", s.min_front_z_h, "How far goals lie behind the shoulders (-Z), fraction of height")
-        ->capture_default_str()->group(sampling);
-    cmd->add_option("--arm-extension", s.arm_extension, "Goals within this fraction of the arm's reach")
-        ->capture_default_str()->group(sampling);
-    cmd->add_option("--max-lean-deg", s.max_lean_deg, "Trunk lean about the hips the workspace assumes, degrees")
-        ->capture_default_str()->group(sampling);
+        ->capture_default_str()
+        ->group(sampling);
+    cmd->add_option("--max-left-h", s.max_left_x_h,
+                    "How far goals cross the midline to the left, fraction of height")
+        ->capture_default_str()
+        ->group(sampling);
+    cmd->add_option("--min-front-h", s.min_front_z_h,
+                    "How far goals lie behind the shoulders (-Z), fraction of height")
+        ->capture_default_str()
+        ->group(sampling);
+    cmd->add_option("--arm-extension", s.arm_extension,
+                    "Goals within this fraction of the arm's reach")
+        ->capture_default_str()
+        ->group(sampling);
+    cmd->add_option("--max-lean-deg", s.max_lean_deg,
+                    "Trunk lean about the hips the workspace assumes, degrees")
+        ->capture_default_str()
+        ->group(sampling);
     cmd->add_option("--body-gap-m", s.body_gap_m, "Skip goals closer than this to the body, metres")
-        ->capture_default_str()->group(sampling);
-    cmd->add_option("--min-travel-m", s.min_travel_m, "Skip goals closer than this to the standing palm, metres")
-        ->capture_default_str()->group(sampling);
-    cmd->add_option("--twist-range-deg", s.twist_range_deg, "Random hand twist about the fingers, degrees")
-        ->capture_default_str()->group(sampling);
+        ->capture_default_str()
+        ->group(sampling);
+    cmd->add_option("--min-travel-m", s.min_travel_m,
+                    "Skip goals closer than this to the standing palm, metres")
+        ->capture_default_str()
+        ->group(sampling);
+    cmd->add_option("--twist-range-deg", s.twist_range_deg,
+                    "Random hand twist about the fingers, degrees")
+        ->capture_default_str()
+        ->group(sampling);
     cmd->add_option("--wrist-range-fraction", s.wrist_range_fraction,
-                    "Random wrist flexion/deviation as a fraction of the joint ranges")->capture_default_str()->group(sampling);
-    cmd->add_option("--validation-fraction", s.validation_fraction, "Share of motions in the validation split")
-        ->capture_default_str()->group(sampling);
+                    "Random wrist flexion/deviation as a fraction of the joint ranges")
+        ->capture_default_str()
+        ->group(sampling);
+    cmd->add_option("--validation-fraction", s.validation_fraction,
+                    "Share of motions in the validation split")
+        ->capture_default_str()
+        ->group(sampling);
     auto* generation = "Generation";
-    cmd->add_option("--fps", g.fps, "Dense frame rate, frames/s")->capture_default_str()->group(generation);
-    cmd->add_option("--clearance-margin-m", g.clearance_margin_m, "Self-collision clearance every frame keeps, metres")
-        ->capture_default_str()->group(generation);
-    cmd->add_option("--position-tolerance-m", g.position_tolerance_m, "Accept: final palm within this of the goal, metres")
-        ->capture_default_str()->group(generation);
-    cmd->add_option("--rotation-tolerance-deg", o->rotation_tolerance_deg, "Accept: final hand rotation error, degrees")
-        ->capture_default_str()->group(generation);
-    cmd->add_option("--max-speed-deviation", g.max_speed_deviation,
-                    "Accept: palm speed within this fraction of the peak of the minimum-jerk profile")
-        ->capture_default_str()->group(generation);
-    cmd->add_option("--trunk-onset", g.trunk_onset, "The trunk joins beyond this fraction of arm reach")
-        ->capture_default_str()->group(generation);
-    cmd->add_option("--trunk-full", g.trunk_full, "The trunk is fully free beyond this fraction of arm reach")
-        ->capture_default_str()->group(generation);
+    cmd->add_option("--fps", g.fps, "Dense frame rate, frames/s")
+        ->capture_default_str()
+        ->group(generation);
+    cmd->add_option("--clearance-margin-m", g.clearance_margin_m,
+                    "Self-collision clearance every frame keeps, metres")
+        ->capture_default_str()
+        ->group(generation);
+    cmd->add_option("--position-tolerance-m", g.position_tolerance_m,
+                    "Accept: final palm within this of the goal, metres")
+        ->capture_default_str()
+        ->group(generation);
+    cmd->add_option("--rotation-tolerance-deg", o->rotation_tolerance_deg,
+                    "Accept: final hand rotation error, degrees")
+        ->capture_default_str()
+        ->group(generation);
+    cmd->add_option(
+           "--max-speed-deviation", g.max_speed_deviation,
+           "Accept: palm speed within this fraction of the peak of the minimum-jerk profile")
+        ->capture_default_str()
+        ->group(generation);
+    cmd->add_option("--trunk-onset", g.trunk_onset,
+                    "The trunk joins beyond this fraction of arm reach")
+        ->capture_default_str()
+        ->group(generation);
+    cmd->add_option("--trunk-full", g.trunk_full,
+                    "The trunk is fully free beyond this fraction of arm reach")
+        ->capture_default_str()
+        ->group(generation);
     cmd->callback([o] { run_generate(*o); });
 }
 

@@ -19,7 +19,8 @@ constexpr std::uint64_t kMaxShards = 1'000'000;
 // count * kMaxShards must fit in 64 bits (the shard bounds).
 constexpr std::uint64_t kMaxCount = 1'000'000'000'000;
 // Seeds are stored in an SQLite INTEGER (signed 64 bits).
-constexpr std::uint64_t kMaxSeed = static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
+constexpr std::uint64_t kMaxSeed =
+    static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
 
 double parse_number(const std::string& option, const std::string& text) {
     size_t used = 0;
@@ -35,8 +36,8 @@ double parse_number(const std::string& option, const std::string& text) {
     return v;
 }
 
-std::vector<double> parse_range(const std::string& option, const std::string& text, size_t min_parts,
-                                size_t max_parts, const char* form) {
+std::vector<double> parse_range(const std::string& option, const std::string& text,
+                                size_t min_parts, size_t max_parts, const char* form) {
     std::vector<double> out;
     size_t begin = 0;
     for (;;) {
@@ -51,19 +52,17 @@ std::vector<double> parse_range(const std::string& option, const std::string& te
 }
 
 std::uint64_t parse_count(const std::string& text, const std::string& shard) {
-    if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos || text.size() > 7)
-        throw UsageError(cat("--shard '", shard, "' is invalid: valid is K/N with 0 <= K < N <= ", kMaxShards));
+    if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos ||
+        text.size() > 7)
+        throw UsageError(
+            cat("--shard '", shard, "' is invalid: valid is K/N with 0 <= K < N <= ", kMaxShards));
     return std::stoull(text);
 }
 
 }  // namespace
 
-std::uint64_t GenerateSpec::shard_first() const {
-    return count * shard_index / shard_count;
-}
-std::uint64_t GenerateSpec::shard_end() const {
-    return count * (shard_index + 1) / shard_count;
-}
+std::uint64_t GenerateSpec::shard_first() const { return count * shard_index / shard_count; }
+std::uint64_t GenerateSpec::shard_end() const { return count * (shard_index + 1) / shard_count; }
 
 std::string GenerateSpec::config_json() const {
     const SamplingOptions& s = sampling;
@@ -73,21 +72,32 @@ std::string GenerateSpec::config_json() const {
     j["count"] = count;
     j["seed"] = seed;
     j["sampling"] = {
-        {"min_height_m", s.min_height_m}, {"max_height_m", s.max_height_m},
-        {"height_step_m", s.height_step_m}, {"min_speed_mps", s.min_speed_mps},
-        {"max_speed_mps", s.max_speed_mps}, {"min_goal_y_h", s.min_goal_y_h},
-        {"max_goal_y_h", s.max_goal_y_h}, {"max_left_x_h", s.max_left_x_h},
-        {"min_front_z_h", s.min_front_z_h}, {"arm_extension", s.arm_extension},
-        {"max_lean_deg", s.max_lean_deg}, {"body_gap_m", s.body_gap_m},
-        {"min_travel_m", s.min_travel_m}, {"twist_range_deg", s.twist_range_deg},
-        {"wrist_range_fraction", s.wrist_range_fraction}, {"validation_fraction", s.validation_fraction},
+        {"min_height_m", s.min_height_m},
+        {"max_height_m", s.max_height_m},
+        {"height_step_m", s.height_step_m},
+        {"min_speed_mps", s.min_speed_mps},
+        {"max_speed_mps", s.max_speed_mps},
+        {"min_goal_y_h", s.min_goal_y_h},
+        {"max_goal_y_h", s.max_goal_y_h},
+        {"max_left_x_h", s.max_left_x_h},
+        {"min_front_z_h", s.min_front_z_h},
+        {"arm_extension", s.arm_extension},
+        {"max_lean_deg", s.max_lean_deg},
+        {"body_gap_m", s.body_gap_m},
+        {"min_travel_m", s.min_travel_m},
+        {"twist_range_deg", s.twist_range_deg},
+        {"wrist_range_fraction", s.wrist_range_fraction},
+        {"validation_fraction", s.validation_fraction},
         {"hand", hand_choice_name(s.hands)},
     };
     // IK, planner and pelvis options are this build's defaults (no options).
     j["generate"] = {
-        {"fps", g.fps}, {"clearance_margin_m", g.clearance_margin_m},
-        {"position_tolerance_m", g.position_tolerance_m}, {"rotation_tolerance_rad", g.rotation_tolerance_rad},
-        {"trunk_onset", g.trunk_onset}, {"trunk_full", g.trunk_full},
+        {"fps", g.fps},
+        {"clearance_margin_m", g.clearance_margin_m},
+        {"position_tolerance_m", g.position_tolerance_m},
+        {"rotation_tolerance_rad", g.rotation_tolerance_rad},
+        {"trunk_onset", g.trunk_onset},
+        {"trunk_full", g.trunk_full},
         {"max_speed_deviation", g.max_speed_deviation},
     };
     return j.dump();
@@ -103,17 +113,22 @@ GenerateSpec make_generate_spec(std::uint64_t count, std::uint64_t seed, const s
                                 const SamplingOptions& sampling, const GenerateOptions& generate) {
     GenerateSpec spec;
     if (count == 0) throw UsageError("--count 0 is invalid: valid is at least 1 motion index");
-    if (count > kMaxCount) throw UsageError(cat("--count ", count, " is too large: valid is 1 to ", kMaxCount));
-    if (seed > kMaxSeed) throw UsageError(cat("--seed ", seed, " is too large: valid is 0 to ", kMaxSeed));
+    if (count > kMaxCount)
+        throw UsageError(cat("--count ", count, " is too large: valid is 1 to ", kMaxCount));
+    if (seed > kMaxSeed)
+        throw UsageError(cat("--seed ", seed, " is too large: valid is 0 to ", kMaxSeed));
     spec.count = count;
     spec.seed = seed;
     const size_t slash = shard.find('/');
     if (slash == std::string::npos)
-        throw UsageError(cat("--shard '", shard, "' is invalid: valid is K/N with 0 <= K < N <= ", kMaxShards));
+        throw UsageError(
+            cat("--shard '", shard, "' is invalid: valid is K/N with 0 <= K < N <= ", kMaxShards));
     spec.shard_index = parse_count(shard.substr(0, slash), shard);
     spec.shard_count = parse_count(shard.substr(slash + 1), shard);
-    if (spec.shard_count < 1 || spec.shard_count > kMaxShards || spec.shard_index >= spec.shard_count)
-        throw UsageError(cat("--shard '", shard, "' is invalid: valid is K/N with 0 <= K < N <= ", kMaxShards));
+    if (spec.shard_count < 1 || spec.shard_count > kMaxShards ||
+        spec.shard_index >= spec.shard_count)
+        throw UsageError(
+            cat("--shard '", shard, "' is invalid: valid is K/N with 0 <= K < N <= ", kMaxShards));
 
     spec.sampling = sampling;
     auto h = parse_range("--heights", heights, 2, 3, "MIN:MAX or MIN:MAX:STEP in metres");
@@ -123,7 +138,8 @@ GenerateSpec make_generate_spec(std::uint64_t count, std::uint64_t seed, const s
     auto v = parse_range("--velocity", velocity, 2, 2, "MIN:MAX in m/s");
     spec.sampling.min_speed_mps = v[0];
     spec.sampling.max_speed_mps = v[1];
-    auto y = parse_range("--goal-height-h", goal_height_h, 2, 2, "MIN:MAX as fractions of body height");
+    auto y =
+        parse_range("--goal-height-h", goal_height_h, 2, 2, "MIN:MAX as fractions of body height");
     spec.sampling.min_goal_y_h = y[0];
     spec.sampling.max_goal_y_h = y[1];
     spec.generate = generate;
@@ -148,7 +164,8 @@ GenerateSpec make_generate_spec(std::uint64_t count, std::uint64_t seed, const s
         {"--max-speed-deviation", generate.max_speed_deviation},
     };
     for (const auto& [name, value] : scalars)
-        if (!std::isfinite(value)) throw UsageError(cat(name, " ", value, " is not a finite number"));
+        if (!std::isfinite(value))
+            throw UsageError(cat(name, " ", value, " is not a finite number"));
     if (auto s = spec.sampling.validate(); !s) throw UsageError(s.error().message);
     if (auto s = spec.generate.validate(); !s) throw UsageError(s.error().message);
     return spec;

@@ -42,7 +42,8 @@ db::ImportedClip to_imported(const BvhClip& clip, std::string name, std::string 
     for (const auto& frame : clip.frames)
         for (double v : frame) out.channel_values.push_back(static_cast<float>(v));
     out.fps = 1.0 / clip.frame_time_s;
-    out.duration_s = clip.frames.empty() ? 0.0 : static_cast<double>(clip.frames.size() - 1) * clip.frame_time_s;
+    out.duration_s =
+        clip.frames.empty() ? 0.0 : static_cast<double>(clip.frames.size() - 1) * clip.frame_time_s;
     out.tags = tags;
     out.file = {std::move(name), "bvh", std::move(bytes)};
     return out;
@@ -60,7 +61,8 @@ void run_import(const ImportOptions& o) {
             std::cout << "reachdb: " << path << " is already motion " << **earlier << ", skipped\n";
             continue;
         }
-        auto clip = parse_bvh(bytes, metres_per_unit(o.units == "m" ? BvhUnits::kMetres : BvhUnits::kCentimetres));
+        auto clip = parse_bvh(
+            bytes, metres_per_unit(o.units == "m" ? BvhUnits::kMetres : BvhUnits::kCentimetres));
         if (!clip) throw UsageError(cat(path, ": ", clip.error().message));
         clips.push_back(to_imported(*clip, path, std::move(bytes), o.tags));
     }
@@ -68,10 +70,10 @@ void run_import(const ImportOptions& o) {
     auto ids = db::import_clips(*lib, clips);
     if (!ids) throw UsageError(ids.error().message);
     for (size_t i = 0; i < clips.size(); ++i)
-        std::cout << "reachdb: imported " << clips[i].file.file_name << " as motion " << (*ids)[i] << " ("
-                  << clips[i].skeleton.joint_names.size() << " joints, "
-                  << clips[i].channel_values.size() / std::max(clips[i].channel_count, 1) << " frames at "
-                  << clips[i].fps << " fps)\n";
+        std::cout << "reachdb: imported " << clips[i].file.file_name << " as motion " << (*ids)[i]
+                  << " (" << clips[i].skeleton.joint_names.size() << " joints, "
+                  << clips[i].channel_values.size() / std::max(clips[i].channel_count, 1)
+                  << " frames at " << clips[i].fps << " fps)\n";
 }
 
 }  // namespace
@@ -84,7 +86,8 @@ void add_import_command(CLI::App& app) {
     cmd->add_option("--units", o->units, "Length unit of the files")
         ->check(CLI::IsMember({"cm", "m"}))
         ->capture_default_str();
-    cmd->add_option("--tag", o->tags, "Tag every imported clip (repeatable)")->allow_extra_args(false);
+    cmd->add_option("--tag", o->tags, "Tag every imported clip (repeatable)")
+        ->allow_extra_args(false);
     cmd->callback([o] { run_import(*o); });
 }
 

@@ -35,31 +35,39 @@ std::string unit_of(const std::string& field) {
 void print_distributions(std::ostream& out, const char* title,
                          const std::vector<std::pair<std::string, db::Distribution>>& rows) {
     char line[160];
-    std::snprintf(line, sizeof line, "%-26s %9s %10s %10s %10s %10s\n", title, "count", "min", "median", "p95", "max");
+    std::snprintf(line, sizeof line, "%-26s %9s %10s %10s %10s %10s\n", title, "count", "min",
+                  "median", "p95", "max");
     out << line;
     for (const auto& [name, d] : rows) {
         const std::string u = unit_of(name);
         const std::string label = u.empty() ? name : name + " (" + u + ")";
         std::snprintf(line, sizeof line, "  %-24s %9lld %10s %10s %10s %10s\n", label.c_str(),
-                      static_cast<long long>(d.count), number(d.min).c_str(), number(d.median).c_str(),
-                      number(d.p95).c_str(), number(d.max).c_str());
+                      static_cast<long long>(d.count), number(d.min).c_str(),
+                      number(d.median).c_str(), number(d.p95).c_str(), number(d.max).c_str());
         out << line;
     }
 }
 
 nlohmann::ordered_json to_json(const std::vector<std::pair<std::string, db::Distribution>>& rows) {
     nlohmann::ordered_json o = nlohmann::ordered_json::object();
-    auto num = [](double v) { return std::isnan(v) ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(v); };
+    auto num = [](double v) {
+        return std::isnan(v) ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(v);
+    };
     for (const auto& [name, d] : rows)
-        o[name] = {{"count", d.count}, {"min", num(d.min)}, {"median", num(d.median)},
-                   {"p95", num(d.p95)}, {"max", num(d.max)}};
+        o[name] = {{"count", d.count},
+                   {"min", num(d.min)},
+                   {"median", num(d.median)},
+                   {"p95", num(d.p95)},
+                   {"max", num(d.max)}};
     return o;
 }
 
-nlohmann::ordered_json to_json(const std::vector<db::LibraryInfo::Named>& rows, const char* detail) {
+nlohmann::ordered_json to_json(const std::vector<db::LibraryInfo::Named>& rows,
+                               const char* detail) {
     nlohmann::ordered_json a = nlohmann::ordered_json::array();
     for (const auto& r : rows)
-        a.push_back({{"id", r.id}, {"name", r.name}, {detail, r.detail}, {"motions", r.motion_count}});
+        a.push_back(
+            {{"id", r.id}, {"name", r.name}, {detail, r.detail}, {"motions", r.motion_count}});
     return a;
 }
 
@@ -89,15 +97,18 @@ void run_info(const InfoOptions& o) {
         << " motion" << (info->motion_count == 1 ? "" : "s") << '\n';
     for (const char* source : {"ground-truth", "network", "imported"}) {
         auto it = info->count_by_source.find(source);
-        out << "  " << source << ": " << (it == info->count_by_source.end() ? 0 : it->second) << '\n';
+        out << "  " << source << ": " << (it == info->count_by_source.end() ? 0 : it->second)
+            << '\n';
     }
     for (const char* hand : {"right", "left"}) {
         auto it = info->count_by_hand.find(hand);
-        out << "  " << hand << " hand: " << (it == info->count_by_hand.end() ? 0 : it->second) << '\n';
+        out << "  " << hand << " hand: " << (it == info->count_by_hand.end() ? 0 : it->second)
+            << '\n';
     }
     print_distributions(out, "parameters", info->parameters);
     print_distributions(out, "metrics", info->metrics);
-    auto list = [&](const char* title, const std::vector<db::LibraryInfo::Named>& rows, const char* unit) {
+    auto list = [&](const char* title, const std::vector<db::LibraryInfo::Named>& rows,
+                    const char* unit) {
         out << title << ": " << (rows.empty() ? "none" : "") << '\n';
         for (const auto& r : rows)
             out << "  " << r.id << "  " << r.name << "  " << r.motion_count << ' ' << unit
@@ -107,13 +118,15 @@ void run_info(const InfoOptions& o) {
     list("sweeps", info->sweeps, "motions");
     list("tags", info->tags, "motions");
     out << "jobs: " << (info->jobs.empty() ? "none" : "") << '\n';
-    for (const auto& j : info->jobs) out << "  " << j.id << "  " << j.name << "  " << j.detail << '\n';
+    for (const auto& j : info->jobs)
+        out << "  " << j.id << "  " << j.name << "  " << j.detail << '\n';
 }
 
 }  // namespace
 
 void add_info_command(CLI::App& app) {
-    auto* cmd = app.add_subcommand("info", "Summarise a library: counts, parameter ranges, metrics, models, sweeps");
+    auto* cmd = app.add_subcommand(
+        "info", "Summarise a library: counts, parameter ranges, metrics, models, sweeps");
     auto o = std::make_shared<InfoOptions>();
     cmd->add_option("library", o->library, "Library file")->capture_default_str();
     cmd->add_flag("--json", o->json, "Print JSON");

@@ -79,51 +79,62 @@ void run_merge(const MergeCli& cli) {
             info.description = s.column_text(1);
             info.config = s.column_text(2);
         });
-        each_row(lib, "SELECT m.id, m.gen_index, s.name FROM motions m "
-                      "LEFT JOIN sweeps s ON s.id = m.sweep_id ORDER BY m.id",
-                 [&](db::Statement& s) {
-                     if (s.is_null(1) || s.is_null(2))
-                         throw UsageError(cat(lib.path(), ": motion ", s.column_int(0),
-                                              " is not from reachdb generate (no sweep or index): merge "
-                                              "takes generate shards only"));
-                     entries.push_back({s.column_text(2), s.column_int(1), k, s.column_int(0)});
-                 });
+        each_row(
+            lib,
+            "SELECT m.id, m.gen_index, s.name FROM motions m "
+            "LEFT JOIN sweeps s ON s.id = m.sweep_id ORDER BY m.id",
+            [&](db::Statement& s) {
+                if (s.is_null(1) || s.is_null(2))
+                    throw UsageError(cat(lib.path(), ": motion ", s.column_int(0),
+                                         " is not from reachdb generate (no sweep or index): merge "
+                                         "takes generate shards only"));
+                entries.push_back({s.column_text(2), s.column_int(1), k, s.column_int(0)});
+            });
         // The jobs that made the shard: all must be finished.
-        each_row(lib, "SELECT j.id, j.key, j.item_count, (SELECT count(*) FROM job_items i WHERE i.job_id = j.id) "
-                      "FROM jobs j",
-                 [&](db::Statement& s) {
-                     const std::string key = s.column_text(1);
-                     const size_t mark = key.rfind(kShardMark);
-                     if (mark == std::string::npos || key.rfind("{\"command\":\"generate\"", 0) != 0) return;
-                     if (s.column_int(3) != s.column_int(2))
-                         throw UsageError(cat(lib.path(), ": generate job ", s.column_int(0), " is unfinished (",
-                                              s.column_int(3), " of ", s.column_int(2),
-                                              " indices): re-run its command to finish it first"));
-                     const std::string config = key.substr(0, mark);
-                     unsigned long long shard_k = 0, shard_n = 0;
-                     if (std::sscanf(key.c_str() + mark + kShardMark.size(), "%llu/%llu", &shard_k, &shard_n) != 2)
-                         return;
-                     SweepInfo* info = nullptr;
-                     for (auto& [name, i] : sweeps)
-                         if (i.config == config) info = &i;
-                     if (!info) return;
-                     if (info->shard_count != 0 && info->shard_count != shard_n)
-                         throw UsageError(cat(lib.path(), ": shard ", shard_k, "/", shard_n,
-                                              " does not match the other parts' ", info->shard_count, " shards"));
-                     info->shard_count = shard_n;
-                     if (!info->shards_seen.insert(shard_k).second)
-                         throw UsageError(cat(lib.path(), ": shard ", shard_k, "/", shard_n, " is given twice"));
-                     info->item_total += s.column_int(2);
-                     auto rej = lib.connection().prepare("SELECT reason, count FROM job_rejections WHERE job_id = ?1");
-                     if (!rej) throw UsageError(rej.error().message);
-                     rej->bind(1, s.column_int(0));
-                     for (;;) {
-                         auto r = rej->step();
-                         if (!r) throw UsageError(r.error().message);
-                         if (!*r) break;
-                         info->rejections[rej->column_text(0)] += rej->column_int(1);
-                     }
-                 });
+        each_row(
+            lib,
+            "SELECT j.id, j.key, j.item_count, (SELECT count(*) FROM job_items i WHERE i.job_id = "
+            "j.id) "
+            "FROM jobs j",
+            [&](db::Statement& s) {
+                const std::string key = s.column_text(1);
+                const size_t mark = key.rfind(kShardMark);
+                if (mark == std::string::npos || key.rfind("{\"command\":\"generate\"", 0) != 0)
+                    return;
+                if (s.column_int(3) != s.column_int(2))
+                    throw UsageError(cat(lib.path(), ": generate job ", s.column_int(0),
+                                         " is unfinished (", s.column_int(3), " of ",
+                                         s.column_int(2),
+                                         " indices): re-run its command to finish it first"));
+                const std::string config = key.substr(0, mark);
+                unsigned long long shard_k = 0, shard_n = 0;
+                if (std::sscanf(key.c_str() + mark + kShardMark.size(), "%llu/%llu", &shard_k,
+                                &shard_n) != 2)
+                    return;
+                SweepInfo* info = nullptr;
+                for (auto& [name, i] : sweeps)
+                    if (i.config == config) info = &i;
+                if (!info) return;
+                if (info->shard_count != 0 && info->shard_count != shard_n)
+                    throw UsageError(cat(lib.path(), ": shard ", shard_k, "/", shard_n,
+                                         " does not match the other parts' ", info->shard_count,
+                                         " shards"));
+                info->shard_count = shard_n;
+                if (!info->shards_seen.insert(shard_k).second)
+                    throw UsageError(
+                        cat(lib.path(), ": shard ", shard_k, "/", shard_n, " is given twice"));
+                info->item_total += s.column_int(2);
+                auto rej = lib.connection().prepare(
+                    "SELECT reason, count FROM job_rejections WHERE job_id = ?1");
+                if (!rej) throw UsageError(rej.error().message);
+                rej->bind(1, s.column_int(0));
+                for (;;) {
+                    auto r = rej->step();
+                    if (!r) throw UsageError(r.error().message);
+                    if (!*r) break;
+                    info->rejections[rej->column_text(0)] += rej->column_int(1);
+                }
+            });
     }
     for (const auto& [name, info] : sweeps)
         if (info.shard_count == 0 || info.shards_seen.size() != info.shard_count)
@@ -135,9 +146,11 @@ void run_merge(const MergeCli& cli) {
         return std::tie(a.sweep, a.gen_index) < std::tie(b.sweep, b.gen_index);
     });
     for (size_t i = 1; i < entries.size(); ++i)
-        if (entries[i].sweep == entries[i - 1].sweep && entries[i].gen_index == entries[i - 1].gen_index)
-            throw UsageError(cat("motion index ", entries[i].gen_index, " of sweep ", entries[i].sweep, " is in both ",
-                                 cli.parts[entries[i - 1].part], " and ", cli.parts[entries[i].part]));
+        if (entries[i].sweep == entries[i - 1].sweep &&
+            entries[i].gen_index == entries[i - 1].gen_index)
+            throw UsageError(cat("motion index ", entries[i].gen_index, " of sweep ",
+                                 entries[i].sweep, " is in both ", cli.parts[entries[i - 1].part],
+                                 " and ", cli.parts[entries[i].part]));
 
     auto out = db::Library::open(cli.out, {.access = db::Access::kCreate});
     if (!out) throw UsageError(out.error().message);
@@ -163,7 +176,8 @@ void run_merge(const MergeCli& cli) {
         r.sweep_id = sweep_ids.at(e.sweep);
         batch.push_back(std::move(r));
         if (batch.size() == kMergeBatch || i + 1 == entries.size()) {
-            if (auto ids = db::insert_motions(*out, batch); !ids) throw UsageError(ids.error().message);
+            if (auto ids = db::insert_motions(*out, batch); !ids)
+                throw UsageError(ids.error().message);
             batch.clear();
         }
     }
@@ -171,15 +185,18 @@ void run_merge(const MergeCli& cli) {
     // The unsharded job, finished, as a single run leaves it.
     int64_t rejected_total = 0;
     for (const auto& [name, info] : sweeps) {
-        auto job = db::open_job(*out, cat(info.config, kShardMark, "0/1"), info.item_total, cat(name, " shard 0/1"));
+        auto job = db::open_job(*out, cat(info.config, kShardMark, "0/1"), info.item_total,
+                                cat(name, " shard 0/1"));
         if (!job) throw UsageError(job.error().message);
         std::vector<int64_t> items(static_cast<size_t>(info.item_total));
         for (size_t k = 0; k < items.size(); ++k) items[k] = static_cast<int64_t>(k);
         auto txn = db::WriteTransaction::begin(*out);
         if (!txn) throw UsageError(txn.error().message);
-        if (auto s = db::mark_items_done(*out, {&*job, items}); !s) throw UsageError(s.error().message);
+        if (auto s = db::mark_items_done(*out, {&*job, items}); !s)
+            throw UsageError(s.error().message);
         for (const auto& [reason, count] : info.rejections) {
-            auto ins = out->cached("INSERT INTO job_rejections (job_id, reason, count) VALUES (?1, ?2, ?3)");
+            auto ins = out->cached(
+                "INSERT INTO job_rejections (job_id, reason, count) VALUES (?1, ?2, ?3)");
             if (!ins) throw UsageError(ins.error().message);
             (*ins)->bind(1, job->id);
             (*ins)->bind(2, reason);
@@ -190,16 +207,17 @@ void run_merge(const MergeCli& cli) {
         if (auto s = txn->commit(); !s) throw UsageError(s.error().message);
     }
     std::cerr << "reachdb: merged " << entries.size() << " motions of " << sweeps.size() << " sweep"
-              << (sweeps.size() == 1 ? "" : "s") << " from " << parts.size() << " parts into " << cli.out << " ("
-              << rejected_total << " rejected indices counted)\n";
+              << (sweeps.size() == 1 ? "" : "s") << " from " << parts.size() << " parts into "
+              << cli.out << " (" << rejected_total << " rejected indices counted)\n";
 }
 
 }  // namespace
 
 void add_merge_command(CLI::App& app) {
     auto* cmd = app.add_subcommand(
-        "merge", "Merge the shard files of `reachdb generate --shard K/N` into one new library, "
-                 "identical in rows and frame bytes to a single-machine run");
+        "merge",
+        "Merge the shard files of `reachdb generate --shard K/N` into one new library, "
+        "identical in rows and frame bytes to a single-machine run");
     auto o = std::make_shared<MergeCli>();
     cmd->add_option("out", o->out, "Output library (new or empty)")->required();
     cmd->add_option("parts", o->parts, "Shard libraries, every shard of each run")->required();

@@ -29,7 +29,8 @@ Result<int64_t> parse_integer(std::string_view option, std::string_view text) {
 }
 
 // "MIN:MAX" with optional ends.
-Result<db::QueryRange> parse_range(std::string_view option, db::QueryField field, std::string_view text) {
+Result<db::QueryRange> parse_range(std::string_view option, db::QueryField field,
+                                   std::string_view text) {
     const auto colon = text.find(':');
     if (colon == std::string_view::npos)
         return Error{cat(option, " '", text, "' is not a range: valid is MIN:MAX, MIN: or :MAX")};
@@ -71,28 +72,50 @@ Result<Vec3> parse_point(std::string_view option, std::string_view text) {
 std::shared_ptr<MotionFilterOptions> add_motion_filter_options(CLI::App* cmd) {
     auto o = std::make_shared<MotionFilterOptions>();
     const std::string g = "Filters";
-    cmd->add_option("--height", o->height, "Body height range in metres, MIN:MAX (either end may be empty)")->group(g);
+    cmd->add_option("--height", o->height,
+                    "Body height range in metres, MIN:MAX (either end may be empty)")
+        ->group(g);
     cmd->add_option("--velocity", o->velocity, "Reach velocity range in m/s, MIN:MAX")->group(g);
     cmd->add_option("--duration", o->duration, "Duration range in seconds, MIN:MAX")->group(g);
-    cmd->add_option("--range", o->ranges, "FIELD=MIN:MAX for any field: " + db::query_field_names())->group(g)->allow_extra_args(false);
-    cmd->add_option("--max-goal-error", o->max_goal_error, "Largest final hand position error, m")->group(g);
-    cmd->add_option("--max-rotation-error", o->max_rotation_error, "Largest final hand rotation error, rad")->group(g);
-    cmd->add_option("--min-clearance", o->min_clearance, "Smallest self-collision clearance, m")->group(g);
+    cmd->add_option("--range", o->ranges, "FIELD=MIN:MAX for any field: " + db::query_field_names())
+        ->group(g)
+        ->allow_extra_args(false);
+    cmd->add_option("--max-goal-error", o->max_goal_error, "Largest final hand position error, m")
+        ->group(g);
+    cmd->add_option("--max-rotation-error", o->max_rotation_error,
+                    "Largest final hand rotation error, rad")
+        ->group(g);
+    cmd->add_option("--min-clearance", o->min_clearance, "Smallest self-collision clearance, m")
+        ->group(g);
     cmd->add_option("--max-foot-slide", o->max_foot_slide, "Largest foot slide, m")->group(g);
-    cmd->add_option("--max-limit-violation", o->max_limit_violation, "Largest joint-limit violation, rad")->group(g);
-    cmd->add_option("--min-com-margin", o->min_com_margin, "Smallest centre-of-mass support margin, m")->group(g);
+    cmd->add_option("--max-limit-violation", o->max_limit_violation,
+                    "Largest joint-limit violation, rad")
+        ->group(g);
+    cmd->add_option("--min-com-margin", o->min_com_margin,
+                    "Smallest centre-of-mass support margin, m")
+        ->group(g);
     cmd->add_option("--max-jerk", o->max_jerk, "Largest RMS palm jerk, m/s^3")->group(g);
-    cmd->add_option("--max-straightness", o->max_straightness, "Largest palm path length / straight distance")->group(g);
-    cmd->add_option("--goal-box", o->goal_box, "Goals inside the box X0,Y0,Z0:X1,Y1,Z1 (metres)")->group(g);
-    cmd->add_option("--goal-near", o->goal_near, "Goals near the point X,Y,Z (metres); with --radius or --k")->group(g);
-    cmd->add_option("--radius", o->radius, "With --goal-near: goals within this distance, m")->group(g);
+    cmd->add_option("--max-straightness", o->max_straightness,
+                    "Largest palm path length / straight distance")
+        ->group(g);
+    cmd->add_option("--goal-box", o->goal_box, "Goals inside the box X0,Y0,Z0:X1,Y1,Z1 (metres)")
+        ->group(g);
+    cmd->add_option("--goal-near", o->goal_near,
+                    "Goals near the point X,Y,Z (metres); with --radius or --k")
+        ->group(g);
+    cmd->add_option("--radius", o->radius, "With --goal-near: goals within this distance, m")
+        ->group(g);
     cmd->add_option("--k", o->k, "With --goal-near: the k nearest goals")->group(g);
     cmd->add_option("--source", o->source, "ground-truth, network or imported")->group(g);
     cmd->add_option("--hand", o->hand, "right or left: the reaching hand")->group(g);
     cmd->add_option("--model", o->model, "Motions of this model (id or name)")->group(g);
     cmd->add_option("--sweep", o->sweep, "Motions of this sweep (id or name)")->group(g);
-    cmd->add_option("--tag", o->tags, "Motions with this tag (repeat for all of several)")->group(g)->allow_extra_args(false);
-    cmd->add_option("--order", o->order, "Order by a field (default: distance with --goal-near, else id)")->group(g);
+    cmd->add_option("--tag", o->tags, "Motions with this tag (repeat for all of several)")
+        ->group(g)
+        ->allow_extra_args(false);
+    cmd->add_option("--order", o->order,
+                    "Order by a field (default: distance with --goal-near, else id)")
+        ->group(g);
     cmd->add_flag("--desc", o->descending, "Descending order")->group(g);
     cmd->add_option("--limit", o->limit, "At most this many motions")->group(g);
     return o;
@@ -101,7 +124,11 @@ std::shared_ptr<MotionFilterOptions> add_motion_filter_options(CLI::App* cmd) {
 Result<db::Query> to_query(const MotionFilterOptions& o) {
     using db::QueryField;
     db::Query q;
-    const struct { const char* option; const std::string* text; QueryField field; } range_options[] = {
+    const struct {
+        const char* option;
+        const std::string* text;
+        QueryField field;
+    } range_options[] = {
         {"--height", &o.height, QueryField::kHeight},
         {"--velocity", &o.velocity, QueryField::kVelocity},
         {"--duration", &o.duration, QueryField::kDuration},
@@ -114,15 +141,19 @@ Result<db::Query> to_query(const MotionFilterOptions& o) {
     }
     for (const std::string& text : o.ranges) {
         const auto eq = text.find('=');
-        if (eq == std::string::npos)
-            return Error{cat("--range '", text, "' is not FIELD=MIN:MAX")};
+        if (eq == std::string::npos) return Error{cat("--range '", text, "' is not FIELD=MIN:MAX")};
         auto field = db::parse_query_field(text.substr(0, eq));
         if (!field) return field.error();
         auto range = parse_range(cat("--range ", text.substr(0, eq)), *field, text.substr(eq + 1));
         if (!range) return range.error();
         q.ranges.push_back(*range);
     }
-    const struct { const char* option; const std::string* text; QueryField field; bool upper; } bounds[] = {
+    const struct {
+        const char* option;
+        const std::string* text;
+        QueryField field;
+        bool upper;
+    } bounds[] = {
         {"--max-goal-error", &o.max_goal_error, QueryField::kHandPositionError, true},
         {"--max-rotation-error", &o.max_rotation_error, QueryField::kHandRotationError, true},
         {"--min-clearance", &o.min_clearance, QueryField::kMinClearance, false},
@@ -136,7 +167,8 @@ Result<db::Query> to_query(const MotionFilterOptions& o) {
         if (b.text->empty()) continue;
         auto v = parse_number(b.option, *b.text);
         if (!v) return v.error();
-        q.ranges.push_back(b.upper ? db::QueryRange{b.field, -INFINITY, *v} : db::QueryRange{b.field, *v, INFINITY});
+        q.ranges.push_back(b.upper ? db::QueryRange{b.field, -INFINITY, *v}
+                                   : db::QueryRange{b.field, *v, INFINITY});
     }
     if (!o.goal_box.empty()) {
         const auto colon = o.goal_box.find(':');
@@ -169,15 +201,23 @@ Result<db::Query> to_query(const MotionFilterOptions& o) {
         return Error{"--radius and --k need a point: --goal-near X,Y,Z"};
     }
     if (!o.source.empty()) {
-        if (o.source == "ground-truth") q.source = MotionSource::kGroundTruth;
-        else if (o.source == "network") q.source = MotionSource::kNetwork;
-        else if (o.source == "imported") q.source = MotionSource::kImported;
-        else return Error{cat("--source '", o.source, "' is unknown: valid are ground-truth, network, imported")};
+        if (o.source == "ground-truth")
+            q.source = MotionSource::kGroundTruth;
+        else if (o.source == "network")
+            q.source = MotionSource::kNetwork;
+        else if (o.source == "imported")
+            q.source = MotionSource::kImported;
+        else
+            return Error{cat("--source '", o.source,
+                             "' is unknown: valid are ground-truth, network, imported")};
     }
     if (!o.hand.empty()) {
-        if (o.hand == "right") q.hand = Hand::kRight;
-        else if (o.hand == "left") q.hand = Hand::kLeft;
-        else return Error{cat("--hand '", o.hand, "' is unknown: valid are right, left")};
+        if (o.hand == "right")
+            q.hand = Hand::kRight;
+        else if (o.hand == "left")
+            q.hand = Hand::kLeft;
+        else
+            return Error{cat("--hand '", o.hand, "' is unknown: valid are right, left")};
     }
     if (!o.model.empty()) q.model = o.model;
     if (!o.sweep.empty()) q.sweep = o.sweep;

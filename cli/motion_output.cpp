@@ -33,32 +33,40 @@ const std::vector<Column>& columns() {
         {"goal_qz", [](const db::MotionSummary& r) { return r.goal_rot.z(); }, 3},
         {"duration_s", [](const db::MotionSummary& r) { return r.duration_s; }, 3},
         {"fps", [](const db::MotionSummary& r) { return r.fps; }, 1},
-        {"frames", [](const db::MotionSummary& r) { return static_cast<double>(r.frame_count); }, 0},
+        {"frames", [](const db::MotionSummary& r) { return static_cast<double>(r.frame_count); },
+         0},
         {"model_id", [](const db::MotionSummary& r) { return opt(r.model_id); }, 0},
         {"sweep_id", [](const db::MotionSummary& r) { return opt(r.sweep_id); }, 0},
         {"seed", [](const db::MotionSummary& r) { return opt(r.seed); }, 0},
-        {"goal_error_m", [](const db::MotionSummary& r) { return r.metrics.hand_position_error_m; }, 4},
-        {"rotation_error_rad", [](const db::MotionSummary& r) { return r.metrics.hand_rotation_error_rad; }, 4},
+        {"goal_error_m", [](const db::MotionSummary& r) { return r.metrics.hand_position_error_m; },
+         4},
+        {"rotation_error_rad",
+         [](const db::MotionSummary& r) { return r.metrics.hand_rotation_error_rad; }, 4},
         {"clearance_m", [](const db::MotionSummary& r) { return r.metrics.min_clearance_m; }, 4},
         {"foot_slide_m", [](const db::MotionSummary& r) { return r.metrics.max_foot_slide_m; }, 4},
-        {"limit_violation_rad", [](const db::MotionSummary& r) { return r.metrics.limit_violation_rad; }, 4},
+        {"limit_violation_rad",
+         [](const db::MotionSummary& r) { return r.metrics.limit_violation_rad; }, 4},
         {"com_margin_m", [](const db::MotionSummary& r) { return r.metrics.com_margin_m; }, 4},
         {"jerk_mps3", [](const db::MotionSummary& r) { return r.metrics.jerk; }, 2},
         {"straightness", [](const db::MotionSummary& r) { return r.metrics.path_straightness; }, 3},
         {"uncorrected_goal_error_m",
          [](const db::MotionSummary& r) { return r.metrics.uncorrected_hand_position_error_m; }, 4},
         {"uncorrected_rotation_error_rad",
-         [](const db::MotionSummary& r) { return r.metrics.uncorrected_hand_rotation_error_rad; }, 4},
-        {"uncorrected_foot_slide_m", [](const db::MotionSummary& r) { return r.metrics.uncorrected_foot_slide_m; }, 4},
+         [](const db::MotionSummary& r) { return r.metrics.uncorrected_hand_rotation_error_rad; },
+         4},
+        {"uncorrected_foot_slide_m",
+         [](const db::MotionSummary& r) { return r.metrics.uncorrected_foot_slide_m; }, 4},
     };
     return c;
 }
 
-const Column kDistance = {"distance_m", [](const db::MotionSummary& r) { return r.goal_distance_m; }, 4};
+const Column kDistance = {"distance_m",
+                          [](const db::MotionSummary& r) { return r.goal_distance_m; }, 4};
 
 // The table shows the columns a reader scans for; CSV and JSON show all.
-constexpr const char* kTableColumns[] = {"height_m", "velocity_mps", "goal_x", "goal_y", "goal_z",
-                                         "duration_s", "frames", "goal_error_m", "clearance_m", "jerk_mps3"};
+constexpr const char* kTableColumns[] = {"height_m",    "velocity_mps", "goal_x", "goal_y",
+                                         "goal_z",      "duration_s",   "frames", "goal_error_m",
+                                         "clearance_m", "jerk_mps3"};
 
 std::string exact(double v) {
     if (std::isnan(v)) return "";
@@ -89,8 +97,8 @@ void write_motions(std::ostream& out, std::span<const db::MotionSummary> rows, M
             for (const auto& c : cols) out << ',' << c.name;
             out << '\n';
             for (const auto& r : rows) {
-                out << r.id << ',' << source_name(r.source) << ',' << hand_name(r.hand) << ',' << r.skeleton_id << ','
-                    << r.created_at;
+                out << r.id << ',' << source_name(r.source) << ',' << hand_name(r.hand) << ','
+                    << r.skeleton_id << ',' << r.created_at;
                 for (const auto& c : cols) out << ',' << exact(c.get(r));
                 out << '\n';
             }
@@ -106,8 +114,10 @@ void write_motions(std::ostream& out, std::span<const db::MotionSummary> rows, M
                 o["created_at"] = r.created_at;
                 for (const auto& c : cols) {
                     const double v = c.get(r);
-                    if (std::isnan(v)) o[c.name] = nullptr;
-                    else o[c.name] = v;
+                    if (std::isnan(v))
+                        o[c.name] = nullptr;
+                    else
+                        o[c.name] = v;
                 }
                 array.push_back(std::move(o));
             }
@@ -125,19 +135,23 @@ void write_motions(std::ostream& out, std::span<const db::MotionSummary> rows, M
             for (const auto& c : shown) header.push_back(c.name);
             cells.push_back(header);
             for (const auto& r : rows) {
-                std::vector<std::string> line = {std::to_string(r.id), std::string(source_name(r.source))};
+                std::vector<std::string> line = {std::to_string(r.id),
+                                                 std::string(source_name(r.source))};
                 for (const auto& c : shown) line.push_back(fixed(c.get(r), c.precision));
                 cells.push_back(std::move(line));
             }
             std::vector<size_t> width(header.size(), 0);
             for (const auto& line : cells)
-                for (size_t i = 0; i < line.size(); ++i) width[i] = std::max(width[i], line[i].size());
+                for (size_t i = 0; i < line.size(); ++i)
+                    width[i] = std::max(width[i], line[i].size());
             for (const auto& line : cells) {
                 for (size_t i = 0; i < line.size(); ++i) {
                     const std::string pad(width[i] - line[i].size(), ' ');
                     // Text left-aligned, numbers right-aligned.
-                    if (i == 1) out << line[i] << pad;
-                    else out << pad << line[i];
+                    if (i == 1)
+                        out << line[i] << pad;
+                    else
+                        out << pad << line[i];
                     out << (i + 1 < line.size() ? "  " : "\n");
                 }
             }

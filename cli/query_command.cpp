@@ -25,7 +25,7 @@ void run_query(const QueryOptions& o, const MotionFilterOptions& filters) {
     if (!lib) throw UsageError(lib.error().message);
     auto rows = db::run_query(*lib, *query);
     if (!rows) throw UsageError(rows.error().message);
-    const MotionOutput format = o.json ? MotionOutput::kJson
+    const MotionOutput format = o.json  ? MotionOutput::kJson
                                 : o.csv ? MotionOutput::kCsv
                                 : o.ids ? MotionOutput::kIds
                                         : MotionOutput::kTable;
@@ -35,7 +35,8 @@ void run_query(const QueryOptions& o, const MotionFilterOptions& filters) {
 }  // namespace
 
 void add_query_command(CLI::App& app) {
-    auto* cmd = app.add_subcommand("query", "Find motions in a library by parameters, metrics and goal");
+    auto* cmd =
+        app.add_subcommand("query", "Find motions in a library by parameters, metrics and goal");
     auto o = std::make_shared<QueryOptions>();
     cmd->add_option("library", o->library, "Library file")->capture_default_str();
     auto filters = add_motion_filter_options(cmd);

@@ -4,6 +4,7 @@
 // measured, and inserted with its job items in one transaction. Item i's
 // motion depends only on the spec, the model and i's synthesis chunk, so a
 // resumed run stores the same rows as an uninterrupted one.
+#include <omp.h>
 #include <unistd.h>
 
 #include <Eigen/Core>
@@ -12,7 +13,6 @@
 #include <fstream>
 #include <future>
 #include <iostream>
-#include <omp.h>
 #include <sstream>
 
 #include "cli/commands.hpp"
@@ -97,7 +97,8 @@ PreparedBatch prepare(const SweepContext& c, std::vector<int64_t> items) {
         }
         if (!m.failure.empty()) {
             ++b.failed;
-            if (b.first_failure.empty()) b.first_failure = cat("item ", request_items[k], ": ", m.failure);
+            if (b.first_failure.empty())
+                b.first_failure = cat("item ", request_items[k], ": ", m.failure);
             continue;
         }
         b.records.push_back(std::move(r));
@@ -131,7 +132,8 @@ void run_sweep(const SweepCli& cli) {
     if (cli.batch < 1 || cli.batch > kMaxBatch)
         throw UsageError(cat("--batch ", cli.batch, " is out of range: valid is 1 to ", kMaxBatch));
     if (cli.threads < 0 || cli.threads > 1024)
-        throw UsageError(cat("--threads ", cli.threads, " is out of range: valid is 0 (all cores) to 1024"));
+        throw UsageError(
+            cat("--threads ", cli.threads, " is out of range: valid is 0 (all cores) to 1024"));
     auto chain = load_model(cli.model);
     if (!chain) throw UsageError(chain.error().message);
     spec.model_sha256 = db::sha256_hex(read_bytes(cli.model));
@@ -166,22 +168,27 @@ void run_sweep(const SweepCli& cli) {
     ctx.threads = cli.threads;
     std::vector<std::vector<int64_t>> batches;
     for (std::size_t k = 0; k < remaining->size(); k += static_cast<std::size_t>(cli.batch))
-        batches.emplace_back(remaining->begin() + static_cast<std::ptrdiff_t>(k),
-                             remaining->begin() + static_cast<std::ptrdiff_t>(
-                                 std::min(remaining->size(), k + static_cast<std::size_t>(cli.batch))));
+        batches.emplace_back(
+            remaining->begin() + static_cast<std::ptrdiff_t>(k),
+            remaining->begin() + static_cast<std::ptrdiff_t>(std::min(
+                                     remaining->size(), k + static_cast<std::size_t>(cli.batch))));
 
     const bool tty = !cli.quiet && isatty(STDERR_FILENO);
     const auto start = std::chrono::steady_clock::now();
-    auto elapsed_s = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+    auto elapsed_s = [&] {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    };
     double last_draw_s = -1e9;
     int64_t done_now = 0, stored_now = 0, outside_now = 0, failed_now = 0;
     std::string first_failure;
     // The next batch is synthesized on worker threads while this one is written.
     std::future<PreparedBatch> next;
-    if (!batches.empty()) next = std::async(std::launch::async, prepare, std::cref(ctx), batches[0]);
+    if (!batches.empty())
+        next = std::async(std::launch::async, prepare, std::cref(ctx), batches[0]);
     for (std::size_t r = 0; r < batches.size(); ++r) {
         PreparedBatch b = next.get();
-        if (r + 1 < batches.size()) next = std::async(std::launch::async, prepare, std::cref(ctx), batches[r + 1]);
+        if (r + 1 < batches.size())
+            next = std::async(std::launch::async, prepare, std::cref(ctx), batches[r + 1]);
         auto ids = db::insert_motions(*lib, b.records, {&*job, b.items});
         if (!ids) throw UsageError(ids.error().message);
         done_now += static_cast<int64_t>(b.items.size());
@@ -193,24 +200,27 @@ void run_sweep(const SweepCli& cli) {
         if (tty && (t - last_draw_s >= kProgressPeriodS || r + 1 == batches.size())) {
             last_draw_s = t;
             const double rate = static_cast<double>(done_now) / t;
-            const double eta = static_cast<double>(static_cast<int64_t>(remaining->size()) - done_now) / rate;
+            const double eta =
+                static_cast<double>(static_cast<int64_t>(remaining->size()) - done_now) / rate;
             std::cerr << "\r\033[K" << done_before + done_now << "/" << item_count << " ("
                       << 100 * (done_before + done_now) / std::max<int64_t>(1, item_count) << "%)  "
                       << static_cast<long long>(rate) << " items/s  ETA " << format_duration(eta)
-                      << "  skipped " << outside_now << " outside workspace, " << failed_now << " failed"
-                      << std::flush;
+                      << "  skipped " << outside_now << " outside workspace, " << failed_now
+                      << " failed" << std::flush;
         }
     }
     if (tty && !batches.empty()) std::cerr << "\n";
     const double t = elapsed_s();
     const int64_t in_sweep = sweep_motion_count(*lib, *sweep_id);
-    std::cerr << "reachdb: " << (batches.empty() ? "job already complete: " : "") << "sweep '" << name << "' in "
-              << cli.library << ": " << in_sweep << " motions stored of " << item_count << " items, "
+    std::cerr << "reachdb: " << (batches.empty() ? "job already complete: " : "") << "sweep '"
+              << name << "' in " << cli.library << ": " << in_sweep << " motions stored of "
+              << item_count << " items, "
               << item_count - in_sweep - static_cast<int64_t>(remaining->size()) + done_now
               << " skipped (goal outside the workspace or synthesis failed)";
     if (done_now > 0)
-        std::cerr << "; this run " << stored_now << " stored, " << outside_now << " outside the workspace, "
-                  << failed_now << " failed, in " << cat(std::round(t * 10) / 10) << " s, "
+        std::cerr << "; this run " << stored_now << " stored, " << outside_now
+                  << " outside the workspace, " << failed_now << " failed, in "
+                  << cat(std::round(t * 10) / 10) << " s, "
                   << static_cast<long long>(static_cast<double>(done_now) / t) << " items/s";
     std::cerr << "\n";
     if (!first_failure.empty()) std::cerr << "reachdb: first failure: " << first_failure << "\n";
@@ -219,32 +229,39 @@ void run_sweep(const SweepCli& cli) {
 }  // namespace
 
 void add_sweep_command(CLI::App& app) {
-    auto* cmd = app.add_subcommand(
-        "sweep",
-        "Synthesize a parameter-swept set of reach motions with a trained network chain into a library "
-        "(resumable: re-run the same command to continue). Each parameter is MIN:MAX:STEP, A,B,C or one "
-        "value; the sweep is their product, or --random N draws");
+    auto* cmd = app.add_subcommand("sweep",
+                                   "Synthesize a parameter-swept set of reach motions with a "
+                                   "trained network chain into a library "
+                                   "(resumable: re-run the same command to continue). Each "
+                                   "parameter is MIN:MAX:STEP, A,B,C or one "
+                                   "value; the sweep is their product, or --random N draws");
     auto o = std::make_shared<SweepCli>();
     SweepOptions& s = o->spec;
-    cmd->add_option("library", o->library, "Library file (created when missing)")->capture_default_str();
+    cmd->add_option("library", o->library, "Library file (created when missing)")
+        ->capture_default_str();
     cmd->add_option("--model", o->model, "Model file (reachdb train)")->required();
     cmd->add_option("--heights", s.heights, "Body heights, metres (1.40 to 2.10)")->required();
     cmd->add_option("--velocities", s.velocities, "Peak hand speeds, m/s")->required();
     cmd->add_option("--goal-x", s.goal_x, "Goal X, metres (+X is the character's left)");
     cmd->add_option("--goal-y", s.goal_y, "Goal Y, metres above the floor");
     cmd->add_option("--goal-z", s.goal_z, "Goal Z, metres in front (+Z)");
-    cmd->add_option("--goal-rot", s.goal_rot,
-                    "natural (fingers from the shoulder toward the goal, thumb up, wrist mid-range), sampled "
-                    "(--random without goal axes: the generator's random rotations) or W,X,Y,Z;W,X,Y,Z;...")
+    cmd->add_option(
+           "--goal-rot", s.goal_rot,
+           "natural (fingers from the shoulder toward the goal, thumb up, wrist mid-range), "
+           "sampled "
+           "(--random without goal axes: the generator's random rotations) or W,X,Y,Z;W,X,Y,Z;...")
         ->capture_default_str();
-    cmd->add_option("--random", s.random, "N random draws instead of the grid: MIN:MAX uniform, lists uniform "
-                                          "over their values; without --goal-x/y/z goals from the workspace");
+    cmd->add_option("--random", s.random,
+                    "N random draws instead of the grid: MIN:MAX uniform, lists uniform "
+                    "over their values; without --goal-x/y/z goals from the workspace");
     cmd->add_option("--seed", s.seed, "Seed of the random draws")->capture_default_str();
     cmd->add_option("--fps", s.fps, "Dense frame rate, frames/s")->capture_default_str();
     cmd->add_flag("--no-ik", o->no_ik, "No IK post-processing");
     cmd->add_flag("--yes", s.yes, cat("Allow more than ", kMaxSweepWithoutYes, " motions"));
-    cmd->add_option("--name", o->name, "Sweep name (default: sweep- and a hash of the configuration)");
-    cmd->add_option("--batch", o->batch, "Motions synthesized at once and committed per transaction")
+    cmd->add_option("--name", o->name,
+                    "Sweep name (default: sweep- and a hash of the configuration)");
+    cmd->add_option("--batch", o->batch,
+                    "Motions synthesized at once and committed per transaction")
         ->capture_default_str();
     cmd->add_option("--threads", o->threads, "Threads, 0: all cores")->capture_default_str();
     cmd->add_flag("--quiet", o->quiet, "No progress line on a terminal");

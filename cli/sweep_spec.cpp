@@ -35,7 +35,8 @@ double parse_value(const std::string& option, const std::string& whole, const st
     const double v = text.empty() ? 0 : std::strtod(begin, &end);
     if (text.empty() || end != begin + text.size())
         throw UsageError(cat(option, " '", whole, "': '", text, "' is not a number"));
-    if (!std::isfinite(v)) throw UsageError(cat(option, " '", whole, "': '", text, "' is not a finite number"));
+    if (!std::isfinite(v))
+        throw UsageError(cat(option, " '", whole, "': '", text, "' is not a finite number"));
     return v;
 }
 
@@ -57,28 +58,36 @@ SweepAxis parse_axis(const std::string& option, const std::string& text, bool ra
     a.option = option;
     const auto colon = split(text, ':');
     if (colon.size() > 3)
-        throw UsageError(cat(option, " '", text, "' is invalid: valid is MIN:MAX:STEP, A,B,C or one value"));
+        throw UsageError(
+            cat(option, " '", text, "' is invalid: valid is MIN:MAX:STEP, A,B,C or one value"));
     if (colon.size() >= 2) {
-        const double lo = parse_value(option, text, colon[0]), hi = parse_value(option, text, colon[1]);
-        if (hi < lo) throw UsageError(cat(option, " '", text, "' is invalid: MAX ", hi, " is below MIN ", lo));
+        const double lo = parse_value(option, text, colon[0]),
+                     hi = parse_value(option, text, colon[1]);
+        if (hi < lo)
+            throw UsageError(
+                cat(option, " '", text, "' is invalid: MAX ", hi, " is below MIN ", lo));
         if (colon.size() == 2) {
             if (!random)
-                throw UsageError(cat(option, " '", text,
-                                     "' is a range: a grid needs MIN:MAX:STEP (MIN:MAX is for --random draws)"));
+                throw UsageError(
+                    cat(option, " '", text,
+                        "' is a range: a grid needs MIN:MAX:STEP (MIN:MAX is for --random draws)"));
             a.min = lo, a.max = hi;
             return a;
         }
         const double step = parse_value(option, text, colon[2]);
-        if (!(step > 0)) throw UsageError(cat(option, " '", text, "' is invalid: STEP ", step, " must be above 0"));
+        if (!(step > 0))
+            throw UsageError(
+                cat(option, " '", text, "' is invalid: STEP ", step, " must be above 0"));
         const double steps = std::floor((hi - lo) / step + kStepSlack);
         if (steps + 1 > static_cast<double>(kMaxAxisValues))
-            throw UsageError(cat(option, " '", text, "' has ", steps + 1, " values: valid is at most ",
-                                 kMaxAxisValues, " per parameter"));
+            throw UsageError(cat(option, " '", text, "' has ", steps + 1,
+                                 " values: valid is at most ", kMaxAxisValues, " per parameter"));
         for (std::uint64_t k = 0; k <= static_cast<std::uint64_t>(steps); ++k)
             a.values.push_back(round_grid(lo + static_cast<double>(k) * step));
         return a;
     }
-    for (const std::string& part : split(text, ',')) a.values.push_back(parse_value(option, text, part));
+    for (const std::string& part : split(text, ','))
+        a.values.push_back(parse_value(option, text, part));
     return a;
 }
 
@@ -87,11 +96,13 @@ void check_axis(const SweepAxis& a, double lo, double hi, bool open_lo, const ch
     auto bad = [&](double v) { return !(open_lo ? v > lo : v >= lo) || v > hi; };
     std::vector<double> ends = a.is_range() ? std::vector<double>{a.min, a.max} : a.values;
     for (double v : ends)
-        if (bad(v)) throw UsageError(cat(a.option, " value ", v, " is out of range: valid is ", what));
+        if (bad(v))
+            throw UsageError(cat(a.option, " value ", v, " is out of range: valid is ", what));
 }
 
 double draw(const SweepAxis& a, std::mt19937_64& rng) {
-    if (a.is_range()) return a.min + (a.max - a.min) * std::uniform_real_distribution<double>(0, 1)(rng);
+    if (a.is_range())
+        return a.min + (a.max - a.min) * std::uniform_real_distribution<double>(0, 1)(rng);
     return a.values[std::uniform_int_distribution<std::size_t>(0, a.values.size() - 1)(rng)];
 }
 
@@ -124,7 +135,8 @@ const ReachWorkspace& WorkspaceCache::at(double height_m) {
 
 Vec3 parse_point(const std::string& option, const std::string& text) {
     const auto parts = split(text, ',');
-    if (parts.size() != 3) throw UsageError(cat(option, " '", text, "' is invalid: valid is X,Y,Z in metres"));
+    if (parts.size() != 3)
+        throw UsageError(cat(option, " '", text, "' is invalid: valid is X,Y,Z in metres"));
     Vec3 p;
     for (int i = 0; i < 3; ++i) p[i] = parse_value(option, text, parts[std::size_t(i)]);
     return p;
@@ -133,12 +145,14 @@ Vec3 parse_point(const std::string& option, const std::string& text) {
 Quat parse_quaternion(const std::string& option, const std::string& text) {
     const auto parts = split(text, ',');
     if (parts.size() != 4)
-        throw UsageError(cat(option, " '", text, "' is invalid: valid is W,X,Y,Z, a unit quaternion"));
+        throw UsageError(
+            cat(option, " '", text, "' is invalid: valid is W,X,Y,Z, a unit quaternion"));
     double c[4];
     for (int i = 0; i < 4; ++i) c[i] = parse_value(option, text, parts[std::size_t(i)]);
     Quat q(c[0], c[1], c[2], c[3]);
     if (std::abs(q.norm() - 1) > kUnitQuatTolerance)
-        throw UsageError(cat(option, " '", text, "' has length ", q.norm(), ": valid is a unit quaternion W,X,Y,Z"));
+        throw UsageError(cat(option, " '", text, "' has length ", q.norm(),
+                             ": valid is a unit quaternion W,X,Y,Z"));
     return canonical(q.normalized());
 }
 
@@ -184,7 +198,8 @@ ReachParams SweepSpec::request(std::uint64_t item, WorkspaceCache& cache) const 
     } else {
         p.goal_ws = Vec3(draw(goal_x, rng), draw(goal_y, rng), draw(goal_z, rng));
     }
-    if (rotation == Rotation::kNatural) p.goal_rot = cache.at(p.height_m).natural_rotation(p.goal_ws);
+    if (rotation == Rotation::kNatural)
+        p.goal_rot = cache.at(p.height_m).natural_rotation(p.goal_ws);
     if (rotation == Rotation::kList)
         p.goal_rot = rotations[std::uniform_int_distribution<std::size_t>(0, nr - 1)(rng)];
     return p;
@@ -213,10 +228,10 @@ std::string SweepSpec::config_json() const {
         j["goal_rot_wxyz"] = rotation == Rotation::kNatural ? "natural" : "sampled";
     }
     const SamplingOptions& w = workspace;
-    j["workspace"] = {{"min_goal_y_h", w.min_goal_y_h}, {"max_goal_y_h", w.max_goal_y_h},
-                      {"max_left_x_h", w.max_left_x_h}, {"min_front_z_h", w.min_front_z_h},
+    j["workspace"] = {{"min_goal_y_h", w.min_goal_y_h},   {"max_goal_y_h", w.max_goal_y_h},
+                      {"max_left_x_h", w.max_left_x_h},   {"min_front_z_h", w.min_front_z_h},
                       {"arm_extension", w.arm_extension}, {"max_lean_deg", w.max_lean_deg},
-                      {"body_gap_m", w.body_gap_m},     {"min_travel_m", w.min_travel_m}};
+                      {"body_gap_m", w.body_gap_m},       {"min_travel_m", w.min_travel_m}};
     j["fps"] = fps;
     j["ik"] = ik;
     return j.dump();
@@ -228,13 +243,15 @@ std::string SweepSpec::default_name() const {
 
 SweepSpec make_sweep_spec(const SweepOptions& o) {
     SweepSpec spec;
-    if (o.random < 0) throw UsageError(cat("--random ", o.random, " is invalid: valid is at least 1 draw"));
+    if (o.random < 0)
+        throw UsageError(cat("--random ", o.random, " is invalid: valid is at least 1 draw"));
     if (o.seed < 0) throw UsageError(cat("--seed ", o.seed, " is invalid: valid is 0 or more"));
     const bool random = o.random > 0;
     spec.random = static_cast<std::uint64_t>(o.random);
     spec.seed = static_cast<std::uint64_t>(o.seed);
     if (!std::isfinite(o.fps) || o.fps <= 0 || o.fps > 1000)
-        throw UsageError(cat("--fps ", o.fps, " is out of range: valid is above 0 to 1000 frames/s"));
+        throw UsageError(
+            cat("--fps ", o.fps, " is out of range: valid is above 0 to 1000 frames/s"));
     spec.fps = o.fps;
     spec.ik = o.ik;
 
@@ -244,12 +261,15 @@ SweepSpec make_sweep_spec(const SweepOptions& o) {
     };
     spec.heights = axis("--heights", o.heights);
     spec.velocities = axis("--velocities", o.velocities);
-    check_axis(spec.heights, kMinHeightM, kMaxHeightM, false, cat(kMinHeightM, " to ", kMaxHeightM, " m").c_str());
-    check_axis(spec.velocities, 0, kMaxSpeedMps, true, cat("above 0 to ", kMaxSpeedMps, " m/s").c_str());
-    for (double v : spec.velocities.is_range() ? std::vector<double>{spec.velocities.min} : spec.velocities.values)
+    check_axis(spec.heights, kMinHeightM, kMaxHeightM, false,
+               cat(kMinHeightM, " to ", kMaxHeightM, " m").c_str());
+    check_axis(spec.velocities, 0, kMaxSpeedMps, true,
+               cat("above 0 to ", kMaxSpeedMps, " m/s").c_str());
+    for (double v : spec.velocities.is_range() ? std::vector<double>{spec.velocities.min}
+                                               : spec.velocities.values)
         if (v < kMinSpeedMps)
-            throw UsageError(cat("--velocities value ", v, " is out of range: valid is ", kMinSpeedMps, " to ",
-                                 kMaxSpeedMps, " m/s"));
+            throw UsageError(cat("--velocities value ", v, " is out of range: valid is ",
+                                 kMinSpeedMps, " to ", kMaxSpeedMps, " m/s"));
     const bool any_goal = !o.goal_x.empty() || !o.goal_y.empty() || !o.goal_z.empty();
     spec.workspace_goals = random && !any_goal;
     if (!spec.workspace_goals) {
@@ -264,17 +284,20 @@ SweepSpec make_sweep_spec(const SweepOptions& o) {
         spec.rotation = SweepSpec::Rotation::kNatural;
     } else if (o.goal_rot == "sampled") {
         if (!spec.workspace_goals)
-            throw UsageError("--goal-rot sampled needs --random draws with goals from the workspace "
-                             "(no --goal-x/y/z): valid otherwise are natural or W,X,Y,Z;...");
+            throw UsageError(
+                "--goal-rot sampled needs --random draws with goals from the workspace "
+                "(no --goal-x/y/z): valid otherwise are natural or W,X,Y,Z;...");
         spec.rotation = SweepSpec::Rotation::kSampled;
     } else {
         spec.rotation = SweepSpec::Rotation::kList;
-        for (const std::string& q : split(o.goal_rot, ';')) spec.rotations.push_back(parse_quaternion("--goal-rot", q));
+        for (const std::string& q : split(o.goal_rot, ';'))
+            spec.rotations.push_back(parse_quaternion("--goal-rot", q));
     }
 
     const std::uint64_t n = spec.item_count();
     if (n > kMaxSweepItems)
-        throw UsageError(cat("the sweep has ", n > kMaxSweepItems ? cat("over ", kMaxSweepItems) : cat(n),
+        throw UsageError(cat("the sweep has ",
+                             n > kMaxSweepItems ? cat("over ", kMaxSweepItems) : cat(n),
                              " motions: valid is at most ", kMaxSweepItems));
     if (n > kMaxSweepWithoutYes && !o.yes)
         throw UsageError(cat("the sweep has ", n, " motions, more than ", kMaxSweepWithoutYes,

@@ -53,7 +53,8 @@ class WorkspaceCache {
 
 struct SweepSpec {
     SweepAxis heights, velocities, goal_x, goal_y, goal_z;
-    bool workspace_goals = false;  // random draws without goal axes: goals from the sampler's workspace
+    bool workspace_goals =
+        false;  // random draws without goal axes: goals from the sampler's workspace
     enum class Rotation { kNatural, kSampled, kList } rotation = Rotation::kNatural;
     std::vector<Quat> rotations;  // kList
     std::uint64_t random = 0;     // 0: grid

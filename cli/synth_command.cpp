@@ -57,7 +57,8 @@ Status write_clip(const fs::path& path, ClipFormat format, const Motion& motion)
     const std::string name = path.stem().string();
     switch (format) {
         case ClipFormat::kBvh:
-            return write_file_atomic(path, format_bvh(humanoid_clip(*skeleton, *poses, motion.fps)));
+            return write_file_atomic(path,
+                                     format_bvh(humanoid_clip(*skeleton, *poses, motion.fps)));
         case ClipFormat::kFbx: {
             FbxOptions o;
             o.clip_name = name;
@@ -86,7 +87,8 @@ void run_synth(const SynthCli& cli) {
     so.fps = cli.fps;
     so.ik = !cli.no_ik;
     // The same checks and rules as one item of a sweep.
-    if (!std::isfinite(cli.height_m)) throw UsageError(cat("--height ", cli.height_m, " is not a finite number"));
+    if (!std::isfinite(cli.height_m))
+        throw UsageError(cat("--height ", cli.height_m, " is not a finite number"));
     if (!std::isfinite(cli.velocity_mps))
         throw UsageError(cat("--velocity ", cli.velocity_mps, " is not a finite number"));
     const SweepSpec spec = make_sweep_spec(so);
@@ -96,7 +98,8 @@ void run_synth(const SynthCli& cli) {
     if (spec.rotation == SweepSpec::Rotation::kNatural)
         request.goal_rot = workspaces.at(request.height_m).natural_rotation(goal);
     if (!workspaces.at(request.height_m).contains(goal))
-        std::cerr << "reachdb: warning: goal " << cli.goal << " is outside the workspace the training data "
+        std::cerr << "reachdb: warning: goal " << cli.goal
+                  << " is outside the workspace the training data "
                   << "covers for a " << cli.height_m << " m body (a sweep would skip it)\n";
 
     auto chain = load_model(cli.model);
@@ -146,17 +149,22 @@ void add_synth_command(CLI::App& app) {
         "synth", "Synthesize one reach motion with a trained network chain and write it as a clip");
     auto o = std::make_shared<SynthCli>();
     cmd->add_option("model", o->model, "Model file (reachdb train)")->required();
-    cmd->add_option("--height", o->height_m, "Body height, metres (1.40 to 2.10)")->capture_default_str();
+    cmd->add_option("--height", o->height_m, "Body height, metres (1.40 to 2.10)")
+        ->capture_default_str();
     cmd->add_option("--velocity", o->velocity_mps, "Peak hand speed, m/s")->capture_default_str();
-    cmd->add_option("--goal", o->goal, "Goal palm position X,Y,Z in metres (character at the origin facing +Z, "
-                                       "left +X, Y up)")->required();
-    cmd->add_option("--goal-rot", o->goal_rot,
-                    "Goal hand rotation W,X,Y,Z (default: natural, fingers from the shoulder toward the goal, "
-                    "thumb up, wrist mid-range)");
+    cmd->add_option("--goal", o->goal,
+                    "Goal palm position X,Y,Z in metres (character at the origin facing +Z, "
+                    "left +X, Y up)")
+        ->required();
+    cmd->add_option(
+        "--goal-rot", o->goal_rot,
+        "Goal hand rotation W,X,Y,Z (default: natural, fingers from the shoulder toward the goal, "
+        "thumb up, wrist mid-range)");
     cmd->add_option("--fps", o->fps, "Dense frame rate, frames/s")->capture_default_str();
     cmd->add_flag("--no-ik", o->no_ik, "No IK post-processing (the network's motion as it is)");
     cmd->add_option("-o,--out", o->out, "Clip file: .bvh, .fbx or .glb")->required();
-    cmd->add_option("--library", o->library, "Also store the motion in this library (created when missing)");
+    cmd->add_option("--library", o->library,
+                    "Also store the motion in this library (created when missing)");
     cmd->callback([o] { run_synth(*o); });
 }
 

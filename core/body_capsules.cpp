@@ -124,7 +124,8 @@ Clearance min_clearance(const BodyCapsules& body, const WorldPose& world) {
 Clearance min_clearance_involving(const BodyCapsules& body, const WorldPose& world,
                                   std::span<const int> joints) {
     auto moving = [&](int capsule) {
-        return std::find(joints.begin(), joints.end(), body.capsules[capsule].joint) != joints.end();
+        return std::find(joints.begin(), joints.end(), body.capsules[capsule].joint) !=
+               joints.end();
     };
     Clearance best{INFINITY, -1, -1};
     for (const auto& [i, k] : body.checked_pairs)

@@ -11,8 +11,8 @@
 namespace reachdb {
 
 struct Capsule {
-    int joint;       // the frame the capsule moves with
-    Vec3 a_ls, b_ls; // axis end points, joint frame, metres
+    int joint;        // the frame the capsule moves with
+    Vec3 a_ls, b_ls;  // axis end points, joint frame, metres
     double radius_m;
 };
 

@@ -25,37 +25,48 @@ LimitsDeg right_or_midline_limits(int joint) {
     switch (joint) {
         // The pelvis relative to the planted feet, bounded in practice by the
         // hip ranges through the leg IK: yaw, forward pitch, roll.
-        case kHips: return {{Y, X, Z}, {{{-45, 45}, {-20, 70}, {-25, 25}}}};
+        case kHips:
+            return {{Y, X, Z}, {{{-45, 45}, {-20, 70}, {-25, 25}}}};
         // Flexion 80 / extension 25 about X, lateral flexion 35 about Z,
         // rotation 45 about Y, each split in three.
         case kSpine:
         case kSpine1:
-        case kSpine2: return {{X, Z, Y}, {{{-25.0 / 3, 80.0 / 3}, {-35.0 / 3, 35.0 / 3}, {-15, 15}}}};
+        case kSpine2:
+            return {{X, Z, Y}, {{{-25.0 / 3, 80.0 / 3}, {-35.0 / 3, 35.0 / 3}, {-15, 15}}}};
         // Cervical: flexion/extension 45, lateral 45, rotation 60, split in two.
         case kNeck:
-        case kHead: return {{X, Z, Y}, {{{-22.5, 22.5}, {-22.5, 22.5}, {-30, 30}}}};
+        case kHead:
+            return {{X, Z, Y}, {{{-22.5, 22.5}, {-22.5, 22.5}, {-30, 30}}}};
         // Sternoclavicular: protraction (+Y) / retraction, elevation (-Z).
-        case kRightShoulder: return {{Y, Z, X}, {{{-20, 25}, {-40, 10}, {0, 0}}}};
+        case kRightShoulder:
+            return {{Y, Z, X}, {{{-20, 25}, {-40, 10}, {0, 0}}}};
         // Shoulder: horizontal flexion (+Y, arm forward), elevation (-Z up,
         // +Z down to the side), axial rotation about the arm (X).
-        case kRightArm: return {{Y, Z, X}, {{{-45, 130}, {-90, 100}, {-90, 70}}}};
+        case kRightArm:
+            return {{Y, Z, X}, {{{-45, 130}, {-90, 100}, {-90, 70}}}};
         // Elbow flexion 150 (+Y brings the forearm forward), forearm
         // pronation / supination 80 each about its axis.
-        case kRightForeArm: return {{Y, X, Z}, {{{0, 150}, {-80, 80}, {0, 0}}}};
+        case kRightForeArm:
+            return {{Y, X, Z}, {{{0, 150}, {-80, 80}, {0, 0}}}};
         // Wrist flexion 80 (+Z, toward the palm) / extension 70, radial
         // deviation 20 (+Y, toward the thumb) / ulnar 30.
-        case kRightHand: return {{Z, Y, X}, {{{-70, 80}, {-30, 20}, {0, 0}}}};
+        case kRightHand:
+            return {{Z, Y, X}, {{{-70, 80}, {-30, 20}, {0, 0}}}};
         // Hip: flexion 120 (-X, thigh forward) / extension 30, abduction 45
         // (-Z for the right leg) / adduction 30, rotation 45 each way.
-        case kRightUpLeg: return {{X, Z, Y}, {{{-120, 30}, {-45, 30}, {-45, 45}}}};
+        case kRightUpLeg:
+            return {{X, Z, Y}, {{{-120, 30}, {-45, 30}, {-45, 45}}}};
         // Knee flexion 135 (+X, shank backward).
-        case kRightLeg: return {{X, Y, Z}, {{{0, 135}, {0, 0}, {0, 0}}}};
+        case kRightLeg:
+            return {{X, Y, Z}, {{{0, 135}, {0, 0}, {0, 0}}}};
         // Ankle: dorsiflexion 20 (-X, toes up) / plantar flexion 50; inversion
         // and eversion (about Z) 20 each and 10 of rotation: estimates, the
         // AAOS table has no subtalar entry.
-        case kRightFoot: return {{X, Z, Y}, {{{-20, 50}, {-20, 20}, {-10, 10}}}};
+        case kRightFoot:
+            return {{X, Z, Y}, {{{-20, 50}, {-20, 20}, {-10, 10}}}};
         // Toe (metatarsophalangeal) extension (-X) 60 / flexion 30.
-        case kRightToeBase: return {{X, Y, Z}, {{{-60, 30}, {0, 0}, {0, 0}}}};
+        case kRightToeBase:
+            return {{X, Y, Z}, {{{-60, 30}, {0, 0}, {0, 0}}}};
     }
     return {};
 }
@@ -91,8 +102,7 @@ const std::array<JointLimits, kJointCount>& all_limits() {
 
 double violation(const JointLimits& l, const EulerAngles& a) {
     double worst = 0;
-    for (int i = 0; i < 3; ++i)
-        worst = std::max({worst, l.min_rad[i] - a[i], a[i] - l.max_rad[i]});
+    for (int i = 0; i < 3; ++i) worst = std::max({worst, l.min_rad[i] - a[i], a[i] - l.max_rad[i]});
     return worst;
 }
 
@@ -108,7 +118,8 @@ EulerAngles redistribute_at_lock(const JointLimits& l, const Quat& q, EulerAngle
     // Choose a[2] in its range so that a[0] = sum - k a[2] is as close to its range as can be.
     double best_violation = INFINITY;
     EulerAngles best = a;
-    for (double a2 : {l.min_rad[2], l.max_rad[2], k * (sum - l.min_rad[0]), k * (sum - l.max_rad[0])}) {
+    for (double a2 :
+         {l.min_rad[2], l.max_rad[2], k * (sum - l.min_rad[0]), k * (sum - l.max_rad[0])}) {
         const EulerAngles c(sum - k * std::clamp(a2, l.min_rad[2], l.max_rad[2]), a[1],
                             std::clamp(a2, l.min_rad[2], l.max_rad[2]));
         if (const double v = violation(l, c); v < best_violation) {

@@ -8,8 +8,8 @@
 namespace reachdb {
 
 struct JointLimits {
-    EulerOrder order;      // local rotation = R(order[0], a0) R(order[1], a1) R(order[2], a2)
-    EulerAngles min_rad;   // per angle of the order
+    EulerOrder order;     // local rotation = R(order[0], a0) R(order[1], a1) R(order[2], a2)
+    EulerAngles min_rad;  // per angle of the order
     EulerAngles max_rad;
 };
 

@@ -27,8 +27,6 @@ inline Quat canonical(const Quat& q) {
 }
 
 // Angle of the rotation that takes a to b, in [0, pi].
-inline double rotation_angle_between(const Quat& a, const Quat& b) {
-    return a.angularDistance(b);
-}
+inline double rotation_angle_between(const Quat& a, const Quat& b) { return a.angularDistance(b); }
 
 }  // namespace reachdb

@@ -9,7 +9,8 @@ Quat mirror_rotation(const Quat& q) { return Quat(q.w(), q.x(), -q.y(), -q.z());
 Pose mirror_pose(const Pose& pose) {
     Pose out;
     out.root_ws = mirror_point(pose.root_ws);
-    for (int j = 0; j < kJointCount; ++j) out.local[kMirrorJoint[j]] = mirror_rotation(pose.local[j]);
+    for (int j = 0; j < kJointCount; ++j)
+        out.local[kMirrorJoint[j]] = mirror_rotation(pose.local[j]);
     return out;
 }
 

@@ -18,9 +18,12 @@ enum class MotionSource { kGroundTruth, kNetwork, kImported };
 
 inline std::string_view source_name(MotionSource s) {
     switch (s) {
-        case MotionSource::kGroundTruth: return "ground-truth";
-        case MotionSource::kNetwork: return "network";
-        case MotionSource::kImported: return "imported";
+        case MotionSource::kGroundTruth:
+            return "ground-truth";
+        case MotionSource::kNetwork:
+            return "network";
+        case MotionSource::kImported:
+            return "imported";
     }
     return "";
 }
@@ -29,12 +32,13 @@ inline std::string_view source_name(MotionSource s) {
 struct MotionMetrics {
     double hand_position_error_m = NAN;  // palm centre to goal at the last frame
     double hand_rotation_error_rad = NAN;
-    double min_clearance_m = NAN;        // smallest self-collision clearance over the frames
-    double max_foot_slide_m = NAN;       // largest heel or toe displacement from the start
-    double limit_violation_rad = NAN;    // largest joint-range excess over the frames
-    double com_margin_m = NAN;           // smallest distance of the COM projection inside the support polygon
-    double jerk = NAN;                   // RMS jerk of the palm path, m/s^3
-    double path_straightness = NAN;      // palm path length / straight distance, >= 1
+    double min_clearance_m = NAN;      // smallest self-collision clearance over the frames
+    double max_foot_slide_m = NAN;     // largest heel or toe displacement from the start
+    double limit_violation_rad = NAN;  // largest joint-range excess over the frames
+    double com_margin_m =
+        NAN;            // smallest distance of the COM projection inside the support polygon
+    double jerk = NAN;  // RMS jerk of the palm path, m/s^3
+    double path_straightness = NAN;  // palm path length / straight distance, >= 1
     // Network motions: the residuals before the IK post-processing (the
     // fields above are after it); NaN when not post-processed.
     double uncorrected_hand_position_error_m = NAN;

@@ -20,8 +20,8 @@ struct Pose {
 };
 
 // Pose vector layout.
-inline constexpr int kPoseDims = 3 + 4 * kJointCount;  // 91
-inline constexpr int kPoseRootIndex = 0;                // x, y, z
+inline constexpr int kPoseDims = 3 + 4 * kJointCount;                       // 91
+inline constexpr int kPoseRootIndex = 0;                                    // x, y, z
 inline constexpr int joint_quat_index(int joint) { return 3 + 4 * joint; }  // w, x, y, z
 using PoseVector = std::array<float, kPoseDims>;
 
@@ -34,9 +34,9 @@ Result<Pose> unpack_pose(std::span<const float> vector);
 // Reach parameters: what a reach motion is asked to do.
 struct ReachParams {
     double height_m = 1.75;
-    double speed_mps = 1.2;             // peak speed of the hand
-    Vec3 goal_ws = Vec3::Zero();        // palm centre at the end, start frame, metres
-    Quat goal_rot = Quat::Identity();   // RightHand world rotation at the end
+    double speed_mps = 1.2;            // peak speed of the hand
+    Vec3 goal_ws = Vec3::Zero();       // palm centre at the end, start frame, metres
+    Quat goal_rot = Quat::Identity();  // RightHand world rotation at the end
 
     Status validate() const;
 };
@@ -45,11 +45,11 @@ inline constexpr double kMinSpeedMps = 0.05;
 inline constexpr double kMaxSpeedMps = 5.0;
 
 // Network input layout: pose, then the reach parameters.
-inline constexpr int kInputHeightIndex = kPoseDims;          // 91
-inline constexpr int kInputSpeedIndex = kPoseDims + 1;       // 92
-inline constexpr int kInputGoalPosIndex = kPoseDims + 2;     // 93..95
-inline constexpr int kInputGoalRotIndex = kPoseDims + 5;     // 96..99 (w, x, y, z)
-inline constexpr int kInputDims = kPoseDims + 9;             // 100
+inline constexpr int kInputHeightIndex = kPoseDims;       // 91
+inline constexpr int kInputSpeedIndex = kPoseDims + 1;    // 92
+inline constexpr int kInputGoalPosIndex = kPoseDims + 2;  // 93..95
+inline constexpr int kInputGoalRotIndex = kPoseDims + 5;  // 96..99 (w, x, y, z)
+inline constexpr int kInputDims = kPoseDims + 9;          // 100
 using NetworkInput = std::array<float, kInputDims>;
 
 NetworkInput pack_network_input(const PoseVector& pose, const ReachParams& params);

@@ -13,7 +13,7 @@ struct Error {
 
 template <class T>
 class [[nodiscard]] Result {
-public:
+  public:
     Result(T value) : v_(std::move(value)) {}
     Result(Error error) : v_(std::move(error)) {}
 
@@ -28,13 +28,13 @@ public:
     T* operator->() { return &value(); }
     const Error& error() const { return std::get<Error>(v_); }
 
-private:
+  private:
     std::variant<T, Error> v_;
 };
 
 // A Result without a value.
 class [[nodiscard]] Status {
-public:
+  public:
     Status() = default;
     Status(Error error) : error_(std::move(error.message)), failed_(true) {}
     static Status success() { return {}; }
@@ -43,7 +43,7 @@ public:
     explicit operator bool() const { return ok(); }
     Error error() const { return {error_}; }
 
-private:
+  private:
     std::string error_;
     bool failed_ = false;
 };
@@ -51,8 +51,7 @@ private:
 }  // namespace reachdb
 
 // Return the error of a failed Result or Status from the enclosing function.
-#define REACHDB_TRY(expr)                                   \
-    do {                                                    \
-        if (auto reachdb_try_ = (expr); !reachdb_try_.ok()) \
-            return reachdb_try_.error();                    \
+#define REACHDB_TRY(expr)                                                                \
+    do {                                                                                 \
+        if (auto reachdb_try_ = (expr); !reachdb_try_.ok()) return reachdb_try_.error(); \
     } while (0)

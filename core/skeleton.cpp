@@ -9,7 +9,7 @@ namespace reachdb {
 namespace {
 // Landmark heights and segment lengths as fractions of body height H, from
 // Drillis & Contini (1966) via Winter Fig. 4.1 (see docs/skeleton.md).
-constexpr double kHipJointY = 0.530;   // greater trochanter
+constexpr double kHipJointY = 0.530;  // greater trochanter
 constexpr double kKneeY = 0.285;
 constexpr double kAnkleY = 0.039;
 constexpr double kChestY = 0.720;
@@ -20,11 +20,11 @@ constexpr double kHandLength = 0.108;  // wrist to fingertip
 constexpr double kFootLength = 0.152;
 constexpr double kShoulderWidth = 0.259;  // bi-acromial
 // Estimates where the table has no entry (documented in docs/skeleton.md).
-constexpr double kPelvisY = 0.545;           // Hips joint, just above the hip joints
-constexpr double kHipJointHalfWidth = 0.051; // hip joint centres, ~0.53 of hip width
+constexpr double kPelvisY = 0.545;            // Hips joint, just above the hip joints
+constexpr double kHipJointHalfWidth = 0.051;  // hip joint centres, ~0.53 of hip width
 constexpr double kNeckBaseY = 0.830;
 constexpr double kSkullBaseY = 0.890;
-constexpr double kPalmDepth = 0.012;         // palm surface below the hand axis
+constexpr double kPalmDepth = 0.012;  // palm surface below the hand axis
 }  // namespace
 
 bool is_leaf(int joint) {
@@ -67,19 +67,24 @@ Result<Skeleton> make_skeleton(double height_m) {
     const Vec3 palm(kPalmFractionOfHand * kHandLength, -kPalmDepth, 0);
     for (double side : {1.0, -1.0}) {  // +1 left (+X), -1 right
         const bool left = side > 0;
-        const auto mirror = [&](const Vec3& v) -> Vec3 { return Vec3(side * v.x(), v.y(), v.z()) * h; };
+        const auto mirror = [&](const Vec3& v) -> Vec3 {
+            return Vec3(side * v.x(), v.y(), v.z()) * h;
+        };
         o[left ? kLeftShoulder : kRightShoulder] = mirror(clavicle_root);
         o[left ? kLeftArm : kRightArm] = mirror(clavicle);
         o[left ? kLeftForeArm : kRightForeArm] = mirror(Vec3(kUpperArm, 0, 0));
         o[left ? kLeftHand : kRightHand] = mirror(Vec3(kForearm, 0, 0));
         s.end_site_ls[left ? kLeftHand : kRightHand] = mirror(palm);
 
-        o[left ? kLeftUpLeg : kRightUpLeg] = mirror(Vec3(kHipJointHalfWidth, kHipJointY - kPelvisY, 0));
+        o[left ? kLeftUpLeg : kRightUpLeg] =
+            mirror(Vec3(kHipJointHalfWidth, kHipJointY - kPelvisY, 0));
         o[left ? kLeftLeg : kRightLeg] = mirror(Vec3(0, kKneeY - kHipJointY, 0));
         o[left ? kLeftFoot : kRightFoot] = mirror(Vec3(0, kAnkleY - kKneeY, 0));
         // Ball of the foot 0.55 foot lengths ahead of the ankle, 0.010 H up.
-        o[left ? kLeftToeBase : kRightToeBase] = mirror(Vec3(0, 0.010 - kAnkleY, 0.55 * kFootLength));
-        s.end_site_ls[left ? kLeftToeBase : kRightToeBase] = mirror(Vec3(0, -0.010, 0.20 * kFootLength));
+        o[left ? kLeftToeBase : kRightToeBase] =
+            mirror(Vec3(0, 0.010 - kAnkleY, 0.55 * kFootLength));
+        s.end_site_ls[left ? kLeftToeBase : kRightToeBase] =
+            mirror(Vec3(0, -0.010, 0.20 * kFootLength));
     }
     // Heel 0.25 foot lengths behind the ankle; toe tip; both on the floor.
     s.heel_ls = Vec3(0, -kAnkleY, -0.25 * kFootLength) * h;

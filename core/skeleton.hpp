@@ -13,6 +13,8 @@ namespace reachdb {
 
 inline constexpr int kJointCount = 22;
 
+// One row per limb, as the hierarchy reads.
+// clang-format off
 enum Joint : int {
     kHips, kSpine, kSpine1, kSpine2, kNeck, kHead,
     kLeftShoulder, kLeftArm, kLeftForeArm, kLeftHand,
@@ -46,6 +48,7 @@ inline constexpr std::array<int, kJointCount> kMirrorJoint = {
     kRightUpLeg, kRightLeg, kRightFoot, kRightToeBase,
     kLeftUpLeg, kLeftLeg, kLeftFoot, kLeftToeBase,
 };
+// clang-format on
 
 // Palm centre (the reach point) along the hand from the wrist, as a fraction
 // of hand length (wrist to fingertip).

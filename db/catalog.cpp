@@ -32,7 +32,8 @@ std::optional<int64_t> parse_id(const std::string& s) {
 
 Result<std::optional<int64_t>> find_by_id_or_name(Library& library, std::string_view table,
                                                   const std::string& id_or_name) {
-    auto stmt = library.cached(cat("SELECT id FROM ", table, " WHERE id = ?1 OR name = ?2 ORDER BY id LIMIT 1"));
+    auto stmt = library.cached(
+        cat("SELECT id FROM ", table, " WHERE id = ?1 OR name = ?2 ORDER BY id LIMIT 1"));
     if (!stmt) return stmt.error();
     Statement& s = **stmt;
     s.bind(1, parse_id(id_or_name).value_or(-1));
@@ -58,8 +59,9 @@ Status check_json_text(std::string_view what, const std::string& text) {
 Result<int64_t> add_skeleton(Library& library, const SkeletonRecord& sk) {
     const size_t n = sk.joint_names.size();
     if (n == 0 || sk.joint_parents.size() != n || sk.offsets_m.size() != n)
-        return Error{cat("skeleton has ", n, " joint names, ", sk.joint_parents.size(), " parents and ",
-                         sk.offsets_m.size(), " offsets: they must be equal and non-zero")};
+        return Error{cat("skeleton has ", n, " joint names, ", sk.joint_parents.size(),
+                         " parents and ", sk.offsets_m.size(),
+                         " offsets: they must be equal and non-zero")};
     for (size_t i = 0; i < n; ++i) {
         if (sk.joint_parents[i] < -1 || sk.joint_parents[i] >= static_cast<int>(i))
             return Error{cat("skeleton joint ", i, " '", sk.joint_names[i], "' has parent ",
@@ -92,7 +94,8 @@ Result<int64_t> add_skeleton(Library& library, const SkeletonRecord& sk) {
 Result<int64_t> humanoid_skeleton_id(Library& library, double height_m) {
     auto& cache = library.skeleton_cache();
     if (auto it = cache.find(height_m); it != cache.end()) return it->second;
-    auto find = library.cached("SELECT id FROM skeletons WHERE kind = 'humanoid' AND height_m = ?1");
+    auto find =
+        library.cached("SELECT id FROM skeletons WHERE kind = 'humanoid' AND height_m = ?1");
     if (!find) return find.error();
     (*find)->bind(1, height_m);
     auto row = (*find)->step();
@@ -122,7 +125,8 @@ Result<int64_t> humanoid_skeleton_id(Library& library, double height_m) {
 
 Result<SkeletonRecord> read_skeleton(Library& library, int64_t skeleton_id) {
     auto stmt = library.cached(
-        "SELECT kind, height_m, joint_count, joint_names, joint_parents, offsets FROM skeletons WHERE id = ?1");
+        "SELECT kind, height_m, joint_count, joint_names, joint_parents, offsets FROM skeletons "
+        "WHERE id = ?1");
     if (!stmt) return stmt.error();
     Statement& s = **stmt;
     s.bind(1, skeleton_id);
@@ -142,11 +146,13 @@ Result<SkeletonRecord> read_skeleton(Library& library, int64_t skeleton_id) {
     std::istringstream parents(parents_text);
     for (std::string item; std::getline(parents, item, ',');) {
         const auto parent = parse_id(item);
-        if (!parent) return Error{cat("skeleton ", skeleton_id, " has a bad parent index '", item, "'")};
+        if (!parent)
+            return Error{cat("skeleton ", skeleton_id, " has a bad parent index '", item, "'")};
         sk.joint_parents.push_back(static_cast<int>(*parent));
     }
     if (!offsets) return Error{cat("skeleton ", skeleton_id, ": ", offsets.error().message)};
-    if (static_cast<int64_t>(sk.joint_names.size()) != n || static_cast<int64_t>(sk.joint_parents.size()) != n ||
+    if (static_cast<int64_t>(sk.joint_names.size()) != n ||
+        static_cast<int64_t>(sk.joint_parents.size()) != n ||
         static_cast<int64_t>(offsets->size()) != 3 * n)
         return Error{cat("skeleton ", skeleton_id, " is inconsistent: joint_count ", n, " but ",
                          sk.joint_names.size(), " names, ", sk.joint_parents.size(), " parents, ",
@@ -158,8 +164,10 @@ Result<SkeletonRecord> read_skeleton(Library& library, int64_t skeleton_id) {
 
 Status ModelRecord::validate() const {
     if (name.empty()) return Error{"model name is empty"};
-    if (file_sha256.size() != 64 || file_sha256.find_first_not_of("0123456789abcdef") != std::string::npos)
-        return Error{cat("model checksum '", file_sha256, "' is not 64 lowercase hex digits (SHA-256)")};
+    if (file_sha256.size() != 64 ||
+        file_sha256.find_first_not_of("0123456789abcdef") != std::string::npos)
+        return Error{
+            cat("model checksum '", file_sha256, "' is not 64 lowercase hex digits (SHA-256)")};
     REACHDB_TRY(check_json_text("model training configuration", training_config_json));
     REACHDB_TRY(check_json_text("model validation metrics", validation_metrics_json));
     return {};
@@ -251,7 +259,8 @@ Result<int64_t> tag_id(Library& library, const std::string& name) {
 Status tag_motion(Library& library, int64_t motion_id, const std::string& tag) {
     auto id = tag_id(library, tag);
     if (!id) return id.error();
-    auto ins = library.cached("INSERT OR IGNORE INTO motion_tags (tag_id, motion_id) VALUES (?1, ?2)");
+    auto ins =
+        library.cached("INSERT OR IGNORE INTO motion_tags (tag_id, motion_id) VALUES (?1, ?2)");
     if (!ins) return ins.error();
     (*ins)->bind(1, *id);
     (*ins)->bind(2, motion_id);
@@ -260,7 +269,8 @@ Status tag_motion(Library& library, int64_t motion_id, const std::string& tag) {
 
 Result<std::vector<std::string>> motion_tags(Library& library, int64_t motion_id) {
     auto stmt = library.cached(
-        "SELECT t.name FROM motion_tags mt JOIN tags t ON t.id = mt.tag_id WHERE mt.motion_id = ?1 ORDER BY t.name");
+        "SELECT t.name FROM motion_tags mt JOIN tags t ON t.id = mt.tag_id WHERE mt.motion_id = ?1 "
+        "ORDER BY t.name");
     if (!stmt) return stmt.error();
     (*stmt)->bind(1, motion_id);
     std::vector<std::string> tags;

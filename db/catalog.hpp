@@ -15,11 +15,11 @@ namespace reachdb::db {
 
 // A skeleton row: the reachdb humanoid of a height, or an imported hierarchy.
 struct SkeletonRecord {
-    std::string kind = "humanoid";        // "humanoid" or "bvh"
-    std::optional<double> height_m;       // body height; unknown for imported clips
-    std::vector<std::string> joint_names; // depth-first
-    std::vector<int> joint_parents;       // -1 for a root
-    std::vector<Vec3> offsets_m;          // from the parent, parent frame, metres
+    std::string kind = "humanoid";         // "humanoid" or "bvh"
+    std::optional<double> height_m;        // body height; unknown for imported clips
+    std::vector<std::string> joint_names;  // depth-first
+    std::vector<int> joint_parents;        // -1 for a root
+    std::vector<Vec3> offsets_m;           // from the parent, parent frame, metres
 };
 
 // The humanoid of make_skeleton(height_m), one row per distinct height.
@@ -30,8 +30,8 @@ Result<SkeletonRecord> read_skeleton(Library& library, int64_t skeleton_id);
 
 struct ModelRecord {
     std::string name;
-    std::string file_sha256;                   // hex SHA-256 of the weights file
-    std::string training_config_json = "{}";   // e.g. epochs, learning rate, data set
+    std::string file_sha256;                  // hex SHA-256 of the weights file
+    std::string training_config_json = "{}";  // e.g. epochs, learning rate, data set
     std::string validation_metrics_json = "{}";
 
     Status validate() const;

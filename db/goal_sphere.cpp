@@ -31,9 +31,12 @@ int goal_sphere(sqlite3_rtree_query_info* q) {
     const double r2 = r * r * (1 + kRadiusSlack);
     const double near2 = box_distance2(q->aCoord, p);
     q->rScore = near2;
-    if (q->eParentWithin == FULLY_WITHIN) q->eWithin = FULLY_WITHIN;
-    else if (near2 > r2) q->eWithin = NOT_WITHIN;
-    else q->eWithin = far_distance2(q->aCoord, p) <= r2 ? FULLY_WITHIN : PARTLY_WITHIN;
+    if (q->eParentWithin == FULLY_WITHIN)
+        q->eWithin = FULLY_WITHIN;
+    else if (near2 > r2)
+        q->eWithin = NOT_WITHIN;
+    else
+        q->eWithin = far_distance2(q->aCoord, p) <= r2 ? FULLY_WITHIN : PARTLY_WITHIN;
     return SQLITE_OK;
 }
 
@@ -51,7 +54,8 @@ double box_distance2(const double box[6], const Vec3& p) {
 
 Status register_goal_sphere(Connection& conn) {
     const std::string name(kGoalSphereFunction);
-    const int rc = sqlite3_rtree_query_callback(conn.handle(), name.c_str(), goal_sphere, nullptr, nullptr);
+    const int rc =
+        sqlite3_rtree_query_callback(conn.handle(), name.c_str(), goal_sphere, nullptr, nullptr);
     if (rc != SQLITE_OK) return conn.error(cat("cannot register the R*Tree function ", name));
     return {};
 }

@@ -12,8 +12,11 @@ Result<std::vector<int64_t>> import_clips(Library& library, std::span<const Impo
     const std::string created_at = utc_timestamp();
     std::vector<int64_t> ids;
     for (const ImportedClip& clip : clips) {
-        auto fail = [&](const Error& e) { return Error{cat(clip.file.file_name, ": ", e.message)}; };
-        if (clip.file.format != "bvh") return fail(Error{cat("format '", clip.file.format, "' is unknown: valid is bvh")});
+        auto fail = [&](const Error& e) {
+            return Error{cat(clip.file.file_name, ": ", e.message)};
+        };
+        if (clip.file.format != "bvh")
+            return fail(Error{cat("format '", clip.file.format, "' is unknown: valid is bvh")});
         auto skeleton_id = add_skeleton(library, clip.skeleton);
         if (!skeleton_id) return fail(skeleton_id.error());
         MotionRecord r;
@@ -27,14 +30,16 @@ Result<std::vector<int64_t>> import_clips(Library& library, std::span<const Impo
         auto id = insert_motion(library, r, created_at);
         if (!id) return fail(id.error());
         auto ins = library.cached(
-            "INSERT INTO imported_files (motion_id, file_name, format, sha256, bytes) VALUES (?1, ?2, ?3, ?4, ?5)");
+            "INSERT INTO imported_files (motion_id, file_name, format, sha256, bytes) VALUES (?1, "
+            "?2, ?3, ?4, ?5)");
         if (!ins) return ins.error();
         Statement& s = **ins;
         s.bind(1, *id);
         s.bind(2, clip.file.file_name);
         s.bind(3, clip.file.format);
         s.bind(4, sha256_hex(clip.file.bytes));
-        s.bind_blob_static(5, std::span(reinterpret_cast<const uint8_t*>(clip.file.bytes.data()), clip.file.bytes.size()));
+        s.bind_blob_static(5, std::span(reinterpret_cast<const uint8_t*>(clip.file.bytes.data()),
+                                        clip.file.bytes.size()));
         if (auto st = s.run(); !st) return fail(st.error());
         ids.push_back(*id);
     }
@@ -43,7 +48,8 @@ Result<std::vector<int64_t>> import_clips(Library& library, std::span<const Impo
 }
 
 Result<std::optional<int64_t>> find_imported(Library& library, const std::string& bytes) {
-    auto stmt = library.cached("SELECT motion_id FROM imported_files WHERE sha256 = ?1 ORDER BY motion_id LIMIT 1");
+    auto stmt = library.cached(
+        "SELECT motion_id FROM imported_files WHERE sha256 = ?1 ORDER BY motion_id LIMIT 1");
     if (!stmt) return stmt.error();
     (*stmt)->bind(1, sha256_hex(bytes));
     auto row = (*stmt)->step();
@@ -55,13 +61,15 @@ Result<std::optional<int64_t>> find_imported(Library& library, const std::string
 }
 
 Result<ImportedFile> read_imported_file(Library& library, int64_t motion_id) {
-    auto stmt = library.cached("SELECT file_name, format, sha256, bytes FROM imported_files WHERE motion_id = ?1");
+    auto stmt = library.cached(
+        "SELECT file_name, format, sha256, bytes FROM imported_files WHERE motion_id = ?1");
     if (!stmt) return stmt.error();
     Statement& s = **stmt;
     s.bind(1, motion_id);
     auto row = s.step();
     if (!row) return row.error();
-    if (!*row) return Error{cat("motion ", motion_id, " is not an imported clip (no original file)")};
+    if (!*row)
+        return Error{cat("motion ", motion_id, " is not an imported clip (no original file)")};
     ImportedFile f;
     f.file_name = s.column_text(0);
     f.format = s.column_text(1);
@@ -70,7 +78,8 @@ Result<ImportedFile> read_imported_file(Library& library, int64_t motion_id) {
     f.bytes.assign(reinterpret_cast<const char*>(blob.data()), blob.size());
     s.reset();
     if (sha256_hex(f.bytes) != sha)
-        return Error{cat("motion ", motion_id, ": the stored file '", f.file_name, "' does not match its SHA-256")};
+        return Error{cat("motion ", motion_id, ": the stored file '", f.file_name,
+                         "' does not match its SHA-256")};
     return f;
 }
 

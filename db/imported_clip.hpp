@@ -17,17 +17,17 @@
 namespace reachdb::db {
 
 struct ImportedFile {
-    std::string file_name;     // as given on import, for messages and export
+    std::string file_name;  // as given on import, for messages and export
     std::string format = "bvh";
-    std::string bytes;         // the file exactly
+    std::string bytes;  // the file exactly
 };
 
 struct ImportedClip {
-    SkeletonRecord skeleton;   // kind "bvh": the file's hierarchy, offsets in metres
-    int channel_count = 0;     // values per frame
+    SkeletonRecord skeleton;            // kind "bvh": the file's hierarchy, offsets in metres
+    int channel_count = 0;              // values per frame
     std::vector<float> channel_values;  // frames x channel_count, file units and degrees
     double fps = 30;
-    double duration_s = 0;     // (frames - 1) / fps
+    double duration_s = 0;  // (frames - 1) / fps
     std::vector<std::string> tags;
     ImportedFile file;
 };

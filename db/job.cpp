@@ -17,8 +17,8 @@ Result<Job> open_job(Library& library, std::string_view key, int64_t item_count,
         Job job{(*find)->column_int(0), std::string(key), (*find)->column_int(1)};
         (*find)->reset();
         if (job.item_count != item_count)
-            return Error{cat("job '", key, "' was started with ", job.item_count,
-                             " items, not ", item_count)};
+            return Error{cat("job '", key, "' was started with ", job.item_count, " items, not ",
+                             item_count)};
         return job;
     }
     (*find)->reset();
@@ -34,7 +34,8 @@ Result<Job> open_job(Library& library, std::string_view key, int64_t item_count,
 }
 
 Result<std::vector<int64_t>> remaining_items(Library& library, const Job& job) {
-    auto stmt = library.cached("SELECT item_index FROM job_items WHERE job_id = ?1 ORDER BY item_index");
+    auto stmt =
+        library.cached("SELECT item_index FROM job_items WHERE job_id = ?1 ORDER BY item_index");
     if (!stmt) return stmt.error();
     (*stmt)->bind(1, job.id);
     std::vector<int64_t> remaining;
@@ -71,7 +72,8 @@ Status mark_items_done(Library& library, const JobItems& job_items) {
         (*ins)->bind(1, job.id);
         (*ins)->bind(2, item);
         if (auto s = (*ins)->run(); !s)
-            return Error{cat("job '", job.key, "' item ", item, " is already done: ", s.error().message)};
+            return Error{
+                cat("job '", job.key, "' item ", item, " is already done: ", s.error().message)};
     }
     return {};
 }

@@ -53,7 +53,7 @@ Result<Library> Library::open(const std::filesystem::path& path, const OpenOptio
     if (exists && std::filesystem::is_directory(path, ec))
         return Error{cat("library '", name, "' is a directory, not a file")};
 
-    const auto mode = options.access == Access::kReadOnly ? Connection::Mode::kReadOnly
+    const auto mode = options.access == Access::kReadOnly    ? Connection::Mode::kReadOnly
                       : options.access == Access::kReadWrite ? Connection::Mode::kReadWrite
                                                              : Connection::Mode::kReadWriteCreate;
     auto conn = Connection::open(name, mode);
@@ -87,8 +87,8 @@ Result<Library> Library::open(const std::filesystem::path& path, const OpenOptio
     if (empty) {
         if (options.access != Access::kCreate) return not_ours("it is an empty database");
     } else if (*app_id != kApplicationId) {
-        return not_ours(cat("its application_id is ", *app_id, ", a reachdb library has ",
-                            kApplicationId));
+        return not_ours(
+            cat("its application_id is ", *app_id, ", a reachdb library has ", kApplicationId));
     } else if (*version > kSchemaVersion) {
         return Error{cat("library '", name, "' has schema version ", *version,
                          ", newer than this reachdb supports (", kSchemaVersion,
@@ -100,9 +100,12 @@ Result<Library> Library::open(const std::filesystem::path& path, const OpenOptio
     if (options.access == Access::kReadOnly) {
         if (*version < kSchemaVersion)
             return Error{cat("library '", name, "' has schema version ", *version, ", older than ",
-                             kSchemaVersion, ": open it once with a writing command to migrate it")};
-        REACHDB_TRY(lib.conn_.exec(cat("PRAGMA foreign_keys = ON; PRAGMA query_only = ON; PRAGMA temp_store = MEMORY; "
-                                       "PRAGMA mmap_size = ", kReaderMmapBytes)));
+                             kSchemaVersion,
+                             ": open it once with a writing command to migrate it")};
+        REACHDB_TRY(lib.conn_.exec(
+            cat("PRAGMA foreign_keys = ON; PRAGMA query_only = ON; PRAGMA temp_store = MEMORY; "
+                "PRAGMA mmap_size = ",
+                kReaderMmapBytes)));
     } else {
         if (empty) REACHDB_TRY(lib.conn_.exec(cat("PRAGMA page_size = ", kPageSizeBytes)));
         {
@@ -116,8 +119,9 @@ Result<Library> Library::open(const std::filesystem::path& path, const OpenOptio
         REACHDB_TRY(lib.conn_.exec(options.durability == Durability::kFull
                                        ? "PRAGMA synchronous = FULL"
                                        : "PRAGMA synchronous = NORMAL"));
-        REACHDB_TRY(lib.conn_.exec(cat("PRAGMA foreign_keys = ON; PRAGMA temp_store = MEMORY; PRAGMA cache_size = ",
-                                       -kWriterCacheKiB, "; PRAGMA wal_autocheckpoint = ", kWalAutocheckpointPages)));
+        REACHDB_TRY(lib.conn_.exec(
+            cat("PRAGMA foreign_keys = ON; PRAGMA temp_store = MEMORY; PRAGMA cache_size = ",
+                -kWriterCacheKiB, "; PRAGMA wal_autocheckpoint = ", kWalAutocheckpointPages)));
         if (*version < kSchemaVersion)
             REACHDB_TRY(migrate(lib.conn_, schema_migrations(), kSchemaVersion));
     }
@@ -146,8 +150,7 @@ void Library::forget_cached_ids() {
 }
 
 Result<WriteTransaction> WriteTransaction::begin(Library& library) {
-    if (library.read_only())
-        return Error{cat("library '", library.path(), "' is open read-only")};
+    if (library.read_only()) return Error{cat("library '", library.path(), "' is open read-only")};
     if (auto s = library.connection().exec("BEGIN IMMEDIATE"); !s)
         return Error{cat(s.error().message, " (could not take the write lock)")};
     return WriteTransaction(&library);

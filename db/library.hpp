@@ -37,7 +37,7 @@ struct OpenOptions {
 };
 
 class Library {
-public:
+  public:
     static Result<Library> open(const std::filesystem::path& path, const OpenOptions& options = {});
 
     Library(Library&&) noexcept;
@@ -58,7 +58,7 @@ public:
     std::unordered_map<std::string, int64_t>& tag_cache() { return tag_cache_; }
     void forget_cached_ids();
 
-private:
+  private:
     Library() = default;
     Connection conn_;
     OpenOptions options_;
@@ -72,7 +72,7 @@ private:
 // up to the busy timeout for another writer), so a batch never fails half-way
 // for lack of the lock. Destroyed without commit() it rolls back.
 class WriteTransaction {
-public:
+  public:
     static Result<WriteTransaction> begin(Library& library);
 
     WriteTransaction(WriteTransaction&& other) noexcept
@@ -84,7 +84,7 @@ public:
     Status commit();
     void rollback();
 
-private:
+  private:
     explicit WriteTransaction(Library* library) : library_(library) {}
     Library* library_ = nullptr;
 };

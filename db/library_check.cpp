@@ -24,7 +24,7 @@ constexpr double kUnitQuatTolerance = 1e-2;
 constexpr int kMaxListedPerKind = 10;
 
 class Problems {
-public:
+  public:
     explicit Problems(CheckReport& report) : report_(report) {}
     void add(const std::string& kind, const std::string& line) {
         if (++counts_[kind] <= kMaxListedPerKind) report_.problems.push_back(line);
@@ -35,22 +35,24 @@ public:
                 report_.problems.push_back(cat("... and ", n - kMaxListedPerKind, " more: ", kind));
     }
 
-private:
+  private:
     CheckReport& report_;
     std::map<std::string, int64_t> counts_;
 };
 
 // Rows of a query whose first column is a motion id, each reported as a problem.
-Status report_rows(Library& lib, Problems& problems, const std::string& kind, std::string_view sql) {
+Status report_rows(Library& lib, Problems& problems, const std::string& kind,
+                   std::string_view sql) {
     auto stmt = lib.connection().prepare(sql);
     if (!stmt) return stmt.error();
-    return stmt->each_row([&](Statement& s) { problems.add(kind, cat("motion ", s.column_int(0), ": ", kind)); });
+    return stmt->each_row(
+        [&](Statement& s) { problems.add(kind, cat("motion ", s.column_int(0), ": ", kind)); });
 }
 
 // The REAL columns of motions besides the metrics (db/metric_columns.hpp).
 constexpr std::string_view kParameterColumns[] = {
-    "height_m", "speed_mps", "goal_x", "goal_y", "goal_z", "goal_qw", "goal_qx", "goal_qy",
-    "goal_qz", "duration_s", "fps",
+    "height_m", "speed_mps", "goal_x",  "goal_y",     "goal_z", "goal_qw",
+    "goal_qx",  "goal_qy",   "goal_qz", "duration_s", "fps",
 };
 
 // Finite values, and unit quaternions at every joint of each pose frame.
@@ -60,7 +62,8 @@ void check_pose_values(const std::vector<PoseVector>& frames, int64_t id, const 
         const PoseVector& p = frames[f];
         for (float v : p) {
             if (!std::isfinite(v)) {
-                problems.add(cat(what, " value not finite"), cat("motion ", id, ": ", what, " ", f, " holds a non-finite value"));
+                problems.add(cat(what, " value not finite"),
+                             cat("motion ", id, ": ", what, " ", f, " holds a non-finite value"));
                 return;
             }
         }
@@ -69,9 +72,10 @@ void check_pose_values(const std::vector<PoseVector>& frames, int64_t id, const 
             const double n = std::sqrt(double{p[q]} * p[q] + double{p[q + 1]} * p[q + 1] +
                                        double{p[q + 2]} * p[q + 2] + double{p[q + 3]} * p[q + 3]);
             if (std::abs(n - 1.0) > kUnitQuatTolerance) {
-                problems.add(cat(what, " quaternion not unit"),
-                             cat("motion ", id, ": ", what, " ", f, " joint ", kJointNames[j],
-                                 " quaternion has norm ", n, ": valid is 1 +- ", kUnitQuatTolerance));
+                problems.add(
+                    cat(what, " quaternion not unit"),
+                    cat("motion ", id, ": ", what, " ", f, " joint ", kJointNames[j],
+                        " quaternion has norm ", n, ": valid is 1 +- ", kUnitQuatTolerance));
                 return;
             }
         }
@@ -115,36 +119,45 @@ Result<CheckReport> check_library(Library& lib) {
             problems.add("rtree", cat("goal R*Tree: ", stmt->column_text(0)));
     }
 
-    std::vector<std::string_view> real_columns(std::begin(kParameterColumns), std::end(kParameterColumns));
+    std::vector<std::string_view> real_columns(std::begin(kParameterColumns),
+                                               std::end(kParameterColumns));
     for (const MetricColumn& m : kMetricColumns) real_columns.push_back(m.column);
     for (std::string_view col : real_columns) {
-        REACHDB_TRY(report_rows(lib, problems, cat(col, " is not a finite number"),
-                                cat("SELECT id FROM motions WHERE ", col, " IS NOT NULL AND (typeof(", col,
-                                    ") NOT IN ('real', 'integer') OR abs(", col, ") > 1.7976931348623157e308)")));
+        REACHDB_TRY(report_rows(
+            lib, problems, cat(col, " is not a finite number"),
+            cat("SELECT id FROM motions WHERE ", col, " IS NOT NULL AND (typeof(", col,
+                ") NOT IN ('real', 'integer') OR abs(", col, ") > 1.7976931348623157e308)")));
     }
     REACHDB_TRY(report_rows(lib, problems, "goal rotation is not a unit quaternion",
                             cat("SELECT id FROM motions WHERE goal_qw IS NOT NULL AND "
-                                "abs(sqrt(goal_qw*goal_qw + goal_qx*goal_qx + goal_qy*goal_qy + goal_qz*goal_qz) - 1) > ",
+                                "abs(sqrt(goal_qw*goal_qw + goal_qx*goal_qx + goal_qy*goal_qy + "
+                                "goal_qz*goal_qz) - 1) > ",
                                 kUnitQuatTolerance)));
-    REACHDB_TRY(report_rows(lib, problems, cat("body height outside ", kMinHeightM, " to ", kMaxHeightM, " m"),
-                            cat("SELECT id FROM motions WHERE source <> 'imported' AND NOT (height_m BETWEEN ",
-                                kMinHeightM, " AND ", kMaxHeightM, ")")));
-    REACHDB_TRY(report_rows(lib, problems, cat("reach velocity outside ", kMinSpeedMps, " to ", kMaxSpeedMps, " m/s"),
-                            cat("SELECT id FROM motions WHERE source <> 'imported' AND NOT (speed_mps BETWEEN ",
-                                kMinSpeedMps, " AND ", kMaxSpeedMps, ")")));
-    REACHDB_TRY(report_rows(lib, problems, "hand is neither 'right' nor 'left'",
-                            "SELECT id FROM motions WHERE hand IS NULL OR hand NOT IN ('right', 'left')"));
-    REACHDB_TRY(report_rows(lib, problems, "negative uncorrected residual",
-                            "SELECT id FROM motions WHERE uncorrected_hand_position_error_m < 0 OR "
-                            "uncorrected_hand_rotation_error_rad < 0 OR uncorrected_foot_slide_m < 0"));
+    REACHDB_TRY(report_rows(
+        lib, problems, cat("body height outside ", kMinHeightM, " to ", kMaxHeightM, " m"),
+        cat("SELECT id FROM motions WHERE source <> 'imported' AND NOT (height_m BETWEEN ",
+            kMinHeightM, " AND ", kMaxHeightM, ")")));
+    REACHDB_TRY(report_rows(
+        lib, problems, cat("reach velocity outside ", kMinSpeedMps, " to ", kMaxSpeedMps, " m/s"),
+        cat("SELECT id FROM motions WHERE source <> 'imported' AND NOT (speed_mps BETWEEN ",
+            kMinSpeedMps, " AND ", kMaxSpeedMps, ")")));
+    REACHDB_TRY(
+        report_rows(lib, problems, "hand is neither 'right' nor 'left'",
+                    "SELECT id FROM motions WHERE hand IS NULL OR hand NOT IN ('right', 'left')"));
+    REACHDB_TRY(
+        report_rows(lib, problems, "negative uncorrected residual",
+                    "SELECT id FROM motions WHERE uncorrected_hand_position_error_m < 0 OR "
+                    "uncorrected_hand_rotation_error_rad < 0 OR uncorrected_foot_slide_m < 0"));
     REACHDB_TRY(report_rows(lib, problems, "duration or fps not positive",
-                            "SELECT id FROM motions WHERE NOT ((duration_s > 0 OR (source = 'imported' AND duration_s = 0)) AND fps > 0)"));
+                            "SELECT id FROM motions WHERE NOT ((duration_s > 0 OR (source = "
+                            "'imported' AND duration_s = 0)) AND fps > 0)"));
     REACHDB_TRY(report_rows(lib, problems, "goal missing from the R*Tree",
                             "SELECT id FROM motions m WHERE goal_x IS NOT NULL AND "
                             "NOT EXISTS (SELECT 1 FROM motion_goals g WHERE g.id = m.id)"));
-    REACHDB_TRY(report_rows(lib, problems, "R*Tree entry without a motion goal",
-                            "SELECT id FROM motion_goals g WHERE NOT EXISTS "
-                            "(SELECT 1 FROM motions m WHERE m.id = g.id AND m.goal_x IS NOT NULL)"));
+    REACHDB_TRY(
+        report_rows(lib, problems, "R*Tree entry without a motion goal",
+                    "SELECT id FROM motion_goals g WHERE NOT EXISTS "
+                    "(SELECT 1 FROM motions m WHERE m.id = g.id AND m.goal_x IS NOT NULL)"));
     REACHDB_TRY(report_rows(lib, problems, "R*Tree goal differs from the motion's goal",
                             "SELECT m.id FROM motions m JOIN motion_goals g ON g.id = m.id "
                             "WHERE g.x <> m.goal_x OR g.y <> m.goal_y OR g.z <> m.goal_z"));
@@ -156,7 +169,8 @@ Result<CheckReport> check_library(Library& lib) {
                             "(SELECT 1 FROM imported_files i WHERE i.motion_id = m.id)"));
     {
         auto stmt = c.prepare(
-            "SELECT j.key, i.item_index, j.item_count FROM job_items i JOIN jobs j ON j.id = i.job_id "
+            "SELECT j.key, i.item_index, j.item_count FROM job_items i JOIN jobs j ON j.id = "
+            "i.job_id "
             "WHERE i.item_index < 0 OR i.item_index >= j.item_count");
         if (!stmt) return stmt.error();
         REACHDB_TRY(stmt->each_row([&](Statement& s) {
@@ -167,13 +181,16 @@ Result<CheckReport> check_library(Library& lib) {
 
     {
         // Imported files must still be the bytes that were imported.
-        auto files = c.prepare("SELECT motion_id, file_name, sha256, bytes FROM imported_files ORDER BY motion_id");
+        auto files = c.prepare(
+            "SELECT motion_id, file_name, sha256, bytes FROM imported_files ORDER BY motion_id");
         if (!files) return files.error();
         REACHDB_TRY(files->each_row([&](Statement& s) {
             const auto blob = s.column_blob(3);
-            if (sha256_hex(std::span<const unsigned char>(blob.data(), blob.size())) != s.column_text(2))
-                problems.add("imported file checksum", cat("motion ", s.column_int(0), ": imported file '",
-                                                           s.column_text(1), "' does not match its SHA-256"));
+            if (sha256_hex(std::span<const unsigned char>(blob.data(), blob.size())) !=
+                s.column_text(2))
+                problems.add("imported file checksum",
+                             cat("motion ", s.column_int(0), ": imported file '", s.column_text(1),
+                                 "' does not match its SHA-256"));
         }));
     }
 
@@ -195,16 +212,19 @@ Result<CheckReport> check_library(Library& lib) {
             const auto blob = stmt->column_blob(4 + b);
             auto h = read_frame_blob_header(blob);
             if (!h) {
-                problems.add(cat(names[b], " BLOB malformed"), cat("motion ", id, ": ", names[b], "s: ", h.error().message));
+                problems.add(cat(names[b], " BLOB malformed"),
+                             cat("motion ", id, ": ", names[b], "s: ", h.error().message));
                 continue;
             }
             if (h->frame_count != want[b])
                 problems.add(cat(names[b], " count mismatch"),
-                             cat("motion ", id, ": row says ", want[b], " ", names[b], "s, BLOB holds ", h->frame_count));
+                             cat("motion ", id, ": row says ", want[b], " ", names[b],
+                                 "s, BLOB holds ", h->frame_count));
             if (imported) continue;
             if (h->dims != kPoseDims) {
-                problems.add(cat(names[b], " dims"), cat("motion ", id, ": ", names[b], " BLOB has ", h->dims,
-                                                         " dims, a pose has ", kPoseDims));
+                problems.add(cat(names[b], " dims"),
+                             cat("motion ", id, ": ", names[b], " BLOB has ", h->dims,
+                                 " dims, a pose has ", kPoseDims));
                 continue;
             }
             auto poses = decode_pose_frames(blob);
@@ -213,7 +233,8 @@ Result<CheckReport> check_library(Library& lib) {
             check_pose_values(*poses, id, names[b], problems);
         }
         if (!imported && want[0] != kKeyframeCount)
-            problems.add("keyframe count", cat("motion ", id, ": ", want[0], " keyframes, valid is ", kKeyframeCount));
+            problems.add("keyframe count", cat("motion ", id, ": ", want[0],
+                                               " keyframes, valid is ", kKeyframeCount));
     }
     problems.finish();
     return report;

@@ -14,7 +14,7 @@ namespace reachdb::db {
 struct CheckReport {
     std::vector<std::string> problems;  // one line each; empty when the library is sound
     int64_t motions_checked = 0;
-    int64_t frames_checked = 0;         // keyframes + dense frames decoded
+    int64_t frames_checked = 0;  // keyframes + dense frames decoded
 
     bool ok() const { return problems.empty(); }
 };

@@ -29,7 +29,8 @@ Distribution distribution_of(std::vector<double>& values) {
 namespace {
 
 Result<Distribution> column_distribution(Library& lib, std::string_view column) {
-    auto stmt = lib.connection().prepare(cat("SELECT ", column, " FROM motions WHERE ", column, " IS NOT NULL"));
+    auto stmt = lib.connection().prepare(
+        cat("SELECT ", column, " FROM motions WHERE ", column, " IS NOT NULL"));
     if (!stmt) return stmt.error();
     std::vector<double> values;
     REACHDB_TRY(stmt->each_row([&](Statement& s) { values.push_back(s.column_double(0)); }));
@@ -38,7 +39,8 @@ Result<Distribution> column_distribution(Library& lib, std::string_view column) 
 
 // Motion counts by the values of a text column (source, hand).
 Result<std::map<std::string, int64_t>> counts_by(Library& lib, std::string_view column) {
-    auto stmt = lib.connection().prepare(cat("SELECT ", column, ", count(*) FROM motions GROUP BY ", column));
+    auto stmt = lib.connection().prepare(
+        cat("SELECT ", column, ", count(*) FROM motions GROUP BY ", column));
     if (!stmt) return stmt.error();
     std::map<std::string, int64_t> counts;
     REACHDB_TRY(stmt->each_row([&](Statement& s) { counts[s.column_text(0)] = s.column_int(1); }));
@@ -76,15 +78,20 @@ Result<LibraryInfo> library_info(Library& lib) {
     if (!by_hand) return by_hand.error();
     info.count_by_hand = std::move(*by_hand);
 
-    const QueryField parameters[] = {QueryField::kHeight, QueryField::kVelocity, QueryField::kDuration,
-                                     QueryField::kFps, QueryField::kFrameCount, QueryField::kGoalX,
-                                     QueryField::kGoalY, QueryField::kGoalZ};
-    const QueryField metrics[] = {QueryField::kHandPositionError, QueryField::kHandRotationError,
-                                  QueryField::kMinClearance, QueryField::kMaxFootSlide,
-                                  QueryField::kLimitViolation, QueryField::kComMargin,
-                                  QueryField::kJerk, QueryField::kPathStraightness,
+    const QueryField parameters[] = {
+        QueryField::kHeight,     QueryField::kVelocity, QueryField::kDuration, QueryField::kFps,
+        QueryField::kFrameCount, QueryField::kGoalX,    QueryField::kGoalY,    QueryField::kGoalZ};
+    const QueryField metrics[] = {QueryField::kHandPositionError,
+                                  QueryField::kHandRotationError,
+                                  QueryField::kMinClearance,
+                                  QueryField::kMaxFootSlide,
+                                  QueryField::kLimitViolation,
+                                  QueryField::kComMargin,
+                                  QueryField::kJerk,
+                                  QueryField::kPathStraightness,
                                   QueryField::kUncorrectedHandPositionError,
-                                  QueryField::kUncorrectedHandRotationError, QueryField::kUncorrectedFootSlide};
+                                  QueryField::kUncorrectedHandRotationError,
+                                  QueryField::kUncorrectedFootSlide};
     for (QueryField f : parameters) {
         auto d = column_distribution(lib, field_info(f).column);
         if (!d) return d.error();
@@ -96,20 +103,28 @@ Result<LibraryInfo> library_info(Library& lib) {
         info.metrics.emplace_back(std::string(field_info(f).name), *d);
     }
 
-    auto models = named_rows(lib, "SELECT id, name, file_sha256, (SELECT count(*) FROM motions m WHERE m.model_id = x.id) "
-                                  "FROM models x ORDER BY id");
+    auto models = named_rows(
+        lib,
+        "SELECT id, name, file_sha256, (SELECT count(*) FROM motions m WHERE m.model_id = x.id) "
+        "FROM models x ORDER BY id");
     if (!models) return models.error();
     info.models = std::move(*models);
-    auto sweeps = named_rows(lib, "SELECT id, name, config, (SELECT count(*) FROM motions m WHERE m.sweep_id = x.id) "
-                                  "FROM sweeps x ORDER BY id");
+    auto sweeps = named_rows(
+        lib,
+        "SELECT id, name, config, (SELECT count(*) FROM motions m WHERE m.sweep_id = x.id) "
+        "FROM sweeps x ORDER BY id");
     if (!sweeps) return sweeps.error();
     info.sweeps = std::move(*sweeps);
-    auto tags = named_rows(lib, "SELECT id, name, '', (SELECT count(*) FROM motion_tags t WHERE t.tag_id = x.id) "
-                                "FROM tags x ORDER BY name");
+    auto tags = named_rows(
+        lib,
+        "SELECT id, name, '', (SELECT count(*) FROM motion_tags t WHERE t.tag_id = x.id) "
+        "FROM tags x ORDER BY name");
     if (!tags) return tags.error();
     info.tags = std::move(*tags);
-    auto jobs = named_rows(lib, "SELECT id, key, (SELECT count(*) FROM job_items i WHERE i.job_id = x.id) || ' of ' || "
-                                "item_count || ' items done', 0 FROM jobs x ORDER BY id");
+    auto jobs = named_rows(
+        lib,
+        "SELECT id, key, (SELECT count(*) FROM job_items i WHERE i.job_id = x.id) || ' of ' || "
+        "item_count || ' items done', 0 FROM jobs x ORDER BY id");
     if (!jobs) return jobs.error();
     info.jobs = std::move(*jobs);
     return info;

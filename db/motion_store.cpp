@@ -23,24 +23,26 @@ std::span<const float> pose_floats(const std::vector<PoseVector>& frames) {
     return {frames.empty() ? nullptr : frames.front().data(), frames.size() * kPoseDims};
 }
 
-
 constexpr std::string_view kInsertSql =
     "INSERT INTO motions (source, skeleton_id, model_id, sweep_id, seed, height_m, speed_mps, "
     "goal_x, goal_y, goal_z, goal_qw, goal_qx, goal_qy, goal_qz, duration_s, fps, keyframe_count, "
     "frame_count, created_at, hand_position_error_m, hand_rotation_error_rad, min_clearance_m, "
     "max_foot_slide_m, limit_violation_rad, com_margin_m, jerk_mps3, path_straightness, "
-    "uncorrected_hand_position_error_m, uncorrected_hand_rotation_error_rad, uncorrected_foot_slide_m, "
+    "uncorrected_hand_position_error_m, uncorrected_hand_rotation_error_rad, "
+    "uncorrected_foot_slide_m, "
     "gen_index, is_validation, hand) VALUES "
     "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, "
     "?21, ?22, ?23, ?24, ?25, ?26, ?27, ?28, ?29, ?30, ?31, ?32, ?33)";
 
 constexpr std::string_view kSelectSql =
     "SELECT m.source, m.skeleton_id, m.model_id, m.sweep_id, m.seed, m.height_m, m.speed_mps, "
-    "m.goal_x, m.goal_y, m.goal_z, m.goal_qw, m.goal_qx, m.goal_qy, m.goal_qz, m.duration_s, m.fps, "
+    "m.goal_x, m.goal_y, m.goal_z, m.goal_qw, m.goal_qx, m.goal_qy, m.goal_qz, m.duration_s, "
+    "m.fps, "
     "m.keyframe_count, m.frame_count, m.created_at, m.hand_position_error_m, "
     "m.hand_rotation_error_rad, m.min_clearance_m, m.max_foot_slide_m, m.limit_violation_rad, "
     "m.com_margin_m, m.jerk_mps3, m.path_straightness, m.uncorrected_hand_position_error_m, "
-    "m.uncorrected_hand_rotation_error_rad, m.uncorrected_foot_slide_m, f.keyframes, f.frames, m.gen_index, "
+    "m.uncorrected_hand_rotation_error_rad, m.uncorrected_foot_slide_m, f.keyframes, f.frames, "
+    "m.gen_index, "
     "m.is_validation, m.hand "
     "FROM motions m LEFT JOIN motion_frames f ON f.motion_id = m.id WHERE m.id = ?1";
 
@@ -52,15 +54,17 @@ Status MotionRecord::validate() const {
     if (!imported) {
         REACHDB_TRY(m.params.validate());
         if (static_cast<int>(m.keyframes.size()) != kKeyframeCount)
-            return Error{cat("motion has ", m.keyframes.size(), " keyframes: valid is ", kKeyframeCount)};
+            return Error{
+                cat("motion has ", m.keyframes.size(), " keyframes: valid is ", kKeyframeCount)};
         if (frame_dims != kPoseDims || !raw_frames.empty())
             return Error{"only imported motions carry raw frames"};
     } else {
         if (!m.keyframes.empty() || !m.frames.empty())
             return Error{"an imported motion carries its frames as raw_frames, not pose vectors"};
-        if (frame_dims <= 0 || frame_dims > 0xffff || raw_frames.size() % static_cast<size_t>(frame_dims) != 0)
-            return Error{cat("imported motion has ", raw_frames.size(), " values, not a multiple of ",
-                             frame_dims, " channels per frame")};
+        if (frame_dims <= 0 || frame_dims > 0xffff ||
+            raw_frames.size() % static_cast<size_t>(frame_dims) != 0)
+            return Error{cat("imported motion has ", raw_frames.size(),
+                             " values, not a multiple of ", frame_dims, " channels per frame")};
         if (!all_finite(raw_frames)) return Error{"imported motion has a non-finite channel value"};
     }
     if (m.source == MotionSource::kNetwork && !model_id)
@@ -70,16 +74,18 @@ Status MotionRecord::validate() const {
         return Error{cat("motion duration ", m.duration_s, " s is not positive and finite")};
     if (!std::isfinite(m.fps) || m.fps <= 0 || m.fps > kMaxFps)
         return Error{cat("motion fps ", m.fps, " is out of range: valid is above 0 to ", kMaxFps)};
-    if (!all_finite(pose_floats(m.keyframes))) return Error{"motion has a non-finite keyframe value"};
+    if (!all_finite(pose_floats(m.keyframes)))
+        return Error{"motion has a non-finite keyframe value"};
     if (!all_finite(pose_floats(m.frames))) return Error{"motion has a non-finite frame value"};
     for (const MetricColumn& c : kMetricColumns) {
         const double v = m.metrics.*c.field;
-        if (std::isinf(v)) return Error{cat("motion metric ", c.column, " is ", v, ": valid is finite or NaN")};
+        if (std::isinf(v))
+            return Error{cat("motion metric ", c.column, " is ", v, ": valid is finite or NaN")};
     }
     // The residuals before post-processing are distances and angles.
-    for (const double MotionMetrics::*f :
-         {&MotionMetrics::uncorrected_hand_position_error_m, &MotionMetrics::uncorrected_hand_rotation_error_rad,
-          &MotionMetrics::uncorrected_foot_slide_m})
+    for (const double MotionMetrics::*f : {&MotionMetrics::uncorrected_hand_position_error_m,
+                                           &MotionMetrics::uncorrected_hand_rotation_error_rad,
+                                           &MotionMetrics::uncorrected_foot_slide_m})
         if (m.metrics.*f < 0)
             return Error{cat("motion residual before post-processing is ", m.metrics.*f,
                              ": valid is 0 or more, or NaN (not measured)")};
@@ -124,19 +130,23 @@ Result<int64_t> insert_validated(Library& library, const MotionRecord& record,
     s.bind(16, m.fps);
     s.bind(17, static_cast<int64_t>(m.keyframes.size()));
     const size_t frame_count =
-        imported ? record.raw_frames.size() / static_cast<size_t>(record.frame_dims) : m.frames.size();
+        imported ? record.raw_frames.size() / static_cast<size_t>(record.frame_dims)
+                 : m.frames.size();
     s.bind(18, static_cast<int64_t>(frame_count));
     s.bind(19, created_at);
     for (int i = 0; i < kMetricCount; ++i) s.bind(20 + i, m.metrics.*kMetricColumns[i].field);
     s.bind(31, record.gen_index);
-    if (record.validation) s.bind(32, static_cast<int64_t>(*record.validation));
-    else s.bind_null(32);
+    if (record.validation)
+        s.bind(32, static_cast<int64_t>(*record.validation));
+    else
+        s.bind_null(32);
     s.bind(33, hand_name(m.hand));
     REACHDB_TRY(s.run());
     const int64_t id = library.connection().last_insert_rowid();
     if (!imported) {
         // The goal R*Tree: its box, then the exact goal (auxiliary columns).
-        auto g = library.cached("INSERT INTO motion_goals VALUES (?1, ?2, ?2, ?3, ?3, ?4, ?4, ?2, ?3, ?4)");
+        auto g = library.cached(
+            "INSERT INTO motion_goals VALUES (?1, ?2, ?2, ?3, ?3, ?4, ?4, ?2, ?3, ?4)");
         if (!g) return g.error();
         (*g)->bind(1, id);
         for (int a = 0; a < 3; ++a) (*g)->bind(2 + a, m.params.goal_ws[a]);
@@ -153,7 +163,8 @@ Result<int64_t> insert_validated(Library& library, const MotionRecord& record,
         encode_frame_blob_into(pose_floats(m.keyframes), kPoseDims, keyframes_blob);
         encode_frame_blob_into(pose_floats(m.frames), kPoseDims, frames_blob);
     }
-    auto fstmt = library.cached("INSERT INTO motion_frames (motion_id, keyframes, frames) VALUES (?1, ?2, ?3)");
+    auto fstmt = library.cached(
+        "INSERT INTO motion_frames (motion_id, keyframes, frames) VALUES (?1, ?2, ?3)");
     if (!fstmt) return fstmt.error();
     (*fstmt)->bind(1, id);
     (*fstmt)->bind_blob_static(2, keyframes_blob);
@@ -166,7 +177,8 @@ Result<int64_t> insert_validated(Library& library, const MotionRecord& record,
 
 }  // namespace
 
-Result<int64_t> insert_motion(Library& library, const MotionRecord& record, const std::string& created_at) {
+Result<int64_t> insert_motion(Library& library, const MotionRecord& record,
+                              const std::string& created_at) {
     REACHDB_TRY(record.validate());
     if (!library.connection().in_transaction())
         return Error{"insert_motion needs an open WriteTransaction"};
@@ -206,9 +218,12 @@ Result<StoredMotion> read_motion(Library& library, int64_t id) {
     MotionRecord& r = out.record;
     Motion& m = r.motion;
     const std::string source = s.column_text(0);
-    if (source == "ground-truth") m.source = MotionSource::kGroundTruth;
-    else if (source == "network") m.source = MotionSource::kNetwork;
-    else m.source = MotionSource::kImported;
+    if (source == "ground-truth")
+        m.source = MotionSource::kGroundTruth;
+    else if (source == "network")
+        m.source = MotionSource::kNetwork;
+    else
+        m.source = MotionSource::kImported;
     r.skeleton_id = s.column_int(1);
     r.model_id = s.column_optional_int(2);
     r.sweep_id = s.column_optional_int(3);
@@ -226,7 +241,8 @@ Result<StoredMotion> read_motion(Library& library, int64_t id) {
     const int64_t keyframe_count = s.column_int(16);
     const int64_t frame_count = s.column_int(17);
     out.created_at = s.column_text(18);
-    for (int i = 0; i < kMetricCount; ++i) m.metrics.*kMetricColumns[i].field = s.column_double(19 + i);
+    for (int i = 0; i < kMetricCount; ++i)
+        m.metrics.*kMetricColumns[i].field = s.column_double(19 + i);
     constexpr int kKeyframesCol = 19 + kMetricCount, kFramesCol = kKeyframesCol + 1;
     r.gen_index = s.column_optional_int(kFramesCol + 1);
     if (auto v = s.column_optional_int(kFramesCol + 2)) r.validation = *v != 0;
@@ -259,8 +275,9 @@ Result<StoredMotion> read_motion(Library& library, int64_t id) {
     const int64_t got_frames = imported ? static_cast<int64_t>(r.raw_frames.size() / r.frame_dims)
                                         : static_cast<int64_t>(m.frames.size());
     if (got_keys != keyframe_count || got_frames != frame_count)
-        return Error{cat("motion ", id, " row says ", keyframe_count, " keyframes and ", frame_count,
-                         " frames but its BLOBs hold ", got_keys, " and ", got_frames)};
+        return Error{cat("motion ", id, " row says ", keyframe_count, " keyframes and ",
+                         frame_count, " frames but its BLOBs hold ", got_keys, " and ",
+                         got_frames)};
     auto tags = motion_tags(library, id);
     if (!tags) return tags.error();
     r.tags = std::move(*tags);

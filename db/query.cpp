@@ -32,15 +32,18 @@ constexpr QueryFieldInfo kFields[] = {
     {QueryField::kComMargin, "com-margin", "com_margin_m", "m"},
     {QueryField::kJerk, "jerk", "jerk_mps3", "m/s^3"},
     {QueryField::kPathStraightness, "straightness", "path_straightness", ""},
-    {QueryField::kUncorrectedHandPositionError, "uncorrected-goal-error", "uncorrected_hand_position_error_m", "m"},
-    {QueryField::kUncorrectedHandRotationError, "uncorrected-rotation-error", "uncorrected_hand_rotation_error_rad", "rad"},
+    {QueryField::kUncorrectedHandPositionError, "uncorrected-goal-error",
+     "uncorrected_hand_position_error_m", "m"},
+    {QueryField::kUncorrectedHandRotationError, "uncorrected-rotation-error",
+     "uncorrected_hand_rotation_error_rad", "rad"},
     {QueryField::kUncorrectedFootSlide, "uncorrected-foot-slide", "uncorrected_foot_slide_m", "m"},
     {QueryField::kGoalDistance, "distance", "", "m"},
 };
 
 constexpr std::string_view kSummaryColumns =
     "m.id, m.source, m.skeleton_id, m.model_id, m.sweep_id, m.seed, m.height_m, m.speed_mps, "
-    "m.goal_x, m.goal_y, m.goal_z, m.goal_qw, m.goal_qx, m.goal_qy, m.goal_qz, m.duration_s, m.fps, "
+    "m.goal_x, m.goal_y, m.goal_z, m.goal_qw, m.goal_qx, m.goal_qy, m.goal_qz, m.duration_s, "
+    "m.fps, "
     "m.keyframe_count, m.frame_count, m.created_at, m.hand_position_error_m, "
     "m.hand_rotation_error_rad, m.min_clearance_m, m.max_foot_slide_m, m.limit_violation_rad, "
     "m.com_margin_m, m.jerk_mps3, m.path_straightness, m.uncorrected_hand_position_error_m, "
@@ -65,14 +68,16 @@ MotionSummary read_summary(const Statement& s, bool has_distance) {
     r.height_m = s.column_double(6);
     r.speed_mps = s.column_double(7);
     r.goal_ws = Vec3(s.column_double(8), s.column_double(9), s.column_double(10));
-    r.goal_rot = Quat(s.column_double(11), s.column_double(12), s.column_double(13), s.column_double(14));
+    r.goal_rot =
+        Quat(s.column_double(11), s.column_double(12), s.column_double(13), s.column_double(14));
     r.duration_s = s.column_double(15);
     r.fps = s.column_double(16);
     r.keyframe_count = s.column_int(17);
     r.frame_count = s.column_int(18);
     r.created_at = s.column_text(19);
     // kSummaryColumns lists the metric columns in kMetricColumns order.
-    for (int i = 0; i < kMetricCount; ++i) r.metrics.*kMetricColumns[i].field = s.column_double(20 + i);
+    for (int i = 0; i < kMetricCount; ++i)
+        r.metrics.*kMetricColumns[i].field = s.column_double(20 + i);
     r.hand = s.column_text(20 + kMetricCount) == "left" ? Hand::kLeft : Hand::kRight;
     if (has_distance) r.goal_distance_m = std::sqrt(s.column_double(kDistanceColumn));
     return r;
@@ -80,10 +85,19 @@ MotionSummary read_summary(const Statement& s, bool has_distance) {
 
 // SQL text and its bound values, built together so every value is a parameter.
 class SqlBuilder {
-public:
-    std::string param(double v) { values_.emplace_back(v); return cat("?", values_.size()); }
-    std::string param(int64_t v) { values_.emplace_back(v); return cat("?", values_.size()); }
-    std::string param(std::string v) { values_.emplace_back(std::move(v)); return cat("?", values_.size()); }
+  public:
+    std::string param(double v) {
+        values_.emplace_back(v);
+        return cat("?", values_.size());
+    }
+    std::string param(int64_t v) {
+        values_.emplace_back(v);
+        return cat("?", values_.size());
+    }
+    std::string param(std::string v) {
+        values_.emplace_back(std::move(v));
+        return cat("?", values_.size());
+    }
     void where(std::string clause) { where_.push_back(std::move(clause)); }
     // Constraints the R*Tree answers (motion_goals g): MATCH and box bounds.
     void rtree(std::string clause) { rtree_.push_back(std::move(clause)); }
@@ -111,7 +125,7 @@ public:
         }
     }
 
-private:
+  private:
     std::vector<std::variant<double, int64_t, std::string>> values_;
     std::vector<std::string> where_, rtree_;
 };
@@ -143,28 +157,50 @@ Result<QueryField> parse_query_field(std::string_view name) {
 
 double MotionSummary::value(QueryField field) const {
     switch (field) {
-        case QueryField::kId: return static_cast<double>(id);
-        case QueryField::kHeight: return height_m;
-        case QueryField::kVelocity: return speed_mps;
-        case QueryField::kDuration: return duration_s;
-        case QueryField::kFps: return fps;
-        case QueryField::kFrameCount: return static_cast<double>(frame_count);
-        case QueryField::kSeed: return seed ? static_cast<double>(*seed) : NAN;
-        case QueryField::kGoalX: return goal_ws.x();
-        case QueryField::kGoalY: return goal_ws.y();
-        case QueryField::kGoalZ: return goal_ws.z();
-        case QueryField::kHandPositionError: return metrics.hand_position_error_m;
-        case QueryField::kHandRotationError: return metrics.hand_rotation_error_rad;
-        case QueryField::kMinClearance: return metrics.min_clearance_m;
-        case QueryField::kMaxFootSlide: return metrics.max_foot_slide_m;
-        case QueryField::kLimitViolation: return metrics.limit_violation_rad;
-        case QueryField::kComMargin: return metrics.com_margin_m;
-        case QueryField::kJerk: return metrics.jerk;
-        case QueryField::kPathStraightness: return metrics.path_straightness;
-        case QueryField::kUncorrectedHandPositionError: return metrics.uncorrected_hand_position_error_m;
-        case QueryField::kUncorrectedHandRotationError: return metrics.uncorrected_hand_rotation_error_rad;
-        case QueryField::kUncorrectedFootSlide: return metrics.uncorrected_foot_slide_m;
-        case QueryField::kGoalDistance: return goal_distance_m;
+        case QueryField::kId:
+            return static_cast<double>(id);
+        case QueryField::kHeight:
+            return height_m;
+        case QueryField::kVelocity:
+            return speed_mps;
+        case QueryField::kDuration:
+            return duration_s;
+        case QueryField::kFps:
+            return fps;
+        case QueryField::kFrameCount:
+            return static_cast<double>(frame_count);
+        case QueryField::kSeed:
+            return seed ? static_cast<double>(*seed) : NAN;
+        case QueryField::kGoalX:
+            return goal_ws.x();
+        case QueryField::kGoalY:
+            return goal_ws.y();
+        case QueryField::kGoalZ:
+            return goal_ws.z();
+        case QueryField::kHandPositionError:
+            return metrics.hand_position_error_m;
+        case QueryField::kHandRotationError:
+            return metrics.hand_rotation_error_rad;
+        case QueryField::kMinClearance:
+            return metrics.min_clearance_m;
+        case QueryField::kMaxFootSlide:
+            return metrics.max_foot_slide_m;
+        case QueryField::kLimitViolation:
+            return metrics.limit_violation_rad;
+        case QueryField::kComMargin:
+            return metrics.com_margin_m;
+        case QueryField::kJerk:
+            return metrics.jerk;
+        case QueryField::kPathStraightness:
+            return metrics.path_straightness;
+        case QueryField::kUncorrectedHandPositionError:
+            return metrics.uncorrected_hand_position_error_m;
+        case QueryField::kUncorrectedHandRotationError:
+            return metrics.uncorrected_hand_rotation_error_rad;
+        case QueryField::kUncorrectedFootSlide:
+            return metrics.uncorrected_foot_slide_m;
+        case QueryField::kGoalDistance:
+            return goal_distance_m;
     }
     return NAN;
 }
@@ -173,11 +209,14 @@ Status Query::validate() const {
     for (const QueryRange& r : ranges) {
         const auto& f = field_info(r.field);
         if (r.field == QueryField::kGoalDistance)
-            return Error{"'distance' cannot be a range: use a goal radius (--goal-near with --radius)"};
+            return Error{
+                "'distance' cannot be a range: use a goal radius (--goal-near with --radius)"};
         if (std::isnan(r.min) || std::isnan(r.max))
-            return Error{cat("range of ", f.name, " has a NaN bound: valid are numbers or an open end")};
+            return Error{
+                cat("range of ", f.name, " has a NaN bound: valid are numbers or an open end")};
         if (r.min > r.max)
-            return Error{cat("range of ", f.name, " is empty: minimum ", r.min, " is above maximum ", r.max)};
+            return Error{cat("range of ", f.name, " is empty: minimum ", r.min,
+                             " is above maximum ", r.max)};
     }
     if (goal_box) {
         if (!goal_box->min_ws.allFinite() || !goal_box->max_ws.allFinite())
@@ -190,12 +229,15 @@ Status Query::validate() const {
     if (goal_near) {
         if (!goal_near->point_ws.allFinite()) return Error{"goal point must be finite"};
         if (goal_near->radius_m.has_value() == goal_near->k.has_value())
-            return Error{"a goal point needs exactly one of a radius or a count k of nearest goals"};
-        if (goal_near->radius_m && !(std::isfinite(*goal_near->radius_m) && *goal_near->radius_m > 0))
-            return Error{cat("goal radius ", *goal_near->radius_m, " m is not positive and finite")};
+            return Error{
+                "a goal point needs exactly one of a radius or a count k of nearest goals"};
+        if (goal_near->radius_m &&
+            !(std::isfinite(*goal_near->radius_m) && *goal_near->radius_m > 0))
+            return Error{
+                cat("goal radius ", *goal_near->radius_m, " m is not positive and finite")};
         if (goal_near->k && (*goal_near->k < 1 || *goal_near->k > kMaxNearestK))
-            return Error{cat("nearest count k = ", *goal_near->k, " is out of range: valid is 1 to ",
-                             kMaxNearestK)};
+            return Error{cat("nearest count k = ", *goal_near->k,
+                             " is out of range: valid is 1 to ", kMaxNearestK)};
     }
     if (order_by == QueryField::kGoalDistance && !goal_near)
         return Error{"ordering by distance needs a goal point (--goal-near)"};
@@ -221,17 +263,20 @@ Result<std::string> build_sql(Library& library, const Query& q, SqlBuilder& b) {
     if (q.goal_near) {
         const Vec3& p = q.goal_near->point_ws;
         const std::string px = b.param(p.x()), py = b.param(p.y()), pz = b.param(p.z());
-        distance_sql = cat("((m.goal_x - ", px, ") * (m.goal_x - ", px, ") + (m.goal_y - ", py, ") * (m.goal_y - ", py,
-                           ") + (m.goal_z - ", pz, ") * (m.goal_z - ", pz, "))");
+        distance_sql =
+            cat("((m.goal_x - ", px, ") * (m.goal_x - ", px, ") + (m.goal_y - ", py,
+                ") * (m.goal_y - ", py, ") + (m.goal_z - ", pz, ") * (m.goal_z - ", pz, "))");
         // The R*Tree's sphere; infinite for k nearest, which stops by itself.
         const double r = q.goal_near->radius_m.value_or(INFINITY);
-        b.rtree(cat("g.id MATCH ", kGoalSphereFunction, "(", px, ", ", py, ", ", pz, ", ", b.param(r), ")"));
+        b.rtree(cat("g.id MATCH ", kGoalSphereFunction, "(", px, ", ", py, ", ", pz, ", ",
+                    b.param(r), ")"));
         if (q.goal_near->radius_m) b.where(cat(distance_sql, " <= ", b.param(r * r)));
     }
     if (q.goal_box) {
         for (int a = 0; a < 3; ++a) {
             const char axis = "xyz"[a];
-            const std::string lo = b.param(q.goal_box->min_ws[a]), hi = b.param(q.goal_box->max_ws[a]);
+            const std::string lo = b.param(q.goal_box->min_ws[a]),
+                              hi = b.param(q.goal_box->max_ws[a]);
             b.rtree(cat("g.max_", axis, " >= ", lo, " AND g.min_", axis, " <= ", hi));
             b.where(cat("m.goal_", axis, " BETWEEN ", lo, " AND ", hi));
         }
@@ -257,19 +302,24 @@ Result<std::string> build_sql(Library& library, const Query& q, SqlBuilder& b) {
         b.where(cat("m.sweep_id = ", b.param(**id)));
     }
     for (const std::string& tag : q.tags)
-        b.where(cat("m.id IN (SELECT mt.motion_id FROM motion_tags mt JOIN tags t ON t.id = mt.tag_id "
-                    "WHERE t.name = ", b.param(tag), ")"));
+        b.where(
+            cat("m.id IN (SELECT mt.motion_id FROM motion_tags mt JOIN tags t ON t.id = mt.tag_id "
+                "WHERE t.name = ",
+                b.param(tag), ")"));
 
     std::string sql = cat("SELECT ", kSummaryColumns);
     if (!distance_sql.empty()) sql += cat(", ", distance_sql);
     if (knn) sql += ", g.min_x, g.max_x, g.min_y, g.max_y, g.min_z, g.max_z";
     if (b.has_rtree())
-        sql += cat(" FROM motion_goals g CROSS JOIN motions m ON m.id = g.id AND ", b.rtree_sql(), b.and_sql());
+        sql += cat(" FROM motion_goals g CROSS JOIN motions m ON m.id = g.id AND ", b.rtree_sql(),
+                   b.and_sql());
     else
         sql += cat(" FROM motions m", b.where_sql());
     if (knn) return sql;
-    const QueryField order = q.order_by.value_or(q.goal_near ? QueryField::kGoalDistance : QueryField::kId);
-    const std::string key = order == QueryField::kGoalDistance ? distance_sql : cat("m.", field_info(order).column);
+    const QueryField order =
+        q.order_by.value_or(q.goal_near ? QueryField::kGoalDistance : QueryField::kId);
+    const std::string key =
+        order == QueryField::kGoalDistance ? distance_sql : cat("m.", field_info(order).column);
     const std::string dir = q.descending ? " DESC" : "";
     sql += cat(" ORDER BY ", key, dir, ", m.id", dir);
     if (q.limit) sql += cat(" LIMIT ", b.param(*q.limit));
@@ -341,7 +391,8 @@ Result<std::vector<MotionSummary>> run_query(Library& library, const Query& q) {
         if (!r) return r.error();
         rows = std::move(*r);
     } else {
-        REACHDB_TRY(stmt->each_row([&](Statement& s) { rows.push_back(read_summary(s, q.goal_near.has_value())); }));
+        REACHDB_TRY(stmt->each_row(
+            [&](Statement& s) { rows.push_back(read_summary(s, q.goal_near.has_value())); }));
         return rows;
     }
     // The k nearest, then in the order asked (default: by distance).
@@ -357,7 +408,8 @@ Result<std::vector<MotionSummary>> run_query(Library& library, const Query& q) {
         std::stable_sort(rows.begin(), rows.end(), less);
     }
     if (q.descending) std::reverse(rows.begin(), rows.end());
-    if (q.limit && rows.size() > static_cast<size_t>(*q.limit)) rows.resize(static_cast<size_t>(*q.limit));
+    if (q.limit && rows.size() > static_cast<size_t>(*q.limit))
+        rows.resize(static_cast<size_t>(*q.limit));
     return rows;
 }
 

@@ -25,11 +25,28 @@
 namespace reachdb::db {
 
 enum class QueryField {
-    kId, kHeight, kVelocity, kDuration, kFps, kFrameCount, kSeed, kGoalX, kGoalY, kGoalZ,
-    kHandPositionError, kHandRotationError, kMinClearance, kMaxFootSlide, kLimitViolation,
-    kComMargin, kJerk, kPathStraightness,
+    kId,
+    kHeight,
+    kVelocity,
+    kDuration,
+    kFps,
+    kFrameCount,
+    kSeed,
+    kGoalX,
+    kGoalY,
+    kGoalZ,
+    kHandPositionError,
+    kHandRotationError,
+    kMinClearance,
+    kMaxFootSlide,
+    kLimitViolation,
+    kComMargin,
+    kJerk,
+    kPathStraightness,
     // Network motions: the residuals before IK post-processing (schema 5).
-    kUncorrectedHandPositionError, kUncorrectedHandRotationError, kUncorrectedFootSlide,
+    kUncorrectedHandPositionError,
+    kUncorrectedHandRotationError,
+    kUncorrectedFootSlide,
     kGoalDistance,  // distance of the goal to GoalNear::point_ws: order only
 };
 
@@ -75,9 +92,9 @@ struct Query {
     std::optional<GoalNear> goal_near;
     std::optional<MotionSource> source;
     std::optional<Hand> hand;
-    std::optional<std::string> model;  // id or name
-    std::optional<std::string> sweep;  // id or name
-    std::vector<std::string> tags;     // all of them
+    std::optional<std::string> model;    // id or name
+    std::optional<std::string> sweep;    // id or name
+    std::vector<std::string> tags;       // all of them
     std::optional<QueryField> order_by;  // default: distance with goal_near, else id
     bool descending = false;
     std::optional<int64_t> limit;

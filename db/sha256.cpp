@@ -39,9 +39,23 @@ void compress(std::array<uint32_t, 8>& h, const unsigned char* block) {
         const uint32_t s0 = std::rotr(a, 2) ^ std::rotr(a, 13) ^ std::rotr(a, 22);
         const uint32_t maj = (a & b) ^ (a & c) ^ (b & c);
         const uint32_t t2 = s0 + maj;
-        k = g; g = f; f = e; e = d + t1; d = c; c = b; b = a; a = t1 + t2;
+        k = g;
+        g = f;
+        f = e;
+        e = d + t1;
+        d = c;
+        c = b;
+        b = a;
+        a = t1 + t2;
     }
-    h[0] += a; h[1] += b; h[2] += c; h[3] += d; h[4] += e; h[5] += f; h[6] += g; h[7] += k;
+    h[0] += a;
+    h[1] += b;
+    h[2] += c;
+    h[3] += d;
+    h[4] += e;
+    h[5] += f;
+    h[6] += g;
+    h[7] += k;
 }
 
 }  // namespace
@@ -58,7 +72,8 @@ std::string sha256_hex(std::span<const unsigned char> bytes) {
     tail[rest] = 0x80;
     const size_t tail_len = rest + 1 + 8 <= 64 ? 64 : 128;
     const uint64_t bits = uint64_t{bytes.size()} * 8;
-    for (int j = 0; j < 8; ++j) tail[tail_len - 1 - j] = static_cast<unsigned char>(bits >> (8 * j));
+    for (int j = 0; j < 8; ++j)
+        tail[tail_len - 1 - j] = static_cast<unsigned char>(bits >> (8 * j));
     for (size_t j = 0; j < tail_len; j += 64) compress(h, tail.data() + j);
 
     static constexpr char kHex[] = "0123456789abcdef";

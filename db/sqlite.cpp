@@ -17,9 +17,15 @@ std::string message_of(sqlite3* db, int rc) {
 Result<Connection> Connection::open(const std::string& path, Mode mode) {
     int flags = SQLITE_OPEN_NOMUTEX;
     switch (mode) {
-        case Mode::kReadOnly: flags |= SQLITE_OPEN_READONLY; break;
-        case Mode::kReadWrite: flags |= SQLITE_OPEN_READWRITE; break;
-        case Mode::kReadWriteCreate: flags |= SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE; break;
+        case Mode::kReadOnly:
+            flags |= SQLITE_OPEN_READONLY;
+            break;
+        case Mode::kReadWrite:
+            flags |= SQLITE_OPEN_READWRITE;
+            break;
+        case Mode::kReadWriteCreate:
+            flags |= SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+            break;
     }
     Connection c;
     c.path_ = path;
@@ -66,8 +72,8 @@ Result<Statement> Connection::prepare(std::string_view sql) {
                                       SQLITE_PREPARE_PERSISTENT, &stmt, nullptr);
     if (rc != SQLITE_OK) {
         sqlite3_finalize(stmt);
-        return Error{cat("library '", path_, "': ", sqlite3_errmsg(db_), " (in: ",
-                         sql.substr(0, 80), ")")};
+        return Error{
+            cat("library '", path_, "': ", sqlite3_errmsg(db_), " (in: ", sql.substr(0, 80), ")")};
     }
     return Statement(stmt, db_);
 }
@@ -93,8 +99,10 @@ Statement& Statement::operator=(Statement&& other) noexcept {
 Statement::~Statement() { sqlite3_finalize(stmt_); }
 
 void Statement::bind(int index, double value) {
-    if (std::isnan(value)) sqlite3_bind_null(stmt_, index);
-    else sqlite3_bind_double(stmt_, index, value);
+    if (std::isnan(value))
+        sqlite3_bind_null(stmt_, index);
+    else
+        sqlite3_bind_double(stmt_, index, value);
 }
 
 void Statement::bind_blob_static(int index, std::span<const uint8_t> bytes) {
@@ -133,7 +141,8 @@ std::optional<int64_t> Statement::column_optional_int(int col) const {
 std::string Statement::column_text(int col) const {
     const auto* p = sqlite3_column_text(stmt_, col);
     const int n = sqlite3_column_bytes(stmt_, col);
-    return p ? std::string(reinterpret_cast<const char*>(p), static_cast<size_t>(n)) : std::string();
+    return p ? std::string(reinterpret_cast<const char*>(p), static_cast<size_t>(n))
+             : std::string();
 }
 
 std::span<const uint8_t> Statement::column_blob(int col) const {

@@ -20,13 +20,14 @@ class Statement;
 
 // One open SQLite connection. Move-only; closes on destruction.
 class Connection {
-public:
+  public:
     enum class Mode { kReadOnly, kReadWrite, kReadWriteCreate };
 
     static Result<Connection> open(const std::string& path, Mode mode);
 
     Connection() = default;
-    Connection(Connection&& other) noexcept : db_(std::exchange(other.db_, nullptr)), path_(std::move(other.path_)) {}
+    Connection(Connection&& other) noexcept
+        : db_(std::exchange(other.db_, nullptr)), path_(std::move(other.path_)) {}
     Connection& operator=(Connection&& other) noexcept;
     Connection(const Connection&) = delete;
     Connection& operator=(const Connection&) = delete;
@@ -46,16 +47,17 @@ public:
     // An error value for the connection's last failure.
     Error error(std::string_view what) const;
 
-private:
+  private:
     sqlite3* db_ = nullptr;
     std::string path_;
 };
 
 // A prepared statement. Bind indices start at 1, column indices at 0.
 class Statement {
-public:
+  public:
     Statement() = default;
-    Statement(Statement&& other) noexcept : stmt_(std::exchange(other.stmt_, nullptr)), conn_(other.conn_) {}
+    Statement(Statement&& other) noexcept
+        : stmt_(std::exchange(other.stmt_, nullptr)), conn_(other.conn_) {}
     Statement& operator=(Statement&& other) noexcept;
     Statement(const Statement&) = delete;
     Statement& operator=(const Statement&) = delete;
@@ -66,7 +68,8 @@ public:
     // NaN becomes NULL: SQLite stores NaN as NULL anyway, this makes it explicit.
     void bind(int index, double value);
     void bind(int index, std::string_view text) {
-        sqlite3_bind_text(stmt_, index, text.data(), static_cast<int>(text.size()), SQLITE_TRANSIENT);
+        sqlite3_bind_text(stmt_, index, text.data(), static_cast<int>(text.size()),
+                          SQLITE_TRANSIENT);
     }
     void bind(int index, const char* text) { bind(index, std::string_view(text)); }
     // The bytes must stay alive until the statement is stepped and reset.
@@ -74,7 +77,10 @@ public:
     void bind_null(int index) { sqlite3_bind_null(stmt_, index); }
     template <class T>
     void bind(int index, const std::optional<T>& value) {
-        if (value) bind(index, *value); else bind_null(index);
+        if (value)
+            bind(index, *value);
+        else
+            bind_null(index);
     }
 
     // Advance: true when a row is available, false when done.
@@ -89,11 +95,16 @@ public:
             auto row = step();
             if (!row) return row.error();
             if (!*row) return {};
-            if constexpr (std::is_void_v<std::invoke_result_t<F&, Statement&>>) on_row(*this);
-            else REACHDB_TRY(on_row(*this));
+            if constexpr (std::is_void_v<std::invoke_result_t<F&, Statement&>>)
+                on_row(*this);
+            else
+                REACHDB_TRY(on_row(*this));
         }
     }
-    void reset() { sqlite3_reset(stmt_); sqlite3_clear_bindings(stmt_); }
+    void reset() {
+        sqlite3_reset(stmt_);
+        sqlite3_clear_bindings(stmt_);
+    }
 
     bool is_null(int col) const { return sqlite3_column_type(stmt_, col) == SQLITE_NULL; }
     int64_t column_int(int col) const { return sqlite3_column_int64(stmt_, col); }
@@ -104,7 +115,7 @@ public:
     std::span<const uint8_t> column_blob(int col) const;
     std::string_view sql() const { return sqlite3_sql(stmt_); }
 
-private:
+  private:
     friend class Connection;
     Statement(sqlite3_stmt* stmt, sqlite3* conn) : stmt_(stmt), conn_(conn) {}
     sqlite3_stmt* stmt_ = nullptr;

@@ -291,8 +291,8 @@ struct Payload {
 };
 
 // The payload of a file after checking magic, version, size and checksum.
-Result<Payload> unframe(std::string_view bytes, std::string_view name,
-                                 const char (&magic)[8], std::string_view kind) {
+Result<Payload> unframe(std::string_view bytes, std::string_view name, const char (&magic)[8],
+                        std::string_view kind) {
     if (bytes.size() < 8)
         return Error{
             cat(name, ": is truncated or not a reachdb ", kind, " (", bytes.size(), " bytes)")};

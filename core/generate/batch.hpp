@@ -27,7 +27,7 @@ struct BatchItem {
     std::uint64_t index = 0;
     Hand hand = Hand::kRight;  // sample_hand(seed, index, sampling.hands)
     ReachParams params;        // the goal of `hand` (the mirrored sample for the left)
-    bool validation = false;  // held-out split, is_validation(seed, index)
+    bool validation = false;   // held-out split, is_validation(seed, index)
     ReachOutcome outcome;
 };
 

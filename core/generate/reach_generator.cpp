@@ -214,8 +214,8 @@ ReachOutcome generate_reach(const ReachBody& body, const ReachParams& params,
         // detour that has to bulge far is compared with RRT-Connect, whose
         // shortcut joint path sometimes finds a straighter way past (an
         // obstacle near one end needs a big symmetric bulge).
-        auto detour = track_detour(body, body.standing_config, target, comfort, o.ik, o.planner,
-                                   constraints);
+        auto detour =
+            track_detour(body, body.standing_config, target, comfort, o.ik, o.planner, constraints);
         if (detour) {
             out.path_kind = PathKind::kDetour;
             detour->configs.back() = detour->goal.config;
@@ -226,9 +226,9 @@ ReachOutcome generate_reach(const ReachBody& body, const ReachParams& params,
             const auto path =
                 plan_joint_path(body, body.standing_config, goal, o.planner, constraints, seed);
             if (path.empty() && !detour) {
-                out.result = reject(RejectReason::kPlannerFailed,
-                                    cat("no path within ", o.planner.rrt_max_iterations,
-                                        " RRT iterations"));
+                out.result =
+                    reject(RejectReason::kPlannerFailed,
+                           cat("no path within ", o.planner.rrt_max_iterations, " RRT iterations"));
                 return out;
             }
             if (!path.empty()) {
@@ -286,9 +286,9 @@ ReachOutcome generate_reach(const ReachBody& body, const ReachParams& params,
                   rad_to_deg(q.hand_rotation_error_rad), " deg");
     if (bad.empty()) {
         const auto palm = palm_trajectory_ws(s, m);
-        const SpeedProfile sp = palm.ok() ? measure_speed_profile(*palm, m.fps, m.duration_s,
-                                                                   params.speed_mps)
-                                          : SpeedProfile{0, 0, INFINITY};
+        const SpeedProfile sp =
+            palm.ok() ? measure_speed_profile(*palm, m.fps, m.duration_s, params.speed_mps)
+                      : SpeedProfile{0, 0, INFINITY};
         if (sp.max_deviation_fraction > o.max_speed_deviation)
             bad = cat("palm speed ", sp.max_deviation_fraction * 100,
                       " % of the peak off the minimum-jerk profile");

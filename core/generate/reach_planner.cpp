@@ -146,7 +146,8 @@ double PalmCurve::length_m() const {
     if (!via) return (to - from).norm();
     constexpr int kSegments = 32;  // chord sum of a gentle Bezier: within 0.1 %
     double length = 0;
-    for (int k = 0; k < kSegments; ++k) length += (at((k + 1.0) / kSegments) - at(double(k) / kSegments)).norm();
+    for (int k = 0; k < kSegments; ++k)
+        length += (at((k + 1.0) / kSegments) - at(double(k) / kSegments)).norm();
     return length;
 }
 
@@ -155,8 +156,8 @@ StraightTrack track_straight_line(const ReachBody& body, const ActiveConfig& sta
                                   const IkOptions& ik, const PlannerOptions& o,
                                   const StateConstraints& c) {
     const Vec3 palm0 = palm_position_ws(body.skeleton, pose_body(body, start).world);
-    return track_palm_curve(body, start, goal, comfort, ik, o, c, PalmCurve{palm0, goal.palm_ws, {}},
-                            false);
+    return track_palm_curve(body, start, goal, comfort, ik, o, c,
+                            PalmCurve{palm0, goal.palm_ws, {}}, false);
 }
 
 StraightTrack track_palm_curve(const ReachBody& body, const ActiveConfig& start,
@@ -193,12 +194,13 @@ StraightTrack track_palm_curve(const ReachBody& body, const ActiveConfig& start,
             r = solve_whole_body_ik(body, target, r.config, comfort, loose, o.catch_up_iterations);
         // A large jump is made through intermediate states projected onto the path.
         const double jump = (r.config - q).cwiseAbs().maxCoeff();
-        const int pieces = std::min(kMaxPieces, static_cast<int>(std::ceil(jump / o.max_waypoint_jump)));
+        const int pieces =
+            std::min(kMaxPieces, static_cast<int>(std::ceil(jump / o.max_waypoint_jump)));
         for (int j = 1; j < pieces; ++j) {
             const double f = double(j) / pieces;
-            const IkResult b = solve_whole_body_ik(body, target_at((k - 1 + f) / n),
-                                                   q + f * (r.config - q), comfort, loose,
-                                                   o.tracking_iterations);
+            const IkResult b =
+                solve_whole_body_ik(body, target_at((k - 1 + f) / n), q + f * (r.config - q),
+                                    comfort, loose, o.tracking_iterations);
             t.on_line = t.on_line && b.position_error_m <= o.tracking_tolerance_m;
             t.all_valid = t.all_valid && check_state(body, b.config, c).valid;
             t.configs.push_back(b.config);
@@ -225,7 +227,8 @@ std::optional<StraightTrack> track_detour(const ReachBody& body, const ActiveCon
     const Vec3 chord = goal.palm_ws - from;
     const double length = chord.norm();
     constexpr double kShortestDetourM = 1e-3;  // no direction to go around
-    if (length < kShortestDetourM || o.detour_directions < 1 || o.detour_steps < 1) return std::nullopt;
+    if (length < kShortestDetourM || o.detour_directions < 1 || o.detour_steps < 1)
+        return std::nullopt;
     const Vec3 d = chord / length;
     const Vec3 mid = from + 0.5 * chord;
     // First direction: horizontally away from the body's vertical axis (the
@@ -247,7 +250,8 @@ std::optional<StraightTrack> track_detour(const ReachBody& body, const ActiveCon
             // A quadratic Bezier's control point lies twice the bulge off the chord.
             const PalmCurve curve{from, goal.palm_ws, mid + 2 * bulge * u};
             StraightTrack t = track_palm_curve(body, start, goal, comfort, ik, o, c, curve, true);
-            if (t.on_line && t.all_valid && t.goal.converged && check_state(body, t.goal.config, c).valid)
+            if (t.on_line && t.all_valid && t.goal.converged &&
+                check_state(body, t.goal.config, c).valid)
                 return t;
         }
     }

@@ -90,9 +90,12 @@ Status SamplingOptions::validate() const {
 
 std::string_view hand_choice_name(HandChoice c) {
     switch (c) {
-        case HandChoice::kRight: return "right";
-        case HandChoice::kLeft: return "left";
-        case HandChoice::kBoth: return "both";
+        case HandChoice::kRight:
+            return "right";
+        case HandChoice::kLeft:
+            return "left";
+        case HandChoice::kBoth:
+            return "both";
     }
     return "";
 }
@@ -105,8 +108,10 @@ std::optional<HandChoice> parse_hand_choice(std::string_view name) {
 
 Hand sample_hand(std::uint64_t seed, std::uint64_t index, HandChoice choice) {
     switch (choice) {
-        case HandChoice::kRight: return Hand::kRight;
-        case HandChoice::kLeft: return Hand::kLeft;
+        case HandChoice::kRight:
+            return Hand::kRight;
+        case HandChoice::kLeft:
+            return Hand::kLeft;
         case HandChoice::kBoth:
             return static_cast<double>(motion_seed(seed, index, kHandStream)) / kTwoTo64 < 0.5
                        ? Hand::kLeft
@@ -133,11 +138,13 @@ ReachWorkspace workspace_of(Skeleton skeleton, const SamplingOptions& o) {
     ws.shoulder_ws = w.position_ws[kRightArm];
     ws.palm_ws = palm_position_ws(sk, w);
     ws.hip_centre_ws = 0.5 * (w.position_ws[kLeftUpLeg] + w.position_ws[kRightUpLeg]);
-    ws.reach_m = o.arm_extension * (sk.offset_ls[kRightForeArm].norm() +
-                                    sk.offset_ls[kRightHand].norm() + sk.end_site_ls[kRightHand].norm());
+    ws.reach_m =
+        o.arm_extension * (sk.offset_ls[kRightForeArm].norm() + sk.offset_ls[kRightHand].norm() +
+                           sk.end_site_ls[kRightHand].norm());
     const double max_lateral = ws.shoulder_ws.x() - ws.reach_m - 0.5 * h;  // right is -X
     ws.box_min_ws = Vec3(max_lateral, o.min_goal_y_h * h, o.min_front_z_h * h);
-    ws.box_max_ws = Vec3(o.max_left_x_h * h, o.max_goal_y_h * h, ws.shoulder_ws.z() + ws.reach_m + 0.5 * h);
+    ws.box_max_ws =
+        Vec3(o.max_left_x_h * h, o.max_goal_y_h * h, ws.shoulder_ws.z() + ws.reach_m + 0.5 * h);
     return ws;
 }
 }  // namespace
@@ -150,7 +157,8 @@ Result<ReachWorkspace> make_reach_workspace(double height_m, const SamplingOptio
 }
 
 bool ReachWorkspace::contains(const Vec3& g) const {
-    if ((g.array() < box_min_ws.array()).any() || (g.array() > box_max_ws.array()).any()) return false;
+    if ((g.array() < box_min_ws.array()).any() || (g.array() > box_max_ws.array()).any())
+        return false;
     if ((g - palm_ws).norm() < options.min_travel_m) return false;
     // The shoulder swung about the hips toward the goal's horizontal direction.
     Vec3 toward = g - hip_centre_ws;
@@ -161,12 +169,14 @@ bool ReachWorkspace::contains(const Vec3& g) const {
     bool reachable = false;
     for (int k = 0; k <= kLeanSteps && !reachable; ++k) {
         const double lean = deg_to_rad(options.max_lean_deg) * k / kLeanSteps;
-        const Vec3 sh = hip_centre_ws + Eigen::AngleAxisd(lean, axis) * (shoulder_ws - hip_centre_ws);
+        const Vec3 sh =
+            hip_centre_ws + Eigen::AngleAxisd(lean, axis) * (shoulder_ws - hip_centre_ws);
         reachable = (g - sh).norm() <= reach_m;
     }
     if (!reachable) return false;
     for (const Capsule& c : capsules.capsules) {
-        if (c.joint >= kRightShoulder && c.joint <= kRightHand) continue;  // the reaching arm itself
+        if (c.joint >= kRightShoulder && c.joint <= kRightHand)
+            continue;  // the reaching arm itself
         const double d = segment_distance(g, g, to_world(standing_ws, c.joint, c.a_ls),
                                           to_world(standing_ws, c.joint, c.b_ls));
         if (d - c.radius_m < options.body_gap_m) return false;
@@ -175,14 +185,17 @@ bool ReachWorkspace::contains(const Vec3& g) const {
 }
 
 namespace {
-const JointLimits& wrist_limits() { return joint_limits(kRightHand); }  // order Z (flexion), Y (deviation)
+const JointLimits& wrist_limits() {
+    return joint_limits(kRightHand);
+}  // order Z (flexion), Y (deviation)
 }  // namespace
 
 Quat ReachWorkspace::natural_rotation(const Vec3& goal_ws) const {
     const JointLimits& wrist = wrist_limits();
     EulerAngles bend = EulerAngles::Zero();
     for (int a = 0; a < 2; ++a) bend[a] = 0.5 * (wrist.min_rad[a] + wrist.max_rad[a]);
-    return canonical((neutral_hand(goal_ws - shoulder_ws) * quat_from_euler(bend, wrist.order)).normalized());
+    return canonical(
+        (neutral_hand(goal_ws - shoulder_ws) * quat_from_euler(bend, wrist.order)).normalized());
 }
 
 ReachParams sample_reach(std::uint64_t seed, std::uint64_t index, const SamplingOptions& o) {

@@ -64,7 +64,7 @@ struct ReachWorkspace {
     BodyCapsules capsules;
     SamplingOptions options;
     Vec3 shoulder_ws, palm_ws, hip_centre_ws;
-    double reach_m = 0;  // arm_extension times the arm's length, shoulder to palm
+    double reach_m = 0;           // arm_extension times the arm's length, shoulder to palm
     Vec3 box_min_ws, box_max_ws;  // the box sample_reach draws candidates in
 
     // Inside the box, within reach of the leaning shoulder, clear of the

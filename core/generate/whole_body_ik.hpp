@@ -29,8 +29,8 @@ struct IkOptions {
     // at the start; this much trunk freedom keeps the tracking smooth (near
     // reaches bend the trunk a few degrees; 0 makes 2 % of them kink).
     double min_trunk_use = 0.005;
-    double null_space_gain = 0.02;            // per iteration, toward the comfort posture
-    double com_margin_m = 0.01;               // the balance task engages below this support margin
+    double null_space_gain = 0.02;  // per iteration, toward the comfort posture
+    double com_margin_m = 0.01;     // the balance task engages below this support margin
     // Self-collision avoidance: pairs of capsules nearer than this push apart
     // (Maciejewski & Klein 1985 style distance rows), at most max_collision_rows.
     double clearance_target_m = 0.008;

@@ -32,7 +32,7 @@ Result<ChainTrainingState> start_chain_training(const ChainDataset& dataset,
     const DataSplit split = split_dataset(dataset.size(), params.validation_fraction, params.seed);
     ChainTrainingState s;
     s.params = params;
-    s.dataset = {dataset_hash(dataset), dataset.size(), long(split.training.size()),
+    s.dataset = {dataset_hash(dataset),         dataset.size(),   long(split.training.size()),
                  long(split.validation.size()), std::move(label), {}};
     return s;
 }
@@ -49,7 +49,7 @@ Result<ChainTrainingState> start_chain_training(const ChainDataset& dataset,
                          ": valid is every other row in training")};
     ChainTrainingState s;
     s.params = params;
-    s.dataset = {dataset_hash(dataset), dataset.size(), long(split.training.size()),
+    s.dataset = {dataset_hash(dataset),         dataset.size(),   long(split.training.size()),
                  long(split.validation.size()), std::move(label), split.validation};
     return s;
 }

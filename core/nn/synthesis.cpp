@@ -183,8 +183,10 @@ Result<std::vector<SynthesizedMotion>> synthesize(const NetworkChain& chain,
     // with another kernel whose sums differ in the last float bits (a batch of
     // 5 or the 17th row of 17). Padded to whole packets with copies of row 0,
     // a motion's keyframes do not depend on which requests share its batch.
-    constexpr long kChainRowMultiple = 16;  // floats per AVX-512 packet, a multiple of SSE's and AVX's
-    const long rows = n == 0 ? 0 : (n + kChainRowMultiple - 1) / kChainRowMultiple * kChainRowMultiple;
+    constexpr long kChainRowMultiple =
+        16;  // floats per AVX-512 packet, a multiple of SSE's and AVX's
+    const long rows =
+        n == 0 ? 0 : (n + kChainRowMultiple - 1) / kChainRowMultiple * kChainRowMultiple;
     MatrixRM starts(rows, kPoseDims), conditions(rows, kConditionDims);
     for (long i = 0; i < n; ++i) {
         const ReachParams& p = requests[std::size_t(i)];

@@ -6,8 +6,7 @@
 
 using namespace reachdb;
 
-TEST_CASE("segment distance handles crossing, parallel and point segments",
-          "[core][capsules]") {
+TEST_CASE("segment distance handles crossing, parallel and point segments", "[core][capsules]") {
     CHECK(segment_distance(Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(0, -1, 1), Vec3(0, 1, 1)) ==
           Approx(1.0));
     CHECK(segment_distance(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 2, 0), Vec3(1, 2, 0)) ==
@@ -27,8 +26,7 @@ TEST_CASE("rest and standing poses keep clear of themselves", "[core][capsules]"
     }
 }
 
-TEST_CASE("an arm folded through the chest is a collision with the torso",
-          "[core][capsules]") {
+TEST_CASE("an arm folded through the chest is a collision with the torso", "[core][capsules]") {
     const Skeleton s = *make_skeleton(1.75);
     const BodyCapsules body = make_body_capsules(s);
     Pose p = standing_pose(s);

@@ -44,8 +44,7 @@ TEST_CASE("every joint has ordered limits, mirrored left to right", "[core][limi
     }
 }
 
-TEST_CASE("clamping brings any rotation inside the range and keeps inside ones",
-          "[core][limits]") {
+TEST_CASE("clamping brings any rotation inside the range and keeps inside ones", "[core][limits]") {
     std::mt19937 rng(3);
     std::normal_distribution<double> n(0, 1);
     for (int i = 0; i < 300; ++i) {

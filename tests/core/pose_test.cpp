@@ -17,8 +17,7 @@ Pose random_pose(std::mt19937& rng) {
 }
 }  // namespace
 
-TEST_CASE("the pose vector layout is root then one w,x,y,z quaternion per joint",
-          "[core][pose]") {
+TEST_CASE("the pose vector layout is root then one w,x,y,z quaternion per joint", "[core][pose]") {
     STATIC_REQUIRE(kPoseDims == 91);
     STATIC_REQUIRE(kInputDims == 100);
     STATIC_REQUIRE(joint_quat_index(kHips) == 3);
@@ -60,7 +59,8 @@ TEST_CASE("pack and unpack round trip with canonical w >= 0", "[core][pose]") {
         const Pose back = *unpack_pose(v);
         CHECK((back.root_ws - p.root_ws).norm() < 1e-6);
         // float storage: 1e-6 rad is a few float ulps of a unit quaternion
-        for (int j = 0; j < kJointCount; ++j) CHECK(back.local[j].angularDistance(p.local[j]) < 1e-6);
+        for (int j = 0; j < kJointCount; ++j)
+            CHECK(back.local[j].angularDistance(p.local[j]) < 1e-6);
         const PoseVector again = pack_pose(back);
         for (int k = 0; k < kPoseDims; ++k) CHECK(std::abs(again[k] - v[k]) < 1e-6f);
     }

@@ -59,8 +59,9 @@ TEST_CASE("the standing pose has the arms at the sides and the feet on the floor
     // Hands hang below the hips, beside the thighs, mirror images of each other.
     CHECK(w.position_ws[kRightHand].y() < w.position_ws[kHips].y());
     CHECK(w.position_ws[kRightHand].x() < w.position_ws[kRightUpLeg].x());
-    CHECK((w.position_ws[kLeftHand] - Vec3(-1, 1, 1).cwiseProduct(w.position_ws[kRightHand]))
-              .norm() < 1e-9);
+    CHECK(
+        (w.position_ws[kLeftHand] - Vec3(-1, 1, 1).cwiseProduct(w.position_ws[kRightHand])).norm() <
+        1e-9);
     CHECK(w.position_ws[kRightHand].z() > 0);  // bent elbows bring the hands forward
     CHECK(to_world(w, kRightFoot, s.heel_ls).y() == Approx(0).margin(1e-9));
 }

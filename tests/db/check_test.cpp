@@ -1,7 +1,6 @@
-#include "db/library_check.hpp"
-
 #include <catch2/catch.hpp>
 
+#include "db/library_check.hpp"
 #include "db/motion_store.hpp"
 #include "tests/db/synthetic_motion.hpp"
 #include "tests/db/temp_dir.hpp"
@@ -66,7 +65,9 @@ TEST_CASE("domain checks find bad values that SQL let in", "[db][check]") {
         expect = "motion 7: duration_s is not a finite number";
     }
     SECTION("frame BLOB of the wrong size") {
-        REQUIRE(c.exec("UPDATE motion_frames SET frames = substr(frames, 1, 100) WHERE motion_id = 8").ok());
+        REQUIRE(
+            c.exec("UPDATE motion_frames SET frames = substr(frames, 1, 100) WHERE motion_id = 8")
+                .ok());
         expect = "motion 8: frames: frame BLOB of 100 bytes does not match its header";
     }
     SECTION("frame count disagreeing with the row") {
@@ -75,8 +76,11 @@ TEST_CASE("domain checks find bad values that SQL let in", "[db][check]") {
     }
     SECTION("non-finite value in a keyframe") {
         // Keyframe 0, entry 0 (root x): float bits 0x7fc00000 = NaN.
-        REQUIRE(c.exec("UPDATE motion_frames SET keyframes = substr(keyframes, 1, 12) || X'0000C07F' || "
-                       "substr(keyframes, 17) WHERE motion_id = 10").ok());
+        REQUIRE(
+            c.exec(
+                 "UPDATE motion_frames SET keyframes = substr(keyframes, 1, 12) || X'0000C07F' || "
+                 "substr(keyframes, 17) WHERE motion_id = 10")
+                .ok());
         expect = "motion 10: keyframe 0 holds a non-finite value";
     }
     SECTION("goal R*Tree out of step") {
@@ -88,11 +92,14 @@ TEST_CASE("domain checks find bad values that SQL let in", "[db][check]") {
         expect = "motion 13: negative uncorrected residual";
     }
     SECTION("infinite residual before post-processing") {
-        REQUIRE(c.exec("UPDATE motions SET uncorrected_hand_position_error_m = 9e999 WHERE id = 14").ok());
+        REQUIRE(c.exec("UPDATE motions SET uncorrected_hand_position_error_m = 9e999 WHERE id = 14")
+                    .ok());
         expect = "motion 14: uncorrected_hand_position_error_m is not a finite number";
     }
     SECTION("unknown hand, past the column's CHECK") {
-        REQUIRE(c.exec("PRAGMA ignore_check_constraints = ON; UPDATE motions SET hand = 'both' WHERE id = 15").ok());
+        REQUIRE(c.exec("PRAGMA ignore_check_constraints = ON; UPDATE motions SET hand = 'both' "
+                       "WHERE id = 15")
+                    .ok());
         expect = "motion 15: hand is neither 'right' nor 'left'";
     }
     SECTION("body height out of range") {
@@ -132,7 +139,8 @@ TEST_CASE("a truncated or scrambled file is a clear error, never a crash", "[db]
     }
     SECTION("a page of garbage in the middle") {
         std::string scrambled = bytes;
-        for (size_t i = 4096 * 3; i < 4096 * 4; ++i) scrambled[i] = static_cast<char>(i * 7919 % 251);
+        for (size_t i = 4096 * 3; i < 4096 * 4; ++i)
+            scrambled[i] = static_cast<char>(i * 7919 % 251);
         write_bytes(path, scrambled);
         const std::string out = open_and_check();
         INFO(out);

@@ -35,7 +35,11 @@ TEST_CASE("a reader sees whole batches while a writer writes", "[db][concurrency
     std::atomic<int> write_failures{0};
     std::thread writer([&] {
         auto lib = Library::open(path);
-        if (!lib) { ++write_failures; done = true; return; }
+        if (!lib) {
+            ++write_failures;
+            done = true;
+            return;
+        }
         std::mt19937_64 rng(1);
         for (int b = 0; b < 30; ++b)
             if (!insert_motions(*lib, batch_of(rng)).ok()) ++write_failures;
@@ -51,7 +55,8 @@ TEST_CASE("a reader sees whole batches while a writer writes", "[db][concurrency
         // One read transaction: the motion rows, frames and R*Tree agree.
         REQUIRE(reader->connection().exec("BEGIN").ok());
         const int64_t motions = *reader->connection().query_int("SELECT count(*) FROM motions");
-        const int64_t frames = *reader->connection().query_int("SELECT count(*) FROM motion_frames");
+        const int64_t frames =
+            *reader->connection().query_int("SELECT count(*) FROM motion_frames");
         Query q;
         q.goal_near = GoalNear{Vec3(0, 1.2, 0.4), std::nullopt, 3};
         auto near = run_query(*reader, q);
@@ -85,7 +90,8 @@ TEST_CASE("a second writer waits, then proceeds or fails clearly", "[db][concurr
         REQUIRE(txn.ok());
         auto r = insert_motions(*second, batch_of(rng));
         REQUIRE_FALSE(r.ok());
-        CHECK_THAT(r.error().message, Catch::Contains("database is locked") && Catch::Contains("write lock"));
+        CHECK_THAT(r.error().message,
+                   Catch::Contains("database is locked") && Catch::Contains("write lock"));
         txn->rollback();
         REQUIRE(insert_motions(*second, batch_of(rng)).ok());
         CHECK(*motion_count(*second) == kBatch);

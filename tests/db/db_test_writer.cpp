@@ -42,7 +42,8 @@ int main(int argc, char** argv) {
     for (size_t start = 0; start < remaining->size(); start += static_cast<size_t>(batch)) {
         std::vector<int64_t> items;
         std::vector<MotionRecord> records;
-        for (size_t i = start; i < remaining->size() && i < start + static_cast<size_t>(batch); ++i) {
+        for (size_t i = start; i < remaining->size() && i < start + static_cast<size_t>(batch);
+             ++i) {
             items.push_back((*remaining)[i]);
             std::mt19937_64 rng(static_cast<uint64_t>((*remaining)[i]));
             MotionRecord r;

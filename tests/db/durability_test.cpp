@@ -39,8 +39,9 @@ Killed run_and_kill(const std::filesystem::path& library) {
         dup2(out[1], STDOUT_FILENO);
         close(out[0]);
         close(out[1]);
-        execl(REACHDB_TEST_WRITER, REACHDB_TEST_WRITER, library.c_str(), std::to_string(kBatch).c_str(),
-              std::to_string(kBatches).c_str(), "30", static_cast<char*>(nullptr));
+        execl(REACHDB_TEST_WRITER, REACHDB_TEST_WRITER, library.c_str(),
+              std::to_string(kBatch).c_str(), std::to_string(kBatches).c_str(), "30",
+              static_cast<char*>(nullptr));
         _exit(127);
     }
     close(out[1]);
@@ -97,6 +98,7 @@ TEST_CASE("committed batches survive kill -9 and the library checks clean", "[db
         CHECK(*lib->connection().query_int("SELECT max(seed) FROM motions") == n - 1);
     }
     // The real CLI agrees.
-    const std::string cmd = std::string(REACHDB_BINARY) + " check " + path.string() + " > /dev/null";
+    const std::string cmd =
+        std::string(REACHDB_BINARY) + " check " + path.string() + " > /dev/null";
     CHECK(std::system(cmd.c_str()) == 0);
 }

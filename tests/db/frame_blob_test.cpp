@@ -33,9 +33,9 @@ TEST_CASE("frame BLOB layout is little-endian with the documented header", "[db]
     const std::vector<float> values = {1.0f, -2.5f};
     const auto blob = encode_frame_blob(values, 2);
     const std::vector<uint8_t> expected = {
-        'R', 'F', 'R', 'M', 1, 0, 2, 0, 1, 0, 0, 0,  // magic, version 1, dims 2, 1 frame
-        0x00, 0x00, 0x80, 0x3f,                      // 1.0f
-        0x00, 0x00, 0x20, 0xc0,                      // -2.5f
+        'R',  'F',  'R',  'M',  1, 0, 2, 0, 1, 0, 0, 0,  // magic, version 1, dims 2, 1 frame
+        0x00, 0x00, 0x80, 0x3f,                          // 1.0f
+        0x00, 0x00, 0x20, 0xc0,                          // -2.5f
     };
     CHECK(blob == expected);
 }
@@ -43,7 +43,8 @@ TEST_CASE("frame BLOB layout is little-endian with the documented header", "[db]
 TEST_CASE("pose frames round trip; zero frames is valid", "[db][frame_blob]") {
     std::vector<PoseVector> frames(3);
     for (size_t f = 0; f < frames.size(); ++f)
-        for (int i = 0; i < kPoseDims; ++i) frames[f][i] = static_cast<float>(f * 1000 + i) * 0.001f;
+        for (int i = 0; i < kPoseDims; ++i)
+            frames[f][i] = static_cast<float>(f * 1000 + i) * 0.001f;
     auto back = decode_pose_frames(encode_pose_frames(frames));
     REQUIRE(back.ok());
     CHECK(*back == frames);

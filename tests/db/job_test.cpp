@@ -33,7 +33,8 @@ void run_job(Library& lib, int max_batches) {
     auto remaining = remaining_items(lib, *job);
     REQUIRE(remaining.ok());
     int batches = 0;
-    for (size_t start = 0; start < remaining->size() && batches < max_batches; start += kBatch, ++batches) {
+    for (size_t start = 0; start < remaining->size() && batches < max_batches;
+         start += kBatch, ++batches) {
         const size_t end = std::min(start + kBatch, remaining->size());
         std::vector<MotionRecord> records;
         std::vector<int64_t> items(remaining->begin() + static_cast<std::ptrdiff_t>(start),
@@ -47,7 +48,8 @@ void run_job(Library& lib, int max_batches) {
 std::vector<std::string> rows_of(Library& lib) {
     auto s = lib.connection().prepare(
         "SELECT m.id, m.seed, m.height_m, m.speed_mps, m.goal_x, m.goal_y, m.goal_z, m.duration_s, "
-        "m.jerk_mps3, hex(f.keyframes), hex(f.frames) FROM motions m JOIN motion_frames f ON f.motion_id = m.id "
+        "m.jerk_mps3, hex(f.keyframes), hex(f.frames) FROM motions m JOIN motion_frames f ON "
+        "f.motion_id = m.id "
         "ORDER BY m.id");
     REQUIRE(s.ok());
     std::vector<std::string> rows;
@@ -103,12 +105,15 @@ TEST_CASE("job keys and items are checked", "[db][job]") {
     REQUIRE(lib.ok());
     auto job = open_job(*lib, "sweep a", 10);
     REQUIRE(job.ok());
-    CHECK_THAT(open_job(*lib, "sweep a", 11).error().message, Catch::Contains("was started with 10 items, not 11"));
+    CHECK_THAT(open_job(*lib, "sweep a", 11).error().message,
+               Catch::Contains("was started with 10 items, not 11"));
     CHECK_FALSE(open_job(*lib, "", 1).ok());
     const std::vector<int64_t> out_of_range = {10};
-    CHECK_THAT(insert_motions(*lib, {}, {&*job, out_of_range}).error().message, Catch::Contains("out of range"));
+    CHECK_THAT(insert_motions(*lib, {}, {&*job, out_of_range}).error().message,
+               Catch::Contains("out of range"));
     const std::vector<int64_t> twice = {3};
     REQUIRE(insert_motions(*lib, {}, {&*job, twice}).ok());
-    CHECK_THAT(insert_motions(*lib, {}, {&*job, twice}).error().message, Catch::Contains("already done"));
+    CHECK_THAT(insert_motions(*lib, {}, {&*job, twice}).error().message,
+               Catch::Contains("already done"));
     CHECK(*done_item_count(*lib, *job) == 1);
 }

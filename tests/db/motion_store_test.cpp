@@ -24,7 +24,8 @@ Library create(const TempDir& dir, const char* name = "library.db") {
 }
 
 bool same_bits(const std::vector<PoseVector>& a, const std::vector<PoseVector>& b) {
-    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(PoseVector)) == 0);
+    return a.size() == b.size() &&
+           (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(PoseVector)) == 0);
 }
 
 }  // namespace
@@ -33,11 +34,13 @@ TEST_CASE("motions read back with their metadata and bit-identical frames", "[db
     TempDir dir;
     Library lib = create(dir);
     std::mt19937_64 rng(11);
-    auto model = add_model(lib, {.name = "reach-mlp", .file_sha256 = sha256_hex(std::string_view("weights")),
+    auto model = add_model(lib, {.name = "reach-mlp",
+                                 .file_sha256 = sha256_hex(std::string_view("weights")),
                                  .training_config_json = R"({"epochs": 200})",
                                  .validation_metrics_json = R"({"val_loss": 0.01})"});
     REQUIRE(model.ok());
-    auto sweep = add_sweep(lib, {.name = "grid-a", .description = "", .config_json = R"({"height": [1.6, 1.8]})"});
+    auto sweep = add_sweep(
+        lib, {.name = "grid-a", .description = "", .config_json = R"({"height": [1.6, 1.8]})"});
     REQUIRE(sweep.ok());
 
     std::vector<MotionRecord> records(3);
@@ -80,13 +83,21 @@ TEST_CASE("motions read back with their metadata and bit-identical frames", "[db
         CHECK(back->record.tags == records[i].tags);
         CHECK(back->created_at.size() == 24);
         const auto metric = [](const MotionMetrics& m) {
-            return std::vector<double>{m.hand_position_error_m, m.hand_rotation_error_rad, m.min_clearance_m,
-                                       m.max_foot_slide_m, m.limit_violation_rad, m.com_margin_m, m.jerk,
-                                       m.path_straightness, m.uncorrected_hand_position_error_m,
-                                       m.uncorrected_hand_rotation_error_rad, m.uncorrected_foot_slide_m};
+            return std::vector<double>{m.hand_position_error_m,
+                                       m.hand_rotation_error_rad,
+                                       m.min_clearance_m,
+                                       m.max_foot_slide_m,
+                                       m.limit_violation_rad,
+                                       m.com_margin_m,
+                                       m.jerk,
+                                       m.path_straightness,
+                                       m.uncorrected_hand_position_error_m,
+                                       m.uncorrected_hand_rotation_error_rad,
+                                       m.uncorrected_foot_slide_m};
         };
         const auto a = metric(got.metrics), b = metric(want.metrics);
-        for (size_t k = 0; k < a.size(); ++k) CHECK((a[k] == b[k] || (std::isnan(a[k]) && std::isnan(b[k]))));
+        for (size_t k = 0; k < a.size(); ++k)
+            CHECK((a[k] == b[k] || (std::isnan(a[k]) && std::isnan(b[k]))));
     }
     // One humanoid skeleton row per distinct height, with the 22 joints.
     auto sk = read_skeleton(lib, *read_motion(lib, (*ids)[0])->record.skeleton_id);
@@ -110,7 +121,8 @@ TEST_CASE("a batch with a bad motion leaves the library as it was", "[db][store]
         batch[2].motion.params.height_m = NAN;
         auto r = insert_motions(lib, batch);
         REQUIRE_FALSE(r.ok());
-        CHECK_THAT(r.error().message, Catch::Contains("motion 2 of the batch: body height nan m is out of range"));
+        CHECK_THAT(r.error().message,
+                   Catch::Contains("motion 2 of the batch: body height nan m is out of range"));
     }
     SECTION("NaN goal") {
         batch[1].motion.params.goal_ws.y() = NAN;
@@ -171,10 +183,14 @@ TEST_CASE("a frame BLOB of the wrong size is a clear read error", "[db][store]")
     one[0].motion = random_motion(rng, 4);
     auto ids = insert_motions(lib, one);
     REQUIRE(ids.ok());
-    REQUIRE(lib.connection().exec("UPDATE motion_frames SET frames = substr(frames, 1, length(frames) - 4)").ok());
+    REQUIRE(lib.connection()
+                .exec("UPDATE motion_frames SET frames = substr(frames, 1, length(frames) - 4)")
+                .ok());
     auto r = read_motion(lib, (*ids)[0]);
     REQUIRE_FALSE(r.ok());
-    CHECK_THAT(r.error().message, Catch::Contains("motion 1 frames: frame BLOB of 1464 bytes does not match its header"));
+    CHECK_THAT(
+        r.error().message,
+        Catch::Contains("motion 1 frames: frame BLOB of 1464 bytes does not match its header"));
 
     REQUIRE(lib.connection().exec("UPDATE motion_frames SET frames = X'00'").ok());
     CHECK_FALSE(read_motion(lib, (*ids)[0]).ok());
@@ -192,12 +208,18 @@ TEST_CASE("models and sweeps are get-or-create and validated", "[db][store][cata
     CHECK(*a == *b);
     CHECK_THAT(add_model(lib, {.name = "mlp", .file_sha256 = "abc"}).error().message,
                Catch::Contains("is not 64 lowercase hex digits"));
-    CHECK_THAT(add_model(lib, {.name = "mlp", .file_sha256 = m.file_sha256, .training_config_json = "epochs"})
-                   .error().message, Catch::Contains("not a JSON object"));
+    CHECK_THAT(
+        add_model(lib,
+                  {.name = "mlp", .file_sha256 = m.file_sha256, .training_config_json = "epochs"})
+            .error()
+            .message,
+        Catch::Contains("not a JSON object"));
     auto s = add_sweep(lib, {.name = "s", .description = "", .config_json = "{\"a\": 1}"});
     REQUIRE(s.ok());
     CHECK(*add_sweep(lib, {.name = "s", .description = "", .config_json = "{\"a\": 1}"}) == *s);
-    CHECK_THAT(add_sweep(lib, {.name = "s", .description = "", .config_json = "{\"a\": 2}"}).error().message,
+    CHECK_THAT(add_sweep(lib, {.name = "s", .description = "", .config_json = "{\"a\": 2}"})
+                   .error()
+                   .message,
                Catch::Contains("already exists with another configuration"));
     CHECK(*find_model(lib, "mlp") == *a);
     CHECK(*find_model(lib, std::to_string(*a)) == *a);
@@ -237,7 +259,8 @@ TEST_CASE("imported clips keep their hierarchy, channels and exact bytes", "[db]
     CHECK(sk->joint_names == clip.skeleton.joint_names);
     CHECK(sk->joint_parents == clip.skeleton.joint_parents);
     CHECK_FALSE(sk->height_m.has_value());
-    CHECK_THAT(read_imported_file(lib, 999).error().message, Catch::Contains("not an imported clip"));
+    CHECK_THAT(read_imported_file(lib, 999).error().message,
+               Catch::Contains("not an imported clip"));
 
     // A clip with a bad hierarchy imports nothing, not even the good clip before it.
     ImportedClip bad = clip;
@@ -245,14 +268,17 @@ TEST_CASE("imported clips keep their hierarchy, channels and exact bytes", "[db]
     const ImportedClip both[] = {clip, bad};
     auto r = import_clips(lib, both);
     REQUIRE_FALSE(r.ok());
-    CHECK_THAT(r.error().message, Catch::Contains("walk.bvh: skeleton joint 1 'Chest' has parent 5"));
+    CHECK_THAT(r.error().message,
+               Catch::Contains("walk.bvh: skeleton joint 1 'Chest' has parent 5"));
     CHECK(*motion_count(lib) == 1);
 
     // check_library sees the clip as sound, and a changed byte as a problem.
     CHECK(check_library(lib)->ok());
-    REQUIRE(lib.connection().exec("UPDATE imported_files SET bytes = X'00' || substr(bytes, 2)").ok());
+    REQUIRE(
+        lib.connection().exec("UPDATE imported_files SET bytes = X'00' || substr(bytes, 2)").ok());
     auto report = check_library(lib);
     REQUIRE(report.ok());
     REQUIRE(report->problems.size() == 1);
-    CHECK_THAT(report->problems[0], Catch::Contains("imported file 'walk.bvh' does not match its SHA-256"));
+    CHECK_THAT(report->problems[0],
+               Catch::Contains("imported file 'walk.bvh' does not match its SHA-256"));
 }

@@ -33,7 +33,8 @@ struct Fixture {
 
     Fixture() {
         std::mt19937_64 rng(2026);
-        model_id = *add_model(lib, {.name = "mlp", .file_sha256 = sha256_hex(std::string_view("w"))});
+        model_id =
+            *add_model(lib, {.name = "mlp", .file_sha256 = sha256_hex(std::string_view("w"))});
         sweep_id = *add_sweep(lib, {.name = "grid", .description = "", .config_json = "{}"});
         records.resize(600);
         for (size_t i = 0; i < records.size(); ++i) {
@@ -50,9 +51,12 @@ struct Fixture {
             if (i % 11 == 0) r.motion.metrics.jerk = NAN;
             if (i % 6 == 5) r.motion.hand = Hand::kLeft;
             if (r.motion.source == MotionSource::kNetwork) {
-                // Residuals before post-processing: larger than after, and measured for network motions only.
-                r.motion.metrics.uncorrected_hand_position_error_m = 3 * r.motion.metrics.hand_position_error_m;
-                r.motion.metrics.uncorrected_hand_rotation_error_rad = 2 * r.motion.metrics.hand_rotation_error_rad;
+                // Residuals before post-processing: larger than after, and measured for network
+                // motions only.
+                r.motion.metrics.uncorrected_hand_position_error_m =
+                    3 * r.motion.metrics.hand_position_error_m;
+                r.motion.metrics.uncorrected_hand_rotation_error_rad =
+                    2 * r.motion.metrics.hand_rotation_error_rad;
                 r.motion.metrics.uncorrected_foot_slide_m = 4 * r.motion.metrics.max_foot_slide_m;
             }
         }
@@ -93,16 +97,18 @@ TEST_CASE("range queries over parameters and metrics", "[db][query]") {
     CHECK(ids_of(run_query(f.lib, q)) == want);
 
     Query m;
-    m.ranges = {{QueryField::kHandPositionError, -INFINITY, 0.01}, {QueryField::kJerk, 10, INFINITY}};
+    m.ranges = {{QueryField::kHandPositionError, -INFINITY, 0.01},
+                {QueryField::kJerk, 10, INFINITY}};
     CHECK(ids_of(run_query(f.lib, m)) == f.expected([](const MotionRecord& r) {
-              return r.motion.metrics.hand_position_error_m <= 0.01 && r.motion.metrics.jerk >= 10;
-          }));
+        return r.motion.metrics.hand_position_error_m <= 0.01 && r.motion.metrics.jerk >= 10;
+    }));
 
     // Residuals before post-processing: only network motions have them.
     Query u;
     u.ranges = {{QueryField::kUncorrectedHandPositionError, -INFINITY, 0.03}};
     auto want_u = f.expected([](const MotionRecord& r) {
-        return r.motion.source == MotionSource::kNetwork && r.motion.metrics.uncorrected_hand_position_error_m <= 0.03;
+        return r.motion.source == MotionSource::kNetwork &&
+               r.motion.metrics.uncorrected_hand_position_error_m <= 0.03;
     });
     REQUIRE(want_u.size() > 10);
     CHECK(ids_of(run_query(f.lib, u)) == want_u);
@@ -110,14 +116,15 @@ TEST_CASE("range queries over parameters and metrics", "[db][query]") {
     ur.ranges = {{QueryField::kUncorrectedHandRotationError, 0.1, INFINITY},
                  {QueryField::kUncorrectedFootSlide, -INFINITY, 0.02}};
     CHECK(ids_of(run_query(f.lib, ur)) == f.expected([](const MotionRecord& r) {
-              const auto& m = r.motion.metrics;
-              return m.uncorrected_hand_rotation_error_rad >= 0.1 && m.uncorrected_foot_slide_m <= 0.02;
-          }));
+        const auto& m = r.motion.metrics;
+        return m.uncorrected_hand_rotation_error_rad >= 0.1 && m.uncorrected_foot_slide_m <= 0.02;
+    }));
     auto rows = run_query(f.lib, u);
     REQUIRE(rows.ok());
     for (const auto& row : *rows) {
         const auto& want = f.records[static_cast<size_t>(row.id - f.ids[0])].motion.metrics;
-        CHECK(row.metrics.uncorrected_hand_position_error_m == want.uncorrected_hand_position_error_m);
+        CHECK(row.metrics.uncorrected_hand_position_error_m ==
+              want.uncorrected_hand_position_error_m);
         CHECK(row.metrics.uncorrected_foot_slide_m == want.uncorrected_foot_slide_m);
     }
 
@@ -132,7 +139,8 @@ TEST_CASE("goal inside a box", "[db][query][spatial]") {
     q.goal_box = GoalBox{Vec3(-0.2, 0.8, 0.1), Vec3(0.4, 1.4, 0.6)};
     auto want = f.expected([&](const MotionRecord& r) {
         const Vec3& g = r.motion.params.goal_ws;
-        return (g.array() >= q.goal_box->min_ws.array()).all() && (g.array() <= q.goal_box->max_ws.array()).all();
+        return (g.array() >= q.goal_box->min_ws.array()).all() &&
+               (g.array() <= q.goal_box->max_ws.array()).all();
     });
     REQUIRE(want.size() > 5);
     CHECK(ids_of(run_query(f.lib, q)) == want);
@@ -197,29 +205,37 @@ TEST_CASE("source, model, sweep and tag filters", "[db][query]") {
     Fixture f;
     Query s;
     s.source = MotionSource::kNetwork;
-    CHECK(ids_of(run_query(f.lib, s)) == f.expected([](const MotionRecord& r) { return r.motion.source == MotionSource::kNetwork; }));
+    CHECK(ids_of(run_query(f.lib, s)) == f.expected([](const MotionRecord& r) {
+        return r.motion.source == MotionSource::kNetwork;
+    }));
     Query m;
     m.model = "mlp";
-    CHECK(ids_of(run_query(f.lib, m)) == f.expected([&](const MotionRecord& r) { return r.model_id == f.model_id; }));
+    CHECK(ids_of(run_query(f.lib, m)) ==
+          f.expected([&](const MotionRecord& r) { return r.model_id == f.model_id; }));
     Query w;
     w.sweep = std::to_string(f.sweep_id);
-    CHECK(ids_of(run_query(f.lib, w)) == f.expected([&](const MotionRecord& r) { return r.sweep_id == f.sweep_id; }));
+    CHECK(ids_of(run_query(f.lib, w)) ==
+          f.expected([&](const MotionRecord& r) { return r.sweep_id == f.sweep_id; }));
     Query t;
     t.tags = {"left", "slow"};
-    CHECK(ids_of(run_query(f.lib, t)) == f.expected([](const MotionRecord& r) { return has_tag(r, "left") && has_tag(r, "slow"); }));
+    CHECK(ids_of(run_query(f.lib, t)) == f.expected([](const MotionRecord& r) {
+        return has_tag(r, "left") && has_tag(r, "slow");
+    }));
     Query h;
     h.hand = Hand::kLeft;
-    const auto left = f.expected([](const MotionRecord& r) { return r.motion.hand == Hand::kLeft; });
+    const auto left =
+        f.expected([](const MotionRecord& r) { return r.motion.hand == Hand::kLeft; });
     REQUIRE(left.size() == 100);
     CHECK(ids_of(run_query(f.lib, h)) == left);
     auto left_rows = run_query(f.lib, h);
     REQUIRE(left_rows.ok());
-    CHECK(std::all_of(left_rows->begin(), left_rows->end(), [](const auto& r) { return r.hand == Hand::kLeft; }));
+    CHECK(std::all_of(left_rows->begin(), left_rows->end(),
+                      [](const auto& r) { return r.hand == Hand::kLeft; }));
     h.hand = Hand::kRight;
     h.source = MotionSource::kGroundTruth;
     CHECK(ids_of(run_query(f.lib, h)) == f.expected([](const MotionRecord& r) {
-              return r.motion.hand == Hand::kRight && r.motion.source == MotionSource::kGroundTruth;
-          }));
+        return r.motion.hand == Hand::kRight && r.motion.source == MotionSource::kGroundTruth;
+    }));
     // With a goal: nearest left-hand reaches.
     Query hk;
     hk.hand = Hand::kLeft;
@@ -227,7 +243,8 @@ TEST_CASE("source, model, sweep and tag filters", "[db][query]") {
     auto hk_rows = run_query(f.lib, hk);
     REQUIRE(hk_rows.ok());
     REQUIRE(hk_rows->size() == 5);
-    CHECK(std::all_of(hk_rows->begin(), hk_rows->end(), [](const auto& r) { return r.hand == Hand::kLeft; }));
+    CHECK(std::all_of(hk_rows->begin(), hk_rows->end(),
+                      [](const auto& r) { return r.hand == Hand::kLeft; }));
     Query none;
     none.tags = {"never-used"};
     CHECK(ids_of(run_query(f.lib, none)).empty());
@@ -265,8 +282,10 @@ TEST_CASE("invalid queries are clear errors", "[db][query]") {
     CHECK_THAT(parse_query_field("colour").error().message,
                Catch::Contains("unknown query field 'colour': valid are id, height, velocity"));
     CHECK(*parse_query_field("goal-error") == QueryField::kHandPositionError);
-    CHECK(*parse_query_field("uncorrected-goal-error") == QueryField::kUncorrectedHandPositionError);
-    CHECK(*parse_query_field("uncorrected-rotation-error") == QueryField::kUncorrectedHandRotationError);
+    CHECK(*parse_query_field("uncorrected-goal-error") ==
+          QueryField::kUncorrectedHandPositionError);
+    CHECK(*parse_query_field("uncorrected-rotation-error") ==
+          QueryField::kUncorrectedHandRotationError);
     CHECK(*parse_query_field("uncorrected-foot-slide") == QueryField::kUncorrectedFootSlide);
     Query q;
     q.ranges = {{QueryField::kHeight, 1.9, 1.7}};
@@ -275,7 +294,8 @@ TEST_CASE("invalid queries are clear errors", "[db][query]") {
     CHECK_THAT(q.validate().error().message, Catch::Contains("NaN"));
     q = {};
     q.goal_near = GoalNear{Vec3(0, 1, 0), std::nullopt, std::nullopt};
-    CHECK_THAT(q.validate().error().message, Catch::Contains("exactly one of a radius or a count k"));
+    CHECK_THAT(q.validate().error().message,
+               Catch::Contains("exactly one of a radius or a count k"));
     q.goal_near = GoalNear{Vec3(0, NAN, 0), 0.1, std::nullopt};
     CHECK_FALSE(q.validate().ok());
     q.goal_near = GoalNear{Vec3(0, 1, 0), -1.0, std::nullopt};

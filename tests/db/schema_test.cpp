@@ -59,8 +59,9 @@ TEST_CASE("a new library is stamped and set up", "[db][schema]") {
     CHECK(pragma_text(*lib, "PRAGMA journal_mode") == "wal");
     CHECK(pragma(*lib, "PRAGMA synchronous") == 2);  // FULL
     CHECK(pragma(*lib, "PRAGMA foreign_keys") == 1);
-    for (const char* table : {"skeletons", "models", "sweeps", "motions", "motion_frames", "tags",
-                              "motion_tags", "motion_goals", "jobs", "job_items", "imported_files"}) {
+    for (const char* table :
+         {"skeletons", "models", "sweeps", "motions", "motion_frames", "tags", "motion_tags",
+          "motion_goals", "jobs", "job_items", "imported_files"}) {
         INFO(table);
         auto s = lib->connection().prepare("SELECT count(*) FROM sqlite_schema WHERE name = ?1");
         REQUIRE(s.ok());
@@ -91,12 +92,15 @@ TEST_CASE("opening what is not a reachdb library fails and changes nothing", "[d
         CHECK_FALSE(std::filesystem::exists(dir / "missing.db"));
     }
     SECTION("another application's SQLite file") {
-        make_plain_sqlite(dir / "other.db", "CREATE TABLE t (x); INSERT INTO t VALUES (1); PRAGMA application_id = 42;");
+        make_plain_sqlite(
+            dir / "other.db",
+            "CREATE TABLE t (x); INSERT INTO t VALUES (1); PRAGMA application_id = 42;");
         const std::string before = read_bytes(dir / "other.db");
         for (Access a : {Access::kReadOnly, Access::kReadWrite, Access::kCreate}) {
             auto r = Library::open(dir / "other.db", {.access = a});
             REQUIRE_FALSE(r.ok());
-            CHECK_THAT(r.error().message, Catch::Contains("is not a reachdb library") && Catch::Contains("42"));
+            CHECK_THAT(r.error().message,
+                       Catch::Contains("is not a reachdb library") && Catch::Contains("42"));
         }
         CHECK(read_bytes(dir / "other.db") == before);
         CHECK_FALSE(std::filesystem::exists(dir / "other.db-wal"));
@@ -136,7 +140,8 @@ TEST_CASE("a library of a newer schema is refused untouched", "[db][schema]") {
     for (Access a : {Access::kReadOnly, Access::kReadWrite, Access::kCreate}) {
         auto r = Library::open(dir / "new.db", {.access = a});
         REQUIRE_FALSE(r.ok());
-        CHECK_THAT(r.error().message, Catch::Contains("schema version 99, newer than this reachdb supports (5)"));
+        CHECK_THAT(r.error().message,
+                   Catch::Contains("schema version 99, newer than this reachdb supports (5)"));
     }
     CHECK(read_bytes(dir / "new.db") == before);
 }
@@ -148,7 +153,8 @@ TEST_CASE("the version 1 fixture migrates and keeps its motion", "[db][schema][m
     CHECK(pragma(*lib, "PRAGMA user_version") == kSchemaVersion);
     CHECK(pragma(*lib, "SELECT count(*) FROM jobs") == 0);
     // Version 3 rebuilt the goal R*Tree with the exact goal columns.
-    CHECK(pragma_text(*lib, "SELECT x || ',' || y || ',' || z FROM motion_goals WHERE id = 7") == "0.4,1.2,0.5");
+    CHECK(pragma_text(*lib, "SELECT x || ',' || y || ',' || z FROM motion_goals WHERE id = 7") ==
+          "0.4,1.2,0.5");
     auto m = read_motion(*lib, 7);
     REQUIRE(m.ok());
     CHECK(m->record.seed == 42);
@@ -184,7 +190,10 @@ TEST_CASE("a version 4 library migrates to 5 and keeps its rows", "[db][schema][
     CHECK(pragma(*lib, "SELECT count FROM job_rejections WHERE reason = 'unreachable'") == 2);
     CHECK(pragma(*lib, "SELECT count(*) FROM motion_goals") == 2);
     // The new columns take values, and the hand column only right or left.
-    REQUIRE(lib->connection().exec("UPDATE motions SET hand = 'left', uncorrected_foot_slide_m = 0.02 WHERE id = 8").ok());
+    REQUIRE(
+        lib->connection()
+            .exec("UPDATE motions SET hand = 'left', uncorrected_foot_slide_m = 0.02 WHERE id = 8")
+            .ok());
     m = read_motion(*lib, 8);
     REQUIRE(m.ok());
     CHECK(m->record.motion.hand == Hand::kLeft);
@@ -193,7 +202,8 @@ TEST_CASE("a version 4 library migrates to 5 and keeps its rows", "[db][schema][
     REQUIRE_FALSE(bad.ok());
     CHECK_THAT(bad.error().message, Catch::Contains("CHECK constraint failed"));
     // Version 5 inserts goals from the store, not by trigger: a new motion lands in the R*Tree.
-    CHECK(pragma(*lib, "SELECT count(*) FROM sqlite_schema WHERE name = 'motions_goal_insert'") == 0);
+    CHECK(pragma(*lib, "SELECT count(*) FROM sqlite_schema WHERE name = 'motions_goal_insert'") ==
+          0);
     std::mt19937_64 rng(5);
     MotionRecord r;
     r.motion = reachdb::testing::random_motion(rng, 2);
@@ -213,10 +223,12 @@ TEST_CASE("a failing migration rolls back to the version before", "[db][schema][
     REQUIRE(migrate(*c, real.first(1), 1).ok());
     CHECK(*c->query_int("PRAGMA user_version") == 1);
 
-    const Migration broken[] = {real[0], {2, "CREATE TABLE jobs (id INTEGER PRIMARY KEY); CREATE TABLEX oops;"}};
+    const Migration broken[] = {
+        real[0], {2, "CREATE TABLE jobs (id INTEGER PRIMARY KEY); CREATE TABLEX oops;"}};
     auto s = migrate(*c, broken, 2);
     REQUIRE_FALSE(s.ok());
-    CHECK_THAT(s.error().message, Catch::Contains("migration to schema version 2 failed, library unchanged"));
+    CHECK_THAT(s.error().message,
+               Catch::Contains("migration to schema version 2 failed, library unchanged"));
     CHECK(*c->query_int("PRAGMA user_version") == 1);
     CHECK(*c->query_int("SELECT count(*) FROM sqlite_schema WHERE name = 'jobs'") == 0);
     CHECK_FALSE(c->in_transaction());

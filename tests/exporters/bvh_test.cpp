@@ -69,8 +69,8 @@ TEST_CASE("bvh round trip keeps every joint world position in cm and m", "[expor
             const double worst = worst_joint_error_m(s, poses, *read);
             CHECK(worst < kRoundTripM);
             CHECK(worst < kWrittenPrecisionM);
-            WARN("round trip " << (units == BvhUnits::kMetres ? "m" : "cm") << " height " << height_m
-                               << ": worst error " << worst * 1000 << " mm");
+            WARN("round trip " << (units == BvhUnits::kMetres ? "m" : "cm") << " height "
+                               << height_m << ": worst error " << worst * 1000 << " mm");
         }
     }
 }
@@ -186,13 +186,15 @@ TEST_CASE("bvh reader takes any valid hierarchy and layout", "[exporters][bvh]")
         const std::string text =
             "\xEF\xBB\xBFHIERARCHY\nROOT Hips\n{\n\tOFFSET 0.00000 0.00000 0.00000\n"
             "\tCHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n"
-            "\tEND SITE\n\t{\n\t\tOFFSET -.5 .25 0\n\t}\n}\nMOTION\nFRAMES: 1\nFRAME TIME: .0083333\n"
+            "\tEND SITE\n\t{\n\t\tOFFSET -.5 .25 0\n\t}\n}\nMOTION\nFRAMES: 1\nFRAME TIME: "
+            ".0083333\n"
             "9.3722 17.8693 -17.3198 -.8 -.1 -1.\n";
         auto clip = parse_bvh(text);
         REQUIRE(clip.ok());
         CHECK(clip->frame_time_s == Approx(0.0083333));
         CHECK(clip->joints[0].end_site->isApprox(Vec3(-0.5, 0.25, 0)));
-        CHECK((bvh_world_positions(*clip, 0)[0] - Vec3(0.093722, 0.178693, -0.173198)).norm() < 1e-12);
+        CHECK((bvh_world_positions(*clip, 0)[0] - Vec3(0.093722, 0.178693, -0.173198)).norm() <
+              1e-12);
     }
     SECTION("format then parse reproduces a foreign clip") {
         auto clip = parse_bvh(kSmallBvh);

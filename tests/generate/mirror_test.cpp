@@ -12,8 +12,8 @@
 using namespace reachdb;
 
 namespace {
-constexpr double kDoubleTolM = 1e-12;     // the same FK on reflected inputs: rounding only
-constexpr double kFloatTolM = 1e-5;       // poses stored as floats
+constexpr double kDoubleTolM = 1e-12;  // the same FK on reflected inputs: rounding only
+constexpr double kFloatTolM = 1e-5;    // poses stored as floats
 constexpr double kFloatTolRad = 1e-5;
 constexpr int kRandomPoses = 200;
 
@@ -78,7 +78,8 @@ TEST_CASE("the standing pose is its own mirror image", "[core][mirror]") {
     const Pose p = standing_pose(s);
     const Pose m = mirror_pose(p);
     CHECK((m.root_ws - p.root_ws).norm() < 1e-12);
-    for (int j = 0; j < kJointCount; ++j) CHECK(rotation_angle_between(m.local[j], p.local[j]) < 1e-9);
+    for (int j = 0; j < kJointCount; ++j)
+        CHECK(rotation_angle_between(m.local[j], p.local[j]) < 1e-9);
 }
 
 TEST_CASE("the hands' rest frames map onto each other", "[core][mirror]") {

@@ -113,7 +113,8 @@ TEST_CASE("every frame of sampled reaches keeps the clearance, limits and feet",
 TEST_CASE("near goals use the arm alone; low far goals bend the trunk", "[generate][reach]") {
     auto trunk_bend_rad = [](const Motion& m) {
         const Pose end = *unpack_pose(m.keyframes.back());
-        const Quat trunk = end.local[kHips] * end.local[kSpine] * end.local[kSpine1] * end.local[kSpine2];
+        const Quat trunk =
+            end.local[kHips] * end.local[kSpine] * end.local[kSpine1] * end.local[kSpine2];
         return rotation_angle_between(trunk, Quat::Identity());
     };
     const auto near = generate_reach(forward_reach(), {}, 1);
@@ -125,7 +126,8 @@ TEST_CASE("near goals use the arm alone; low far goals bend the trunk", "[genera
 
     ReachParams low = forward_reach();
     low.goal_ws = Vec3(-0.25, 0.55, 0.45);  // below the knees' height plus a bit, well in front
-    low.goal_rot = Quat(Eigen::AngleAxisd(kPi / 2, Vec3::UnitX())) * Quat(Eigen::AngleAxisd(kPi / 2, Vec3::UnitY()));
+    low.goal_rot = Quat(Eigen::AngleAxisd(kPi / 2, Vec3::UnitX())) *
+                   Quat(Eigen::AngleAxisd(kPi / 2, Vec3::UnitY()));
     const auto far = generate_reach(low, {}, 1);
     REQUIRE(far.ok());
     if (!far->accepted()) FAIL(far->rejected().detail);
@@ -165,7 +167,8 @@ TEST_CASE("where the body blocks the straight line, the palm goes around on a ge
         INFO("index " << i << ": " << m.path_straightness << ", RRT alone "
                       << planned->motion().metrics.path_straightness);
         constexpr double kStraightnessSlack = 0.01;  // densified path vs float frames
-        CHECK(m.path_straightness <= planned->motion().metrics.path_straightness + kStraightnessSlack);
+        CHECK(m.path_straightness <=
+              planned->motion().metrics.path_straightness + kStraightnessSlack);
         CHECK(m.path_straightness < 1.35);
     }
     CHECK(accepted >= 5);

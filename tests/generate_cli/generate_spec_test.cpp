@@ -7,7 +7,8 @@
 namespace reachdb::cli {
 
 namespace {
-GenerateSpec spec_of(std::uint64_t count, const std::string& shard, const std::string& heights = "1.5:2.0:0.1") {
+GenerateSpec spec_of(std::uint64_t count, const std::string& shard,
+                     const std::string& heights = "1.5:2.0:0.1") {
     return make_generate_spec(count, 7, shard, heights, "0.8:2.0", "0.285:1.10", 0.5, {}, {});
 }
 }  // namespace
@@ -51,7 +52,8 @@ TEST_CASE("the hand is part of the config and the job key", "[generate_cli][conf
     const GenerateSpec right = spec_of(10, "0/1");
     SamplingOptions both;
     both.hands = HandChoice::kBoth;
-    const GenerateSpec b = make_generate_spec(10, 7, "0/1", "1.5:2.0:0.1", "0.8:2.0", "0.285:1.10", 0.5, both, {});
+    const GenerateSpec b =
+        make_generate_spec(10, 7, "0/1", "1.5:2.0:0.1", "0.8:2.0", "0.285:1.10", 0.5, both, {});
     CHECK(right.config_json().find("\"hand\":\"right\"") != std::string::npos);
     CHECK(b.config_json().find("\"hand\":\"both\"") != std::string::npos);
     CHECK(right.sweep_name() != b.sweep_name());

@@ -14,9 +14,9 @@
 using namespace reachdb;
 
 namespace {
-constexpr double kPositionToleranceM = 0.001;   // generate's default acceptance
+constexpr double kPositionToleranceM = 0.001;  // generate's default acceptance
 constexpr double kRotationToleranceRad = 0.5 * kPi / 180;
-constexpr double kOtherPalmAwayM = 0.05;       // the idle palm hangs far from any goal
+constexpr double kOtherPalmAwayM = 0.05;  // the idle palm hangs far from any goal
 
 double palm_error_m(const Skeleton& s, const WorldPose& w, int hand, const Vec3& goal) {
     return (to_world(w, hand, s.end_site_ls[hand]) - goal).norm();
@@ -43,7 +43,8 @@ int main(int argc, char** argv) {
         const auto id = (*ids)->column_int(0);
         auto m = db::read_motion(*lib, id);
         if (!m) {
-            std::fprintf(stderr, "motion %lld: %s\n", static_cast<long long>(id), m.error().message.c_str());
+            std::fprintf(stderr, "motion %lld: %s\n", static_cast<long long>(id),
+                         m.error().message.c_str());
             return 1;
         }
         const Motion& motion = m->record.motion;
@@ -56,11 +57,15 @@ int main(int argc, char** argv) {
         const double rot = rotation_angle_between(w.rotation_ws[hand], motion.params.goal_rot);
         ++counts[left ? 1 : 0];
         const bool ok = std::min(left_m, right_m) <= kPositionToleranceM &&
-                        std::max(left_m, right_m) >= kOtherPalmAwayM && rot <= kRotationToleranceRad &&
+                        std::max(left_m, right_m) >= kOtherPalmAwayM &&
+                        rot <= kRotationToleranceRad &&
                         (expected == "both" || expected == (left ? "left" : "right"));
         if (!ok && ++problems <= 5)
-            std::fprintf(stderr, "motion %lld: right palm %.4f m, left palm %.4f m from the goal, %s hand %.3f deg\n",
-                         static_cast<long long>(id), right_m, left_m, left ? "left" : "right", rot * 180 / kPi);
+            std::fprintf(stderr,
+                         "motion %lld: right palm %.4f m, left palm %.4f m from the goal, %s hand "
+                         "%.3f deg\n",
+                         static_cast<long long>(id), right_m, left_m, left ? "left" : "right",
+                         rot * 180 / kPi);
     }
     std::printf("%d right, %d left motions\n", counts[0], counts[1]);
     if (expected == "both" && (counts[0] == 0 || counts[1] == 0)) return 1;

@@ -230,5 +230,6 @@ TEST_CASE("an explicit split holds out exactly the given rows", "[nn][chain]") {
     const ChainTrainingState s = *start_chain_training(d, p, "x", *explicit_split(10, {2, 5}));
     CHECK(s.dataset.validation_motions == 2);
     CHECK(s.dataset.training_motions == 8);
-    CHECK(training_split(s.dataset, s.params).training == std::vector<long>{0, 1, 3, 4, 6, 7, 8, 9});
+    CHECK(training_split(s.dataset, s.params).training ==
+          std::vector<long>{0, 1, 3, 4, 6, 7, 8, 9});
 }

@@ -158,7 +158,8 @@ TEST_CASE("damaged model files never crash the reader", "[nn][model_file]") {
     CHECK(refused > 150);
 }
 
-TEST_CASE("a given split is stored with the model; version 1 files still load", "[nn][model_file]") {
+TEST_CASE("a given split is stored with the model; version 1 files still load",
+          "[nn][model_file]") {
     const ChainDataset d = *make_chain_dataset(test::synthetic_motions(20, 5));
     TrainParams p;
     p.hidden_dims = {8, 8};

@@ -27,7 +27,8 @@ TEST_CASE("a grid is the product of its axes, heights outermost", "[cli][sweep]"
     CHECK(s.heights.values == std::vector<double>{1.5, 1.6, 1.7, 1.8, 1.9, 2.0});
     CHECK(s.goal_y.values == std::vector<double>{1.0, 1.1, 1.2});
     WorkspaceCache cache;
-    const ReachParams first = s.request(0, cache), second = s.request(1, cache), last = s.request(35, cache);
+    const ReachParams first = s.request(0, cache), second = s.request(1, cache),
+                      last = s.request(35, cache);
     CHECK(first.height_m == 1.5);
     CHECK(first.speed_mps == 0.8);
     CHECK(first.goal_ws.y() == 1.0);
@@ -112,7 +113,8 @@ TEST_CASE("bad sweep specs are refused naming the value", "[cli][sweep]") {
     CHECK(error([](SweepOptions& o) { o.heights = "1.5:1.8:-0.1"; }) ==
           "--heights '1.5:1.8:-0.1' is invalid: STEP -0.1 must be above 0");
     CHECK(error([](SweepOptions& o) { o.goal_x = "x"; }) == "--goal-x 'x': 'x' is not a number");
-    CHECK(error([](SweepOptions& o) { o.goal_x = "0.1,"; }) == "--goal-x '0.1,': '' is not a number");
+    CHECK(error([](SweepOptions& o) { o.goal_x = "0.1,"; }) ==
+          "--goal-x '0.1,': '' is not a number");
     CHECK(error([](SweepOptions& o) { o.heights = "1.3"; }) ==
           "--heights value 1.3 is out of range: valid is 1.4 to 2.1 m");
     CHECK(error([](SweepOptions& o) { o.velocities = "-1"; }) ==
@@ -120,13 +122,15 @@ TEST_CASE("bad sweep specs are refused naming the value", "[cli][sweep]") {
     CHECK(error([](SweepOptions& o) { o.goal_z = "4"; }) ==
           "--goal-z value 4 is out of range: valid is -3 to 3 m");
     CHECK(error([](SweepOptions& o) { o.goal_rot = "sampled"; }) ==
-          "--goal-rot sampled needs --random draws with goals from the workspace (no --goal-x/y/z): valid "
+          "--goal-rot sampled needs --random draws with goals from the workspace (no "
+          "--goal-x/y/z): valid "
           "otherwise are natural or W,X,Y,Z;...");
     CHECK(error([](SweepOptions& o) { o.goal_rot = "1,0,0"; }) ==
           "--goal-rot '1,0,0' is invalid: valid is W,X,Y,Z, a unit quaternion");
     CHECK(error([](SweepOptions& o) { o.fps = 0; }) ==
           "--fps 0 is out of range: valid is above 0 to 1000 frames/s");
-    CHECK(error([](SweepOptions& o) { o.random = -2; }) == "--random -2 is invalid: valid is at least 1 draw");
+    CHECK(error([](SweepOptions& o) { o.random = -2; }) ==
+          "--random -2 is invalid: valid is at least 1 draw");
     CHECK(error([](SweepOptions& o) { o.heights = "1:2:3:4"; }) ==
           "--heights '1:2:3:4' is invalid: valid is MIN:MAX:STEP, A,B,C or one value");
     CHECK(error([](SweepOptions& o) { o.goal_x = "-1:1:0.0000001"; }) ==

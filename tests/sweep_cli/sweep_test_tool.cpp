@@ -62,7 +62,8 @@ int train(int argc, char** argv) {
     p.threads = 1;
     auto state = nn::start_chain_training(*data, p, argv[1]);
     if (!state) return std::cerr << state.error().message << "\n", 1;
-    if (auto s = nn::train_chain(*data, *state, {}); !s) return std::cerr << s.error().message << "\n", 1;
+    if (auto s = nn::train_chain(*data, *state, {}); !s)
+        return std::cerr << s.error().message << "\n", 1;
     auto chain = nn::finish_chain(*state);
     if (!chain) return std::cerr << chain.error().message << "\n", 1;
     if (auto s = save_model(argv[2], *chain); !s) return std::cerr << s.error().message << "\n", 1;
