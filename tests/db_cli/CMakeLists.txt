@@ -9,7 +9,7 @@ set(lib ${out}/library.db)
 function(reachdb_db_cli name expected regex)
   add_test(NAME db_cli:${name}
     COMMAND ${CMAKE_COMMAND} -DEXE=${exe} "-DARGS=${ARGN}" -DEXPECTED=${expected} "-DREGEX=${regex}"
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_expect.cmake)
+            -P ${PROJECT_SOURCE_DIR}/tests/run_expect.cmake)
   set_tests_properties(db_cli:${name} PROPERTIES FIXTURES_REQUIRED db_cli_library)
 endfunction()
 

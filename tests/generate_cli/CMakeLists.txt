@@ -20,7 +20,7 @@ endforeach()
 function(reachdb_generate_error name regex)
   add_test(NAME generate_cli:${name}
     COMMAND ${CMAKE_COMMAND} -DEXE=${exe} "-DARGS=${ARGN}" -DEXPECTED=2 "-DREGEX=${regex}"
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_expect.cmake)
+            -P ${PROJECT_SOURCE_DIR}/tests/run_expect.cmake)
 endfunction()
 set(never ${work}/never.db)
 reachdb_generate_error(height-3m "^reachdb: height range 1.5 to 3 m is invalid: valid is within .* m, min <= max\n$"

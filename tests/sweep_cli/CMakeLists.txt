@@ -21,7 +21,7 @@ endforeach()
 function(reachdb_sweep_error name regex)
   add_test(NAME sweep_cli:${name}
     COMMAND ${CMAKE_COMMAND} -DEXE=${exe} "-DARGS=${ARGN}" -DEXPECTED=2 "-DREGEX=${regex}"
-            -P ${PROJECT_SOURCE_DIR}/tests/generate_cli/run_expect.cmake)
+            -P ${PROJECT_SOURCE_DIR}/tests/run_expect.cmake)
 endfunction()
 set(never ${work}/never.db)
 set(m --model ${work}/model/model.rdbn)

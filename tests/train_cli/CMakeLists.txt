@@ -20,7 +20,7 @@ endforeach()
 function(reachdb_train_error name regex)
   add_test(NAME train_cli:${name}
     COMMAND ${CMAKE_COMMAND} -DEXE=${exe} "-DARGS=${ARGN}" -DEXPECTED=2 "-DREGEX=${regex}"
-            -P ${PROJECT_SOURCE_DIR}/tests/generate_cli/run_expect.cmake)
+            -P ${PROJECT_SOURCE_DIR}/tests/run_expect.cmake)
 endfunction()
 set(never ${work}/never)
 reachdb_train_error(missing-library "^reachdb: library '.*missing.db' does not exist\n$"
