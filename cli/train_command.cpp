@@ -40,6 +40,7 @@ struct TrainCli {
     std::string optimizer = "sgd";
     double learning_rate = NAN;  // default: the optimizer's (sgd 0.01, momentum 0.01, adam 0.001)
     std::string schedule = "constant";
+    std::string inputs = "ground-truth";
     int patience = 10;
     std::string hidden = "800,600";
     double dropout = 0.5;
@@ -88,6 +89,11 @@ nn::TrainParams train_params(const TrainCli& cli) {
     if (!kind) throw UsageError(cat("--optimizer: ", kind.error().message));
     auto schedule = nn::parse_schedule(cli.schedule);
     if (!schedule) throw UsageError(cat("--schedule: ", schedule.error().message));
+    if (cli.inputs == "chained")
+        p.inputs = nn::TrainingInputs::kChained;
+    else if (cli.inputs != "ground-truth")
+        throw UsageError(
+            cat("--inputs '", cli.inputs, "' is invalid: valid is ground-truth or chained"));
     if (cli.epochs < 1)
         throw UsageError(cat("--epochs ", cli.epochs, " is invalid: valid is at least 1"));
     if (cli.batch < 1)
@@ -199,6 +205,10 @@ void run_train(const TrainCli& cli) {
         throw UsageError(
             cat("--checkpoint '", checkpoint, "' is the output file: valid is another path"));
 
+    // The model is registered in the library at the end: open it for writing
+    // now (migrating an older schema) so hours of training never end in "read-only".
+    if (auto lib = db::Library::open(cli.library, {.access = db::Access::kReadWrite}); !lib)
+        throw UsageError(lib.error().message);
     const TrainingSet set = load_training_set(cli.library, cli.filter);
     nn::ChainTrainingState state = start_or_resume(cli, checkpoint, set, params);
     const bool resumed = state.current > 0 || !state.networks.empty();
@@ -291,6 +301,10 @@ void add_train_command(CLI::App& app) {
     cmd->add_option("--learning-rate", o->learning_rate,
                     "Base learning rate (default: sgd/momentum 0.01, adam 0.001)");
     cmd->add_option("--schedule", o->schedule, "Learning-rate schedule: constant, step or cosine")
+        ->capture_default_str();
+    cmd->add_option("--inputs", o->inputs,
+                    "Input pose of networks 2-10: ground-truth (the paper's) or chained (the "
+                    "previous networks' prediction, as in synthesis)")
         ->capture_default_str();
     cmd->add_option("--patience", o->patience,
                     "Early stopping: epochs without a better validation loss, 0 = off")

@@ -31,6 +31,7 @@ std::string training_config_json(const nn::NetworkChain& chain) {
         {"batch", p.batch_size},
         {"dropout", p.dropout_rate},
         {"input_dropout", p.input_dropout_rate},
+        {"inputs", nn::training_inputs_name(p.inputs)},
         {"optimizer", optimizer_name(o.kind)},
         {"learning_rate", o.learning_rate},
         {"schedule", schedule_name(o.schedule)},

@@ -191,6 +191,7 @@ void put_params(Writer& w, const nn::TrainParams& p) {
     w.i32(p.batch_size);
     w.put(p.dropout_rate);
     w.put(p.input_dropout_rate);
+    w.u32(std::uint32_t(p.inputs));
     w.u32(std::uint32_t(p.optimizer.kind));
     w.f64(p.optimizer.learning_rate);
     w.f64(p.optimizer.momentum);
@@ -208,7 +209,7 @@ void put_params(Writer& w, const nn::TrainParams& p) {
     w.i32(p.threads);
 }
 
-nn::TrainParams get_params(Reader& r) {
+nn::TrainParams get_params(Reader& r, std::uint32_t version) {
     nn::TrainParams p;
     p.hidden_dims.clear();
     const std::uint32_t n = r.bounded("hidden layer count", kMaxLayers);
@@ -218,6 +219,7 @@ nn::TrainParams get_params(Reader& r) {
     p.batch_size = r.i32("batch size");
     p.dropout_rate = r.f32("dropout rate");
     p.input_dropout_rate = r.f32("input dropout rate");
+    if (version >= 3) p.inputs = nn::TrainingInputs(r.bounded("training inputs", 1));
     p.optimizer.kind = nn::OptimizerKind(r.bounded("optimizer", 2));
     p.optimizer.learning_rate = r.f64("learning rate");
     p.optimizer.momentum = r.f64("momentum");
@@ -436,7 +438,7 @@ Result<nn::NetworkChain> decode_model(std::string_view bytes, std::string_view n
                          outputs, ": this build uses ", kNetworkCount, " of ", kInputDims, " -> ",
                          kPoseDims)};
     nn::NetworkChain chain;
-    chain.params = get_params(r);
+    chain.params = get_params(r, payload->version);
     chain.dataset = get_dataset(r, payload->version);
     for (std::uint32_t i = 0; i < networks && !r.failed(); ++i) {
         nn::NetworkMetrics m;
@@ -481,7 +483,7 @@ Result<nn::ChainTrainingState> decode_checkpoint(std::string_view bytes, std::st
     REACHDB_TRY(payload);
     Reader r(payload->bytes, name);
     nn::ChainTrainingState s;
-    s.params = get_params(r);
+    s.params = get_params(r, payload->version);
     s.dataset = get_dataset(r, payload->version);
     s.current = r.i32("current network");
     const std::uint32_t n = r.bounded("network count", kNetworkCount);

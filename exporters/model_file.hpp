@@ -16,9 +16,10 @@
 
 namespace reachdb {
 
-// Version 2 added the dataset's held-out rows (a split given by the caller);
-// version 1 files still load (their split is the seeded one).
-inline constexpr std::uint32_t kModelFileVersion = 2;
+// Version 2 added the dataset's held-out rows (a split given by the caller),
+// version 3 the training inputs (ground truth or chained); older files still
+// load (their split is the seeded one, their inputs the ground truth).
+inline constexpr std::uint32_t kModelFileVersion = 3;
 inline constexpr std::uint32_t kOldestModelFileVersion = 1;
 
 std::string encode_model(const nn::NetworkChain& chain);

@@ -105,14 +105,18 @@ Result<DataSplit> explicit_split(long count, std::vector<long> validation_rows) 
 }
 
 SupervisedSet network_set(const ChainDataset& d, int network, std::span<const long> rows) {
+    return network_set(d, network, rows, d.keyframes.middleCols(network * kPoseDims, kPoseDims));
+}
+
+SupervisedSet network_set(const ChainDataset& d, int network, std::span<const long> rows,
+                          const MatrixRM& input_poses) {
     SupervisedSet s;
     const long n = long(rows.size());
     s.inputs.resize(n, kInputDims);
     s.targets.resize(n, kPoseDims);
     for (long r = 0; r < n; ++r) {
         const long m = rows[std::size_t(r)];
-        s.inputs.row(r).head(kPoseDims) =
-            d.keyframes.row(m).segment(network * kPoseDims, kPoseDims);
+        s.inputs.row(r).head(kPoseDims) = input_poses.row(m);
         s.inputs.row(r).tail(kConditionDims) = d.conditions.row(m);
         s.targets.row(r) = d.keyframes.row(m).segment((network + 1) * kPoseDims, kPoseDims);
     }

@@ -57,5 +57,9 @@ Result<DataSplit> explicit_split(long count, std::vector<long> validation_rows);
 
 // Inputs (keyframe i, parameters) and targets (keyframe i + 1) of network i for some motions.
 SupervisedSet network_set(const ChainDataset& dataset, int network, std::span<const long> rows);
+// The same with the input poses taken from input_poses (#motions by
+// kPoseDims, e.g. the chain's own prediction of keyframe `network`).
+SupervisedSet network_set(const ChainDataset& dataset, int network, std::span<const long> rows,
+                          const MatrixRM& input_poses);
 
 }  // namespace reachdb::nn

@@ -11,6 +11,34 @@ namespace reachdb::nn {
 
 namespace {
 constexpr std::uint64_t kNetworkStream = 0x4e45;
+// Rows predicted at once for chained inputs: the hidden activations of a
+// block (rows x 800 floats) stay a few MB; fixed blocks keep the bits the
+// same on resume.
+constexpr long kPredictBlockRows = 4096;
+
+// Keyframe `network` of every motion as training sees it: the ground truth's,
+// or the chain's prediction by the best weights of networks 0 .. network-1.
+// `poses` holds the prediction through `through` networks and is advanced.
+void advance_inputs(const ChainDataset& dataset, const ChainTrainingState& state, int network,
+                    MatrixRM& poses, int& through) {
+    if (through < 0) {
+        poses = dataset.keyframes.leftCols(kPoseDims);
+        through = 0;
+    }
+    MatrixRM input, output;
+    for (; through < network; ++through) {
+        const NetworkModel& model = state.networks[std::size_t(through)].best;
+        for (long first = 0; first < poses.rows(); first += kPredictBlockRows) {
+            const long rows = std::min(kPredictBlockRows, poses.rows() - first);
+            input.resize(rows, kInputDims);
+            input.leftCols(kPoseDims) = poses.middleRows(first, rows);
+            input.rightCols(kConditionDims) = dataset.conditions.middleRows(first, rows);
+            predict(model, input, output);
+            renormalize_quaternions(output);
+            poses.middleRows(first, rows) = output;
+        }
+    }
+}
 
 std::string hex(std::uint64_t v) {
     std::ostringstream out;
@@ -75,10 +103,17 @@ Status train_chain(const ChainDataset& dataset, ChainTrainingState& state,
         return Error{cat("the stored split of ", state.dataset.motions, " motions is invalid")};
     double seconds = 0;
     int epochs_run = 0;
+    MatrixRM chained_poses;
+    int chained_through = -1;
     while (!state.done()) {
         const int i = state.current;
-        const SupervisedSet train = network_set(dataset, i, split.training);
-        const SupervisedSet validation = network_set(dataset, i, split.validation);
+        const bool chained = p.inputs == TrainingInputs::kChained;
+        if (chained) advance_inputs(dataset, state, i, chained_poses, chained_through);
+        const SupervisedSet train = chained ? network_set(dataset, i, split.training, chained_poses)
+                                            : network_set(dataset, i, split.training);
+        const SupervisedSet validation =
+            chained ? network_set(dataset, i, split.validation, chained_poses)
+                    : network_set(dataset, i, split.validation);
         const std::uint64_t seed = network_seed(p.seed, i);
         if (int(state.networks.size()) <= i) {
             auto fresh = start_training(train, p, seed);

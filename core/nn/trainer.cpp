@@ -22,6 +22,10 @@ constexpr std::uint64_t kShuffleStream = 0x5348;
 constexpr std::uint64_t kDropoutStream = 0x4450;
 }  // namespace
 
+const char* training_inputs_name(TrainingInputs inputs) {
+    return inputs == TrainingInputs::kChained ? "chained" : "ground-truth";
+}
+
 Status TrainParams::validate() const {
     for (int d : hidden_dims)
         if (d < 1) return Error{cat("hidden layer width ", d, ": valid is at least 1")};
@@ -31,6 +35,9 @@ Status TrainParams::validate() const {
         return Error{cat("dropout rate ", dropout_rate, ": valid is 0 <= rate < 1")};
     if (!(input_dropout_rate >= 0 && input_dropout_rate < 1))
         return Error{cat("input dropout rate ", input_dropout_rate, ": valid is 0 <= rate < 1")};
+    if (inputs != TrainingInputs::kGroundTruth && inputs != TrainingInputs::kChained)
+        return Error{
+            cat("training inputs ", int(inputs), ": valid is 0 (ground truth) or 1 (chained)")};
     if (patience < 0) return Error{cat("patience ", patience, ": valid is >= 0 (0 = off)")};
     if (!(validation_fraction > 0 && validation_fraction < 1))
         return Error{cat("validation fraction ", validation_fraction, ": valid is 0 < f < 1")};

@@ -12,12 +12,22 @@
 
 namespace reachdb::nn {
 
+// The pose network i > 0 of the chain learns from: the ground truth's
+// keyframe i (teacher forcing, the paper's section 2.2) or the keyframe the
+// trained networks 0 .. i-1 predict for the same motion, as synthesis feeds
+// it. Chained inputs teach each network to correct its predecessors' errors
+// instead of meeting them first in use (docs/network.md, "Chained training").
+// One network alone (bench, tests) ignores it.
+enum class TrainingInputs { kGroundTruth = 0, kChained = 1 };
+const char* training_inputs_name(TrainingInputs inputs);  // "ground-truth", "chained"
+
 struct TrainParams {
     std::vector<int> hidden_dims = {800, 600};  // paper, section 2.2
     int epochs = 100;
     int batch_size = 128;
     float dropout_rate = 0.5f;        // on each hidden layer's output
     float input_dropout_rate = 0.0f;  // on the network input
+    TrainingInputs inputs = TrainingInputs::kGroundTruth;
     OptimizerParams optimizer;
     WeightInit init = WeightInit::kGlorotUniform;
     // Stop when the validation loss has not improved for this many epochs and

@@ -87,6 +87,15 @@ TEST_CASE("a briefly trained chain beats predicting the mean", "[nn][chain]") {
     CHECK(acc.chained_raw_mean < kChainedBar * base.chained_raw_mean);
     CHECK(acc.teacher_forced_raw.size() == std::size_t(kNetworkCount));
 
+    SECTION("chained training inputs lower the chained error") {
+        TrainParams pc = p;
+        pc.inputs = TrainingInputs::kChained;
+        const ChainAccuracy with = evaluate_accuracy(train_quick(d, pc), d, held_out);
+        INFO("chained MSE, ground-truth inputs " << acc.chained_raw_mean << ", chained inputs "
+                                                 << with.chained_raw_mean);
+        CHECK(with.chained_raw_mean < acc.chained_raw_mean);
+    }
+
     SECTION("synthesis produces motions following the minimum-jerk duration rule") {
         Rng rng(99);
         std::vector<ReachParams> requests;
@@ -194,6 +203,34 @@ TEST_CASE("chain training resumes from a checkpoint file to the same model", "[n
         CHECK(st.error().message.find("is not the one training started on") != std::string::npos);
     }
     CHECK(finish_chain(s).error().message.find("network 3 of 10") != std::string::npos);
+}
+
+TEST_CASE("chained training feeds each network its predecessors' predictions", "[nn][chain]") {
+    const ChainDataset d = *make_chain_dataset(test::synthetic_motions(60, 3));
+    TrainParams p = quick_params(2);
+    p.hidden_dims = {16, 16};
+    const NetworkChain teacher = train_quick(d, p);
+    p.inputs = TrainingInputs::kChained;
+    const NetworkChain chained = train_quick(d, p);
+    // Network 1 sees the true start pose either way; network 2 on sees the
+    // predictions, so its input normaliser's pose part moves while the
+    // reach parameters' part (the same columns of the dataset) stays.
+    CHECK(chained.networks[0].mlp.layers[0].weights == teacher.networks[0].mlp.layers[0].weights);
+    for (int i = 1; i < kNetworkCount; ++i) {
+        const Normalizer &a = chained.networks[std::size_t(i)].input_norm,
+                         &b = teacher.networks[std::size_t(i)].input_norm;
+        CHECK(a.mean.head(kPoseDims) != b.mean.head(kPoseDims));
+        CHECK(a.mean.tail(kConditionDims) == b.mean.tail(kConditionDims));
+    }
+
+    ChainTrainingState s = *start_chain_training(d, p, "synthetic");
+    int calls = 0;
+    REQUIRE(train_chain(d, s, [&](const ChainProgress&) { return ++calls < 9; }).ok());
+    auto restored = decode_checkpoint(encode_checkpoint(s), "checkpoint");
+    REQUIRE(restored.ok());
+    CHECK(restored->params.inputs == TrainingInputs::kChained);
+    REQUIRE(train_chain(d, *restored, {}).ok());  // recomputes the predictions of networks 1-4
+    CHECK(encode_model(*finish_chain(*restored)) == encode_model(chained));
 }
 
 TEST_CASE("the dataset refuses motions without 11 keyframes", "[nn][chain]") {

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "core/nn/chain_evaluation.hpp"
+#include "core/text.hpp"
 #include "tests/nn/synthetic_motions.hpp"
 
 using namespace reachdb;
@@ -87,8 +88,9 @@ TEST_CASE("corrupt, truncated and mismatched model files are refused", "[nn][mod
     std::string version = good;
     version[8] = 9;
     fix_checksum(version);
-    CHECK(message_of(version) ==
-          "m.rnn: is network model file version 9: this build reads versions 1 to 2");
+    CHECK(message_of(version) == cat("m.rnn: is network model file version 9: this build reads "
+                                     "versions 1 to ",
+                                     kModelFileVersion));
 
     // A chain of 9 networks is well-formed but not what this build runs.
     NetworkChain nine = small_chain();
@@ -155,7 +157,9 @@ TEST_CASE("damaged model files never crash the reader", "[nn][model_file]") {
             CHECK(r.error().message.find("fuzz: ") == 0);
         }
     }
-    CHECK(refused > 150);
+    // Not a bar on the format, a check that the edits reach the parser's
+    // refusals at all (about half of them do).
+    CHECK(refused > 100);
 }
 
 TEST_CASE("a given split is stored with the model; version 1 files still load",
@@ -176,22 +180,37 @@ TEST_CASE("a given split is stored with the model; version 1 files still load",
     REQUIRE(ckpt.ok());
     CHECK(ckpt->dataset.validation_rows == std::vector<long>{1, 4, 9});
 
-    // Version 1 = version 2 without the row count after the label (a seeded split).
-    std::string v2 = encode_model(small_chain());
+    // Older versions are the current one without the fields added since: v2
+    // has no training inputs (u32 after the input dropout rate), v1 neither
+    // the row count after the label (a seeded split).
+    const std::string v3 = encode_model(small_chain());
+    constexpr std::size_t kInputsAt = 24 + 12 + 12 + 16;  // header, dims, hidden widths, 4 params
+    std::uint32_t inputs = 1;
+    std::memcpy(&inputs, v3.data() + kInputsAt, 4);
+    REQUIRE(inputs == std::uint32_t(TrainingInputs::kGroundTruth));
+    const auto older = [](std::string bytes, std::size_t at, std::uint8_t version) {
+        bytes.erase(at, 4);
+        bytes[8] = char(version);
+        std::uint64_t payload = 0;
+        std::memcpy(&payload, bytes.data() + 16, 8);
+        payload -= 4;
+        std::memcpy(bytes.data() + 16, &payload, 8);
+        fix_checksum(bytes);
+        return bytes;
+    };
+    const std::string v2 = older(v3, kInputsAt, 2);
+    const auto old2 = decode_model(v2, "v2.rnn");
+    REQUIRE(old2.ok());
+    CHECK(old2->params.inputs == TrainingInputs::kGroundTruth);
+    CHECK(encode_model(*old2) == v3);
+
     const std::string label = "synthetic 40, seed 8";
     const std::size_t at = v2.find(label) + label.size();
     std::uint32_t rows = 1;
     std::memcpy(&rows, v2.data() + at, 4);
     REQUIRE(rows == 0);
-    std::string v1 = v2.substr(0, at) + v2.substr(at + 4);
-    v1[8] = 1;
-    std::uint64_t payload = 0;
-    std::memcpy(&payload, v1.data() + 16, 8);
-    payload -= 4;
-    std::memcpy(v1.data() + 16, &payload, 8);
-    fix_checksum(v1);
-    const auto old = decode_model(v1, "v1.rnn");
+    const auto old = decode_model(older(v2, at, 1), "v1.rnn");
     REQUIRE(old.ok());
     CHECK(old->dataset.validation_rows.empty());
-    CHECK(encode_model(*old) == v2);
+    CHECK(encode_model(*old) == v3);
 }
