@@ -4,10 +4,13 @@
 // learning rate 0.01, batch 128), the same thread count and the same
 // normalised data: one network's training set from ground-truth motions of
 // core/generate, split by the generator's held-out flag. Prints samples/s and
-// the validation MSE after every epoch for both, and the ratios. Figures in
-// docs/network.md.
-//   nn_torch_bench [--motions N] [--network K] [--epochs E] [--threads T] [--dir D]
+// the validation MSE after every epoch for both, and the ratios. With --seeds
+// S both train S times (seeds 7, 8, ...: initial weights, shuffles, dropout)
+// and the final validation MSEs are compared as mean and standard deviation,
+// so a gap can be told from seed variance. Figures in docs/network.md.
+//   nn_torch_bench [--motions N] [--network K] [--epochs E] [--threads T] [--seeds S] [--dir D]
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -29,6 +32,7 @@ struct Options {
     int network = 5;  // mid-chain: the pose moves most between keyframes 5 and 6
     int epochs = 5;
     int threads = 2;
+    int seeds = 1;
     std::filesystem::path dir = std::filesystem::temp_directory_path() / "reachdb-torch-bench";
 };
 
@@ -60,15 +64,85 @@ Options parse(int argc, char** argv) {
             o.epochs = std::atoi(v);
         else if (a == "--threads")
             o.threads = std::atoi(v);
+        else if (a == "--seeds")
+            o.seeds = std::atoi(v);
         else if (a == "--dir")
             o.dir = v;
         else
-            die("unknown option " + a + ": valid are --motions --network --epochs --threads --dir");
+            die("unknown option " + a +
+                ": valid are --motions --network --epochs --threads --seeds --dir");
     }
     if (o.motions < 100 || o.network < 0 || o.network >= kNetworkCount || o.epochs < 1 ||
-        o.threads < 1)
-        die("--motions >= 100, --network 0..9, --epochs >= 1, --threads >= 1");
+        o.threads < 1 || o.seeds < 1)
+        die("--motions >= 100, --network 0..9, --epochs >= 1, --threads >= 1, --seeds >= 1");
     return o;
+}
+
+constexpr std::uint64_t kFirstSeed = 7;
+
+// reachdb's run of one seed: figures per epoch, printed as they come.
+std::vector<EpochFigures> train_reachdb(const SupervisedSet& train, const SupervisedSet& val,
+                                        const TrainParams& params, std::uint64_t seed) {
+    auto state = start_training(train, params, seed);
+    if (!state) die(state.error().message);
+    std::vector<EpochFigures> figures;
+    NetworkTrainer trainer(train, val, params, seed, *state);
+    while (!state->finished) {
+        const EpochReport r = trainer.run_epoch();
+        figures.push_back({r.samples_per_s, r.record.validation_loss});
+        std::printf(
+            "reachdb seed %llu epoch %d: %.2f s, %.0f samples/s, loss %.5f, validation %.5f\n",
+            static_cast<unsigned long long>(seed), r.epoch, r.seconds, r.samples_per_s,
+            r.record.train_loss, r.record.validation_loss);
+    }
+    return figures;
+}
+
+// PyTorch's run of one seed on the data written to dir.
+std::vector<EpochFigures> train_torch(const Options& o, const TrainParams& params,
+                                      std::uint64_t seed) {
+    const std::string command = std::string("/usr/bin/python3 ") + REACHDB_SOURCE_DIR +
+                                "/bench/torch_train.py " + o.dir.string() + " " +
+                                std::to_string(o.epochs) + " " + std::to_string(params.batch_size) +
+                                " 0.01 " + std::to_string(params.dropout_rate) + " " +
+                                std::to_string(o.threads) + " " + std::to_string(seed);
+    std::FILE* pipe = ::popen(command.c_str(), "r");
+    if (!pipe) die("cannot run " + command);
+    std::vector<EpochFigures> figures;
+    char line[256];
+    while (std::fgets(line, sizeof line, pipe)) {
+        int epoch = 0;
+        double seconds = 0, rate = 0, loss = 0, val_loss = 0;
+        if (std::sscanf(line, "epoch %d %lf %lf %lf %lf", &epoch, &seconds, &rate, &loss,
+                        &val_loss) == 5) {
+            figures.push_back({rate, val_loss});
+            std::printf(
+                "pytorch seed %llu epoch %d: %.2f s, %.0f samples/s, loss %.5f, validation %.5f\n",
+                static_cast<unsigned long long>(seed), epoch, seconds, rate, loss, val_loss);
+        } else {
+            std::fputs(line, stdout);
+        }
+    }
+    if (::pclose(pipe) != 0 || int(figures.size()) != o.epochs)
+        die("the PyTorch run failed (is python3-torch installed? apt-get install python3-torch)");
+    return figures;
+}
+
+struct Summary {
+    double best_rate = 0, mean_mse = 0, sd_mse = 0;
+};
+
+// Best samples/s over every epoch of every seed; mean and sample standard
+// deviation of the final validation MSE over the seeds.
+Summary summarize(const std::vector<std::vector<EpochFigures>>& runs) {
+    Summary s;
+    for (const auto& run : runs) {
+        for (const EpochFigures& e : run) s.best_rate = std::max(s.best_rate, e.samples_per_s);
+        s.mean_mse += run.back().validation_mse / double(runs.size());
+    }
+    for (const auto& run : runs) s.sd_mse += std::pow(run.back().validation_mse - s.mean_mse, 2);
+    s.sd_mse = runs.size() > 1 ? std::sqrt(s.sd_mse / double(runs.size() - 1)) : 0.0;
+    return s;
 }
 
 }  // namespace
@@ -100,28 +174,17 @@ int main(int argc, char** argv) {
     params.epochs = o.epochs;
     params.patience = 0;
     params.threads = o.threads;
-    auto state = start_training(train, params, 7);
-    if (!state) die(state.error().message);
-    const Normalizer input_norm = state->model.input_norm, output_norm = state->model.output_norm;
-    std::vector<EpochFigures> ours;
-    {
-        NetworkTrainer trainer(train, val, params, 7, *state);
-        while (!state->finished) {
-            const EpochReport r = trainer.run_epoch();
-            ours.push_back({r.samples_per_s, r.record.validation_loss});
-            std::printf("reachdb epoch %d: %.2f s, %.0f samples/s, loss %.5f, validation %.5f\n",
-                        r.epoch, r.seconds, r.samples_per_s, r.record.train_loss,
-                        r.record.validation_loss);
-        }
-    }
+    // The normalisers are the training set's statistics: the same for every seed.
+    auto fitted = start_training(train, params, kFirstSeed);
+    if (!fitted) die(fitted.error().message);
 
     // The same normalised data for PyTorch (its MSE is then the same measure).
     std::filesystem::create_directories(o.dir);
     MatrixRM tx = train.inputs, ty = train.targets, vx = val.inputs, vy = val.targets;
-    input_norm.normalize(tx);
-    output_norm.normalize(ty);
-    input_norm.normalize(vx);
-    output_norm.normalize(vy);
+    fitted->model.input_norm.normalize(tx);
+    fitted->model.output_norm.normalize(ty);
+    fitted->model.input_norm.normalize(vx);
+    fitted->model.output_norm.normalize(vy);
     write_floats(o.dir / "train_x.f32", tx);
     write_floats(o.dir / "train_y.f32", ty);
     write_floats(o.dir / "val_x.f32", vx);
@@ -131,39 +194,20 @@ int main(int argc, char** argv) {
         shape << tx.rows() << " " << vx.rows() << " " << tx.cols() << " " << ty.cols();
         for (int h : params.hidden_dims) shape << " " << h;
     }
-    const std::string command =
-        std::string("/usr/bin/python3 ") + REACHDB_SOURCE_DIR + "/bench/torch_train.py " +
-        o.dir.string() + " " + std::to_string(o.epochs) + " " + std::to_string(params.batch_size) +
-        " 0.01 " + std::to_string(params.dropout_rate) + " " + std::to_string(o.threads) + " 7";
-    std::FILE* pipe = ::popen(command.c_str(), "r");
-    if (!pipe) die("cannot run " + command);
-    std::vector<EpochFigures> torch;
-    char line[256];
-    while (std::fgets(line, sizeof line, pipe)) {
-        int epoch = 0;
-        double seconds = 0, rate = 0, loss = 0, val_loss = 0;
-        if (std::sscanf(line, "epoch %d %lf %lf %lf %lf", &epoch, &seconds, &rate, &loss,
-                        &val_loss) == 5) {
-            torch.push_back({rate, val_loss});
-            std::printf("pytorch epoch %d: %.2f s, %.0f samples/s, loss %.5f, validation %.5f\n",
-                        epoch, seconds, rate, loss, val_loss);
-        } else {
-            std::fputs(line, stdout);
-        }
-    }
-    if (::pclose(pipe) != 0 || int(torch.size()) != o.epochs)
-        die("the PyTorch run failed (is python3-torch installed? apt-get install python3-torch)");
 
-    auto best_rate = [](const std::vector<EpochFigures>& v) {
-        double best = 0;
-        for (const EpochFigures& e : v) best = std::max(best, e.samples_per_s);
-        return best;
-    };
-    const double ours_rate = best_rate(ours), torch_rate = best_rate(torch);
-    std::printf("samples/s (best epoch): reachdb %.0f, pytorch %.0f: %.1fx\n", ours_rate,
-                torch_rate, ours_rate / torch_rate);
-    std::printf("validation MSE (normalised) after %d epochs: reachdb %.5f, pytorch %.5f\n",
-                o.epochs, ours.back().validation_mse, torch.back().validation_mse);
+    std::vector<std::vector<EpochFigures>> ours, torch;
+    for (int k = 0; k < o.seeds; ++k) {
+        const std::uint64_t seed = kFirstSeed + std::uint64_t(k);
+        ours.push_back(train_reachdb(train, val, params, seed));
+        torch.push_back(train_torch(o, params, seed));
+    }
+    const Summary a = summarize(ours), b = summarize(torch);
+    std::printf("samples/s (best epoch): reachdb %.0f, pytorch %.0f: %.1fx\n", a.best_rate,
+                b.best_rate, a.best_rate / b.best_rate);
+    std::printf(
+        "validation MSE (normalised) after %d epochs, %d seeds (mean, sd): reachdb %.5f +- %.5f, "
+        "pytorch %.5f +- %.5f: reachdb/pytorch %.3f\n",
+        o.epochs, o.seeds, a.mean_mse, a.sd_mse, b.mean_mse, b.sd_mse, a.mean_mse / b.mean_mse);
     std::filesystem::remove_all(o.dir);
     return 0;
 }

@@ -40,7 +40,7 @@ struct TrainCli {
     std::string optimizer = "sgd";
     double learning_rate = NAN;  // default: the optimizer's (sgd 0.01, momentum 0.01, adam 0.001)
     std::string schedule = "constant";
-    std::string inputs = "ground-truth";
+    std::string inputs = "chained";
     int patience = 10;
     std::string hidden = "800,600";
     double dropout = 0.5;
@@ -303,8 +303,8 @@ void add_train_command(CLI::App& app) {
     cmd->add_option("--schedule", o->schedule, "Learning-rate schedule: constant, step or cosine")
         ->capture_default_str();
     cmd->add_option("--inputs", o->inputs,
-                    "Input pose of networks 2-10: ground-truth (the paper's) or chained (the "
-                    "previous networks' prediction, as in synthesis)")
+                    "Input pose of networks 2-10: chained (the previous networks' prediction, as "
+                    "in synthesis) or ground-truth (the paper's teacher forcing)")
         ->capture_default_str();
     cmd->add_option("--patience", o->patience,
                     "Early stopping: epochs without a better validation loss, 0 = off")

@@ -219,7 +219,8 @@ nn::TrainParams get_params(Reader& r, std::uint32_t version) {
     p.batch_size = r.i32("batch size");
     p.dropout_rate = r.f32("dropout rate");
     p.input_dropout_rate = r.f32("input dropout rate");
-    if (version >= 3) p.inputs = nn::TrainingInputs(r.bounded("training inputs", 1));
+    p.inputs = version >= 3 ? nn::TrainingInputs(r.bounded("training inputs", 1))
+                            : nn::TrainingInputs::kGroundTruth;  // all there was before v3
     p.optimizer.kind = nn::OptimizerKind(r.bounded("optimizer", 2));
     p.optimizer.learning_rate = r.f64("learning rate");
     p.optimizer.momentum = r.f64("momentum");

@@ -27,7 +27,9 @@ struct TrainParams {
     int batch_size = 128;
     float dropout_rate = 0.5f;        // on each hidden layer's output
     float input_dropout_rate = 0.0f;  // on the network input
-    TrainingInputs inputs = TrainingInputs::kGroundTruth;
+    // Chained by default: 3x lower chained MSE than the paper's teacher forcing
+    // at the same epochs (docs/network.md, "Chained training").
+    TrainingInputs inputs = TrainingInputs::kChained;
     OptimizerParams optimizer;
     WeightInit init = WeightInit::kGlorotUniform;
     // Stop when the validation loss has not improved for this many epochs and

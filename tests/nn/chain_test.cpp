@@ -88,12 +88,12 @@ TEST_CASE("a briefly trained chain beats predicting the mean", "[nn][chain]") {
     CHECK(acc.teacher_forced_raw.size() == std::size_t(kNetworkCount));
 
     SECTION("chained training inputs lower the chained error") {
-        TrainParams pc = p;
-        pc.inputs = TrainingInputs::kChained;
-        const ChainAccuracy with = evaluate_accuracy(train_quick(d, pc), d, held_out);
-        INFO("chained MSE, ground-truth inputs " << acc.chained_raw_mean << ", chained inputs "
-                                                 << with.chained_raw_mean);
-        CHECK(with.chained_raw_mean < acc.chained_raw_mean);
+        TrainParams pg = p;
+        pg.inputs = TrainingInputs::kGroundTruth;
+        const ChainAccuracy without = evaluate_accuracy(train_quick(d, pg), d, held_out);
+        INFO("chained MSE, ground-truth inputs " << without.chained_raw_mean << ", chained inputs "
+                                                 << acc.chained_raw_mean);
+        CHECK(acc.chained_raw_mean < without.chained_raw_mean);
     }
 
     SECTION("synthesis produces motions following the minimum-jerk duration rule") {
@@ -209,6 +209,7 @@ TEST_CASE("chained training feeds each network its predecessors' predictions", "
     const ChainDataset d = *make_chain_dataset(test::synthetic_motions(60, 3));
     TrainParams p = quick_params(2);
     p.hidden_dims = {16, 16};
+    p.inputs = TrainingInputs::kGroundTruth;
     const NetworkChain teacher = train_quick(d, p);
     p.inputs = TrainingInputs::kChained;
     const NetworkChain chained = train_quick(d, p);

@@ -183,7 +183,10 @@ TEST_CASE("a given split is stored with the model; version 1 files still load",
     // Older versions are the current one without the fields added since: v2
     // has no training inputs (u32 after the input dropout rate), v1 neither
     // the row count after the label (a seeded split).
-    const std::string v3 = encode_model(small_chain());
+    // (Files before version 3 were trained on ground-truth inputs.)
+    NetworkChain teacher_forced = small_chain();
+    teacher_forced.params.inputs = TrainingInputs::kGroundTruth;
+    const std::string v3 = encode_model(teacher_forced);
     constexpr std::size_t kInputsAt = 24 + 12 + 12 + 16;  // header, dims, hidden widths, 4 params
     std::uint32_t inputs = 1;
     std::memcpy(&inputs, v3.data() + kInputsAt, 4);
