@@ -10,8 +10,11 @@
 // The chain is the paper's 100-800-600-91 network, trained for one epoch on
 // ground-truth motions of the generator: speed does not depend on the
 // weights, but a random chain's poses would give unrealistic durations.
-//   synth_bench [--quick] [--motions N] [--threads T] [--save-model FILE]
-// --save-model keeps the trained chain, e.g. to time `reachdb sweep` with it.
+//   synth_bench [--quick] [--motions N] [--threads T] [--save-model FILE] [--model FILE]
+//               [--chain-only]
+// --save-model keeps the trained chain, e.g. to time `reachdb sweep` with it;
+// --model loads one instead of training (the generator stage still runs);
+// --chain-only stops after the keyframes stage (for profiling the products).
 #include <omp.h>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -85,6 +88,8 @@ int main(int argc, char** argv) {
     bool quick = false;
     int motions_n = 4000, threads = 0, batch_n = 2000;
     const char* keep_model = nullptr;
+    const char* load_path = nullptr;
+    bool chain_only = false;
     for (int i = 1; i < argc; ++i) {
         if (!std::strcmp(argv[i], "--quick"))
             quick = true;
@@ -94,6 +99,10 @@ int main(int argc, char** argv) {
             threads = std::atoi(argv[++i]);
         else if (!std::strcmp(argv[i], "--save-model") && i + 1 < argc)
             keep_model = argv[++i];
+        else if (!std::strcmp(argv[i], "--model") && i + 1 < argc)
+            load_path = argv[++i];
+        else if (!std::strcmp(argv[i], "--chain-only"))
+            chain_only = true;
         else
             die(std::string("unknown argument ") + argv[i]);
     }
@@ -109,24 +118,28 @@ int main(int argc, char** argv) {
     // Ground truth for training: the generator's motions of the paper's distribution.
     BatchOptions gen;
     gen.seed = 1;
-    gen.count = quick ? 150 : 600;
+    gen.count = load_path ? 0 : quick ? 150 : 600;  // a loaded chain needs no training data
     auto t0 = Clock::now();
     double c0 = cpu_now();
-    const auto gt = must(generate_batch(gen));
+    const auto gt = gen.count > 0 ? must(generate_batch(gen)) : std::vector<BatchItem>{};
     const double gt_batch_s = seconds_since(t0);
     std::vector<Motion> train_motions;
     for (const BatchItem& it : gt)
         if (it.outcome.accepted()) train_motions.push_back(it.outcome.motion());
-    std::printf("generator: %zu indices (%zu accepted) in %.2f s = %.2f ms per index\n", gt.size(),
-                train_motions.size(), gt_batch_s, gt_batch_s / double(gt.size()) * 1e3);
-    const ChainDataset data = must(make_chain_dataset(train_motions));
-    TrainParams tp;  // the paper's 100-800-600-91
-    tp.epochs = 1;
-    tp.optimizer.kind = OptimizerKind::kAdam;
-    tp.optimizer.learning_rate = 1e-3;
-    ChainTrainingState state = must(start_chain_training(data, tp, "synth_bench"));
-    if (Status s = train_chain(data, state, {}); !s) die(s.error().message);
-    const NetworkChain chain = must(finish_chain(state));
+    if (!gt.empty())
+        std::printf("generator: %zu indices (%zu accepted) in %.2f s = %.2f ms per index\n",
+                    gt.size(), train_motions.size(), gt_batch_s,
+                    gt_batch_s / double(gt.size()) * 1e3);
+    const NetworkChain chain = load_path ? must(load_model(load_path)) : [&] {
+        const ChainDataset data = must(make_chain_dataset(train_motions));
+        TrainParams tp;  // the paper's 100-800-600-91
+        tp.epochs = 1;
+        tp.optimizer.kind = OptimizerKind::kAdam;
+        tp.optimizer.learning_rate = 1e-3;
+        ChainTrainingState state = must(start_chain_training(data, tp, "synth_bench"));
+        if (Status s = train_chain(data, state, {}); !s) die(s.error().message);
+        return must(finish_chain(state));
+    }();
     if (keep_model)
         if (Status s = save_model(keep_model, chain); !s) die(s.error().message);
 
@@ -151,6 +164,7 @@ int main(int argc, char** argv) {
                  chain_cpu = (cpu_now() - c0) / kChainRepeats;
     std::printf("keyframes only (chain, batch %d): %.0f motions/s, %.0f per CPU-s\n", motions_n,
                 motions_n / chain_s, motions_n / chain_cpu);
+    if (chain_only) return 0;
 
     // 2. Full synthesis, 30 fps.
     SynthesisParams plain;

@@ -12,6 +12,37 @@ namespace {
 // hemisphere alignment keeps them near unit length; this is a guard).
 constexpr double kMinQuaternionNorm = 1e-9;
 constexpr int kSplineDegree = 3;
+
+// What Eigen::SplineFitting::Interpolate computes from the parameters alone:
+// the keyframes sit at the same u = k / 10 in every motion, so the knots and
+// the QR factorisation of the basis matrix are the same for all of them and
+// are made once. Built as Interpolate builds them, so solving with them gives
+// Interpolate's control points bit for bit (a third of the fit's time was the
+// factorisation and its allocations).
+struct InterpolationSystem {
+    PoseSpline::KnotVectorType knots;
+    Eigen::HouseholderQR<Eigen::MatrixXd> qr;
+};
+
+const InterpolationSystem& interpolation_system() {
+    static const InterpolationSystem system = [] {
+        PoseSpline::KnotVectorType u(kKeyframeCount);  // Interpolate's parameter type
+        for (int k = 0; k < kKeyframeCount; ++k) u[k] = double(k) / (kKeyframeCount - 1);
+        InterpolationSystem s;
+        Eigen::KnotAveraging(u, kSplineDegree, s.knots);
+        Eigen::MatrixXd a = Eigen::MatrixXd::Zero(kKeyframeCount, kKeyframeCount);
+        for (int i = 1; i + 1 < kKeyframeCount; ++i) {
+            const Eigen::DenseIndex span = PoseSpline::Span(u[i], kSplineDegree, s.knots);
+            a.row(i).segment(span - kSplineDegree, kSplineDegree + 1) =
+                PoseSpline::BasisFunctions(u[i], kSplineDegree, s.knots);
+        }
+        a(0, 0) = 1.0;
+        a(kKeyframeCount - 1, kKeyframeCount - 1) = 1.0;
+        s.qr.compute(a);
+        return s;
+    }();
+    return system;
+}
 }  // namespace
 
 Result<KeyframeSpline> fit_keyframe_spline(std::span<const PoseVector> keyframes) {
@@ -31,9 +62,10 @@ Result<KeyframeSpline> fit_keyframe_spline(std::span<const PoseVector> keyframes
             if (points.col(k).segment<4>(q).dot(points.col(k - 1).segment<4>(q)) < 0)
                 points.col(k).segment<4>(q) *= -1.0;
     }
-    Eigen::Matrix<double, 1, kKeyframeCount> u;
-    for (int k = 0; k < kKeyframeCount; ++k) u[k] = double(k) / (kKeyframeCount - 1);
-    return KeyframeSpline{Eigen::SplineFitting<PoseSpline>::Interpolate(points, kSplineDegree, u)};
+    const InterpolationSystem& system = interpolation_system();
+    const PoseSpline::ControlPointVectorType control =
+        system.qr.solve(Eigen::MatrixXd(points.transpose())).transpose();
+    return KeyframeSpline{PoseSpline(system.knots, control)};
 }
 
 PoseVector evaluate_pose(const KeyframeSpline& s, double u) {

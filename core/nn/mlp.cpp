@@ -11,14 +11,41 @@ namespace {
 // Below this many elements an elementwise pass is not worth waking threads for.
 constexpr long kParallelMinElements = 1 << 14;
 
-// ELU with alpha = 1 (Clevert et al. 2015): z for z > 0, exp(z) - 1 otherwise.
+// ELU with alpha = 1 (Clevert et al. 2015): z for z > 0, exp(z) - 1 otherwise,
+// written max(z, 0) + (exp(min(z, 0)) - 1) so it vectorises: Eigen 3.4 has no
+// packet select, and the select form called the scalar expf per element (a
+// third of the chain's time, perf). Every element goes through the same
+// 16-float packet code, tail included, so a value does not depend on its
+// position in the buffer (batch independence, docs/sweep.md).
+constexpr long kEluBlock = 16;
+using EluBlock = Eigen::Array<float, kEluBlock, 1>;
+
+void elu_block(EluBlock& z) { z = z.max(0.0f) + (z.min(0.0f).exp() - 1.0f); }
+
 void elu_inplace(MatrixRM& z) {
-    const long rows = z.rows();
-#pragma omp parallel for schedule(static) if (z.size() >= kParallelMinElements)
-    for (long r = 0; r < rows; ++r) {
-        auto row = z.row(r).array();
-        row = (row > 0.0f).select(row, row.min(0.0f).exp() - 1.0f);
+    float* p = z.data();
+    const long n = z.size(), whole = n / kEluBlock;
+#pragma omp parallel for schedule(static) if (n >= kParallelMinElements)
+    for (long b = 0; b < whole; ++b) {
+        EluBlock block = Eigen::Map<const EluBlock>(p + b * kEluBlock);
+        elu_block(block);
+        Eigen::Map<EluBlock>(p + b * kEluBlock) = block;
     }
+    if (const long rest = n - whole * kEluBlock; rest > 0) {
+        EluBlock block = EluBlock::Zero();
+        block.head(rest) = Eigen::Map<const Eigen::ArrayXf>(p + whole * kEluBlock, rest);
+        elu_block(block);
+        Eigen::Map<Eigen::ArrayXf>(p + whole * kEluBlock, rest) = block.head(rest);
+    }
+}
+
+// z = x W + b (ELU'd if hidden): z starts as the bias so the product adds into
+// it, one pass instead of zeroing, multiplying and adding the bias.
+void layer_forward(const Layer& layer, const MatrixRM& x, bool hidden, MatrixRM& z) {
+    z.resize(x.rows(), layer.weights.cols());
+    z.rowwise() = layer.bias;
+    z.noalias() += x * layer.weights;
+    if (hidden) elu_inplace(z);
 }
 
 // delta *= elu'(z), written with the activation h = elu(z) = a * inv_scale (a is h after
@@ -92,16 +119,29 @@ Result<Mlp> make_mlp(std::span<const int> dims, WeightInit init, std::uint64_t s
     return mlp;
 }
 
-void mlp_forward(const Mlp& mlp, const MatrixRM& x, MatrixRM& y) {
-    MatrixRM a = x, z;
-    for (std::size_t l = 0; l < mlp.layers.size(); ++l) {
-        const Layer& layer = mlp.layers[l];
-        z.noalias() = a * layer.weights;
-        z.rowwise() += layer.bias;
-        if (l + 1 < mlp.layers.size()) elu_inplace(z);
-        a.swap(z);
+void mlp_forward(const Mlp& mlp, const MatrixRM& x, MatrixRM& y, MlpBuffers& buffers) {
+    const std::size_t n_layers = mlp.layers.size();
+    if (n_layers == 0) {
+        y = x;
+        return;
     }
-    y.swap(a);
+    if (&x == &y) {  // the last layer writes y while reading its input
+        const MatrixRM copy = x;
+        mlp_forward(mlp, copy, y, buffers);
+        return;
+    }
+    const MatrixRM* a = &x;
+    for (std::size_t l = 0; l < n_layers; ++l) {
+        const bool last = l + 1 == n_layers;
+        MatrixRM& z = last ? y : (l % 2 == 0 ? buffers.a : buffers.b);
+        layer_forward(mlp.layers[l], *a, !last, z);
+        a = &z;
+    }
+}
+
+void mlp_forward(const Mlp& mlp, const MatrixRM& x, MatrixRM& y) {
+    MlpBuffers buffers;
+    mlp_forward(mlp, x, y, buffers);
 }
 
 void mlp_forward_train(const Mlp& mlp, const MatrixRM& x, const DropoutParams& dropout,
@@ -120,10 +160,8 @@ void mlp_forward_train(const Mlp& mlp, const MatrixRM& x, const DropoutParams& d
     for (std::size_t l = 0; l < n_layers; ++l) {
         const Layer& layer = mlp.layers[l];
         MatrixRM& z = ws.activations[l + 1];
-        z.noalias() = ws.activations[l] * layer.weights;
-        z.rowwise() += layer.bias;
+        layer_forward(layer, ws.activations[l], l + 1 < n_layers, z);
         if (l + 1 == n_layers) break;
-        elu_inplace(z);
         MatrixRM& mask = ws.masks[l + 1];
         if (dropout.hidden_rate > 0) {
             make_mask(mask, z.rows(), z.cols(), dropout.hidden_rate, dropout.seed, l + 1);

@@ -45,8 +45,17 @@ struct Mlp {
 // A network with initialised weights and zero biases; dims has at least two entries.
 Result<Mlp> make_mlp(std::span<const int> dims, WeightInit init, std::uint64_t seed);
 
-// Inference: y = f(x), no dropout. x is #samples by input_dims.
+// Inference: y = f(x), no dropout. x is #samples by input_dims. A row's
+// outputs do not depend on the other rows when #samples is a multiple of 16
+// (Eigen's product kernels; docs/sweep.md, "Determinism").
 void mlp_forward(const Mlp& mlp, const MatrixRM& x, MatrixRM& y);
+
+// Hidden activations of mlp_forward, kept between calls so repeated inference
+// (the chain's ten networks) does not allocate.
+struct MlpBuffers {
+    MatrixRM a, b;
+};
+void mlp_forward(const Mlp& mlp, const MatrixRM& x, MatrixRM& y, MlpBuffers& buffers);
 
 // Everything a training step keeps between forward and backward.
 struct MlpWorkspace {

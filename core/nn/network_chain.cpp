@@ -1,5 +1,6 @@
 #include "core/nn/network_chain.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/text.hpp"
@@ -10,6 +11,10 @@ namespace {
 // A network output quaternion shorter than this carries no direction; it
 // becomes the identity rather than noise blown up by the division.
 constexpr float kMinQuaternionNorm = 1e-6f;
+// Rows a thread takes through the whole chain at once: a multiple of 16 so a
+// row's bits do not depend on the chunking (synthesize pads to 16), and 256
+// rows of the widest activation (800 floats) are 800 kB, within a core's L2.
+constexpr long kChainChunkRows = 256;
 
 bool finite(const Normalizer& n) { return n.mean.allFinite() && n.stddev.allFinite(); }
 }  // namespace
@@ -78,13 +83,40 @@ void run_chain(const NetworkChain& chain, const MatrixRM& starts, const MatrixRM
     const long n = starts.rows();
     keyframes.resize(n, kKeyframeCount * kPoseDims);
     keyframes.leftCols(kPoseDims) = starts;
-    MatrixRM input(n, kInputDims), output;
-    input.rightCols(kConditionDims) = conditions;
-    for (int i = 0; i < kNetworkCount; ++i) {
-        input.leftCols(kPoseDims) = keyframes.middleCols(i * kPoseDims, kPoseDims);
-        predict(chain.networks[std::size_t(i)], input, output);
-        renormalize_quaternions(output);
-        keyframes.middleCols((i + 1) * kPoseDims, kPoseDims) = output;
+    const long chunks = (n + kChainChunkRows - 1) / kChainChunkRows;
+    // Chunks of rows, each through all ten networks by one thread: no barrier
+    // between the 30 products and their ELU passes, and a chunk's activations
+    // stay in cache from layer to layer. Inside the parallel region Eigen runs
+    // each product on the calling thread; a single chunk keeps Eigen's own
+    // threading (the caller decides, as synthesize does for small batches).
+#pragma omp parallel if (chunks > 1)
+    {
+        MatrixRM input, output;
+        MlpBuffers buffers;
+#pragma omp for schedule(dynamic, 1)
+        for (long c = 0; c < chunks; ++c) {
+            const long r0 = c * kChainChunkRows, rows = std::min(kChainChunkRows, n - r0);
+            for (int i = 0; i < kNetworkCount; ++i) {
+                const NetworkModel& net = chain.networks[std::size_t(i)];
+                // As predict: normalised inputs, raw outputs, in the same operations.
+                const RowVector inv = net.input_norm.stddev.cwiseInverse();
+                input.resize(rows, kInputDims);
+                input.leftCols(kPoseDims) =
+                    (keyframes.block(r0, i * kPoseDims, rows, kPoseDims).array().rowwise() -
+                     net.input_norm.mean.head(kPoseDims).array())
+                        .rowwise() *
+                    inv.head(kPoseDims).array();
+                input.rightCols(kConditionDims) =
+                    (conditions.middleRows(r0, rows).array().rowwise() -
+                     net.input_norm.mean.tail(kConditionDims).array())
+                        .rowwise() *
+                    inv.tail(kConditionDims).array();
+                mlp_forward(net.mlp, input, output, buffers);
+                net.output_norm.denormalize(output);
+                renormalize_quaternions(output);
+                keyframes.block(r0, (i + 1) * kPoseDims, rows, kPoseDims) = output;
+            }
+        }
     }
 }
 

@@ -1,6 +1,7 @@
 #include "core/nn/synthesis.hpp"
 
 #include <cmath>
+#include <initializer_list>
 #include <optional>
 
 #include "core/forward_kinematics.hpp"
@@ -28,27 +29,73 @@ std::array<Vec3, 4> foot_points_ws(const Skeleton& sk, const WorldPose& w) {
             to_world(w, kRightFoot, sk.heel_ls), to_world(w, kRightFoot, sk.toe_tip_ls)};
 }
 
-Result<WorldPose> world_of(const Skeleton& sk, const PoseVector& v) {
-    auto pose = unpack_pose(v);
-    REACHDB_TRY(pose);
-    return forward_kinematics(sk, *pose);
+// The joints whose world transforms a measurement reads, with their ancestors.
+using JointSet = std::array<bool, kJointCount>;
+constexpr JointSet joints_to(std::initializer_list<int> targets) {
+    JointSet set{};
+    for (int t : targets)
+        for (int j = t; j >= 0; j = kJointParents[std::size_t(j)]) set[std::size_t(j)] = true;
+    return set;
+}
+constexpr JointSet kFeetJoints = joints_to({kLeftFoot, kRightFoot});  // 7 of the 22
+constexpr JointSet kPalmJoints = joints_to({kRightHand});             // 8
+constexpr JointSet kFeetAndPalmJoints = joints_to({kLeftFoot, kRightFoot, kRightHand});
+
+// A quaternion this close to unit length passes unpack_pose's check (1e-2,
+// core/pose.cpp) with room to spare; anything else is left to unpack_pose.
+constexpr double kSurelyUnitTolerance = 1e-3;
+
+// unpack_pose + forward_kinematics for the joints in `needed` only (the
+// others are left unset): the same operations, so the same bits for them, at
+// a third of the cost for the feet. A vector that is not plainly valid goes
+// through unpack_pose, which fails exactly as before.
+Result<WorldPose> world_of(const Skeleton& sk, const PoseVector& v, const JointSet& needed) {
+    bool plain = true;
+    for (float x : v) plain = plain && std::isfinite(x);
+    for (int j = 0; j < kJointCount && plain; ++j) {
+        const float* q = &v[std::size_t(joint_quat_index(j))];
+        plain = std::abs(Quat(q[0], q[1], q[2], q[3]).norm() - 1.0) <= kSurelyUnitTolerance;
+    }
+    std::optional<Pose> checked;
+    if (!plain) {
+        auto pose = unpack_pose(v);
+        REACHDB_TRY(pose);
+        checked = *pose;
+    }
+    WorldPose w;
+    for (int j = 0; j < kJointCount; ++j) {
+        if (!needed[std::size_t(j)]) continue;
+        const float* q = &v[std::size_t(joint_quat_index(j))];
+        const Quat local = checked ? checked->local[j] : Quat(q[0], q[1], q[2], q[3]).normalized();
+        const int parent = kJointParents[std::size_t(j)];
+        if (parent < 0) {
+            w.position_ws[j] = checked ? checked->root_ws : Vec3(v[0], v[1], v[2]);
+            w.rotation_ws[j] = local;
+        } else {
+            w.position_ws[j] = w.position_ws[parent] + w.rotation_ws[parent] * sk.offset_ls[j];
+            w.rotation_ws[j] = w.rotation_ws[parent] * local;
+        }
+    }
+    return w;
 }
 
 Result<SynthesisResiduals> residuals_of(const Skeleton& sk, const ReachParams& p,
                                         const std::vector<PoseVector>& frames) {
     SynthesisResiduals r;
-    auto first = world_of(sk, frames.front());
+    const std::size_t n = frames.size();
+    auto first = world_of(sk, frames.front(), n == 1 ? kFeetAndPalmJoints : kFeetJoints);
     REACHDB_TRY(first);
     const auto feet0 = foot_points_ws(sk, *first);
-    r.foot_slide_m = 0;
-    WorldPose last;
-    for (const PoseVector& f : frames) {
-        auto w = world_of(sk, f);
+    r.foot_slide_m = 0;  // the first frame slides by nothing
+    WorldPose last = *first;
+    for (std::size_t f = 1; f < n; ++f) {
+        const bool is_last = f + 1 == n;
+        auto w = world_of(sk, frames[f], is_last ? kFeetAndPalmJoints : kFeetJoints);
         REACHDB_TRY(w);
         const auto feet = foot_points_ws(sk, *w);
         for (std::size_t i = 0; i < feet.size(); ++i)
             r.foot_slide_m = std::max(r.foot_slide_m, (feet[i] - feet0[i]).norm());
-        last = *w;
+        if (is_last) last = *w;
     }
     r.hand_position_m = (palm_position_ws(sk, last) - p.goal_ws).norm();
     r.hand_rotation_rad = rotation_angle_between(palm_rotation_ws(last), p.goal_rot);
@@ -60,7 +107,7 @@ Result<double> palm_path_length_m(const Skeleton& sk, const KeyframeSpline& spli
     double length = 0;
     Vec3 previous = Vec3::Zero(), first = Vec3::Zero();
     for (int s = 0; s <= samples; ++s) {
-        auto w = world_of(sk, evaluate_pose(spline, double(s) / samples));
+        auto w = world_of(sk, evaluate_pose(spline, double(s) / samples), kPalmJoints);
         REACHDB_TRY(w);
         const Vec3 palm = palm_position_ws(sk, *w);
         if (s == 0)
