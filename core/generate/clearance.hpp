@@ -23,4 +23,11 @@ CapsulesWs capsules_ws(const BodyCapsules& body, const WorldPose& world);
 // The smallest clearance over the checked pairs (the same value as min_clearance).
 Clearance fast_min_clearance(const BodyCapsules& body, const CapsulesWs& ws);
 
+// The same, measured first on the pair of `hint` (e.g. the previous frame's
+// closest pair; ignored when its capsules are -1): a tight bound from the
+// start lets the sphere test skip most pairs. The distance is the smallest
+// of the computed pair distances, as without the hint (the pair reported on
+// a tie may differ).
+Clearance fast_min_clearance(const BodyCapsules& body, const CapsulesWs& ws, const Clearance& hint);
+
 }  // namespace reachdb

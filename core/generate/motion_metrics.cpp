@@ -22,19 +22,72 @@ Result<std::vector<Vec3>> palm_trajectory_ws(const Skeleton& skeleton, const Mot
 }
 
 namespace {
-// core limit_violation, with a fast path: a principal Euler decomposition
-// inside the box is no violation; only the others need the exact search.
-double pose_limit_violation_rad(const Pose& pose) {
-    double worst = 0;
-    for (int j = 0; j < kJointCount; ++j) {
-        const JointLimits& l = joint_limits(j);
-        const EulerAngles a = euler_from_quat(pose.local[j], l.order);
-        if ((a.array() >= l.min_rad.array()).all() && (a.array() <= l.max_rad.array()).all())
-            continue;
-        worst = std::max(worst, limit_violation_rad(j, pose.local[j]));
+// The largest limit_violation_rad (core/joint_limits.hpp) over the joints of
+// every frame, computed only where it can matter. A principal Euler
+// decomposition inside the box is no violation. Outside it, the exact
+// violation is the smaller over two equivalent angle triples, so at most the
+// excess of the principal one turned nearest the range centre (as
+// joint_limits.cpp turns it; away from gimbal lock it is not redistributed):
+// a bound without further trigonometry. The exact search (two more Euler
+// decompositions and cosines per joint) then runs in order of falling bound
+// and stops once no bound exceeds the largest violation found; the result is
+// the same maximum.
+class LimitViolationMax {
+  public:
+    void add_pose(const Pose& pose) {
+        for (int j = 0; j < kJointCount; ++j) {
+            const JointLimits& l = joint_limits(j);
+            const EulerAngles a = euler_from_quat(pose.local[j], l.order);
+            if ((a.array() >= l.min_rad.array()).all() && (a.array() <= l.max_rad.array()).all())
+                continue;
+            candidates_.push_back({bound_rad(l, a), j, pose.local[j]});
+        }
     }
-    return worst;
-}
+
+    double max_rad() {
+        // A heap, not a sort: usually only the first few are taken.
+        const auto by_bound = [](const Candidate& x, const Candidate& y) {
+            return x.bound_rad < y.bound_rad;
+        };
+        std::make_heap(candidates_.begin(), candidates_.end(), by_bound);
+        double worst = 0;
+        for (auto end = candidates_.end(); end != candidates_.begin(); --end) {
+            const Candidate& c = candidates_.front();
+            if (c.bound_rad <= worst) break;
+            worst = std::max(worst, limit_violation_rad(c.joint, c.local));
+            std::pop_heap(candidates_.begin(), end, by_bound);
+        }
+        return worst;
+    }
+
+  private:
+    struct Candidate {
+        double bound_rad;
+        int joint;
+        Quat local;
+    };
+
+    // The bound, padded by kBoundRoundingRad for rounding; infinite near gimbal lock.
+    static double bound_rad(const JointLimits& l, const EulerAngles& a) {
+        // |cos| of the middle angle stays above 0.07 here, far from the 1e-3 at
+        // which joint_limits.cpp redistributes the outer angles.
+        constexpr double kFarFromLockRad = 1.5;
+        // The bound is computed apart from joint_limits.cpp's own sums; a few
+        // ulp of difference must not let a larger violation be skipped.
+        constexpr double kBoundRoundingRad = 1e-12;
+        if (!(std::abs(a[1]) < kFarFromLockRad)) return INFINITY;
+        double excess = 0;
+        for (int i = 0; i < 3; ++i) {
+            const double centre = 0.5 * (l.min_rad[i] + l.max_rad[i]);
+            const double turned =
+                a[i] + 2.0 * kPi * std::round((centre - a[i]) / (2.0 * kPi));  // nearest turn
+            excess = std::max({excess, l.min_rad[i] - turned, turned - l.max_rad[i]});
+        }
+        return excess + kBoundRoundingRad;
+    }
+
+    std::vector<Candidate> candidates_;
+};
 }  // namespace
 
 Result<MotionMetrics> measure_motion(const ReachBody& body, const Motion& motion) {
@@ -45,7 +98,8 @@ Result<MotionMetrics> measure_motion(const ReachBody& body, const Motion& motion
     MotionMetrics m;
     m.min_clearance_m = INFINITY;
     m.max_foot_slide_m = 0;
-    m.limit_violation_rad = 0;
+    LimitViolationMax limits;
+    Clearance closest;  // the previous frame's closest pair, measured first
     m.com_margin_m = INFINITY;
     std::vector<Vec3> palm;
     palm.reserve(motion.frames.size());
@@ -57,10 +111,9 @@ Result<MotionMetrics> measure_motion(const ReachBody& body, const Motion& motion
         REACHDB_TRY(pose);
         const WorldPose w = forward_kinematics(s, *pose);
         palm.push_back(palm_position_ws(s, w));
-        m.min_clearance_m =
-            std::min(m.min_clearance_m,
-                     fast_min_clearance(body.capsules, capsules_ws(body.capsules, w)).distance_m);
-        m.limit_violation_rad = std::max(m.limit_violation_rad, pose_limit_violation_rad(*pose));
+        closest = fast_min_clearance(body.capsules, capsules_ws(body.capsules, w), closest);
+        m.min_clearance_m = std::min(m.min_clearance_m, closest.distance_m);
+        limits.add_pose(*pose);
         m.com_margin_m = std::min(m.com_margin_m, support_margin_m(body, centre_of_mass_ws(s, w)));
         const auto contacts = foot_contacts_ws(body, w);
         if (f == 0) contacts0 = contacts;
@@ -68,6 +121,7 @@ Result<MotionMetrics> measure_motion(const ReachBody& body, const Motion& motion
             m.max_foot_slide_m = std::max(m.max_foot_slide_m, (contacts[c] - contacts0[c]).norm());
         last = w;
     }
+    m.limit_violation_rad = limits.max_rad();
     m.hand_position_error_m = (palm.back() - motion.params.goal_ws).norm();
     m.hand_rotation_error_rad =
         rotation_angle_between(palm_rotation_ws(last), motion.params.goal_rot);

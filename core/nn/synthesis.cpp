@@ -226,12 +226,15 @@ Result<std::vector<SynthesizedMotion>> synthesize(const NetworkChain& chain,
     const long n = long(requests.size());
     std::vector<Skeleton> skeletons;
     skeletons.reserve(requests.size());
-    // Eigen computes the rows of a product beyond the last whole SIMD packet
-    // with another kernel whose sums differ in the last float bits (a batch of
-    // 5 or the 17th row of 17). Padded to whole packets with copies of row 0,
-    // a motion's keyframes do not depend on which requests share its batch.
-    constexpr long kChainRowMultiple =
-        16;  // floats per AVX-512 packet, a multiple of SSE's and AVX's
+    // Eigen's product kernel takes the samples 4 at a time (its nr: the
+    // columns of the transposed product); rows beyond the last whole group of
+    // 4 go through a 1-column kernel whose sums differ in the last float bits
+    // (a batch of 5, the 17th row of 17). Padded to a multiple of 4 with
+    // copies of row 0, a motion's keyframes do not depend on which requests
+    // share its batch (measured: blocks of 4, 8 and 16 rows at any offset
+    // equal the same rows of a 2,048 batch; 1 or 2 rows differ, so a single
+    // request costs 4 rows, not a matrix-vector product).
+    constexpr long kChainRowMultiple = 4;
     const long rows =
         n == 0 ? 0 : (n + kChainRowMultiple - 1) / kChainRowMultiple * kChainRowMultiple;
     MatrixRM starts(rows, kPoseDims), conditions(rows, kConditionDims);

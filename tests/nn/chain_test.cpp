@@ -7,6 +7,7 @@
 #include "core/nn/chain_trainer.hpp"
 #include "core/nn/ik_correction.hpp"
 #include "core/nn/synthesis.hpp"
+#include "core/postures.hpp"
 #include "exporters/model_file.hpp"
 #include "tests/nn/synthetic_motions.hpp"
 
@@ -166,6 +167,50 @@ TEST_CASE("a briefly trained chain beats predicting the mean", "[nn][chain]") {
         constexpr float kBatchRounding = 1e-4f;
         for (std::size_t f = 0; f < a.size(); ++f)
             for (int c = 0; c < kPoseDims; ++c) CHECK(std::abs(a[f][c] - b[f][c]) < kBatchRounding);
+    }
+}
+
+TEST_CASE("a row's keyframes do not depend on the rows chained with it", "[nn][chain]") {
+    // An untrained chain of the right shape: more rows than one chunk of
+    // run_chain (256), so chunks, threads and the last partial chunk all occur.
+    NetworkChain chain;
+    const int dims[] = {kInputDims, 24, 16, kPoseDims};
+    for (int i = 0; i < kNetworkCount; ++i) {
+        chain.networks.push_back({*make_mlp(dims, WeightInit::kHeNormal, std::uint64_t(i)),
+                                  identity_normalizer(kInputDims), identity_normalizer(kPoseDims)});
+        chain.metrics.emplace_back();
+    }
+    REQUIRE(chain.validate().ok());
+    Rng rng(9);
+    constexpr long kRows = 600;
+    MatrixRM starts(kRows, kPoseDims), conditions(kRows, kConditionDims);
+    for (long r = 0; r < kRows; ++r) {
+        const ReachParams p = test::random_request(rng);
+        const PoseVector start = pack_pose(standing_pose(*make_skeleton(p.height_m)));
+        for (int c = 0; c < kPoseDims; ++c) starts(r, c) = start[std::size_t(c)];
+        conditions.row(r) = condition_row(p);
+    }
+    MatrixRM all;
+    run_chain(chain, starts, conditions, all);
+    // Blocks of 4 rows (synthesize pads to 4) anywhere in the batch.
+    for (long first : {0L, 3L, 254L, 257L, 596L}) {
+        MatrixRM part;
+        run_chain(chain, starts.middleRows(first, 4), conditions.middleRows(first, 4), part);
+        INFO("rows " << first << " to " << first + 3);
+        CHECK(part == all.middleRows(first, 4));
+    }
+    // synthesize: a request alone gives the bits it has in a batch.
+    std::vector<ReachParams> requests;
+    for (int i = 0; i < 9; ++i) requests.push_back(test::random_request(rng));
+    SynthesisParams sp;
+    sp.post_process = false;
+    const auto batch = synthesize(chain, requests, sp);
+    REQUIRE(batch.ok());
+    for (std::size_t i : {std::size_t(0), std::size_t(5), std::size_t(8)}) {
+        const auto alone = synthesize(chain, std::span(requests).subspan(i, 1), sp);
+        REQUIRE(alone.ok());
+        CHECK((*alone)[0].motion.keyframes == (*batch)[i].motion.keyframes);
+        CHECK((*alone)[0].motion.frames == (*batch)[i].motion.frames);
     }
 }
 

@@ -99,3 +99,37 @@ TEST_CASE("inference applies no dropout and training dropout keeps the mean", "[
     mlp_forward_train(mlp, x, {0.0f, 0.5f, 7}, ws2);
     CHECK(ws2.activations.back() == ws.activations.back());
 }
+
+TEST_CASE("the hidden ELU is exact above zero, exp(z) - 1 below, wherever a value sits",
+          "[nn][mlp]") {
+    // A 13-13-13 network with identity weights and zero biases outputs the
+    // ELU of its input; 13 columns put values in every lane of the 16-float
+    // blocks and in the odd tail.
+    constexpr int kWidth = 13;
+    const int dims[] = {kWidth, kWidth, kWidth};
+    Mlp mlp = *make_mlp(dims, WeightInit::kHeNormal, 1);
+    for (Layer& l : mlp.layers) l.weights.setIdentity(), l.bias.setZero();
+    const MatrixRM x = random_matrix(7, kWidth, 8) * 3.0f;
+    MatrixRM y;
+    mlp_forward(mlp, x, y);
+    // float exp is accurate to a few ulp; exp(z) - 1 is near 1 in magnitude at most.
+    constexpr double kExpTolerance = 1e-6;
+    for (long r = 0; r < x.rows(); ++r)
+        for (long c = 0; c < x.cols(); ++c) {
+            const float z = x(r, c);
+            if (z > 0)
+                CHECK(y(r, c) == z);
+            else
+                CHECK(std::abs(y(r, c) - std::expm1(double(z))) < kExpTolerance);
+        }
+    // Each row alone, and the rows shifted by one, give the same bits.
+    for (long r = 0; r < x.rows(); ++r) {
+        MatrixRM one;
+        mlp_forward(mlp, x.row(r), one);
+        CHECK(one == y.row(r));
+    }
+    MatrixRM shifted, y_shifted;
+    shifted = x.bottomRows(x.rows() - 1);
+    mlp_forward(mlp, shifted, y_shifted);
+    CHECK(y_shifted == y.bottomRows(x.rows() - 1));
+}
