@@ -13,7 +13,6 @@
 #include <fstream>
 #include <future>
 #include <iostream>
-#include <sstream>
 
 #include "cli/commands.hpp"
 #include "cli/duration_text.hpp"
@@ -63,9 +62,8 @@ struct SweepContext {
     int threads = 0;
 };
 
-// Synthesizes the batch's requests at once. The rows do not depend on which
-// other requests share the batch except in the last float bits of the
-// chain's matrix products (docs/sweep.md, "Determinism").
+// Synthesizes the batch's requests at once. A motion does not depend on which
+// other requests share the batch, to the bit (docs/sweep.md, "Determinism").
 PreparedBatch prepare(const SweepContext& c, std::vector<int64_t> items) {
     if (c.threads > 0) omp_set_num_threads(c.threads);  // per thread: this may run on a worker
     PreparedBatch b;
@@ -117,12 +115,16 @@ int64_t sweep_motion_count(db::Library& lib, int64_t sweep_id) {
     return n;
 }
 
+// In one read of the file's size: through a stringstream the 25 MB of the
+// paper's model were copied several times as the buffer grew.
 std::string read_bytes(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
+    std::ifstream in(path, std::ios::binary | std::ios::ate);
     if (!in) throw UsageError(cat("--model '", path, "' cannot be read"));
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
+    std::string bytes(static_cast<std::size_t>(in.tellg()), '\0');
+    in.seekg(0);
+    if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size())))
+        throw UsageError(cat("--model '", path, "' cannot be read"));
+    return bytes;
 }
 
 void run_sweep(const SweepCli& cli) {

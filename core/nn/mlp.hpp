@@ -46,7 +46,7 @@ struct Mlp {
 Result<Mlp> make_mlp(std::span<const int> dims, WeightInit init, std::uint64_t seed);
 
 // Inference: y = f(x), no dropout. x is #samples by input_dims. A row's
-// outputs do not depend on the other rows when #samples is a multiple of 16
+// outputs do not depend on the other rows when #samples is a multiple of 4
 // (Eigen's product kernels; docs/sweep.md, "Determinism").
 void mlp_forward(const Mlp& mlp, const MatrixRM& x, MatrixRM& y);
 

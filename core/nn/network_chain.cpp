@@ -11,8 +11,8 @@ namespace {
 // A network output quaternion shorter than this carries no direction; it
 // becomes the identity rather than noise blown up by the division.
 constexpr float kMinQuaternionNorm = 1e-6f;
-// Rows a thread takes through the whole chain at once: a multiple of 16 so a
-// row's bits do not depend on the chunking (synthesize pads to 16), and 256
+// Rows a thread takes through the whole chain at once: a multiple of 4 so a
+// row's bits do not depend on the chunking (synthesize pads to 4), and 256
 // rows of the widest activation (800 floats) are 800 kB, within a core's L2.
 constexpr long kChainChunkRows = 256;
 
