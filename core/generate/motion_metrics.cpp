@@ -22,19 +22,143 @@ Result<std::vector<Vec3>> palm_trajectory_ws(const Skeleton& skeleton, const Mot
 }
 
 namespace {
-// core limit_violation, with a fast path: a principal Euler decomposition
-// inside the box is no violation; only the others need the exact search.
-double pose_limit_violation_rad(const Pose& pose) {
-    double worst = 0;
-    for (int j = 0; j < kJointCount; ++j) {
-        const JointLimits& l = joint_limits(j);
-        const EulerAngles a = euler_from_quat(pose.local[j], l.order);
-        if ((a.array() >= l.min_rad.array()).all() && (a.array() <= l.max_rad.array()).all())
-            continue;
-        worst = std::max(worst, limit_violation_rad(j, pose.local[j]));
+// The largest limit_violation_rad (core/joint_limits.hpp) over the joints of
+// every frame, computed only where it can matter. A principal Euler
+// decomposition inside the box is no violation. Outside it, the exact
+// violation is the smaller over two equivalent angle triples, so at most the
+// excess of the principal one turned nearest the range centre (as
+// joint_limits.cpp turns it; away from gimbal lock it is not redistributed):
+// a bound without further trigonometry. The exact search (two more Euler
+// decompositions and cosines per joint) then runs in order of falling bound
+// and stops once no bound exceeds the largest violation found; the result is
+// the same maximum.
+// Whether a local rotation's principal Euler angles (euler_from_quat) lie
+// inside its joint's box by a clear margin, decided from the rotation matrix
+// without trigonometry: the middle angle is asin(s), monotonic, so compare s
+// with the sines of its bounds; an outer angle is atan2(y, x), inside a
+// sector narrower than pi (every joint's are) when (x, y) is on the inner
+// side of both bounding directions. False means "not sure", never "outside":
+// the caller then decomposes exactly, so the decision is euler_from_quat's
+// wherever it is taken here (the three inverse trigonometric calls of every
+// joint in every frame were the largest part of the metrics).
+class ClearlyInsideLimits {
+  public:
+    ClearlyInsideLimits() {
+        for (int j = 0; j < kJointCount; ++j) {
+            const JointLimits& l = joint_limits(j);
+            Box& b = boxes_[std::size_t(j)];
+            const int i = l.order[0], jj = l.order[1], k = l.order[2];
+            b.i = i, b.j = jj, b.k = k;
+            b.sign = ((jj - i + 3) % 3 == 1) ? 1.0 : -1.0;  // as euler_from_quat
+            // A middle bound at or beyond +-90 degrees bounds nothing asin can return.
+            b.sin_min = l.min_rad[1] <= -kPi / 2 ? -INFINITY : std::sin(l.min_rad[1]);
+            b.sin_max = l.max_rad[1] >= kPi / 2 ? INFINITY : std::sin(l.max_rad[1]);
+            for (int a : {0, 2}) {
+                const int side = a / 2;
+                b.usable[side] = l.max_rad[a] - l.min_rad[a] < kPi - kMargin;
+                b.lo[side] = {std::cos(l.min_rad[a]), std::sin(l.min_rad[a])};
+                b.hi[side] = {std::cos(l.max_rad[a]), std::sin(l.max_rad[a])};
+            }
+        }
     }
-    return worst;
-}
+
+    bool operator()(int joint, const Quat& local) const {
+        const Box& b = boxes_[std::size_t(joint)];
+        if (!b.usable[0] || !b.usable[1]) return false;
+        const Mat3 r = local.normalized().toRotationMatrix();
+        const double s = b.sign * r(b.i, b.k);
+        // Beyond this euler_from_quat takes its gimbal-lock branch (1 - 1e-12).
+        constexpr double kLockSine = 1 - 1e-9;
+        if (!(s > b.sin_min + kMargin && s < b.sin_max - kMargin && std::abs(s) < kLockSine))
+            return false;
+        return in_sector(b, 0, r(b.k, b.k), -b.sign * r(b.j, b.k)) &&
+               in_sector(b, 1, r(b.i, b.i), -b.sign * r(b.i, b.j));
+    }
+
+  private:
+    // Far above the rounding of the sums here and of asin / atan2 (~1e-16),
+    // far below any joint range: a margin of 1e-9 (radians, or in sine).
+    static constexpr double kMargin = 1e-9;
+
+    struct Box {
+        int i = 0, j = 0, k = 0;
+        double sign = 1;
+        double sin_min = 0, sin_max = 0;
+        bool usable[2] = {false, false};
+        Eigen::Vector2d lo[2], hi[2];  // unit directions of the outer bounds
+    };
+
+    // atan2(y, x) strictly inside [lo, hi] by the margin: sin(angle - lo) and
+    // sin(hi - angle) both above it, which for a sector narrower than pi
+    // places the angle between the bounds.
+    static bool in_sector(const Box& b, int side, double x, double y) {
+        const double len = std::sqrt(x * x + y * y);  // rotation matrix entries: no overflow
+        const Eigen::Vector2d& lo = b.lo[side];
+        const Eigen::Vector2d& hi = b.hi[side];
+        return lo.x() * y - lo.y() * x > kMargin * len && x * hi.y() - y * hi.x() > kMargin * len;
+    }
+
+    std::array<Box, kJointCount> boxes_;
+};
+
+class LimitViolationMax {
+  public:
+    void add_pose(const Pose& pose) {
+        static const ClearlyInsideLimits clearly_inside;
+        for (int j = 0; j < kJointCount; ++j) {
+            if (clearly_inside(j, pose.local[j])) continue;
+            const JointLimits& l = joint_limits(j);
+            const EulerAngles a = euler_from_quat(pose.local[j], l.order);
+            if ((a.array() >= l.min_rad.array()).all() && (a.array() <= l.max_rad.array()).all())
+                continue;
+            candidates_.push_back({bound_rad(l, a), j, pose.local[j]});
+        }
+    }
+
+    double max_rad() {
+        // A heap, not a sort: usually only the first few are taken.
+        const auto by_bound = [](const Candidate& x, const Candidate& y) {
+            return x.bound_rad < y.bound_rad;
+        };
+        std::make_heap(candidates_.begin(), candidates_.end(), by_bound);
+        double worst = 0;
+        for (auto end = candidates_.end(); end != candidates_.begin(); --end) {
+            const Candidate& c = candidates_.front();
+            if (c.bound_rad <= worst) break;
+            worst = std::max(worst, limit_violation_rad(c.joint, c.local));
+            std::pop_heap(candidates_.begin(), end, by_bound);
+        }
+        return worst;
+    }
+
+  private:
+    struct Candidate {
+        double bound_rad;
+        int joint;
+        Quat local;
+    };
+
+    // The bound, padded by kBoundRoundingRad for rounding; infinite near gimbal lock.
+    static double bound_rad(const JointLimits& l, const EulerAngles& a) {
+        // |cos| of the middle angle stays above 0.07 here, far from the 1e-3 at
+        // which joint_limits.cpp redistributes the outer angles.
+        constexpr double kFarFromLockRad = 1.5;
+        // The bound is computed apart from joint_limits.cpp's own sums; a few
+        // ulp of difference must not let a larger violation be skipped.
+        constexpr double kBoundRoundingRad = 1e-12;
+        if (!(std::abs(a[1]) < kFarFromLockRad)) return INFINITY;
+        double excess = 0;
+        for (int i = 0; i < 3; ++i) {
+            const double centre = 0.5 * (l.min_rad[i] + l.max_rad[i]);
+            const double turned =
+                a[i] + 2.0 * kPi * std::round((centre - a[i]) / (2.0 * kPi));  // nearest turn
+            excess = std::max({excess, l.min_rad[i] - turned, turned - l.max_rad[i]});
+        }
+        return excess + kBoundRoundingRad;
+    }
+
+    std::vector<Candidate> candidates_;
+};
 }  // namespace
 
 Result<MotionMetrics> measure_motion(const ReachBody& body, const Motion& motion) {
@@ -45,7 +169,8 @@ Result<MotionMetrics> measure_motion(const ReachBody& body, const Motion& motion
     MotionMetrics m;
     m.min_clearance_m = INFINITY;
     m.max_foot_slide_m = 0;
-    m.limit_violation_rad = 0;
+    LimitViolationMax limits;
+    Clearance closest;  // the previous frame's closest pair, measured first
     m.com_margin_m = INFINITY;
     std::vector<Vec3> palm;
     palm.reserve(motion.frames.size());
@@ -57,10 +182,9 @@ Result<MotionMetrics> measure_motion(const ReachBody& body, const Motion& motion
         REACHDB_TRY(pose);
         const WorldPose w = forward_kinematics(s, *pose);
         palm.push_back(palm_position_ws(s, w));
-        m.min_clearance_m =
-            std::min(m.min_clearance_m,
-                     fast_min_clearance(body.capsules, capsules_ws(body.capsules, w)).distance_m);
-        m.limit_violation_rad = std::max(m.limit_violation_rad, pose_limit_violation_rad(*pose));
+        closest = fast_min_clearance(body.capsules, capsules_ws(body.capsules, w), closest);
+        m.min_clearance_m = std::min(m.min_clearance_m, closest.distance_m);
+        limits.add_pose(*pose);
         m.com_margin_m = std::min(m.com_margin_m, support_margin_m(body, centre_of_mass_ws(s, w)));
         const auto contacts = foot_contacts_ws(body, w);
         if (f == 0) contacts0 = contacts;
@@ -68,6 +192,7 @@ Result<MotionMetrics> measure_motion(const ReachBody& body, const Motion& motion
             m.max_foot_slide_m = std::max(m.max_foot_slide_m, (contacts[c] - contacts0[c]).norm());
         last = w;
     }
+    m.limit_violation_rad = limits.max_rad();
     m.hand_position_error_m = (palm.back() - motion.params.goal_ws).norm();
     m.hand_rotation_error_rad =
         rotation_angle_between(palm_rotation_ws(last), motion.params.goal_rot);
