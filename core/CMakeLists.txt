@@ -5,6 +5,7 @@ add_library(reachdb_core
   euler.cpp
   forward_kinematics.cpp
   joint_limits.cpp
+  limit_projection.cpp
   mirror.cpp
   pose.cpp
   postures.cpp

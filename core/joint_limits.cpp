@@ -141,6 +141,10 @@ EulerAngles angles_nearest_range(const JointLimits& l, const Quat& q) {
 
 const JointLimits& joint_limits(int joint) { return all_limits()[joint]; }
 
+EulerAngles angles_nearest_range(int joint, const Quat& local) {
+    return angles_nearest_range(joint_limits(joint), local);
+}
+
 double limit_violation_rad(int joint, const Quat& local) {
     const JointLimits& l = joint_limits(joint);
     return std::max(0.0, violation(l, angles_nearest_range(l, local)));

@@ -24,6 +24,10 @@ struct PoseLimitViolation {
 };
 PoseLimitViolation limit_violation(const Pose& pose);
 
+// Of the equivalent angle triples of a local rotation, the one least outside
+// its joint's range (the triple clamp_to_limits clamps).
+EulerAngles angles_nearest_range(int joint, const Quat& local);
+
 // The nearest rotation inside the range, by clamping each angle.
 Quat clamp_to_limits(int joint, const Quat& local);
 Pose clamp_to_limits(const Pose& pose);

@@ -182,8 +182,17 @@ IkResult solve_whole_body_ik(const ReachBody& body, const IkTarget& target,
         res.iterations = it;
         res.converged = st.feet_planted && res.position_error_m <= o.position_tolerance_m &&
                         res.rotation_error_rad <= o.rotation_tolerance_rad;
+        NearPair near[kMaxCollisionRows];
+        int collisions = -1;  // not yet searched
+        double depth_m = 0;   // how far the nearest pair is inside the clearance target
+        if (o.require_clearance) {
+            collisions = near_pairs(body, st.world, o.clearance_target_m, o.max_collision_rows, near);
+            if (collisions > 0) depth_m = o.clearance_target_m - near[0].clearance_m;
+            res.converged = res.converged && collisions == 0;
+        }
         if (res.converged || it >= max_iterations) break;
-        const double err = res.position_error_m + o.rotation_scale_m * res.rotation_error_rad;
+        const double err =
+            res.position_error_m + o.rotation_scale_m * res.rotation_error_rad + depth_m;
         // Stalled: the error has not dropped by kStallGain over kStallWindow iterations.
         constexpr int kStallWindow = 12;
         constexpr double kStallGain = 0.98;
@@ -193,9 +202,8 @@ IkResult solve_whole_body_ik(const ReachBody& body, const IkTarget& target,
         }
 
         const bool balance = margin < o.com_margin_m;
-        NearPair near[kMaxCollisionRows];
-        const int collisions =
-            near_pairs(body, st.world, o.clearance_target_m, o.max_collision_rows, near);
+        if (collisions < 0)
+            collisions = near_pairs(body, st.world, o.clearance_target_m, o.max_collision_rows, near);
         const int rows = 6 + (balance ? 2 : 0) + collisions;
         j.resize(rows, kActiveDofs);
         e.resize(rows);

@@ -35,6 +35,10 @@ struct IkOptions {
     // (Maciejewski & Klein 1985 style distance rows), at most max_collision_rows.
     double clearance_target_m = 0.008;
     int max_collision_rows = 2;
+    // Converged only when no pair is nearer than clearance_target_m either:
+    // lets a solve whose hand target is already met push the body apart
+    // (the synthesis post-processing, core/nn/ik_correction.cpp). Off for the generator.
+    bool require_clearance = false;
     double leg_limit_tolerance_rad = 1e-6;  // a step that bends a leg joint further is shortened
 
     Status validate() const;

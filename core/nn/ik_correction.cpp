@@ -1,6 +1,11 @@
 #include "core/nn/ik_correction.hpp"
 
+#include <algorithm>
+
+#include "core/generate/clearance.hpp"
+#include "core/generate/reach_generator.hpp"
 #include "core/joint_limits.hpp"
+#include "core/limit_projection.hpp"
 
 namespace reachdb::nn {
 
@@ -9,10 +14,95 @@ namespace {
 // active groups) and both legs. The left arm, neck and head keep the network's pose.
 constexpr int kFirstLegJoint = kLeftUpLeg;  // legs are kLeftUpLeg .. kRightToeBase
 
+// A planted leg joint beyond its range by more than this moves the pelvis
+// toward standing: above float rounding of the pose vector (~1e-6 rad),
+// far below the 0.1 degree (1.7e-3 rad) reachdb eval counts as a violation.
+constexpr double kLegLimitToleranceRad = 1e-4;
+constexpr int kLegRepairBisections = 10;  // the pelvis share found to 1/1024
+
+// Self-collision: the generator's margin (GenerateOptions::clearance_margin_m).
+const double kClearanceMarginM = GenerateOptions{}.clearance_margin_m;
+// The left arm is not an IK DOF: frames where it comes nearer than the
+// margin to the body are lifted sideways (shoulder abduction, +Z of the
+// left arm's Euler order Y Z X, the mirror of the right arm's -Z) until it
+// is this far, a millimetre past the IK's own clearance target.
+constexpr int kLeftArmJoints[] = {kLeftArm, kLeftForeArm, kLeftHand};
+constexpr int kAbductionAngle = 1;
+constexpr double kMaxAbductionRad = deg_to_rad(40);  // a relaxed arm held away, not a raise
+constexpr int kAbductionBisections = 8;              // 40 deg / 256 = 0.16 deg
+constexpr double kAboveTargetM = 0.001;
+// The push-apart IK starts on its hand target: a few steps separate a pair
+// (0.2 rad per step at most); it stops on its stall rule when it cannot.
+constexpr int kPushIterations = 24;
+// Corrections fade in and out over this time either side of the frames
+// that need them, on the minimum-jerk profile: about a third of the
+// shortest reaches, long enough that no frame-to-frame step stands out.
+constexpr double kFadeS = 0.15;
+constexpr int kMinFadeFrames = 2;
+
 void copy_legs(const Pose& from, Pose& to) {
     to.root_ws = from.root_ws;
     to.local[kHips] = from.local[kHips];
     for (int j = kFirstLegJoint; j < kJointCount; ++j) to.local[j] = from.local[j];
+}
+
+// The pelvis (translation and rotation) moved toward standing just far
+// enough that both planted legs are within their ranges (standing is).
+ActiveConfig legs_in_range(const ReachBody& body, ActiveConfig q) {
+    auto fits = [&](const ActiveConfig& c) {
+        return leg_limit_violation_rad(body, c) <= kLegLimitToleranceRad;
+    };
+    if (fits(q)) return q;
+    ActiveConfig standing_pelvis = q;
+    standing_pelvis.head<6>() = body.standing_config.head<6>();
+    if (!fits(standing_pelvis)) return q;
+    double lo = 0, hi = 1;
+    for (int i = 0; i < kLegRepairBisections; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        ActiveConfig c = q;
+        c.head<6>() += mid * (standing_pelvis.head<6>() - q.head<6>());
+        (fits(c) ? hi : lo) = mid;
+    }
+    q.head<6>() += hi * (standing_pelvis.head<6>() - q.head<6>());
+    return q;
+}
+
+// Corrections known at some frames (`known`, frame 0 always with zero)
+// spread to the others: between known frames less than two fades apart
+// interpolated on the minimum-jerk profile, elsewhere faded to zero over
+// `fade` frames either side.
+template <class T>
+void spread_corrections(std::vector<T>& d, const std::vector<char>& known, int fade, const T& zero) {
+    const int n = int(d.size());
+    std::vector<int> left(std::size_t(n), -1), right(std::size_t(n), -1);
+    for (int f = 0, last = -1; f < n; ++f) left[std::size_t(f)] = known[std::size_t(f)] ? (last = f) : last;
+    for (int f = n - 1, next = -1; f >= 0; --f)
+        right[std::size_t(f)] = known[std::size_t(f)] ? (next = f) : next;
+    const std::vector<T> at = d;
+    for (int f = 0; f < n; ++f) {
+        if (known[std::size_t(f)]) continue;
+        const int l = left[std::size_t(f)], r = right[std::size_t(f)];
+        if (l >= 0 && r >= 0 && r - l <= 2 * fade) {
+            const double w = min_jerk_weight(double(f - l) / double(r - l));
+            d[std::size_t(f)] = at[std::size_t(l)] + w * (at[std::size_t(r)] - at[std::size_t(l)]);
+            continue;
+        }
+        T v = zero;
+        if (l >= 0 && f - l < fade)
+            v = v + min_jerk_weight(1.0 - double(f - l) / fade) * at[std::size_t(l)];
+        if (r >= 0 && r - f < fade)
+            v = v + min_jerk_weight(1.0 - double(r - f) / fade) * at[std::size_t(r)];
+        d[std::size_t(f)] = v;
+    }
+}
+
+Pose abducted(const Pose& p, double lift_rad) {
+    const JointLimits& l = joint_limits(kLeftArm);
+    EulerAngles a = angles_nearest_range(kLeftArm, p.local[kLeftArm]);
+    a[kAbductionAngle] = std::min(a[kAbductionAngle] + lift_rad, l.max_rad[kAbductionAngle]);
+    Pose out = p;
+    out.local[kLeftArm] = canonical(quat_from_euler(a, l.order));
+    return out;
 }
 
 class IkCorrector final : public MotionCorrector {
@@ -22,10 +112,12 @@ class IkCorrector final : public MotionCorrector {
         target_.palm_ws = params.goal_ws;
         target_.hand_ws = params.goal_rot;
         target_.trunk_use = 1.0;  // the end correction may use the whole body
+        push_options_ = options;
+        push_options_.require_clearance = true;
     }
 
     Result<Pose> correct_end(const Pose& end_pose) override {
-        const ActiveConfig seed = config_from_pose(body_, end_pose, true);
+        const ActiveConfig seed = legs_in_range(body_, config_from_pose(body_, end_pose, true));
         // The network's own end pose is the null-space rest posture: the IK
         // moves only as far from it as the goal requires.
         const IkResult r = solve_whole_body_ik(body_, target_, seed, seed, options_);
@@ -39,15 +131,128 @@ class IkCorrector final : public MotionCorrector {
     }
 
     Pose plant_feet(const Pose& frame) override {
-        const BodyState st = pose_body(body_, config_from_pose(body_, frame, false));
+        const ActiveConfig q = legs_in_range(body_, config_from_pose(body_, frame, false));
+        const BodyState st = pose_body(body_, q);
         Pose out = frame;
         copy_legs(st.pose, out);
         return out;
     }
 
+    Status push_apart(std::vector<PoseVector>& frames, double fps) override {
+        const std::size_t n = frames.size();
+        if (n < 2) return {};
+        std::vector<Pose> poses(n);
+        for (std::size_t f = 0; f < n; ++f) {
+            auto p = unpack_pose(frames[f]);
+            REACHDB_TRY(p);
+            poses[f] = *p;
+        }
+        const int fade = std::max(kMinFadeFrames, int(std::lround(kFadeS * fps)));
+        std::vector<char> changed(n, 0);
+        lift_left_arm(poses, fade, changed);
+        separate_with_ik(poses, fade, changed);
+        for (std::size_t f = 1; f < n; ++f) {
+            if (!changed[f]) continue;
+            project_to_limits(poses[f]);
+            frames[f] = pack_pose(plant_feet(poses[f]));
+        }
+        return {};
+    }
+
   private:
+    double left_arm_clearance_m(const Pose& p) const {
+        return min_clearance_involving(body_.capsules, forward_kinematics(body_.skeleton, p),
+                                       kLeftArmJoints)
+            .distance_m;
+    }
+
+    // The smallest abduction that takes the left arm clear, kMaxAbductionRad at most.
+    double abduction_needed_rad(const Pose& p) const {
+        const double want_m = options_.clearance_target_m + kAboveTargetM;
+        double lo = 0, hi = kMaxAbductionRad;
+        for (int i = 0; i < kAbductionBisections; ++i) {
+            const double mid = 0.5 * (lo + hi);
+            (left_arm_clearance_m(abducted(p, mid)) >= want_m ? hi : lo) = mid;
+        }
+        return hi;
+    }
+
+    void lift_left_arm(std::vector<Pose>& poses, int fade, std::vector<char>& changed) const {
+        const std::size_t n = poses.size();
+        std::vector<double> lift(n, 0.0);
+        std::vector<char> known(n, 0);
+        known[0] = 1;
+        bool any = false;
+        for (std::size_t f = 1; f < n; ++f) {
+            if (left_arm_clearance_m(poses[f]) >= kClearanceMarginM) continue;
+            lift[f] = abduction_needed_rad(poses[f]);
+            known[f] = 1;
+            any = true;
+        }
+        if (!any) return;
+        spread_corrections(lift, known, fade, 0.0);
+        for (std::size_t f = 1; f < n; ++f)
+            if (lift[f] > 0) {
+                poses[f] = abducted(poses[f], lift[f]);
+                changed[f] = 1;
+            }
+    }
+
+    // Frames still below the margin: the whole-body IK with its collision
+    // rows, holding the frame's own palm position and hand rotation, seeded
+    // from the frame; the change of the active DOFs spread over the neighbours.
+    void separate_with_ik(std::vector<Pose>& poses, int fade, std::vector<char>& changed) const {
+        const std::size_t n = poses.size();
+        std::vector<ActiveConfig> delta(n, ActiveConfig::Zero());
+        std::vector<char> known(n, 0);
+        known[0] = 1;
+        bool any = false;
+        for (std::size_t f = 1; f < n; ++f) {
+            const WorldPose w = forward_kinematics(body_.skeleton, poses[f]);
+            if (fast_min_clearance(body_.capsules, capsules_ws(body_.capsules, w)).distance_m >=
+                kClearanceMarginM)
+                continue;
+            IkTarget t;
+            t.palm_ws = palm_position_ws(body_.skeleton, w);
+            t.hand_ws = palm_rotation_ws(w);
+            t.trunk_use = 1.0;
+            const ActiveConfig seed = config_from_pose(body_, poses[f], false);
+            const IkResult r =
+                solve_whole_body_ik(body_, t, seed, seed, push_options_, kPushIterations);
+            delta[f] = r.config - seed;
+            known[f] = 1;
+            any = true;
+        }
+        if (!any) return;
+        spread_corrections(delta, known, fade, ActiveConfig(ActiveConfig::Zero()));
+        for (std::size_t f = 1; f < n; ++f)
+            if (!delta[f].isZero()) {
+                poses[f] = shifted(poses[f], delta[f]);
+                changed[f] = 1;
+            }
+    }
+
+    // The active DOFs of a pose moved by `d`, each joint of a group by the
+    // group's angles (the spine's three joints keep their differences).
+    Pose shifted(const Pose& p, const ActiveConfig& d) const {
+        Pose out = p;
+        out.root_ws += d.segment<3>(kDofRoot);
+        for (const DofGroup& g : kRotationGroups) {
+            const JointLimits& l = joint_limits(g.joints[0]);
+            EulerAngles reference = EulerAngles::Zero();
+            for (int i = 0; i < g.count; ++i) reference[i] = body_.standing_config[g.first_dof + i];
+            for (int k = 0; k < g.joint_count; ++k) {
+                const int j = g.joints[k];
+                EulerAngles a = euler_from_quat_near(p.local[j], l.order, reference);
+                for (int i = 0; i < g.count; ++i) a[i] += d[g.first_dof + i];
+                out.local[j] = canonical(quat_from_euler(a, l.order));
+            }
+        }
+        return out;
+    }
+
     ReachBody body_;
-    IkOptions options_;
+    IkOptions options_, push_options_;
     IkTarget target_;
 };
 }  // namespace

@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "core/forward_kinematics.hpp"
+#include "core/limit_projection.hpp"
 #include "core/nn/keyframe_spline.hpp"
 #include "core/nn/network_model.hpp"
 #include "core/postures.hpp"
@@ -101,11 +102,18 @@ Status synthesize_one(const Skeleton& sk, const ReachParams& p, const PoseVector
     if (params.post_process && params.corrector) {
         auto corrector = params.corrector(sk, p);
         if (!corrector.ok()) return corrector.error();  // REACHDB_TRY would copy the unique_ptr
+        // Every frame inside the joint ranges (the first is the standing
+        // start, already inside): the network misses the zero-width angles
+        // (clavicle, forearm and wrist twist) in every motion.
+        REACHDB_TRY(project_frames_to_limits(m.frames, 1));
         auto end_pose = unpack_pose(m.frames.back());
         REACHDB_TRY(end_pose);
         auto corrected = (*corrector)->correct_end(*end_pose);
         REACHDB_TRY(corrected);
         blend_end_correction(m.frames, pack_pose(*corrected));
+        // A quaternion blend between two in-range poses can leave a range;
+        // the corrected end is inside (the IK keeps its DOFs in bounds).
+        REACHDB_TRY(project_frames_to_limits(m.frames, 1, long(m.frames.size()) - 1));
         // The blend moves the hips; the legs follow so the feet stay put. The
         // first frame is the standing start, already planted.
         for (std::size_t f = 1; f < m.frames.size(); ++f) {
@@ -113,6 +121,7 @@ Status synthesize_one(const Skeleton& sk, const ReachParams& p, const PoseVector
             REACHDB_TRY(frame);
             m.frames[f] = pack_pose((*corrector)->plant_feet(*frame));
         }
+        REACHDB_TRY((*corrector)->push_apart(m.frames, params.fps));
         auto after = residuals_of(sk, p, m.frames);
         REACHDB_TRY(after);
         out.after = *after;

@@ -31,6 +31,11 @@ class MotionCorrector {
     // A frame with its legs re-solved onto the planted feet (and the pelvis
     // lowered where a leg could not reach); everything else unchanged.
     virtual Pose plant_feet(const Pose& frame) = 0;
+    // Frames (all but the first, the start pose) whose self-collision
+    // clearance is below the margin pushed apart, the change faded in and
+    // out over the neighbouring frames; the last frame's palm stays on the
+    // goal. The default leaves the frames as they are.
+    virtual Status push_apart(std::vector<PoseVector>& /*frames*/, double /*fps*/) { return {}; }
 };
 
 // Makes the corrector of one request; called from several threads at once.
