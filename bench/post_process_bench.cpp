@@ -74,13 +74,19 @@ void report(const char* label, const std::vector<SynthesizedMotion>& motions) {
     // [joint][angle]: motions beyond tolerance, sum of the largest excess.
     std::array<std::array<long, 3>, kJointCount> count{};
     std::array<std::array<double, 3>, kJointCount> worst_sum{};
-    std::map<std::string, long> pairs;
+    std::map<std::string, long> pairs, kinks;
     long colliding = 0, violating = 0;
+    double step_sum = 0, kink_sum = 0, max_step = 0, max_kink = 0;
     for (const SynthesizedMotion& sm : motions) {
         auto body = make_reach_body(sm.motion.params.height_m);
         if (!body) die(body.error().message);
         std::array<std::array<double, 3>, kJointCount> worst{};
         double min_clear = INFINITY;
+        // Pops: the largest frame-to-frame turn of a joint's world rotation
+        // and its largest change between two successive steps.
+        double motion_step = 0, motion_kink = 0;
+        std::array<Quat, kJointCount> prev_ws{}, prev_step{};
+        int kink_joint = -1;
         std::string min_pair;
         for (const PoseVector& v : sm.motion.frames) {
             auto pose = unpack_pose(v);
@@ -89,17 +95,28 @@ void report(const char* label, const std::vector<SynthesizedMotion>& motions) {
                 const JointLimits& l = joint_limits(j);
                 const EulerAngles a = angles_nearest_range(j, pose->local[j]);
                 for (int i = 0; i < 3; ++i)
-                    worst[j][i] =
-                        std::max({worst[j][i], l.min_rad[i] - a[i], a[i] - l.max_rad[i]});
+                    worst[j][i] = std::max({worst[j][i], l.min_rad[i] - a[i], a[i] - l.max_rad[i]});
             }
             const WorldPose w = forward_kinematics(body->skeleton, *pose);
-            const Clearance c =
-                fast_min_clearance(body->capsules, capsules_ws(body->capsules, w));
+            const std::size_t f = std::size_t(&v - sm.motion.frames.data());
+            for (int j = 0; j < kJointCount; ++j) {
+                if (f > 0) {
+                    const Quat step = w.rotation_ws[j] * prev_ws[j].conjugate();
+                    motion_step = std::max(motion_step, step.angularDistance(Quat::Identity()));
+                    if (f > 1 && step.angularDistance(prev_step[j]) > motion_kink) {
+                        motion_kink = step.angularDistance(prev_step[j]);
+                        kink_joint = j;
+                    }
+                    prev_step[j] = step;
+                }
+                prev_ws[j] = w.rotation_ws[j];
+            }
+            const Clearance c = fast_min_clearance(body->capsules, capsules_ws(body->capsules, w));
             if (c.distance_m < min_clear) {
                 min_clear = c.distance_m;
-                min_pair =
-                    std::string(kJointNames[body->capsules.capsules[c.capsule_a].joint]) + "-" +
-                    std::string(kJointNames[body->capsules.capsules[c.capsule_b].joint]);
+                min_pair = std::string(kJointNames[body->capsules.capsules[c.capsule_a].joint]) +
+                           "-" +
+                           std::string(kJointNames[body->capsules.capsules[c.capsule_b].joint]);
             }
         }
         bool any = false;
@@ -111,6 +128,12 @@ void report(const char* label, const std::vector<SynthesizedMotion>& motions) {
                     any = true;
                 }
         violating += any;
+        step_sum += motion_step;
+        kink_sum += motion_kink;
+        max_step = std::max(max_step, motion_step);
+        max_kink = std::max(max_kink, motion_kink);
+        constexpr double kKinkReportRad = 0.1;  // ~6 degrees: a visible pop
+        if (motion_kink > kKinkReportRad) ++kinks[std::string(kJointNames[kink_joint])];
         if (min_clear < kMarginM) {
             ++colliding;
             ++pairs[min_pair];
@@ -120,6 +143,11 @@ void report(const char* label, const std::vector<SynthesizedMotion>& motions) {
     std::printf("\n%s: %zu motions, %.1f %% beyond a limit by > 0.1 deg, %.1f %% below %.0f mm\n",
                 label, motions.size(), 100.0 * violating / n, 100.0 * colliding / n,
                 kMarginM * 1e3);
+    std::printf(
+        "  largest frame-to-frame joint turn, deg: mean %.2f, max %.2f; its largest "
+        "change between successive frames: mean %.2f, max %.2f\n",
+        rad_to_deg(step_sum / n), rad_to_deg(max_step), rad_to_deg(kink_sum / n),
+        rad_to_deg(max_kink));
     std::printf("  joint          angle  axis  range deg          motions %%  mean excess deg\n");
     for (int j = 0; j < kJointCount; ++j) {
         const JointLimits& l = joint_limits(j);
@@ -127,10 +155,12 @@ void report(const char* label, const std::vector<SynthesizedMotion>& motions) {
             if (count[j][i] == 0) continue;
             std::printf("  %-14s %d      %c     %7.1f .. %-7.1f   %6.1f     %6.2f\n",
                         std::string(kJointNames[j]).c_str(), i, "XYZ"[l.order[i]],
-                        rad_to_deg(l.min_rad[i]), rad_to_deg(l.max_rad[i]),
-                        100.0 * count[j][i] / n, rad_to_deg(worst_sum[j][i] / count[j][i]));
+                        rad_to_deg(l.min_rad[i]), rad_to_deg(l.max_rad[i]), 100.0 * count[j][i] / n,
+                        rad_to_deg(worst_sum[j][i] / count[j][i]));
         }
     }
+    std::printf("  joint of the largest step change above 6 deg (motions):\n");
+    for (const auto& [joint, c] : kinks) std::printf("    %-28s %ld\n", joint.c_str(), c);
     std::printf("  closest pair of the colliding motions (motions):\n");
     for (const auto& [pair, c] : pairs) std::printf("    %-28s %ld\n", pair.c_str(), c);
 }
@@ -167,10 +197,10 @@ int main(int argc, char** argv) {
     const Timed post = run(*chain, requests, true);
     report("with post-processing", post.motions);
     const double n = double(requests.size());
-    std::printf("\ntime per motion, us (wall / CPU):  without %.1f / %.1f   with %.1f / %.1f   "
-                "added %.1f / %.1f\n",
-                1e6 * raw.wall_s / n, 1e6 * raw.cpu_s / n, 1e6 * post.wall_s / n,
-                1e6 * post.cpu_s / n, 1e6 * (post.wall_s - raw.wall_s) / n,
-                1e6 * (post.cpu_s - raw.cpu_s) / n);
+    std::printf(
+        "\ntime per motion, us (wall / CPU):  without %.1f / %.1f   with %.1f / %.1f   "
+        "added %.1f / %.1f\n",
+        1e6 * raw.wall_s / n, 1e6 * raw.cpu_s / n, 1e6 * post.wall_s / n, 1e6 * post.cpu_s / n,
+        1e6 * (post.wall_s - raw.wall_s) / n, 1e6 * (post.cpu_s - raw.cpu_s) / n);
     return 0;
 }

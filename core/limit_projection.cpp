@@ -7,19 +7,75 @@ namespace reachdb {
 namespace {
 // Fast path: the principal decomposition inside the box is inside the range.
 // Joints with a zero-width angle (clavicle, forearm and wrist twist, knee and
-// toe) almost never pass it and are clamped, which leaves them on the range.
+// toe) almost never pass it and are projected, which leaves them on the range.
 bool inside(int joint, const Quat& q) {
     const JointLimits& l = joint_limits(joint);
     const EulerAngles a = euler_from_quat(q, l.order);
     return (a.array() >= l.min_rad.array()).all() && (a.array() <= l.max_rad.array()).all();
 }
+
+Vec3 rotation_vector(const Quat& q) {
+    const Eigen::AngleAxisd aa(canonical(q));
+    return aa.angle() * aa.axis();
+}
 }  // namespace
+
+Quat nearest_in_range(int joint, const Quat& local) {
+    const JointLimits& l = joint_limits(joint);
+    const Quat q = local.normalized();
+    EulerAngles a = angles_nearest_range(joint, q);
+    a = a.cwiseMax(l.min_rad).cwiseMin(l.max_rad);
+    // Projected Gauss-Newton from the clamped angles: with R = R0 R1 R2, a
+    // change da turns R by J da in its own frame, J = [(R1 R2)^T e0, R2^T e1, e2];
+    // angles on a bound the step pushes past are held (active set).
+    constexpr int kMaxIterations = 12;
+    constexpr double kDoneRad = 1e-9;    // step below this: converged
+    constexpr double kDamping2 = 1e-10;  // keeps J^T J invertible at the lock itself
+    constexpr double kOnBoundRad = 1e-12;
+    for (int it = 0; it < kMaxIterations; ++it) {
+        const Quat r2 = axis_rotation(l.order[2], a[2]);
+        const Quat r12 = axis_rotation(l.order[1], a[1]) * r2;
+        const Quat r = axis_rotation(l.order[0], a[0]) * r12;
+        const Vec3 e = rotation_vector(r.conjugate() * q);
+        Mat3 j;
+        j.col(0) = r12.conjugate() * Vec3::Unit(l.order[0]);
+        j.col(1) = r2.conjugate() * Vec3::Unit(l.order[1]);
+        j.col(2) = Vec3::Unit(l.order[2]);
+        std::array<bool, 3> free;
+        for (int i = 0; i < 3; ++i) free[i] = l.max_rad[i] > l.min_rad[i];
+        EulerAngles da = EulerAngles::Zero();
+        for (int pass = 0; pass < 3; ++pass) {
+            Mat3 h = j.transpose() * j;
+            Vec3 g = j.transpose() * e;
+            for (int i = 0; i < 3; ++i) {
+                h(i, i) += kDamping2;
+                if (free[i]) continue;
+                h.row(i).setZero();
+                h.col(i).setZero();
+                h(i, i) = 1;
+                g[i] = 0;
+            }
+            da = h.ldlt().solve(g);
+            bool changed = false;
+            for (int i = 0; i < 3; ++i)
+                if (free[i] && ((a[i] <= l.min_rad[i] + kOnBoundRad && da[i] < 0) ||
+                                (a[i] >= l.max_rad[i] - kOnBoundRad && da[i] > 0))) {
+                    free[i] = false;
+                    changed = true;
+                }
+            if (!changed) break;
+        }
+        a = (a + da).cwiseMax(l.min_rad).cwiseMin(l.max_rad);
+        if (da.norm() < kDoneRad) break;
+    }
+    return canonical(quat_from_euler(a, l.order));
+}
 
 bool project_to_limits(Pose& pose) {
     bool changed = false;
     for (int j = 0; j < kJointCount; ++j) {
         if (inside(j, pose.local[j])) continue;
-        pose.local[j] = canonical(clamp_to_limits(j, pose.local[j]));
+        pose.local[j] = nearest_in_range(j, pose.local[j]);
         changed = true;
     }
     return changed;

@@ -1,16 +1,22 @@
 #pragma once
 // Poses moved into the joint ranges of core/joint_limits.hpp: each local
-// rotation outside its range is replaced by the one with each Euler angle of
-// its joint's order clamped (clamp_to_limits). The clamp is continuous in the
-// rotation away from gimbal lock, so a smooth motion stays smooth; rotations
-// already inside are left bit for bit as they are.
+// rotation outside its range is replaced by the in-range rotation nearest to
+// it (geodesic angle), found on the Euler angles of its joint's order.
+// Clamping each angle alone (clamp_to_limits) is not that near a gimbal lock:
+// the hanging upper arm sits close to its shoulder's lock, where the first
+// and last angles swing against each other from frame to frame and clamping
+// them turns the arm by tens of degrees. Rotations already inside are left
+// bit for bit as they are.
 #include <vector>
 
 #include "core/pose.hpp"
 
 namespace reachdb {
 
-// Clamps the joints of `pose` that lie outside their range; returns whether any did.
+// The rotation within `joint`'s range nearest to `local`.
+Quat nearest_in_range(int joint, const Quat& local);
+
+// Projects the joints of `pose` that lie outside their range; returns whether any did.
 bool project_to_limits(Pose& pose);
 
 // The same for pose vectors: frames[first] .. frames[last - 1] (last < 0: to the end).

@@ -186,7 +186,8 @@ IkResult solve_whole_body_ik(const ReachBody& body, const IkTarget& target,
         int collisions = -1;  // not yet searched
         double depth_m = 0;   // how far the nearest pair is inside the clearance target
         if (o.require_clearance) {
-            collisions = near_pairs(body, st.world, o.clearance_target_m, o.max_collision_rows, near);
+            collisions =
+                near_pairs(body, st.world, o.clearance_target_m, o.max_collision_rows, near);
             if (collisions > 0) depth_m = o.clearance_target_m - near[0].clearance_m;
             res.converged = res.converged && collisions == 0;
         }
@@ -203,7 +204,8 @@ IkResult solve_whole_body_ik(const ReachBody& body, const IkTarget& target,
 
         const bool balance = margin < o.com_margin_m;
         if (collisions < 0)
-            collisions = near_pairs(body, st.world, o.clearance_target_m, o.max_collision_rows, near);
+            collisions =
+                near_pairs(body, st.world, o.clearance_target_m, o.max_collision_rows, near);
         const int rows = 6 + (balance ? 2 : 0) + collisions;
         j.resize(rows, kActiveDofs);
         e.resize(rows);

@@ -24,10 +24,9 @@ constexpr int kLegRepairBisections = 10;  // the pelvis share found to 1/1024
 const double kClearanceMarginM = GenerateOptions{}.clearance_margin_m;
 // The left arm is not an IK DOF: frames where it comes nearer than the
 // margin to the body are lifted sideways (shoulder abduction, +Z of the
-// left arm's Euler order Y Z X, the mirror of the right arm's -Z) until it
-// is this far, a millimetre past the IK's own clearance target.
+// arm's parent frame) until it is this far, a millimetre past the IK's own
+// clearance target.
 constexpr int kLeftArmJoints[] = {kLeftArm, kLeftForeArm, kLeftHand};
-constexpr int kAbductionAngle = 1;
 constexpr double kMaxAbductionRad = deg_to_rad(40);  // a relaxed arm held away, not a raise
 constexpr int kAbductionBisections = 8;              // 40 deg / 256 = 0.16 deg
 constexpr double kAboveTargetM = 0.001;
@@ -67,43 +66,79 @@ ActiveConfig legs_in_range(const ReachBody& body, ActiveConfig q) {
     return q;
 }
 
-// Corrections known at some frames (`known`, frame 0 always with zero)
-// spread to the others: between known frames less than two fades apart
-// interpolated on the minimum-jerk profile, elsewhere faded to zero over
-// `fade` frames either side.
-template <class T>
-void spread_corrections(std::vector<T>& d, const std::vector<char>& known, int fade, const T& zero) {
-    const int n = int(d.size());
+// How a frame's correction mixes those of two frames that have one:
+// lerp(value(from), value(to), w), a -1 side meaning no correction.
+struct Mix {
+    int from = -1, to = -1;
+    double w = 0;
+};
+
+// Corrections known at some frames (`known`; frame 0, the start, always
+// with none) spread to the others: between known frames at most two fades
+// apart interpolated on the minimum-jerk profile, elsewhere faded to none
+// over `fade` frames either side (two known frames farther apart than two
+// fades never both reach a frame).
+std::vector<Mix> spread_corrections(const std::vector<char>& known, int fade) {
+    const int n = int(known.size());
+    std::vector<Mix> mix{std::size_t(n)};
     std::vector<int> left(std::size_t(n), -1), right(std::size_t(n), -1);
-    for (int f = 0, last = -1; f < n; ++f) left[std::size_t(f)] = known[std::size_t(f)] ? (last = f) : last;
-    for (int f = n - 1, next = -1; f >= 0; --f)
-        right[std::size_t(f)] = known[std::size_t(f)] ? (next = f) : next;
-    const std::vector<T> at = d;
-    for (int f = 0; f < n; ++f) {
-        if (known[std::size_t(f)]) continue;
-        const int l = left[std::size_t(f)], r = right[std::size_t(f)];
-        if (l >= 0 && r >= 0 && r - l <= 2 * fade) {
-            const double w = min_jerk_weight(double(f - l) / double(r - l));
-            d[std::size_t(f)] = at[std::size_t(l)] + w * (at[std::size_t(r)] - at[std::size_t(l)]);
-            continue;
-        }
-        T v = zero;
-        if (l >= 0 && f - l < fade)
-            v = v + min_jerk_weight(1.0 - double(f - l) / fade) * at[std::size_t(l)];
-        if (r >= 0 && r - f < fade)
-            v = v + min_jerk_weight(1.0 - double(r - f) / fade) * at[std::size_t(r)];
-        d[std::size_t(f)] = v;
+    for (int f = 0, last = -1; f < n; ++f) {
+        if (known[std::size_t(f)]) last = f;
+        left[std::size_t(f)] = last;
     }
+    for (int f = n - 1, next = -1; f >= 0; --f) {
+        if (known[std::size_t(f)]) next = f;
+        right[std::size_t(f)] = next;
+    }
+    for (int f = 0; f < n; ++f) {
+        Mix& m = mix[std::size_t(f)];
+        const int l = left[std::size_t(f)], r = right[std::size_t(f)];
+        if (known[std::size_t(f)]) {
+            m = {f, f, 0};
+        } else if (l >= 0 && r >= 0 && r - l <= 2 * fade) {
+            m = {l, r, min_jerk_weight(double(f - l) / double(r - l))};
+        } else if (l >= 0 && f - l < fade) {
+            m = {l, -1, min_jerk_weight(double(f - l) / fade)};
+        } else if (r >= 0 && r - f < fade) {
+            m = {-1, r, min_jerk_weight(1.0 - double(r - f) / fade)};
+        }
+    }
+    return mix;
 }
 
-Pose abducted(const Pose& p, double lift_rad) {
-    const JointLimits& l = joint_limits(kLeftArm);
-    EulerAngles a = angles_nearest_range(kLeftArm, p.local[kLeftArm]);
-    a[kAbductionAngle] = std::min(a[kAbductionAngle] + lift_rad, l.max_rad[kAbductionAngle]);
+// A change of a frame: root translation and each joint's local rotation
+// turned by a rotation in its parent's frame (new = turn * old).
+struct Correction {
+    Vec3 root_m = Vec3::Zero();
+    std::array<Quat, kJointCount> turn;
+    Correction() { turn.fill(Quat::Identity()); }
+};
+
+Correction mixed(const std::vector<Correction>& at, const Mix& m) {
+    const Correction none;
+    const Correction& a = m.from >= 0 ? at[std::size_t(m.from)] : none;
+    const Correction& b = m.to >= 0 ? at[std::size_t(m.to)] : none;
+    Correction c;
+    c.root_m = a.root_m + m.w * (b.root_m - a.root_m);
+    for (int j = 0; j < kJointCount; ++j)
+        c.turn[std::size_t(j)] = a.turn[std::size_t(j)].slerp(m.w, b.turn[std::size_t(j)]);
+    return c;
+}
+
+bool is_none(const Mix& m) { return m.from < 0 && m.to < 0; }
+
+Pose corrected(const Pose& p, const Correction& c) {
     Pose out = p;
-    out.local[kLeftArm] = canonical(quat_from_euler(a, l.order));
+    out.root_ws += c.root_m;
+    for (int j = 0; j < kJointCount; ++j)
+        out.local[j] = canonical((c.turn[std::size_t(j)] * p.local[j]).normalized());
     return out;
 }
+
+// Shoulder abduction of the left arm as a turn in its parent's frame: about
+// +Z, which takes the hanging arm (-Y) out to the left (+X). A turn, not an
+// Euler angle: the hanging arm is near its Euler order's gimbal lock.
+Quat abduction(double lift_rad) { return axis_rotation(2, lift_rad); }
 
 class IkCorrector final : public MotionCorrector {
   public:
@@ -170,9 +205,11 @@ class IkCorrector final : public MotionCorrector {
     double abduction_needed_rad(const Pose& p) const {
         const double want_m = options_.clearance_target_m + kAboveTargetM;
         double lo = 0, hi = kMaxAbductionRad;
+        Pose trial = p;
         for (int i = 0; i < kAbductionBisections; ++i) {
             const double mid = 0.5 * (lo + hi);
-            (left_arm_clearance_m(abducted(p, mid)) >= want_m ? hi : lo) = mid;
+            trial.local[kLeftArm] = abduction(mid) * p.local[kLeftArm];
+            (left_arm_clearance_m(trial) >= want_m ? hi : lo) = mid;
         }
         return hi;
     }
@@ -190,65 +227,78 @@ class IkCorrector final : public MotionCorrector {
             any = true;
         }
         if (!any) return;
-        spread_corrections(lift, known, fade, 0.0);
-        for (std::size_t f = 1; f < n; ++f)
-            if (lift[f] > 0) {
-                poses[f] = abducted(poses[f], lift[f]);
-                changed[f] = 1;
-            }
+        const std::vector<Mix> mix = spread_corrections(known, fade);
+        for (std::size_t f = 1; f < n; ++f) {
+            const Mix& m = mix[f];
+            if (is_none(m)) continue;
+            const double a = m.from >= 0 ? lift[std::size_t(m.from)] : 0.0;
+            const double b = m.to >= 0 ? lift[std::size_t(m.to)] : 0.0;
+            poses[f].local[kLeftArm] =
+                canonical((abduction(a + m.w * (b - a)) * poses[f].local[kLeftArm]).normalized());
+            changed[f] = 1;
+        }
     }
 
     // Frames still below the margin: the whole-body IK with its collision
     // rows, holding the frame's own palm position and hand rotation, seeded
-    // from the frame; the change of the active DOFs spread over the neighbours.
+    // from the frame; the change spread over the neighbours as turns of the
+    // joints, exact at the solved frames.
     void separate_with_ik(std::vector<Pose>& poses, int fade, std::vector<char>& changed) const {
         const std::size_t n = poses.size();
-        std::vector<ActiveConfig> delta(n, ActiveConfig::Zero());
+        std::vector<Correction> at(n);
         std::vector<char> known(n, 0);
         known[0] = 1;
         bool any = false;
         for (std::size_t f = 1; f < n; ++f) {
             const WorldPose w = forward_kinematics(body_.skeleton, poses[f]);
-            if (fast_min_clearance(body_.capsules, capsules_ws(body_.capsules, w)).distance_m >=
-                kClearanceMarginM)
-                continue;
+            const CapsulesWs ws = capsules_ws(body_.capsules, w);
+            const Clearance c = fast_min_clearance(body_.capsules, ws);
+            if (c.distance_m >= kClearanceMarginM) continue;
             IkTarget t;
-            t.palm_ws = palm_position_ws(body_.skeleton, w);
+            t.palm_ws = palm_position_ws(body_.skeleton, w) + hand_way_out(ws, c, f + 1 == n);
             t.hand_ws = palm_rotation_ws(w);
             t.trunk_use = 1.0;
             const ActiveConfig seed = config_from_pose(body_, poses[f], false);
             const IkResult r =
                 solve_whole_body_ik(body_, t, seed, seed, push_options_, kPushIterations);
-            delta[f] = r.config - seed;
+            const Pose solved = pose_body(body_, r.config).pose;
+            Correction& k = at[f];
+            k.root_m = solved.root_ws - poses[f].root_ws;
+            for (const DofGroup& g : kRotationGroups)
+                for (int i = 0; i < g.joint_count; ++i) {
+                    const int j = g.joints[std::size_t(i)];
+                    k.turn[std::size_t(j)] = solved.local[j] * poses[f].local[j].conjugate();
+                }
             known[f] = 1;
             any = true;
         }
         if (!any) return;
-        spread_corrections(delta, known, fade, ActiveConfig(ActiveConfig::Zero()));
-        for (std::size_t f = 1; f < n; ++f)
-            if (!delta[f].isZero()) {
-                poses[f] = shifted(poses[f], delta[f]);
-                changed[f] = 1;
-            }
+        const std::vector<Mix> mix = spread_corrections(known, fade);
+        for (std::size_t f = 1; f < n; ++f) {
+            if (is_none(mix[f])) continue;
+            poses[f] = corrected(poses[f], mixed(at, mix[f]));
+            changed[f] = 1;
+        }
     }
 
-    // The active DOFs of a pose moved by `d`, each joint of a group by the
-    // group's angles (the spine's three joints keep their differences).
-    Pose shifted(const Pose& p, const ActiveConfig& d) const {
-        Pose out = p;
-        out.root_ws += d.segment<3>(kDofRoot);
-        for (const DofGroup& g : kRotationGroups) {
-            const JointLimits& l = joint_limits(g.joints[0]);
-            EulerAngles reference = EulerAngles::Zero();
-            for (int i = 0; i < g.count; ++i) reference[i] = body_.standing_config[g.first_dof + i];
-            for (int k = 0; k < g.joint_count; ++k) {
-                const int j = g.joints[k];
-                EulerAngles a = euler_from_quat_near(p.local[j], l.order, reference);
-                for (int i = 0; i < g.count; ++i) a[i] += d[g.first_dof + i];
-                out.local[j] = canonical(quat_from_euler(a, l.order));
-            }
-        }
-        return out;
+    // Held in place, a hand or forearm touching the body (the thigh, in low
+    // reaches) cannot leave it: before the last frame its target moves out along the
+    // pair's separation by the missing clearance. The last frame's palm
+    // stays on the goal.
+    Vec3 hand_way_out(const CapsulesWs& ws, const Clearance& c, bool last_frame) const {
+        const auto& caps = body_.capsules.capsules;
+        const int a = c.capsule_a, b = c.capsule_b;
+        auto carries_palm = [&](int capsule) {
+            return caps[capsule].joint == kRightHand || caps[capsule].joint == kRightForeArm;
+        };
+        if (last_frame || a < 0 || (!carries_palm(a) && !carries_palm(b))) return Vec3::Zero();
+        const int hand = carries_palm(a) ? a : b, other = hand == a ? b : a;
+        const auto [on_hand, on_other] =
+            segment_closest_points(ws.a[hand], ws.b[hand], ws.a[other], ws.b[other]);
+        const Vec3 sep = on_hand - on_other;
+        constexpr double kCoincidentM = 1e-9;  // axes touching: no separation direction
+        if (sep.norm() < kCoincidentM) return Vec3::Zero();
+        return sep.normalized() * (options_.clearance_target_m - c.distance_m);
     }
 
     ReachBody body_;
