@@ -76,7 +76,8 @@ void report(const char* label, const std::vector<SynthesizedMotion>& motions) {
     std::array<std::array<double, 3>, kJointCount> worst_sum{};
     std::map<std::string, long> pairs, kinks;
     long colliding = 0, violating = 0;
-    double step_sum = 0, kink_sum = 0, max_step = 0, max_kink = 0;
+    double step_sum = 0, kink_sum = 0, max_step = 0, max_kink = 0, worst_goal_m = 0;
+    long off_goal = 0;
     for (const SynthesizedMotion& sm : motions) {
         auto body = make_reach_body(sm.motion.params.height_m);
         if (!body) die(body.error().message);
@@ -128,6 +129,15 @@ void report(const char* label, const std::vector<SynthesizedMotion>& motions) {
                     any = true;
                 }
         violating += any;
+        constexpr double kOffGoalM = 0.005;  // the tests' bar for a palm on the goal
+        off_goal += sm.after.hand_position_m > kOffGoalM;
+        if (std::getenv("SHOW_OFF_GOAL") && sm.after.hand_position_m > kOffGoalM)
+            std::printf(
+                "    off goal: %.1f mm (network %.1f mm), goal %.2f %.2f %.2f, height %.2f\n",
+                1e3 * sm.after.hand_position_m, 1e3 * sm.before.hand_position_m,
+                sm.motion.params.goal_ws.x(), sm.motion.params.goal_ws.y(),
+                sm.motion.params.goal_ws.z(), sm.motion.params.height_m);
+        worst_goal_m = std::max(worst_goal_m, sm.after.hand_position_m);
         step_sum += motion_step;
         kink_sum += motion_kink;
         max_step = std::max(max_step, motion_step);
@@ -143,6 +153,8 @@ void report(const char* label, const std::vector<SynthesizedMotion>& motions) {
     std::printf("\n%s: %zu motions, %.1f %% beyond a limit by > 0.1 deg, %.1f %% below %.0f mm\n",
                 label, motions.size(), 100.0 * violating / n, 100.0 * colliding / n,
                 kMarginM * 1e3);
+    std::printf("  final palm more than 5 mm off the goal: %ld motions (largest %.1f mm)\n",
+                off_goal, 1e3 * worst_goal_m);
     std::printf(
         "  largest frame-to-frame joint turn, deg: mean %.2f, max %.2f; its largest "
         "change between successive frames: mean %.2f, max %.2f\n",

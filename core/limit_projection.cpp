@@ -18,25 +18,28 @@ Vec3 rotation_vector(const Quat& q) {
     const Eigen::AngleAxisd aa(canonical(q));
     return aa.angle() * aa.axis();
 }
-}  // namespace
 
-Quat nearest_in_range(int joint, const Quat& local) {
-    const JointLimits& l = joint_limits(joint);
-    const Quat q = local.normalized();
-    EulerAngles a = angles_nearest_range(joint, q);
-    a = a.cwiseMax(l.min_rad).cwiseMin(l.max_rad);
-    // Projected Gauss-Newton from the clamped angles: with R = R0 R1 R2, a
-    // change da turns R by J da in its own frame, J = [(R1 R2)^T e0, R2^T e1, e2];
-    // angles on a bound the step pushes past are held (active set).
+// Projected Gauss-Newton from the clamped start angles: with R = R0 R1 R2,
+// a change da turns R by J da in its own frame, J = [(R1 R2)^T e0, R2^T e1,
+// e2]; angles on a bound the step pushes past are held (active set). The
+// nearest iterate is kept in `best` (with its distance `best_rad`).
+void descend(const JointLimits& l, const Quat& q, EulerAngles a, EulerAngles& best,
+             double& best_rad) {
     constexpr int kMaxIterations = 12;
     constexpr double kDoneRad = 1e-9;    // step below this: converged
     constexpr double kDamping2 = 1e-10;  // keeps J^T J invertible at the lock itself
     constexpr double kOnBoundRad = 1e-12;
-    for (int it = 0; it < kMaxIterations; ++it) {
+    a = a.cwiseMax(l.min_rad).cwiseMin(l.max_rad);
+    for (int it = 0;; ++it) {
         const Quat r2 = axis_rotation(l.order[2], a[2]);
         const Quat r12 = axis_rotation(l.order[1], a[1]) * r2;
         const Quat r = axis_rotation(l.order[0], a[0]) * r12;
         const Vec3 e = rotation_vector(r.conjugate() * q);
+        if (e.norm() < best_rad) {
+            best_rad = e.norm();
+            best = a;
+        }
+        if (it == kMaxIterations) break;
         Mat3 j;
         j.col(0) = r12.conjugate() * Vec3::Unit(l.order[0]);
         j.col(1) = r2.conjugate() * Vec3::Unit(l.order[1]);
@@ -68,7 +71,22 @@ Quat nearest_in_range(int joint, const Quat& local) {
         a = (a + da).cwiseMax(l.min_rad).cwiseMin(l.max_rad);
         if (da.norm() < kDoneRad) break;
     }
-    return canonical(quat_from_euler(a, l.order));
+}
+}  // namespace
+
+Quat nearest_in_range(int joint, const Quat& local) {
+    const JointLimits& l = joint_limits(joint);
+    const Quat q = local.normalized();
+    // From both equivalent angle triples: near the lock the nearer in-range
+    // rotation may lie on the other triple's side.
+    const EulerAngles first = angles_nearest_range(joint, q);
+    const auto [s0, s1] = euler_solutions_near(q, l.order, 0.5 * (l.min_rad + l.max_rad));
+    const EulerAngles& other = (s0 - first).norm() > (s1 - first).norm() ? s0 : s1;
+    EulerAngles best = first;
+    double best_rad = INFINITY;
+    descend(l, q, first, best, best_rad);
+    descend(l, q, other, best, best_rad);
+    return canonical(quat_from_euler(best, l.order));
 }
 
 bool project_to_limits(Pose& pose) {

@@ -33,6 +33,10 @@ constexpr double kAboveTargetM = 0.001;
 // The push-apart IK starts on its hand target: a few steps separate a pair
 // (0.2 rad per step at most); it stops on its stall rule when it cannot.
 constexpr int kPushIterations = 24;
+// At the last frame a push-apart is kept only if the palm stays this near
+// the goal: the end correction's own tolerance is 0.2 mm and 0.1 degree.
+constexpr double kEndPalmToleranceM = 0.0005;
+constexpr double kEndHandToleranceRad = deg_to_rad(0.2);
 // Corrections fade in and out over this time either side of the frames
 // that need them, on the minimum-jerk profile: about a third of the
 // shortest reaches, long enough that no frame-to-frame step stands out.
@@ -185,7 +189,11 @@ class IkCorrector final : public MotionCorrector {
         const int fade = std::max(kMinFadeFrames, int(std::lround(kFadeS * fps)));
         std::vector<char> changed(n, 0);
         lift_left_arm(poses, fade, changed);
-        separate_with_ik(poses, fade, changed);
+        // A solve that separates one pair can bring another near (the hand
+        // to the thigh as the arm leaves the hip): a second pass takes it.
+        constexpr int kIkPasses = 2;
+        for (int pass = 0; pass < kIkPasses; ++pass)
+            if (!separate_with_ik(poses, fade, changed)) break;
         for (std::size_t f = 1; f < n; ++f) {
             if (!changed[f]) continue;
             project_to_limits(poses[f]);
@@ -243,12 +251,15 @@ class IkCorrector final : public MotionCorrector {
     // rows, holding the frame's own palm position and hand rotation, seeded
     // from the frame; the change spread over the neighbours as turns of the
     // joints, exact at the solved frames.
-    void separate_with_ik(std::vector<Pose>& poses, int fade, std::vector<char>& changed) const {
+    // Returns whether any frame needed it.
+    bool separate_with_ik(std::vector<Pose>& poses, int fade, std::vector<char>& changed) const {
         const std::size_t n = poses.size();
         std::vector<Correction> at(n);
         std::vector<char> known(n, 0);
         known[0] = 1;
+        known[n - 1] = 1;  // no correction unless one that keeps the palm on the goal
         bool any = false;
+        ActiveConfig carried = ActiveConfig::Zero();
         for (std::size_t f = 1; f < n; ++f) {
             const WorldPose w = forward_kinematics(body_.skeleton, poses[f]);
             const CapsulesWs ws = capsules_ws(body_.capsules, w);
@@ -258,9 +269,17 @@ class IkCorrector final : public MotionCorrector {
             t.palm_ws = palm_position_ws(body_.skeleton, w) + hand_way_out(ws, c, f + 1 == n);
             t.hand_ws = palm_rotation_ws(w);
             t.trunk_use = 1.0;
-            const ActiveConfig seed = config_from_pose(body_, poses[f], false);
+            // Seeded with the previous frame's change when it had one: solved
+            // from its own pose alone, each frame may land on another of the
+            // many separating configurations, and the motion would flicker.
+            const ActiveConfig own = config_from_pose(body_, poses[f], false);
+            const ActiveConfig seed = known[f - 1] && f > 1 ? ActiveConfig(own + carried) : own;
             const IkResult r =
                 solve_whole_body_ik(body_, t, seed, seed, push_options_, kPushIterations);
+            carried = r.config - own;
+            if (f + 1 == n && (r.position_error_m > kEndPalmToleranceM ||
+                               r.rotation_error_rad > kEndHandToleranceRad))
+                continue;  // the goal comes first
             const Pose solved = pose_body(body_, r.config).pose;
             Correction& k = at[f];
             k.root_m = solved.root_ws - poses[f].root_ws;
@@ -272,13 +291,14 @@ class IkCorrector final : public MotionCorrector {
             known[f] = 1;
             any = true;
         }
-        if (!any) return;
+        if (!any) return false;
         const std::vector<Mix> mix = spread_corrections(known, fade);
         for (std::size_t f = 1; f < n; ++f) {
             if (is_none(mix[f])) continue;
             poses[f] = corrected(poses[f], mixed(at, mix[f]));
             changed[f] = 1;
         }
+        return true;
     }
 
     // Held in place, a hand or forearm touching the body (the thigh, in low

@@ -2,6 +2,7 @@ reachdb_add_tests(nn_tests
   chain_test.cpp
   keyframe_spline_test.cpp
   mlp_test.cpp
+  post_processing_test.cpp
   model_file_test.cpp
   synthesis_test.cpp
   trainer_test.cpp

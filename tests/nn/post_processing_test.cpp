@@ -1,0 +1,230 @@
+// The synthesis post-processing keeps every frame inside the joint ranges,
+// pushes self-collisions apart and does so without pops (docs/network.md,
+// "Post-processing: limits and self-collision").
+#include <catch2/catch.hpp>
+
+#include "core/body_capsules.hpp"
+#include "core/forward_kinematics.hpp"
+#include "core/joint_limits.hpp"
+#include "core/limit_projection.hpp"
+#include "core/nn/chain_trainer.hpp"
+#include "core/nn/ik_correction.hpp"
+#include "core/nn/synthesis.hpp"
+#include "core/postures.hpp"
+#include "tests/nn/synthetic_motions.hpp"
+
+using namespace reachdb;
+using namespace reachdb::nn;
+
+namespace {
+// reachdb eval counts a joint beyond its range by more than 0.1 degree as a
+// violation; the projection leaves float rounding of the pose vector (~1e-6 rad).
+constexpr double kLimitToleranceRad = 1.745e-3;
+// The generator's self-collision margin (GenerateOptions::clearance_margin_m).
+constexpr double kMarginM = 0.005;
+// The IK stops within 0.2 mm; 5 mm leaves room for one that stops at its limit.
+constexpr double kHandOnGoalM = 0.005;
+// Legs re-solved by two-bone IK onto the planted ankles (float rounding).
+constexpr double kFeetPlantedM = 1e-4;
+
+// Pops, on the joint origins of the pelvis, trunk, head and arms and the palm
+// in world space. Not the legs: with the knee near straight, the planted
+// leg's knee swings forward by centimetres for a pelvis that drops by a
+// millimetre, in the network's motion as in the generator's (docs/network.md).
+struct Steps {
+    double step_m = 0;  // largest frame-to-frame displacement of a point
+    double kink_m = 0;  // largest change of that displacement between successive frames
+};
+
+Steps steps_of(const Skeleton& sk, const std::vector<PoseVector>& frames) {
+    Steps s;
+    constexpr int kPoints = kLeftUpLeg + 1;  // the joints above the legs and the palm
+    std::array<Vec3, kPoints> prev{}, prev_step{};
+    for (std::size_t f = 0; f < frames.size(); ++f) {
+        const WorldPose w = forward_kinematics(sk, *unpack_pose(frames[f]));
+        for (int i = 0; i < kPoints; ++i) {
+            const Vec3 p = i < kLeftUpLeg ? w.position_ws[i] : palm_position_ws(sk, w);
+            if (f > 0) {
+                const Vec3 step = p - prev[i];
+                s.step_m = std::max(s.step_m, step.norm());
+                if (f > 1) s.kink_m = std::max(s.kink_m, (step - prev_step[i]).norm());
+                prev_step[i] = step;
+            }
+            prev[i] = p;
+        }
+    }
+    return s;
+}
+
+double min_clearance_m(const Skeleton& sk, const std::vector<PoseVector>& frames) {
+    const BodyCapsules capsules = make_body_capsules(sk);
+    double best = INFINITY;
+    for (const PoseVector& v : frames)
+        best = std::min(
+            best, min_clearance(capsules, forward_kinematics(sk, *unpack_pose(v))).distance_m);
+    return best;
+}
+
+double max_limit_violation_rad(const std::vector<PoseVector>& frames) {
+    double worst = 0;
+    for (const PoseVector& v : frames)
+        worst = std::max(worst, limit_violation(*unpack_pose(v)).angle_rad);
+    return worst;
+}
+
+Quat random_rotation(Rng& rng) {
+    Quat q(rng.normal(), rng.normal(), rng.normal(), rng.normal());
+    return q.normalized();
+}
+}  // namespace
+
+TEST_CASE("the limit projection lands in range, nearer than clamping", "[nn][limits]") {
+    Rng rng(7);
+    for (int trial = 0; trial < 2000; ++trial) {
+        const int joint = int(rng.below(kJointCount));
+        const Quat q = random_rotation(rng);
+        const Quat p = nearest_in_range(joint, q);
+        INFO("joint " << kJointNames[joint] << " trial " << trial);
+        CHECK(limit_violation_rad(joint, p) < kLimitToleranceRad);
+        // Clamping each Euler angle is in range too, but never nearer.
+        constexpr double kRoundingRad = 1e-9;
+        CHECK(p.angularDistance(q) <= clamp_to_limits(joint, q).angularDistance(q) + kRoundingRad);
+    }
+    // Inside the range nothing moves, bit for bit.
+    const Skeleton sk = *make_skeleton(1.75);
+    Pose standing = standing_pose(sk);
+    const Pose before = standing;
+    CHECK_FALSE(project_to_limits(standing));
+    for (int j = 0; j < kJointCount; ++j)
+        CHECK(standing.local[j].coeffs() == before.local[j].coeffs());
+}
+
+TEST_CASE("the limit projection is continuous near the shoulder's gimbal lock", "[nn][limits]") {
+    // The hanging right arm (about +80 degrees about Z) turned about its own
+    // axis beyond the range's -90 degrees and swung: a smooth path whose
+    // Euler decomposition swings near the lock. Past t = 0.85 the path
+    // crosses the lock while out of range and the nearest in-range rotation
+    // moves to the other side: a jump of some 5 degrees no projection onto
+    // this non-convex range avoids (docs/network.md).
+    constexpr int kSteps = 170;
+    constexpr double kStepRad = 0.005;
+    // Projected steps may lengthen where the path slides along the range's
+    // boundary, but a jump would be many input steps at once.
+    constexpr double kMaxStepGrowth = 4;
+    Quat previous = Quat::Identity();
+    for (int s = 0; s <= kSteps; ++s) {
+        const double t = s * kStepRad;
+        const Quat q = axis_rotation(2, deg_to_rad(85) + 0.2 * t) * axis_rotation(0, -1.7 + t) *
+                       axis_rotation(1, 0.3 * std::sin(3 * t));
+        const Quat p = nearest_in_range(kRightArm, q);
+        CHECK(limit_violation_rad(kRightArm, p) < kLimitToleranceRad);
+        if (s > 0) CHECK(p.angularDistance(previous) < kMaxStepGrowth * 2 * kStepRad);
+        previous = p;
+    }
+}
+
+TEST_CASE("colliding frames are pushed apart without a pop", "[nn][collision]") {
+    ReachParams params;
+    params.height_m = 1.75;
+    params.speed_mps = 1.0;
+    const Skeleton sk = *make_skeleton(params.height_m);
+    const Pose start = standing_pose(sk);
+    // A motion of 31 frames (1 s at 30 fps) in which the hanging left arm
+    // swings into the hip and the right arm is pressed across the front of
+    // the body, both peaking mid-motion and easing back.
+    constexpr int kFrames = 31;
+    constexpr double kFps = 30;
+    std::vector<PoseVector> frames;
+    for (int f = 0; f < kFrames; ++f) {
+        const double bump = std::sin(kPi * f / (kFrames - 1));
+        Pose p = start;
+        p.local[kLeftArm] = axis_rotation(2, -0.2 * bump) * start.local[kLeftArm];
+        p.local[kRightArm] =
+            axis_rotation(1, 0.15 * bump) * axis_rotation(2, 0.15 * bump) * start.local[kRightArm];
+        frames.push_back(pack_pose(p));
+    }
+    const WorldPose end_w = forward_kinematics(sk, *unpack_pose(frames.back()));
+    params.goal_ws = palm_position_ws(sk, end_w);
+    params.goal_rot = palm_rotation_ws(end_w);
+    REQUIRE(min_clearance_m(sk, frames) < -0.01);  // the set-up really collides
+
+    auto corrector = make_ik_corrector()(sk, params);
+    REQUIRE(corrector.ok());
+    std::vector<PoseVector> pushed = frames;
+    REQUIRE((*corrector)->push_apart(pushed, kFps).ok());
+    INFO("clearance " << min_clearance_m(sk, frames) << " -> " << min_clearance_m(sk, pushed));
+    CHECK(min_clearance_m(sk, pushed) >= kMarginM);
+    CHECK(pushed.front() == frames.front());  // the start pose stays
+    CHECK(max_limit_violation_rad(pushed) < kLimitToleranceRad);
+    const WorldPose last = forward_kinematics(sk, *unpack_pose(pushed.back()));
+    CHECK((palm_position_ws(sk, last) - params.goal_ws).norm() < kHandOnGoalM);
+    // No pop: the push follows the penetration, which starts at contact and
+    // grows by 4 mm a frame here; it is faded in over 0.15 s. Measured: the
+    // largest step 12 -> 32 mm, its largest change 1.3 -> 28.5 mm, against
+    // some 60 mm a pop of the 47 mm push in one frame would make.
+    const Steps a = steps_of(sk, frames), b = steps_of(sk, pushed);
+    INFO("step " << a.step_m << " -> " << b.step_m << " m, kink " << a.kink_m << " -> " << b.kink_m
+                 << " m");
+    constexpr double kPopM = 0.035;
+    CHECK(b.step_m <= a.step_m + kPopM);
+    CHECK(b.kink_m <= a.kink_m + kPopM);
+}
+
+TEST_CASE("post-processed synthesis keeps the limits, the clearance and the goal",
+          "[nn][post_processing]") {
+    const std::vector<Motion> motions = test::synthetic_motions(400, 21);
+    const ChainDataset d = *make_chain_dataset(motions);
+    TrainParams p;
+    p.hidden_dims = {64, 64};
+    p.epochs = 8;  // a rough chain: its errors are what the post-processing is for
+    p.batch_size = 32;
+    p.dropout_rate = 0.1f;
+    p.patience = 0;
+    p.optimizer.kind = OptimizerKind::kAdam;
+    p.optimizer.learning_rate = 2e-3;
+    p.seed = 5;
+    ChainTrainingState s = *start_chain_training(d, p, "synthetic");
+    REQUIRE(train_chain(d, s, {}).ok());
+    const NetworkChain chain = *finish_chain(s);
+
+    Rng rng(41);
+    std::vector<ReachParams> requests;
+    for (int i = 0; i < 24; ++i) requests.push_back(test::random_request(rng));
+    SynthesisParams raw;
+    raw.fps = 30;
+    SynthesisParams post = raw;
+    post.corrector = make_ik_corrector();
+    const auto a = synthesize(chain, requests, raw);
+    const auto b = synthesize(chain, requests, post);
+    REQUIRE(a.ok());
+    REQUIRE(b.ok());
+    int raw_violating = 0;
+    for (std::size_t i = 0; i < requests.size(); ++i) {
+        const Skeleton sk = *make_skeleton(requests[i].height_m);
+        const auto& before = (*a)[i].motion.frames;
+        const auto& after = (*b)[i].motion.frames;
+        INFO("request " << i);
+        raw_violating += max_limit_violation_rad(before) > kLimitToleranceRad;
+        CHECK(max_limit_violation_rad(after) < kLimitToleranceRad);
+        const double clear_before = min_clearance_m(sk, before);
+        const double clear_after = min_clearance_m(sk, after);
+        INFO("clearance " << clear_before << " -> " << clear_after);
+        if (clear_before >= kMarginM) CHECK(clear_after >= kMarginM);
+        CHECK(clear_after >= std::min(clear_before, kMarginM));
+        CHECK((*b)[i].after.hand_position_m < kHandOnGoalM);
+        CHECK((*b)[i].after.foot_slide_m < kFeetPlantedM);
+        CHECK(after.front() == before.front());
+        // No pop: the end correction is spread on the minimum-jerk weight, the
+        // limit projection is continuous. Measured: the largest change of a
+        // frame-to-frame step grows by under 2 mm; a pop of the end
+        // correction (10 to 100 mm here) in one frame would be far more.
+        const Steps sa = steps_of(sk, before), sb = steps_of(sk, after);
+        INFO("step " << sa.step_m << " -> " << sb.step_m << " m, kink " << sa.kink_m << " -> "
+                     << sb.kink_m << " m");
+        constexpr double kPopM = 0.005;
+        CHECK(sb.step_m <= sa.step_m + kPopM);
+        CHECK(sb.kink_m <= sa.kink_m + kPopM);
+    }
+    // The set-up tests something: the rough chain leaves the ranges.
+    CHECK(raw_violating > 0);
+}
