@@ -19,6 +19,8 @@ constexpr int kFirstLegJoint = kLeftUpLeg;  // legs are kLeftUpLeg .. kRightToeB
 // far below the 0.1 degree (1.7e-3 rad) reachdb eval counts as a violation.
 constexpr double kLegLimitToleranceRad = 1e-4;
 constexpr int kLegRepairBisections = 10;  // the pelvis share found to 1/1024
+// The pelvis DOFs of an ActiveConfig: translation then Hips rotation, before the spine.
+constexpr int kPelvisDofs = kDofSpine;
 
 // Self-collision: the generator's margin (GenerateOptions::clearance_margin_m).
 const double kClearanceMarginM = GenerateOptions{}.clearance_margin_m;
@@ -57,16 +59,17 @@ ActiveConfig legs_in_range(const ReachBody& body, ActiveConfig q) {
     };
     if (fits(q)) return q;
     ActiveConfig standing_pelvis = q;
-    standing_pelvis.head<6>() = body.standing_config.head<6>();
+    standing_pelvis.head<kPelvisDofs>() = body.standing_config.head<kPelvisDofs>();
     if (!fits(standing_pelvis)) return q;
     double lo = 0, hi = 1;
     for (int i = 0; i < kLegRepairBisections; ++i) {
         const double mid = 0.5 * (lo + hi);
         ActiveConfig c = q;
-        c.head<6>() += mid * (standing_pelvis.head<6>() - q.head<6>());
+        c.head<kPelvisDofs>() +=
+            mid * (standing_pelvis.head<kPelvisDofs>() - q.head<kPelvisDofs>());
         (fits(c) ? hi : lo) = mid;
     }
-    q.head<6>() += hi * (standing_pelvis.head<6>() - q.head<6>());
+    q.head<kPelvisDofs>() += hi * (standing_pelvis.head<kPelvisDofs>() - q.head<kPelvisDofs>());
     return q;
 }
 

@@ -3,7 +3,11 @@
 // pose is solved from the network's end pose so the palm meets the goal
 // (damped least squares with joint limits and balance, feet planted by
 // two-bone leg IK), and every frame's legs are re-solved onto the planted
-// feet. Separate target (reachdb_nn_ik) so reachdb_nn needs no planner.
+// feet, the pelvis moved toward standing where a leg would leave its range.
+// Frames below the generator's self-collision margin are pushed apart: the
+// left arm lifted, the rest by the IK's collision rows (docs/network.md,
+// "Post-processing: limits and self-collision"). Separate target
+// (reachdb_nn_ik) so reachdb_nn needs no planner.
 #include "core/generate/whole_body_ik.hpp"
 #include "core/nn/synthesis.hpp"
 

@@ -6,9 +6,10 @@
 // requested peak speed v by the minimum-jerk rule T = 1.875 L / v (Flash &
 // Hogan 1985; shared/reference/human-body.md, "Reach kinematics").
 // Post-processing (paper, section 2.3: "can be further post-processed using
-// inverse kinematics") corrects the end pose so the palm meets the goal,
-// blends that correction in over the motion with the minimum-jerk weight so
-// nothing pops, then re-plants the feet in every frame.
+// inverse kinematics") projects every frame into the joint ranges, corrects
+// the end pose so the palm meets the goal, blends that correction in over
+// the motion with the minimum-jerk weight so nothing pops, re-plants the feet
+// in every frame and pushes self-colliding frames apart.
 #include <functional>
 #include <memory>
 #include <span>
