@@ -1,5 +1,7 @@
 #include "core/limit_projection.hpp"
 
+#include <cmath>
+
 #include "core/joint_limits.hpp"
 
 namespace reachdb {
@@ -8,10 +10,16 @@ namespace {
 // Fast path: the principal decomposition inside the box is inside the range.
 // Joints with a zero-width angle (clavicle, forearm and wrist twist, knee and
 // toe) almost never pass it and are projected, which leaves them on the range.
+// Float rounding of a stored unit quaternion (~1e-7 per component) puts a
+// zero-width angle a few 1e-7 rad off its bound: that counts as inside,
+// far below the 0.1 degree (1.7e-3 rad) reachdb eval counts as a violation.
+constexpr double kInsideToleranceRad = 1e-6;
+
 bool inside(int joint, const Quat& q) {
     const JointLimits& l = joint_limits(joint);
     const EulerAngles a = euler_from_quat(q, l.order);
-    return (a.array() >= l.min_rad.array()).all() && (a.array() <= l.max_rad.array()).all();
+    return (a.array() >= l.min_rad.array() - kInsideToleranceRad).all() &&
+           (a.array() <= l.max_rad.array() + kInsideToleranceRad).all();
 }
 
 Vec3 rotation_vector(const Quat& q) {
@@ -26,7 +34,7 @@ Vec3 rotation_vector(const Quat& q) {
 void descend(const JointLimits& l, const Quat& q, EulerAngles a, EulerAngles& best,
              double& best_rad) {
     constexpr int kMaxIterations = 12;
-    constexpr double kDoneRad = 1e-9;    // step below this: converged
+    constexpr double kDoneRad = 1e-8;    // step below this: converged (10x under float rounding)
     constexpr double kDamping2 = 1e-10;  // keeps J^T J invertible at the lock itself
     constexpr double kOnBoundRad = 1e-12;
     a = a.cwiseMax(l.min_rad).cwiseMin(l.max_rad);
@@ -77,15 +85,18 @@ void descend(const JointLimits& l, const Quat& q, EulerAngles a, EulerAngles& be
 Quat nearest_in_range(int joint, const Quat& local) {
     const JointLimits& l = joint_limits(joint);
     const Quat q = local.normalized();
-    // From both equivalent angle triples: near the lock the nearer in-range
-    // rotation may lie on the other triple's side.
+    // Near the lock the nearer in-range rotation may lie on the other
+    // equivalent triple's side: descend from both there. Elsewhere the
+    // other triple's middle angle is beyond +-90 degrees, out of every range.
+    constexpr double kNearLockCos = 0.5;  // middle angle beyond 60 degrees
     const EulerAngles first = angles_nearest_range(joint, q);
-    const auto [s0, s1] = euler_solutions_near(q, l.order, 0.5 * (l.min_rad + l.max_rad));
-    const EulerAngles& other = (s0 - first).norm() > (s1 - first).norm() ? s0 : s1;
     EulerAngles best = first;
     double best_rad = INFINITY;
     descend(l, q, first, best, best_rad);
-    descend(l, q, other, best, best_rad);
+    if (std::abs(std::cos(first[1])) < kNearLockCos) {
+        const auto [s0, s1] = euler_solutions_near(q, l.order, 0.5 * (l.min_rad + l.max_rad));
+        descend(l, q, (s0 - first).norm() > (s1 - first).norm() ? s0 : s1, best, best_rad);
+    }
     return canonical(quat_from_euler(best, l.order));
 }
 

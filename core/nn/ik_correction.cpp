@@ -189,14 +189,31 @@ class IkCorrector final : public MotionCorrector {
             REACHDB_TRY(p);
             poses[f] = *p;
         }
+        // Most motions have no frame below the margin: one clearance per frame.
+        std::vector<char> low(n, 0);
+        bool any = false;
+        for (std::size_t f = 1; f < n; ++f) {
+            const WorldPose w = forward_kinematics(body_.skeleton, poses[f]);
+            low[f] = fast_min_clearance(body_.capsules, capsules_ws(body_.capsules, w)).distance_m <
+                     kClearanceMarginM;
+            any = any || low[f];
+        }
+        if (!any) return {};
         const int fade = std::max(kMinFadeFrames, int(std::lround(kFadeS * fps)));
         std::vector<char> changed(n, 0);
-        lift_left_arm(poses, fade, changed);
+        lift_left_arm(poses, fade, low, changed);
         // A solve that separates one pair can bring another near (the hand
-        // to the thigh as the arm leaves the hip): a second pass takes it.
+        // to the thigh as the arm leaves the hip): a second pass takes it,
+        // looking only at the frames the first one changed.
+        std::vector<char> check = low;
+        for (std::size_t f = 1; f < n; ++f) check[f] = check[f] || changed[f];
         constexpr int kIkPasses = 2;
-        for (int pass = 0; pass < kIkPasses; ++pass)
-            if (!separate_with_ik(poses, fade, changed)) break;
+        for (int pass = 0; pass < kIkPasses; ++pass) {
+            std::vector<char> moved(n, 0);
+            if (!separate_with_ik(poses, fade, check, moved)) break;
+            for (std::size_t f = 1; f < n; ++f) changed[f] = changed[f] || moved[f];
+            check = moved;
+        }
         for (std::size_t f = 1; f < n; ++f) {
             if (!changed[f]) continue;
             project_to_limits(poses[f]);
@@ -225,14 +242,16 @@ class IkCorrector final : public MotionCorrector {
         return hi;
     }
 
-    void lift_left_arm(std::vector<Pose>& poses, int fade, std::vector<char>& changed) const {
+    // Frames to look at: `check`; frames changed: set in `changed`.
+    void lift_left_arm(std::vector<Pose>& poses, int fade, const std::vector<char>& check,
+                       std::vector<char>& changed) const {
         const std::size_t n = poses.size();
         std::vector<double> lift(n, 0.0);
         std::vector<char> known(n, 0);
         known[0] = 1;
         bool any = false;
         for (std::size_t f = 1; f < n; ++f) {
-            if (left_arm_clearance_m(poses[f]) >= kClearanceMarginM) continue;
+            if (!check[f] || left_arm_clearance_m(poses[f]) >= kClearanceMarginM) continue;
             lift[f] = abduction_needed_rad(poses[f]);
             known[f] = 1;
             any = true;
@@ -255,7 +274,8 @@ class IkCorrector final : public MotionCorrector {
     // from the frame; the change spread over the neighbours as turns of the
     // joints, exact at the solved frames.
     // Returns whether any frame needed it.
-    bool separate_with_ik(std::vector<Pose>& poses, int fade, std::vector<char>& changed) const {
+    bool separate_with_ik(std::vector<Pose>& poses, int fade, const std::vector<char>& check,
+                          std::vector<char>& changed) const {
         const std::size_t n = poses.size();
         std::vector<Correction> at(n);
         std::vector<char> known(n, 0);
@@ -264,6 +284,7 @@ class IkCorrector final : public MotionCorrector {
         bool any = false;
         ActiveConfig carried = ActiveConfig::Zero();
         for (std::size_t f = 1; f < n; ++f) {
+            if (!check[f]) continue;
             const WorldPose w = forward_kinematics(body_.skeleton, poses[f]);
             const CapsulesWs ws = capsules_ws(body_.capsules, w);
             const Clearance c = fast_min_clearance(body_.capsules, ws);
