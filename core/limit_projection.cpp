@@ -85,37 +85,43 @@ void descend(const JointLimits& l, const Quat& q, EulerAngles a, EulerAngles& be
 Quat nearest_in_range(int joint, const Quat& local) {
     const JointLimits& l = joint_limits(joint);
     const Quat q = local.normalized();
-    // Near the lock the nearer in-range rotation may lie on the other
-    // equivalent triple's side: descend from both there. Elsewhere the
-    // other triple's middle angle is beyond +-90 degrees, out of every range.
+    // Away from the lock the angles follow the rotation smoothly and
+    // clamping them is continuous: that is all a motion needs, and a fifth
+    // of the cost. Near it, descend from both equivalent triples: the nearer
+    // in-range rotation may lie on the other's side.
     constexpr double kNearLockCos = 0.5;  // middle angle beyond 60 degrees
     const EulerAngles first = angles_nearest_range(joint, q);
+    if (std::abs(std::cos(first[1])) >= kNearLockCos)
+        return canonical(quat_from_euler(first.cwiseMax(l.min_rad).cwiseMin(l.max_rad), l.order));
     EulerAngles best = first;
     double best_rad = INFINITY;
     descend(l, q, first, best, best_rad);
-    if (std::abs(std::cos(first[1])) < kNearLockCos) {
-        const auto [s0, s1] = euler_solutions_near(q, l.order, 0.5 * (l.min_rad + l.max_rad));
-        descend(l, q, (s0 - first).norm() > (s1 - first).norm() ? s0 : s1, best, best_rad);
-    }
+    const auto [s0, s1] = euler_solutions_near(q, l.order, 0.5 * (l.min_rad + l.max_rad));
+    descend(l, q, (s0 - first).norm() > (s1 - first).norm() ? s0 : s1, best, best_rad);
     return canonical(quat_from_euler(best, l.order));
 }
 
-bool project_to_limits(Pose& pose) {
+bool project_to_limits(Pose& pose, std::span<const int> joints) {
     bool changed = false;
-    for (int j = 0; j < kJointCount; ++j) {
-        if (inside(j, pose.local[j])) continue;
+    auto project = [&](int j) {
+        if (inside(j, pose.local[j])) return;
         pose.local[j] = nearest_in_range(j, pose.local[j]);
         changed = true;
-    }
+    };
+    if (joints.empty())
+        for (int j = 0; j < kJointCount; ++j) project(j);
+    else
+        for (int j : joints) project(j);
     return changed;
 }
 
-Status project_frames_to_limits(std::vector<PoseVector>& frames, std::size_t first, long last) {
+Status project_frames_to_limits(std::vector<PoseVector>& frames, std::size_t first, long last,
+                                std::span<const int> joints) {
     const std::size_t end = last < 0 ? frames.size() : std::min(frames.size(), std::size_t(last));
     for (std::size_t f = first; f < end; ++f) {
         auto pose = unpack_pose(frames[f]);
         REACHDB_TRY(pose);
-        if (project_to_limits(*pose)) frames[f] = pack_pose(*pose);
+        if (project_to_limits(*pose, joints)) frames[f] = pack_pose(*pose);
     }
     return {};
 }

@@ -112,8 +112,14 @@ Status synthesize_one(const Skeleton& sk, const ReachParams& p, const PoseVector
         REACHDB_TRY(corrected);
         blend_end_correction(m.frames, pack_pose(*corrected));
         // A quaternion blend between two in-range poses can leave a range;
-        // the corrected end is inside (the IK keeps its DOFs in bounds).
-        REACHDB_TRY(project_frames_to_limits(m.frames, 1, long(m.frames.size()) - 1));
+        // the corrected end is inside (the IK keeps its DOFs in bounds). The
+        // blend turns only the joints the IK solves (core/generate
+        // kRotationGroups: pelvis, spine, right arm) and the legs, which
+        // plant_feet re-solves next; the others it leaves as they were.
+        static constexpr int kSolvedJoints[] = {
+            kHips, kSpine, kSpine1, kSpine2, kRightShoulder, kRightArm, kRightForeArm, kRightHand};
+        REACHDB_TRY(
+            project_frames_to_limits(m.frames, 1, long(m.frames.size()) - 1, kSolvedJoints));
         // The blend moves the hips; the legs follow so the feet stay put. The
         // first frame is the standing start, already planted.
         for (std::size_t f = 1; f < m.frames.size(); ++f) {
