@@ -85,19 +85,21 @@ void descend(const JointLimits& l, const Quat& q, EulerAngles a, EulerAngles& be
 Quat nearest_in_range(int joint, const Quat& local) {
     const JointLimits& l = joint_limits(joint);
     const Quat q = local.normalized();
-    // Away from the lock the angles follow the rotation smoothly and
-    // clamping them is continuous: that is all a motion needs, and a fifth
-    // of the cost. Near it, descend from both equivalent triples: the nearer
-    // in-range rotation may lie on the other's side.
+    // Near the lock the nearer in-range rotation may lie on the other
+    // equivalent triple's side: descend from both there. Elsewhere the
+    // other triple's middle angle is beyond +-90 degrees, out of every range.
+    // (Clamping alone away from the lock would be cheaper, but switching
+    // between it and the descent at a threshold turns the forearm by degrees
+    // in one frame.)
     constexpr double kNearLockCos = 0.5;  // middle angle beyond 60 degrees
     const EulerAngles first = angles_nearest_range(joint, q);
-    if (std::abs(std::cos(first[1])) >= kNearLockCos)
-        return canonical(quat_from_euler(first.cwiseMax(l.min_rad).cwiseMin(l.max_rad), l.order));
     EulerAngles best = first;
     double best_rad = INFINITY;
     descend(l, q, first, best, best_rad);
-    const auto [s0, s1] = euler_solutions_near(q, l.order, 0.5 * (l.min_rad + l.max_rad));
-    descend(l, q, (s0 - first).norm() > (s1 - first).norm() ? s0 : s1, best, best_rad);
+    if (std::abs(std::cos(first[1])) < kNearLockCos) {
+        const auto [s0, s1] = euler_solutions_near(q, l.order, 0.5 * (l.min_rad + l.max_rad));
+        descend(l, q, (s0 - first).norm() > (s1 - first).norm() ? s0 : s1, best, best_rad);
+    }
     return canonical(quat_from_euler(best, l.order));
 }
 

@@ -1,12 +1,12 @@
 #pragma once
-// Poses moved into the joint ranges of core/joint_limits.hpp, continuously
-// along a motion. Each local rotation outside its range is replaced by its
-// Euler angles clamped (clamp_to_limits) where its middle angle is within
-// 60 degrees, and by the in-range rotation nearest to it (geodesic angle,
-// found on the Euler angles) nearer the gimbal lock: the hanging upper arm
-// sits close to its shoulder's lock, where the first and last angles swing
-// against each other from frame to frame and clamping them turns the arm by
-// tens of degrees. Rotations already inside are left bit for bit as they are.
+// Poses moved into the joint ranges of core/joint_limits.hpp: each local
+// rotation outside its range is replaced by the in-range rotation nearest to
+// it (geodesic angle), found on the Euler angles of its joint's order.
+// Clamping each angle alone (clamp_to_limits) is not that near a gimbal lock:
+// the hanging upper arm sits close to its shoulder's lock, where the first
+// and last angles swing against each other from frame to frame and clamping
+// them turns the arm by tens of degrees. Rotations already inside are left
+// bit for bit as they are.
 #include <span>
 #include <vector>
 
@@ -14,8 +14,8 @@
 
 namespace reachdb {
 
-// The in-range rotation for `local` as above: the nearest one near the lock,
-// the clamped angles elsewhere (never farther than those).
+// The rotation within `joint`'s range nearest to `local` (a local minimum of
+// the descent from the clamped angles; never farther than those).
 Quat nearest_in_range(int joint, const Quat& local);
 
 // Projects the joints of `pose` that lie outside their range (only those in
