@@ -7,6 +7,8 @@
 //   3. synthesis time per motion without post-processing, with it, and the
 //      difference (wall and CPU time in one run).
 //   post_process_bench LIBRARY MODEL [--motions N] [--no-ik]
+// With SHOW_OFF_GOAL=1 in the environment it lists the motions whose palm
+// ends more than 5 mm off the goal.
 // The library is opened for writing so an older schema migrates: pass a copy.
 #include <sys/resource.h>
 
