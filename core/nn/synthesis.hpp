@@ -6,9 +6,10 @@
 // requested peak speed v by the minimum-jerk rule T = 1.875 L / v (Flash &
 // Hogan 1985; shared/reference/human-body.md, "Reach kinematics").
 // Post-processing (paper, section 2.3: "can be further post-processed using
-// inverse kinematics") corrects the end pose so the palm meets the goal,
-// blends that correction in over the motion with the minimum-jerk weight so
-// nothing pops, then re-plants the feet in every frame.
+// inverse kinematics") projects every frame into the joint ranges, corrects
+// the end pose so the palm meets the goal, blends that correction in over
+// the motion with the minimum-jerk weight so nothing pops, re-plants the feet
+// in every frame and pushes self-colliding frames apart.
 #include <functional>
 #include <memory>
 #include <span>
@@ -31,6 +32,11 @@ class MotionCorrector {
     // A frame with its legs re-solved onto the planted feet (and the pelvis
     // lowered where a leg could not reach); everything else unchanged.
     virtual Pose plant_feet(const Pose& frame) = 0;
+    // Frames (all but the first, the start pose) whose self-collision
+    // clearance is below the margin pushed apart, the change faded in and
+    // out over the neighbouring frames; the last frame's palm stays on the
+    // goal. The default leaves the frames as they are.
+    virtual Status push_apart(std::vector<PoseVector>& /*frames*/, double /*fps*/) { return {}; }
 };
 
 // Makes the corrector of one request; called from several threads at once.
