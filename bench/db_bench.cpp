@@ -4,6 +4,7 @@
 //
 //   build/bench/db_bench [--dir DIR] [--motions N] [--dense-motions N]
 //                        [--query-library N] [--queries N] [--batch N]
+//                        [--goals batched|rowwise] [--pragmas SQL] [--reuse yes]
 #include <sys/resource.h>
 #include <time.h>
 
@@ -18,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "db/goal_rtree.hpp"
 #include "db/library.hpp"
 #include "db/motion_store.hpp"
 #include "db/query.hpp"
@@ -38,6 +40,10 @@ struct Options {
     int64_t batch = 2000;
     std::string pragmas;  // extra PRAGMAs after opening, for experiments
     bool reuse = false;   // query an existing query library in --dir instead of building it
+    // --goals rowwise: each motion through insert_motion inside one transaction
+    // per batch, so SQLite's R*Tree inserts each goal itself (the store's path
+    // before insert_goals); for comparison with the default batched path.
+    bool rowwise_goals = false;
 };
 Options g_options;
 
@@ -113,7 +119,16 @@ Timed insert_motions_timed(Library& lib, int64_t count, int dense_frames, int64_
         }
         const auto t0 = Clock::now();
         const double c0 = cpu_seconds(), w0 = written_bytes();
-        if (auto ids = insert_motions(lib, records); !ids) die(ids.error().message);
+        if (g_options.rowwise_goals) {
+            auto txn = WriteTransaction::begin(lib);
+            if (!txn) die(txn.error().message);
+            const std::string created_at = utc_timestamp();
+            for (const MotionRecord& r : records)
+                if (auto id = insert_motion(lib, r, created_at); !id) die(id.error().message);
+            if (auto s = txn->commit(); !s) die(s.error().message);
+        } else if (auto ids = insert_motions(lib, records); !ids) {
+            die(ids.error().message);
+        }
         t.wall_s += seconds_since(t0);
         t.cpu_s += cpu_seconds() - c0;
         t.written += written_bytes() - w0;
@@ -190,6 +205,8 @@ int main(int argc, char** argv) {
             o.pragmas = v;
         else if (a == "--reuse")
             o.reuse = std::string(v) == "yes";
+        else if (a == "--goals")
+            o.rowwise_goals = std::string(v) == "rowwise";
         else
             die("unknown option " + a);
     }
@@ -198,8 +215,10 @@ int main(int argc, char** argv) {
     g_options = o;
     std::filesystem::create_directories(o.dir);
     std::printf(
-        "reachdb db_bench: SQLite %s, WAL, synchronous=FULL, batches of %lld motions, in %s\n",
-        sqlite3_libversion(), static_cast<long long>(o.batch), o.dir.c_str());
+        "reachdb db_bench: SQLite %s, WAL, synchronous=FULL, batches of %lld motions, goals %s, "
+        "in %s\n",
+        sqlite3_libversion(), static_cast<long long>(o.batch),
+        o.rowwise_goals || !goal_rtree_batch_supported() ? "row by row" : "batched", o.dir.c_str());
 
     const auto qpath = o.dir / "query-library.db";
     std::optional<Library> reused;

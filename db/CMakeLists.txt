@@ -3,6 +3,7 @@ find_package(SQLite3 REQUIRED)
 add_library(reachdb_db
   catalog.cpp
   frame_blob.cpp
+  goal_rtree.cpp
   goal_sphere.cpp
   imported_clip.cpp
   job.cpp

@@ -6,6 +6,7 @@
 #include "core/text.hpp"
 #include "db/catalog.hpp"
 #include "db/frame_blob.hpp"
+#include "db/goal_rtree.hpp"
 #include "db/metric_columns.hpp"
 
 namespace reachdb::db {
@@ -94,8 +95,11 @@ Status MotionRecord::validate() const {
 
 namespace {
 
+// Goals go to `batch_goals` when given (insert_goals writes them all at the
+// end of the batch), otherwise into the R*Tree right away.
 Result<int64_t> insert_validated(Library& library, const MotionRecord& record,
-                                 const std::string& created_at) {
+                                 const std::string& created_at,
+                                 std::vector<GoalEntry>* batch_goals = nullptr) {
     const Motion& m = record.motion;
     const bool imported = m.source == MotionSource::kImported;
     int64_t skeleton_id = 0;
@@ -143,7 +147,9 @@ Result<int64_t> insert_validated(Library& library, const MotionRecord& record,
     s.bind(33, hand_name(m.hand));
     REACHDB_TRY(s.run());
     const int64_t id = library.connection().last_insert_rowid();
-    if (!imported) {
+    if (!imported && batch_goals) {
+        batch_goals->push_back({id, m.params.goal_ws});
+    } else if (!imported) {
         // The goal R*Tree: its box, then the exact goal (auxiliary columns).
         auto g = library.cached(
             "INSERT INTO motion_goals VALUES (?1, ?2, ?2, ?3, ?3, ?4, ?4, ?2, ?3, ?4)");
@@ -195,11 +201,15 @@ Result<std::vector<int64_t>> insert_motions(Library& library, std::span<const Mo
     const std::string created_at = utc_timestamp();
     std::vector<int64_t> ids;
     ids.reserve(records.size());
+    std::vector<GoalEntry> goals;
+    const bool batch_goals = goal_rtree_batch_supported();
+    if (batch_goals) goals.reserve(records.size());
     for (size_t i = 0; i < records.size(); ++i) {
-        auto id = insert_validated(library, records[i], created_at);
+        auto id = insert_validated(library, records[i], created_at, batch_goals ? &goals : nullptr);
         if (!id) return Error{cat("motion ", i, " of the batch: ", id.error().message)};
         ids.push_back(*id);
     }
+    REACHDB_TRY(insert_goals(library, goals));
     REACHDB_TRY(mark_items_done(library, job_items));
     REACHDB_TRY(txn->commit());
     return ids;

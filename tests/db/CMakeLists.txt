@@ -3,6 +3,7 @@ reachdb_add_tests(db_tests
   concurrency_test.cpp
   durability_test.cpp
   frame_blob_test.cpp
+  goal_rtree_test.cpp
   job_test.cpp
   motion_store_test.cpp
   query_test.cpp
