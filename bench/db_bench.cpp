@@ -205,7 +205,7 @@ int main(int argc, char** argv) {
             o.pragmas = v;
         else if (a == "--reuse")
             o.reuse = std::string(v) == "yes";
-        else if (a == "--goals")
+        else if (a == "--goals" && (std::string(v) == "rowwise" || std::string(v) == "batched"))
             o.rowwise_goals = std::string(v) == "rowwise";
         else
             die("unknown option " + a);
