@@ -86,10 +86,7 @@ void write_batch(db::Library& lib, const db::Job& job, std::int64_t sweep_id, st
     std::array<std::int64_t, kRejectReasonCount> batch_rejected{};
     auto txn = db::WriteTransaction::begin(lib);
     if (!txn) throw UsageError(txn.error().message);
-    const std::string created_at = db::utc_timestamp();
-    db::MotionRecord record;
-    record.sweep_id = sweep_id;
-    record.seed = static_cast<std::int64_t>(seed);
+    std::vector<db::MotionRecord> records;
     std::vector<std::int64_t> job_items;
     job_items.reserve(items.size());
     for (size_t k = 0; k < items.size(); ++k) {
@@ -99,14 +96,16 @@ void write_batch(db::Library& lib, const db::Job& job, std::int64_t sweep_id, st
             ++batch_rejected[static_cast<int>(item.outcome.rejected().reason)];
             continue;
         }
+        db::MotionRecord& record = records.emplace_back();
+        record.sweep_id = sweep_id;
+        record.seed = static_cast<std::int64_t>(seed);
         record.motion = item.outcome.motion();
         record.gen_index = static_cast<std::int64_t>(item.index);
         record.validation = item.validation;
-        if (auto id = db::insert_motion(lib, record, created_at); !id)
-            throw UsageError(cat("motion index ", item.index, ": ", id.error().message));
     }
-    if (auto s = db::mark_items_done(lib, {&job, job_items}); !s)
-        throw UsageError(s.error().message);
+    // One pass for the batch: the goals go into the R*Tree together (db/goal_rtree.hpp).
+    if (auto ids = db::insert_motions_in_transaction(lib, records, {&job, job_items}); !ids)
+        throw UsageError(ids.error().message);
     auto up = lib.cached(
         "INSERT INTO job_rejections (job_id, reason, count) VALUES (?1, ?2, ?3) "
         "ON CONFLICT (job_id, reason) DO UPDATE SET count = count + excluded.count");

@@ -193,11 +193,22 @@ Result<int64_t> insert_motion(Library& library, const MotionRecord& record,
 
 Result<std::vector<int64_t>> insert_motions(Library& library, std::span<const MotionRecord> records,
                                             const JobItems& job_items) {
+    auto txn = WriteTransaction::begin(library);
+    if (!txn) return txn.error();
+    auto ids = insert_motions_in_transaction(library, records, job_items);
+    REACHDB_TRY(ids);
+    REACHDB_TRY(txn->commit());
+    return ids;
+}
+
+Result<std::vector<int64_t>> insert_motions_in_transaction(Library& library,
+                                                           std::span<const MotionRecord> records,
+                                                           const JobItems& job_items) {
+    if (!library.connection().in_transaction())
+        return Error{"insert_motions_in_transaction needs an open WriteTransaction"};
     for (size_t i = 0; i < records.size(); ++i)
         if (auto s = records[i].validate(); !s)
             return Error{cat("motion ", i, " of the batch: ", s.error().message)};
-    auto txn = WriteTransaction::begin(library);
-    if (!txn) return txn.error();
     const std::string created_at = utc_timestamp();
     std::vector<int64_t> ids;
     ids.reserve(records.size());
@@ -211,7 +222,6 @@ Result<std::vector<int64_t>> insert_motions(Library& library, std::span<const Mo
     }
     REACHDB_TRY(insert_goals(library, goals));
     REACHDB_TRY(mark_items_done(library, job_items));
-    REACHDB_TRY(txn->commit());
     return ids;
 }
 

@@ -50,6 +50,11 @@ Result<int64_t> insert_motion(Library& library, const MotionRecord& record,
 // never repeats or skips one.
 Result<std::vector<int64_t>> insert_motions(Library& library, std::span<const MotionRecord> records,
                                             const JobItems& job_items = {});
+// The same inside the caller's open WriteTransaction, which may hold rows of
+// its own (generate's rejection counts); the caller commits or rolls back.
+Result<std::vector<int64_t>> insert_motions_in_transaction(Library& library,
+                                                           std::span<const MotionRecord> records,
+                                                           const JobItems& job_items = {});
 
 // A motion with its frames; a frame BLOB of the wrong size is an error.
 Result<StoredMotion> read_motion(Library& library, int64_t id);
