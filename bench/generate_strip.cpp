@@ -1,21 +1,28 @@
 // Draws a few generated reaches as keyframe strips (docs/img/generator-strip.png).
-// usage: generate_strip <out.png> [seed=1]
+// usage: generate_strip <out.png> [seed=1] [model.rdbn]
+// With a model (docs/img/synthesis-strip.png), each right-hand reach is
+// followed by the network chain's motion for the same parameters, after the
+// post-processing, drawn at the keyframe times of its dense frames.
 // Picks, from motions 0, 1, 2, ... of the seed (hands chosen per index, as
 // `reachdb generate --hand both`), the first accepted right-hand low front
 // reach, overhead reach, far lateral reach and reach around the body (a
 // detour or an RRT path), and the first left-hand reach.
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <vector>
 
 #include "core/generate/batch.hpp"
+#include "core/nn/ik_correction.hpp"
+#include "core/nn/synthesis.hpp"
+#include "exporters/model_file.hpp"
 #include "exporters/preview_png.hpp"
 
 using namespace reachdb;
 
 int main(int argc, char** argv) {
     if (argc < 2) {
-        std::fprintf(stderr, "usage: generate_strip <out.png> [seed]\n");
+        std::fprintf(stderr, "usage: generate_strip <out.png> [seed] [model.rdbn]\n");
         return 2;
     }
     BatchOptions o;
@@ -60,6 +67,38 @@ int main(int argc, char** argv) {
     std::vector<Motion> rows;
     for (int k = 0; k < kKinds; ++k)
         if (have[k]) rows.push_back(picked[k]);
+    if (argc > 3) {
+        auto chain = load_model(argv[3]);
+        if (!chain) {
+            std::fprintf(stderr, "generate_strip: %s\n", chain.error().message.c_str());
+            return 2;
+        }
+        std::vector<ReachParams> requests;
+        std::vector<Motion> truth;
+        for (const Motion& m : rows)
+            if (m.hand == Hand::kRight) requests.push_back(m.params), truth.push_back(m);
+        nn::SynthesisParams sp;
+        sp.corrector = nn::make_ik_corrector();
+        auto out = nn::synthesize(*chain, requests, sp);
+        if (!out) {
+            std::fprintf(stderr, "generate_strip: %s\n", out.error().message.c_str());
+            return 2;
+        }
+        rows.clear();
+        for (std::size_t i = 0; i < truth.size(); ++i) {
+            Motion net = (*out)[i].motion;
+            // The strip draws keyframes: take the post-processed dense frames at their times.
+            const std::size_t last = net.frames.size() - 1;
+            for (int k = 0; k < kKeyframeCount; ++k)
+                net.keyframes[std::size_t(k)] =
+                    net.frames[std::size_t(std::lround(double(k) * last / (kKeyframeCount - 1)))];
+            std::printf(
+                "network for row %zu: palm error %.1f mm before, %.1f mm after post-processing\n",
+                i, 1000 * (*out)[i].before.hand_position_m, 1000 * (*out)[i].after.hand_position_m);
+            rows.push_back(truth[i]);
+            rows.push_back(std::move(net));
+        }
+    }
     if (const Status s = write_keyframe_strip_png(argv[1], rows); !s.ok()) {
         std::fprintf(stderr, "generate_strip: %s\n", s.error().message.c_str());
         return 1;
