@@ -312,12 +312,16 @@ Result<Payload> unframe(std::string_view bytes, std::string_view name, const cha
                          kHeaderBytes + kChecksumBytes)};
     Reader r(bytes.substr(8), name);
     const std::uint32_t version = r.u32("version");
-    r.u32("reserved");
+    const std::uint32_t reserved = r.u32("reserved");
     const std::uint64_t payload = r.get<std::uint64_t>("payload size");
     if (version < kOldestModelFileVersion || version > kModelFileVersion)
         return Error{cat(name, ": is ", kind, " file version ", version,
                          ": this build reads versions ", kOldestModelFileVersion, " to ",
                          kModelFileVersion)};
+    // Every version so far writes 0 here (found by tests/fuzz/model_fuzz:
+    // ignoring it let two different files decode to the same model).
+    if (reserved != 0)
+        return Error{cat(name, ": has ", reserved, " in the reserved header field: valid is 0")};
     const std::uint64_t expected = kHeaderBytes + payload + kChecksumBytes;
     if (bytes.size() < expected)
         return Error{cat(name, ": is truncated: ", bytes.size(), " bytes of ", expected)};

@@ -85,6 +85,12 @@ TEST_CASE("corrupt, truncated and mismatched model files are refused", "[nn][mod
     magic[0] = 'X';
     CHECK(message_of(magic) == "m.rnn: is not a reachdb network model (bad magic number)");
 
+    std::string reserved = good;
+    reserved[15] = char(0xa7);  // found by libFuzzer: decoded, then encoded with a 0 there
+    fix_checksum(reserved);
+    CHECK(message_of(reserved) ==
+          cat("m.rnn: has ", 0xa7u << 24, " in the reserved header field: valid is 0"));
+
     std::string version = good;
     version[8] = 9;
     fix_checksum(version);
