@@ -11,6 +11,15 @@ function(reachdb_add_tests name)
   catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES TIMEOUT 600)
 endfunction()
 
+# reachdb_expect(<test name> <expected exit> <regex> <executable> <args...>):
+# runs the command through tests/run_expect.cmake, which checks the exit code
+# and matches the output (stdout + stderr) against the regex.
+function(reachdb_expect name expected regex exe)
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} -DEXE=${exe} "-DARGS=${ARGN}" -DEXPECTED=${expected} "-DREGEX=${regex}"
+            -P ${PROJECT_SOURCE_DIR}/tests/run_expect.cmake)
+endfunction()
+
 add_subdirectory(core)
 add_subdirectory(exporters_fbx)
 add_subdirectory(exporters)

@@ -7,9 +7,7 @@ set(lib ${out}/library.db)
 
 # reachdb_db_cli(<name> <expected exit> <regex> <args...>)
 function(reachdb_db_cli name expected regex)
-  add_test(NAME db_cli:${name}
-    COMMAND ${CMAKE_COMMAND} -DEXE=${exe} "-DARGS=${ARGN}" -DEXPECTED=${expected} "-DREGEX=${regex}"
-            -P ${PROJECT_SOURCE_DIR}/tests/run_expect.cmake)
+  reachdb_expect(db_cli:${name} ${expected} "${regex}" ${exe} ${ARGN})
   set_tests_properties(db_cli:${name} PROPERTIES FIXTURES_REQUIRED db_cli_library)
 endfunction()
 

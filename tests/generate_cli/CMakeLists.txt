@@ -18,9 +18,7 @@ endforeach()
 
 # reachdb_generate_error(<name> <regex> <args...>): exit 2 and one line naming the value.
 function(reachdb_generate_error name regex)
-  add_test(NAME generate_cli:${name}
-    COMMAND ${CMAKE_COMMAND} -DEXE=${exe} "-DARGS=${ARGN}" -DEXPECTED=2 "-DREGEX=${regex}"
-            -P ${PROJECT_SOURCE_DIR}/tests/run_expect.cmake)
+  reachdb_expect(generate_cli:${name} 2 "${regex}" ${exe} ${ARGN})
 endfunction()
 set(never ${work}/never.db)
 reachdb_generate_error(height-3m "^reachdb: height range 1.5 to 3 m is invalid: valid is within .* m, min <= max\n$"

@@ -19,9 +19,7 @@ endforeach()
 
 # reachdb_sweep_error(<name> <regex> <args...>): exit 2 and one line naming the value.
 function(reachdb_sweep_error name regex)
-  add_test(NAME sweep_cli:${name}
-    COMMAND ${CMAKE_COMMAND} -DEXE=${exe} "-DARGS=${ARGN}" -DEXPECTED=2 "-DREGEX=${regex}"
-            -P ${PROJECT_SOURCE_DIR}/tests/run_expect.cmake)
+  reachdb_expect(sweep_cli:${name} 2 "${regex}" ${exe} ${ARGN})
 endfunction()
 set(never ${work}/never.db)
 set(m --model ${work}/model/model.rdbn)

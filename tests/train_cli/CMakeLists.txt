@@ -18,9 +18,7 @@ endforeach()
 
 # reachdb_train_error(<name> <regex> <args...>): exit 2 and one line naming the value.
 function(reachdb_train_error name regex)
-  add_test(NAME train_cli:${name}
-    COMMAND ${CMAKE_COMMAND} -DEXE=${exe} "-DARGS=${ARGN}" -DEXPECTED=2 "-DREGEX=${regex}"
-            -P ${PROJECT_SOURCE_DIR}/tests/run_expect.cmake)
+  reachdb_expect(train_cli:${name} 2 "${regex}" ${exe} ${ARGN})
 endfunction()
 set(never ${work}/never)
 reachdb_train_error(missing-library "^reachdb: library '.*missing.db' does not exist\n$"
