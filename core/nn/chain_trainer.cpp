@@ -11,32 +11,21 @@ namespace reachdb::nn {
 
 namespace {
 constexpr std::uint64_t kNetworkStream = 0x4e45;
-// Rows predicted at once for chained inputs: the hidden activations of a
-// block (rows x 800 floats) stay a few MB; fixed blocks keep the bits the
-// same on resume.
-constexpr long kPredictBlockRows = 4096;
-
-// Keyframe `network` of every motion as training sees it: the ground truth's,
-// or the chain's prediction by the best weights of networks 0 .. network-1.
-// `poses` holds the prediction through `through` networks and is advanced.
+// Keyframe `network` of every motion as training sees it: the chain's
+// prediction by the best weights of networks 0 .. network-1, exactly as
+// synthesis computes it (run_networks). `poses` holds the prediction through
+// `through` networks and is advanced one network at a time.
 void advance_inputs(const ChainDataset& dataset, const ChainTrainingState& state, int network,
                     MatrixRM& poses, int& through) {
     if (through < 0) {
         poses = dataset.keyframes.leftCols(kPoseDims);
         through = 0;
     }
-    MatrixRM input, output;
+    MatrixRM steps;
     for (; through < network; ++through) {
-        const NetworkModel& model = state.networks[std::size_t(through)].best;
-        for (long first = 0; first < poses.rows(); first += kPredictBlockRows) {
-            const long rows = std::min(kPredictBlockRows, poses.rows() - first);
-            input.resize(rows, kInputDims);
-            input.leftCols(kPoseDims) = poses.middleRows(first, rows);
-            input.rightCols(kConditionDims) = dataset.conditions.middleRows(first, rows);
-            predict(model, input, output);
-            renormalize_quaternions(output);
-            poses.middleRows(first, rows) = output;
-        }
+        run_networks(std::span(&state.networks[std::size_t(through)].best, 1), poses,
+                     dataset.conditions, steps);
+        poses = steps.rightCols(kPoseDims);
     }
 }
 

@@ -80,8 +80,14 @@ void renormalize_quaternions(Eigen::Ref<MatrixRM> poses) {
 
 void run_chain(const NetworkChain& chain, const MatrixRM& starts, const MatrixRM& conditions,
                MatrixRM& keyframes) {
+    run_networks(chain.networks, starts, conditions, keyframes);
+}
+
+void run_networks(std::span<const NetworkModel> networks, const MatrixRM& starts,
+                  const MatrixRM& conditions, MatrixRM& keyframes) {
     const long n = starts.rows();
-    keyframes.resize(n, kKeyframeCount * kPoseDims);
+    const int count = int(networks.size());
+    keyframes.resize(n, (count + 1) * kPoseDims);
     keyframes.leftCols(kPoseDims) = starts;
     const long chunks = (n + kChainChunkRows - 1) / kChainChunkRows;
     // Chunks of rows, each through all ten networks by one thread: no barrier
@@ -96,8 +102,8 @@ void run_chain(const NetworkChain& chain, const MatrixRM& starts, const MatrixRM
 #pragma omp for schedule(dynamic, 1)
         for (long c = 0; c < chunks; ++c) {
             const long r0 = c * kChainChunkRows, rows = std::min(kChainChunkRows, n - r0);
-            for (int i = 0; i < kNetworkCount; ++i) {
-                const NetworkModel& net = chain.networks[std::size_t(i)];
+            for (int i = 0; i < count; ++i) {
+                const NetworkModel& net = networks[std::size_t(i)];
                 // As predict: normalised inputs, raw outputs, in the same operations.
                 const RowVector inv = net.input_norm.stddev.cwiseInverse();
                 input.resize(rows, kInputDims);

@@ -2,6 +2,7 @@
 // The chain of kNetworkCount networks (paper, Figure 1): network i maps
 // keyframe i and the reach parameters to keyframe i + 1; evaluated in
 // sequence, each output (quaternions renormalised) feeds the next network.
+#include <span>
 #include <vector>
 
 #include "core/nn/chain_dataset.hpp"
@@ -37,5 +38,10 @@ void renormalize_quaternions(Eigen::Ref<MatrixRM> poses);
 // kPoseDims with keyframe 0 = the start pose.
 void run_chain(const NetworkChain& chain, const MatrixRM& starts, const MatrixRM& conditions,
                MatrixRM& keyframes);
+
+// The same through any sequence of networks (the first ones of a chain in
+// training): keyframes becomes #motions by (networks.size() + 1) * kPoseDims.
+void run_networks(std::span<const NetworkModel> networks, const MatrixRM& starts,
+                  const MatrixRM& conditions, MatrixRM& keyframes);
 
 }  // namespace reachdb::nn
