@@ -5,7 +5,6 @@
 //   build/bench/db_bench [--dir DIR] [--motions N] [--dense-motions N]
 //                        [--query-library N] [--queries N] [--batch N]
 //                        [--goals batched|rowwise] [--pragmas SQL] [--reuse yes]
-#include <sys/resource.h>
 #include <time.h>
 
 #include <algorithm>
@@ -19,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/process_cpu.hpp"
 #include "db/goal_rtree.hpp"
 #include "db/library.hpp"
 #include "db/motion_store.hpp"
@@ -46,15 +46,6 @@ struct Options {
     bool rowwise_goals = false;
 };
 Options g_options;
-
-// CPU time of this process (user + system), seconds: the machine may be
-// shared, so rates are given per wall-clock and per CPU second.
-double cpu_seconds() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
-           static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-6;
-}
 
 // Bytes this process has passed to write calls so far (/proc/self/io
 // "wchar"): the WAL and the checkpoints into the library file.
@@ -118,7 +109,7 @@ Timed insert_motions_timed(Library& lib, int64_t count, int dense_frames, int64_
             r.seed = done + i;
         }
         const auto t0 = Clock::now();
-        const double c0 = cpu_seconds(), w0 = written_bytes();
+        const double c0 = bench::process_cpu_seconds(), w0 = written_bytes();
         if (g_options.rowwise_goals) {
             auto txn = WriteTransaction::begin(lib);
             if (!txn) die(txn.error().message);
@@ -130,7 +121,7 @@ Timed insert_motions_timed(Library& lib, int64_t count, int dense_frames, int64_
             die(ids.error().message);
         }
         t.wall_s += seconds_since(t0);
-        t.cpu_s += cpu_seconds() - c0;
+        t.cpu_s += bench::process_cpu_seconds() - c0;
         t.written += written_bytes() - w0;
         done += n;
     }

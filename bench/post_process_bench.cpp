@@ -10,7 +10,6 @@
 // With SHOW_OFF_GOAL=1 in the environment it lists the motions whose palm
 // ends more than 5 mm off the goal.
 // The library is opened for writing so an older schema migrates: pass a copy.
-#include <sys/resource.h>
 
 #include <chrono>
 #include <cstdio>
@@ -19,6 +18,7 @@
 #include <map>
 #include <string>
 
+#include "bench/process_cpu.hpp"
 #include "core/generate/clearance.hpp"
 #include "core/generate/reach_body.hpp"
 #include "core/joint_limits.hpp"
@@ -36,13 +36,6 @@ namespace {
 constexpr double kLimitToleranceRad = 1.745e-3;  // 0.1 degree, as reachdb eval counts
 constexpr double kMarginM = 0.005;               // the generator's clearance margin
 
-double cpu_now() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
-           1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
-
 void die(const std::string& m) {
     std::fprintf(stderr, "post_process_bench: %s\n", m.c_str());
     std::exit(2);
@@ -59,7 +52,7 @@ Timed run(const NetworkChain& chain, const std::vector<ReachParams>& requests, b
     if (post) sp.corrector = make_ik_corrector();
     Timed t;
     const auto w0 = Clock::now();
-    const double c0 = cpu_now();
+    const double c0 = bench::process_cpu_seconds();
     constexpr std::size_t kBatch = 512;  // as reachdb eval
     for (std::size_t s = 0; s < requests.size(); s += kBatch) {
         const std::size_t n = std::min(kBatch, requests.size() - s);
@@ -68,7 +61,7 @@ Timed run(const NetworkChain& chain, const std::vector<ReachParams>& requests, b
         for (auto& m : *out) t.motions.push_back(std::move(m));
     }
     t.wall_s = std::chrono::duration<double>(Clock::now() - w0).count();
-    t.cpu_s = cpu_now() - c0;
+    t.cpu_s = bench::process_cpu_seconds() - c0;
     return t;
 }
 

@@ -16,7 +16,6 @@
 // --model loads one instead of training (the generator stage still runs);
 // --chain-only stops after the keyframes stage (for profiling the products).
 #include <omp.h>
-#include <sys/resource.h>
 #include <unistd.h>
 
 #include <Eigen/Core>
@@ -27,6 +26,7 @@
 #include <filesystem>
 #include <string>
 
+#include "bench/process_cpu.hpp"
 #include "core/generate/batch.hpp"
 #include "core/nn/chain_trainer.hpp"
 #include "core/nn/ik_correction.hpp"
@@ -45,17 +45,6 @@ namespace {
 
 double seconds_since(Clock::time_point t) {
     return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
-// Process CPU time (user + system, all threads), seconds. On a shared machine
-// motions per CPU-second say more than wall-clock rates: times the idle
-// machine's 2 cores it estimates the idle throughput (an upper bound: it
-// assumes perfect parallel scaling; OpenMP's spin-waiting counts as CPU time).
-double cpu_now() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
-           1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 void die(const std::string& m) {
@@ -120,7 +109,7 @@ int main(int argc, char** argv) {
     gen.seed = 1;
     gen.count = load_path ? 0 : quick ? 150 : 600;  // a loaded chain needs no training data
     auto t0 = Clock::now();
-    double c0 = cpu_now();
+    double c0 = bench::process_cpu_seconds();
     const auto gt = gen.count > 0 ? must(generate_batch(gen)) : std::vector<BatchItem>{};
     const double gt_batch_s = seconds_since(t0);
     std::vector<Motion> train_motions;
@@ -157,11 +146,11 @@ int main(int argc, char** argv) {
     }
     run_chain(chain, starts, conditions, keyframes);  // warm-up
     t0 = Clock::now();
-    c0 = cpu_now();
+    c0 = bench::process_cpu_seconds();
     constexpr int kChainRepeats = 3;
     for (int r = 0; r < kChainRepeats; ++r) run_chain(chain, starts, conditions, keyframes);
     const double chain_s = seconds_since(t0) / kChainRepeats,
-                 chain_cpu = (cpu_now() - c0) / kChainRepeats;
+                 chain_cpu = (bench::process_cpu_seconds() - c0) / kChainRepeats;
     std::printf("keyframes only (chain, batch %d): %.0f motions/s, %.0f per CPU-s\n", motions_n,
                 motions_n / chain_s, motions_n / chain_cpu);
     if (chain_only) return 0;
@@ -172,31 +161,31 @@ int main(int argc, char** argv) {
     SynthesisParams with_ik;
     with_ik.corrector = make_ik_corrector();
     t0 = Clock::now();
-    c0 = cpu_now();
+    c0 = bench::process_cpu_seconds();
     const auto raw = must(synthesize(chain, requests, plain));
-    const double raw_s = seconds_since(t0), raw_cpu = cpu_now() - c0;
+    const double raw_s = seconds_since(t0), raw_cpu = bench::process_cpu_seconds() - c0;
     double frames = 0;
     for (const auto& m : raw) frames += double(m.motion.frames.size());
     std::printf("synthesis, 30 fps, no IK: %.0f motions/s, %.0f per CPU-s (%.1f frames/motion)\n",
                 motions_n / raw_s, motions_n / raw_cpu, frames / motions_n);
     t0 = Clock::now();
-    c0 = cpu_now();
+    c0 = bench::process_cpu_seconds();
     const auto measured_plain = must(synthesize_measured(chain, requests, plain));
-    const double mp_s = seconds_since(t0), mp_cpu = cpu_now() - c0;
+    const double mp_s = seconds_since(t0), mp_cpu = bench::process_cpu_seconds() - c0;
     std::printf("synthesis + metrics, no IK: %.0f motions/s, %.0f per CPU-s (%d failed)\n",
                 motions_n / mp_s, motions_n / mp_cpu, failures(measured_plain));
     const int ik_n = quick ? motions_n : std::min(motions_n, 2000);
     const std::span<const ReachParams> ik_requests(requests.data(), std::size_t(ik_n));
     t0 = Clock::now();
-    c0 = cpu_now();
+    c0 = bench::process_cpu_seconds();
     const auto ik_raw = must(synthesize(chain, ik_requests, with_ik));
-    const double ik_s = seconds_since(t0), ik_cpu = cpu_now() - c0;
+    const double ik_s = seconds_since(t0), ik_cpu = bench::process_cpu_seconds() - c0;
     std::printf("synthesis, 30 fps, with IK: %.0f motions/s, %.0f per CPU-s (%d motions)\n",
                 ik_n / ik_s, ik_n / ik_cpu, ik_n);
     t0 = Clock::now();
-    c0 = cpu_now();
+    c0 = bench::process_cpu_seconds();
     const auto measured_ik = must(synthesize_measured(chain, ik_requests, with_ik));
-    const double mi_s = seconds_since(t0), mi_cpu = cpu_now() - c0;
+    const double mi_s = seconds_since(t0), mi_cpu = bench::process_cpu_seconds() - c0;
     std::printf(
         "synthesis + metrics, with IK: %.0f motions/s, %.0f per CPU-s (%d failed, %.1f "
         "frames/motion)\n",
@@ -213,7 +202,7 @@ int main(int argc, char** argv) {
         const int n = ik ? ik_n : motions_n;
         int stored = 0;
         t0 = Clock::now();
-        c0 = cpu_now();
+        c0 = bench::process_cpu_seconds();
         for (int first = 0; first < n; first += batch_n) {
             const int count = std::min(batch_n, n - first);
             auto ms = must(synthesize_measured(
@@ -230,7 +219,7 @@ int main(int argc, char** argv) {
             }
             stored += int(must(db::insert_motions(lib, records)).size());
         }
-        const double s = seconds_since(t0), cpu = cpu_now() - c0;
+        const double s = seconds_since(t0), cpu = bench::process_cpu_seconds() - c0;
         std::printf(
             "written to a library (synthesis + metrics + insert, batches of %d), %s IK: %.0f "
             "motions/s, "
@@ -246,26 +235,28 @@ int main(int argc, char** argv) {
     const int singles = quick ? 10 : 50;
     for (bool ik : {false, true}) {
         t0 = Clock::now();
-        c0 = cpu_now();
+        c0 = bench::process_cpu_seconds();
         for (int i = 0; i < singles; ++i)
             (void)synthesize(chain, std::span(requests).subspan(std::size_t(i), 1),
                              ik ? with_ik : plain);
         std::printf("single motion, %s IK: %.2f ms, %.2f CPU-ms\n", ik ? "with" : "no",
-                    seconds_since(t0) / singles * 1e3, (cpu_now() - c0) / singles * 1e3);
+                    seconds_since(t0) / singles * 1e3,
+                    (bench::process_cpu_seconds() - c0) / singles * 1e3);
     }
 
     // 5. The ground-truth generator on the same requests, all threads.
     const int gt_n = quick ? 50 : 200;
     GenerateOptions go;
     t0 = Clock::now();
-    c0 = cpu_now();
+    c0 = bench::process_cpu_seconds();
     int accepted = 0;
 #pragma omp parallel for schedule(dynamic, 1) reduction(+ : accepted)
     for (int i = 0; i < gt_n; ++i) {
         auto o = generate_reach(requests[std::size_t(i)], go, std::uint64_t(i));
         if (o && o->accepted()) ++accepted;
     }
-    const double gen_s = seconds_since(t0) / gt_n, gen_cpu = (cpu_now() - c0) / gt_n;
+    const double gen_s = seconds_since(t0) / gt_n,
+                 gen_cpu = (bench::process_cpu_seconds() - c0) / gt_n;
     const double syn_ik_s = mi_s / ik_n, syn_plain_s = mp_s / motions_n;
     std::printf(
         "ground-truth generator, same requests: %.2f ms/motion, %.2f CPU-ms/motion (%d of %d "
