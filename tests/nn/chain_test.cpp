@@ -9,10 +9,13 @@
 #include "core/nn/synthesis.hpp"
 #include "core/postures.hpp"
 #include "exporters/model_file.hpp"
+#include "tests/nn/quick_chain.hpp"
 #include "tests/nn/synthetic_motions.hpp"
 
 using namespace reachdb;
 using namespace reachdb::nn;
+using test::quick_params;
+using test::train_quick;
 
 namespace {
 // The IK's own tolerance is 0.2 mm; the synthetic goals are all within reach,
@@ -21,25 +24,6 @@ constexpr double kHandOnGoalM = 0.005;
 // Legs re-solved by two-bone IK onto the planted ankles: heel and toe tips
 // stay put to float rounding of the pose vector (1e-7 rad x ~1 m lever).
 constexpr double kFeetPlantedM = 1e-4;
-
-TrainParams quick_params(int epochs) {
-    TrainParams p;
-    p.hidden_dims = {64, 64};
-    p.epochs = epochs;
-    p.batch_size = 32;
-    p.dropout_rate = 0.1f;
-    p.patience = 0;
-    p.optimizer.kind = OptimizerKind::kAdam;
-    p.optimizer.learning_rate = 2e-3;
-    p.seed = 5;
-    return p;
-}
-
-NetworkChain train_quick(const ChainDataset& d, const TrainParams& p) {
-    ChainTrainingState s = *start_chain_training(d, p, "synthetic");
-    REQUIRE(train_chain(d, s, {}).ok());
-    return *finish_chain(s);
-}
 }  // namespace
 
 TEST_CASE("a briefly trained chain beats predicting the mean", "[nn][chain]") {

@@ -11,6 +11,7 @@
 #include "core/nn/ik_correction.hpp"
 #include "core/nn/synthesis.hpp"
 #include "core/postures.hpp"
+#include "tests/nn/quick_chain.hpp"
 #include "tests/nn/synthetic_motions.hpp"
 
 using namespace reachdb;
@@ -174,18 +175,8 @@ TEST_CASE("post-processed synthesis keeps the limits, the clearance and the goal
           "[nn][post_processing]") {
     const std::vector<Motion> motions = test::synthetic_motions(400, 21);
     const ChainDataset d = *make_chain_dataset(motions);
-    TrainParams p;
-    p.hidden_dims = {64, 64};
-    p.epochs = 8;  // a rough chain: its errors are what the post-processing is for
-    p.batch_size = 32;
-    p.dropout_rate = 0.1f;
-    p.patience = 0;
-    p.optimizer.kind = OptimizerKind::kAdam;
-    p.optimizer.learning_rate = 2e-3;
-    p.seed = 5;
-    ChainTrainingState s = *start_chain_training(d, p, "synthetic");
-    REQUIRE(train_chain(d, s, {}).ok());
-    const NetworkChain chain = *finish_chain(s);
+    // 8 epochs: a rough chain, its errors are what the post-processing is for.
+    const NetworkChain chain = test::train_quick(d, test::quick_params(8));
 
     Rng rng(41);
     std::vector<ReachParams> requests;
