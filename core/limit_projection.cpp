@@ -80,11 +80,93 @@ void descend(const JointLimits& l, const Quat& q, EulerAngles a, EulerAngles& be
         if (da.norm() < kDoneRad) break;
     }
 }
+
+// The leading angles of the order with a non-zero range, when every later
+// one is zero-width (the clavicle, forearm and wrist: 2; knee and toe: 1);
+// 3 otherwise.
+int leading_free_angles(const JointLimits& l) {
+    int free = 0;
+    while (free < 3 && l.max_rad[free] > l.min_rad[free]) ++free;
+    for (int i = free; i < 3; ++i)
+        if (l.max_rad[i] > l.min_rad[i]) return 3;
+    return free;
+}
+
+// The half angle h in [lo, hi] (an interval shorter than pi) that maximises
+// |c0 cos h + c1 sin h| = |c| |cos(h - atan2(c1, c0))|: the peak, shifted by
+// a half turn (the same rotation's other sign) into the interval, else the
+// better end.
+double best_half_angle(const Eigen::Vector2d& c, double lo, double hi) {
+    const double peak = std::atan2(c[1], c[0]);
+    for (const double h : {peak - kPi, peak, peak + kPi})
+        if (h >= lo && h <= hi) return h;
+    auto value = [&](double h) { return std::abs(c[0] * std::cos(h) + c[1] * std::sin(h)); };
+    return value(lo) >= value(hi) ? lo : hi;
+}
+
+Eigen::Vector2d unit_at(double half_angle) { return {std::cos(half_angle), std::sin(half_angle)}; }
+
+// Closed form for joints with one or two leading free angles. The range is
+// r0(a0) r1(a1) C (C the zero-width angles' fixed rotation; a1 fixed too for
+// one free angle), so with p = q C^-1 the nearest rotation maximises
+// |<p, r0(a0) r1(a1)>|. In the basis (1, e0, e1, e0 x e1) of the axes,
+// r0(a0) r1(a1) = (c0 c1, s0 c1, c0 s1, s0 s1) (ci, si: cosine and sine of
+// ai / 2), so <p, r> = u^T M v with u = (c0, s0), v = (c1, s1). Without
+// bounds the top singular pair of M is the maximum, and the only local
+// maximum of |u^T M v| (the other singular pair is a saddle): inside the
+// box it is the answer, else the answer lies on an edge, where the
+// maximum over the other angle is a peak or a corner.
+EulerAngles nearest_free_angles(const JointLimits& l, int free, const Quat& q) {
+    EulerAngles a = l.min_rad;
+    Quat fixed = Quat::Identity();
+    for (int i = free; i < 3; ++i) fixed = fixed * axis_rotation(l.order[i], l.min_rad[i]);
+    const Quat p = q * fixed.conjugate();
+    const Vec3 e0 = Vec3::Unit(l.order[0]), e1 = Vec3::Unit(l.order[1]);
+    const Vec3 v = p.vec();
+    const double lo0 = 0.5 * l.min_rad[0], hi0 = 0.5 * l.max_rad[0];
+    if (free == 0) return a;  // a single rotation is in range
+    if (free == 1) {
+        a[0] = 2 * best_half_angle({p.w(), v.dot(e0)}, lo0, hi0);
+        return a;
+    }
+    Eigen::Matrix2d m;
+    m << p.w(), v.dot(e1), v.dot(e0), v.dot(e0.cross(e1));
+    const double lo1 = 0.5 * l.min_rad[1], hi1 = 0.5 * l.max_rad[1];
+    // A half angle is one of a rotation's two signs: h and h + pi are the same.
+    auto into_range = [](double& h, double lo, double hi) {
+        for (const double turned : {h - kPi, h, h + kPi})
+            if (turned >= lo && turned <= hi) {
+                h = turned;
+                return true;
+            }
+        return false;
+    };
+    // The top right singular vector: the top eigenvector of M^T M.
+    const Eigen::Matrix2d s = m.transpose() * m;
+    double h1 = 0.5 * std::atan2(2 * s(0, 1), s(0, 0) - s(1, 1));
+    const Eigen::Vector2d mv = m * unit_at(h1);
+    double h0 = std::atan2(mv[1], mv[0]);
+    if (into_range(h0, lo0, hi0) && into_range(h1, lo1, hi1)) {
+        a[0] = 2 * h0, a[1] = 2 * h1;
+        return a;
+    }
+    double best = -1;
+    auto consider = [&](double c0, double c1) {
+        const double f = std::abs(unit_at(c0).dot(m * unit_at(c1)));
+        if (f > best) best = f, a[0] = 2 * c0, a[1] = 2 * c1;
+    };
+    for (const double c0 : {lo0, hi0})
+        consider(c0, best_half_angle(m.transpose() * unit_at(c0), lo1, hi1));
+    for (const double c1 : {lo1, hi1}) consider(best_half_angle(m * unit_at(c1), lo0, hi0), c1);
+    return a;
+}
 }  // namespace
 
 Quat nearest_in_range(int joint, const Quat& local) {
     const JointLimits& l = joint_limits(joint);
     const Quat q = local.normalized();
+    if (const int free = leading_free_angles(l); free < 3)
+        return canonical(quat_from_euler(nearest_free_angles(l, free, q), l.order));
     // Near the lock the nearer in-range rotation may lie on the other
     // equivalent triple's side: descend from both there. Elsewhere the
     // other triple's middle angle is beyond +-90 degrees, out of every range.

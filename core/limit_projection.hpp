@@ -14,8 +14,10 @@
 
 namespace reachdb {
 
-// The rotation within `joint`'s range nearest to `local` (a local minimum of
-// the descent from the clamped angles; never farther than those).
+// The rotation within `joint`'s range nearest to `local`: exact for joints
+// whose free angles lead their order (clavicle, forearm, wrist, knee, toe:
+// a closed form), else a local minimum of the descent from the clamped
+// angles, never farther than those.
 Quat nearest_in_range(int joint, const Quat& local);
 
 // Projects the joints of `pose` that lie outside their range (only those in

@@ -80,10 +80,6 @@ ActiveConfig clamp_to_bounds(const ReachBody& body, const ActiveConfig& config) 
     return config.cwiseMax(body.lower).cwiseMin(body.upper);
 }
 
-namespace {
-// Sets the pelvis and the planted legs of `p` (whose root and Hips rotation
-// are set): lowers the pelvis just enough that neither leg is over-stretched,
-// then solves each leg onto its planted ankle. Returns whether both reach.
 bool plant_legs(const ReachBody& body, Pose& p) {
     const Skeleton& s = body.skeleton;
     const Quat& hips_ws = p.local[kHips];
@@ -122,6 +118,22 @@ bool plant_legs(const ReachBody& body, Pose& p) {
     return planted;
 }
 
+double leg_limit_excess_rad(const Pose& p) {
+    double worst = 0;
+    for (const auto& leg : kLegs)
+        for (int k = 0; k < 3; ++k) {
+            // Fast path: the principal Euler decomposition inside the box
+            // means no violation; otherwise ask for the exact excess.
+            const JointLimits& l = joint_limits(leg[k]);
+            const EulerAngles a = euler_from_quat(p.local[leg[k]], l.order);
+            if ((a.array() >= l.min_rad.array()).all() && (a.array() <= l.max_rad.array()).all())
+                continue;
+            worst = std::max(worst, limit_violation_rad(leg[k], p.local[leg[k]]));
+        }
+    return worst;
+}
+
+namespace {
 void set_active_joints(const ReachBody& body, const ActiveConfig& q, Pose& p) {
     p.root_ws = body.standing.root_ws + q.segment<3>(kDofRoot);
     for (const DofGroup& g : kRotationGroups) {
@@ -147,19 +159,7 @@ double leg_limit_violation_rad(const ReachBody& body, const ActiveConfig& q) {
     Pose p = body.standing;
     p.root_ws = body.standing.root_ws + q.segment<3>(kDofRoot);
     p.local[kHips] = quat_from_euler(q.segment<3>(kDofHips), joint_limits(kHips).order);
-    if (!plant_legs(body, p)) return INFINITY;
-    double worst = 0;
-    for (const auto& leg : kLegs)
-        for (int k = 0; k < 3; ++k) {
-            // Fast path: the principal Euler decomposition inside the box
-            // means no violation; otherwise ask for the exact excess.
-            const JointLimits& l = joint_limits(leg[k]);
-            const EulerAngles a = euler_from_quat(p.local[leg[k]], l.order);
-            if ((a.array() >= l.min_rad.array()).all() && (a.array() <= l.max_rad.array()).all())
-                continue;
-            worst = std::max(worst, limit_violation_rad(leg[k], p.local[leg[k]]));
-        }
-    return worst;
+    return plant_legs(body, p) ? leg_limit_excess_rad(p) : INFINITY;
 }
 
 double support_margin_m(const ReachBody& b, const Vec3& com_ws) {

@@ -78,6 +78,14 @@ struct BodyState {
 // a leg would otherwise be over-stretched, legs solved onto the planted feet.
 BodyState pose_body(const ReachBody& body, const ActiveConfig& config);
 
+// Sets the planted legs of a pose whose root and Hips rotation are set:
+// lowers the pelvis just enough that neither leg is over-stretched, then
+// solves each leg onto its planted ankle. Returns whether both reach.
+bool plant_legs(const ReachBody& body, Pose& pose);
+
+// The largest range excess of a pose's leg joints (hip, knee, ankle), radians.
+double leg_limit_excess_rad(const Pose& pose);
+
 // The largest range excess of a leg joint (hip, knee, ankle) when the legs
 // are planted for this configuration, radians; +infinity when a leg cannot reach.
 double leg_limit_violation_rad(const ReachBody& body, const ActiveConfig& config);

@@ -173,10 +173,13 @@ class IkCorrector final : public MotionCorrector {
     }
 
     Pose plant_feet(const Pose& frame) override {
-        const ActiveConfig q = legs_in_range(body_, config_from_pose(body_, frame, false));
-        const BodyState st = pose_body(body_, q);
+        // Most frames: the frame's own pelvis, planted legs in range.
         Pose out = frame;
-        copy_legs(st.pose, out);
+        if (plant_legs(body_, out) && leg_limit_excess_rad(out) <= kLegLimitToleranceRad)
+            return out;
+        const ActiveConfig q = legs_in_range(body_, config_from_pose(body_, frame, false));
+        out = frame;
+        copy_legs(pose_body(body_, q).pose, out);
         return out;
     }
 

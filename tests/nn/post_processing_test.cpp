@@ -100,6 +100,44 @@ TEST_CASE("the limit projection lands in range, nearer than clamping", "[nn][lim
         CHECK(standing.local[j].coeffs() == before.local[j].coeffs());
 }
 
+TEST_CASE("the limit projection is exact for joints with one or two free angles", "[nn][limits]") {
+    // Their closed form against a search over the whole range: a grid of
+    // each free angle, then a finer grid around its best cell.
+    constexpr int kCells = 60;
+    constexpr int kRefinements = 3;
+    // The refined search lands within ~(range / 60^4) of the true optimum.
+    constexpr double kSearchRad = 1e-5;
+    const int joints[] = {kRightShoulder, kRightForeArm, kRightHand, kRightLeg,
+                          kRightToeBase,  kLeftForeArm,  kLeftHand,  kLeftLeg};
+    Rng rng(11);
+    for (const int joint : joints) {
+        const JointLimits& l = joint_limits(joint);
+        const int free = l.max_rad[1] > l.min_rad[1] ? 2 : 1;
+        for (int trial = 0; trial < 40; ++trial) {
+            const Quat q = random_rotation(rng);
+            EulerAngles lo = l.min_rad, hi = l.max_rad, best = l.min_rad;
+            double best_rad = INFINITY;
+            for (int level = 0; level <= kRefinements; ++level) {
+                const EulerAngles cell = (hi - lo) / kCells;
+                EulerAngles a = l.min_rad;
+                for (int i = 0; i <= kCells; ++i)
+                    for (int k = 0; k <= (free == 2 ? kCells : 0); ++k) {
+                        a[0] = lo[0] + i * cell[0];
+                        if (free == 2) a[1] = lo[1] + k * cell[1];
+                        const double d = quat_from_euler(a, l.order).angularDistance(q);
+                        if (d < best_rad) best_rad = d, best = a;
+                    }
+                lo = (best - cell).cwiseMax(l.min_rad);
+                hi = (best + cell).cwiseMin(l.max_rad);
+            }
+            const Quat p = nearest_in_range(joint, q);
+            INFO("joint " << kJointNames[joint] << " trial " << trial);
+            CHECK(limit_violation_rad(joint, p) < kLimitToleranceRad);
+            CHECK(p.angularDistance(q) <= best_rad + kSearchRad);
+        }
+    }
+}
+
 TEST_CASE("the limit projection is continuous near the shoulder's gimbal lock", "[nn][limits]") {
     // The hanging right arm (about +80 degrees about Z) turned about its own
     // axis beyond the range's -90 degrees and swung: a smooth path whose
