@@ -7,13 +7,18 @@
 //      --batch (what `reachdb sweep` does, without its pipelining);
 //   4. single-motion latency;
 //   5. the ground-truth generator on the same requests, per motion.
-// The chain is the paper's 100-800-600-91 network, trained for one epoch on
-// ground-truth motions of the generator: speed does not depend on the
-// weights, but a random chain's poses would give unrealistic durations.
+// The chain is the paper's 100-800-600-91 network, trained (Adam) on the
+// generator's ground truth: --train-indices generator indices (3,000, about
+// 2,800 accepted motions) for --train-epochs (4). The chain's speed does not
+// depend on the weights, but the post-processing's does: a poorly trained
+// chain makes longer, wobblier motions with more frames out of range and in
+// collision (one epoch on 559 motions: 51 frames per motion against the
+// ground truth's 32, and nearly twice the post-processing per frame). The generator
+// stage prints the ground truth's frames per motion for comparison;
+// --model loads a trained chain instead (docs/sweep.md).
 //   synth_bench [--quick] [--motions N] [--threads T] [--save-model FILE] [--model FILE]
-//               [--chain-only]
+//               [--train-indices N] [--train-epochs E] [--chain-only]
 // --save-model keeps the trained chain, e.g. to time `reachdb sweep` with it;
-// --model loads one instead of training (the generator stage still runs);
 // --chain-only stops after the keyframes stage (for profiling the products).
 #include <omp.h>
 #include <unistd.h>
@@ -75,7 +80,7 @@ int failures(const std::vector<MeasuredMotion>& ms) {
 
 int main(int argc, char** argv) {
     bool quick = false;
-    int motions_n = 4000, threads = 0, batch_n = 2000;
+    int motions_n = 4000, threads = 0, batch_n = 2000, train_indices = 3000, train_epochs = 4;
     const char* keep_model = nullptr;
     const char* load_path = nullptr;
     bool chain_only = false;
@@ -90,6 +95,10 @@ int main(int argc, char** argv) {
             keep_model = argv[++i];
         else if (!std::strcmp(argv[i], "--model") && i + 1 < argc)
             load_path = argv[++i];
+        else if (!std::strcmp(argv[i], "--train-indices") && i + 1 < argc)
+            train_indices = std::atoi(argv[++i]);
+        else if (!std::strcmp(argv[i], "--train-epochs") && i + 1 < argc)
+            train_epochs = std::atoi(argv[++i]);
         else if (!std::strcmp(argv[i], "--chain-only"))
             chain_only = true;
         else
@@ -107,7 +116,9 @@ int main(int argc, char** argv) {
     // Ground truth for training: the generator's motions of the paper's distribution.
     BatchOptions gen;
     gen.seed = 1;
-    gen.count = load_path ? 0 : quick ? 150 : 600;  // a loaded chain needs no training data
+    gen.count = load_path ? 0
+                : quick   ? 150
+                          : std::uint64_t(train_indices);  // a loaded chain needs no training data
     auto t0 = Clock::now();
     double c0 = bench::process_cpu_seconds();
     const auto gt = gen.count > 0 ? must(generate_batch(gen)) : std::vector<BatchItem>{};
@@ -122,7 +133,7 @@ int main(int argc, char** argv) {
     const NetworkChain chain = load_path ? must(load_model(load_path)) : [&] {
         const ChainDataset data = must(make_chain_dataset(train_motions));
         TrainParams tp;  // the paper's 100-800-600-91
-        tp.epochs = 1;
+        tp.epochs = train_epochs;
         tp.optimizer.kind = OptimizerKind::kAdam;
         tp.optimizer.learning_rate = 1e-3;
         ChainTrainingState state = must(start_chain_training(data, tp, "synth_bench"));
@@ -250,20 +261,25 @@ int main(int argc, char** argv) {
     t0 = Clock::now();
     c0 = bench::process_cpu_seconds();
     int accepted = 0;
-#pragma omp parallel for schedule(dynamic, 1) reduction(+ : accepted)
+    long gt_frames = 0;
+#pragma omp parallel for schedule(dynamic, 1) reduction(+ : accepted, gt_frames)
     for (int i = 0; i < gt_n; ++i) {
         auto o = generate_reach(requests[std::size_t(i)], go, std::uint64_t(i));
-        if (o && o->accepted()) ++accepted;
+        if (o && o->accepted()) {
+            ++accepted;
+            gt_frames += long(o->motion().frames.size());
+        }
     }
     const double gen_s = seconds_since(t0) / gt_n,
                  gen_cpu = (bench::process_cpu_seconds() - c0) / gt_n;
     const double syn_ik_s = mi_s / ik_n, syn_plain_s = mp_s / motions_n;
     std::printf(
         "ground-truth generator, same requests: %.2f ms/motion, %.2f CPU-ms/motion (%d of %d "
-        "accepted); "
+        "accepted, %.1f frames/motion); "
         "network with IK + metrics %.3f ms/motion (generator / network = %.2f), without IK "
         "%.3f ms (%.2f)\n",
-        gen_s * 1e3, gen_cpu * 1e3, accepted, gt_n, syn_ik_s * 1e3, gen_s / syn_ik_s,
+        gen_s * 1e3, gen_cpu * 1e3, accepted, gt_n,
+        accepted > 0 ? double(gt_frames) / accepted : 0.0, syn_ik_s * 1e3, gen_s / syn_ik_s,
         syn_plain_s * 1e3, gen_s / syn_plain_s);
     return 0;
 }

@@ -137,9 +137,83 @@ EulerAngles angles_nearest_range(const JointLimits& l, const Quat& q) {
     b = redistribute_at_lock(l, q, b);
     return violation(l, a) <= violation(l, b) ? a : b;
 }
+// Whether a local rotation's principal Euler angles (euler_from_quat) lie
+// inside its joint's box by a clear margin, decided from the rotation matrix
+// without trigonometry: the middle angle is asin(s), monotonic, so compare s
+// with the sines of its bounds; an outer angle is atan2(y, x), inside a
+// sector narrower than pi (every joint's are) when (x, y) is on the inner
+// side of both bounding directions. False means "not sure", never "outside":
+// the caller then decomposes exactly, so the decision is euler_from_quat's
+// wherever it is taken here (the three inverse trigonometric calls of every
+// joint in every frame were the largest part of the metrics).
+class ClearlyInsideLimits {
+  public:
+    ClearlyInsideLimits() {
+        for (int j = 0; j < kJointCount; ++j) {
+            const JointLimits& l = joint_limits(j);
+            Box& b = boxes_[std::size_t(j)];
+            const int i = l.order[0], jj = l.order[1], k = l.order[2];
+            b.i = i, b.j = jj, b.k = k;
+            b.sign = ((jj - i + 3) % 3 == 1) ? 1.0 : -1.0;  // as euler_from_quat
+            // A middle bound at or beyond +-90 degrees bounds nothing asin can return.
+            b.sin_min = l.min_rad[1] <= -kPi / 2 ? -INFINITY : std::sin(l.min_rad[1]);
+            b.sin_max = l.max_rad[1] >= kPi / 2 ? INFINITY : std::sin(l.max_rad[1]);
+            for (int a : {0, 2}) {
+                const int side = a / 2;
+                b.usable[side] = l.max_rad[a] - l.min_rad[a] < kPi - kMargin;
+                b.lo[side] = {std::cos(l.min_rad[a]), std::sin(l.min_rad[a])};
+                b.hi[side] = {std::cos(l.max_rad[a]), std::sin(l.max_rad[a])};
+            }
+        }
+    }
+
+    bool operator()(int joint, const Quat& local) const {
+        const Box& b = boxes_[std::size_t(joint)];
+        if (!b.usable[0] || !b.usable[1]) return false;
+        const Mat3 r = local.normalized().toRotationMatrix();
+        const double s = b.sign * r(b.i, b.k);
+        // Beyond this euler_from_quat takes its gimbal-lock branch (1 - 1e-12).
+        constexpr double kLockSine = 1 - 1e-9;
+        if (!(s > b.sin_min + kMargin && s < b.sin_max - kMargin && std::abs(s) < kLockSine))
+            return false;
+        return in_sector(b, 0, r(b.k, b.k), -b.sign * r(b.j, b.k)) &&
+               in_sector(b, 1, r(b.i, b.i), -b.sign * r(b.i, b.j));
+    }
+
+  private:
+    // Far above the rounding of the sums here and of asin / atan2 (~1e-16),
+    // far below any joint range: a margin of 1e-9 (radians, or in sine).
+    static constexpr double kMargin = 1e-9;
+
+    struct Box {
+        int i = 0, j = 0, k = 0;
+        double sign = 1;
+        double sin_min = 0, sin_max = 0;
+        bool usable[2] = {false, false};
+        Eigen::Vector2d lo[2], hi[2];  // unit directions of the outer bounds
+    };
+
+    // atan2(y, x) strictly inside [lo, hi] by the margin: sin(angle - lo) and
+    // sin(hi - angle) both above it, which for a sector narrower than pi
+    // places the angle between the bounds.
+    static bool in_sector(const Box& b, int side, double x, double y) {
+        const double len = std::sqrt(x * x + y * y);  // rotation matrix entries: no overflow
+        const Eigen::Vector2d& lo = b.lo[side];
+        const Eigen::Vector2d& hi = b.hi[side];
+        return lo.x() * y - lo.y() * x > kMargin * len && x * hi.y() - y * hi.x() > kMargin * len;
+    }
+
+    std::array<Box, kJointCount> boxes_;
+};
+
 }  // namespace
 
 const JointLimits& joint_limits(int joint) { return all_limits()[joint]; }
+
+bool clearly_inside_limits(int joint, const Quat& local) {
+    static const ClearlyInsideLimits clearly_inside;
+    return clearly_inside(joint, local);
+}
 
 EulerAngles angles_nearest_range(int joint, const Quat& local) {
     return angles_nearest_range(joint_limits(joint), local);

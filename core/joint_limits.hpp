@@ -15,6 +15,11 @@ struct JointLimits {
 
 const JointLimits& joint_limits(int joint);
 
+// Whether the principal Euler angles of a local rotation (euler_from_quat)
+// lie inside its joint's range by a clear margin (1e-9), decided without
+// trigonometry. False means "not sure", never "outside".
+bool clearly_inside_limits(int joint, const Quat& local);
+
 // How far (radians) a local rotation lies outside its joint's range; 0 inside.
 double limit_violation_rad(int joint, const Quat& local);
 // The largest violation over all joints of a pose, and the joint (-1 if none).

@@ -16,6 +16,7 @@ namespace {
 constexpr double kInsideToleranceRad = 1e-6;
 
 bool inside(int joint, const Quat& q) {
+    if (clearly_inside_limits(joint, q)) return true;
     const JointLimits& l = joint_limits(joint);
     const EulerAngles a = euler_from_quat(q, l.order);
     return (a.array() >= l.min_rad.array() - kInsideToleranceRad).all() &&
