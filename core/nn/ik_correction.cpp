@@ -162,7 +162,15 @@ class IkCorrector final : public MotionCorrector {
         const ActiveConfig seed = legs_in_range(body_, config_from_pose(body_, end_pose, true));
         // The network's own end pose is the null-space rest posture: the IK
         // moves only as far from it as the goal requires.
-        const IkResult r = solve_whole_body_ik(body_, target_, seed, seed, options_);
+        IkResult r = solve_whole_body_ik(body_, target_, seed, seed, options_);
+        if (!r.converged) {
+            // The network's end pose can lie in another basin than the goal's
+            // (goals against the body or behind its plane): a fresh solve from
+            // standing, as the generator retries, kept when it ends nearer.
+            const IkResult fresh = solve_whole_body_ik(body_, target_, body_.standing_config, seed,
+                                                       options_, 2 * options_.max_iterations);
+            if (fresh.position_error_m < r.position_error_m) r = fresh;
+        }
         const BodyState st = pose_body(body_, r.config);
         Pose out = end_pose;
         copy_legs(st.pose, out);

@@ -5,6 +5,8 @@
 
 #include "core/body_capsules.hpp"
 #include "core/forward_kinematics.hpp"
+#include "core/generate/reach_generator.hpp"
+#include "core/generate/reach_sampler.hpp"
 #include "core/joint_limits.hpp"
 #include "core/limit_projection.hpp"
 #include "core/nn/chain_trainer.hpp"
@@ -207,6 +209,40 @@ TEST_CASE("colliding frames are pushed apart without a pop", "[nn][collision]") 
     constexpr double kPopM = 0.035;
     CHECK(b.step_m <= a.step_m + kPopM);
     CHECK(b.kink_m <= a.kink_m + kPopM);
+}
+
+TEST_CASE("the end correction reaches the goal from end poses in another basin",
+          "[nn][post_processing]") {
+    // Goals the generator reached; the correction seeded with end poses drawn
+    // anywhere in the body's bounds, as a poor network may end (an arm behind
+    // the back for a goal in front). Seeded there, the IK stalls for some; the
+    // fresh solve from standing then takes over.
+    constexpr int kGoals = 6;
+    constexpr int kSeedsPerGoal = 8;
+    Rng rng(5);
+    int goals = 0, tries = 0, reached = 0;
+    for (std::uint64_t i = 0; goals < kGoals; ++i) {
+        const ReachParams p = sample_reach(3, i);
+        const auto gt = generate_reach(p, GenerateOptions{}, i);
+        if (!gt.ok() || !gt->accepted()) continue;
+        ++goals;
+        const ReachBody body = *make_reach_body(p.height_m);
+        auto corrector = make_ik_corrector()(body.skeleton, p);
+        REQUIRE(corrector.ok());
+        for (int k = 0; k < kSeedsPerGoal; ++k) {
+            ActiveConfig q;
+            for (int d = 0; d < kActiveDofs; ++d)
+                q[d] = body.lower[d] + rng.uniform() * (body.upper[d] - body.lower[d]);
+            const auto end = (*corrector)->correct_end(pose_body(body, q).pose);
+            REQUIRE(end.ok());
+            const Vec3 palm_ws =
+                palm_position_ws(body.skeleton, forward_kinematics(body.skeleton, *end));
+            INFO("goal " << i << " seed " << k << ": " << (palm_ws - p.goal_ws).norm() << " m off");
+            ++tries;
+            reached += (palm_ws - p.goal_ws).norm() < kHandOnGoalM;
+        }
+    }
+    CHECK(reached == tries);
 }
 
 TEST_CASE("post-processed synthesis keeps the limits, the clearance and the goal",
