@@ -80,7 +80,7 @@ ActiveConfig clamp_to_bounds(const ReachBody& body, const ActiveConfig& config) 
     return config.cwiseMax(body.lower).cwiseMin(body.upper);
 }
 
-bool plant_legs(const ReachBody& body, Pose& p) {
+bool plant_legs(const ReachBody& body, Pose& p, double soft_zone_m) {
     const Skeleton& s = body.skeleton;
     const Quat& hips_ws = p.local[kHips];
     const double leg_m = body.thigh_m + body.shank_m;
@@ -90,7 +90,16 @@ bool plant_legs(const ReachBody& body, Pose& p) {
     for (int leg = 0; leg < 2; ++leg) {
         hip_ws[leg] = p.root_ws + hips_ws * s.offset_ls[kLegs[leg][0]];
         const Vec3 v = hip_ws[leg] - body.ankle_ws[leg];
-        const double reach2 = leg_m * leg_m - v.x() * v.x() - v.z() * v.z();
+        // Hard: the leg extends up to its full length. Soft: past leg_m -
+        // soft_zone_m the extension nears the full length exponentially (C1),
+        // so the knee follows the pelvis height smoothly, not as sqrt(drop).
+        double extension_m = leg_m;
+        if (soft_zone_m > 0) {
+            const double d = v.norm(), onset_m = leg_m - soft_zone_m;
+            extension_m =
+                d <= onset_m ? d : leg_m - soft_zone_m * std::exp(-(d - onset_m) / soft_zone_m);
+        }
+        const double reach2 = extension_m * extension_m - v.x() * v.x() - v.z() * v.z();
         if (reach2 <= 0) {
             planted = false;
             continue;
@@ -146,20 +155,20 @@ void set_active_joints(const ReachBody& body, const ActiveConfig& q, Pose& p) {
 }
 }  // namespace
 
-BodyState pose_body(const ReachBody& body, const ActiveConfig& q) {
+BodyState pose_body(const ReachBody& body, const ActiveConfig& q, double soft_zone_m) {
     BodyState st;
     st.pose = body.standing;
     set_active_joints(body, q, st.pose);
-    st.feet_planted = plant_legs(body, st.pose);
+    st.feet_planted = plant_legs(body, st.pose, soft_zone_m);
     st.world = forward_kinematics(body.skeleton, st.pose);
     return st;
 }
 
-double leg_limit_violation_rad(const ReachBody& body, const ActiveConfig& q) {
+double leg_limit_violation_rad(const ReachBody& body, const ActiveConfig& q, double soft_zone_m) {
     Pose p = body.standing;
     p.root_ws = body.standing.root_ws + q.segment<3>(kDofRoot);
     p.local[kHips] = quat_from_euler(q.segment<3>(kDofHips), joint_limits(kHips).order);
-    return plant_legs(body, p) ? leg_limit_excess_rad(p) : INFINITY;
+    return plant_legs(body, p, soft_zone_m) ? leg_limit_excess_rad(p) : INFINITY;
 }
 
 double support_margin_m(const ReachBody& b, const Vec3& com_ws) {

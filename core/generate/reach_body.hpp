@@ -75,20 +75,28 @@ struct BodyState {
 };
 
 // The full pose for a configuration: active joints set, pelvis lowered where
-// a leg would otherwise be over-stretched, legs solved onto the planted feet.
-BodyState pose_body(const ReachBody& body, const ActiveConfig& config);
+// a leg would otherwise be over-stretched, legs solved onto the planted feet
+// (soft_zone_m: see plant_legs).
+BodyState pose_body(const ReachBody& body, const ActiveConfig& config, double soft_zone_m = 0);
 
 // Sets the planted legs of a pose whose root and Hips rotation are set:
 // lowers the pelvis just enough that neither leg is over-stretched, then
 // solves each leg onto its planted ankle. Returns whether both reach.
-bool plant_legs(const ReachBody& body, Pose& pose);
+// With soft_zone_m > 0 a leg whose hip is farther than leg length minus
+// soft_zone_m from its ankle extends to only leg length - soft_zone_m *
+// exp(-excess / soft_zone_m) (soft IK): near full extension a two-bone knee
+// bends as the square root of the pelvis drop, so a millimetre of drop from
+// straight legs moves the knee by centimetres; softened, the knee angle is a
+// smooth function of the pelvis height. The pelvis sits up to soft_zone_m lower.
+bool plant_legs(const ReachBody& body, Pose& pose, double soft_zone_m = 0);
 
 // The largest range excess of a pose's leg joints (hip, knee, ankle), radians.
 double leg_limit_excess_rad(const Pose& pose);
 
 // The largest range excess of a leg joint (hip, knee, ankle) when the legs
 // are planted for this configuration, radians; +infinity when a leg cannot reach.
-double leg_limit_violation_rad(const ReachBody& body, const ActiveConfig& config);
+double leg_limit_violation_rad(const ReachBody& body, const ActiveConfig& config,
+                               double soft_zone_m = 0);
 
 ActiveConfig clamp_to_bounds(const ReachBody& body, const ActiveConfig& config);
 

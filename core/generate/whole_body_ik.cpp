@@ -145,6 +145,9 @@ Status IkOptions::validate() const {
         return Error{cat("IK leg_limit_tolerance_rad ", leg_limit_tolerance_rad, " must be >= 0")};
     if (!std::isfinite(com_margin_m) || com_margin_m < 0)
         return Error{cat("IK com_margin_m ", com_margin_m, " must be >= 0")};
+    if (!std::isfinite(leg_soft_zone_m) || leg_soft_zone_m < 0 || leg_soft_zone_m > 0.1)
+        return Error{
+            cat("IK leg_soft_zone_m ", leg_soft_zone_m, " is out of range: valid is 0 to 0.1 m")};
     return {};
 }
 
@@ -164,14 +167,14 @@ IkResult solve_whole_body_ik(const ReachBody& body, const IkTarget& target,
     const ActiveConfig base_weights = dof_weights(o, target.trunk_use);
     IkResult res;
     ActiveConfig q = clamp_to_bounds(body, seed);
-    double legs_now = leg_limit_violation_rad(body, q);
+    double legs_now = leg_limit_violation_rad(body, q, o.leg_soft_zone_m);
     Eigen::Matrix<double, 2, kActiveDofs> com_jacobian;
     int com_age = -1;                // iterations since com_jacobian was computed, -1: never
     double window_error = INFINITY;  // error at the start of the current stall window
     Jacobian j;
     TaskVector e;
     for (int it = 0;; ++it) {
-        const BodyState st = pose_body(body, q);
+        const BodyState st = pose_body(body, q, o.leg_soft_zone_m);
         const HandError he = hand_error(body, st.world, target);
         const Vec3 com = centre_of_mass_ws(body.skeleton, st.world);
         const double margin = support_margin_m(body, com);
@@ -234,7 +237,8 @@ IkResult solve_whole_body_ik(const ReachBody& body, const IkTarget& target,
                 for (int k = 0; k < kActiveDofs; ++k) {
                     ActiveConfig qk = q;
                     qk[k] += kComStep;
-                    const Vec3 ck = centre_of_mass_ws(body.skeleton, pose_body(body, qk).world);
+                    const Vec3 ck = centre_of_mass_ws(body.skeleton,
+                                                      pose_body(body, qk, o.leg_soft_zone_m).world);
                     com_jacobian(0, k) = (ck.x() - com.x()) / kComStep;
                     com_jacobian(1, k) = (ck.z() - com.z()) / kComStep;
                 }
@@ -286,7 +290,7 @@ IkResult solve_whole_body_ik(const ReachBody& body, const IkTarget& target,
         // Legs stay in range: shorten the pelvis part of a step that would break one.
         ActiveConfig next = clamp_to_bounds(body, q + dq);
         for (int halving = 0; halving < 4; ++halving) {
-            const double legs = leg_limit_violation_rad(body, next);
+            const double legs = leg_limit_violation_rad(body, next, o.leg_soft_zone_m);
             if (legs <= o.leg_limit_tolerance_rad || legs <= legs_now) {
                 legs_now = legs;
                 break;

@@ -40,6 +40,8 @@ struct IkOptions {
     // (the synthesis post-processing, core/nn/ik_correction.cpp). Off for the generator.
     bool require_clearance = false;
     double leg_limit_tolerance_rad = 1e-6;  // a step that bends a leg joint further is shortened
+    // The planted legs' soft zone (plant_legs, reach_body.hpp); 0, hard, for the generator.
+    double leg_soft_zone_m = 0;
 
     Status validate() const;
 };

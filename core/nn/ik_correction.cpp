@@ -45,6 +45,24 @@ constexpr double kEndHandToleranceRad = deg_to_rad(0.2);
 constexpr double kFadeS = 0.15;
 constexpr int kMinFadeFrames = 2;
 
+// The planted legs' soft zone (plant_legs, core/generate/reach_body.hpp): a
+// pelvis that sinks 1.7 mm in a frame from straight legs bends a hard
+// two-bone knee by 7 degrees at once. Softened by 1 cm, a knee follows the
+// pelvis by at most sqrt(2 / (zone * leg length)), 0.9 degrees per millimetre
+// for a 1.75 m body, and a pelvis at standing height bends the knees by 10
+// degrees, 3.7 mm lower (more zone, fewer pops but farther from the
+// generator's hard legs: docs/network.md, "Knee pops"). Faded in over the
+// first kFadeS and out over the last, on the minimum-jerk profile, so the
+// start stays the standing pose and the end the corrected end pose (a
+// longer fade leaves more of the motion near standing height hard: 0.25 s
+// and 0.4 s gave more pops on the at-scale model, 0.08 s a twitch at the start).
+constexpr double kLegSoftZoneM = 0.01;
+
+double leg_soft_zone_m(std::size_t frame, std::size_t frames, double fps) {
+    const double t_s = double(frame) / fps, end_s = double(frames - 1) / fps;
+    return kLegSoftZoneM * min_jerk_weight(std::min(t_s, end_s - t_s) / kFadeS);
+}
+
 void copy_legs(const Pose& from, Pose& to) {
     to.root_ws = from.root_ws;
     to.local[kHips] = from.local[kHips];
@@ -53,9 +71,9 @@ void copy_legs(const Pose& from, Pose& to) {
 
 // The pelvis (translation and rotation) moved toward standing just far
 // enough that both planted legs are within their ranges (standing is).
-ActiveConfig legs_in_range(const ReachBody& body, ActiveConfig q) {
+ActiveConfig legs_in_range(const ReachBody& body, ActiveConfig q, double soft_zone_m = 0) {
     auto fits = [&](const ActiveConfig& c) {
-        return leg_limit_violation_rad(body, c) <= kLegLimitToleranceRad;
+        return leg_limit_violation_rad(body, c, soft_zone_m) <= kLegLimitToleranceRad;
     };
     if (fits(q)) return q;
     ActiveConfig standing_pelvis = q;
@@ -180,15 +198,16 @@ class IkCorrector final : public MotionCorrector {
         return out;
     }
 
-    Pose plant_feet(const Pose& frame) override {
-        // Most frames: the frame's own pelvis, planted legs in range.
-        Pose out = frame;
-        if (plant_legs(body_, out) && leg_limit_excess_rad(out) <= kLegLimitToleranceRad)
-            return out;
-        const ActiveConfig q = legs_in_range(body_, config_from_pose(body_, frame, false));
-        out = frame;
-        copy_legs(pose_body(body_, q).pose, out);
-        return out;
+    Status plant_feet(std::vector<PoseVector>& frames, double fps) override {
+        pelvis_shift_m_.assign(frames.size(), Vec3::Zero());
+        for (std::size_t f = 1; f < frames.size(); ++f) {
+            auto pose = unpack_pose(frames[f]);
+            REACHDB_TRY(pose);
+            const Pose p = planted(*pose, leg_soft_zone_m(f, frames.size(), fps));
+            pelvis_shift_m_[f] = pose->root_ws - p.root_ws;
+            frames[f] = pack_pose(p);
+        }
+        return {};
     }
 
     Status push_apart(std::vector<PoseVector>& frames, double fps) override {
@@ -221,19 +240,43 @@ class IkCorrector final : public MotionCorrector {
         constexpr int kIkPasses = 2;
         for (int pass = 0; pass < kIkPasses; ++pass) {
             std::vector<char> moved(n, 0);
-            if (!separate_with_ik(poses, fade, check, moved)) break;
+            if (!separate_with_ik(poses, fps, fade, check, moved)) break;
             for (std::size_t f = 1; f < n; ++f) changed[f] = changed[f] || moved[f];
             check = moved;
         }
         for (std::size_t f = 1; f < n; ++f) {
             if (!changed[f]) continue;
             project_to_limits(poses[f]);
-            frames[f] = pack_pose(plant_feet(poses[f]));
+            frames[f] = pack_pose(planted(unplanted(poses[f], f), leg_soft_zone_m(f, n, fps)));
         }
         return {};
     }
 
   private:
+    // A planted frame with the pelvis where plant_feet found it. Soft planting
+    // lowers a pelvis it is given anew (it is not idempotent, as hard
+    // planting is), so what push_apart changes is re-planted, and seeds its
+    // IK, from the unplanted pelvis plus the change.
+    Pose unplanted(const Pose& frame, std::size_t f) const {
+        Pose p = frame;
+        if (f < pelvis_shift_m_.size()) p.root_ws += pelvis_shift_m_[f];
+        return p;
+    }
+
+    // A frame with its legs planted, softly by soft_zone_m.
+    Pose planted(const Pose& frame, double soft_zone_m) const {
+        // Most frames: the frame's own pelvis, planted legs in range.
+        Pose out = frame;
+        if (plant_legs(body_, out, soft_zone_m) &&
+            leg_limit_excess_rad(out) <= kLegLimitToleranceRad)
+            return out;
+        const ActiveConfig q =
+            legs_in_range(body_, config_from_pose(body_, frame, false), soft_zone_m);
+        out = frame;
+        copy_legs(pose_body(body_, q, soft_zone_m).pose, out);
+        return out;
+    }
+
     double left_arm_clearance_m(const Pose& p) const {
         return min_clearance_involving(body_.capsules, forward_kinematics(body_.skeleton, p),
                                        kLeftArmJoints)
@@ -285,8 +328,8 @@ class IkCorrector final : public MotionCorrector {
     // from the frame; the change spread over the neighbours as turns of the
     // joints, exact at the solved frames.
     // Returns whether any frame needed it.
-    bool separate_with_ik(std::vector<Pose>& poses, int fade, const std::vector<char>& check,
-                          std::vector<char>& changed) const {
+    bool separate_with_ik(std::vector<Pose>& poses, double fps, int fade,
+                          const std::vector<char>& check, std::vector<char>& changed) const {
         const std::size_t n = poses.size();
         std::vector<Correction> at(n);
         std::vector<char> known(n, 0);
@@ -307,15 +350,16 @@ class IkCorrector final : public MotionCorrector {
             // Seeded with the previous frame's change when it had one: solved
             // from its own pose alone, each frame may land on another of the
             // many separating configurations, and the motion would flicker.
-            const ActiveConfig own = config_from_pose(body_, poses[f], false);
+            const ActiveConfig own = config_from_pose(body_, unplanted(poses[f], f), false);
             const ActiveConfig seed = known[f - 1] && f > 1 ? ActiveConfig(own + carried) : own;
-            const IkResult r =
-                solve_whole_body_ik(body_, t, seed, seed, push_options_, kPushIterations);
+            IkOptions options = push_options_;
+            options.leg_soft_zone_m = leg_soft_zone_m(f, n, fps);
+            const IkResult r = solve_whole_body_ik(body_, t, seed, seed, options, kPushIterations);
             carried = r.config - own;
             if (f + 1 == n && (r.position_error_m > kEndPalmToleranceM ||
                                r.rotation_error_rad > kEndHandToleranceRad))
                 continue;  // the goal comes first
-            const Pose solved = pose_body(body_, r.config).pose;
+            const Pose solved = pose_body(body_, r.config, options.leg_soft_zone_m).pose;
             Correction& k = at[f];
             k.root_m = solved.root_ws - poses[f].root_ws;
             for (const DofGroup& g : kRotationGroups)
@@ -359,6 +403,7 @@ class IkCorrector final : public MotionCorrector {
     ReachBody body_;
     IkOptions options_, push_options_;
     IkTarget target_;
+    std::vector<Vec3> pelvis_shift_m_;  // per frame: unplanted minus planted root, plant_feet's
 };
 }  // namespace
 

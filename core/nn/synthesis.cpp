@@ -169,11 +169,7 @@ Status synthesize_one(const Skeleton& sk, const ReachParams& p, const PoseVector
             project_frames_to_limits(m.frames, 1, long(m.frames.size()) - 1, kSolvedJoints));
         // The blend moves the hips; the legs follow so the feet stay put. The
         // first frame is the standing start, already planted.
-        for (std::size_t f = 1; f < m.frames.size(); ++f) {
-            auto frame = unpack_pose(m.frames[f]);
-            REACHDB_TRY(frame);
-            m.frames[f] = pack_pose((*corrector)->plant_feet(*frame));
-        }
+        REACHDB_TRY((*corrector)->plant_feet(m.frames, params.fps));
         REACHDB_TRY((*corrector)->push_apart(m.frames, params.fps));
         auto after = residuals_of(sk, p, m.frames);
         REACHDB_TRY(after);

@@ -29,9 +29,10 @@ class MotionCorrector {
     // The end pose moved so the palm meets the request's goal position and
     // rotation, with the feet planted where they stand.
     virtual Result<Pose> correct_end(const Pose& end_pose) = 0;
-    // A frame with its legs re-solved onto the planted feet (and the pelvis
-    // lowered where a leg could not reach); everything else unchanged.
-    virtual Pose plant_feet(const Pose& frame) = 0;
+    // Every frame but the first (the start pose) with its legs re-solved onto
+    // the planted feet (and the pelvis lowered where a leg could not reach);
+    // everything else unchanged. Fails on a bad pose vector.
+    virtual Status plant_feet(std::vector<PoseVector>& frames, double fps) = 0;
     // Frames (all but the first, the start pose) whose self-collision
     // clearance is below the margin pushed apart, the change faded in and
     // out over the neighbouring frames; the last frame's palm stays on the

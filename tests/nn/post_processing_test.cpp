@@ -245,6 +245,55 @@ TEST_CASE("the end correction reaches the goal from end poses in another basin",
     CHECK(reached == tries);
 }
 
+TEST_CASE("planted knees follow a sinking pelvis without a pop", "[nn][post_processing]") {
+    // The pelvis holds 2 mm above standing height (raw legs over-stretched)
+    // for half a second, then sinks 1.5 mm a frame through full leg
+    // extension. Hard two-bone legs stay straight until it passes standing
+    // height, then the knee bends as the square root of the drop: its
+    // frame-to-frame step jumps by 1.5 cm in one frame. Softened, the knees
+    // unlock over the soft zone's fade-in and then follow smoothly.
+    constexpr int kFrames = 40;
+    constexpr int kHoldFrames = 15;
+    constexpr double kFps = 30;
+    constexpr double kHoldAboveM = 0.002;
+    constexpr double kSinkPerFrameM = 0.0015;
+    // Measured: 20.7 mm hard (at the passage); soft 7.1 mm, at the start,
+    // where the fading-in zone first reaches the over-stretched legs, 2.8 mm
+    // where the sinking starts (the input's own kink), 0.2 mm at the passage.
+    constexpr double kKneeKinkM = 0.01;
+    const Skeleton sk = *make_skeleton(1.75);
+    const ReachParams params = sample_reach(3, 0);
+    auto corrector = make_ik_corrector()(sk, params);
+    REQUIRE(corrector.ok());
+    std::vector<PoseVector> frames;
+    for (int f = 0; f < kFrames; ++f) {
+        Pose p = standing_pose(sk);
+        p.root_ws.y() += kHoldAboveM - kSinkPerFrameM * std::max(0, f - kHoldFrames);
+        frames.push_back(pack_pose(p));
+    }
+    REQUIRE((*corrector)->plant_feet(frames, kFps).ok());
+    double kink_m = 0;
+    Vec3 prev_step = Vec3::Zero();
+    for (int f = 2; f < kFrames; ++f) {  // frame 0 is not planted
+        const auto knee_ws = [&](int i) {
+            return forward_kinematics(sk, *unpack_pose(frames[std::size_t(i)]))
+                .position_ws[kRightLeg];
+        };
+        const Vec3 step = knee_ws(f) - knee_ws(f - 1);
+        if (f > 2) kink_m = std::max(kink_m, (step - prev_step).norm());
+        prev_step = step;
+    }
+    INFO("largest change of the knee's step " << kink_m << " m");
+    CHECK(kink_m < kKneeKinkM);
+    // The ankles stay where they stand.
+    const WorldPose standing = forward_kinematics(sk, standing_pose(sk));
+    for (int f = 1; f < kFrames; ++f) {
+        const WorldPose w = forward_kinematics(sk, *unpack_pose(frames[std::size_t(f)]));
+        for (const int ankle : {kLeftFoot, kRightFoot})
+            CHECK((w.position_ws[ankle] - standing.position_ws[ankle]).norm() < kFeetPlantedM);
+    }
+}
+
 TEST_CASE("post-processed synthesis keeps the limits, the clearance and the goal",
           "[nn][post_processing]") {
     const std::vector<Motion> motions = test::synthetic_motions(400, 21);
