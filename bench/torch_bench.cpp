@@ -7,10 +7,16 @@
 // the validation MSE after every epoch for both, and the ratios. With --seeds
 // S both train S times (seeds 7, 8, ...: initial weights, shuffles, dropout)
 // and the final validation MSEs are compared as mean and standard deviation,
-// so a gap can be told from seed variance. Figures in docs/network.md.
-//   nn_torch_bench [--motions N] [--network K] [--epochs E] [--threads T] [--seeds S] [--dir D]
+// so a gap can be told from seed variance. With --same-start PyTorch loads
+// reachdb's initial weights and every epoch's sample order (epoch_order) per
+// seed, so the runs are paired: only the dropout masks differ, and with
+// --dropout 0 nothing does (the validation MSEs must agree to float rounding).
+// Figures in docs/network.md.
+//   nn_torch_bench [--motions N] [--network K] [--epochs E] [--threads T] [--seeds S]
+//                  [--dropout R] [--same-start] [--dir D]
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -33,6 +39,8 @@ struct Options {
     int epochs = 5;
     int threads = 2;
     int seeds = 1;
+    float dropout = 0.5f;     // the paper's, on each hidden layer
+    bool same_start = false;  // PyTorch starts from reachdb's weights and uses its order
     std::filesystem::path dir = std::filesystem::temp_directory_path() / "reachdb-torch-bench";
 };
 
@@ -51,10 +59,41 @@ void write_floats(const std::filesystem::path& path, const MatrixRM& m) {
     if (!out) die("cannot write " + path.string());
 }
 
+// reachdb's initial weights of one seed, each layer's weights (#inputs by
+// #outputs, row-major, as Layer stores them) then its bias, float32; and
+// every epoch's sample order, int64, one epoch after another.
+void write_same_start(const std::filesystem::path& dir, const SupervisedSet& train,
+                      const TrainParams& params, std::uint64_t seed) {
+    auto state = start_training(train, params, seed);
+    if (!state) die(state.error().message);
+    std::ofstream weights(dir / "start_weights.f32", std::ios::binary);
+    for (const Layer& layer : state->model.mlp.layers) {
+        weights.write(reinterpret_cast<const char*>(layer.weights.data()),
+                      std::streamsize(layer.weights.size() * sizeof(float)));
+        weights.write(reinterpret_cast<const char*>(layer.bias.data()),
+                      std::streamsize(layer.bias.size() * sizeof(float)));
+    }
+    if (!weights) die("cannot write " + (dir / "start_weights.f32").string());
+    std::ofstream order(dir / "order.i64", std::ios::binary);
+    for (int epoch = 0; epoch < params.epochs; ++epoch) {
+        std::vector<std::int64_t> rows;
+        for (long r : epoch_order(seed, epoch, train.size())) rows.push_back(r);
+        order.write(reinterpret_cast<const char*>(rows.data()),
+                    std::streamsize(rows.size() * sizeof(std::int64_t)));
+    }
+    if (!order) die("cannot write " + (dir / "order.i64").string());
+}
+
 Options parse(int argc, char** argv) {
     Options o;
-    for (int i = 1; i + 1 < argc; i += 2) {
+    for (int i = 1; i < argc; i += 2) {
         const std::string a = argv[i];
+        if (a == "--same-start") {
+            o.same_start = true;
+            --i;  // a flag: no value
+            continue;
+        }
+        if (i + 1 == argc) die("option " + a + " needs a value");
         const char* v = argv[i + 1];
         if (a == "--motions")
             o.motions = std::atol(v);
@@ -66,15 +105,19 @@ Options parse(int argc, char** argv) {
             o.threads = std::atoi(v);
         else if (a == "--seeds")
             o.seeds = std::atoi(v);
+        else if (a == "--dropout")
+            o.dropout = float(std::atof(v));
         else if (a == "--dir")
             o.dir = v;
         else
             die("unknown option " + a +
-                ": valid are --motions --network --epochs --threads --seeds --dir");
+                ": valid are --motions --network --epochs --threads --seeds --dropout "
+                "--same-start --dir");
     }
     if (o.motions < 100 || o.network < 0 || o.network >= kNetworkCount || o.epochs < 1 ||
-        o.threads < 1 || o.seeds < 1)
-        die("--motions >= 100, --network 0..9, --epochs >= 1, --threads >= 1, --seeds >= 1");
+        o.threads < 1 || o.seeds < 1 || !(o.dropout >= 0 && o.dropout < 1))
+        die("--motions >= 100, --network 0..9, --epochs >= 1, --threads >= 1, --seeds >= 1, "
+            "0 <= --dropout < 1");
     return o;
 }
 
@@ -91,7 +134,7 @@ std::vector<EpochFigures> train_reachdb(const SupervisedSet& train, const Superv
         const EpochReport r = trainer.run_epoch();
         figures.push_back({r.samples_per_s, r.record.validation_loss});
         std::printf(
-            "reachdb seed %llu epoch %d: %.2f s, %.0f samples/s, loss %.5f, validation %.5f\n",
+            "reachdb seed %llu epoch %d: %.2f s, %.0f samples/s, loss %.7f, validation %.7f\n",
             static_cast<unsigned long long>(seed), r.epoch, r.seconds, r.samples_per_s,
             r.record.train_loss, r.record.validation_loss);
     }
@@ -105,7 +148,8 @@ std::vector<EpochFigures> train_torch(const Options& o, const TrainParams& param
                                 "/bench/torch_train.py " + o.dir.string() + " " +
                                 std::to_string(o.epochs) + " " + std::to_string(params.batch_size) +
                                 " 0.01 " + std::to_string(params.dropout_rate) + " " +
-                                std::to_string(o.threads) + " " + std::to_string(seed);
+                                std::to_string(o.threads) + " " + std::to_string(seed) +
+                                (o.same_start ? " --same-start" : "");
     std::FILE* pipe = ::popen(command.c_str(), "r");
     if (!pipe) die("cannot run " + command);
     std::vector<EpochFigures> figures;
@@ -117,7 +161,7 @@ std::vector<EpochFigures> train_torch(const Options& o, const TrainParams& param
                         &val_loss) == 5) {
             figures.push_back({rate, val_loss});
             std::printf(
-                "pytorch seed %llu epoch %d: %.2f s, %.0f samples/s, loss %.5f, validation %.5f\n",
+                "pytorch seed %llu epoch %d: %.2f s, %.0f samples/s, loss %.7f, validation %.7f\n",
                 static_cast<unsigned long long>(seed), epoch, seconds, rate, loss, val_loss);
         } else {
             std::fputs(line, stdout);
@@ -145,6 +189,35 @@ Summary summarize(const std::vector<std::vector<EpochFigures>>& runs) {
     return s;
 }
 
+// Paired runs (--same-start): the final validation MSE's difference
+// reachdb - PyTorch per seed as mean and standard error, the seeds where
+// reachdb is lower, and the largest relative difference over every epoch.
+void print_paired(const std::vector<std::vector<EpochFigures>>& ours,
+                  const std::vector<std::vector<EpochFigures>>& torch) {
+    const std::size_t n = ours.size();
+    double mean = 0, sd = 0, largest_relative = 0;
+    int lower = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+        const double d = ours[k].back().validation_mse - torch[k].back().validation_mse;
+        mean += d / double(n);
+        lower += d < 0 ? 1 : 0;
+        for (std::size_t e = 0; e < ours[k].size(); ++e)
+            largest_relative = std::max(
+                largest_relative, std::abs(ours[k][e].validation_mse - torch[k][e].validation_mse) /
+                                      torch[k][e].validation_mse);
+    }
+    for (std::size_t k = 0; k < n; ++k)
+        sd += std::pow(ours[k].back().validation_mse - torch[k].back().validation_mse - mean, 2);
+    sd = n > 1 ? std::sqrt(sd / double(n - 1)) : 0.0;
+    const double se = sd / std::sqrt(double(n));
+    std::printf(
+        "paired (same start and order): final validation MSE reachdb - pytorch %.3e +- %.3e "
+        "(mean +- standard error, %zu seeds; %.1f standard errors), reachdb lower in %d of %zu\n",
+        mean, se, n, se > 0 ? mean / se : 0.0, lower, n);
+    std::printf("largest relative validation MSE difference over all epochs: %.3g\n",
+                largest_relative);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -167,13 +240,15 @@ int main(int argc, char** argv) {
     const SupervisedSet val = network_set(*data, o.network, validation);
     std::printf(
         "data: %zu ground-truth motions (core/generate, seed 11), network %d: %ld training, "
-        "%ld validation samples; %d threads, %d epochs\n",
-        motions.size(), o.network, train.size(), val.size(), o.threads, o.epochs);
+        "%ld validation samples; %d threads, %d epochs, dropout %g%s\n",
+        motions.size(), o.network, train.size(), val.size(), o.threads, o.epochs, o.dropout,
+        o.same_start ? ", same start and order" : "");
 
     TrainParams params;  // the paper's: 800/600, SGD 0.01, batch 128, dropout 0.5, Glorot
     params.epochs = o.epochs;
     params.patience = 0;
     params.threads = o.threads;
+    params.dropout_rate = o.dropout;
     // The normalisers are the training set's statistics: the same for every seed.
     auto fitted = start_training(train, params, kFirstSeed);
     if (!fitted) die(fitted.error().message);
@@ -198,6 +273,7 @@ int main(int argc, char** argv) {
     std::vector<std::vector<EpochFigures>> ours, torch;
     for (int k = 0; k < o.seeds; ++k) {
         const std::uint64_t seed = kFirstSeed + std::uint64_t(k);
+        if (o.same_start) write_same_start(o.dir, train, params, seed);
         ours.push_back(train_reachdb(train, val, params, seed));
         torch.push_back(train_torch(o, params, seed));
     }
@@ -208,6 +284,7 @@ int main(int argc, char** argv) {
         "validation MSE (normalised) after %d epochs, %d seeds (mean, sd): reachdb %.5f +- %.5f, "
         "pytorch %.5f +- %.5f: reachdb/pytorch %.3f\n",
         o.epochs, o.seeds, a.mean_mse, a.sd_mse, b.mean_mse, b.sd_mse, a.mean_mse / b.mean_mse);
+    if (o.same_start) print_paired(ours, torch);
     std::filesystem::remove_all(o.dir);
     return 0;
 }

@@ -1,5 +1,6 @@
 #include "core/nn/trainer.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numeric>
@@ -64,6 +65,14 @@ double mean_squared_error(const MatrixRM& a, const MatrixRM& b) {
     return a.size() > 0 ? sum / double(a.size()) : 0.0;
 }
 
+std::vector<long> epoch_order(std::uint64_t seed, int epoch, long rows) {
+    std::vector<long> order(static_cast<std::size_t>(std::max(rows, 0L)));
+    std::iota(order.begin(), order.end(), 0L);
+    Rng rng(seed, kShuffleStream + std::uint64_t(epoch));
+    shuffle(std::span<long>(order), rng);
+    return order;
+}
+
 Result<TrainerState> start_training(const SupervisedSet& train, const TrainParams& params,
                                     std::uint64_t seed) {
     REACHDB_TRY(params.validate());
@@ -119,12 +128,8 @@ EpochReport NetworkTrainer::run_epoch() {
     const int epoch = s.epochs_done;
     const double lr = params_.optimizer.rate_at(epoch, params_.epochs);
 
-    // The order of an epoch depends on (seed, epoch) only, so a resumed run repeats it.
     const long n = train_x_.rows();
-    std::vector<long> order(static_cast<std::size_t>(n));
-    std::iota(order.begin(), order.end(), 0L);
-    Rng rng(seed_, kShuffleStream + std::uint64_t(epoch));
-    shuffle(std::span<long>(order), rng);
+    const std::vector<long> order = epoch_order(seed_, epoch, n);
 
     const long batch = params_.batch_size;
     const long in_dims = train_x_.cols(), out_dims = train_y_.cols();

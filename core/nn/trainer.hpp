@@ -112,6 +112,11 @@ class NetworkTrainer {
     MatrixRM batch_x_, batch_y_, d_out_;
 };
 
+// The sample order of training epoch `epoch` (0-based) over `rows` samples:
+// a permutation of 0 .. rows-1 that depends on (seed, epoch, rows) only, so a
+// resumed run repeats it and bench/torch_bench.cpp can hand it to PyTorch.
+std::vector<long> epoch_order(std::uint64_t seed, int epoch, long rows);
+
 // Mean over all entries of (a - b)^2, accumulated in double in a fixed order.
 double mean_squared_error(const MatrixRM& a, const MatrixRM& b);
 

@@ -1,7 +1,10 @@
 #include "core/nn/trainer.hpp"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <numeric>
+#include <vector>
 
 #include "core/nn/random.hpp"
 
@@ -96,6 +99,22 @@ TEST_CASE("two-thread training is deterministic", "[nn][trainer]") {
     CHECK(same_weights(a.model.mlp, b.model.mlp));
     p.threads = 0;
     CHECK(training_threads(p, std::vector<int>{3, 32, 32, 2}) == 1);
+}
+
+TEST_CASE("an epoch's sample order is a permutation of (seed, epoch) only", "[nn][trainer]") {
+    constexpr long kRows = 1000;
+    const std::vector<long> order = epoch_order(11, 3, kRows);
+    std::vector<long> sorted = order;
+    std::sort(sorted.begin(), sorted.end());
+    std::vector<long> identity(kRows);
+    std::iota(identity.begin(), identity.end(), 0L);
+    CHECK(sorted == identity);
+    CHECK(order != identity);
+    // The same (seed, epoch) always gives the same order; another seed or epoch another.
+    CHECK(epoch_order(11, 3, kRows) == order);
+    CHECK(epoch_order(12, 3, kRows) != order);
+    CHECK(epoch_order(11, 4, kRows) != order);
+    CHECK(epoch_order(11, 0, 0).empty());
 }
 
 TEST_CASE("early stopping keeps the best weights", "[nn][trainer]") {
