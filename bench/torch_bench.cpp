@@ -144,12 +144,11 @@ std::vector<EpochFigures> train_reachdb(const SupervisedSet& train, const Superv
 // PyTorch's run of one seed on the data written to dir.
 std::vector<EpochFigures> train_torch(const Options& o, const TrainParams& params,
                                       std::uint64_t seed) {
-    const std::string command = std::string("/usr/bin/python3 ") + REACHDB_SOURCE_DIR +
-                                "/bench/torch_train.py " + o.dir.string() + " " +
-                                std::to_string(o.epochs) + " " + std::to_string(params.batch_size) +
-                                " 0.01 " + std::to_string(params.dropout_rate) + " " +
-                                std::to_string(o.threads) + " " + std::to_string(seed) +
-                                (o.same_start ? " --same-start" : "");
+    const std::string command =
+        std::string("/usr/bin/python3 ") + REACHDB_SOURCE_DIR + "/bench/torch_train.py " +
+        o.dir.string() + " " + std::to_string(o.epochs) + " " + std::to_string(params.batch_size) +
+        " 0.01 " + std::to_string(params.dropout_rate) + " " + std::to_string(o.threads) + " " +
+        std::to_string(seed) + (o.same_start ? " --same-start" : "");
     std::FILE* pipe = ::popen(command.c_str(), "r");
     if (!pipe) die("cannot run " + command);
     std::vector<EpochFigures> figures;
