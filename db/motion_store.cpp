@@ -191,11 +191,49 @@ Result<int64_t> insert_motion(Library& library, const MotionRecord& record,
     return insert_validated(library, record, created_at);
 }
 
+namespace {
+// Names a motion of a batch in an error: its generator index where it has one
+// (what `reachdb generate` reports and resumes by), else its position.
+std::string batch_motion(std::span<const MotionRecord> records, size_t i) {
+    const MotionRecord& r = records[i];
+    return r.gen_index ? cat("motion of generator index ", *r.gen_index)
+                       : cat("motion ", i, " of the batch");
+}
+
+Status validate_batch(std::span<const MotionRecord> records) {
+    for (size_t i = 0; i < records.size(); ++i)
+        if (auto s = records[i].validate(); !s)
+            return Error{cat(batch_motion(records, i), ": ", s.error().message)};
+    return {};
+}
+
+Result<std::vector<int64_t>> insert_validated_batch(Library& library,
+                                                    std::span<const MotionRecord> records,
+                                                    const JobItems& job_items) {
+    const std::string created_at = utc_timestamp();
+    std::vector<int64_t> ids;
+    ids.reserve(records.size());
+    std::vector<GoalEntry> goals;
+    const bool batch_goals = goal_rtree_batch_supported();
+    if (batch_goals) goals.reserve(records.size());
+    for (size_t i = 0; i < records.size(); ++i) {
+        auto id = insert_validated(library, records[i], created_at, batch_goals ? &goals : nullptr);
+        if (!id) return Error{cat(batch_motion(records, i), ": ", id.error().message)};
+        ids.push_back(*id);
+    }
+    REACHDB_TRY(insert_goals(library, goals));
+    REACHDB_TRY(mark_items_done(library, job_items));
+    return ids;
+}
+}  // namespace
+
 Result<std::vector<int64_t>> insert_motions(Library& library, std::span<const MotionRecord> records,
                                             const JobItems& job_items) {
+    // A bad batch is refused before the write lock is taken.
+    REACHDB_TRY(validate_batch(records));
     auto txn = WriteTransaction::begin(library);
     if (!txn) return txn.error();
-    auto ids = insert_motions_in_transaction(library, records, job_items);
+    auto ids = insert_validated_batch(library, records, job_items);
     REACHDB_TRY(ids);
     REACHDB_TRY(txn->commit());
     return ids;
@@ -206,23 +244,8 @@ Result<std::vector<int64_t>> insert_motions_in_transaction(Library& library,
                                                            const JobItems& job_items) {
     if (!library.connection().in_transaction())
         return Error{"insert_motions_in_transaction needs an open WriteTransaction"};
-    for (size_t i = 0; i < records.size(); ++i)
-        if (auto s = records[i].validate(); !s)
-            return Error{cat("motion ", i, " of the batch: ", s.error().message)};
-    const std::string created_at = utc_timestamp();
-    std::vector<int64_t> ids;
-    ids.reserve(records.size());
-    std::vector<GoalEntry> goals;
-    const bool batch_goals = goal_rtree_batch_supported();
-    if (batch_goals) goals.reserve(records.size());
-    for (size_t i = 0; i < records.size(); ++i) {
-        auto id = insert_validated(library, records[i], created_at, batch_goals ? &goals : nullptr);
-        if (!id) return Error{cat("motion ", i, " of the batch: ", id.error().message)};
-        ids.push_back(*id);
-    }
-    REACHDB_TRY(insert_goals(library, goals));
-    REACHDB_TRY(mark_items_done(library, job_items));
-    return ids;
+    REACHDB_TRY(validate_batch(records));
+    return insert_validated_batch(library, records, job_items);
 }
 
 Result<StoredMotion> read_motion(Library& library, int64_t id) {

@@ -175,6 +175,33 @@ TEST_CASE("a batch with a bad motion leaves the library as it was", "[db][store]
     CHECK(*motion_count(lib) == 7);
 }
 
+TEST_CASE("a bad batch is refused before the write lock, named by its generator index",
+          "[db][store]") {
+    TempDir dir;
+    Library lib = create(dir);
+    // Another writer holds the lock; a busy wait of 0 ms makes taking it fail at once.
+    auto other = Library::open(dir / "library.db", {.access = Access::kReadWrite});
+    REQUIRE(other.ok());
+    REQUIRE(other->connection().exec("BEGIN IMMEDIATE").ok());
+    auto waiting =
+        Library::open(dir / "library.db", {.access = Access::kReadWrite, .busy_timeout_ms = 0});
+    REQUIRE(waiting.ok());
+    std::mt19937_64 rng(9);
+    std::vector<MotionRecord> batch(3);
+    for (auto& r : batch) r.motion = random_motion(rng, 2);
+    batch[1].gen_index = 17;
+    batch[1].motion.params.height_m = NAN;
+    auto r = insert_motions(*waiting, batch);
+    REQUIRE_FALSE(r.ok());
+    CHECK_THAT(r.error().message,
+               Catch::Contains("motion of generator index 17: body height nan m is out of range"));
+    // A good batch does need the lock.
+    batch[1].motion.params.height_m = 1.7;
+    CHECK_FALSE(insert_motions(*waiting, batch).ok());
+    REQUIRE(other->connection().exec("ROLLBACK").ok());
+    CHECK(insert_motions(*waiting, batch).ok());
+}
+
 TEST_CASE("a frame BLOB of the wrong size is a clear read error", "[db][store]") {
     TempDir dir;
     Library lib = create(dir);
