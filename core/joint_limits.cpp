@@ -215,6 +215,14 @@ bool clearly_inside_limits(int joint, const Quat& local) {
     return clearly_inside(joint, local);
 }
 
+bool principal_angles_in_box(int joint, const Quat& local, double tolerance_rad) {
+    if (clearly_inside_limits(joint, local)) return true;
+    const JointLimits& l = joint_limits(joint);
+    const EulerAngles a = euler_from_quat(local, l.order);
+    return (a.array() >= l.min_rad.array() - tolerance_rad).all() &&
+           (a.array() <= l.max_rad.array() + tolerance_rad).all();
+}
+
 EulerAngles angles_nearest_range(int joint, const Quat& local) {
     return angles_nearest_range(joint_limits(joint), local);
 }

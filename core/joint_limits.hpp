@@ -20,6 +20,12 @@ const JointLimits& joint_limits(int joint);
 // trigonometry. False means "not sure", never "outside".
 bool clearly_inside_limits(int joint, const Quat& local);
 
+// Whether the principal Euler angles of a local rotation lie inside its
+// joint's box widened by tolerance_rad (clearly_inside_limits first, then
+// the decomposition). Inside means no violation; outside may still be in
+// range through the other equivalent triple (limit_violation_rad decides).
+bool principal_angles_in_box(int joint, const Quat& local, double tolerance_rad = 0);
+
 // How far (radians) a local rotation lies outside its joint's range; 0 inside.
 double limit_violation_rad(int joint, const Quat& local);
 // The largest violation over all joints of a pose, and the joint (-1 if none).

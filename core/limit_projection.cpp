@@ -1,6 +1,7 @@
 #include "core/limit_projection.hpp"
 
 #include <cmath>
+#include <optional>
 
 #include "core/joint_limits.hpp"
 
@@ -14,14 +15,6 @@ namespace {
 // zero-width angle a few 1e-7 rad off its bound: that counts as inside,
 // far below the 0.1 degree (1.7e-3 rad) reachdb eval counts as a violation.
 constexpr double kInsideToleranceRad = 1e-6;
-
-bool inside(int joint, const Quat& q) {
-    if (clearly_inside_limits(joint, q)) return true;
-    const JointLimits& l = joint_limits(joint);
-    const EulerAngles a = euler_from_quat(q, l.order);
-    return (a.array() >= l.min_rad.array() - kInsideToleranceRad).all() &&
-           (a.array() <= l.max_rad.array() + kInsideToleranceRad).all();
-}
 
 Vec3 rotation_vector(const Quat& q) {
     const Eigen::AngleAxisd aa(canonical(q));
@@ -97,10 +90,16 @@ int leading_free_angles(const JointLimits& l) {
 // |c0 cos h + c1 sin h| = |c| |cos(h - atan2(c1, c0))|: the peak, shifted by
 // a half turn (the same rotation's other sign) into the interval, else the
 // better end.
+// A half angle is one of a rotation's two signs: h and h + pi are the same
+// rotation. The one of h - pi, h, h + pi in [lo, hi], if any.
+std::optional<double> half_angle_in(double h, double lo, double hi) {
+    for (const double turned : {h - kPi, h, h + kPi})
+        if (turned >= lo && turned <= hi) return turned;
+    return std::nullopt;
+}
+
 double best_half_angle(const Eigen::Vector2d& c, double lo, double hi) {
-    const double peak = std::atan2(c[1], c[0]);
-    for (const double h : {peak - kPi, peak, peak + kPi})
-        if (h >= lo && h <= hi) return h;
+    if (const auto peak = half_angle_in(std::atan2(c[1], c[0]), lo, hi)) return *peak;
     auto value = [&](double h) { return std::abs(c[0] * std::cos(h) + c[1] * std::sin(h)); };
     return value(lo) >= value(hi) ? lo : hi;
 }
@@ -133,28 +132,24 @@ EulerAngles nearest_free_angles(const JointLimits& l, int free, const Quat& q) {
     Eigen::Matrix2d m;
     m << p.w(), v.dot(e1), v.dot(e0), v.dot(e0.cross(e1));
     const double lo1 = 0.5 * l.min_rad[1], hi1 = 0.5 * l.max_rad[1];
-    // A half angle is one of a rotation's two signs: h and h + pi are the same.
-    auto into_range = [](double& h, double lo, double hi) {
-        for (const double turned : {h - kPi, h, h + kPi})
-            if (turned >= lo && turned <= hi) {
-                h = turned;
-                return true;
-            }
-        return false;
-    };
     // The top right singular vector: the top eigenvector of M^T M.
     const Eigen::Matrix2d s = m.transpose() * m;
-    double h1 = 0.5 * std::atan2(2 * s(0, 1), s(0, 0) - s(1, 1));
-    const Eigen::Vector2d mv = m * unit_at(h1);
-    double h0 = std::atan2(mv[1], mv[0]);
-    if (into_range(h0, lo0, hi0) && into_range(h1, lo1, hi1)) {
-        a[0] = 2 * h0, a[1] = 2 * h1;
+    const double top1 = 0.5 * std::atan2(2 * s(0, 1), s(0, 0) - s(1, 1));
+    const Eigen::Vector2d mv = m * unit_at(top1);
+    const auto h0 = half_angle_in(std::atan2(mv[1], mv[0]), lo0, hi0);
+    const auto h1 = half_angle_in(top1, lo1, hi1);
+    if (h0 && h1) {
+        a[0] = 2 * *h0;
+        a[1] = 2 * *h1;
         return a;
     }
     double best = -1;
     auto consider = [&](double c0, double c1) {
         const double f = std::abs(unit_at(c0).dot(m * unit_at(c1)));
-        if (f > best) best = f, a[0] = 2 * c0, a[1] = 2 * c1;
+        if (f <= best) return;
+        best = f;
+        a[0] = 2 * c0;
+        a[1] = 2 * c1;
     };
     for (const double c0 : {lo0, hi0})
         consider(c0, best_half_angle(m.transpose() * unit_at(c0), lo1, hi1));
@@ -189,7 +184,7 @@ Quat nearest_in_range(int joint, const Quat& local) {
 bool project_to_limits(Pose& pose, std::span<const int> joints) {
     bool changed = false;
     auto project = [&](int j) {
-        if (inside(j, pose.local[j])) return;
+        if (principal_angles_in_box(j, pose.local[j], kInsideToleranceRad)) return;
         pose.local[j] = nearest_in_range(j, pose.local[j]);
         changed = true;
     };

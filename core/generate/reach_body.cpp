@@ -133,10 +133,7 @@ double leg_limit_excess_rad(const Pose& p) {
         for (int k = 0; k < 3; ++k) {
             // Fast path: the principal Euler decomposition inside the box
             // means no violation; otherwise ask for the exact excess.
-            const JointLimits& l = joint_limits(leg[k]);
-            const EulerAngles a = euler_from_quat(p.local[leg[k]], l.order);
-            if ((a.array() >= l.min_rad.array()).all() && (a.array() <= l.max_rad.array()).all())
-                continue;
+            if (principal_angles_in_box(leg[k], p.local[leg[k]])) continue;
             worst = std::max(worst, limit_violation_rad(leg[k], p.local[leg[k]]));
         }
     return worst;
