@@ -362,15 +362,7 @@ class BatchInsert {
             (*s)->bind_blob_static(2, blob);
             REACHDB_TRY((*s)->run());
         }
-        std::vector<std::pair<int64_t, int64_t>> parents(node_parent_.begin(), node_parent_.end());
-        std::sort(parents.begin(), parents.end());
-        for (const auto& [nodeno, parent] : parents) {
-            auto s = library_.cached(kWriteParentSql);
-            if (!s) return s.error();
-            (*s)->bind(1, nodeno);
-            (*s)->bind(2, parent);
-            REACHDB_TRY((*s)->run());
-        }
+        REACHDB_TRY(write_pairs(node_parent_, kWriteParentSql));
         // The batch's rows with their exact goals, then older rows a split moved.
         for (const GoalEntry& g : goals) {
             auto s = library_.cached(kInsertRowSql);
@@ -385,13 +377,19 @@ class BatchInsert {
                 return Error{cat("goal of motion ", g.motion_id, ": ", r.error().message)};
             row_leaf_.erase(leaf);
         }
-        std::vector<std::pair<int64_t, int64_t>> moved(row_leaf_.begin(), row_leaf_.end());
-        std::sort(moved.begin(), moved.end());
-        for (const auto& [rowid, nodeno] : moved) {
-            auto s = library_.cached(kMoveRowSql);
+        return write_pairs(row_leaf_, kMoveRowSql);
+    }
+
+    // Each (key, value) bound as ?1, ?2 of `sql`, in key order (the writes
+    // do not depend on the hash map's order).
+    Status write_pairs(const std::unordered_map<int64_t, int64_t>& pairs, std::string_view sql) {
+        std::vector<std::pair<int64_t, int64_t>> sorted(pairs.begin(), pairs.end());
+        std::sort(sorted.begin(), sorted.end());
+        for (const auto& [key, value] : sorted) {
+            auto s = library_.cached(sql);
             if (!s) return s.error();
-            (*s)->bind(1, rowid);
-            (*s)->bind(2, nodeno);
+            (*s)->bind(1, key);
+            (*s)->bind(2, value);
             REACHDB_TRY((*s)->run());
         }
         return {};
