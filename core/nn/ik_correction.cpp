@@ -52,15 +52,14 @@ constexpr int kMinFadeFrames = 2;
 // for a 1.75 m body, and a pelvis at standing height bends the knees by 10
 // degrees, 3.7 mm lower (more zone, fewer pops but farther from the
 // generator's hard legs: docs/network.md, "Knee pops"). Faded in over the
-// first kFadeS and out over the last, on the minimum-jerk profile, so the
-// start stays the standing pose and the end the corrected end pose (a
-// longer fade leaves more of the motion near standing height hard: 0.25 s
-// and 0.4 s gave more pops on the at-scale model, 0.08 s a twitch at the start).
+// first kFadeS on the minimum-jerk profile, so the start stays the standing
+// pose; whole from then on (every motion lasts longer, kMinDurationS), the
+// end correction's IK included, so the knees do not lock again at the end.
 constexpr double kLegSoftZoneM = 0.01;
+static_assert(kFadeS < kMinDurationS, "the zone is whole at every motion's last frame");
 
-double leg_soft_zone_m(std::size_t frame, std::size_t frames, double fps) {
-    const double t_s = double(frame) / fps, end_s = double(frames - 1) / fps;
-    return kLegSoftZoneM * min_jerk_weight(std::min(t_s, end_s - t_s) / kFadeS);
+double leg_soft_zone_m(std::size_t frame, double fps) {
+    return kLegSoftZoneM * min_jerk_weight(double(frame) / fps / kFadeS);
 }
 
 void copy_legs(const Pose& from, Pose& to) {
@@ -169,6 +168,7 @@ class IkCorrector final : public MotionCorrector {
   public:
     IkCorrector(ReachBody body, const ReachParams& params, const IkOptions& options)
         : body_(std::move(body)), options_(options) {
+        options_.leg_soft_zone_m = kLegSoftZoneM;  // the last frame's legs
         target_.palm_ws = params.goal_ws;
         target_.hand_ws = params.goal_rot;
         target_.trunk_use = 1.0;  // the end correction may use the whole body
@@ -177,7 +177,8 @@ class IkCorrector final : public MotionCorrector {
     }
 
     Result<Pose> correct_end(const Pose& end_pose) override {
-        const ActiveConfig seed = legs_in_range(body_, config_from_pose(body_, end_pose, true));
+        const ActiveConfig seed =
+            legs_in_range(body_, config_from_pose(body_, end_pose, true), kLegSoftZoneM);
         // The network's own end pose is the null-space rest posture: the IK
         // moves only as far from it as the goal requires.
         IkResult r = solve_whole_body_ik(body_, target_, seed, seed, options_);
@@ -189,12 +190,15 @@ class IkCorrector final : public MotionCorrector {
                                                        options_, 2 * options_.max_iterations);
             if (fresh.position_error_m < r.position_error_m) r = fresh;
         }
-        const BodyState st = pose_body(body_, r.config);
+        const BodyState st = pose_body(body_, r.config, kLegSoftZoneM);
         Pose out = end_pose;
         copy_legs(st.pose, out);
         for (const DofGroup& g : kRotationGroups)
             for (int k = 0; k < g.joint_count; ++k)
                 out.local[g.joints[k]] = st.pose.local[g.joints[k]];
+        // The pelvis before planting: plant_feet plants the last frame with
+        // the same soft legs, which puts it, and the palm, where the IK had them.
+        out.root_ws = body_.standing.root_ws + r.config.segment<3>(kDofRoot);
         return out;
     }
 
@@ -203,7 +207,7 @@ class IkCorrector final : public MotionCorrector {
         for (std::size_t f = 1; f < frames.size(); ++f) {
             auto pose = unpack_pose(frames[f]);
             REACHDB_TRY(pose);
-            const Pose p = planted(*pose, leg_soft_zone_m(f, frames.size(), fps));
+            const Pose p = planted(*pose, leg_soft_zone_m(f, fps));
             pelvis_shift_m_[f] = pose->root_ws - p.root_ws;
             frames[f] = pack_pose(p);
         }
@@ -247,7 +251,7 @@ class IkCorrector final : public MotionCorrector {
         for (std::size_t f = 1; f < n; ++f) {
             if (!changed[f]) continue;
             project_to_limits(poses[f]);
-            frames[f] = pack_pose(planted(unplanted(poses[f], f), leg_soft_zone_m(f, n, fps)));
+            frames[f] = pack_pose(planted(unplanted(poses[f], f), leg_soft_zone_m(f, fps)));
         }
         return {};
     }
@@ -353,7 +357,7 @@ class IkCorrector final : public MotionCorrector {
             const ActiveConfig own = config_from_pose(body_, unplanted(poses[f], f), false);
             const ActiveConfig seed = known[f - 1] && f > 1 ? ActiveConfig(own + carried) : own;
             IkOptions options = push_options_;
-            options.leg_soft_zone_m = leg_soft_zone_m(f, n, fps);
+            options.leg_soft_zone_m = leg_soft_zone_m(f, fps);
             const IkResult r = solve_whole_body_ik(body_, t, seed, seed, options, kPushIterations);
             carried = r.config - own;
             if (f + 1 == n && (r.position_error_m > kEndPalmToleranceM ||

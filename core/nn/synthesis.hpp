@@ -26,8 +26,8 @@ namespace reachdb::nn {
 class MotionCorrector {
   public:
     virtual ~MotionCorrector() = default;
-    // The end pose moved so the palm meets the request's goal position and
-    // rotation, with the feet planted where they stand.
+    // The end pose moved so that, with its legs planted (plant_feet), the
+    // palm meets the request's goal position and rotation.
     virtual Result<Pose> correct_end(const Pose& end_pose) = 0;
     // Every frame but the first (the start pose) with its legs re-solved onto
     // the planted feet (and the pelvis lowered where a leg could not reach);

@@ -235,8 +235,13 @@ TEST_CASE("the end correction reaches the goal from end poses in another basin",
                 q[d] = body.lower[d] + rng.uniform() * (body.upper[d] - body.lower[d]);
             const auto end = (*corrector)->correct_end(pose_body(body, q).pose);
             REQUIRE(end.ok());
-            const Vec3 palm_ws =
-                palm_position_ws(body.skeleton, forward_kinematics(body.skeleton, *end));
+            // As synthesis uses it: the last frame of a motion, its legs planted.
+            constexpr double kFps = 30;
+            std::vector<PoseVector> frames(std::size_t(kFps), pack_pose(body.standing));  // 1 s
+            frames.back() = pack_pose(*end);
+            REQUIRE((*corrector)->plant_feet(frames, kFps).ok());
+            const Vec3 palm_ws = palm_position_ws(
+                body.skeleton, forward_kinematics(body.skeleton, *unpack_pose(frames.back())));
             INFO("goal " << i << " seed " << k << ": " << (palm_ws - p.goal_ws).norm() << " m off");
             ++tries;
             reached += (palm_ws - p.goal_ws).norm() < kHandOnGoalM;
