@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
         double deviation;
         std::uint64_t index;
         PathKind kind;
-        double straightness, duration_s, speed_mps;
+        double straightness, duration_s, velocity_mps;
     };
     std::vector<Worst> worst;
     constexpr std::uint64_t kChunk = 1000;  // bounds memory: frames are dropped after measuring
@@ -121,7 +121,7 @@ int main(int argc, char** argv) {
             if (!body) body = std::make_unique<ReachBody>(*make_reach_body(m.params.height_m));
             const auto palm = *palm_trajectory_ws(body->skeleton, m);
             const SpeedProfile sp =
-                measure_speed_profile(palm, m.fps, m.duration_s, m.params.speed_mps);
+                measure_speed_profile(palm, m.fps, m.duration_s, m.params.velocity_mps);
             peak.add(sp.peak_error_fraction);
             deviation.add(sp.max_deviation_fraction);
             (kind == PathKind::kPlanned  ? deviation_p
@@ -130,7 +130,7 @@ int main(int argc, char** argv) {
                 .add(sp.max_deviation_fraction);
             if (worst_count > 0)
                 worst.push_back({sp.max_deviation_fraction, it.index, kind, q.path_straightness,
-                                 m.duration_s, m.params.speed_mps});
+                                 m.duration_s, m.params.velocity_mps});
         }
     }
     const int total = static_cast<int>(count);
@@ -180,6 +180,6 @@ int main(int argc, char** argv) {
             "%.2f m/s\n",
             k + 1, static_cast<unsigned long long>(worst[k].index),
             kKindNames[static_cast<int>(worst[k].kind)], 100 * worst[k].deviation,
-            worst[k].straightness, worst[k].duration_s, worst[k].speed_mps);
+            worst[k].straightness, worst[k].duration_s, worst[k].velocity_mps);
     return 0;
 }

@@ -54,7 +54,7 @@ double axis_value(BlendAxis axis, const db::MotionSummary& m) {
         case BlendAxis::kHeight:
             return m.height_m;
         case BlendAxis::kVelocity:
-            return m.speed_mps;
+            return m.velocity_mps;
         case BlendAxis::kGoalX:
             return m.goal_ws.x();
         case BlendAxis::kGoalY:

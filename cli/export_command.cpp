@@ -177,7 +177,7 @@ std::string extension(ExportFormat f) { return cat(".", format_name(f)); }
 std::string clip_file_name(const db::MotionSummary& m, ExportFormat f) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "reach_%06lld_h%.2f_v%.2f_g%+.2f%+.2f%+.2f",
-                  static_cast<long long>(m.id), m.height_m, m.speed_mps, m.goal_ws.x(),
+                  static_cast<long long>(m.id), m.height_m, m.velocity_mps, m.goal_ws.x(),
                   m.goal_ws.y(), m.goal_ws.z());
     return buf + extension(f);
 }
@@ -364,7 +364,7 @@ json clip_json(db::Library& lib, const db::MotionSummary& m, const WrittenClip& 
     c["sweep_id"] = m.sweep_id ? json(*m.sweep_id) : json(nullptr);
     c["seed"] = m.seed ? json(*m.seed) : json(nullptr);
     c["height_m"] = number(m.height_m);
-    c["velocity_mps"] = number(m.speed_mps);
+    c["velocity_mps"] = number(m.velocity_mps);
     c["goal"] = {
         {"position_m", {number(m.goal_ws.x()), number(m.goal_ws.y()), number(m.goal_ws.z())}},
         {"rotation_wxyz",

@@ -75,8 +75,8 @@ std::string GenerateSpec::config_json() const {
         {"min_height_m", s.min_height_m},
         {"max_height_m", s.max_height_m},
         {"height_step_m", s.height_step_m},
-        {"min_speed_mps", s.min_speed_mps},
-        {"max_speed_mps", s.max_speed_mps},
+        {"min_velocity_mps", s.min_velocity_mps},
+        {"max_velocity_mps", s.max_velocity_mps},
         {"min_goal_y_h", s.min_goal_y_h},
         {"max_goal_y_h", s.max_goal_y_h},
         {"max_left_x_h", s.max_left_x_h},
@@ -136,8 +136,8 @@ GenerateSpec make_generate_spec(std::uint64_t count, std::uint64_t seed, const s
     spec.sampling.max_height_m = h[1];
     spec.sampling.height_step_m = h.size() == 3 ? h[2] : 0.0;
     auto v = parse_range("--velocity", velocity, 2, 2, "MIN:MAX in m/s");
-    spec.sampling.min_speed_mps = v[0];
-    spec.sampling.max_speed_mps = v[1];
+    spec.sampling.min_velocity_mps = v[0];
+    spec.sampling.max_velocity_mps = v[1];
     auto y =
         parse_range("--goal-height-h", goal_height_h, 2, 2, "MIN:MAX as fractions of body height");
     spec.sampling.min_goal_y_h = y[0];

@@ -23,7 +23,7 @@ double opt(const std::optional<int64_t>& v) { return v ? static_cast<double>(*v)
 const std::vector<Column>& columns() {
     static const std::vector<Column> c = {
         {"height_m", [](const db::MotionSummary& r) { return r.height_m; }, 3},
-        {"velocity_mps", [](const db::MotionSummary& r) { return r.speed_mps; }, 3},
+        {"velocity_mps", [](const db::MotionSummary& r) { return r.velocity_mps; }, 3},
         {"goal_x", [](const db::MotionSummary& r) { return r.goal_ws.x(); }, 3},
         {"goal_y", [](const db::MotionSummary& r) { return r.goal_ws.y(); }, 3},
         {"goal_z", [](const db::MotionSummary& r) { return r.goal_ws.z(); }, 3},

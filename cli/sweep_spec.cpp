@@ -178,7 +178,7 @@ ReachParams SweepSpec::request(std::uint64_t item, WorkspaceCache& cache) const 
         p.goal_ws.z() = goal_z.values[take(goal_z.values.size())];
         p.goal_ws.y() = goal_y.values[take(goal_y.values.size())];
         p.goal_ws.x() = goal_x.values[take(goal_x.values.size())];
-        p.speed_mps = velocities.values[take(velocities.values.size())];
+        p.velocity_mps = velocities.values[take(velocities.values.size())];
         p.height_m = heights.values[take(heights.values.size())];
         p.goal_rot = rotation == Rotation::kList ? rotations[r]
                                                  : cache.at(p.height_m).natural_rotation(p.goal_ws);
@@ -186,7 +186,7 @@ ReachParams SweepSpec::request(std::uint64_t item, WorkspaceCache& cache) const 
     }
     std::mt19937_64 rng(motion_seed(seed, item, kSweepStream));
     p.height_m = draw(heights, rng);
-    p.speed_mps = draw(velocities, rng);
+    p.velocity_mps = draw(velocities, rng);
     if (workspace_goals) {
         // The sampler's goal (and hand rotation) for this body, as generate draws them.
         SamplingOptions o = workspace;

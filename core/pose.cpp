@@ -50,8 +50,8 @@ Status ReachParams::validate() const {
     if (!std::isfinite(height_m) || height_m < kMinHeightM || height_m > kMaxHeightM)
         return Error{cat("body height ", height_m, " m is out of range: valid is ", kMinHeightM,
                          " to ", kMaxHeightM, " m")};
-    if (!std::isfinite(speed_mps) || speed_mps < kMinSpeedMps || speed_mps > kMaxSpeedMps)
-        return Error{cat("reach velocity ", speed_mps, " m/s is out of range: valid is ",
+    if (!std::isfinite(velocity_mps) || velocity_mps < kMinSpeedMps || velocity_mps > kMaxSpeedMps)
+        return Error{cat("reach velocity ", velocity_mps, " m/s is out of range: valid is ",
                          kMinSpeedMps, " to ", kMaxSpeedMps, " m/s")};
     if (!goal_ws.allFinite())
         return Error{cat("goal position (", goal_ws.transpose(), ") is not finite")};
@@ -66,7 +66,7 @@ NetworkInput pack_network_input(const PoseVector& pose, const ReachParams& p) {
     NetworkInput in;
     std::copy(pose.begin(), pose.end(), in.begin());
     in[kInputHeightIndex] = static_cast<float>(p.height_m);
-    in[kInputSpeedIndex] = static_cast<float>(p.speed_mps);
+    in[kInputSpeedIndex] = static_cast<float>(p.velocity_mps);
     for (int a = 0; a < 3; ++a) in[kInputGoalPosIndex + a] = static_cast<float>(p.goal_ws[a]);
     put_quat(&in[kInputGoalRotIndex], p.goal_rot);
     return in;

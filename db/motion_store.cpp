@@ -36,7 +36,7 @@ constexpr std::string_view kInsertSql =
     "?21, ?22, ?23, ?24, ?25, ?26, ?27, ?28, ?29, ?30, ?31, ?32, ?33)";
 
 constexpr std::string_view kSelectSql =
-    "SELECT m.source, m.skeleton_id, m.model_id, m.sweep_id, m.seed, m.height_m, m.speed_mps, "
+    "SELECT m.source, m.skeleton_id, m.model_id, m.sweep_id, m.seed, m.height_m, m.velocity_mps, "
     "m.goal_x, m.goal_y, m.goal_z, m.goal_qw, m.goal_qx, m.goal_qy, m.goal_qz, m.duration_s, "
     "m.fps, "
     "m.keyframe_count, m.frame_count, m.created_at, m.hand_position_error_m, "
@@ -123,7 +123,7 @@ Result<int64_t> insert_validated(Library& library, const MotionRecord& record,
     if (!imported) {
         const ReachParams& p = m.params;
         s.bind(6, p.height_m);
-        s.bind(7, p.speed_mps);
+        s.bind(7, p.velocity_mps);
         for (int a = 0; a < 3; ++a) s.bind(8 + a, p.goal_ws[a]);
         s.bind(11, p.goal_rot.w());
         s.bind(12, p.goal_rot.x());
@@ -274,7 +274,7 @@ Result<StoredMotion> read_motion(Library& library, int64_t id) {
     const bool imported = m.source == MotionSource::kImported;
     if (!imported) {
         m.params.height_m = s.column_double(5);
-        m.params.speed_mps = s.column_double(6);
+        m.params.velocity_mps = s.column_double(6);
         m.params.goal_ws = Vec3(s.column_double(7), s.column_double(8), s.column_double(9));
         m.params.goal_rot = Quat(s.column_double(10), s.column_double(11), s.column_double(12),
                                  s.column_double(13));

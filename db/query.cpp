@@ -41,7 +41,7 @@ constexpr QueryFieldInfo kFields[] = {
 };
 
 constexpr std::string_view kSummaryColumns =
-    "m.id, m.source, m.skeleton_id, m.model_id, m.sweep_id, m.seed, m.height_m, m.speed_mps, "
+    "m.id, m.source, m.skeleton_id, m.model_id, m.sweep_id, m.seed, m.height_m, m.velocity_mps, "
     "m.goal_x, m.goal_y, m.goal_z, m.goal_qw, m.goal_qx, m.goal_qy, m.goal_qz, m.duration_s, "
     "m.fps, "
     "m.keyframe_count, m.frame_count, m.created_at, m.hand_position_error_m, "
@@ -66,7 +66,7 @@ MotionSummary read_summary(const Statement& s, bool has_distance) {
     r.sweep_id = s.column_optional_int(4);
     r.seed = s.column_optional_int(5);
     r.height_m = s.column_double(6);
-    r.speed_mps = s.column_double(7);
+    r.velocity_mps = s.column_double(7);
     r.goal_ws = Vec3(s.column_double(8), s.column_double(9), s.column_double(10));
     r.goal_rot =
         Quat(s.column_double(11), s.column_double(12), s.column_double(13), s.column_double(14));
@@ -162,7 +162,7 @@ double MotionSummary::value(QueryField field) const {
         case QueryField::kHeight:
             return height_m;
         case QueryField::kVelocity:
-            return speed_mps;
+            return velocity_mps;
         case QueryField::kDuration:
             return duration_s;
         case QueryField::kFps:

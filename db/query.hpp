@@ -109,7 +109,7 @@ struct MotionSummary {
     Hand hand = Hand::kRight;
     int64_t skeleton_id = 0;
     std::optional<int64_t> model_id, sweep_id, seed;
-    double height_m = NAN, speed_mps = NAN;
+    double height_m = NAN, velocity_mps = NAN;
     Vec3 goal_ws = Vec3::Constant(NAN);
     Quat goal_rot = Quat(NAN, NAN, NAN, NAN);
     double duration_s = NAN, fps = NAN;

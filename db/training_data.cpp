@@ -13,7 +13,7 @@ namespace {
 // column comes before the dense frames in motion_frames rows, so SQLite reads
 // the keyframes and stops: the frames' overflow pages are never touched.
 constexpr std::string_view kScanSql =
-    "SELECT m.id, m.height_m, m.speed_mps, m.goal_x, m.goal_y, m.goal_z, m.goal_qw, m.goal_qx, "
+    "SELECT m.id, m.height_m, m.velocity_mps, m.goal_x, m.goal_y, m.goal_z, m.goal_qw, m.goal_qx, "
     "m.goal_qy, m.goal_qz, m.is_validation, m.duration_s, m.fps, m.hand_position_error_m, "
     "m.hand_rotation_error_rad, m.min_clearance_m, m.max_foot_slide_m, m.limit_violation_rad, "
     "f.keyframes FROM motions m JOIN motion_frames f ON f.motion_id = m.id "
@@ -75,7 +75,7 @@ Result<TrainingData> load_training_data(Library& library, const std::optional<Qu
         Motion m;
         m.source = MotionSource::kGroundTruth;
         m.params.height_m = stmt->column_double(1);
-        m.params.speed_mps = stmt->column_double(2);
+        m.params.velocity_mps = stmt->column_double(2);
         m.params.goal_ws =
             Vec3(stmt->column_double(3), stmt->column_double(4), stmt->column_double(5));
         m.params.goal_rot = Quat(stmt->column_double(6), stmt->column_double(7),

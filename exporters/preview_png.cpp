@@ -98,7 +98,7 @@ Status write_keyframe_strip_png(const std::filesystem::path& path, std::span<con
         cairo_set_source_rgb(c, 0.1, 0.1, 0.1);
         cairo_move_to(c, 4, top + 13);
         cairo_show_text(c, cat("height ", m.params.height_m, " m, peak speed ",
-                               std::round(m.params.speed_mps * 100) / 100, " m/s, ",
+                               std::round(m.params.velocity_mps * 100) / 100, " m/s, ",
                                std::round(m.duration_s * 100) / 100, " s")
                                .c_str());
         for (int col = 0; col < cols; ++col) {

@@ -245,7 +245,7 @@ ReachOutcome generate_reach(const ReachBody& body, const ReachParams& params,
     const double length = timed.arc_m.back();
     constexpr double kMinTravelM = 1e-4;  // shorter reaches take no time
     const double duration =
-        std::max(min_jerk_duration_s(std::max(length, kMinTravelM), params.speed_mps), 1.0 / o.fps);
+        std::max(min_jerk_duration_s(std::max(length, kMinTravelM), params.velocity_mps), 1.0 / o.fps);
     Motion m;
     m.source = MotionSource::kGroundTruth;
     m.params = params;
@@ -287,7 +287,7 @@ ReachOutcome generate_reach(const ReachBody& body, const ReachParams& params,
     if (bad.empty()) {
         const auto palm = palm_trajectory_ws(s, m);
         const SpeedProfile sp =
-            palm.ok() ? measure_speed_profile(*palm, m.fps, m.duration_s, params.speed_mps)
+            palm.ok() ? measure_speed_profile(*palm, m.fps, m.duration_s, params.velocity_mps)
                       : SpeedProfile{0, 0, INFINITY};
         if (sp.max_deviation_fraction > o.max_speed_deviation)
             bad = cat("palm speed ", sp.max_deviation_fraction * 100,

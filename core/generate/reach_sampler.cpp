@@ -53,10 +53,10 @@ Status SamplingOptions::validate() const {
                          " m, min <= max")};
     if (!std::isfinite(height_step_m) || height_step_m < 0)
         return Error{cat("height step ", height_step_m, " m must be >= 0 (0: continuous)")};
-    if (!std::isfinite(min_speed_mps) || !std::isfinite(max_speed_mps) ||
-        min_speed_mps < kMinSpeedMps || max_speed_mps > kMaxSpeedMps ||
-        min_speed_mps > max_speed_mps)
-        return Error{cat("velocity range ", min_speed_mps, " to ", max_speed_mps,
+    if (!std::isfinite(min_velocity_mps) || !std::isfinite(max_velocity_mps) ||
+        min_velocity_mps < kMinSpeedMps || max_velocity_mps > kMaxSpeedMps ||
+        min_velocity_mps > max_velocity_mps)
+        return Error{cat("velocity range ", min_velocity_mps, " to ", max_velocity_mps,
                          " m/s is invalid: valid is within ", kMinSpeedMps, " to ", kMaxSpeedMps,
                          " m/s, min <= max")};
     if (!std::isfinite(min_goal_y_h) || !std::isfinite(max_goal_y_h) || min_goal_y_h < 0 ||
@@ -212,7 +212,7 @@ ReachParams sample_reach(std::uint64_t seed, std::uint64_t index, const Sampling
     } else {
         p.height_m = uniform(o.min_height_m, o.max_height_m);
     }
-    p.speed_mps = uniform(o.min_speed_mps, o.max_speed_mps);
+    p.velocity_mps = uniform(o.min_velocity_mps, o.max_velocity_mps);
 
     const ReachWorkspace ws = workspace_of(*make_skeleton(p.height_m), o);
     constexpr int kMaxTries = 10000;  // the region fills a good part of its box

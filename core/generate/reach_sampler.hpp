@@ -25,8 +25,8 @@ struct SamplingOptions {
     double min_height_m = 1.50;
     double max_height_m = 2.00;
     double height_step_m = 0.10;  // heights min, min + step, ... <= max
-    double min_speed_mps = 0.80;
-    double max_speed_mps = 2.00;
+    double min_velocity_mps = 0.80;
+    double max_velocity_mps = 2.00;
     // Workspace, fractions of body height H (world frame of the standing body).
     double min_goal_y_h = 0.285;   // knee height
     double max_goal_y_h = 1.10;    // above the head

@@ -128,7 +128,7 @@ Status synthesize_one(const Skeleton& sk, const ReachParams& p, const PoseVector
     double straight_m = 0;
     auto length = palm_path_length_m(sk, *spline, params.path_samples, straight_m);
     REACHDB_TRY(length);
-    const double t_s = min_jerk_duration_s(*length, p.speed_mps);
+    const double t_s = min_jerk_duration_s(*length, p.velocity_mps);
     // Frames exactly 1/fps apart: the duration rounds up to a whole frame.
     const int intervals = std::max(1, int(std::ceil(t_s * params.fps - 1e-9)));
     Motion& m = out.motion;

@@ -78,7 +78,7 @@ TEST_CASE("bad pose vectors and reach parameters are refused", "[core][pose]") {
     ReachParams good;
     CHECK(good.validate().ok());
     ReachParams r = good;
-    r.speed_mps = -1;
+    r.velocity_mps = -1;
     CHECK_THAT(r.validate().error().message, Catch::Contains("-1") && Catch::Contains("velocity"));
     r = good;
     r.goal_ws.x() = NAN;

@@ -47,7 +47,7 @@ void run_job(Library& lib, int max_batches) {
 // Every row of a library except created_at, which is a wall-clock time.
 std::vector<std::string> rows_of(Library& lib) {
     auto s = lib.connection().prepare(
-        "SELECT m.id, m.seed, m.height_m, m.speed_mps, m.goal_x, m.goal_y, m.goal_z, m.duration_s, "
+        "SELECT m.id, m.seed, m.height_m, m.velocity_mps, m.goal_x, m.goal_y, m.goal_z, m.duration_s, "
         "m.jerk_mps3, hex(f.keyframes), hex(f.frames) FROM motions m JOIN motion_frames f ON "
         "f.motion_id = m.id "
         "ORDER BY m.id");
@@ -83,7 +83,7 @@ TEST_CASE("an interrupted job resumes to the same rows as an uninterrupted run",
         CHECK(left->size() == kItems - 21);
         // A batch that fails mid-way marks nothing done.
         std::vector<MotionRecord> records = {item_motion(21), item_motion(22)};
-        records[1].motion.params.speed_mps = NAN;
+        records[1].motion.params.velocity_mps = NAN;
         const std::vector<int64_t> items = {21, 22};
         CHECK_FALSE(insert_motions(*lib, records, {&*job, items}).ok());
         CHECK(*done_item_count(*lib, *job) == 21);

@@ -70,7 +70,7 @@ TEST_CASE("motions read back with their metadata and bit-identical frames", "[db
         CHECK(got.source == want.source);
         CHECK(got.hand == want.hand);
         CHECK(got.params.height_m == want.params.height_m);
-        CHECK(got.params.speed_mps == want.params.speed_mps);
+        CHECK(got.params.velocity_mps == want.params.velocity_mps);
         CHECK(got.params.goal_ws == want.params.goal_ws);
         CHECK(got.params.goal_rot.coeffs() == want.params.goal_rot.coeffs());
         CHECK(got.duration_s == want.duration_s);

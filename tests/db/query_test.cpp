@@ -91,7 +91,7 @@ TEST_CASE("range queries over parameters and metrics", "[db][query]") {
     q.ranges = {{QueryField::kHeight, 1.6, 1.8}, {QueryField::kVelocity, 1.0, 1.5}};
     auto want = f.expected([](const MotionRecord& r) {
         const auto& p = r.motion.params;
-        return p.height_m >= 1.6 && p.height_m <= 1.8 && p.speed_mps >= 1.0 && p.speed_mps <= 1.5;
+        return p.height_m >= 1.6 && p.height_m <= 1.8 && p.velocity_mps >= 1.0 && p.velocity_mps <= 1.5;
     });
     REQUIRE(want.size() > 10);
     CHECK(ids_of(run_query(f.lib, q)) == want);
@@ -263,9 +263,9 @@ TEST_CASE("order and limit", "[db][query]") {
     REQUIRE(rows.ok());
     REQUIRE(rows->size() == 10);
     std::vector<double> speeds;
-    for (const auto& r : f.records) speeds.push_back(r.motion.params.speed_mps);
+    for (const auto& r : f.records) speeds.push_back(r.motion.params.velocity_mps);
     std::sort(speeds.rbegin(), speeds.rend());
-    for (size_t i = 0; i < 10; ++i) CHECK((*rows)[i].speed_mps == speeds[i]);
+    for (size_t i = 0; i < 10; ++i) CHECK((*rows)[i].velocity_mps == speeds[i]);
 
     // k nearest, then ordered by height.
     Query k;

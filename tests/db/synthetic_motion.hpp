@@ -32,7 +32,7 @@ inline ReachParams random_params(std::mt19937_64& rng) {
     ReachParams p;
     // Heights in 1 cm steps, as a sweep grid would give them.
     p.height_m = std::round(h(rng) * 100.0) / 100.0;
-    p.speed_mps = v(rng);
+    p.velocity_mps = v(rng);
     p.goal_ws = random_goal(rng);
     p.goal_rot = canonical(Quat(n(rng), n(rng), n(rng), n(rng)).normalized());
     return p;

@@ -12,7 +12,7 @@ namespace {
 ReachParams forward_reach() {
     ReachParams p;
     p.height_m = 1.75;
-    p.speed_mps = 1.2;
+    p.velocity_mps = 1.2;
     const Skeleton s = *make_skeleton(p.height_m);
     const WorldPose w = forward_kinematics(s, standing_pose(s));
     p.goal_ws = w.position_ws[kRightArm] + Vec3(-0.1, -0.05, 0.45);
@@ -47,7 +47,7 @@ TEST_CASE("a forward reach gives keyframes, frames and metrics within the target
     CHECK(m.metrics.path_straightness < 1.02);
     const ReachBody body = *make_reach_body(p.height_m);
     const auto palm = *palm_trajectory_ws(body.skeleton, m);
-    const SpeedProfile sp = measure_speed_profile(palm, m.fps, m.duration_s, p.speed_mps);
+    const SpeedProfile sp = measure_speed_profile(palm, m.fps, m.duration_s, p.velocity_mps);
     CHECK(std::abs(sp.peak_error_fraction) < 0.03);
     CHECK(sp.max_deviation_fraction < 0.05);
 }
@@ -71,7 +71,7 @@ TEST_CASE("bad reach parameters and options are clear errors", "[generate][reach
     CHECK_THAT(r.error().message, Catch::Contains("body height 3 m is out of range"));
 
     p = forward_reach();
-    p.speed_mps = -1;
+    p.velocity_mps = -1;
     r = generate_reach(p, {});
     REQUIRE_FALSE(r.ok());
     CHECK_THAT(r.error().message, Catch::Contains("reach velocity -1 m/s is out of range"));

@@ -14,8 +14,8 @@ TEST_CASE("sampled reaches follow the paper's ranges", "[generate][sampler]") {
         CHECK(std::abs(steps - std::round(steps)) < 1e-9);
         CHECK(p.height_m >= 1.5 - 1e-12);
         CHECK(p.height_m <= 2.0 + 1e-12);
-        CHECK(p.speed_mps >= 0.8);
-        CHECK(p.speed_mps <= 2.0);
+        CHECK(p.velocity_mps >= 0.8);
+        CHECK(p.velocity_mps <= 2.0);
         CHECK(p.goal_ws.y() >= o.min_goal_y_h * p.height_m);
         CHECK(p.goal_ws.y() <= o.max_goal_y_h * p.height_m);
         CHECK(p.goal_ws.x() <= o.max_left_x_h * p.height_m);
@@ -26,7 +26,7 @@ TEST_CASE("sampling depends only on seed and index", "[generate][sampler]") {
     const ReachParams a = sample_reach(11, 1234);
     const ReachParams b = sample_reach(11, 1234);
     CHECK(a.height_m == b.height_m);
-    CHECK(a.speed_mps == b.speed_mps);
+    CHECK(a.velocity_mps == b.velocity_mps);
     CHECK(a.goal_ws == b.goal_ws);
     CHECK(a.goal_rot.coeffs() == b.goal_rot.coeffs());
     CHECK(sample_reach(12, 1234).goal_ws != a.goal_ws);
@@ -44,7 +44,7 @@ TEST_CASE("the validation split holds about a tenth, fixed by seed and index",
 
 TEST_CASE("bad sampling options are errors naming the value", "[generate][sampler]") {
     SamplingOptions o;
-    o.max_speed_mps = -1;
+    o.max_velocity_mps = -1;
     REQUIRE_FALSE(o.validate().ok());
     CHECK_THAT(o.validate().error().message, Catch::Contains("velocity range 0.8 to -1 m/s"));
     o = {};

@@ -43,8 +43,8 @@ TEST_CASE("the paper's sampling is the default", "[generate_cli][config]") {
     CHECK(s.sampling.min_height_m == 1.5);
     CHECK(s.sampling.max_height_m == 2.0);
     CHECK(s.sampling.height_step_m == 0.1);
-    CHECK(s.sampling.min_speed_mps == 0.8);
-    CHECK(s.sampling.max_speed_mps == 2.0);
+    CHECK(s.sampling.min_velocity_mps == 0.8);
+    CHECK(s.sampling.max_velocity_mps == 2.0);
     CHECK(s.sampling.hands == HandChoice::kRight);
 }
 

@@ -107,7 +107,7 @@ TEST_CASE("a briefly trained chain beats predicting the mean", "[nn][chain]") {
                            palm_position_ws(
                                sk, forward_kinematics(sk, *unpack_pose(m.motion.frames[f - 1]))))
                               .norm();
-            const double t = min_jerk_duration_s(length, requests[i].speed_mps);
+            const double t = min_jerk_duration_s(length, requests[i].velocity_mps);
             // The path measured on 64 spline samples vs the dense frames differs by < 2 %.
             constexpr double kPathSamplingTolerance = 0.02;
             CHECK(m.motion.duration_s >= t * (1 - kPathSamplingTolerance));

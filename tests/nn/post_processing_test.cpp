@@ -167,7 +167,7 @@ TEST_CASE("the limit projection is continuous near the shoulder's gimbal lock", 
 TEST_CASE("colliding frames are pushed apart without a pop", "[nn][collision]") {
     ReachParams params;
     params.height_m = 1.75;
-    params.speed_mps = 1.0;
+    params.velocity_mps = 1.0;
     const Skeleton sk = *make_skeleton(params.height_m);
     const Pose start = standing_pose(sk);
     // A motion of 31 frames (1 s at 30 fps) in which the hanging left arm

@@ -30,16 +30,16 @@ TEST_CASE("a grid is the product of its axes, heights outermost", "[cli][sweep]"
     const ReachParams first = s.request(0, cache), second = s.request(1, cache),
                       last = s.request(35, cache);
     CHECK(first.height_m == 1.5);
-    CHECK(first.speed_mps == 0.8);
+    CHECK(first.velocity_mps == 0.8);
     CHECK(first.goal_ws.y() == 1.0);
     CHECK(second.goal_ws.y() == 1.1);  // innermost axis first
     CHECK(last.height_m == 2.0);
-    CHECK(last.speed_mps == 1.2);
+    CHECK(last.velocity_mps == 1.2);
     CHECK(last.goal_ws.y() == 1.2);
     std::set<std::tuple<double, double, double>> seen;
     for (std::uint64_t i = 0; i < s.item_count(); ++i) {
         const ReachParams p = s.request(i, cache);
-        seen.insert({p.height_m, p.speed_mps, p.goal_ws.y()});
+        seen.insert({p.height_m, p.velocity_mps, p.goal_ws.y()});
         CHECK(std::abs(p.goal_rot.norm() - 1) < 1e-12);
     }
     CHECK(seen.size() == s.item_count());
@@ -73,7 +73,7 @@ TEST_CASE("random draws are seeded and stay in their bounds", "[cli][sweep]") {
         const ReachParams p = s.request(i, cache);
         CHECK(p.height_m >= 1.6);
         CHECK(p.height_m <= 1.9);
-        CHECK((p.speed_mps == 0.8 || p.speed_mps == 1.6));
+        CHECK((p.velocity_mps == 0.8 || p.velocity_mps == 1.6));
         CHECK(cache.at(p.height_m).contains(p.goal_ws));
         const ReachParams again = s.request(i, cache);
         CHECK(again.goal_ws == p.goal_ws);
