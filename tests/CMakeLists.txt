@@ -35,6 +35,6 @@ add_subdirectory(generate_cli)
 add_subdirectory(sweep_cli)
 add_subdirectory(train_cli)
 
-# STYLE.md: one formatting style, checked (scripts/check-format; clang-format from bootstrap).
+# CONTRIBUTING.md: one formatting style, checked (scripts/check-format; clang-format from bootstrap).
 add_test(NAME style:clang-format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format)
 set_tests_properties(style:clang-format PROPERTIES PASS_REGULAR_EXPRESSION "files formatted")
