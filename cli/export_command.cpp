@@ -68,6 +68,7 @@ struct ExportOptions {
     std::string out;
     std::vector<std::string> ids;
     std::string preset, blend_space, fps;
+    std::string bvh_root_offset = "zero";
     bool force = false;
 };
 
@@ -76,6 +77,7 @@ struct ExportSettings {
     ExportPreset preset = default_preset();
     std::optional<double> fps;
     std::vector<BlendAxis> blend_axes;
+    BvhRootOffset bvh_root_offset = BvhRootOffset::kZero;
 };
 
 json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
@@ -120,6 +122,9 @@ ExportSettings to_settings(const ExportOptions& o) {
     auto format = parse_format(o.format);
     if (!format) throw UsageError(format.error().message);
     s.format = *format;
+    auto root_offset = parse_root_offset(o.bvh_root_offset);
+    if (!root_offset) throw UsageError(cat("--bvh-root-offset: ", root_offset.error().message));
+    s.bvh_root_offset = *root_offset;
     if (!o.preset.empty()) {
         auto preset = find_preset(o.preset);
         if (!preset) throw UsageError(preset.error().message);
@@ -234,14 +239,15 @@ Status write_poses(const fs::path& path, const Skeleton& skeleton, const std::ve
                                        ? BvhUnits::kMetres
                                        : BvhUnits::kCentimetres;
             w.units = unit_name(s.preset.bvh_units);
-            return write_file_atomic(path, format_bvh(humanoid_clip(skeleton, poses, fps, units)));
+            return write_file_atomic(
+                path, format_bvh(humanoid_clip(skeleton, poses, fps, units, s.bvh_root_offset)));
         }
         case ExportFormat::kFbx: {
             FbxOptions fo;
             fo.units = s.preset.fbx_units == LengthUnit::kMetres ? FbxUnits::kMetres
                                                                  : FbxUnits::kCentimetres;
             fo.clip_name = clip_name;
-            fo.with_mesh = s.preset.fbx_mesh;
+            fo.with_mesh = s.preset.body_mesh;
             fo.with_root_joint = s.preset.root_joint;
             w.units = unit_name(s.preset.fbx_units);
             return write_fbx(path, skeleton, poses, fps, fo);
@@ -250,6 +256,7 @@ Status write_poses(const fs::path& path, const Skeleton& skeleton, const std::ve
             GltfOptions go;
             go.clip_name = clip_name;
             go.with_root_joint = s.preset.root_joint;
+            go.with_mesh = s.preset.body_mesh;
             w.units = "m";
             return write_glb(path, skeleton, poses, fps, go);
         }
@@ -269,6 +276,7 @@ Skeleton imported_humanoid_skeleton(const BvhClip& clip) {
         if (clip.joints[i].end_site)
             s.end_site_ls[j] = *clip.joints[i].end_site * clip.metres_per_unit;
     }
+    s.offset_ls[kHips] = humanoid_rest_hips_m(clip);  // a root OFFSET 0 0 0 is no rest height
     return s;
 }
 
@@ -542,6 +550,9 @@ void add_export_command(CLI::App& app) {
     cmd->add_option("--fps", o->fps, "Resample every clip to this frame rate");
     cmd->add_option("--blend-space", o->blend_space,
                     "1 to 3 axes among height, velocity, goal.x, goal.y, goal.z, duration");
+    cmd->add_option("--bvh-root-offset", o->bvh_root_offset,
+                    "BVH root OFFSET: zero (every reader agrees) or rest (the rest Hips)")
+        ->capture_default_str();
     cmd->add_flag("--force", o->force, "Replace files of the same names in --out");
     auto filters = add_motion_filter_options(cmd);
     cmd->callback([o, filters] { run_export(*o, *filters); });

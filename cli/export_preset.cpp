@@ -53,7 +53,7 @@ Result<ExportPreset> find_preset(std::string_view name) {
             .bvh_units = LengthUnit::kCentimetres,
             .fbx_units = LengthUnit::kCentimetres,
             .fps = 30.0,
-            .fbx_mesh = true,
+            .body_mesh = true,
             .root_joint = true,
             .note =
                 "Unreal: FBX in centimetres (1 uu = 1 cm), skinned mesh and ground root "

@@ -26,7 +26,7 @@ struct ExportPreset {
     LengthUnit bvh_units = LengthUnit::kCentimetres;
     LengthUnit fbx_units = LengthUnit::kCentimetres;  // glb is always metres (glTF 2.0 section 3.4)
     std::optional<double> fps;  // resample to this rate; nullopt keeps each motion's
-    bool fbx_mesh = false;      // skinned capsule body (Unreal makes its Skeleton from a mesh)
+    bool body_mesh = false;     // skinned capsule body in FBX and glb (Unreal: its Skeleton)
     bool root_joint = false;    // ground-level "root" joint for root motion
     std::string note;           // one line for the manifest: how to import
 };

@@ -22,6 +22,7 @@ struct SkeletonOptions {
     double height_m = 1.75;
     std::string output;
     std::string units = "cm";
+    std::string root_offset = "zero";
     double fps = 30.0;
     bool demo_motion = false;
 };
@@ -33,9 +34,11 @@ void run_skeleton(const SkeletonOptions& o) {
         throw UsageError(
             cat("--fps ", o.fps, " is out of range: valid is ", kMinFps, " to ", kMaxFps));
     const BvhUnits units = o.units == "m" ? BvhUnits::kMetres : BvhUnits::kCentimetres;
+    auto root_offset = parse_root_offset(o.root_offset);
+    if (!root_offset) throw UsageError(cat("--bvh-root-offset: ", root_offset.error().message));
     const std::vector<Pose> poses =
         o.demo_motion ? demo_motion(*skeleton, o.fps) : std::vector<Pose>{rest_pose(*skeleton)};
-    const BvhClip clip = humanoid_clip(*skeleton, poses, o.fps, units);
+    const BvhClip clip = humanoid_clip(*skeleton, poses, o.fps, units, *root_offset);
     if (Status s = write_file_atomic(o.output, format_bvh(clip)); !s)
         throw UsageError(s.error().message);
     std::cout << "reachdb: wrote " << o.output << " (" << clip.frames.size() << " frame"
@@ -54,6 +57,9 @@ void add_skeleton_command(CLI::App& app) {
         ->check(CLI::IsMember({"cm", "m"}))
         ->capture_default_str();
     cmd->add_option("--fps", o->fps, cat("Frames per second (", kMinFps, " to ", kMaxFps, ")"))
+        ->capture_default_str();
+    cmd->add_option("--bvh-root-offset", o->root_offset,
+                    "Root OFFSET: zero (every reader agrees) or rest (the rest Hips)")
         ->capture_default_str();
     cmd->add_flag(
         "--demo-motion", o->demo_motion,

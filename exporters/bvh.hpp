@@ -9,7 +9,9 @@
 // and Blender's exporter writes): a joint's local translation is its OFFSET,
 // unless it has position channels, which then give the translation and the
 // OFFSET only describes the rest pose. So the root's position channels hold
-// the absolute Hips position. Rotation channels compose in file order:
+// the absolute Hips position. three.js's BVHLoader adds OFFSET and channels
+// instead; the writer's root OFFSET 0 0 0 (the default) makes both readings
+// agree. Rotation channels compose in file order:
 // "Zrotation Xrotation Yrotation" is R = Rz * Rx * Ry (intrinsic).
 #include <optional>
 #include <span>
@@ -53,6 +55,20 @@ enum class BvhUnits { kCentimetres, kMetres };
 
 inline double metres_per_unit(BvhUnits units) { return units == BvhUnits::kMetres ? 1.0 : 0.01; }
 
+// The root (Hips) OFFSET the writer puts in the hierarchy. The position
+// channels hold the absolute Hips position either way.
+//   kZero: 0 0 0, as in common mocap files: readers that replace OFFSET by
+//          the channels (Blender, Assimp, ours) and readers that add them
+//          (three.js BVHLoader) agree.
+//   kRest: the rest Hips position (0.545 H up), the form reachdb wrote before
+//          issue 14 and Blender's exporter writes; readers that add put every
+//          joint that much too high.
+enum class BvhRootOffset { kZero, kRest };
+
+std::string_view root_offset_name(BvhRootOffset root_offset);  // "zero", "rest"
+// "unknown BVH root offset 'x': valid are zero, rest" for anything else.
+Result<BvhRootOffset> parse_root_offset(std::string_view name);
+
 // Bounds of what the reader accepts (a fuzzer's input must not exhaust memory).
 inline constexpr int kBvhMaxJoints = 10000;
 inline constexpr long long kBvhMaxValues = 200'000'000;  // frames x channels
@@ -65,13 +81,21 @@ Result<BvhClip> parse_bvh(std::string_view text, double metres_per_unit = 0.01);
 // humanoid_clip make it.
 std::string format_bvh(const BvhClip& clip);
 
-// The humanoid as a clip: rest offsets from the skeleton, root OFFSET the
-// rest Hips position and root position channels the absolute Hips position,
+// The humanoid as a clip: rest offsets from the skeleton, the root OFFSET as
+// `root_offset` says and root position channels the absolute Hips position,
 // End Sites on the leaves with RightHand's at the palm centre (the reach
 // point), one frame per pose. Euler angles (ZXY) are unwrapped frame to
 // frame, so a joint turning through 180 degrees does not jump. fps > 0.
 BvhClip humanoid_clip(const Skeleton& skeleton, std::span<const Pose> poses, double fps,
-                      BvhUnits units = BvhUnits::kCentimetres);
+                      BvhUnits units = BvhUnits::kCentimetres,
+                      BvhRootOffset root_offset = BvhRootOffset::kZero);
+
+// The rest (T-pose) Hips position, metres, of a clip of the reachdb humanoid:
+// its root OFFSET, or, when that is 0 0 0 (BvhRootOffset::kZero, common in
+// mocap), the height that puts the T-pose toe tips (the ToeBase End Sites)
+// on the floor, which is where the humanoid's rest Hips are. The clip must
+// be one that humanoid_poses accepts.
+Vec3 humanoid_rest_hips_m(const BvhClip& clip);
 
 // The poses of a clip of the reachdb humanoid (any channel order, root with
 // or without position channels). Fails when the hierarchy is not ours (joint

@@ -12,8 +12,18 @@ namespace {
 constexpr EulerOrder kZxy = {2, 0, 1};
 }  // namespace
 
+std::string_view root_offset_name(BvhRootOffset root_offset) {
+    return root_offset == BvhRootOffset::kRest ? "rest" : "zero";
+}
+
+Result<BvhRootOffset> parse_root_offset(std::string_view name) {
+    for (BvhRootOffset r : {BvhRootOffset::kZero, BvhRootOffset::kRest})
+        if (name == root_offset_name(r)) return r;
+    return Error{cat("unknown BVH root offset '", name, "': valid are zero, rest")};
+}
+
 BvhClip humanoid_clip(const Skeleton& skeleton, std::span<const Pose> poses, double fps,
-                      BvhUnits units) {
+                      BvhUnits units, BvhRootOffset root_offset) {
     assert(fps > 0);
     BvhClip clip;
     clip.metres_per_unit = metres_per_unit(units);
@@ -23,12 +33,12 @@ BvhClip humanoid_clip(const Skeleton& skeleton, std::span<const Pose> poses, dou
         BvhJoint joint;
         joint.name = std::string(kJointNames[j]);
         joint.parent = kJointParents[j];
-        // The root OFFSET is the rest Hips position; readers that honour
-        // position channels (Blender, Assimp, ours) replace it by them.
         joint.offset = skeleton.offset_ls[j] * units_per_m;
-        if (joint.parent < 0)
+        if (joint.parent < 0) {
+            if (root_offset == BvhRootOffset::kZero) joint.offset = Vec3::Zero();
             joint.channels = {BvhChannel::kXposition, BvhChannel::kYposition,
                               BvhChannel::kZposition};
+        }
         joint.channels.insert(joint.channels.end(), {BvhChannel::kZrotation, BvhChannel::kXrotation,
                                                      BvhChannel::kYrotation});
         if (is_leaf(j)) joint.end_site = skeleton.end_site_ls[j] * units_per_m;
@@ -48,6 +58,19 @@ BvhClip humanoid_clip(const Skeleton& skeleton, std::span<const Pose> poses, dou
         clip.frames.push_back(std::move(values));
     }
     return clip;
+}
+
+Vec3 humanoid_rest_hips_m(const BvhClip& clip) {
+    const Vec3 offset_m = clip.joints[kHips].offset * clip.metres_per_unit;
+    if (!offset_m.isZero()) return offset_m;
+    // The T-pose has every rotation identity: the toe tip is the sum of the
+    // offsets down the leg.
+    double toe_below_hips_m = 0;
+    for (int j : {kLeftUpLeg, kLeftLeg, kLeftFoot, kLeftToeBase})
+        toe_below_hips_m -= clip.joints[j].offset.y() * clip.metres_per_unit;
+    if (const auto& toe = clip.joints[kLeftToeBase].end_site)
+        toe_below_hips_m -= toe->y() * clip.metres_per_unit;
+    return Vec3(0, toe_below_hips_m, 0);
 }
 
 Result<std::vector<Pose>> humanoid_poses(const BvhClip& clip) {

@@ -1,11 +1,13 @@
 #include "exporters/gltf_writer.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <nlohmann/json.hpp>
 
 #include "core/text.hpp"
 #include "exporters/atomic_file.hpp"
+#include "exporters/body_mesh.hpp"
 #include "exporters/export_rig.hpp"
 
 namespace reachdb {
@@ -18,12 +20,31 @@ constexpr std::uint32_t kGlbMagic = 0x46546C67;  // "glTF"
 constexpr std::uint32_t kGlbVersion = 2;
 constexpr std::uint32_t kChunkJson = 0x4E4F534A;  // "JSON"
 constexpr std::uint32_t kChunkBin = 0x004E4942;   // "BIN\0"
-constexpr int kFloat = 5126;                      // componentType FLOAT
 
 void put_u32(std::string& out, std::uint32_t v) {
     char b[4];
     std::memcpy(b, &v, 4);
     out.append(b, 4);
+}
+
+// glTF 2.0 5.1.3 accessor component types and 5.11 buffer view targets.
+constexpr int kUnsignedByte = 5121;
+constexpr int kUnsignedInt = 5125;
+constexpr int kFloat = 5126;
+constexpr int kArrayBuffer = 34962;
+constexpr int kElementArrayBuffer = 34963;
+
+const char* element_type(int width) {
+    switch (width) {
+        case 1:
+            return "SCALAR";
+        case 3:
+            return "VEC3";
+        case 4:
+            return "VEC4";
+        default:
+            return "MAT4";
+    }
 }
 
 // The binary chunk and the accessors that view it, one bufferView each.
@@ -34,33 +55,98 @@ class BinBuilder {
         doc_["bufferViews"] = json::array();
     }
 
-    // Accessor over floats, `width` per element (1 SCALAR, 3 VEC3, 4 VEC4, 16 MAT4).
-    int add(const std::vector<float>& values, int width, bool with_bounds = false) {
-        const std::size_t offset = bin_.size();
-        bin_.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(float));
-        const int view = static_cast<int>(doc_["bufferViews"].size());
-        doc_["bufferViews"].push_back(
-            {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", values.size() * sizeof(float)}});
-        static const char* const kTypes[] = {"", "SCALAR", "", "VEC3", "VEC4"};
-        json accessor = {{"bufferView", view},
-                         {"componentType", kFloat},
-                         {"count", values.size() / width},
-                         {"type", width == 16 ? "MAT4" : kTypes[width]}};
-        if (with_bounds) {  // required on animation inputs (glTF 2.0 3.11)
-            accessor["min"] = {values.front()};
-            accessor["max"] = {values.back()};
+    // Accessor over floats, `width` per element (1 SCALAR, 3 VEC3, 4 VEC4,
+    // 16 MAT4); with_bounds adds each component's min and max (required on
+    // animation inputs and POSITION, glTF 2.0 3.6.2.5 and 3.11). target is a
+    // bufferView target, 0 for none (animation and skin data).
+    int add(const std::vector<float>& values, int width, bool with_bounds = false, int target = 0) {
+        json accessor = view(values.data(), values.size() * sizeof(float), kFloat,
+                             values.size() / width, width, target);
+        if (with_bounds) {
+            json min = json::array(), max = json::array();
+            for (int c = 0; c < width; ++c) {
+                float lo = values[c], hi = values[c];
+                for (std::size_t i = c; i < values.size(); i += width) {
+                    lo = std::min(lo, values[i]);
+                    hi = std::max(hi, values[i]);
+                }
+                min.push_back(lo);
+                max.push_back(hi);
+            }
+            accessor["min"] = std::move(min);
+            accessor["max"] = std::move(max);
         }
-        const int index = static_cast<int>(doc_["accessors"].size());
-        doc_["accessors"].push_back(std::move(accessor));
-        return index;
+        return push(std::move(accessor));
+    }
+
+    // Vertex joint indices: 4 bytes per vertex (VEC4 of UNSIGNED_BYTE).
+    int add_joints(const std::vector<std::uint8_t>& values) {
+        return push(
+            view(values.data(), values.size(), kUnsignedByte, values.size() / 4, 4, kArrayBuffer));
+    }
+
+    // Triangle vertex indices (SCALAR UNSIGNED_INT).
+    int add_indices(const std::vector<std::uint32_t>& values) {
+        return push(view(values.data(), values.size() * sizeof(std::uint32_t), kUnsignedInt,
+                         values.size(), 1, kElementArrayBuffer));
     }
 
     const std::string& bytes() const { return bin_; }
 
   private:
+    // Appends the bytes as one bufferView (4-byte aligned, as vertex
+    // attributes must be) and returns an accessor over it.
+    json view(const void* data, std::size_t size, int component_type, std::size_t count, int width,
+              int target) {
+        while (bin_.size() % 4) bin_.push_back('\0');
+        const std::size_t offset = bin_.size();
+        bin_.append(static_cast<const char*>(data), size);
+        json buffer_view = {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", size}};
+        if (target) buffer_view["target"] = target;
+        const int index = static_cast<int>(doc_["bufferViews"].size());
+        doc_["bufferViews"].push_back(std::move(buffer_view));
+        return {{"bufferView", index},
+                {"componentType", component_type},
+                {"count", count},
+                {"type", element_type(width)}};
+    }
+
+    int push(json accessor) {
+        const int index = static_cast<int>(doc_["accessors"].size());
+        doc_["accessors"].push_back(std::move(accessor));
+        return index;
+    }
+
     json& doc_;
-    std::string bin_;  // every view is floats, so 4-byte alignment holds throughout
+    std::string bin_;
 };
+
+// The capsule body as mesh 0, each vertex bound with weight 1 to its joint
+// (JOINTS_0 indexes the skin's joints, which are the rig joints in order).
+// Vertices are in the T-pose world frame, which is the bind pose of the
+// inverse bind matrices, so the mesh node needs no transform.
+json body_mesh(BinBuilder& bin, const Skeleton& skeleton, const ExportRig& rig) {
+    const BodyMesh mesh = make_body_mesh(skeleton);
+    std::vector<float> positions, weights;
+    std::vector<std::uint8_t> joints;
+    for (std::size_t v = 0; v < mesh.vertex_ws.size(); ++v) {
+        const Vec3& p = mesh.vertex_ws[v];
+        positions.insert(positions.end(), {float(p.x()), float(p.y()), float(p.z())});
+        joints.insert(joints.end(),
+                      {static_cast<std::uint8_t>(rig.index_of(mesh.vertex_joint[v])), 0, 0, 0});
+        weights.insert(weights.end(), {1.0f, 0.0f, 0.0f, 0.0f});
+    }
+    std::vector<std::uint32_t> indices;
+    for (const auto& face : mesh.faces)  // fans of counter-clockwise polygons
+        for (std::size_t k = 1; k + 1 < face.size(); ++k)
+            indices.insert(indices.end(), {std::uint32_t(face[0]), std::uint32_t(face[k]),
+                                           std::uint32_t(face[k + 1])});
+    const json attributes = {{"POSITION", bin.add(positions, 3, true, kArrayBuffer)},
+                             {"JOINTS_0", bin.add_joints(joints)},
+                             {"WEIGHTS_0", bin.add(weights, 4, false, kArrayBuffer)}};
+    const json primitive = {{"attributes", attributes}, {"indices", bin.add_indices(indices)}};
+    return {{"name", "Body"}, {"primitives", json::array({primitive})}};
+}
 
 std::string glb(const json& doc, std::string bin) {
     std::string text = doc.dump();
@@ -130,6 +216,13 @@ Result<std::string> encode_glb(const Skeleton& skeleton, std::span<const Pose> f
                      {"joints", joints},
                      {"skeleton", 1},
                      {"inverseBindMatrices", bin.add(inverse_bind, 16)}}};
+    if (options.with_mesh) {
+        // A skinned mesh node is a scene root without a transform: its
+        // joints place it (glTF 2.0 3.7.3.3).
+        doc["meshes"] = json::array({body_mesh(bin, skeleton, rig)});
+        doc["nodes"].push_back({{"name", "Body"}, {"mesh", 0}, {"skin", 0}});
+        doc["scenes"][0]["nodes"].push_back(n + 1);
+    }
 
     std::vector<float> times(frames.size());
     for (std::size_t f = 0; f < frames.size(); ++f) times[f] = static_cast<float>(f / fps);

@@ -50,6 +50,19 @@ add_test(NAME cli:demo-motion-write
 set_tests_properties(cli:demo-motion-write PROPERTIES
   PASS_REGULAR_EXPRESSION "[(]37 frames, m[)]" FIXTURES_SETUP cli_demo)
 add_test(NAME cli:demo-motion-file
-  COMMAND ${CMAKE_COMMAND} -DFILE=${cli_out}/demo.bvh "-DEXPECT=OFFSET 0.000000 0.981000 0.000000.*Frames: 37\nFrame Time: 0.04166666667\n"
+  COMMAND ${CMAKE_COMMAND} -DFILE=${cli_out}/demo.bvh "-DEXPECT=ROOT Hips\n[{]\n\tOFFSET 0.000000 0.000000 0.000000\n.*Frames: 37\nFrame Time: 0.04166666667\n"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_file.cmake)
 set_tests_properties(cli:demo-motion-file PROPERTIES FIXTURES_REQUIRED cli_demo)
+
+# The old root OFFSET form (the rest Hips, 0.545 H) on request (docs/bvh.md).
+add_test(NAME cli:rest-root-offset-write
+  COMMAND ${reachdb_exe} skeleton --height 1.80 --bvh-root-offset rest -o ${cli_out}/rest-offset.bvh)
+set_tests_properties(cli:rest-root-offset-write PROPERTIES
+  PASS_REGULAR_EXPRESSION "wrote .*rest-offset.bvh" FIXTURES_SETUP cli_rest_offset)
+add_test(NAME cli:rest-root-offset-file
+  COMMAND ${CMAKE_COMMAND} -DFILE=${cli_out}/rest-offset.bvh "-DEXPECT=ROOT Hips\n[{]\n\tOFFSET 0.000000 98.100000 0.000000\n"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_file.cmake)
+set_tests_properties(cli:rest-root-offset-file PROPERTIES FIXTURES_REQUIRED cli_rest_offset)
+reachdb_cli_error(bad-root-offset
+  "^reachdb: --bvh-root-offset: unknown BVH root offset 'hips': valid are zero, rest\n$"
+  skeleton --bvh-root-offset hips -o ${cli_out}/never.bvh)

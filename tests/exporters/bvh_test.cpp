@@ -56,11 +56,12 @@ constexpr std::string_view kSmallBvh =
 }  // namespace
 
 TEST_CASE("bvh round trip keeps every joint world position in cm and m", "[exporters][bvh]") {
+    const auto root_offset = GENERATE(BvhRootOffset::kZero, BvhRootOffset::kRest);
     for (BvhUnits units : {BvhUnits::kCentimetres, BvhUnits::kMetres}) {
         for (double height_m : {1.50, 1.80, 2.05}) {
             const Skeleton s = *make_skeleton(height_m);
             const std::vector<Pose> poses = random_poses(s, 12, 7);
-            const BvhClip written = humanoid_clip(s, poses, 30.0, units);
+            const BvhClip written = humanoid_clip(s, poses, 30.0, units, root_offset);
             // The clip itself matches FK before any text is involved.
             CHECK(worst_joint_error_m(s, poses, written) < 1e-9);
             auto read = parse_bvh(format_bvh(written), metres_per_unit(units));
@@ -69,8 +70,9 @@ TEST_CASE("bvh round trip keeps every joint world position in cm and m", "[expor
             const double worst = worst_joint_error_m(s, poses, *read);
             CHECK(worst < kRoundTripM);
             CHECK(worst < kWrittenPrecisionM);
-            WARN("round trip " << (units == BvhUnits::kMetres ? "m" : "cm") << " height "
-                               << height_m << ": worst error " << worst * 1000 << " mm");
+            WARN("round trip " << (units == BvhUnits::kMetres ? "m" : "cm") << " root offset "
+                               << root_offset_name(root_offset) << " height " << height_m
+                               << ": worst error " << worst * 1000 << " mm");
         }
     }
 }
@@ -127,9 +129,20 @@ TEST_CASE("bvh writer follows the documented conventions", "[exporters][bvh]") {
     const Skeleton s = *make_skeleton(1.80);
     const Pose rest = rest_pose(s);
     const std::string text = format_bvh(humanoid_clip(s, std::span(&rest, 1), 30.0));
-    CHECK(text.find("ROOT Hips\n{\n\tOFFSET 0.000000 98.100000 0.000000\n"
+    // Root OFFSET 0 0 0 by default: readers that add OFFSET and position
+    // channels (three.js) and readers that replace it (Blender) agree.
+    CHECK(text.find("ROOT Hips\n{\n\tOFFSET 0.000000 0.000000 0.000000\n"
                     "\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n") !=
           std::string::npos);
+    CHECK(text.find("\n0.000000 98.100000 0.000000 ") != std::string::npos);  // absolute channels
+    const std::string rest_form = format_bvh(
+        humanoid_clip(s, std::span(&rest, 1), 30.0, BvhUnits::kCentimetres, BvhRootOffset::kRest));
+    CHECK(rest_form.find("ROOT Hips\n{\n\tOFFSET 0.000000 98.100000 0.000000\n") !=
+          std::string::npos);
+    CHECK(rest_form.find("\n0.000000 98.100000 0.000000 ") != std::string::npos);
+    // Either form gives back the rest Hips: the OFFSET, or the legs standing on the floor.
+    for (const std::string* t : {&text, &rest_form})
+        CHECK((humanoid_rest_hips_m(*parse_bvh(*t)) - s.offset_ls[kHips]).norm() < 1e-8);
     CHECK(text.find("Frame Time: 0.03333333333\n") != std::string::npos);
     auto clip = parse_bvh(text);
     REQUIRE(clip.ok());
@@ -276,6 +289,14 @@ TEST_CASE("bvh reader bounds what a header may ask for", "[exporters][bvh]") {
     auto clip = parse_bvh(deep_ok);
     REQUIRE(clip.ok());
     CHECK(bvh_world_positions(*clip, -1).back().y() == Approx(49.99));
+}
+
+TEST_CASE("the root offset option is named zero or rest", "[exporters][bvh]") {
+    CHECK(*parse_root_offset("zero") == BvhRootOffset::kZero);
+    CHECK(*parse_root_offset("rest") == BvhRootOffset::kRest);
+    const auto bad = parse_root_offset("hips");
+    REQUIRE_FALSE(bad.ok());
+    CHECK(bad.error().message == "unknown BVH root offset 'hips': valid are zero, rest");
 }
 
 TEST_CASE("humanoid_poses rejects a hierarchy that is not ours", "[exporters][bvh]") {

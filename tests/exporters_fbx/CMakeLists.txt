@@ -25,7 +25,7 @@ set_tests_properties(interop_fbx:write_clips PROPERTIES FIXTURES_SETUP interop_c
 find_program(BLENDER_EXECUTABLE blender)
 set(scripts ${PROJECT_SOURCE_DIR}/tests/interop_fbx)
 foreach(clip clip_cm_30.fbx clip_m_24.fbx clip_mesh_60.fbx clip_root_25.fbx clip_custom_45.fbx
-             clip_30.glb clip_root_24.glb)
+             clip_30.glb clip_root_24.glb clip_mesh_root_30.glb)
   if(BLENDER_EXECUTABLE)
     add_test(NAME interop_fbx:blender:${clip}
              COMMAND ${BLENDER_EXECUTABLE} -b --factory-startup --python-exit-code 1

@@ -34,6 +34,7 @@ constexpr Variant kVariants[] = {
     {"clip_custom_45.fbx", 45, 50, false, false, FbxUnits::kCentimetres},
     {"clip_30.glb", 30, 46, false, false, FbxUnits::kMetres},
     {"clip_root_24.glb", 24, 30, false, true, FbxUnits::kMetres},
+    {"clip_mesh_root_30.glb", 30, 31, true, true, FbxUnits::kMetres},  // the unreal preset's glb
 };
 
 nlohmann::json positions(const Skeleton& skeleton, const Pose& pose, bool root_joint) {
@@ -72,6 +73,7 @@ int main(int argc, char** argv) {
         } else {
             GltfOptions options;
             options.with_root_joint = v.root_joint;
+            options.with_mesh = v.mesh;
             options.clip_name = path.stem().string();
             status = write_glb(path, skeleton, frames, v.fps, options);
         }

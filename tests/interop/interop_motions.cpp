@@ -19,7 +19,8 @@ std::vector<InteropMotion> interop_motions() {
         InteropMotion m{"demo", *make_skeleton(1.80), {}, 30, BvhUnits::kCentimetres, {}};
         m.poses = demo_motion(m.skeleton, m.fps);
         const int last = static_cast<int>(m.poses.size()) - 1;
-        m.checked_frames = {0, 1, last / 4, last / 2, last - 3, last};
+        // Multiples of 5 too: the frames a 24 fps export shares with 30 fps.
+        m.checked_frames = {0, 1, 10, last / 4, 20, last / 2, last - 3, last};
         motions.push_back(std::move(m));
     }
     {
