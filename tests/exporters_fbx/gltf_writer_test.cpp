@@ -7,6 +7,7 @@
 
 #include "core/forward_kinematics.hpp"
 #include "core/postures.hpp"
+#include "exporters/body_mesh.hpp"
 #include "tests/exporters_fbx/assimp_sampling.hpp"
 #include "tests/exporters_fbx/scratch_file.hpp"
 #include "tests/exporters_fbx/test_clip.hpp"
@@ -69,6 +70,35 @@ TEST_CASE("Assimp reads the glb with reachdb's joint positions", "[exporters][gl
         INFO("root joint " << root_joint << ": worst joint error " << worst << " m");
         CHECK(worst < kInteropToleranceM);
     }
+}
+
+TEST_CASE("the glb body is the capsule mesh skinned to the rig", "[exporters][gltf][interop]") {
+    const Skeleton s = *make_skeleton(1.70);
+    const auto frames = test::make_test_clip(s, 10, 5);
+    GltfOptions options;
+    options.with_mesh = true;
+    options.with_root_joint = true;  // as the unreal preset writes it
+    const std::string glb = *encode_glb(s, frames, 30, options);
+    const auto doc = json_chunk(glb);
+    REQUIRE(doc["meshes"].size() == 1);
+    const auto& attributes = doc["meshes"][0]["primitives"][0]["attributes"];
+    const auto count = [&](const char* name) {
+        return doc["accessors"][attributes[name].get<int>()]["count"].get<std::size_t>();
+    };
+    CHECK(count("POSITION") == make_body_mesh(s).vertex_ws.size());
+    CHECK(count("JOINTS_0") == count("POSITION"));
+    CHECK(count("WEIGHTS_0") == count("POSITION"));
+    // A skinned mesh node is a scene root without a transform.
+    const int body = doc["scenes"][0]["nodes"].back().get<int>();
+    CHECK(doc["nodes"][body]["name"] == "Body");
+    CHECK(doc["nodes"][body]["skin"] == 0);
+    CHECK_FALSE(doc["nodes"][body].contains("translation"));
+    const test::ScratchFile scratch("body.glb");
+    REQUIRE(write_glb(scratch.path(), s, frames, 30, options).ok());
+    const auto clip = test::read_with_assimp(scratch.path(), static_cast<int>(frames.size()), 30);
+    REQUIRE(clip.ok());
+    CHECK(clip->mesh_count == 1);
+    CHECK(clip->bone_count == kJointCount + 1);
 }
 
 TEST_CASE("bad glTF clips are refused with the reason", "[exporters][gltf]") {

@@ -91,9 +91,11 @@ for (const preset of presets) {
   }
   for (const [id, m] of byMotion) {
     const label = `preset ${name}, motion ${id} (${m.source})`;
-    for (const format of ['bvh', 'fbx', 'glb'])
-      check(m[format] !== undefined, `${label}: ${format} written`);
-    if (!m.bvh || !m.fbx || !m.glb) continue;
+    const missing = ['bvh', 'fbx', 'glb'].filter((f) => !m[f]);
+    if (missing.length) {
+      check(false, `${label}: no ${missing.join(', ')} written`);
+      continue;
+    }
     const loaded = {};
     for (const format of ['bvh', 'fbx', 'glb'])
       loaded[format] = await loadClip(m[format].path, { bvhMetresPerUnit: m[format].metresPerUnit });
@@ -107,7 +109,7 @@ for (const preset of presets) {
     }
     const v = await validateGlb(m.glb.path);
     check(v.numErrors === 0 && v.numWarnings === 0, `${label}: gltf-validator ${describe(v)}`);
-    if (preset === 'unreal') checkBodyMesh(loaded.glb, label);
+    if (preset === 'unreal') await checkBodyMesh(m.glb.path, label);
   }
 }
 
@@ -127,34 +129,35 @@ function agree(loaded, label) {
         `${label}: bvh, fbx and glb agree on ${joints} joints within ${worst.toExponential(2)} m over ${frames} frames`);
 }
 
-// The capsule body of the unreal glb: three.js skins every vertex rigidly to
-// its joint, so in that joint's frame a vertex stays where the bind pose put it.
-function checkBodyMesh(loaded, label) {
+// The capsule body of the unreal glb in three.js. Rigid skinning (weight 1)
+// keeps a vertex fixed in its joint's frame; where, the inverse bind
+// matrices say, and it must be where the T-pose nodes of the file put it
+// (the scene as loaded, before the mixer moves it). A wrong inverse bind
+// matrix or joint index moves the vertex away from there.
+async function checkBodyMesh(path, label) {
+  const loaded = await loadClip(path);
   let mesh = null;
   loaded.root.traverse((o) => { if (o.isSkinnedMesh) mesh = o; });
   if (!mesh) return check(false, `${label}: the glb has no skinned mesh`);
   const position = mesh.geometry.attributes.position;
   const skinIndex = mesh.geometry.attributes.skinIndex;
   const bones = mesh.skeleton.bones;
-  const local = (time_s) => {
-    worldPositions(loaded, time_s);  // poses the scene
-    mesh.skeleton.update();
-    const v = new Vector3(), inv = new Matrix4();
-    const out = [];
-    for (let i = 0; i < position.count; ++i) {
-      mesh.getVertexPosition(i, v);  // skinned, mesh space
-      mesh.localToWorld(v);
-      inv.copy(bones[skinIndex.getX(i)].matrixWorld).invert();
-      out.push(v.clone().applyMatrix4(inv));
-    }
-    return out;
-  };
-  const times = loaded.keyTimes;
-  const first = local(times[0]);
+  const inJointFrame = (v, i) => v.applyMatrix4(new Matrix4().copy(bones[skinIndex.getX(i)].matrixWorld).invert());
+  loaded.root.updateMatrixWorld(true);
+  const rest = [];
+  for (let i = 0; i < position.count; ++i)
+    rest.push(inJointFrame(mesh.localToWorld(new Vector3().fromBufferAttribute(position, i)), i));
   let worst = 0;
-  for (const t of [times[Math.floor(times.length / 2)], times[times.length - 1]])
-    local(t).forEach((p, i) => { worst = Math.max(worst, p.distanceTo(first[i])); });
-  check(position.count > 0 && bones.length === 23 && worst <= kToleranceM,
+  const times = loaded.keyTimes;
+  for (const t of [times[0], times[Math.floor(times.length / 2)], times[times.length - 1]]) {
+    worldPositions(loaded, t);  // poses the scene
+    mesh.skeleton.update();
+    for (let i = 0; i < position.count; ++i) {
+      const v = mesh.localToWorld(mesh.getVertexPosition(i, new Vector3()));  // skinned
+      worst = Math.max(worst, inJointFrame(v, i).distanceTo(rest[i]));
+    }
+  }
+  check(position.count > 0 && bones.length === kHumanoidJoints + 1 && worst <= kToleranceM,
         `${label}: body mesh of ${position.count} vertices on ${bones.length} bones follows its joints within ${worst.toExponential(2)} m`);
 }
 
