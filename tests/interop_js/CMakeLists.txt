@@ -1,7 +1,7 @@
 # three.js (BVHLoader, FBXLoader, GLTFLoader played by an AnimationMixer in
 # Node) and the Khronos glTF Validator read our files: the C++ fixture
 # writers' BVH, FBX and glb against our forward kinematics, and `reachdb`'s
-# own exports (docs/fbx-gltf.md, "three.js and the glTF Validator").
+# own exports (docs/fbx-gltf.md, "What was verified and how").
 # scripts/bootstrap installs the pinned npm packages (package-lock.json) into
 # node_modules/ here; without them every test fails, none is skipped.
 find_program(NODE node REQUIRED)
