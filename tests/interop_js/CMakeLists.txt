@@ -9,15 +9,10 @@ set(js ${CMAKE_CURRENT_SOURCE_DIR})
 set(motions ${CMAKE_BINARY_DIR}/tests/interop/motions)  # interop_writer's BVH + FK
 set(clips ${CMAKE_BINARY_DIR}/tests/exporters_fbx/interop)  # interop_clip_tool's FBX/glb + FK
 
-# reachdb_js_test(<name> <fixtures> <script> <args...>)
+# reachdb_js_test(<name> <fixtures> <script> <args...>). Without the npm
+# packages node fails with "Cannot find package 'three'": run scripts/bootstrap.
 function(reachdb_js_test name fixtures script)
-  if(EXISTS ${js}/node_modules/three/package.json AND EXISTS ${js}/node_modules/gltf-validator/package.json)
-    add_test(NAME ${name} COMMAND ${NODE} ${js}/${script} ${ARGN})
-  else()
-    # Fails: the pass expression below is never printed.
-    add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -E echo
-             "three or gltf-validator missing in ${js}/node_modules: run scripts/bootstrap")
-  endif()
+  add_test(NAME ${name} COMMAND ${NODE} ${js}/${script} ${ARGN})
   set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED "${fixtures}" LABELS "interop;threejs"
                        PASS_REGULAR_EXPRESSION "OK: " FAIL_REGULAR_EXPRESSION "FAILED" TIMEOUT 300)
 endfunction()
