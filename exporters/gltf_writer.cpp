@@ -27,7 +27,7 @@ void put_u32(std::string& out, std::uint32_t v) {
     out.append(b, 4);
 }
 
-// glTF 2.0 5.1.3 accessor component types and 5.11 buffer view targets.
+// glTF 2.0 accessor component types and buffer view targets (the GL enums).
 constexpr int kUnsignedByte = 5121;
 constexpr int kUnsignedInt = 5125;
 constexpr int kFloat = 5126;
@@ -56,8 +56,8 @@ class BinBuilder {
     }
 
     // Accessor over floats, `width` per element (1 SCALAR, 3 VEC3, 4 VEC4,
-    // 16 MAT4); with_bounds adds each component's min and max (required on
-    // animation inputs and POSITION, glTF 2.0 3.6.2.5 and 3.11). target is a
+    // 16 MAT4); with_bounds adds each component's min and max (glTF 2.0
+    // requires them on animation inputs and on POSITION). target is a
     // bufferView target, 0 for none (animation and skin data).
     int add(const std::vector<float>& values, int width, bool with_bounds = false, int target = 0) {
         json accessor = view(values.data(), values.size() * sizeof(float), kFloat,
@@ -218,7 +218,8 @@ Result<std::string> encode_glb(const Skeleton& skeleton, std::span<const Pose> f
                      {"inverseBindMatrices", bin.add(inverse_bind, 16)}}};
     if (options.with_mesh) {
         // A skinned mesh node is a scene root without a transform: its
-        // joints place it (glTF 2.0 3.7.3.3).
+        // joints place it, and the glTF Validator warns otherwise
+        // (NODE_SKINNED_MESH_NON_ROOT, NODE_SKINNED_MESH_LOCAL_TRANSFORMS).
         doc["meshes"] = json::array({body_mesh(bin, skeleton, rig)});
         doc["nodes"].push_back({{"name", "Body"}, {"mesh", 0}, {"skin", 0}});
         doc["scenes"][0]["nodes"].push_back(n + 1);
