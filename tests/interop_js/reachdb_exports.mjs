@@ -23,7 +23,7 @@ if (!demoReference) {
   console.error('usage: node reachdb_exports.mjs REACHDB EXPORT_TEST_LIBRARY WORK DEMO_FK.json');
   process.exit(2);
 }
-const kMinSharedFrames = 3;  // a 24 fps clip shares every 5th frame of 30 fps: 10 of the demo's 46
+const kMinSharedFrames = 3;  // at 24 fps the demo keeps its 30 fps frames 0, 10, 20, 45 of the 8 checked
 const kDemoHeightM = 1.8;    // interop_writer's demo skeleton
 const kHumanoidJoints = 22;
 let failures = 0;
