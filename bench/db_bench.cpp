@@ -4,7 +4,7 @@
 //
 //   build/bench/db_bench [--dir DIR] [--motions N] [--dense-motions N]
 //                        [--query-library N] [--queries N] [--batch N]
-//                        [--goals batched|rowwise] [--pragmas SQL] [--reuse yes]
+//                        [--goals sqlite|bulk] [--pragmas SQL] [--reuse yes]
 #include <time.h>
 
 #include <algorithm>
@@ -19,7 +19,6 @@
 #include <vector>
 
 #include "bench/process_cpu.hpp"
-#include "db/goal_rtree.hpp"
 #include "db/library.hpp"
 #include "db/motion_store.hpp"
 #include "db/query.hpp"
@@ -40,10 +39,10 @@ struct Options {
     int64_t batch = 2000;
     std::string pragmas;  // extra PRAGMAs after opening, for experiments
     bool reuse = false;   // query an existing query library in --dir instead of building it
-    // --goals rowwise: each motion through insert_motion inside one transaction
-    // per batch, so SQLite's R*Tree inserts each goal itself (the store's path
-    // before insert_goals); for comparison with the default batched path.
-    bool rowwise_goals = false;
+    // --goals bulk: OpenOptions::bulk_goal_insert, each batch's goals written
+    // into the R*Tree in one pass and checked; default sqlite: SQLite's own
+    // R*Tree insert, one goal at a time (the store's default).
+    bool bulk_goals = false;
 };
 Options g_options;
 
@@ -81,7 +80,8 @@ void apply_extra_pragmas(Library& lib) {
 
 Library open_fresh(const std::filesystem::path& path) {
     for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path.string() + suffix);
-    auto lib = Library::open(path, {.access = Access::kCreate});
+    auto lib =
+        Library::open(path, {.access = Access::kCreate, .bulk_goal_insert = g_options.bulk_goals});
     if (!lib) die(lib.error().message);
     apply_extra_pragmas(*lib);
     return std::move(*lib);
@@ -110,16 +110,7 @@ Timed insert_motions_timed(Library& lib, int64_t count, int dense_frames, int64_
         }
         const auto t0 = Clock::now();
         const double c0 = bench::process_cpu_seconds(), w0 = written_bytes();
-        if (g_options.rowwise_goals) {
-            auto txn = WriteTransaction::begin(lib);
-            if (!txn) die(txn.error().message);
-            const std::string created_at = utc_timestamp();
-            for (const MotionRecord& r : records)
-                if (auto id = insert_motion(lib, r, created_at); !id) die(id.error().message);
-            if (auto s = txn->commit(); !s) die(s.error().message);
-        } else if (auto ids = insert_motions(lib, records); !ids) {
-            die(ids.error().message);
-        }
+        if (auto ids = insert_motions(lib, records); !ids) die(ids.error().message);
         t.wall_s += seconds_since(t0);
         t.cpu_s += bench::process_cpu_seconds() - c0;
         t.written += written_bytes() - w0;
@@ -196,8 +187,8 @@ int main(int argc, char** argv) {
             o.pragmas = v;
         else if (a == "--reuse")
             o.reuse = std::string(v) == "yes";
-        else if (a == "--goals" && (std::string(v) == "rowwise" || std::string(v) == "batched"))
-            o.rowwise_goals = std::string(v) == "rowwise";
+        else if (a == "--goals" && (std::string(v) == "sqlite" || std::string(v) == "bulk"))
+            o.bulk_goals = std::string(v) == "bulk";
         else
             die("unknown option " + a);
     }
@@ -209,7 +200,7 @@ int main(int argc, char** argv) {
         "reachdb db_bench: SQLite %s, WAL, synchronous=FULL, batches of %lld motions, goals %s, "
         "in %s\n",
         sqlite3_libversion(), static_cast<long long>(o.batch),
-        o.rowwise_goals || !goal_rtree_batch_supported() ? "row by row" : "batched", o.dir.c_str());
+        o.bulk_goals ? "bulk (checked per batch)" : "by SQLite's R*Tree", o.dir.c_str());
 
     const auto qpath = o.dir / "query-library.db";
     std::optional<Library> reused;

@@ -62,19 +62,11 @@ std::string rejection_text(const std::array<std::int64_t, kRejectReasonCount>& r
 std::array<std::int64_t, kRejectReasonCount> stored_rejections(db::Library& lib,
                                                                const db::Job& job) {
     std::array<std::int64_t, kRejectReasonCount> out{};
-    auto stmt = lib.cached("SELECT reason, count FROM job_rejections WHERE job_id = ?1");
-    if (!stmt) throw UsageError(stmt.error().message);
-    (*stmt)->bind(1, job.id);
-    for (;;) {
-        auto row = (*stmt)->step();
-        if (!row) throw UsageError(row.error().message);
-        if (!*row) break;
-        const std::string reason = (*stmt)->column_text(0);
+    auto stored = db::job_rejections(lib, job);
+    if (!stored) throw UsageError(stored.error().message);
+    for (const auto& [reason, count] : *stored)
         for (int r = 0; r < kRejectReasonCount; ++r)
-            if (reason == reject_reason_name(static_cast<RejectReason>(r)))
-                out[r] += (*stmt)->column_int(1);
-    }
-    (*stmt)->reset();
+            if (reason == reject_reason_name(static_cast<RejectReason>(r))) out[r] += count;
     return out;
 }
 
@@ -106,16 +98,12 @@ void write_batch(db::Library& lib, const db::Job& job, std::int64_t sweep_id, st
     // One pass for the batch: the goals go into the R*Tree together (db/goal_rtree.hpp).
     if (auto ids = db::insert_motions_in_transaction(lib, records, {&job, job_items}); !ids)
         throw UsageError(ids.error().message);
-    auto up = lib.cached(
-        "INSERT INTO job_rejections (job_id, reason, count) VALUES (?1, ?2, ?3) "
-        "ON CONFLICT (job_id, reason) DO UPDATE SET count = count + excluded.count");
-    if (!up) throw UsageError(up.error().message);
     for (int r = 0; r < kRejectReasonCount; ++r) {
         if (batch_rejected[r] == 0) continue;
-        (*up)->bind(1, job.id);
-        (*up)->bind(2, reject_reason_name(static_cast<RejectReason>(r)));
-        (*up)->bind(3, batch_rejected[r]);
-        if (auto s = (*up)->run(); !s) throw UsageError(s.error().message);
+        if (auto s = db::add_job_rejections(
+                lib, job, reject_reason_name(static_cast<RejectReason>(r)), batch_rejected[r]);
+            !s)
+            throw UsageError(s.error().message);
     }
     if (auto s = txn->commit(); !s) throw UsageError(s.error().message);
     for (int r = 0; r < kRejectReasonCount; ++r) rejected[r] += batch_rejected[r];

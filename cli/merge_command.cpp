@@ -46,16 +46,11 @@ struct SweepInfo {
     std::map<std::string, int64_t> rejections;
 };
 
-template <typename Row>
-void each_row(db::Library& lib, std::string_view sql, Row&& row) {
-    auto stmt = lib.connection().prepare(sql);
-    if (!stmt) throw UsageError(cat(lib.path(), ": ", stmt.error().message));
-    for (;;) {
-        auto r = stmt->step();
-        if (!r) throw UsageError(cat(lib.path(), ": ", r.error().message));
-        if (!*r) break;
-        row(*stmt);
-    }
+// The value of a library read, or a usage error naming the library.
+template <class T>
+T value_or_throw(db::Library& lib, Result<T> r) {
+    if (!r) throw UsageError(cat(lib.path(), ": ", r.error().message));
+    return std::move(r).value();
 }
 
 void run_merge(const MergeCli& cli) {
@@ -74,67 +69,49 @@ void run_merge(const MergeCli& cli) {
     std::vector<Entry> entries;
     for (size_t k = 0; k < parts.size(); ++k) {
         db::Library& lib = parts[k];
-        each_row(lib, "SELECT name, description, config FROM sweeps", [&](db::Statement& s) {
-            SweepInfo& info = sweeps[s.column_text(0)];
-            info.description = s.column_text(1);
-            info.config = s.column_text(2);
-        });
-        each_row(
-            lib,
-            "SELECT m.id, m.gen_index, s.name FROM motions m "
-            "LEFT JOIN sweeps s ON s.id = m.sweep_id ORDER BY m.id",
-            [&](db::Statement& s) {
-                if (s.is_null(1) || s.is_null(2))
-                    throw UsageError(cat(lib.path(), ": motion ", s.column_int(0),
-                                         " is not from reachdb generate (no sweep or index): merge "
-                                         "takes generate shards only"));
-                entries.push_back({s.column_text(2), s.column_int(1), k, s.column_int(0)});
-            });
+        for (db::SweepRecord& sweep : value_or_throw(lib, db::list_sweeps(lib))) {
+            SweepInfo& info = sweeps[sweep.name];
+            info.description = std::move(sweep.description);
+            info.config = std::move(sweep.config_json);
+        }
+        for (const db::MotionOrigin& o : value_or_throw(lib, db::motion_origins(lib))) {
+            if (!o.gen_index || !o.sweep)
+                throw UsageError(cat(lib.path(), ": motion ", o.id,
+                                     " is not from reachdb generate (no sweep or index): merge "
+                                     "takes generate shards only"));
+            entries.push_back({*o.sweep, *o.gen_index, k, o.id});
+        }
         // The jobs that made the shard: all must be finished.
-        each_row(
-            lib,
-            "SELECT j.id, j.key, j.item_count, (SELECT count(*) FROM job_items i WHERE i.job_id = "
-            "j.id) "
-            "FROM jobs j",
-            [&](db::Statement& s) {
-                const std::string key = s.column_text(1);
-                const size_t mark = key.rfind(kShardMark);
-                if (mark == std::string::npos || key.rfind("{\"command\":\"generate\"", 0) != 0)
-                    return;
-                if (s.column_int(3) != s.column_int(2))
-                    throw UsageError(cat(lib.path(), ": generate job ", s.column_int(0),
-                                         " is unfinished (", s.column_int(3), " of ",
-                                         s.column_int(2),
-                                         " indices): re-run its command to finish it first"));
-                const std::string config = key.substr(0, mark);
-                unsigned long long shard_k = 0, shard_n = 0;
-                if (std::sscanf(key.c_str() + mark + kShardMark.size(), "%llu/%llu", &shard_k,
-                                &shard_n) != 2)
-                    return;
-                SweepInfo* info = nullptr;
-                for (auto& [name, i] : sweeps)
-                    if (i.config == config) info = &i;
-                if (!info) return;
-                if (info->shard_count != 0 && info->shard_count != shard_n)
-                    throw UsageError(cat(lib.path(), ": shard ", shard_k, "/", shard_n,
-                                         " does not match the other parts' ", info->shard_count,
-                                         " shards"));
-                info->shard_count = shard_n;
-                if (!info->shards_seen.insert(shard_k).second)
-                    throw UsageError(
-                        cat(lib.path(), ": shard ", shard_k, "/", shard_n, " is given twice"));
-                info->item_total += s.column_int(2);
-                auto rej = lib.connection().prepare(
-                    "SELECT reason, count FROM job_rejections WHERE job_id = ?1");
-                if (!rej) throw UsageError(rej.error().message);
-                rej->bind(1, s.column_int(0));
-                for (;;) {
-                    auto r = rej->step();
-                    if (!r) throw UsageError(r.error().message);
-                    if (!*r) break;
-                    info->rejections[rej->column_text(0)] += rej->column_int(1);
-                }
-            });
+        for (const db::JobProgress& p : value_or_throw(lib, db::list_jobs(lib))) {
+            const std::string& key = p.job.key;
+            const size_t mark = key.rfind(kShardMark);
+            if (mark == std::string::npos || key.rfind("{\"command\":\"generate\"", 0) != 0)
+                continue;
+            if (p.done_count != p.job.item_count)
+                throw UsageError(cat(lib.path(), ": generate job ", p.job.id, " is unfinished (",
+                                     p.done_count, " of ", p.job.item_count,
+                                     " indices): re-run its command to finish it first"));
+            const std::string config = key.substr(0, mark);
+            unsigned long long shard_k = 0, shard_n = 0;
+            if (std::sscanf(key.c_str() + mark + kShardMark.size(), "%llu/%llu", &shard_k,
+                            &shard_n) != 2)
+                continue;
+            SweepInfo* info = nullptr;
+            for (auto& [name, i] : sweeps)
+                if (i.config == config) info = &i;
+            if (!info) continue;
+            if (info->shard_count != 0 && info->shard_count != shard_n)
+                throw UsageError(cat(lib.path(), ": shard ", shard_k, "/", shard_n,
+                                     " does not match the other parts' ", info->shard_count,
+                                     " shards"));
+            info->shard_count = shard_n;
+            if (!info->shards_seen.insert(shard_k).second)
+                throw UsageError(
+                    cat(lib.path(), ": shard ", shard_k, "/", shard_n, " is given twice"));
+            info->item_total += p.job.item_count;
+            for (const auto& [reason, count] : value_or_throw(lib, db::job_rejections(lib, p.job)))
+                info->rejections[reason] += count;
+        }
     }
     for (const auto& [name, info] : sweeps)
         if (info.shard_count == 0 || info.shards_seen.size() != info.shard_count)
@@ -195,13 +172,8 @@ void run_merge(const MergeCli& cli) {
         if (auto s = db::mark_items_done(*out, {&*job, items}); !s)
             throw UsageError(s.error().message);
         for (const auto& [reason, count] : info.rejections) {
-            auto ins = out->cached(
-                "INSERT INTO job_rejections (job_id, reason, count) VALUES (?1, ?2, ?3)");
-            if (!ins) throw UsageError(ins.error().message);
-            (*ins)->bind(1, job->id);
-            (*ins)->bind(2, reason);
-            (*ins)->bind(3, count);
-            if (auto s = (*ins)->run(); !s) throw UsageError(s.error().message);
+            if (auto s = db::add_job_rejections(*out, *job, reason, count); !s)
+                throw UsageError(s.error().message);
             rejected_total += count;
         }
         if (auto s = txn->commit(); !s) throw UsageError(s.error().message);

@@ -201,23 +201,14 @@ Result<db::Query> to_query(const MotionFilterOptions& o) {
         return Error{"--radius and --k need a point: --goal-near X,Y,Z"};
     }
     if (!o.source.empty()) {
-        if (o.source == "ground-truth")
-            q.source = MotionSource::kGroundTruth;
-        else if (o.source == "network")
-            q.source = MotionSource::kNetwork;
-        else if (o.source == "imported")
-            q.source = MotionSource::kImported;
-        else
-            return Error{cat("--source '", o.source,
-                             "' is unknown: valid are ground-truth, network, imported")};
+        auto source = parse_source(o.source);
+        if (!source) return Error{cat("--source: ", source.error().message)};
+        q.source = *source;
     }
     if (!o.hand.empty()) {
-        if (o.hand == "right")
-            q.hand = Hand::kRight;
-        else if (o.hand == "left")
-            q.hand = Hand::kLeft;
-        else
-            return Error{cat("--hand '", o.hand, "' is unknown: valid are right, left")};
+        auto hand = parse_hand(o.hand);
+        if (!hand) return Error{cat("--hand: ", hand.error().message)};
+        q.hand = *hand;
     }
     if (!o.model.empty()) q.model = o.model;
     if (!o.sweep.empty()) q.sweep = o.sweep;

@@ -104,17 +104,6 @@ PreparedBatch prepare(const SweepContext& c, std::vector<int64_t> items) {
     return b;
 }
 
-int64_t sweep_motion_count(db::Library& lib, int64_t sweep_id) {
-    auto stmt = lib.cached("SELECT count(*) FROM motions WHERE sweep_id = ?1");
-    if (!stmt) throw UsageError(stmt.error().message);
-    (*stmt)->bind(1, sweep_id);
-    auto row = (*stmt)->step();
-    if (!row) throw UsageError(row.error().message);
-    const int64_t n = (*stmt)->column_int(0);
-    (*stmt)->reset();
-    return n;
-}
-
 // In one read of the file's size: through a stringstream the 25 MB of the
 // paper's model were copied several times as the buffer grew.
 std::string read_bytes(const std::string& path) {
@@ -213,7 +202,9 @@ void run_sweep(const SweepCli& cli) {
     }
     if (tty && !batches.empty()) std::cerr << "\n";
     const double t = elapsed_s();
-    const int64_t in_sweep = sweep_motion_count(*lib, *sweep_id);
+    auto stored = db::sweep_motion_count(*lib, *sweep_id);
+    if (!stored) throw UsageError(stored.error().message);
+    const int64_t in_sweep = *stored;
     std::cerr << "reachdb: " << (batches.empty() ? "job already complete: " : "") << "sweep '"
               << name << "' in " << cli.library << ": " << in_sweep << " motions stored of "
               << item_count << " items, "

@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "core/pose.hpp"
+#include "core/result.hpp"
+#include "core/text.hpp"
 
 namespace reachdb {
 
@@ -28,6 +30,15 @@ inline std::string_view source_name(MotionSource s) {
     return "";
 }
 
+// The source source_name gives this text; any other text is refused.
+inline Result<MotionSource> parse_source(std::string_view text) {
+    for (MotionSource s :
+         {MotionSource::kGroundTruth, MotionSource::kNetwork, MotionSource::kImported})
+        if (source_name(s) == text) return s;
+    return Error{
+        cat("motion source '", text, "' is unknown: valid are ground-truth, network, imported")};
+}
+
 // Quality of a motion; NaN where not measured.
 struct MotionMetrics {
     double hand_position_error_m = NAN;  // palm centre to goal at the last frame
@@ -36,7 +47,7 @@ struct MotionMetrics {
     double max_foot_slide_m = NAN;     // largest heel or toe displacement from the start
     double limit_violation_rad = NAN;  // largest joint-range excess over the frames
     double com_margin_m =
-        NAN;            // smallest distance of the COM projection inside the support polygon
+        NAN;                 // smallest distance of the COM projection inside the support polygon
     double jerk_mps3 = NAN;  // RMS jerk of the palm path, m/s^3
     double path_straightness = NAN;  // palm path length / straight distance, >= 1
     // Network motions: the residuals before the IK post-processing (the
@@ -52,6 +63,13 @@ struct MotionMetrics {
 enum class Hand { kRight, kLeft };
 
 inline std::string_view hand_name(Hand h) { return h == Hand::kLeft ? "left" : "right"; }
+
+// The hand hand_name gives this text; any other text is refused.
+inline Result<Hand> parse_hand(std::string_view text) {
+    for (Hand h : {Hand::kRight, Hand::kLeft})
+        if (hand_name(h) == text) return h;
+    return Error{cat("hand '", text, "' is unknown: valid are right, left")};
+}
 
 struct Motion {
     MotionSource source = MotionSource::kGroundTruth;

@@ -12,6 +12,7 @@ add_library(reachdb_db
   library_info.cpp
   model_metrics.cpp
   model_registry.cpp
+  motion_columns.cpp
   motion_store.cpp
   provenance.cpp
   query.cpp

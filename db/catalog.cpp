@@ -32,18 +32,12 @@ std::optional<int64_t> parse_id(const std::string& s) {
 
 Result<std::optional<int64_t>> find_by_id_or_name(Library& library, std::string_view table,
                                                   const std::string& id_or_name) {
-    auto stmt = library.cached(
-        cat("SELECT id FROM ", table, " WHERE id = ?1 OR name = ?2 ORDER BY id LIMIT 1"));
-    if (!stmt) return stmt.error();
-    Statement& s = **stmt;
-    s.bind(1, parse_id(id_or_name).value_or(-1));
-    s.bind(2, id_or_name);
-    auto row = s.step();
-    if (!row) return row.error();
-    std::optional<int64_t> id;
-    if (*row) id = s.column_int(0);
-    s.reset();
-    return id;
+    REACHDB_ASSIGN_OR_RETURN(
+        Statement * s, library.cached(cat("SELECT id FROM ", table,
+                                          " WHERE id = ?1 OR name = ?2 ORDER BY id LIMIT 1")));
+    s->bind(1, parse_id(id_or_name).value_or(-1));
+    s->bind(2, id_or_name);
+    return s->first_int();
 }
 
 Status check_json_text(std::string_view what, const std::string& text) {
@@ -94,33 +88,27 @@ Result<int64_t> add_skeleton(Library& library, const SkeletonRecord& sk) {
 Result<int64_t> humanoid_skeleton_id(Library& library, double height_m) {
     auto& cache = library.skeleton_cache();
     if (auto it = cache.find(height_m); it != cache.end()) return it->second;
-    auto find =
-        library.cached("SELECT id FROM skeletons WHERE kind = 'humanoid' AND height_m = ?1");
-    if (!find) return find.error();
-    (*find)->bind(1, height_m);
-    auto row = (*find)->step();
-    if (!row) return row.error();
-    if (*row) {
-        const int64_t id = (*find)->column_int(0);
-        (*find)->reset();
-        cache.emplace(height_m, id);
-        return id;
+    REACHDB_ASSIGN_OR_RETURN(
+        Statement * find,
+        library.cached("SELECT id FROM skeletons WHERE kind = 'humanoid' AND height_m = ?1"));
+    find->bind(1, height_m);
+    REACHDB_ASSIGN_OR_RETURN(const std::optional<int64_t> found, find->first_int());
+    if (found) {
+        cache.emplace(height_m, *found);
+        return *found;
     }
-    (*find)->reset();
-    auto skeleton = make_skeleton(height_m);
-    if (!skeleton) return skeleton.error();
+    REACHDB_ASSIGN_OR_RETURN(const Skeleton skeleton, make_skeleton(height_m));
     SkeletonRecord rec;
     rec.kind = "humanoid";
     rec.height_m = height_m;
     for (int j = 0; j < kJointCount; ++j) {
         rec.joint_names.emplace_back(kJointNames[j]);
         rec.joint_parents.push_back(kJointParents[j]);
-        rec.offsets_m.push_back(skeleton->offset_ls[j]);
+        rec.offsets_m.push_back(skeleton.offset_ls[j]);
     }
-    auto id = add_skeleton(library, rec);
-    if (!id) return id.error();
-    cache.emplace(height_m, *id);
-    return *id;
+    REACHDB_ASSIGN_OR_RETURN(const int64_t id, add_skeleton(library, rec));
+    cache.emplace(height_m, id);
+    return id;
 }
 
 Result<SkeletonRecord> read_skeleton(Library& library, int64_t skeleton_id) {
@@ -175,18 +163,13 @@ Status ModelRecord::validate() const {
 
 Result<int64_t> add_model(Library& library, const ModelRecord& model) {
     REACHDB_TRY(model.validate());
-    auto find = library.cached("SELECT id FROM models WHERE name = ?1 AND file_sha256 = ?2");
-    if (!find) return find.error();
-    (*find)->bind(1, model.name);
-    (*find)->bind(2, model.file_sha256);
-    auto row = (*find)->step();
-    if (!row) return row.error();
-    if (*row) {
-        const int64_t id = (*find)->column_int(0);
-        (*find)->reset();
-        return id;
-    }
-    (*find)->reset();
+    REACHDB_ASSIGN_OR_RETURN(
+        Statement * find,
+        library.cached("SELECT id FROM models WHERE name = ?1 AND file_sha256 = ?2"));
+    find->bind(1, model.name);
+    find->bind(2, model.file_sha256);
+    REACHDB_ASSIGN_OR_RETURN(const std::optional<int64_t> found, find->first_int());
+    if (found) return *found;
     auto ins = library.cached(
         "INSERT INTO models (name, file_sha256, training_config, validation_metrics, created_at) "
         "VALUES (?1, ?2, ?3, ?4, ?5)");
@@ -244,16 +227,13 @@ Result<int64_t> tag_id(Library& library, const std::string& name) {
     if (!ins) return ins.error();
     (*ins)->bind(1, name);
     REACHDB_TRY((*ins)->run());
-    auto find = library.cached("SELECT id FROM tags WHERE name = ?1");
-    if (!find) return find.error();
-    (*find)->bind(1, name);
-    auto row = (*find)->step();
-    if (!row) return row.error();
-    if (!*row) return Error{cat("tag '", name, "' vanished")};
-    const int64_t id = (*find)->column_int(0);
-    (*find)->reset();
-    cache.emplace(name, id);
-    return id;
+    REACHDB_ASSIGN_OR_RETURN(Statement * find,
+                             library.cached("SELECT id FROM tags WHERE name = ?1"));
+    find->bind(1, name);
+    REACHDB_ASSIGN_OR_RETURN(const std::optional<int64_t> id, find->first_int());
+    if (!id) return Error{cat("tag '", name, "' vanished")};
+    cache.emplace(name, *id);
+    return *id;
 }
 
 Status tag_motion(Library& library, int64_t motion_id, const std::string& tag) {
@@ -285,6 +265,17 @@ Result<std::optional<int64_t>> find_model(Library& library, const std::string& i
 
 Result<std::optional<int64_t>> find_sweep(Library& library, const std::string& id_or_name) {
     return find_by_id_or_name(library, "sweeps", id_or_name);
+}
+
+Result<std::vector<SweepRecord>> list_sweeps(Library& library) {
+    REACHDB_ASSIGN_OR_RETURN(
+        Statement stmt,
+        library.connection().prepare("SELECT name, description, config FROM sweeps ORDER BY id"));
+    std::vector<SweepRecord> out;
+    REACHDB_TRY(stmt.each_row([&](Statement& s) {
+        out.push_back({s.column_text(0), s.column_text(1), s.column_text(2)});
+    }));
+    return out;
 }
 
 }  // namespace reachdb::db

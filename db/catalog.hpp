@@ -49,6 +49,8 @@ struct SweepRecord {
 // The id of the sweep with this name; an existing sweep of the same name
 // must have the same config.
 Result<int64_t> add_sweep(Library& library, const SweepRecord& sweep);
+// Every sweep, by id.
+Result<std::vector<SweepRecord>> list_sweeps(Library& library);
 
 Result<int64_t> tag_id(Library& library, const std::string& name);
 Status tag_motion(Library& library, int64_t motion_id, const std::string& tag);

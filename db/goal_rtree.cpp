@@ -420,7 +420,19 @@ Status insert_goals(Library& library, std::span<const GoalEntry> goals) {
         if (!g.goal_ws.allFinite())
             return Error{cat("goal of motion ", g.motion_id, " is not finite")};
     BatchInsert batch(library);
-    return batch.run(goals);
+    REACHDB_TRY(batch.run(goals));
+    // The tree is written outside SQLite's R*Tree module: check it before the
+    // caller commits, so a damaged tree is never committed.
+    REACHDB_ASSIGN_OR_RETURN(Statement * check,
+                             library.cached("SELECT rtreecheck('motion_goals')"));
+    REACHDB_ASSIGN_OR_RETURN(const bool row, check->step());
+    const std::string verdict = row ? check->column_text(0) : "no result";
+    check->reset();
+    if (verdict != "ok")
+        return corrupt_error(cat("library '", library.path(),
+                                 "': the bulk goal insert left a bad R*Tree (", verdict,
+                                 "): the batch is rolled back"));
+    return {};
 }
 
 }  // namespace reachdb::db

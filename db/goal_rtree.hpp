@@ -32,8 +32,9 @@ bool goal_rtree_batch_supported();
 
 // Insert the goals into motion_goals (box = the goal rounded outwards to
 // float32 as SQLite rounds it, auxiliary columns = the exact goal) inside
-// the caller's open transaction. The ids must not be in the tree yet. On
-// failure the caller rolls the transaction back.
+// the caller's open transaction, then check the whole tree (rtreecheck). The
+// ids must not be in the tree yet. On failure the caller rolls the
+// transaction back. The store uses it only with OpenOptions::bulk_goal_insert.
 Status insert_goals(Library& library, std::span<const GoalEntry> goals);
 
 }  // namespace reachdb::db

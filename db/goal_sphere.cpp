@@ -56,8 +56,7 @@ Status register_goal_sphere(Connection& conn) {
     const std::string name(kGoalSphereFunction);
     const int rc =
         sqlite3_rtree_query_callback(conn.handle(), name.c_str(), goal_sphere, nullptr, nullptr);
-    if (rc != SQLITE_OK) return conn.error(cat("cannot register the R*Tree function ", name));
-    return {};
+    return conn.check(rc, cat("cannot register the R*Tree function ", name));
 }
 
 }  // namespace reachdb::db

@@ -48,16 +48,12 @@ Result<std::vector<int64_t>> import_clips(Library& library, std::span<const Impo
 }
 
 Result<std::optional<int64_t>> find_imported(Library& library, const std::string& bytes) {
-    auto stmt = library.cached(
-        "SELECT motion_id FROM imported_files WHERE sha256 = ?1 ORDER BY motion_id LIMIT 1");
-    if (!stmt) return stmt.error();
-    (*stmt)->bind(1, sha256_hex(bytes));
-    auto row = (*stmt)->step();
-    if (!row) return row.error();
-    std::optional<int64_t> id;
-    if (*row) id = (*stmt)->column_int(0);
-    (*stmt)->reset();
-    return id;
+    REACHDB_ASSIGN_OR_RETURN(
+        Statement * stmt,
+        library.cached(
+            "SELECT motion_id FROM imported_files WHERE sha256 = ?1 ORDER BY motion_id LIMIT 1"));
+    stmt->bind(1, sha256_hex(bytes));
+    return stmt->first_int();
 }
 
 Result<ImportedFile> read_imported_file(Library& library, int64_t motion_id) {

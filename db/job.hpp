@@ -8,6 +8,7 @@
 // seeded from the job seed and i) re-run over them produces the same rows as
 // an uninterrupted run.
 #include <cstdint>
+#include <map>
 #include <span>
 #include <string>
 #include <string_view>
@@ -42,5 +43,18 @@ struct JobItems {
 // Mark items done inside the caller's WriteTransaction. An item out of
 // range or already done is an error (the batch then rolls back).
 Status mark_items_done(Library& library, const JobItems& job_items);
+
+// Every job with how many of its items are done, by id.
+struct JobProgress {
+    Job job;
+    int64_t done_count = 0;
+};
+Result<std::vector<JobProgress>> list_jobs(Library& library);
+
+// Generate jobs count the indices they rejected, by reason
+// (reject_reason_name), in the transactions that mark those items done.
+Result<std::map<std::string, int64_t>> job_rejections(Library& library, const Job& job);
+// Add count to the job's count for reason, inside the caller's transaction.
+Status add_job_rejections(Library& library, const Job& job, std::string_view reason, int64_t count);
 
 }  // namespace reachdb::db

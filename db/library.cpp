@@ -5,6 +5,7 @@
 #include <system_error>
 
 #include "core/text.hpp"
+#include "db/goal_rtree.hpp"
 #include "db/goal_sphere.hpp"
 #include "db/schema.hpp"
 
@@ -36,6 +37,9 @@ constexpr int64_t kReaderMmapBytes = 0x7fff0000;
 Status OpenOptions::validate() const {
     if (busy_timeout_ms < 0)
         return Error{cat("busy timeout ", busy_timeout_ms, " ms is negative: valid is 0 or more")};
+    if (bulk_goal_insert && !goal_rtree_batch_supported())
+        return unsupported_error(cat("the bulk goal insert needs SQLite 3.24 to 3.40, this is ",
+                                     sqlite3_libversion(), ": leave it off"));
     return {};
 }
 
@@ -49,39 +53,41 @@ Result<Library> Library::open(const std::filesystem::path& path, const OpenOptio
     std::error_code ec;
     const bool exists = std::filesystem::exists(path, ec);
     if (!exists && options.access != Access::kCreate)
-        return Error{cat("library '", name, "' does not exist")};
+        return io_error(cat("library '", name, "' does not exist"));
     if (exists && std::filesystem::is_directory(path, ec))
-        return Error{cat("library '", name, "' is a directory, not a file")};
+        return io_error(cat("library '", name, "' is a directory, not a file"));
 
     const auto mode = options.access == Access::kReadOnly    ? Connection::Mode::kReadOnly
                       : options.access == Access::kReadWrite ? Connection::Mode::kReadWrite
                                                              : Connection::Mode::kReadWriteCreate;
-    auto conn = Connection::open(name, mode);
-    if (!conn) return conn.error();
     Library lib;
-    lib.conn_ = std::move(*conn);
+    REACHDB_ASSIGN_OR_RETURN(lib.conn_, Connection::open(name, mode));
     lib.options_ = options;
-    sqlite3_busy_timeout(lib.conn_.handle(), options.busy_timeout_ms);
+    REACHDB_TRY(lib.conn_.check(sqlite3_busy_timeout(lib.conn_.handle(), options.busy_timeout_ms),
+                                "cannot set the busy timeout"));
     REACHDB_TRY(register_goal_sphere(lib.conn_));
 
     // Read the header before writing anything: a file that is not a reachdb
     // library, or of a newer schema, must be left exactly as it was.
     auto not_ours = [&](std::string_view why) {
-        return Error{cat("'", name, "' is not a reachdb library (", why, ")")};
+        return corrupt_error(cat("'", name, "' is not a reachdb library (", why, ")"));
     };
-    auto unreadable = [&]() {
+    // A header that cannot be read: damaged, not a database, or busy / unreadable.
+    auto unreadable = [&](const Error& e) {
         const int code = sqlite3_errcode(lib.conn_.handle()) & 0xff;
         const std::string msg = sqlite3_errmsg(lib.conn_.handle());
         if (code == SQLITE_CORRUPT)
-            return Error{cat("library '", name, "' is damaged (", msg, "): nothing was changed")};
+            return corrupt_error(
+                cat("library '", name, "' is damaged (", msg, "): nothing was changed"));
+        if (e.kind == ErrorKind::kBusy || e.kind == ErrorKind::kIo) return e;
         return not_ours(msg);
     };
     auto app_id = lib.conn_.query_int("PRAGMA application_id");
-    if (!app_id) return unreadable();
+    if (!app_id) return unreadable(app_id.error());
     auto version = lib.conn_.query_int("PRAGMA user_version");
-    if (!version) return unreadable();
+    if (!version) return unreadable(version.error());
     auto objects = lib.conn_.query_int("SELECT count(*) FROM sqlite_schema");
-    if (!objects) return unreadable();
+    if (!objects) return unreadable(objects.error());
 
     const bool empty = *app_id == 0 && *version == 0 && *objects == 0;
     if (empty) {
@@ -90,18 +96,18 @@ Result<Library> Library::open(const std::filesystem::path& path, const OpenOptio
         return not_ours(
             cat("its application_id is ", *app_id, ", a reachdb library has ", kApplicationId));
     } else if (*version > kSchemaVersion) {
-        return Error{cat("library '", name, "' has schema version ", *version,
-                         ", newer than this reachdb supports (", kSchemaVersion,
-                         "): use a newer reachdb")};
+        return unsupported_error(cat("library '", name, "' has schema version ", *version,
+                                     ", newer than this reachdb supports (", kSchemaVersion,
+                                     "): use a newer reachdb"));
     } else if (*version < 1) {
         return not_ours(cat("its schema version is ", *version));
     }
 
     if (options.access == Access::kReadOnly) {
         if (*version < kSchemaVersion)
-            return Error{cat("library '", name, "' has schema version ", *version, ", older than ",
-                             kSchemaVersion,
-                             ": open it once with a writing command to migrate it")};
+            return unsupported_error(cat("library '", name, "' has schema version ", *version,
+                                         ", older than ", kSchemaVersion,
+                                         ": open it once with a writing command to migrate it"));
         REACHDB_TRY(lib.conn_.exec(
             cat("PRAGMA foreign_keys = ON; PRAGMA query_only = ON; PRAGMA temp_store = MEMORY; "
                 "PRAGMA mmap_size = ",
@@ -109,12 +115,11 @@ Result<Library> Library::open(const std::filesystem::path& path, const OpenOptio
     } else {
         if (empty) REACHDB_TRY(lib.conn_.exec(cat("PRAGMA page_size = ", kPageSizeBytes)));
         {
-            auto journal = lib.conn_.prepare("PRAGMA journal_mode = WAL");
-            if (!journal) return journal.error();
-            auto row = journal->step();
-            if (!row) return row.error();
-            if (!*row || journal->column_text(0) != "wal")
-                return Error{cat("library '", name, "': cannot switch to WAL journal mode")};
+            REACHDB_ASSIGN_OR_RETURN(Statement journal,
+                                     lib.conn_.prepare("PRAGMA journal_mode = WAL"));
+            REACHDB_ASSIGN_OR_RETURN(const bool row, journal.step());
+            if (!row || journal.column_text(0) != "wal")
+                return io_error(cat("library '", name, "': cannot switch to WAL journal mode"));
         }
         REACHDB_TRY(lib.conn_.exec(options.durability == Durability::kFull
                                        ? "PRAGMA synchronous = FULL"
@@ -125,9 +130,9 @@ Result<Library> Library::open(const std::filesystem::path& path, const OpenOptio
         if (*version < kSchemaVersion)
             REACHDB_TRY(migrate(lib.conn_, schema_migrations(), kSchemaVersion));
     }
-    auto final_version = lib.conn_.query_int("PRAGMA user_version");
-    if (!final_version) return final_version.error();
-    lib.schema_version_ = static_cast<int>(*final_version);
+    REACHDB_ASSIGN_OR_RETURN(const int64_t final_version,
+                             lib.conn_.query_int("PRAGMA user_version"));
+    lib.schema_version_ = static_cast<int>(final_version);
     return lib;
 }
 
@@ -136,9 +141,8 @@ Result<Statement*> Library::cached(std::string_view sql) {
         it->second->reset();
         return it->second.get();
     }
-    auto stmt = conn_.prepare(sql);
-    if (!stmt) return stmt.error();
-    auto owned = std::make_unique<Statement>(std::move(*stmt));
+    REACHDB_ASSIGN_OR_RETURN(Statement stmt, conn_.prepare(sql));
+    auto owned = std::make_unique<Statement>(std::move(stmt));
     Statement* p = owned.get();
     statements_.emplace(std::string(sql), std::move(owned));
     return p;
@@ -152,7 +156,7 @@ void Library::forget_cached_ids() {
 Result<WriteTransaction> WriteTransaction::begin(Library& library) {
     if (library.read_only()) return Error{cat("library '", library.path(), "' is open read-only")};
     if (auto s = library.connection().exec("BEGIN IMMEDIATE"); !s)
-        return Error{cat(s.error().message, " (could not take the write lock)")};
+        return Error{cat(s.error().message, " (could not take the write lock)"), s.error().kind};
     return WriteTransaction(&library);
 }
 

@@ -32,6 +32,12 @@ struct OpenOptions {
     Access access = Access::kReadWrite;
     Durability durability = Durability::kFull;
     int busy_timeout_ms = 5000;  // how long a writer waits for another writer
+    // Bulk loads: insert_motions writes each batch's goals into the R*Tree's
+    // shadow tables in one pass (db/goal_rtree.hpp) and checks the tree
+    // (rtreecheck) before the batch commits. Off: SQLite's own R*Tree insert,
+    // one row at a time. Only for SQLite 3.24 to 3.40 (validate refuses it
+    // elsewhere); measured in docs/database.md.
+    bool bulk_goal_insert = false;
 
     Status validate() const;
 };
@@ -48,6 +54,7 @@ class Library {
     const std::string& path() const { return conn_.path(); }
     bool read_only() const { return options_.access == Access::kReadOnly; }
     int schema_version() const { return schema_version_; }
+    bool bulk_goal_insert() const { return options_.bulk_goal_insert; }
 
     // A prepared statement kept for the life of the library, found by its SQL.
     Result<Statement*> cached(std::string_view sql);

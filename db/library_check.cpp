@@ -10,7 +10,7 @@
 #include "core/skeleton.hpp"
 #include "core/text.hpp"
 #include "db/frame_blob.hpp"
-#include "db/metric_columns.hpp"
+#include "db/motion_columns.hpp"
 #include "db/sha256.hpp"
 
 namespace reachdb::db {
@@ -48,12 +48,6 @@ Status report_rows(Library& lib, Problems& problems, const std::string& kind,
     return stmt->each_row(
         [&](Statement& s) { problems.add(kind, cat("motion ", s.column_int(0), ": ", kind)); });
 }
-
-// The REAL columns of motions besides the metrics (db/metric_columns.hpp).
-constexpr std::string_view kParameterColumns[] = {
-    "height_m", "speed_mps", "goal_x",  "goal_y",     "goal_z", "goal_qw",
-    "goal_qx",  "goal_qy",   "goal_qz", "duration_s", "fps",
-};
 
 // Finite values, and unit quaternions at every joint of each pose frame.
 void check_pose_values(const std::vector<PoseVector>& frames, int64_t id, const char* what,
@@ -119,10 +113,9 @@ Result<CheckReport> check_library(Library& lib) {
             problems.add("rtree", cat("goal R*Tree: ", stmt->column_text(0)));
     }
 
-    std::vector<std::string_view> real_columns(std::begin(kParameterColumns),
-                                               std::end(kParameterColumns));
-    for (const MetricColumn& m : kMetricColumns) real_columns.push_back(m.column);
-    for (std::string_view col : real_columns) {
+    for (const MotionColumn& c : motion_columns()) {
+        if (c.type != ColumnType::kReal) continue;
+        const std::string_view col = c.name;
         REACHDB_TRY(report_rows(
             lib, problems, cat(col, " is not a finite number"),
             cat("SELECT id FROM motions WHERE ", col, " IS NOT NULL AND (typeof(", col,
@@ -139,7 +132,7 @@ Result<CheckReport> check_library(Library& lib) {
             kMinHeightM, " AND ", kMaxHeightM, ")")));
     REACHDB_TRY(report_rows(
         lib, problems, cat("reach velocity outside ", kMinSpeedMps, " to ", kMaxSpeedMps, " m/s"),
-        cat("SELECT id FROM motions WHERE source <> 'imported' AND NOT (speed_mps BETWEEN ",
+        cat("SELECT id FROM motions WHERE source <> 'imported' AND NOT (velocity_mps BETWEEN ",
             kMinSpeedMps, " AND ", kMaxSpeedMps, ")")));
     REACHDB_TRY(
         report_rows(lib, problems, "hand is neither 'right' nor 'left'",
@@ -205,7 +198,12 @@ Result<CheckReport> check_library(Library& lib) {
         if (!*row) break;
         ++report.motions_checked;
         const int64_t id = stmt->column_int(0);
-        const bool imported = stmt->column_text(1) == "imported";
+        auto source = parse_source(stmt->column_text(1));
+        if (!source) {
+            problems.add("unknown source", cat("motion ", id, ": ", source.error().message));
+            continue;
+        }
+        const bool imported = *source == MotionSource::kImported;
         const int64_t want[2] = {stmt->column_int(2), stmt->column_int(3)};
         const char* names[2] = {"keyframe", "frame"};
         for (int b = 0; b < 2; ++b) {

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/text.hpp"
+#include "db/motion_columns.hpp"
 #include "db/query.hpp"
 
 namespace reachdb::db {
@@ -29,29 +30,28 @@ Distribution distribution_of(std::vector<double>& values) {
 namespace {
 
 Result<Distribution> column_distribution(Library& lib, std::string_view column) {
-    auto stmt = lib.connection().prepare(
-        cat("SELECT ", column, " FROM motions WHERE ", column, " IS NOT NULL"));
-    if (!stmt) return stmt.error();
+    REACHDB_ASSIGN_OR_RETURN(
+        Statement stmt, lib.connection().prepare(cat("SELECT ", column, " FROM motions WHERE ",
+                                                     column, " IS NOT NULL")));
     std::vector<double> values;
-    REACHDB_TRY(stmt->each_row([&](Statement& s) { values.push_back(s.column_double(0)); }));
+    REACHDB_TRY(stmt.each_row([&](Statement& s) { values.push_back(s.column_double(0)); }));
     return distribution_of(values);
 }
 
 // Motion counts by the values of a text column (source, hand).
 Result<std::map<std::string, int64_t>> counts_by(Library& lib, std::string_view column) {
-    auto stmt = lib.connection().prepare(
-        cat("SELECT ", column, ", count(*) FROM motions GROUP BY ", column));
-    if (!stmt) return stmt.error();
+    REACHDB_ASSIGN_OR_RETURN(
+        Statement stmt, lib.connection().prepare(
+                            cat("SELECT ", column, ", count(*) FROM motions GROUP BY ", column)));
     std::map<std::string, int64_t> counts;
-    REACHDB_TRY(stmt->each_row([&](Statement& s) { counts[s.column_text(0)] = s.column_int(1); }));
+    REACHDB_TRY(stmt.each_row([&](Statement& s) { counts[s.column_text(0)] = s.column_int(1); }));
     return counts;
 }
 
 Result<std::vector<LibraryInfo::Named>> named_rows(Library& lib, std::string_view sql) {
-    auto stmt = lib.connection().prepare(sql);
-    if (!stmt) return stmt.error();
+    REACHDB_ASSIGN_OR_RETURN(Statement stmt, lib.connection().prepare(sql));
     std::vector<LibraryInfo::Named> out;
-    REACHDB_TRY(stmt->each_row([&](Statement& s) {
+    REACHDB_TRY(stmt.each_row([&](Statement& s) {
         out.push_back({s.column_int(0), s.column_text(1), s.column_text(2), s.column_int(3)});
     }));
     return out;
@@ -70,63 +70,39 @@ Result<LibraryInfo> library_info(Library& lib) {
         ~End() { (void)lib.connection().exec("COMMIT"); }
     } end{lib};
 
-    auto by_source = counts_by(lib, "source");
-    if (!by_source) return by_source.error();
-    info.count_by_source = std::move(*by_source);
+    REACHDB_ASSIGN_OR_RETURN(info.count_by_source, counts_by(lib, "source"));
     for (const auto& [source, n] : info.count_by_source) info.motion_count += n;
-    auto by_hand = counts_by(lib, "hand");
-    if (!by_hand) return by_hand.error();
-    info.count_by_hand = std::move(*by_hand);
+    REACHDB_ASSIGN_OR_RETURN(info.count_by_hand, counts_by(lib, "hand"));
 
     const QueryField parameters[] = {
         QueryField::kHeight,     QueryField::kVelocity, QueryField::kDuration, QueryField::kFps,
         QueryField::kFrameCount, QueryField::kGoalX,    QueryField::kGoalY,    QueryField::kGoalZ};
-    const QueryField metrics[] = {QueryField::kHandPositionError,
-                                  QueryField::kHandRotationError,
-                                  QueryField::kMinClearance,
-                                  QueryField::kMaxFootSlide,
-                                  QueryField::kLimitViolation,
-                                  QueryField::kComMargin,
-                                  QueryField::kJerk,
-                                  QueryField::kPathStraightness,
-                                  QueryField::kUncorrectedHandPositionError,
-                                  QueryField::kUncorrectedHandRotationError,
-                                  QueryField::kUncorrectedFootSlide};
     for (QueryField f : parameters) {
-        auto d = column_distribution(lib, field_info(f).column);
-        if (!d) return d.error();
-        info.parameters.emplace_back(std::string(field_info(f).name), *d);
+        REACHDB_ASSIGN_OR_RETURN(const Distribution d,
+                                 column_distribution(lib, field_info(f).column));
+        info.parameters.emplace_back(std::string(field_info(f).name), d);
     }
-    for (QueryField f : metrics) {
-        auto d = column_distribution(lib, field_info(f).column);
-        if (!d) return d.error();
-        info.metrics.emplace_back(std::string(field_info(f).name), *d);
+    for (const MetricColumn& m : kMetricColumns) {
+        REACHDB_ASSIGN_OR_RETURN(const Distribution d, column_distribution(lib, m.column));
+        info.metrics.emplace_back(std::string(m.query_name), d);
     }
 
-    auto models = named_rows(
+    REACHDB_ASSIGN_OR_RETURN(info.models, named_rows(
         lib,
         "SELECT id, name, file_sha256, (SELECT count(*) FROM motions m WHERE m.model_id = x.id) "
-        "FROM models x ORDER BY id");
-    if (!models) return models.error();
-    info.models = std::move(*models);
-    auto sweeps = named_rows(
+        "FROM models x ORDER BY id"));
+    REACHDB_ASSIGN_OR_RETURN(info.sweeps, named_rows(
         lib,
         "SELECT id, name, config, (SELECT count(*) FROM motions m WHERE m.sweep_id = x.id) "
-        "FROM sweeps x ORDER BY id");
-    if (!sweeps) return sweeps.error();
-    info.sweeps = std::move(*sweeps);
-    auto tags = named_rows(
+        "FROM sweeps x ORDER BY id"));
+    REACHDB_ASSIGN_OR_RETURN(info.tags, named_rows(
         lib,
         "SELECT id, name, '', (SELECT count(*) FROM motion_tags t WHERE t.tag_id = x.id) "
-        "FROM tags x ORDER BY name");
-    if (!tags) return tags.error();
-    info.tags = std::move(*tags);
-    auto jobs = named_rows(
+        "FROM tags x ORDER BY name"));
+    REACHDB_ASSIGN_OR_RETURN(info.jobs, named_rows(
         lib,
         "SELECT id, key, (SELECT count(*) FROM job_items i WHERE i.job_id = x.id) || ' of ' || "
-        "item_count || ' items done', 0 FROM jobs x ORDER BY id");
-    if (!jobs) return jobs.error();
-    info.jobs = std::move(*jobs);
+        "item_count || ' items done', 0 FROM jobs x ORDER BY id"));
     return info;
 }
 

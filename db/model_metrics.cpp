@@ -8,15 +8,11 @@ namespace reachdb::db {
 
 Result<std::optional<int64_t>> find_model_by_sha256(Library& library,
                                                     const std::string& sha256_hex) {
-    auto stmt = library.cached("SELECT id FROM models WHERE file_sha256 = ?1 ORDER BY id LIMIT 1");
-    REACHDB_TRY(stmt);
-    (*stmt)->bind(1, sha256_hex);
-    auto row = (*stmt)->step();
-    std::optional<int64_t> id;
-    if (row && *row) id = (*stmt)->column_int(0);
-    (*stmt)->reset();
-    REACHDB_TRY(row);
-    return id;
+    REACHDB_ASSIGN_OR_RETURN(
+        Statement * stmt,
+        library.cached("SELECT id FROM models WHERE file_sha256 = ?1 ORDER BY id LIMIT 1"));
+    stmt->bind(1, sha256_hex);
+    return stmt->first_int();
 }
 
 Result<std::string> model_validation_metrics(Library& library, int64_t model_id) {

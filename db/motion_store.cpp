@@ -7,7 +7,8 @@
 #include "db/catalog.hpp"
 #include "db/frame_blob.hpp"
 #include "db/goal_rtree.hpp"
-#include "db/metric_columns.hpp"
+#include "db/motion_columns.hpp"
+#include "db/query.hpp"
 
 namespace reachdb::db {
 
@@ -24,28 +25,14 @@ std::span<const float> pose_floats(const std::vector<PoseVector>& frames) {
     return {frames.empty() ? nullptr : frames.front().data(), frames.size() * kPoseDims};
 }
 
-constexpr std::string_view kInsertSql =
-    "INSERT INTO motions (source, skeleton_id, model_id, sweep_id, seed, height_m, speed_mps, "
-    "goal_x, goal_y, goal_z, goal_qw, goal_qx, goal_qy, goal_qz, duration_s, fps, keyframe_count, "
-    "frame_count, created_at, hand_position_error_m, hand_rotation_error_rad, min_clearance_m, "
-    "max_foot_slide_m, limit_violation_rad, com_margin_m, jerk_mps3, path_straightness, "
-    "uncorrected_hand_position_error_m, uncorrected_hand_rotation_error_rad, "
-    "uncorrected_foot_slide_m, "
-    "gen_index, is_validation, hand) VALUES "
-    "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, "
-    "?21, ?22, ?23, ?24, ?25, ?26, ?27, ?28, ?29, ?30, ?31, ?32, ?33)";
-
-constexpr std::string_view kSelectSql =
-    "SELECT m.source, m.skeleton_id, m.model_id, m.sweep_id, m.seed, m.height_m, m.velocity_mps, "
-    "m.goal_x, m.goal_y, m.goal_z, m.goal_qw, m.goal_qx, m.goal_qy, m.goal_qz, m.duration_s, "
-    "m.fps, "
-    "m.keyframe_count, m.frame_count, m.created_at, m.hand_position_error_m, "
-    "m.hand_rotation_error_rad, m.min_clearance_m, m.max_foot_slide_m, m.limit_violation_rad, "
-    "m.com_margin_m, m.jerk_mps3, m.path_straightness, m.uncorrected_hand_position_error_m, "
-    "m.uncorrected_hand_rotation_error_rad, m.uncorrected_foot_slide_m, f.keyframes, f.frames, "
-    "m.gen_index, "
-    "m.is_validation, m.hand "
-    "FROM motions m LEFT JOIN motion_frames f ON f.motion_id = m.id WHERE m.id = ?1";
+// The frames of a motion follow its columns in read_motion's SELECT.
+const std::string& select_sql() {
+    static const std::string sql =
+        cat("SELECT ", motion_select_list("m"),
+            ", f.keyframes, f.frames FROM motions m LEFT JOIN motion_frames f ON f.motion_id = "
+            "m.id WHERE m.id = ?1");
+    return sql;
+}
 
 }  // namespace
 
@@ -95,6 +82,65 @@ Status MotionRecord::validate() const {
 
 namespace {
 
+// The motions row of a record (db/motion_columns.hpp); imported clips have
+// no parameters or goal (NULL columns).
+MotionSummary summary_of(const MotionRecord& record, int64_t skeleton_id,
+                         const std::string& created_at) {
+    const Motion& m = record.motion;
+    const bool imported = m.source == MotionSource::kImported;
+    MotionSummary row;
+    row.source = m.source;
+    row.hand = m.hand;
+    row.skeleton_id = skeleton_id;
+    row.model_id = record.model_id;
+    row.sweep_id = record.sweep_id;
+    row.seed = record.seed;
+    if (!imported) {
+        row.height_m = m.params.height_m;
+        row.velocity_mps = m.params.velocity_mps;
+        row.goal_ws = m.params.goal_ws;
+        row.goal_rot = m.params.goal_rot;
+    }
+    row.duration_s = m.duration_s;
+    row.fps = m.fps;
+    row.keyframe_count = static_cast<int64_t>(m.keyframes.size());
+    row.frame_count = static_cast<int64_t>(imported ? record.raw_frames.size() /
+                                                          static_cast<size_t>(record.frame_dims)
+                                                    : m.frames.size());
+    row.created_at = created_at;
+    row.gen_index = record.gen_index;
+    row.validation = record.validation;
+    row.metrics = m.metrics;
+    return row;
+}
+
+// The record of a motions row, without frames and tags.
+StoredMotion stored_of(const MotionSummary& row) {
+    StoredMotion out;
+    out.id = row.id;
+    out.created_at = row.created_at;
+    MotionRecord& r = out.record;
+    Motion& m = r.motion;
+    m.source = row.source;
+    m.hand = row.hand;
+    r.skeleton_id = row.skeleton_id;
+    r.model_id = row.model_id;
+    r.sweep_id = row.sweep_id;
+    r.seed = row.seed;
+    r.gen_index = row.gen_index;
+    r.validation = row.validation;
+    if (m.source != MotionSource::kImported) {
+        m.params.height_m = row.height_m;
+        m.params.velocity_mps = row.velocity_mps;
+        m.params.goal_ws = row.goal_ws;
+        m.params.goal_rot = row.goal_rot;
+    }
+    m.duration_s = row.duration_s;
+    m.fps = row.fps;
+    m.metrics = row.metrics;
+    return out;
+}
+
 // Goals go to `batch_goals` when given (insert_goals writes them all at the
 // end of the batch), otherwise into the R*Tree right away.
 Result<int64_t> insert_validated(Library& library, const MotionRecord& record,
@@ -112,40 +158,17 @@ Result<int64_t> insert_validated(Library& library, const MotionRecord& record,
         skeleton_id = *id;
     }
 
-    auto stmt = library.cached(kInsertSql);
-    if (!stmt) return stmt.error();
-    Statement& s = **stmt;
-    s.bind(1, source_name(m.source));
-    s.bind(2, skeleton_id);
-    s.bind(3, record.model_id);
-    s.bind(4, record.sweep_id);
-    s.bind(5, record.seed);
-    if (!imported) {
-        const ReachParams& p = m.params;
-        s.bind(6, p.height_m);
-        s.bind(7, p.velocity_mps);
-        for (int a = 0; a < 3; ++a) s.bind(8 + a, p.goal_ws[a]);
-        s.bind(11, p.goal_rot.w());
-        s.bind(12, p.goal_rot.x());
-        s.bind(13, p.goal_rot.y());
-        s.bind(14, p.goal_rot.z());
+    const MotionSummary row = summary_of(record, skeleton_id, created_at);
+    REACHDB_ASSIGN_OR_RETURN(Statement * insert, library.cached(motion_insert_sql()));
+    bind_motion_columns(*insert, row);
+    if (const Status inserted = insert->run(); !inserted) {
+        // The unique (sweep_id, gen_index): the index is stored already.
+        if (insert->last_error_code() == SQLITE_CONSTRAINT_UNIQUE && record.gen_index)
+            return busy_error(cat("generator index ", *record.gen_index, " of sweep ",
+                                  record.sweep_id.value_or(0),
+                                  " is stored already: another run of this job is writing"));
+        return inserted.error();
     }
-    s.bind(15, m.duration_s);
-    s.bind(16, m.fps);
-    s.bind(17, static_cast<int64_t>(m.keyframes.size()));
-    const size_t frame_count =
-        imported ? record.raw_frames.size() / static_cast<size_t>(record.frame_dims)
-                 : m.frames.size();
-    s.bind(18, static_cast<int64_t>(frame_count));
-    s.bind(19, created_at);
-    for (int i = 0; i < kMetricCount; ++i) s.bind(20 + i, m.metrics.*kMetricColumns[i].field);
-    s.bind(31, record.gen_index);
-    if (record.validation)
-        s.bind(32, static_cast<int64_t>(*record.validation));
-    else
-        s.bind_null(32);
-    s.bind(33, hand_name(m.hand));
-    REACHDB_TRY(s.run());
     const int64_t id = library.connection().last_insert_rowid();
     if (!imported && batch_goals) {
         batch_goals->push_back({id, m.params.goal_ws});
@@ -214,7 +237,7 @@ Result<std::vector<int64_t>> insert_validated_batch(Library& library,
     std::vector<int64_t> ids;
     ids.reserve(records.size());
     std::vector<GoalEntry> goals;
-    const bool batch_goals = goal_rtree_batch_supported();
+    const bool batch_goals = library.bulk_goal_insert();
     if (batch_goals) goals.reserve(records.size());
     for (size_t i = 0; i < records.size(); ++i) {
         auto id = insert_validated(library, records[i], created_at, batch_goals ? &goals : nullptr);
@@ -249,66 +272,42 @@ Result<std::vector<int64_t>> insert_motions_in_transaction(Library& library,
 }
 
 Result<StoredMotion> read_motion(Library& library, int64_t id) {
-    auto stmt = library.cached(kSelectSql);
-    if (!stmt) return stmt.error();
-    Statement& s = **stmt;
+    REACHDB_ASSIGN_OR_RETURN(Statement * stmt, library.cached(select_sql()));
+    Statement& s = *stmt;
     s.bind(1, id);
-    auto row = s.step();
-    if (!row) return row.error();
-    if (!*row) return Error{cat("no motion with id ", id)};
-    StoredMotion out;
-    out.id = id;
-    MotionRecord& r = out.record;
-    Motion& m = r.motion;
-    const std::string source = s.column_text(0);
-    if (source == "ground-truth")
-        m.source = MotionSource::kGroundTruth;
-    else if (source == "network")
-        m.source = MotionSource::kNetwork;
-    else
-        m.source = MotionSource::kImported;
-    r.skeleton_id = s.column_int(1);
-    r.model_id = s.column_optional_int(2);
-    r.sweep_id = s.column_optional_int(3);
-    r.seed = s.column_optional_int(4);
-    const bool imported = m.source == MotionSource::kImported;
-    if (!imported) {
-        m.params.height_m = s.column_double(5);
-        m.params.velocity_mps = s.column_double(6);
-        m.params.goal_ws = Vec3(s.column_double(7), s.column_double(8), s.column_double(9));
-        m.params.goal_rot = Quat(s.column_double(10), s.column_double(11), s.column_double(12),
-                                 s.column_double(13));
-    }
-    m.duration_s = s.column_double(14);
-    m.fps = s.column_double(15);
-    const int64_t keyframe_count = s.column_int(16);
-    const int64_t frame_count = s.column_int(17);
-    out.created_at = s.column_text(18);
-    for (int i = 0; i < kMetricCount; ++i)
-        m.metrics.*kMetricColumns[i].field = s.column_double(19 + i);
-    constexpr int kKeyframesCol = 19 + kMetricCount, kFramesCol = kKeyframesCol + 1;
-    r.gen_index = s.column_optional_int(kFramesCol + 1);
-    if (auto v = s.column_optional_int(kFramesCol + 2)) r.validation = *v != 0;
-    m.hand = s.column_text(kFramesCol + 3) == "left" ? Hand::kLeft : Hand::kRight;
-    if (s.is_null(kKeyframesCol)) {
-        s.reset();
-        return Error{cat("motion ", id, " has no frames row")};
-    }
+    REACHDB_ASSIGN_OR_RETURN(const bool found, s.step());
+    if (!found) return Error{cat("no motion with id ", id)};
+    MotionSummary row;
+    row.id = id;
     auto fail = [&](std::string_view what, const Error& e) -> Error {
         s.reset();
-        return Error{cat("motion ", id, " ", what, ": ", e.message)};
+        return corrupt_error(cat("motion ", id, " ", what, ": ", e.message));
     };
+    if (auto read = read_motion_columns(s, 0, row); !read) {
+        s.reset();
+        return read.error();  // names the motion, a corrupt row
+    }
+    const int keyframes_col = static_cast<int>(motion_columns().size()),
+              frames_col = keyframes_col + 1;
+    StoredMotion out = stored_of(row);
+    MotionRecord& r = out.record;
+    Motion& m = r.motion;
+    const bool imported = m.source == MotionSource::kImported;
+    if (s.is_null(keyframes_col)) {
+        s.reset();
+        return corrupt_error(cat("motion ", id, " has no frames row"));
+    }
     if (imported) {
-        auto h = read_frame_blob_header(s.column_blob(kFramesCol));
+        auto h = read_frame_blob_header(s.column_blob(frames_col));
         if (!h) return fail("frames", h.error());
-        auto values = decode_frame_blob(s.column_blob(kFramesCol));
+        auto values = decode_frame_blob(s.column_blob(frames_col));
         if (!values) return fail("frames", values.error());
         r.frame_dims = h->dims;
         r.raw_frames = std::move(*values);
     } else {
-        auto keys = decode_pose_frames(s.column_blob(kKeyframesCol));
+        auto keys = decode_pose_frames(s.column_blob(keyframes_col));
         if (!keys) return fail("keyframes", keys.error());
-        auto frames = decode_pose_frames(s.column_blob(kFramesCol));
+        auto frames = decode_pose_frames(s.column_blob(frames_col));
         if (!frames) return fail("frames", frames.error());
         m.keyframes = std::move(*keys);
         m.frames = std::move(*frames);
@@ -317,18 +316,39 @@ Result<StoredMotion> read_motion(Library& library, int64_t id) {
     const int64_t got_keys = static_cast<int64_t>(m.keyframes.size());
     const int64_t got_frames = imported ? static_cast<int64_t>(r.raw_frames.size() / r.frame_dims)
                                         : static_cast<int64_t>(m.frames.size());
-    if (got_keys != keyframe_count || got_frames != frame_count)
-        return Error{cat("motion ", id, " row says ", keyframe_count, " keyframes and ",
-                         frame_count, " frames but its BLOBs hold ", got_keys, " and ",
-                         got_frames)};
-    auto tags = motion_tags(library, id);
-    if (!tags) return tags.error();
-    r.tags = std::move(*tags);
+    if (got_keys != row.keyframe_count || got_frames != row.frame_count)
+        return corrupt_error(cat("motion ", id, " row says ", row.keyframe_count, " keyframes and ",
+                                 row.frame_count, " frames but its BLOBs hold ", got_keys, " and ",
+                                 got_frames));
+    REACHDB_ASSIGN_OR_RETURN(r.tags, motion_tags(library, id));
     return out;
 }
 
 Result<int64_t> motion_count(Library& library) {
     return library.connection().query_int("SELECT count(*) FROM motions");
+}
+
+Result<int64_t> sweep_motion_count(Library& library, int64_t sweep_id) {
+    REACHDB_ASSIGN_OR_RETURN(Statement * stmt,
+                             library.cached("SELECT count(*) FROM motions WHERE sweep_id = ?1"));
+    stmt->bind(1, sweep_id);
+    REACHDB_ASSIGN_OR_RETURN(const std::optional<int64_t> n, stmt->first_int());
+    return n.value_or(0);
+}
+
+Result<std::vector<MotionOrigin>> motion_origins(Library& library) {
+    REACHDB_ASSIGN_OR_RETURN(
+        Statement stmt,
+        library.connection().prepare("SELECT m.id, m.gen_index, s.name FROM motions m "
+                                     "LEFT JOIN sweeps s ON s.id = m.sweep_id ORDER BY m.id"));
+    std::vector<MotionOrigin> out;
+    REACHDB_TRY(stmt.each_row([&](Statement& s) {
+        MotionOrigin& o = out.emplace_back();
+        o.id = s.column_int(0);
+        o.gen_index = s.column_optional_int(1);
+        if (!s.is_null(2)) o.sweep = s.column_text(2);
+    }));
+    return out;
 }
 
 }  // namespace reachdb::db

@@ -60,5 +60,15 @@ Result<std::vector<int64_t>> insert_motions_in_transaction(Library& library,
 Result<StoredMotion> read_motion(Library& library, int64_t id);
 
 Result<int64_t> motion_count(Library& library);
+Result<int64_t> sweep_motion_count(Library& library, int64_t sweep_id);
+
+// Where each motion came from, by id: its generator index and sweep name
+// (unset for motions not made by reachdb generate or sweep).
+struct MotionOrigin {
+    int64_t id = 0;
+    std::optional<int64_t> gen_index;
+    std::optional<std::string> sweep;
+};
+Result<std::vector<MotionOrigin>> motion_origins(Library& library);
 
 }  // namespace reachdb::db

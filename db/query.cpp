@@ -7,16 +7,16 @@
 #include "core/text.hpp"
 #include "db/catalog.hpp"
 #include "db/goal_sphere.hpp"
-#include "db/metric_columns.hpp"
+#include "db/motion_columns.hpp"
 
 namespace reachdb::db {
 
 namespace {
 
-constexpr QueryFieldInfo kFields[] = {
+constexpr QueryFieldInfo kParameterFields[] = {
     {QueryField::kId, "id", "id", ""},
     {QueryField::kHeight, "height", "height_m", "m"},
-    {QueryField::kVelocity, "velocity", "speed_mps", "m/s"},
+    {QueryField::kVelocity, "velocity", "velocity_mps", "m/s"},
     {QueryField::kDuration, "duration", "duration_s", "s"},
     {QueryField::kFps, "fps", "fps", "1/s"},
     {QueryField::kFrameCount, "frames", "frame_count", ""},
@@ -24,62 +24,41 @@ constexpr QueryFieldInfo kFields[] = {
     {QueryField::kGoalX, "goal-x", "goal_x", "m"},
     {QueryField::kGoalY, "goal-y", "goal_y", "m"},
     {QueryField::kGoalZ, "goal-z", "goal_z", "m"},
-    {QueryField::kHandPositionError, "goal-error", "hand_position_error_m", "m"},
-    {QueryField::kHandRotationError, "rotation-error", "hand_rotation_error_rad", "rad"},
-    {QueryField::kMinClearance, "clearance", "min_clearance_m", "m"},
-    {QueryField::kMaxFootSlide, "foot-slide", "max_foot_slide_m", "m"},
-    {QueryField::kLimitViolation, "limit-violation", "limit_violation_rad", "rad"},
-    {QueryField::kComMargin, "com-margin", "com_margin_m", "m"},
-    {QueryField::kJerk, "jerk", "jerk_mps3", "m/s^3"},
-    {QueryField::kPathStraightness, "straightness", "path_straightness", ""},
-    {QueryField::kUncorrectedHandPositionError, "uncorrected-goal-error",
-     "uncorrected_hand_position_error_m", "m"},
-    {QueryField::kUncorrectedHandRotationError, "uncorrected-rotation-error",
-     "uncorrected_hand_rotation_error_rad", "rad"},
-    {QueryField::kUncorrectedFootSlide, "uncorrected-foot-slide", "uncorrected_foot_slide_m", "m"},
-    {QueryField::kGoalDistance, "distance", "", "m"},
 };
+constexpr QueryFieldInfo kDistanceField = {QueryField::kGoalDistance, "distance", "", "m"};
 
-constexpr std::string_view kSummaryColumns =
-    "m.id, m.source, m.skeleton_id, m.model_id, m.sweep_id, m.seed, m.height_m, m.velocity_mps, "
-    "m.goal_x, m.goal_y, m.goal_z, m.goal_qw, m.goal_qx, m.goal_qy, m.goal_qz, m.duration_s, "
-    "m.fps, "
-    "m.keyframe_count, m.frame_count, m.created_at, m.hand_position_error_m, "
-    "m.hand_rotation_error_rad, m.min_clearance_m, m.max_foot_slide_m, m.limit_violation_rad, "
-    "m.com_margin_m, m.jerk_mps3, m.path_straightness, m.uncorrected_hand_position_error_m, "
-    "m.uncorrected_hand_rotation_error_rad, m.uncorrected_foot_slide_m, m.hand";
+// The named metric enumerators follow kMetricColumns.
+static_assert(kMetricColumns[static_cast<int>(QueryField::kJerk) - static_cast<int>(kFirstMetric)]
+                  .column == "jerk_mps3");
+static_assert(kMetricColumns[static_cast<int>(QueryField::kUncorrectedFootSlide) -
+                             static_cast<int>(kFirstMetric)]
+                  .column == "uncorrected_foot_slide_m");
 
-// Columns after the summary: the squared distance to the goal point, then
-// (k nearest) the goal's R*Tree box, from which its visiting score follows.
-constexpr int kDistanceColumn = 21 + kMetricCount;
-constexpr int kBoxColumn = kDistanceColumn + 1;
+std::vector<QueryFieldInfo> all_fields() {
+    std::vector<QueryFieldInfo> out(std::begin(kParameterFields), std::end(kParameterFields));
+    for (int i = 0; i < kMetricCount; ++i) {
+        const MetricColumn& m = kMetricColumns[i];
+        out.push_back({metric_field(i), m.query_name, m.column, m.unit, m.field});
+    }
+    out.push_back(kDistanceField);
+    return out;
+}
 
-MotionSummary read_summary(const Statement& s, bool has_distance) {
+// "m.id, m.source, ...": the summary's columns; then, in queries with a goal
+// point, its squared distance, and (k nearest) the goal's R*Tree box, from
+// which its visiting score follows.
+const std::string& summary_columns() {
+    static const std::string sql = cat("m.id, ", motion_select_list("m"));
+    return sql;
+}
+int distance_column() { return 1 + static_cast<int>(motion_columns().size()); }
+int box_column() { return distance_column() + 1; }
+
+Result<MotionSummary> read_summary(const Statement& s, bool has_distance) {
     MotionSummary r;
     r.id = s.column_int(0);
-    const std::string source = s.column_text(1);
-    r.source = source == "ground-truth" ? MotionSource::kGroundTruth
-               : source == "network"    ? MotionSource::kNetwork
-                                        : MotionSource::kImported;
-    r.skeleton_id = s.column_int(2);
-    r.model_id = s.column_optional_int(3);
-    r.sweep_id = s.column_optional_int(4);
-    r.seed = s.column_optional_int(5);
-    r.height_m = s.column_double(6);
-    r.velocity_mps = s.column_double(7);
-    r.goal_ws = Vec3(s.column_double(8), s.column_double(9), s.column_double(10));
-    r.goal_rot =
-        Quat(s.column_double(11), s.column_double(12), s.column_double(13), s.column_double(14));
-    r.duration_s = s.column_double(15);
-    r.fps = s.column_double(16);
-    r.keyframe_count = s.column_int(17);
-    r.frame_count = s.column_int(18);
-    r.created_at = s.column_text(19);
-    // kSummaryColumns lists the metric columns in kMetricColumns order.
-    for (int i = 0; i < kMetricCount; ++i)
-        r.metrics.*kMetricColumns[i].field = s.column_double(20 + i);
-    r.hand = s.column_text(20 + kMetricCount) == "left" ? Hand::kLeft : Hand::kRight;
-    if (has_distance) r.goal_distance_m = std::sqrt(s.column_double(kDistanceColumn));
+    REACHDB_TRY(read_motion_columns(s, 1, r));
+    if (has_distance) r.goal_distance_m = std::sqrt(s.column_double(distance_column()));
     return r;
 }
 
@@ -130,27 +109,28 @@ class SqlBuilder {
     std::vector<std::string> where_, rtree_;
 };
 
-std::string_view source_sql_name(MotionSource s) { return source_name(s); }
-
 }  // namespace
 
-std::span<const QueryFieldInfo> query_fields() { return kFields; }
+std::span<const QueryFieldInfo> query_fields() {
+    static const std::vector<QueryFieldInfo> fields = all_fields();
+    return fields;
+}
 
 const QueryFieldInfo& field_info(QueryField field) {
-    for (const auto& f : kFields)
+    for (const auto& f : query_fields())
         if (f.field == field) return f;
-    assert(false && "every QueryField is listed in kFields");
-    return kFields[0];
+    assert(false && "every QueryField is listed in query_fields()");
+    return query_fields()[0];
 }
 
 std::string query_field_names() {
     std::string out;
-    for (const auto& f : kFields) out += (out.empty() ? "" : ", ") + std::string(f.name);
+    for (const auto& f : query_fields()) out += (out.empty() ? "" : ", ") + std::string(f.name);
     return out;
 }
 
 Result<QueryField> parse_query_field(std::string_view name) {
-    for (const auto& f : kFields)
+    for (const auto& f : query_fields())
         if (f.name == name) return f.field;
     return Error{cat("unknown query field '", name, "': valid are ", query_field_names())};
 }
@@ -177,32 +157,11 @@ double MotionSummary::value(QueryField field) const {
             return goal_ws.y();
         case QueryField::kGoalZ:
             return goal_ws.z();
-        case QueryField::kHandPositionError:
-            return metrics.hand_position_error_m;
-        case QueryField::kHandRotationError:
-            return metrics.hand_rotation_error_rad;
-        case QueryField::kMinClearance:
-            return metrics.min_clearance_m;
-        case QueryField::kMaxFootSlide:
-            return metrics.max_foot_slide_m;
-        case QueryField::kLimitViolation:
-            return metrics.limit_violation_rad;
-        case QueryField::kComMargin:
-            return metrics.com_margin_m;
-        case QueryField::kJerk:
-            return metrics.jerk_mps3;
-        case QueryField::kPathStraightness:
-            return metrics.path_straightness;
-        case QueryField::kUncorrectedHandPositionError:
-            return metrics.uncorrected_hand_position_error_m;
-        case QueryField::kUncorrectedHandRotationError:
-            return metrics.uncorrected_hand_rotation_error_rad;
-        case QueryField::kUncorrectedFootSlide:
-            return metrics.uncorrected_foot_slide_m;
         case QueryField::kGoalDistance:
             return goal_distance_m;
+        default:
+            return metrics.*field_info(field).metric;
     }
-    return NAN;
 }
 
 Status Query::validate() const {
@@ -287,7 +246,7 @@ Result<std::string> build_sql(Library& library, const Query& q, SqlBuilder& b) {
         if (std::isfinite(r.max)) b.where(cat(col, " <= ", b.param(r.max)));
         if (!std::isfinite(r.min) && !std::isfinite(r.max)) b.where(cat(col, " IS NOT NULL"));
     }
-    if (q.source) b.where(cat("m.source = ", b.param(std::string(source_sql_name(*q.source)))));
+    if (q.source) b.where(cat("m.source = ", b.param(std::string(source_name(*q.source)))));
     if (q.hand) b.where(cat("m.hand = ", b.param(std::string(hand_name(*q.hand)))));
     if (q.model) {
         auto id = find_model(library, *q.model);
@@ -307,7 +266,7 @@ Result<std::string> build_sql(Library& library, const Query& q, SqlBuilder& b) {
                 "WHERE t.name = ",
                 b.param(tag), ")"));
 
-    std::string sql = cat("SELECT ", kSummaryColumns);
+    std::string sql = cat("SELECT ", summary_columns());
     if (!distance_sql.empty()) sql += cat(", ", distance_sql);
     if (knn) sql += ", g.min_x, g.max_x, g.min_y, g.max_y, g.min_z, g.max_z";
     if (b.has_rtree())
@@ -351,7 +310,7 @@ Result<std::vector<MotionSummary>> nearest(Statement& stmt, const GoalNear& near
         if (!row) return row.error();
         if (!*row) break;
         double box[6];
-        for (int i = 0; i < 6; ++i) box[i] = stmt.column_double(kBoxColumn + i);
+        for (int i = 0; i < 6; ++i) box[i] = stmt.column_double(box_column() + i);
         const double score = box_distance2(box, near.point_ws);
         if (score < last_score) ordered = false;
         last_score = score;
@@ -359,7 +318,7 @@ Result<std::vector<MotionSummary>> nearest(Statement& stmt, const GoalNear& near
             const double kth = best.front().goal_distance_m;
             if (score > kth * kth * (1 + kSquareSlack)) break;
         }
-        MotionSummary r = read_summary(stmt, true);
+        REACHDB_ASSIGN_OR_RETURN(MotionSummary r, read_summary(stmt, true));
         if (best.size() < k) {
             best.push_back(std::move(r));
             std::push_heap(best.begin(), best.end(), Nearer{});
@@ -391,8 +350,11 @@ Result<std::vector<MotionSummary>> run_query(Library& library, const Query& q) {
         if (!r) return r.error();
         rows = std::move(*r);
     } else {
-        REACHDB_TRY(stmt->each_row(
-            [&](Statement& s) { rows.push_back(read_summary(s, q.goal_near.has_value())); }));
+        REACHDB_TRY(stmt->each_row([&](Statement& s) -> Status {
+            REACHDB_ASSIGN_OR_RETURN(MotionSummary r, read_summary(s, q.goal_near.has_value()));
+            rows.push_back(std::move(r));
+            return {};
+        }));
         return rows;
     }
     // The k nearest, then in the order asked (default: by distance).

@@ -35,6 +35,10 @@ enum class QueryField {
     kGoalX,
     kGoalY,
     kGoalZ,
+    kGoalDistance,  // distance of the goal to GoalNear::point_ws: order only
+    // The metrics, in kMetricColumns order (db/motion_columns.hpp), from
+    // kFirstMetric on; a metric added there is metric_field(i) and is found
+    // by its query name without an enumerator here.
     kHandPositionError,
     kHandRotationError,
     kMinClearance,
@@ -47,16 +51,22 @@ enum class QueryField {
     kUncorrectedHandPositionError,
     kUncorrectedHandRotationError,
     kUncorrectedFootSlide,
-    kGoalDistance,  // distance of the goal to GoalNear::point_ws: order only
 };
+inline constexpr QueryField kFirstMetric = QueryField::kHandPositionError;
+// The field of kMetricColumns[metric_index].
+inline QueryField metric_field(int metric_index) {
+    return static_cast<QueryField>(static_cast<int>(kFirstMetric) + metric_index);
+}
 
 struct QueryFieldInfo {
     QueryField field;
     std::string_view name;    // as written on the command line: "height", "goal-error"
     std::string_view column;  // motions column
     std::string_view unit;
+    double MotionMetrics::*metric = nullptr;  // the metric a metric field reads
 };
 
+// The parameters, then the metrics of kMetricColumns, then distance.
 std::span<const QueryFieldInfo> query_fields();
 const QueryFieldInfo& field_info(QueryField field);
 // "unknown query field 'x': valid are id, height, ..." for a name not listed.
@@ -102,7 +112,8 @@ struct Query {
     Status validate() const;
 };
 
-// A motion row without its frames.
+// A motion row without its frames; its columns are those of
+// db/motion_columns.hpp.
 struct MotionSummary {
     int64_t id = 0;
     MotionSource source = MotionSource::kGroundTruth;
@@ -114,7 +125,9 @@ struct MotionSummary {
     Quat goal_rot = Quat(NAN, NAN, NAN, NAN);
     double duration_s = NAN, fps = NAN;
     int64_t keyframe_count = 0, frame_count = 0;
-    std::string created_at;
+    std::string created_at;            // ISO 8601 UTC
+    std::optional<int64_t> gen_index;  // generated motions: index i, made from (seed, i) alone
+    std::optional<bool> validation;    // generated motions: in the held-out validation split
     MotionMetrics metrics;
     double goal_distance_m = NAN;  // to GoalNear::point_ws when the query has one
 

@@ -187,9 +187,20 @@ ALTER TABLE motions ADD COLUMN uncorrected_hand_rotation_error_rad REAL;
 ALTER TABLE motions ADD COLUMN uncorrected_foot_slide_m REAL;
 )sql";
 
+// Version 6: one name per quantity: the reach's peak palm speed is
+// velocity_mps in the code, the command line (--velocity) and the export
+// manifests, so the column follows (it was speed_mps). RENAME COLUMN also
+// rewrites the CHECK that names it.
+constexpr std::string_view kSchemaV6 = R"sql(
+ALTER TABLE motions RENAME COLUMN speed_mps TO velocity_mps;
+DROP INDEX motions_speed;
+CREATE INDEX motions_velocity ON motions(velocity_mps);
+)sql";
+
 constexpr Migration kMigrations[] = {
-    {1, kSchemaV1}, {2, kSchemaV2}, {3, kSchemaV3}, {4, kSchemaV4}, {5, kSchemaV5},
+    {1, kSchemaV1}, {2, kSchemaV2}, {3, kSchemaV3}, {4, kSchemaV4}, {5, kSchemaV5}, {6, kSchemaV6},
 };
+static_assert(std::size(kMigrations) == kWrittenSchemaVersion);
 
 }  // namespace
 
@@ -203,13 +214,17 @@ Status migrate(Connection& conn, std::span<const Migration> migrations, int targ
     };
     auto current = conn.query_int("PRAGMA user_version");
     if (!current) return fail(current.error());
-    for (const Migration& m : migrations) {
-        if (m.to_version <= *current || m.to_version > target_version) continue;
-        if (auto s = conn.exec(m.sql); !s)
-            return fail(Error{cat("migration to schema version ", m.to_version,
-                                  " failed, library unchanged: ", s.error().message)});
-        if (auto s = conn.exec(cat("PRAGMA user_version = ", m.to_version)); !s)
-            return fail(s.error());
+    for (int version = static_cast<int>(*current) + 1; version <= target_version; ++version) {
+        std::string sql;
+        for (const Migration& m : migrations)
+            if (m.to_version == version) sql += m.sql;
+        if (version > kWrittenSchemaVersion) sql += added_metric_columns_sql(version);
+        if (sql.empty()) continue;
+        if (auto s = conn.exec(sql); !s)
+            return fail(Error{cat("migration to schema version ", version,
+                                  " failed, library unchanged: ", s.error().message),
+                              s.error().kind});
+        if (auto s = conn.exec(cat("PRAGMA user_version = ", version)); !s) return fail(s.error());
     }
     if (auto s = conn.exec(cat("PRAGMA application_id = ", kApplicationId)); !s)
         return fail(s.error());

@@ -14,6 +14,24 @@ std::string message_of(sqlite3* db, int rc) {
 }
 }  // namespace
 
+Error sqlite_error(int rc, std::string message) {
+    switch (rc & 0xff) {
+        case SQLITE_BUSY:
+        case SQLITE_LOCKED:
+            return busy_error(std::move(message));
+        case SQLITE_CORRUPT:
+        case SQLITE_NOTADB:
+            return corrupt_error(std::move(message));
+        case SQLITE_FULL:
+        case SQLITE_IOERR:
+        case SQLITE_CANTOPEN:
+        case SQLITE_READONLY:
+            return io_error(std::move(message));
+        default:
+            return Error{std::move(message)};
+    }
+}
+
 Result<Connection> Connection::open(const std::string& path, Mode mode) {
     int flags = SQLITE_OPEN_NOMUTEX;
     switch (mode) {
@@ -31,8 +49,8 @@ Result<Connection> Connection::open(const std::string& path, Mode mode) {
     c.path_ = path;
     const int rc = sqlite3_open_v2(path.c_str(), &c.db_, flags, nullptr);
     if (rc != SQLITE_OK)
-        return Error{cat("cannot open library '", path, "': ", message_of(c.db_, rc))};
-    sqlite3_extended_result_codes(c.db_, 1);
+        return sqlite_error(rc, cat("cannot open library '", path, "': ", message_of(c.db_, rc)));
+    REACHDB_TRY(c.check(sqlite3_extended_result_codes(c.db_, 1), "extended result codes"));
     return c;
 }
 
@@ -49,8 +67,9 @@ Connection::~Connection() {
     if (db_) sqlite3_close_v2(db_);
 }
 
-Error Connection::error(std::string_view what) const {
-    return Error{cat("library '", path_, "': ", what, ": ", sqlite3_errmsg(db_))};
+Status Connection::check(int rc, std::string_view what) const {
+    if (rc == SQLITE_OK) return {};
+    return sqlite_error(rc, cat("library '", path_, "': ", what, ": ", message_of(db_, rc)));
 }
 
 Status Connection::exec(std::string_view sql) {
@@ -61,7 +80,8 @@ Status Connection::exec(std::string_view sql) {
         std::string m = msg ? msg : sqlite3_errstr(rc);
         sqlite3_free(msg);
         const auto first_line = text.substr(0, text.find('\n'));
-        return Error{cat("library '", path_, "': ", m, " (in: ", first_line.substr(0, 80), ")")};
+        return sqlite_error(
+            rc, cat("library '", path_, "': ", m, " (in: ", first_line.substr(0, 80), ")"));
     }
     return {};
 }
@@ -72,19 +92,17 @@ Result<Statement> Connection::prepare(std::string_view sql) {
                                       SQLITE_PREPARE_PERSISTENT, &stmt, nullptr);
     if (rc != SQLITE_OK) {
         sqlite3_finalize(stmt);
-        return Error{
-            cat("library '", path_, "': ", sqlite3_errmsg(db_), " (in: ", sql.substr(0, 80), ")")};
+        return sqlite_error(rc, cat("library '", path_, "': ", sqlite3_errmsg(db_),
+                                    " (in: ", sql.substr(0, 80), ")"));
     }
     return Statement(stmt, db_);
 }
 
 Result<int64_t> Connection::query_int(std::string_view sql) {
-    auto stmt = prepare(sql);
-    if (!stmt) return stmt.error();
-    auto row = stmt->step();
-    if (!row) return row.error();
-    if (!*row) return Error{cat("library '", path_, "': no result from ", sql)};
-    return stmt->column_int(0);
+    REACHDB_ASSIGN_OR_RETURN(Statement stmt, prepare(sql));
+    REACHDB_ASSIGN_OR_RETURN(const bool row, stmt.step());
+    if (!row) return Error{cat("library '", path_, "': no result from ", sql)};
+    return stmt.column_int(0);
 }
 
 Statement& Statement::operator=(Statement&& other) noexcept {
@@ -92,6 +110,9 @@ Statement& Statement::operator=(Statement&& other) noexcept {
         sqlite3_finalize(stmt_);
         stmt_ = std::exchange(other.stmt_, nullptr);
         conn_ = other.conn_;
+        bind_rc_ = other.bind_rc_;
+        bind_index_ = other.bind_index_;
+        step_rc_ = other.step_rc_;
     }
     return *this;
 }
@@ -100,25 +121,38 @@ Statement::~Statement() { sqlite3_finalize(stmt_); }
 
 void Statement::bind(int index, double value) {
     if (std::isnan(value))
-        sqlite3_bind_null(stmt_, index);
+        bind_null(index);
     else
-        sqlite3_bind_double(stmt_, index, value);
+        check_bind(sqlite3_bind_double(stmt_, index, value), index);
+}
+
+void Statement::bind(int index, std::string_view text) {
+    check_bind(
+        sqlite3_bind_text64(stmt_, index, text.data(), text.size(), SQLITE_TRANSIENT, SQLITE_UTF8),
+        index);
 }
 
 void Statement::bind_blob_static(int index, std::span<const uint8_t> bytes) {
-    sqlite3_bind_blob64(stmt_, index, bytes.data(), bytes.size(), SQLITE_STATIC);
+    check_bind(sqlite3_bind_blob64(stmt_, index, bytes.data(), bytes.size(), SQLITE_STATIC), index);
 }
 
 Result<bool> Statement::step() {
+    const char* file = sqlite3_db_filename(conn_, "main");
+    const std::string library = cat("library '", file ? file : "", "': ");
+    step_rc_ = bind_rc_;
+    if (bind_rc_ != SQLITE_OK)
+        return sqlite_error(bind_rc_,
+                            cat(library, "cannot bind parameter ", bind_index_, ": ",
+                                sqlite3_errstr(bind_rc_), " (in: ", sql().substr(0, 80), ")"));
     const int rc = sqlite3_step(stmt_);
     if (rc == SQLITE_ROW) return true;
     if (rc == SQLITE_DONE) return false;
+    step_rc_ = sqlite3_extended_errcode(conn_);
     std::string msg = sqlite3_errmsg(conn_);
-    const char* file = sqlite3_db_filename(conn_, "main");
     sqlite3_reset(stmt_);
     if ((rc & 0xff) == SQLITE_BUSY)
         msg += " (another writer holds the library; it waited for the busy timeout)";
-    return Error{cat("library '", file ? file : "", "': ", msg)};
+    return sqlite_error(rc, cat(library, msg));
 }
 
 Status Statement::run() {
@@ -126,6 +160,15 @@ Status Statement::run() {
     reset();
     if (!r) return r.error();
     return {};
+}
+
+Result<std::optional<int64_t>> Statement::first_int() {
+    auto row = step();
+    std::optional<int64_t> value;
+    if (row.ok() && *row) value = column_int(0);
+    reset();
+    if (!row) return std::move(row).error();
+    return value;
 }
 
 double Statement::column_double(int col) const {

@@ -8,7 +8,9 @@ function(reachdb_add_tests name)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS} $<TARGET_OBJECTS:reachdb_catch_main>)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} Catch2::Catch2)
-  catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES TIMEOUT 600)
+  # A test that cannot run here prints REACHDB_SKIP's marker (tests/support/skip.hpp).
+  catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES TIMEOUT 600
+                       SKIP_REGULAR_EXPRESSION "REACHDB_TEST_SKIPPED")
 endfunction()
 
 # reachdb_expect(<test name> <expected exit> <regex> <executable> <args...>):

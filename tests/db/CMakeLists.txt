@@ -9,6 +9,7 @@ reachdb_add_tests(db_tests
   query_test.cpp
   schema_test.cpp
   sha256_test.cpp
+  sqlite_test.cpp
   training_data_test.cpp
   LIBS reachdb_db
 )

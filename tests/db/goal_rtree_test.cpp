@@ -12,6 +12,7 @@
 #include "db/query.hpp"
 #include "tests/db/synthetic_motion.hpp"
 #include "tests/db/temp_dir.hpp"
+#include "tests/support/skip.hpp"
 
 using namespace reachdb;
 using namespace reachdb::db;
@@ -19,8 +20,9 @@ using reachdb::testing::TempDir;
 
 namespace {
 
-Library open_library(const std::filesystem::path& path) {
-    auto lib = Library::open(path, {.access = Access::kCreate});
+Library open_library(const std::filesystem::path& path, bool bulk_goal_insert = false) {
+    auto lib =
+        Library::open(path, {.access = Access::kCreate, .bulk_goal_insert = bulk_goal_insert});
     REQUIRE(lib.ok());
     return std::move(*lib);
 }
@@ -96,10 +98,9 @@ void require_same_rows(Library& lib) {
 
 TEST_CASE("batched goal inserts build the R*Tree SQLite would accept as its own",
           "[db][goal_rtree]") {
-    if (!goal_rtree_batch_supported()) {
-        WARN("not run: this SQLite's R*Tree caches nodes across statements");
-        return;
-    }
+    if (!goal_rtree_batch_supported())
+        REACHDB_SKIP("SQLite " << sqlite3_libversion()
+                               << "'s R*Tree caches nodes across statements: no bulk insert");
     TempDir dir;
     Library lib = open_library(dir / "goals.db");
     create_reference(lib);
@@ -135,10 +136,9 @@ TEST_CASE("batched goal inserts build the R*Tree SQLite would accept as its own"
 
 TEST_CASE("SQLite's own R*Tree writes mix with batched inserts in one transaction",
           "[db][goal_rtree]") {
-    if (!goal_rtree_batch_supported()) {
-        WARN("not run: this SQLite's R*Tree caches nodes across statements");
-        return;
-    }
+    if (!goal_rtree_batch_supported())
+        REACHDB_SKIP("SQLite " << sqlite3_libversion()
+                               << "'s R*Tree caches nodes across statements: no bulk insert");
     TempDir dir;
     Library lib = open_library(dir / "mixed.db");
     create_reference(lib);
@@ -180,10 +180,9 @@ TEST_CASE("SQLite's own R*Tree writes mix with batched inserts in one transactio
 }
 
 TEST_CASE("a bad goal batch is an error and the tree stays as it was", "[db][goal_rtree]") {
-    if (!goal_rtree_batch_supported()) {
-        WARN("not run: this SQLite's R*Tree caches nodes across statements");
-        return;
-    }
+    if (!goal_rtree_batch_supported())
+        REACHDB_SKIP("SQLite " << sqlite3_libversion()
+                               << "'s R*Tree caches nodes across statements: no bulk insert");
     TempDir dir;
     Library lib = open_library(dir / "bad.db");
     std::mt19937_64 rng(5);
@@ -210,15 +209,18 @@ TEST_CASE("a bad goal batch is an error and the tree stays as it was", "[db][goa
     CHECK(count(lib, "SELECT count(*) FROM motion_goals WHERE id >= 900") == 0);
 }
 
-TEST_CASE("a library filled in batches checks clean and answers nearest queries exactly",
-          "[db][goal_rtree]") {
+namespace {
+
+// Three batches of 1,000 motions through insert_motions, then check and
+// exact k-nearest answers from the library read back.
+void fill_check_and_query(bool bulk_goal_insert) {
     TempDir dir;
     std::mt19937_64 rng(808);
     std::vector<MotionRecord> records(3000);
     for (MotionRecord& r : records) r.motion = reachdb::testing::random_motion(rng, 0);
     std::vector<int64_t> ids;
     {
-        Library lib = open_library(dir / "lib.db");
+        Library lib = open_library(dir / "lib.db", bulk_goal_insert);
         for (size_t first = 0; first < records.size(); first += 1000) {
             auto batch = insert_motions(lib, std::span(records).subspan(first, 1000));
             REQUIRE(batch.ok());
@@ -243,4 +245,19 @@ TEST_CASE("a library filled in batches checks clean and answers nearest queries 
         REQUIRE(rows->size() == 8);
         for (size_t i = 0; i < 8; ++i) CHECK((*rows)[i].id == all[i].second);
     }
+}
+
+}  // namespace
+
+TEST_CASE("a library filled in batches by SQLite's R*Tree checks clean and answers exactly",
+          "[db][goal_rtree]") {
+    fill_check_and_query(false);
+}
+
+TEST_CASE("a library filled by bulk goal inserts checks clean and answers exactly",
+          "[db][goal_rtree]") {
+    if (!goal_rtree_batch_supported())
+        REACHDB_SKIP("SQLite " << sqlite3_libversion()
+                               << "'s R*Tree caches nodes across statements: no bulk insert");
+    fill_check_and_query(true);
 }

@@ -1,10 +1,12 @@
 #include "db/schema.hpp"
 
 #include <catch2/catch.hpp>
+#include <map>
 
 #include "core/text.hpp"
 #include "db/library.hpp"
 #include "db/library_check.hpp"
+#include "db/motion_columns.hpp"
 #include "db/motion_store.hpp"
 #include "tests/db/synthetic_motion.hpp"
 #include "tests/db/temp_dir.hpp"
@@ -18,6 +20,13 @@ using reachdb::testing::write_bytes;
 namespace {
 
 int64_t pragma(Library& lib, const char* sql) { return *lib.connection().query_int(sql); }
+
+double pragma_double(Library& lib, const char* sql) {
+    auto s = lib.connection().prepare(sql);
+    REQUIRE(s.ok());
+    REQUIRE(*s->step());
+    return s->column_double(0);
+}
 
 std::string pragma_text(Library& lib, const char* sql) {
     auto s = lib.connection().prepare(sql);
@@ -175,12 +184,21 @@ TEST_CASE("the version 1 fixture migrates and keeps its motion", "[db][schema][m
     CHECK(std::isnan(m->record.motion.metrics.uncorrected_foot_slide_m));
 }
 
-TEST_CASE("a version 4 library migrates to 5 and keeps its rows", "[db][schema][migration]") {
+TEST_CASE("a version 4 library migrates to the current version and keeps its rows",
+          "[db][schema][migration]") {
     TempDir dir;
     auto lib = open_fixture(dir, 4);
-    CHECK(pragma(*lib, "PRAGMA user_version") == 5);
+    CHECK(pragma(*lib, "PRAGMA user_version") == kSchemaVersion);
     auto m = read_motion(*lib, 8);
     REQUIRE(m.ok());
+    // Version 6: speed_mps is now velocity_mps, with its values and its index.
+    CHECK(m->record.motion.params.velocity_mps ==
+          pragma_double(*lib, "SELECT velocity_mps FROM motions WHERE id = 7"));
+    CHECK(pragma(*lib,
+                 "SELECT count(*) FROM pragma_table_info('motions') WHERE name = "
+                 "'speed_mps'") == 0);
+    CHECK(pragma(*lib, "SELECT count(*) FROM sqlite_schema WHERE name = 'motions_velocity'") == 1);
+    CHECK(pragma(*lib, "SELECT count(*) FROM sqlite_schema WHERE name = 'motions_speed'") == 0);
     CHECK(m->record.gen_index == 3);
     CHECK(m->record.validation == true);
     CHECK(m->record.motion.params.goal_ws.isApprox(Vec3(-0.3, 1.1, 0.45)));
@@ -236,4 +254,35 @@ TEST_CASE("a failing migration rolls back to the version before", "[db][schema][
     // The real migration then applies cleanly.
     REQUIRE(migrate(*c, real, 2).ok());
     CHECK(*c->query_int("PRAGMA user_version") == 2);
+}
+
+TEST_CASE("the motions column table is the schema's motions table", "[db][schema]") {
+    TempDir dir;
+    auto lib = Library::open(dir / "columns.db", {.access = Access::kCreate});
+    REQUIRE(lib.ok());
+    // PRAGMA table_info: every column but id, with the declared type, in any order.
+    std::map<std::string, std::string> schema;
+    auto info = lib->connection().prepare("SELECT name, type FROM pragma_table_info('motions')");
+    REQUIRE(info.ok());
+    REQUIRE(
+        info->each_row([&](Statement& s) { schema[s.column_text(0)] = s.column_text(1); }).ok());
+    REQUIRE(schema.erase("id") == 1);
+    std::map<std::string, std::string> table;
+    for (const MotionColumn& c : motion_columns())
+        table[std::string(c.name)] = c.type == ColumnType::kInteger ? "INTEGER"
+                                     : c.type == ColumnType::kReal  ? "REAL"
+                                                                    : "TEXT";
+    CHECK(table == schema);
+    CHECK(motion_columns().size() == schema.size());
+    // The derived INSERT prepares against it and names every column once.
+    auto insert = lib->connection().prepare(motion_insert_sql());
+    REQUIRE(insert.ok());
+    CHECK(sqlite3_bind_parameter_count(insert->handle()) ==
+          static_cast<int>(motion_columns().size()));
+    // A metric of a later version is one derived ALTER.
+    CHECK(added_metric_columns_sql(kSchemaVersion + 1).empty());
+    CHECK(added_metric_columns_sql(5) ==
+          "ALTER TABLE motions ADD COLUMN uncorrected_hand_position_error_m REAL;\n"
+          "ALTER TABLE motions ADD COLUMN uncorrected_hand_rotation_error_rad REAL;\n"
+          "ALTER TABLE motions ADD COLUMN uncorrected_foot_slide_m REAL;\n");
 }

@@ -29,7 +29,7 @@ reachdb_db_cli(query-csv 0 "^id,source,hand,skeleton_id,created_at,height_m,.*,s
 reachdb_db_cli(query-hand 0 "^4\n8\n12\n$" query ${lib} --hand left --limit 3 --ids)
 reachdb_db_cli(query-hand-near 0 "\n8 motions\n$" query ${lib} --hand right --goal-near 0.4,1.2,0.5 --k 8)
 reachdb_db_cli(query-uncorrected 0 "\n50 motions\n$" query ${lib} --range uncorrected-goal-error=0:1)
-reachdb_db_cli(query-bad-hand 2 "^reachdb: --hand 'both' is unknown: valid are right, left\n$" query ${lib} --hand both)
+reachdb_db_cli(query-bad-hand 2 "^reachdb: --hand: hand 'both' is unknown: valid are right, left\n$" query ${lib} --hand both)
 reachdb_db_cli(query-ids 0 "^1\n2\n3\n$" query ${lib} --limit 3 --ids)
 reachdb_db_cli(query-range 0 "\n[0-9]+ motions\n$" query ${lib} --range jerk=:20 --range seed=10:50 --min-clearance 0)
 reachdb_db_cli(query-unknown-field 2 "^reachdb: unknown query field 'colour': valid are id, height, velocity"
@@ -65,8 +65,8 @@ reachdb_db_damage(check-blob-size 1 "motion 4: frames: frame BLOB of 20 bytes do
   -DMODE=sql "-DSQL=UPDATE motion_frames SET frames = substr(frames, 1, 20) WHERE motion_id = 4")
 reachdb_db_damage(check-frame-count 1 "motion 5: row says 6 frames, BLOB holds 5"
   -DMODE=sql "-DSQL=UPDATE motions SET frame_count = 6 WHERE id = 5")
-reachdb_db_damage(check-infinite 1 "motion 6: speed_mps is not a finite number"
-  -DMODE=sql "-DSQL=UPDATE motions SET speed_mps = 9e999 WHERE id = 6")
+reachdb_db_damage(check-infinite 1 "motion 6: velocity_mps is not a finite number"
+  -DMODE=sql "-DSQL=UPDATE motions SET velocity_mps = 9e999 WHERE id = 6")
 reachdb_db_damage(check-truncated 2 "^reachdb: library .* is damaged \\(database disk image is malformed\\)"
   -DMODE=truncate -DBYTES=8192)
 reachdb_db_damage(check-header-only 2 "^reachdb: library .* is damaged" -DMODE=truncate -DBYTES=60)

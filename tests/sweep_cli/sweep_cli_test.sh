@@ -52,7 +52,7 @@ EOT
       || fail "not the 16 motions of the 2x2x2x1x2 grid"
     [ "$(q "$db" "SELECT count(*) FROM models")" = 1 ] || fail "model not registered once"
     [ "$(q "$db" "SELECT group_concat(v) FROM (SELECT DISTINCT height_m AS v FROM motions ORDER BY v)")" = "1.6,1.8" ] || fail heights
-    [ "$(q "$db" "SELECT group_concat(v) FROM (SELECT DISTINCT speed_mps AS v FROM motions ORDER BY v)")" = "1.0,1.4" ] || fail velocities
+    [ "$(q "$db" "SELECT group_concat(v) FROM (SELECT DISTINCT velocity_mps AS v FROM motions ORDER BY v)")" = "1.0,1.4" ] || fail velocities
     [ "$(q "$db" "SELECT group_concat(v) FROM (SELECT DISTINCT goal_x AS v FROM motions ORDER BY v)")" = "-0.3,-0.2" ] || fail goal_x
     [ "$(q "$db" "SELECT group_concat(v) FROM (SELECT DISTINCT goal_y AS v FROM motions ORDER BY v)")" = "1.1" ] || fail goal_y
     [ "$(q "$db" "SELECT group_concat(v) FROM (SELECT DISTINCT goal_z AS v FROM motions ORDER BY v)")" = "0.35,0.45" ] || fail goal_z
@@ -73,7 +73,7 @@ EOT
     "$exe" sweep "$db" --model "$model" --random 20 --seed 3 --heights 1.6:1.9 --velocities 0.8:2.0 \
       --goal-rot sampled --name random20 --quiet 2> "$work/random.txt"
     grep -q "20 motions stored of 20 items, 0 skipped" "$work/random.txt" || { cat "$work/random.txt"; fail "random draws"; }
-    [ "$(q "$db" "SELECT count(*) FROM motions WHERE sweep_id = (SELECT id FROM sweeps WHERE name = 'random20') AND seed = 3 AND height_m BETWEEN 1.6 AND 1.9 AND speed_mps BETWEEN 0.8 AND 2.0")" = 20 ] \
+    [ "$(q "$db" "SELECT count(*) FROM motions WHERE sweep_id = (SELECT id FROM sweeps WHERE name = 'random20') AND seed = 3 AND height_m BETWEEN 1.6 AND 1.9 AND velocity_mps BETWEEN 0.8 AND 2.0")" = 20 ] \
       || fail "random draws not stored with their seed and bounds"
     "$exe" check "$db" >/dev/null
     ;;
