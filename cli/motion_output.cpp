@@ -2,61 +2,55 @@
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
 #include <vector>
 
+#include "db/motion_columns.hpp"
+
 namespace reachdb::cli {
 
 namespace {
 
-// Every column of a summary, in output order; NaN means not set.
+// Every column of a summary, in output order; NaN means not set. The
+// metrics follow the parameters, from db/motion_columns.hpp.
 struct Column {
-    const char* name;
-    double (*get)(const db::MotionSummary&);
+    std::string_view name;
+    std::function<double(const db::MotionSummary&)> get;
     int precision;  // digits after the point in the table
 };
 
 double opt(const std::optional<int64_t>& v) { return v ? static_cast<double>(*v) : NAN; }
 
 const std::vector<Column>& columns() {
-    static const std::vector<Column> c = {
-        {"height_m", [](const db::MotionSummary& r) { return r.height_m; }, 3},
-        {"velocity_mps", [](const db::MotionSummary& r) { return r.velocity_mps; }, 3},
-        {"goal_x", [](const db::MotionSummary& r) { return r.goal_ws.x(); }, 3},
-        {"goal_y", [](const db::MotionSummary& r) { return r.goal_ws.y(); }, 3},
-        {"goal_z", [](const db::MotionSummary& r) { return r.goal_ws.z(); }, 3},
-        {"goal_qw", [](const db::MotionSummary& r) { return r.goal_rot.w(); }, 3},
-        {"goal_qx", [](const db::MotionSummary& r) { return r.goal_rot.x(); }, 3},
-        {"goal_qy", [](const db::MotionSummary& r) { return r.goal_rot.y(); }, 3},
-        {"goal_qz", [](const db::MotionSummary& r) { return r.goal_rot.z(); }, 3},
-        {"duration_s", [](const db::MotionSummary& r) { return r.duration_s; }, 3},
-        {"fps", [](const db::MotionSummary& r) { return r.fps; }, 1},
-        {"frames", [](const db::MotionSummary& r) { return static_cast<double>(r.frame_count); },
-         0},
-        {"model_id", [](const db::MotionSummary& r) { return opt(r.model_id); }, 0},
-        {"sweep_id", [](const db::MotionSummary& r) { return opt(r.sweep_id); }, 0},
-        {"seed", [](const db::MotionSummary& r) { return opt(r.seed); }, 0},
-        {"goal_error_m", [](const db::MotionSummary& r) { return r.metrics.hand_position_error_m; },
-         4},
-        {"rotation_error_rad",
-         [](const db::MotionSummary& r) { return r.metrics.hand_rotation_error_rad; }, 4},
-        {"clearance_m", [](const db::MotionSummary& r) { return r.metrics.min_clearance_m; }, 4},
-        {"foot_slide_m", [](const db::MotionSummary& r) { return r.metrics.max_foot_slide_m; }, 4},
-        {"limit_violation_rad",
-         [](const db::MotionSummary& r) { return r.metrics.limit_violation_rad; }, 4},
-        {"com_margin_m", [](const db::MotionSummary& r) { return r.metrics.com_margin_m; }, 4},
-        {"jerk_mps3", [](const db::MotionSummary& r) { return r.metrics.jerk_mps3; }, 2},
-        {"straightness", [](const db::MotionSummary& r) { return r.metrics.path_straightness; }, 3},
-        {"uncorrected_goal_error_m",
-         [](const db::MotionSummary& r) { return r.metrics.uncorrected_hand_position_error_m; }, 4},
-        {"uncorrected_rotation_error_rad",
-         [](const db::MotionSummary& r) { return r.metrics.uncorrected_hand_rotation_error_rad; },
-         4},
-        {"uncorrected_foot_slide_m",
-         [](const db::MotionSummary& r) { return r.metrics.uncorrected_foot_slide_m; }, 4},
-    };
+    static const std::vector<Column> c = [] {
+        std::vector<Column> out = {
+            {"height_m", [](const db::MotionSummary& r) { return r.height_m; }, 3},
+            {"velocity_mps", [](const db::MotionSummary& r) { return r.velocity_mps; }, 3},
+            {"goal_x", [](const db::MotionSummary& r) { return r.goal_ws.x(); }, 3},
+            {"goal_y", [](const db::MotionSummary& r) { return r.goal_ws.y(); }, 3},
+            {"goal_z", [](const db::MotionSummary& r) { return r.goal_ws.z(); }, 3},
+            {"goal_qw", [](const db::MotionSummary& r) { return r.goal_rot.w(); }, 3},
+            {"goal_qx", [](const db::MotionSummary& r) { return r.goal_rot.x(); }, 3},
+            {"goal_qy", [](const db::MotionSummary& r) { return r.goal_rot.y(); }, 3},
+            {"goal_qz", [](const db::MotionSummary& r) { return r.goal_rot.z(); }, 3},
+            {"duration_s", [](const db::MotionSummary& r) { return r.duration_s; }, 3},
+            {"fps", [](const db::MotionSummary& r) { return r.fps; }, 1},
+            {"frames",
+             [](const db::MotionSummary& r) { return static_cast<double>(r.frame_count); }, 0},
+            {"model_id", [](const db::MotionSummary& r) { return opt(r.model_id); }, 0},
+            {"sweep_id", [](const db::MotionSummary& r) { return opt(r.sweep_id); }, 0},
+            {"seed", [](const db::MotionSummary& r) { return opt(r.seed); }, 0},
+        };
+        for (const db::MetricColumn& m : db::kMetricColumns)
+            out.push_back(
+                {m.output_name,
+                 [field = m.field](const db::MotionSummary& r) { return r.metrics.*field; },
+                 m.output_digits});
+        return out;
+    }();
     return c;
 }
 
@@ -115,9 +109,9 @@ void write_motions(std::ostream& out, std::span<const db::MotionSummary> rows, M
                 for (const auto& c : cols) {
                     const double v = c.get(r);
                     if (std::isnan(v))
-                        o[c.name] = nullptr;
+                        o[std::string(c.name)] = nullptr;
                     else
-                        o[c.name] = v;
+                        o[std::string(c.name)] = v;
                 }
                 array.push_back(std::move(o));
             }
@@ -132,7 +126,7 @@ void write_motions(std::ostream& out, std::span<const db::MotionSummary> rows, M
             if (with_distance) shown.push_back(kDistance);
             std::vector<std::vector<std::string>> cells;
             std::vector<std::string> header = {"id", "source"};
-            for (const auto& c : shown) header.push_back(c.name);
+            for (const auto& c : shown) header.emplace_back(c.name);
             cells.push_back(header);
             for (const auto& r : rows) {
                 std::vector<std::string> line = {std::to_string(r.id),

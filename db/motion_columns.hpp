@@ -26,28 +26,33 @@ struct MetricColumn {
     std::string_view query_name;  // as queries and the command line name it: "goal-error"
     std::string_view unit;        // for help and info, e.g. "m"
     double MotionMetrics::*field;
-    int since_version;  // the schema version whose migration adds the column
+    int since_version;             // the schema version whose migration adds the column
+    std::string_view output_name;  // in `reachdb query` CSV, JSON and table output
+    int output_digits;             // after the point in the table
 };
 
-// In column order. Metrics of schema versions up to kFrozenSchemaVersion are
-// in that version's migration text; later ones are added by migrate() from
-// their row here (ALTER TABLE motions ADD COLUMN <column> REAL).
+// In column order. Metrics of schema versions up to kWrittenSchemaVersion
+// (db/schema.hpp) are in that version's migration text; later ones are added
+// by migrate() from their row here (ALTER TABLE motions ADD COLUMN <column> REAL).
 inline constexpr MetricColumn kMetricColumns[] = {
-    {"hand_position_error_m", "goal-error", "m", &MotionMetrics::hand_position_error_m, 1},
-    {"hand_rotation_error_rad", "rotation-error", "rad", &MotionMetrics::hand_rotation_error_rad,
-     1},
-    {"min_clearance_m", "clearance", "m", &MotionMetrics::min_clearance_m, 1},
-    {"max_foot_slide_m", "foot-slide", "m", &MotionMetrics::max_foot_slide_m, 1},
-    {"limit_violation_rad", "limit-violation", "rad", &MotionMetrics::limit_violation_rad, 1},
-    {"com_margin_m", "com-margin", "m", &MotionMetrics::com_margin_m, 1},
-    {"jerk_mps3", "jerk", "m/s^3", &MotionMetrics::jerk_mps3, 1},
-    {"path_straightness", "straightness", "", &MotionMetrics::path_straightness, 1},
+    {"hand_position_error_m", "goal-error", "m", &MotionMetrics::hand_position_error_m, 1,
+     "goal_error_m", 4},
+    {"hand_rotation_error_rad", "rotation-error", "rad", &MotionMetrics::hand_rotation_error_rad, 1,
+     "rotation_error_rad", 4},
+    {"min_clearance_m", "clearance", "m", &MotionMetrics::min_clearance_m, 1, "clearance_m", 4},
+    {"max_foot_slide_m", "foot-slide", "m", &MotionMetrics::max_foot_slide_m, 1, "foot_slide_m", 4},
+    {"limit_violation_rad", "limit-violation", "rad", &MotionMetrics::limit_violation_rad, 1,
+     "limit_violation_rad", 4},
+    {"com_margin_m", "com-margin", "m", &MotionMetrics::com_margin_m, 1, "com_margin_m", 4},
+    {"jerk_mps3", "jerk", "m/s^3", &MotionMetrics::jerk_mps3, 1, "jerk_mps3", 2},
+    {"path_straightness", "straightness", "", &MotionMetrics::path_straightness, 1, "straightness",
+     3},
     {"uncorrected_hand_position_error_m", "uncorrected-goal-error", "m",
-     &MotionMetrics::uncorrected_hand_position_error_m, 5},
+     &MotionMetrics::uncorrected_hand_position_error_m, 5, "uncorrected_goal_error_m", 4},
     {"uncorrected_hand_rotation_error_rad", "uncorrected-rotation-error", "rad",
-     &MotionMetrics::uncorrected_hand_rotation_error_rad, 5},
+     &MotionMetrics::uncorrected_hand_rotation_error_rad, 5, "uncorrected_rotation_error_rad", 4},
     {"uncorrected_foot_slide_m", "uncorrected-foot-slide", "m",
-     &MotionMetrics::uncorrected_foot_slide_m, 5},
+     &MotionMetrics::uncorrected_foot_slide_m, 5, "uncorrected_foot_slide_m", 4},
 };
 inline constexpr int kMetricCount = static_cast<int>(std::size(kMetricColumns));
 

@@ -150,7 +150,8 @@ TEST_CASE("a library of a newer schema is refused untouched", "[db][schema]") {
         auto r = Library::open(dir / "new.db", {.access = a});
         REQUIRE_FALSE(r.ok());
         CHECK_THAT(r.error().message,
-                   Catch::Contains("schema version 99, newer than this reachdb supports (5)"));
+                   Catch::Contains(cat("schema version 99, newer than this reachdb supports (",
+                                       kSchemaVersion, ")")));
     }
     CHECK(read_bytes(dir / "new.db") == before);
 }
