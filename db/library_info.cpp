@@ -30,9 +30,9 @@ Distribution distribution_of(std::vector<double>& values) {
 namespace {
 
 Result<Distribution> column_distribution(Library& lib, std::string_view column) {
-    REACHDB_ASSIGN_OR_RETURN(
-        Statement stmt, lib.connection().prepare(cat("SELECT ", column, " FROM motions WHERE ",
-                                                     column, " IS NOT NULL")));
+    REACHDB_ASSIGN_OR_RETURN(Statement stmt,
+                             lib.connection().prepare(cat("SELECT ", column, " FROM motions WHERE ",
+                                                          column, " IS NOT NULL")));
     std::vector<double> values;
     REACHDB_TRY(stmt.each_row([&](Statement& s) { values.push_back(s.column_double(0)); }));
     return distribution_of(values);
@@ -87,22 +87,29 @@ Result<LibraryInfo> library_info(Library& lib) {
         info.metrics.emplace_back(std::string(m.query_name), d);
     }
 
-    REACHDB_ASSIGN_OR_RETURN(info.models, named_rows(
-        lib,
-        "SELECT id, name, file_sha256, (SELECT count(*) FROM motions m WHERE m.model_id = x.id) "
-        "FROM models x ORDER BY id"));
-    REACHDB_ASSIGN_OR_RETURN(info.sweeps, named_rows(
-        lib,
-        "SELECT id, name, config, (SELECT count(*) FROM motions m WHERE m.sweep_id = x.id) "
-        "FROM sweeps x ORDER BY id"));
-    REACHDB_ASSIGN_OR_RETURN(info.tags, named_rows(
-        lib,
-        "SELECT id, name, '', (SELECT count(*) FROM motion_tags t WHERE t.tag_id = x.id) "
-        "FROM tags x ORDER BY name"));
-    REACHDB_ASSIGN_OR_RETURN(info.jobs, named_rows(
-        lib,
-        "SELECT id, key, (SELECT count(*) FROM job_items i WHERE i.job_id = x.id) || ' of ' || "
-        "item_count || ' items done', 0 FROM jobs x ORDER BY id"));
+    REACHDB_ASSIGN_OR_RETURN(info.models,
+                             named_rows(lib,
+                                        "SELECT id, name, file_sha256, (SELECT count(*) FROM "
+                                        "motions m WHERE m.model_id = x.id) "
+                                        "FROM models x ORDER BY id"));
+    REACHDB_ASSIGN_OR_RETURN(
+        info.sweeps,
+        named_rows(
+            lib,
+            "SELECT id, name, config, (SELECT count(*) FROM motions m WHERE m.sweep_id = x.id) "
+            "FROM sweeps x ORDER BY id"));
+    REACHDB_ASSIGN_OR_RETURN(
+        info.tags,
+        named_rows(
+            lib,
+            "SELECT id, name, '', (SELECT count(*) FROM motion_tags t WHERE t.tag_id = x.id) "
+            "FROM tags x ORDER BY name"));
+    REACHDB_ASSIGN_OR_RETURN(
+        info.jobs,
+        named_rows(
+            lib,
+            "SELECT id, key, (SELECT count(*) FROM job_items i WHERE i.job_id = x.id) || ' of ' || "
+            "item_count || ' items done', 0 FROM jobs x ORDER BY id"));
     return info;
 }
 
