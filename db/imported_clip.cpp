@@ -29,11 +29,11 @@ Result<std::vector<int64_t>> import_clips(Library& library, std::span<const Impo
         r.tags = clip.tags;
         auto id = insert_motion(library, r, created_at);
         if (!id) return fail(id.error());
-        auto ins = library.cached(
-            "INSERT INTO imported_files (motion_id, file_name, format, sha256, bytes) VALUES (?1, "
-            "?2, ?3, ?4, ?5)");
-        if (!ins) return ins.error();
-        Statement& s = **ins;
+        REACHDB_ASSIGN_OR_RETURN(Statement * ins,
+                                 library.cached("INSERT INTO imported_files (motion_id, file_name, "
+                                                "format, sha256, bytes) VALUES (?1, "
+                                                "?2, ?3, ?4, ?5)"));
+        Statement& s = *ins;
         s.bind(1, *id);
         s.bind(2, clip.file.file_name);
         s.bind(3, clip.file.format);
@@ -57,14 +57,14 @@ Result<std::optional<int64_t>> find_imported(Library& library, const std::string
 }
 
 Result<ImportedFile> read_imported_file(Library& library, int64_t motion_id) {
-    auto stmt = library.cached(
-        "SELECT file_name, format, sha256, bytes FROM imported_files WHERE motion_id = ?1");
-    if (!stmt) return stmt.error();
-    Statement& s = **stmt;
+    REACHDB_ASSIGN_OR_RETURN(
+        Statement * stmt,
+        library.cached(
+            "SELECT file_name, format, sha256, bytes FROM imported_files WHERE motion_id = ?1"));
+    Statement& s = *stmt;
     s.bind(1, motion_id);
-    auto row = s.step();
-    if (!row) return row.error();
-    if (!*row)
+    REACHDB_ASSIGN_OR_RETURN(const bool row, s.step());
+    if (!row)
         return Error{cat("motion ", motion_id, " is not an imported clip (no original file)")};
     ImportedFile f;
     f.file_name = s.column_text(0);

@@ -73,16 +73,17 @@ Result<int64_t> done_item_count(Library& library, const Job& job) {
 Status mark_items_done(Library& library, const JobItems& job_items) {
     if (!job_items.job) return {};
     const Job& job = *job_items.job;
-    auto ins = library.cached("INSERT INTO job_items (job_id, item_index) VALUES (?1, ?2)");
-    if (!ins) return ins.error();
+    REACHDB_ASSIGN_OR_RETURN(
+        Statement * ins,
+        library.cached("INSERT INTO job_items (job_id, item_index) VALUES (?1, ?2)"));
     for (int64_t item : job_items.items) {
         if (item < 0 || item >= job.item_count)
             return Error{cat("job '", job.key, "' item ", item, " is out of range: valid is 0 to ",
                              job.item_count - 1)};
-        (*ins)->bind(1, job.id);
-        (*ins)->bind(2, item);
-        if (auto s = (*ins)->run(); !s) {
-            if ((*ins)->last_error_code() != SQLITE_CONSTRAINT_PRIMARYKEY) return s;
+        ins->bind(1, job.id);
+        ins->bind(2, item);
+        if (auto s = ins->run(); !s) {
+            if (ins->last_error_code() != SQLITE_CONSTRAINT_PRIMARYKEY) return s;
             return busy_error(cat("job '", job.key, "' item ", item,
                                   " is already done: another run of this job is writing"));
         }

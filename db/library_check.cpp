@@ -43,9 +43,8 @@ class Problems {
 // Rows of a query whose first column is a motion id, each reported as a problem.
 Status report_rows(Library& lib, Problems& problems, const std::string& kind,
                    std::string_view sql) {
-    auto stmt = lib.connection().prepare(sql);
-    if (!stmt) return stmt.error();
-    return stmt->each_row(
+    REACHDB_ASSIGN_OR_RETURN(Statement stmt, lib.connection().prepare(sql));
+    return stmt.each_row(
         [&](Statement& s) { problems.add(kind, cat("motion ", s.column_int(0), ": ", kind)); });
 }
 
@@ -84,9 +83,8 @@ Result<CheckReport> check_library(Library& lib) {
     Connection& c = lib.connection();
 
     {
-        auto stmt = c.prepare("PRAGMA integrity_check(100)");
-        if (!stmt) return stmt.error();
-        REACHDB_TRY(stmt->each_row([&](Statement& s) {
+        REACHDB_ASSIGN_OR_RETURN(Statement stmt, c.prepare("PRAGMA integrity_check(100)"));
+        REACHDB_TRY(stmt.each_row([&](Statement& s) {
             const std::string line = s.column_text(0);
             if (line != "ok") problems.add("integrity", cat("integrity_check: ", line));
         }));
@@ -97,20 +95,17 @@ Result<CheckReport> check_library(Library& lib) {
         return report;
     }
     {
-        auto stmt = c.prepare("PRAGMA foreign_key_check");
-        if (!stmt) return stmt.error();
-        REACHDB_TRY(stmt->each_row([&](Statement& s) {
+        REACHDB_ASSIGN_OR_RETURN(Statement stmt, c.prepare("PRAGMA foreign_key_check"));
+        REACHDB_TRY(stmt.each_row([&](Statement& s) {
             problems.add("foreign key", cat("table ", s.column_text(0), " row ", s.column_int(1),
                                             " refers to a missing row of ", s.column_text(2)));
         }));
     }
     {
-        auto stmt = c.prepare("SELECT rtreecheck('motion_goals')");
-        if (!stmt) return stmt.error();
-        auto row = stmt->step();
-        if (!row) return row.error();
-        if (*row && stmt->column_text(0) != "ok")
-            problems.add("rtree", cat("goal R*Tree: ", stmt->column_text(0)));
+        REACHDB_ASSIGN_OR_RETURN(Statement stmt, c.prepare("SELECT rtreecheck('motion_goals')"));
+        REACHDB_ASSIGN_OR_RETURN(const bool row, stmt.step());
+        if (row && stmt.column_text(0) != "ok")
+            problems.add("rtree", cat("goal R*Tree: ", stmt.column_text(0)));
     }
 
     for (const MotionColumn& c : motion_columns()) {
@@ -161,12 +156,13 @@ Result<CheckReport> check_library(Library& lib) {
                             "SELECT id FROM motions m WHERE source = 'imported' AND NOT EXISTS "
                             "(SELECT 1 FROM imported_files i WHERE i.motion_id = m.id)"));
     {
-        auto stmt = c.prepare(
-            "SELECT j.key, i.item_index, j.item_count FROM job_items i JOIN jobs j ON j.id = "
-            "i.job_id "
-            "WHERE i.item_index < 0 OR i.item_index >= j.item_count");
-        if (!stmt) return stmt.error();
-        REACHDB_TRY(stmt->each_row([&](Statement& s) {
+        REACHDB_ASSIGN_OR_RETURN(
+            Statement stmt,
+            c.prepare(
+                "SELECT j.key, i.item_index, j.item_count FROM job_items i JOIN jobs j ON j.id = "
+                "i.job_id "
+                "WHERE i.item_index < 0 OR i.item_index >= j.item_count"));
+        REACHDB_TRY(stmt.each_row([&](Statement& s) {
             problems.add("job item", cat("job '", s.column_text(0), "' item ", s.column_int(1),
                                          " is outside 0 to ", s.column_int(2) - 1));
         }));
@@ -174,10 +170,10 @@ Result<CheckReport> check_library(Library& lib) {
 
     {
         // Imported files must still be the bytes that were imported.
-        auto files = c.prepare(
-            "SELECT motion_id, file_name, sha256, bytes FROM imported_files ORDER BY motion_id");
-        if (!files) return files.error();
-        REACHDB_TRY(files->each_row([&](Statement& s) {
+        REACHDB_ASSIGN_OR_RETURN(Statement files,
+                                 c.prepare("SELECT motion_id, file_name, sha256, bytes FROM "
+                                           "imported_files ORDER BY motion_id"));
+        REACHDB_TRY(files.each_row([&](Statement& s) {
             const auto blob = s.column_blob(3);
             if (sha256_hex(std::span<const unsigned char>(blob.data(), blob.size())) !=
                 s.column_text(2))
@@ -188,26 +184,25 @@ Result<CheckReport> check_library(Library& lib) {
     }
 
     // Frames: headers, sizes, counts against the row, finite unit-quaternion poses.
-    auto stmt = c.prepare(
-        "SELECT m.id, m.source, m.keyframe_count, m.frame_count, f.keyframes, f.frames "
-        "FROM motions m JOIN motion_frames f ON f.motion_id = m.id ORDER BY m.id");
-    if (!stmt) return stmt.error();
+    REACHDB_ASSIGN_OR_RETURN(
+        Statement stmt,
+        c.prepare("SELECT m.id, m.source, m.keyframe_count, m.frame_count, f.keyframes, f.frames "
+                  "FROM motions m JOIN motion_frames f ON f.motion_id = m.id ORDER BY m.id"));
     for (;;) {
-        auto row = stmt->step();
-        if (!row) return row.error();
-        if (!*row) break;
+        REACHDB_ASSIGN_OR_RETURN(const bool row, stmt.step());
+        if (!row) break;
         ++report.motions_checked;
-        const int64_t id = stmt->column_int(0);
-        auto source = parse_source(stmt->column_text(1));
+        const int64_t id = stmt.column_int(0);
+        auto source = parse_source(stmt.column_text(1));
         if (!source) {
             problems.add("unknown source", cat("motion ", id, ": ", source.error().message));
             continue;
         }
         const bool imported = *source == MotionSource::kImported;
-        const int64_t want[2] = {stmt->column_int(2), stmt->column_int(3)};
+        const int64_t want[2] = {stmt.column_int(2), stmt.column_int(3)};
         const char* names[2] = {"keyframe", "frame"};
         for (int b = 0; b < 2; ++b) {
-            const auto blob = stmt->column_blob(4 + b);
+            const auto blob = stmt.column_blob(4 + b);
             auto h = read_frame_blob_header(blob);
             if (!h) {
                 problems.add(cat(names[b], " BLOB malformed"),

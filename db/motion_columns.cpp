@@ -59,15 +59,22 @@ constexpr MotionColumn rotation_column(std::string_view name) {
             }};
 }
 
+// A text column of an enum: written by its name, read by its one parser;
+// unknown text in a stored row is a corrupt library.
+template <auto Member, auto kName, auto kParse>
+constexpr MotionColumn enum_column(std::string_view name) {
+    return {name, ColumnType::kText,
+            [](Statement& s, int index, const Row& r) { s.bind(index, kName(r.*Member)); },
+            [](const Statement& s, int col, Row& r) -> Status {
+                auto value = kParse(s.column_text(col));
+                if (!value) return corrupt_error(cat("motion ", r.id, ": ", value.error().message));
+                r.*Member = *value;
+                return {};
+            }};
+}
+
 const MotionColumn kParameterColumns[] = {
-    {"source", ColumnType::kText,
-     [](Statement& s, int index, const Row& r) { s.bind(index, source_name(r.source)); },
-     [](const Statement& s, int col, Row& r) -> Status {
-         auto source = parse_source(s.column_text(col));
-         if (!source) return corrupt_error(cat("motion ", r.id, ": ", source.error().message));
-         r.source = *source;
-         return {};
-     }},
+    enum_column<&Row::source, source_name, parse_source>("source"),
     member_column<&Row::skeleton_id>("skeleton_id", ColumnType::kInteger),
     member_column<&Row::model_id>("model_id", ColumnType::kInteger),
     member_column<&Row::sweep_id>("sweep_id", ColumnType::kInteger),
@@ -98,14 +105,7 @@ const MotionColumn kParameterColumns[] = {
          if (auto v = s.column_optional_int(col)) r.validation = *v != 0;
          return {};
      }},
-    {"hand", ColumnType::kText,
-     [](Statement& s, int index, const Row& r) { s.bind(index, hand_name(r.hand)); },
-     [](const Statement& s, int col, Row& r) -> Status {
-         auto hand = parse_hand(s.column_text(col));
-         if (!hand) return corrupt_error(cat("motion ", r.id, ": ", hand.error().message));
-         r.hand = *hand;
-         return {};
-     }},
+    enum_column<&Row::hand, hand_name, parse_hand>("hand"),
 };
 
 std::vector<MotionColumn> all_columns() {

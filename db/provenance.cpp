@@ -5,14 +5,13 @@
 namespace reachdb::db {
 
 Result<ModelRecord> read_model(Library& library, int64_t model_id) {
-    auto find = library.cached(
-        "SELECT name, file_sha256, training_config, validation_metrics FROM models WHERE id = ?1");
-    if (!find) return find.error();
-    Statement& s = **find;
+    REACHDB_ASSIGN_OR_RETURN(Statement * find,
+                             library.cached("SELECT name, file_sha256, training_config, "
+                                            "validation_metrics FROM models WHERE id = ?1"));
+    Statement& s = *find;
     s.bind(1, model_id);
-    auto row = s.step();
-    if (!row) return row.error();
-    if (!*row) {
+    REACHDB_ASSIGN_OR_RETURN(const bool row, s.step());
+    if (!row) {
         s.reset();
         return Error{cat("model ", model_id, " does not exist")};
     }
@@ -22,13 +21,13 @@ Result<ModelRecord> read_model(Library& library, int64_t model_id) {
 }
 
 Result<SweepRecord> read_sweep(Library& library, int64_t sweep_id) {
-    auto find = library.cached("SELECT name, description, config FROM sweeps WHERE id = ?1");
-    if (!find) return find.error();
-    Statement& s = **find;
+    REACHDB_ASSIGN_OR_RETURN(
+        Statement * find,
+        library.cached("SELECT name, description, config FROM sweeps WHERE id = ?1"));
+    Statement& s = *find;
     s.bind(1, sweep_id);
-    auto row = s.step();
-    if (!row) return row.error();
-    if (!*row) {
+    REACHDB_ASSIGN_OR_RETURN(const bool row, s.step());
+    if (!row) {
         s.reset();
         return Error{cat("sweep ", sweep_id, " does not exist")};
     }
