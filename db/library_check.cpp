@@ -10,7 +10,7 @@
 #include "core/skeleton.hpp"
 #include "core/text.hpp"
 #include "db/frame_blob.hpp"
-#include "db/metric_columns.hpp"
+#include "db/motion_columns.hpp"
 #include "db/sha256.hpp"
 
 namespace reachdb::db {
@@ -43,17 +43,10 @@ class Problems {
 // Rows of a query whose first column is a motion id, each reported as a problem.
 Status report_rows(Library& lib, Problems& problems, const std::string& kind,
                    std::string_view sql) {
-    auto stmt = lib.connection().prepare(sql);
-    if (!stmt) return stmt.error();
-    return stmt->each_row(
+    REACHDB_ASSIGN_OR_RETURN(Statement stmt, lib.connection().prepare(sql));
+    return stmt.each_row(
         [&](Statement& s) { problems.add(kind, cat("motion ", s.column_int(0), ": ", kind)); });
 }
-
-// The REAL columns of motions besides the metrics (db/metric_columns.hpp).
-constexpr std::string_view kParameterColumns[] = {
-    "height_m", "speed_mps", "goal_x",  "goal_y",     "goal_z", "goal_qw",
-    "goal_qx",  "goal_qy",   "goal_qz", "duration_s", "fps",
-};
 
 // Finite values, and unit quaternions at every joint of each pose frame.
 void check_pose_values(const std::vector<PoseVector>& frames, int64_t id, const char* what,
@@ -90,9 +83,8 @@ Result<CheckReport> check_library(Library& lib) {
     Connection& c = lib.connection();
 
     {
-        auto stmt = c.prepare("PRAGMA integrity_check(100)");
-        if (!stmt) return stmt.error();
-        REACHDB_TRY(stmt->each_row([&](Statement& s) {
+        REACHDB_ASSIGN_OR_RETURN(Statement stmt, c.prepare("PRAGMA integrity_check(100)"));
+        REACHDB_TRY(stmt.each_row([&](Statement& s) {
             const std::string line = s.column_text(0);
             if (line != "ok") problems.add("integrity", cat("integrity_check: ", line));
         }));
@@ -103,26 +95,22 @@ Result<CheckReport> check_library(Library& lib) {
         return report;
     }
     {
-        auto stmt = c.prepare("PRAGMA foreign_key_check");
-        if (!stmt) return stmt.error();
-        REACHDB_TRY(stmt->each_row([&](Statement& s) {
+        REACHDB_ASSIGN_OR_RETURN(Statement stmt, c.prepare("PRAGMA foreign_key_check"));
+        REACHDB_TRY(stmt.each_row([&](Statement& s) {
             problems.add("foreign key", cat("table ", s.column_text(0), " row ", s.column_int(1),
                                             " refers to a missing row of ", s.column_text(2)));
         }));
     }
     {
-        auto stmt = c.prepare("SELECT rtreecheck('motion_goals')");
-        if (!stmt) return stmt.error();
-        auto row = stmt->step();
-        if (!row) return row.error();
-        if (*row && stmt->column_text(0) != "ok")
-            problems.add("rtree", cat("goal R*Tree: ", stmt->column_text(0)));
+        REACHDB_ASSIGN_OR_RETURN(Statement stmt, c.prepare("SELECT rtreecheck('motion_goals')"));
+        REACHDB_ASSIGN_OR_RETURN(const bool row, stmt.step());
+        if (row && stmt.column_text(0) != "ok")
+            problems.add("rtree", cat("goal R*Tree: ", stmt.column_text(0)));
     }
 
-    std::vector<std::string_view> real_columns(std::begin(kParameterColumns),
-                                               std::end(kParameterColumns));
-    for (const MetricColumn& m : kMetricColumns) real_columns.push_back(m.column);
-    for (std::string_view col : real_columns) {
+    for (const MotionColumn& c : motion_columns()) {
+        if (c.type != ColumnType::kReal) continue;
+        const std::string_view col = c.name;
         REACHDB_TRY(report_rows(
             lib, problems, cat(col, " is not a finite number"),
             cat("SELECT id FROM motions WHERE ", col, " IS NOT NULL AND (typeof(", col,
@@ -139,7 +127,7 @@ Result<CheckReport> check_library(Library& lib) {
             kMinHeightM, " AND ", kMaxHeightM, ")")));
     REACHDB_TRY(report_rows(
         lib, problems, cat("reach velocity outside ", kMinSpeedMps, " to ", kMaxSpeedMps, " m/s"),
-        cat("SELECT id FROM motions WHERE source <> 'imported' AND NOT (speed_mps BETWEEN ",
+        cat("SELECT id FROM motions WHERE source <> 'imported' AND NOT (velocity_mps BETWEEN ",
             kMinSpeedMps, " AND ", kMaxSpeedMps, ")")));
     REACHDB_TRY(
         report_rows(lib, problems, "hand is neither 'right' nor 'left'",
@@ -168,12 +156,13 @@ Result<CheckReport> check_library(Library& lib) {
                             "SELECT id FROM motions m WHERE source = 'imported' AND NOT EXISTS "
                             "(SELECT 1 FROM imported_files i WHERE i.motion_id = m.id)"));
     {
-        auto stmt = c.prepare(
-            "SELECT j.key, i.item_index, j.item_count FROM job_items i JOIN jobs j ON j.id = "
-            "i.job_id "
-            "WHERE i.item_index < 0 OR i.item_index >= j.item_count");
-        if (!stmt) return stmt.error();
-        REACHDB_TRY(stmt->each_row([&](Statement& s) {
+        REACHDB_ASSIGN_OR_RETURN(
+            Statement stmt,
+            c.prepare(
+                "SELECT j.key, i.item_index, j.item_count FROM job_items i JOIN jobs j ON j.id = "
+                "i.job_id "
+                "WHERE i.item_index < 0 OR i.item_index >= j.item_count"));
+        REACHDB_TRY(stmt.each_row([&](Statement& s) {
             problems.add("job item", cat("job '", s.column_text(0), "' item ", s.column_int(1),
                                          " is outside 0 to ", s.column_int(2) - 1));
         }));
@@ -181,10 +170,10 @@ Result<CheckReport> check_library(Library& lib) {
 
     {
         // Imported files must still be the bytes that were imported.
-        auto files = c.prepare(
-            "SELECT motion_id, file_name, sha256, bytes FROM imported_files ORDER BY motion_id");
-        if (!files) return files.error();
-        REACHDB_TRY(files->each_row([&](Statement& s) {
+        REACHDB_ASSIGN_OR_RETURN(Statement files,
+                                 c.prepare("SELECT motion_id, file_name, sha256, bytes FROM "
+                                           "imported_files ORDER BY motion_id"));
+        REACHDB_TRY(files.each_row([&](Statement& s) {
             const auto blob = s.column_blob(3);
             if (sha256_hex(std::span<const unsigned char>(blob.data(), blob.size())) !=
                 s.column_text(2))
@@ -195,21 +184,25 @@ Result<CheckReport> check_library(Library& lib) {
     }
 
     // Frames: headers, sizes, counts against the row, finite unit-quaternion poses.
-    auto stmt = c.prepare(
-        "SELECT m.id, m.source, m.keyframe_count, m.frame_count, f.keyframes, f.frames "
-        "FROM motions m JOIN motion_frames f ON f.motion_id = m.id ORDER BY m.id");
-    if (!stmt) return stmt.error();
+    REACHDB_ASSIGN_OR_RETURN(
+        Statement stmt,
+        c.prepare("SELECT m.id, m.source, m.keyframe_count, m.frame_count, f.keyframes, f.frames "
+                  "FROM motions m JOIN motion_frames f ON f.motion_id = m.id ORDER BY m.id"));
     for (;;) {
-        auto row = stmt->step();
-        if (!row) return row.error();
-        if (!*row) break;
+        REACHDB_ASSIGN_OR_RETURN(const bool row, stmt.step());
+        if (!row) break;
         ++report.motions_checked;
-        const int64_t id = stmt->column_int(0);
-        const bool imported = stmt->column_text(1) == "imported";
-        const int64_t want[2] = {stmt->column_int(2), stmt->column_int(3)};
+        const int64_t id = stmt.column_int(0);
+        auto source = parse_source(stmt.column_text(1));
+        if (!source) {
+            problems.add("unknown source", cat("motion ", id, ": ", source.error().message));
+            continue;
+        }
+        const bool imported = *source == MotionSource::kImported;
+        const int64_t want[2] = {stmt.column_int(2), stmt.column_int(3)};
         const char* names[2] = {"keyframe", "frame"};
         for (int b = 0; b < 2; ++b) {
-            const auto blob = stmt->column_blob(4 + b);
+            const auto blob = stmt.column_blob(4 + b);
             auto h = read_frame_blob_header(blob);
             if (!h) {
                 problems.add(cat(names[b], " BLOB malformed"),

@@ -29,7 +29,7 @@ reachdb_db_cli(query-csv 0 "^id,source,hand,skeleton_id,created_at,height_m,.*,s
 reachdb_db_cli(query-hand 0 "^4\n8\n12\n$" query ${lib} --hand left --limit 3 --ids)
 reachdb_db_cli(query-hand-near 0 "\n8 motions\n$" query ${lib} --hand right --goal-near 0.4,1.2,0.5 --k 8)
 reachdb_db_cli(query-uncorrected 0 "\n50 motions\n$" query ${lib} --range uncorrected-goal-error=0:1)
-reachdb_db_cli(query-bad-hand 2 "^reachdb: --hand 'both' is unknown: valid are right, left\n$" query ${lib} --hand both)
+reachdb_db_cli(query-bad-hand 2 "^reachdb: --hand: hand 'both' is unknown: valid are right, left\n$" query ${lib} --hand both)
 reachdb_db_cli(query-ids 0 "^1\n2\n3\n$" query ${lib} --limit 3 --ids)
 reachdb_db_cli(query-range 0 "\n[0-9]+ motions\n$" query ${lib} --range jerk=:20 --range seed=10:50 --min-clearance 0)
 reachdb_db_cli(query-unknown-field 2 "^reachdb: unknown query field 'colour': valid are id, height, velocity"
@@ -45,7 +45,7 @@ reachdb_db_cli(query-two-formats 2 "excludes" query ${lib} --json --csv)
 reachdb_db_cli(query-missing 2 "^reachdb: library '.*missing.db' does not exist\n$" query ${out}/missing.db)
 reachdb_db_cli(query-not-library 2 "is not a reachdb library \\(file is not a database\\)"
   query ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt)
-reachdb_db_cli(info 0 "schema version 5, 200 motions\n  ground-truth: 200\n.*  right hand: 150\n  left hand: 50\n.*goal-error \\(m\\) +200 .*uncorrected-foot-slide \\(m\\) +50 .*jobs: \n  1  db_test_writer  200 of 200 items done"
+reachdb_db_cli(info 0 "schema version 6, 200 motions\n  ground-truth: 200\n.*  right hand: 150\n  left hand: 50\n.*goal-error \\(m\\) +200 .*uncorrected-foot-slide \\(m\\) +50 .*jobs: \n  1  db_test_writer  200 of 200 items done"
   info ${lib})
 reachdb_db_cli(info-json 0 "\"motions\": 200,\n  \"by_source\": {\n    \"ground-truth\": 200" info ${lib} --json)
 reachdb_db_cli(check-ok 0 "ok \\(200 motions, 3200 frames checked\\)" check ${lib})
@@ -65,8 +65,8 @@ reachdb_db_damage(check-blob-size 1 "motion 4: frames: frame BLOB of 20 bytes do
   -DMODE=sql "-DSQL=UPDATE motion_frames SET frames = substr(frames, 1, 20) WHERE motion_id = 4")
 reachdb_db_damage(check-frame-count 1 "motion 5: row says 6 frames, BLOB holds 5"
   -DMODE=sql "-DSQL=UPDATE motions SET frame_count = 6 WHERE id = 5")
-reachdb_db_damage(check-infinite 1 "motion 6: speed_mps is not a finite number"
-  -DMODE=sql "-DSQL=UPDATE motions SET speed_mps = 9e999 WHERE id = 6")
+reachdb_db_damage(check-infinite 1 "motion 6: velocity_mps is not a finite number"
+  -DMODE=sql "-DSQL=UPDATE motions SET velocity_mps = 9e999 WHERE id = 6")
 reachdb_db_damage(check-truncated 2 "^reachdb: library .* is damaged \\(database disk image is malformed\\)"
   -DMODE=truncate -DBYTES=8192)
 reachdb_db_damage(check-header-only 2 "^reachdb: library .* is damaged" -DMODE=truncate -DBYTES=60)
