@@ -120,8 +120,11 @@ int main(int argc, char** argv) {
             auto& body = bodies[m.params.height_m];
             if (!body) body = std::make_unique<ReachBody>(*make_reach_body(m.params.height_m));
             const auto palm = *palm_trajectory_ws(body->skeleton, m);
+            double length = 0;
+            for (std::size_t i = 1; i < palm.size(); ++i) length += (palm[i] - palm[i - 1]).norm();
+            const ReachTiming& t = it.outcome.timing;
             const SpeedProfile sp =
-                measure_speed_profile(palm, m.fps, m.duration_s, m.params.velocity_mps);
+                measure_speed_profile(palm, m.fps, t.lead_s, t.hand_s, t.peak_speed_mps(length));
             peak.add(sp.peak_error_fraction);
             deviation.add(sp.max_deviation_fraction);
             (kind == PathKind::kPlanned  ? deviation_p

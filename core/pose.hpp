@@ -34,7 +34,7 @@ Result<Pose> unpack_pose(std::span<const float> vector);
 // Reach parameters: what a reach motion is asked to do.
 struct ReachParams {
     double height_m = 1.75;
-    double velocity_mps = 1.2;            // peak speed of the hand
+    double velocity_mps = 1.2;         // peak speed of the hand
     Vec3 goal_ws = Vec3::Zero();       // palm centre at the end, start frame, metres
     Quat goal_rot = Quat::Identity();  // RightHand world rotation at the end
 

@@ -18,7 +18,8 @@ enum class ErrorKind {
     kIo,            // the file system refused: missing file, permissions, disk full
     kCorrupt,       // a file or library that is not what it claims (bad magic, failed check)
     kBusy,          // another writer holds the library or runs the same job
-    kUnsupported,   // valid but not handled here (a newer format version, a skeleton an exporter cannot take)
+    kUnsupported,   // valid but not handled here (a newer format version, a skeleton an exporter
+                    // cannot take)
 };
 
 std::string_view error_kind_name(ErrorKind kind);

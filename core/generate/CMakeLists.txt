@@ -4,6 +4,7 @@ find_package(ompl REQUIRED)
 find_package(Threads REQUIRED)
 add_library(reachdb_generate
   batch.cpp
+  body_language.cpp
   clearance.cpp
   min_jerk.cpp
   motion_metrics.cpp
@@ -11,6 +12,7 @@ add_library(reachdb_generate
   reach_generator.cpp
   reach_planner.cpp
   reach_sampler.cpp
+  reach_timing.cpp
   two_bone_ik.cpp
   whole_body_ik.cpp
 )

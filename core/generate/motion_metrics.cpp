@@ -140,14 +140,14 @@ Result<MotionMetrics> measure_motion(const ReachBody& body, const Motion& motion
     return m;
 }
 
-SpeedProfile measure_speed_profile(const std::vector<Vec3>& palm, double fps, double duration_s,
-                                   double requested_peak_mps) {
+SpeedProfile measure_speed_profile(const std::vector<Vec3>& palm, double fps, double start_s,
+                                   double travel_s, double planned_peak_mps) {
     SpeedProfile p;
-    if (palm.size() < 3 || !(duration_s > 0) || !(fps > 0)) return p;
+    if (palm.size() < 3 || !(travel_s > 0) || !(fps > 0)) return p;
     double length = 0;
     for (std::size_t i = 1; i < palm.size(); ++i) length += (palm[i] - palm[i - 1]).norm();
     const double dt = 1.0 / fps;
-    auto ideal_arc = [&](double t) { return length * min_jerk_fraction(t / duration_s); };
+    auto ideal_arc = [&](double t) { return length * min_jerk_fraction((t - start_s) / travel_s); };
     double ideal_peak = 0;
     for (std::size_t i = 1; i + 1 < palm.size(); ++i) {
         const double t = static_cast<double>(i) * dt;
@@ -156,7 +156,7 @@ SpeedProfile measure_speed_profile(const std::vector<Vec3>& palm, double fps, do
         p.peak_speed_mps = std::max(p.peak_speed_mps, speed);
         ideal_peak = std::max(ideal_peak, ideal);
         p.max_deviation_fraction =
-            std::max(p.max_deviation_fraction, std::abs(speed - ideal) / requested_peak_mps);
+            std::max(p.max_deviation_fraction, std::abs(speed - ideal) / planned_peak_mps);
     }
     p.peak_error_fraction = ideal_peak > 0 ? p.peak_speed_mps / ideal_peak - 1 : 0;
     return p;

@@ -91,13 +91,16 @@ bool plant_legs(const ReachBody& body, Pose& p, double soft_zone_m) {
         hip_ws[leg] = p.root_ws + hips_ws * s.offset_ls[kLegs[leg][0]];
         const Vec3 v = hip_ws[leg] - body.ankle_ws[leg];
         // Hard: the leg extends up to its full length. Soft: past leg_m -
-        // soft_zone_m the extension nears the full length exponentially (C1),
-        // so the knee follows the pelvis height smoothly, not as sqrt(drop).
+        // soft_zone_m the extension nears leg_m - soft_zone_m / 4
+        // exponentially (C1 at the onset, which is its own fixed point), so
+        // the knee follows the pelvis height smoothly, not as sqrt(drop),
+        // and never locks straight.
         double extension_m = leg_m;
         if (soft_zone_m > 0) {
             const double d = v.norm(), onset_m = leg_m - soft_zone_m;
+            const double zone_m = 0.75 * soft_zone_m;
             extension_m =
-                d <= onset_m ? d : leg_m - soft_zone_m * std::exp(-(d - onset_m) / soft_zone_m);
+                d <= onset_m ? d : onset_m + zone_m - zone_m * std::exp(-(d - onset_m) / zone_m);
         }
         const double reach2 = extension_m * extension_m - v.x() * v.x() - v.z() * v.z();
         if (reach2 <= 0) {

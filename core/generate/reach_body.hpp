@@ -8,6 +8,7 @@
 #include "core/body_capsules.hpp"
 #include "core/forward_kinematics.hpp"
 #include "core/pose.hpp"
+#include "core/postures.hpp"
 #include "core/result.hpp"
 
 namespace reachdb {
@@ -76,19 +77,23 @@ struct BodyState {
 
 // The full pose for a configuration: active joints set, pelvis lowered where
 // a leg would otherwise be over-stretched, legs solved onto the planted feet
-// (soft_zone_m: see plant_legs).
-BodyState pose_body(const ReachBody& body, const ActiveConfig& config, double soft_zone_m = 0);
+// (soft_zone_m: see plant_legs; the default keeps the standing knees soft).
+BodyState pose_body(const ReachBody& body, const ActiveConfig& config,
+                    double soft_zone_m = kKneeSlackM);
 
 // Sets the planted legs of a pose whose root and Hips rotation are set:
 // lowers the pelvis just enough that neither leg is over-stretched, then
 // solves each leg onto its planted ankle. Returns whether both reach.
 // With soft_zone_m > 0 a leg whose hip is farther than leg length minus
-// soft_zone_m from its ankle extends to only leg length - soft_zone_m *
-// exp(-excess / soft_zone_m) (soft IK): near full extension a two-bone knee
-// bends as the square root of the pelvis drop, so a millimetre of drop from
-// straight legs moves the knee by centimetres; softened, the knee angle is a
-// smooth function of the pelvis height. The pelvis sits up to soft_zone_m lower.
-bool plant_legs(const ReachBody& body, Pose& pose, double soft_zone_m = 0);
+// soft_zone_m from its ankle extends to only leg length - soft_zone_m / 4 -
+// zone * exp(-excess / zone), zone = 3/4 soft_zone_m (soft IK): near full
+// extension a two-bone knee bends as the square root of the pelvis drop, so
+// a millimetre of drop from straight legs moves the knee by centimetres;
+// softened, the knee angle is a smooth function of the pelvis height and
+// never reaches 0 (at least 3.9 deg at 1.8 m for the default kKneeSlackM).
+// The onset is the soft curve's fixed point: legs planted that far below
+// full length (the standing pose) stay as they are.
+bool plant_legs(const ReachBody& body, Pose& pose, double soft_zone_m = kKneeSlackM);
 
 // The largest range excess of a pose's leg joints (hip, knee, ankle), radians.
 double leg_limit_excess_rad(const Pose& pose);
@@ -96,7 +101,7 @@ double leg_limit_excess_rad(const Pose& pose);
 // The largest range excess of a leg joint (hip, knee, ankle) when the legs
 // are planted for this configuration, radians; +infinity when a leg cannot reach.
 double leg_limit_violation_rad(const ReachBody& body, const ActiveConfig& config,
-                               double soft_zone_m = 0);
+                               double soft_zone_m = kKneeSlackM);
 
 ActiveConfig clamp_to_bounds(const ReachBody& body, const ActiveConfig& config);
 

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "core/generate/min_jerk.hpp"
 #include "core/generate/motion_metrics.hpp"
+#include "core/joint_limits.hpp"
 #include "core/text.hpp"
 
 namespace reachdb {
@@ -22,10 +24,78 @@ ActiveConfig comfort_config(const ReachBody& body) {
     c[kDofShoulder + 0] = deg_to_rad(30);  // forward
     c[kDofShoulder + 1] = deg_to_rad(50);  // down
     c[kDofElbow + 0] = deg_to_rad(45);
+    // The wrist at the middle of its ranges, where people keep it.
+    const JointLimits& wrist = joint_limits(kRightHand);
+    for (int i = 0; i < 2; ++i) c[kDofWrist + i] = 0.5 * (wrist.min_rad[i] + wrist.max_rad[i]);
     return clamp_to_bounds(body, c);
 }
 
 Rejected reject(RejectReason r, std::string detail) { return {r, std::move(detail)}; }
+
+// The trunk turns and bends only toward the goal (Kaminski, Bock & Gentile
+// 1995; shared reference "Trunk recruitment"): per reach, the pelvis
+// rotation and spine angles that would lean or turn it away are bounded at
+// standing, and the pelvis shifts only toward the goal's side and barely
+// forward. Balance then comes from the hips moving back, not from leaning
+// away; the shoulder girdle does not shrug. A sideways bend (roll) is allowed for lateral goals
+// only, and only with allow_roll: rolled after a turn, the trunk can tip backward.
+ReachBody lean_toward(const ReachBody& body, const Vec3& goal_ws, bool allow_roll,
+                      double max_shrug_rad) {
+    ReachBody b = body;
+    // The shoulder girdle elevates (its second angle, negative up) no further
+    // than a person would shrug.
+    b.lower[kDofClavicle + 1] = std::max(b.lower[kDofClavicle + 1], -max_shrug_rad);
+    const Vec3 hips = body.standing_world.position_ws[kHips];
+    const double h = body.skeleton.height_m;
+    constexpr double kMidlineH = 0.03;     // goals this near the midline may take either side
+    constexpr double kLateralH = 0.10;     // goals this far to a side may bend the trunk sideways
+    constexpr double kMaxForwardH = 0.01;  // pelvis travel forward
+    const double side = goal_ws.x() - hips.x();  // + toward the left (+X)
+    auto at_least_standing = [&](int dof) { b.lower[dof] = std::max(b.lower[dof], 0.0); };
+    auto at_most_standing = [&](int dof) { b.upper[dof] = std::min(b.upper[dof], 0.0); };
+    b.upper[kDofRoot + 2] = std::min(b.upper[kDofRoot + 2], kMaxForwardH * h);
+    // Pitch (+ forward): Hips' second angle, the spine's first.
+    if (goal_ws.z() > hips.z()) {
+        at_least_standing(kDofHips + 1);
+        at_least_standing(kDofSpine + 0);
+    }
+    // Yaw (+ turns the front toward +X): Hips' first angle, the spine's third.
+    // Roll (+ bends toward -X): Hips' third angle, the spine's second.
+    const double front = goal_ws.z() - hips.z();
+    const bool roll = allow_roll && std::abs(side) > std::max(kLateralH * h, std::abs(front));
+    if (side < -kMidlineH * h) {
+        at_most_standing(kDofRoot + 0);
+        at_most_standing(kDofHips + 0);
+        at_most_standing(kDofSpine + 2);
+        at_least_standing(kDofHips + 2);
+        at_least_standing(kDofSpine + 1);
+    } else if (side > kMidlineH * h) {
+        at_least_standing(kDofRoot + 0);
+        at_least_standing(kDofHips + 0);
+        at_least_standing(kDofSpine + 2);
+        at_most_standing(kDofHips + 2);
+        at_most_standing(kDofSpine + 1);
+    }
+    if (!roll) {
+        for (int dof : {kDofHips + 2, kDofSpine + 1}) {
+            at_least_standing(dof);
+            at_most_standing(dof);
+        }
+    }
+    return b;
+}
+
+// Whether the chest of a posture leans more than a few degrees, horizontally
+// away from the goal (more than 90 deg from the goal's direction from the hips).
+bool leans_away(const ReachBody& body, const ActiveConfig& q, const Vec3& goal_ws) {
+    constexpr double kLeanRad = deg_to_rad(5);  // less is standing, not leaning
+    const Vec3 up0 = body.standing_world.rotation_ws[kSpine2] * Vec3::UnitY();
+    const Vec3 up = pose_body(body, q).world.rotation_ws[kSpine2] * Vec3::UnitY();
+    if (up.dot(up0) > std::cos(kLeanRad)) return false;
+    const Vec3 to_goal = goal_ws - body.standing_world.position_ws[kHips];
+    const Vec3 lean = up - up0;
+    return lean.x() * to_goal.x() + lean.z() * to_goal.z() < 0;
+}
 
 // Configurations along a path with palm arc length, for retiming.
 struct TimedPath {
@@ -71,6 +141,271 @@ ActiveConfig config_at_arc(const TimedPath& t, double arc) {
     const double f = span > 0 ? (arc - t.arc_m[i]) / span : 0.0;
     return t.configs[i] + f * (t.configs[i + 1] - t.configs[i]);
 }
+
+// --- Goal posture --------------------------------------------------------
+
+struct GoalPosture {
+    StraightTrack track;  // the tracked straight line ending at the goal posture
+    IkTarget target;
+};
+
+// Tracks the straight palm line; when the arm alone cannot get there, the
+// whole trunk joins; a fresh solve from standing can escape a local minimum.
+GoalPosture solve_goal_posture(const ReachBody& body, const ReachParams& params,
+                               const GenerateOptions& o, const StateConstraints& constraints) {
+    const Vec3 shoulder = body.standing_world.position_ws[kRightArm];
+    const double reach = arm_reach_m(body.skeleton);
+    const double distance = (params.goal_ws - shoulder).norm();
+    const ActiveConfig comfort = comfort_config(body);
+    GoalPosture g;
+    g.target = IkTarget{params.goal_ws, params.goal_rot.normalized(), 0};
+    g.target.trunk_use =
+        smoothstep((distance / reach - o.trunk_onset) / (o.trunk_full - o.trunk_onset));
+    g.track = track_straight_line(body, body.standing_config, g.target, comfort, o.ik, o.planner,
+                                  constraints);
+    if (!g.track.goal.converged && g.target.trunk_use < 1) {
+        g.target.trunk_use = 1;
+        g.track = track_straight_line(body, body.standing_config, g.target, comfort, o.ik,
+                                      o.planner, constraints);
+    }
+    constexpr double kWorthRetryM = 0.02;  // a tracking that ends further off is out of reach
+    if (!g.track.goal.converged && g.track.goal.position_error_m < kWorthRetryM) {
+        const IkResult direct = solve_whole_body_ik(body, g.target, body.standing_config, comfort,
+                                                    o.ik, 2 * o.ik.max_iterations);
+        if (direct.converged) {
+            g.track.goal = direct;
+            g.track.all_valid = false;  // the tracked line does not end at this posture
+        }
+    }
+    return g;
+}
+
+// Why a converged goal posture cannot be used, if it cannot.
+std::optional<Rejected> check_goal_posture(const ReachBody& body, const ActiveConfig& goal,
+                                           const StateConstraints& constraints,
+                                           const GenerateOptions& o) {
+    const StateCheck c = check_state(body, goal, constraints);
+    if (!c.valid) {
+        if (!c.feet_planted || c.leg_limit_violation_rad > constraints.leg_limit_tolerance_rad)
+            return reject(
+                RejectReason::kLegLimits,
+                cat("leg joint ", rad_to_deg(c.leg_limit_violation_rad), " deg outside its range"));
+        if (c.com_margin_m < constraints.min_com_margin_m)
+            return reject(RejectReason::kUnbalanced,
+                          cat("COM ", -c.com_margin_m * 1000, " mm outside the feet"));
+        return reject(RejectReason::kGoalCollision,
+                      cat("goal clearance ", c.clearance_m * 1000, " mm"));
+    }
+    // Elevation of the clavicle is its second angle, negative up.
+    const double shrug = -goal[kDofClavicle + 1];
+    if (shrug > o.max_shrug_rad)
+        return reject(RejectReason::kUnnatural,
+                      cat("shoulder shrugged ", rad_to_deg(shrug), " deg, more than ",
+                          rad_to_deg(o.max_shrug_rad)));
+    const BodyState st = pose_body(body, goal);
+    const Quat chest = st.world.rotation_ws[kSpine2];
+    const Vec3 elbow_cs =
+        chest.conjugate() * (st.world.position_ws[kRightForeArm] - st.world.position_ws[kSpine2]);
+    const double h = body.skeleton.height_m;
+    if (elbow_cs.z() < -o.max_elbow_behind_h * h)
+        return reject(RejectReason::kUnnatural,
+                      cat("elbow ", -elbow_cs.z() * 1000, " mm behind the chest"));
+    const JointLimits& wrist = joint_limits(kRightHand);
+    for (int i = 0; i < 2; ++i) {
+        const double a = goal[kDofWrist + i];
+        const double margin = o.wrist_margin * (wrist.max_rad[i] - wrist.min_rad[i]);
+        if (a < wrist.min_rad[i] + margin || a > wrist.max_rad[i] - margin)
+            return reject(RejectReason::kUnnatural,
+                          cat("wrist angle ", rad_to_deg(a), " deg at the end of its range"));
+    }
+    return std::nullopt;
+}
+
+// --- Path choice ---------------------------------------------------------
+
+struct ChosenPath {
+    TimedPath timed;
+    PathKind kind = PathKind::kStraight;
+};
+
+// The straight line when it stays clear; around the obstacle on the least
+// curved palm path that does, compared with RRT-Connect when the detour has
+// to bulge far (an obstacle near one end needs a big symmetric bulge).
+std::optional<ChosenPath> choose_path(const ReachBody& body, GoalPosture& g,
+                                      const GenerateOptions& o, const StateConstraints& constraints,
+                                      std::uint64_t seed) {
+    // Config-space step between retiming samples: tracked waypoints are
+    // already close together; planned paths have long segments whose palm
+    // speed must be resolved finely for the bell to come out right.
+    constexpr double kTrackedStep = 0.1, kPlannedStep = 0.02;
+    const ActiveConfig goal = g.track.goal.config;
+    ChosenPath c;
+    if (g.track.all_valid) {
+        g.track.configs.back() = goal;
+        c.timed = densify(body, g.track.configs, kTrackedStep);
+        return c;
+    }
+    auto detour = track_detour(body, body.standing_config, g.target, comfort_config(body), o.ik,
+                               o.planner, constraints);
+    if (detour) {
+        c.kind = PathKind::kDetour;
+        detour->configs.back() = detour->goal.config;
+        c.timed = densify(body, detour->configs, kTrackedStep);
+    }
+    constexpr double kCompareAbove = 1.05;  // straightness beyond which RRT is also tried
+    if (detour && palm_straightness(body, c.timed) <= kCompareAbove) return c;
+    const auto path =
+        plan_joint_path(body, body.standing_config, goal, o.planner, constraints, seed);
+    if (path.empty()) return detour ? std::optional<ChosenPath>(c) : std::nullopt;
+    TimedPath planned = densify(body, path, kPlannedStep);
+    if (!detour || palm_straightness(body, planned) < palm_straightness(body, c.timed)) {
+        c.kind = PathKind::kPlanned;
+        c.timed = std::move(planned);
+    }
+    return c;
+}
+
+// --- Retiming ------------------------------------------------------------
+
+// The reaching body at clip time t: the palm where its minimum-jerk travel
+// has it, the trunk (pelvis and spine) ahead, at its own later phase, and
+// the arm solved onto the palm target (arm-only IK). Empty when the arm
+// cannot keep the palm on its path with the trunk ahead.
+class ReachingBody {
+  public:
+    ReachingBody(const ReachBody& body, const TimedPath& path, const ReachTiming& timing,
+                 const IkOptions& ik)
+        : body_(body), path_(path), timing_(timing), arm_ik_(ik) {
+        arm_ik_.min_trunk_use = 0;  // trunk weights 0: only the arm moves
+    }
+
+    std::optional<ActiveConfig> config_at(double t, bool trunk_ahead) const {
+        const double length = path_.arc_m.back();
+        const double hand = timing_.hand_phase(t), trunk = timing_.trunk_phase(t);
+        ActiveConfig q = config_at_arc(path_, length * min_jerk_fraction(hand));
+        if (!trunk_ahead || trunk <= hand || hand <= 0 || hand >= 1) return q;
+        const ActiveConfig ahead = config_at_arc(path_, length * min_jerk_fraction(trunk));
+        const WorldPose w = pose_body(body_, q).world;
+        const IkTarget target{palm_position_ws(body_.skeleton, w), palm_rotation_ws(w), 0};
+        ActiveConfig seed = q;
+        seed.head<kDofClavicle>() = ahead.head<kDofClavicle>();
+        const IkResult r = solve_whole_body_ik(body_, target, seed, q, arm_ik_);
+        if (!r.converged) return std::nullopt;
+        return r.config;
+    }
+
+  private:
+    const ReachBody& body_;
+    const TimedPath& path_;
+    ReachTiming timing_;
+    IkOptions arm_ik_;
+};
+
+// The head and free arm over the reaching body (core/generate/body_language.hpp).
+struct BodyLanguage {
+    Quat head_start_ws, head_end_ws, free_arm_ws;
+    double head_turn_s = 0;
+    double free_arm_follow = 0;
+
+    Pose apply(const Pose& reaching, double t) const {
+        Pose p = reaching;
+        set_head_rotation(p, head_start_ws.slerp(min_jerk_fraction(t / head_turn_s), head_end_ws));
+        hang_free_arm(p, free_arm_ws, chest_rotation_ws(p), free_arm_follow);
+        return p;
+    }
+};
+
+BodyLanguage plan_body_language(const ReachBody& body, const ReachParams& params,
+                                const ActiveConfig& goal, const ReachTiming& timing,
+                                const BodyLanguageOptions& o) {
+    BodyLanguage b;
+    b.head_start_ws = body.standing_world.rotation_ws[kHead];
+    b.free_arm_ws = body.standing_world.rotation_ws[kLeftArm];
+    b.free_arm_follow = o.free_arm_follow;
+    b.head_turn_s =
+        std::min(timing.duration_s(),
+                 std::max(o.min_head_turn_s, timing.lead_s + o.head_turn_fraction * timing.hand_s));
+    // The eyes of the end posture, the head still as at standing relative to
+    // the chest: near enough for the direction to the goal.
+    const WorldPose end = pose_body(body, goal).world;
+    b.head_end_ws = gaze_end_rotation_ws(b.head_start_ws, eye_position_ws(body.skeleton, end),
+                                         params.goal_ws, o);
+    return b;
+}
+
+// Keyframes and dense frames of the whole clip; empty when a frame's arm
+// cannot follow the trunk ahead.
+std::optional<Motion> retime(const ReachingBody& reaching, const ReachBody& body,
+                             const ReachParams& params, const ReachTiming& timing,
+                             const BodyLanguage& language, double fps, bool trunk_ahead) {
+    Motion m;
+    m.source = MotionSource::kGroundTruth;
+    m.params = params;
+    m.duration_s = timing.duration_s();
+    m.fps = fps;
+    auto pose_at = [&](double t) -> std::optional<PoseVector> {
+        const auto q = reaching.config_at(t, trunk_ahead);
+        if (!q) return std::nullopt;
+        return pack_pose(language.apply(pose_body(body, *q).pose, t));
+    };
+    m.keyframes.reserve(kKeyframeCount);
+    for (int k = 0; k < kKeyframeCount; ++k) {
+        auto v = pose_at(m.duration_s * k / kNetworkCount);
+        if (!v) return std::nullopt;
+        m.keyframes.push_back(*v);
+    }
+    const int frames = static_cast<int>(std::ceil(m.duration_s * fps - 1e-9)) + 1;
+    m.frames.reserve(frames);
+    for (int f = 0; f < frames; ++f) {
+        auto v = pose_at(std::min(f / fps, m.duration_s));
+        if (!v) return std::nullopt;
+        m.frames.push_back(*v);
+    }
+    return m;
+}
+
+// --- Acceptance ----------------------------------------------------------
+
+// Measures the motion and says what it breaks, if anything.
+std::optional<Rejected> accept(const ReachBody& body, Motion& m, const ReachTiming& timing,
+                               const GenerateOptions& o) {
+    auto metrics = measure_motion(body, m);
+    if (!metrics.ok()) return reject(RejectReason::kFrameCheck, metrics.error().message);
+    m.metrics = *metrics;
+    constexpr double kFrameLimitToleranceRad = 1e-4;  // float storage of the pose vector
+    constexpr double kFootSlideToleranceM = 1e-4;
+    const MotionMetrics& q = m.metrics;
+    std::string bad;
+    if (q.min_clearance_m < o.clearance_margin_m)
+        bad = cat("frame clearance ", q.min_clearance_m * 1000, " mm");
+    else if (q.limit_violation_rad > kFrameLimitToleranceRad)
+        bad = cat("frame limit violation ", rad_to_deg(q.limit_violation_rad), " deg");
+    else if (q.max_foot_slide_m > kFootSlideToleranceM)
+        bad = cat("foot slide ", q.max_foot_slide_m * 1000, " mm");
+    else if (q.com_margin_m < 0)
+        bad = cat("frame COM ", -q.com_margin_m * 1000, " mm outside the feet");
+    else if (q.hand_position_error_m > o.position_tolerance_m ||
+             q.hand_rotation_error_rad > o.rotation_tolerance_rad)
+        bad = cat("final hand error ", q.hand_position_error_m * 1000, " mm, ",
+                  rad_to_deg(q.hand_rotation_error_rad), " deg");
+    if (bad.empty()) {
+        const auto palm = palm_trajectory_ws(body.skeleton, m);
+        double length = 0;
+        if (palm.ok())
+            for (std::size_t i = 1; i < palm->size(); ++i)
+                length += ((*palm)[i] - (*palm)[i - 1]).norm();
+        const double peak = timing.peak_speed_mps(length);
+        const SpeedProfile sp =
+            palm.ok() && peak > 0
+                ? measure_speed_profile(*palm, m.fps, timing.lead_s, timing.hand_s, peak)
+                : SpeedProfile{0, 0, palm.ok() ? 0.0 : INFINITY};
+        if (sp.max_deviation_fraction > o.max_speed_deviation)
+            bad = cat("palm speed ", sp.max_deviation_fraction * 100,
+                      " % of the peak off the minimum-jerk profile");
+    }
+    if (bad.empty()) return std::nullopt;
+    return reject(RejectReason::kFrameCheck, bad);
+}
 }  // namespace
 
 std::string_view reject_reason_name(RejectReason r) {
@@ -89,6 +424,8 @@ std::string_view reject_reason_name(RejectReason r) {
             return "planner-failed";
         case RejectReason::kFrameCheck:
             return "frame-check";
+        case RejectReason::kUnnatural:
+            return "unnatural-posture";
     }
     return "";
 }
@@ -110,9 +447,16 @@ Status GenerateOptions::validate() const {
         trunk_full <= trunk_onset)
         return Error{cat("trunk onset ", trunk_onset, " and full ", trunk_full,
                          " must satisfy 0 <= onset < full (fractions of arm reach)")};
+    if (!std::isfinite(max_shrug_rad) || max_shrug_rad < 0 || !std::isfinite(max_elbow_behind_h) ||
+        !std::isfinite(wrist_margin) || wrist_margin < 0 || wrist_margin >= 0.5)
+        return Error{cat("posture bounds (shrug ", rad_to_deg(max_shrug_rad), " deg, elbow ",
+                         max_elbow_behind_h, " H, wrist margin ", wrist_margin,
+                         ") are invalid: valid are shrug >= 0 and a wrist margin in [0, 0.5)")};
     REACHDB_TRY(ik.validate());
     REACHDB_TRY(planner.validate());
     REACHDB_TRY(pelvis.validate());
+    REACHDB_TRY(timing.validate());
+    REACHDB_TRY(body_language.validate());
     return {};
 }
 
@@ -125,22 +469,21 @@ Result<ReachOutcome> generate_reach(const ReachParams& params, const GenerateOpt
                                     std::uint64_t seed) {
     REACHDB_TRY(params.validate());
     REACHDB_TRY(options.validate());
-    auto body = make_reach_body(params.height_m, options.pelvis);
-    REACHDB_TRY(body);
-    return generate_reach(*body, params, options, seed);
+    REACHDB_ASSIGN_OR_RETURN(const ReachBody body,
+                             make_reach_body(params.height_m, options.pelvis));
+    return generate_reach(body, params, options, seed);
 }
 
-ReachOutcome generate_reach(const ReachBody& body, const ReachParams& params,
+ReachOutcome generate_reach(const ReachBody& standing_body, const ReachParams& params,
                             const GenerateOptions& o, std::uint64_t seed) {
     ReachOutcome out;
-    const Skeleton& s = body.skeleton;
-    const Vec3 shoulder = body.standing_world.position_ws[kRightArm];
-    const double reach = arm_reach_m(s);
+    const Skeleton& s = standing_body.skeleton;
+    const Vec3 shoulder = standing_body.standing_world.position_ws[kRightArm];
     const double distance = (params.goal_ws - shoulder).norm();
     // Beyond the stretched arm plus what the trunk and pelvis can add, no
     // IK is tried: the shoulder can travel at most hip-to-shoulder plus the drop.
     const double max_reach =
-        reach + (shoulder.y() - s.offset_ls[kHips].y()) + o.pelvis.drop_h * s.height_m;
+        arm_reach_m(s) + (shoulder.y() - s.offset_ls[kHips].y()) + o.pelvis.drop_h * s.height_m;
     if (distance > max_reach) {
         out.result =
             reject(RejectReason::kUnreachable,
@@ -149,155 +492,74 @@ ReachOutcome generate_reach(const ReachBody& body, const ReachParams& params,
     }
     StateConstraints constraints;
     constraints.clearance_margin_m = o.clearance_margin_m;
-    const ActiveConfig comfort = comfort_config(body);
-    IkTarget target{params.goal_ws, params.goal_rot.normalized(), 0};
-    target.trunk_use =
-        smoothstep((distance / reach - o.trunk_onset) / (o.trunk_full - o.trunk_onset));
 
-    // Track the straight palm line; when the arm alone cannot get there, let
-    // the whole trunk join and try again.
-    StraightTrack track = track_straight_line(body, body.standing_config, target, comfort, o.ik,
-                                              o.planner, constraints);
-    if (!track.goal.converged && target.trunk_use < 1) {
-        target.trunk_use = 1;
-        track = track_straight_line(body, body.standing_config, target, comfort, o.ik, o.planner,
-                                    constraints);
+    // The trunk leaning only toward the goal first, without a sideways bend
+    // if that leans it away; a goal it cannot reach so (against the body) is
+    // tried with the whole range.
+    std::optional<ReachBody> toward;
+    const ReachBody* body = &standing_body;
+    GoalPosture g;
+    for (int level = 0; level < 3; ++level) {
+        if (level < 2)
+            toward = lean_toward(standing_body, params.goal_ws, level == 0, o.max_shrug_rad);
+        body = level < 2 ? &*toward : &standing_body;
+        g = solve_goal_posture(*body, params, o, constraints);
+        if (g.track.goal.converged &&
+            (level == 2 || !leans_away(*body, g.track.goal.config, params.goal_ws)))
+            break;
     }
-    out.trunk_use = target.trunk_use;
-    constexpr double kWorthRetryM = 0.02;  // a tracking that ends further off is out of reach
-    if (!track.goal.converged && track.goal.position_error_m < kWorthRetryM) {
-        // A fresh solve from standing can escape a local minimum of the tracking.
-        const IkResult direct = solve_whole_body_ik(body, target, body.standing_config, comfort,
-                                                    o.ik, 2 * o.ik.max_iterations);
-        if (direct.converged) {
-            track.goal = direct;
-            track.all_valid = false;  // the tracked line does not end at this posture
-        }
-    }
-    if (!track.goal.converged) {
+    out.trunk_use = g.target.trunk_use;
+    if (!g.track.goal.converged) {
         constexpr double kFarFromGoalM = 0.01;  // a stall this far off means out of reach
-        const bool far = track.goal.position_error_m > kFarFromGoalM;
+        const bool far = g.track.goal.position_error_m > kFarFromGoalM;
         out.result = reject(far ? RejectReason::kUnreachable : RejectReason::kIkNotConverged,
-                            cat("IK ends ", track.goal.position_error_m * 1000, " mm and ",
-                                rad_to_deg(track.goal.rotation_error_rad), " deg from the goal"));
+                            cat("IK ends ", g.track.goal.position_error_m * 1000, " mm and ",
+                                rad_to_deg(g.track.goal.rotation_error_rad), " deg from the goal"));
         return out;
     }
-    const ActiveConfig goal = track.goal.config;
-    const StateCheck goal_check = check_state(body, goal, constraints);
-    if (!goal_check.valid) {
-        if (!goal_check.feet_planted ||
-            goal_check.leg_limit_violation_rad > constraints.leg_limit_tolerance_rad)
-            out.result = reject(RejectReason::kLegLimits,
-                                cat("leg joint ", rad_to_deg(goal_check.leg_limit_violation_rad),
-                                    " deg outside its range"));
-        else if (goal_check.com_margin_m < constraints.min_com_margin_m)
-            out.result =
-                reject(RejectReason::kUnbalanced,
-                       cat("COM ", -goal_check.com_margin_m * 1000, " mm outside the feet"));
-        else
-            out.result = reject(RejectReason::kGoalCollision,
-                                cat("goal clearance ", goal_check.clearance_m * 1000, " mm"));
+    if (auto bad = check_goal_posture(*body, g.track.goal.config, constraints, o)) {
+        out.result = std::move(*bad);
         return out;
     }
+    const auto path = choose_path(*body, g, o, constraints, seed);
+    if (!path) {
+        out.result =
+            reject(RejectReason::kPlannerFailed,
+                   cat("no path within ", o.planner.rrt_max_iterations, " RRT iterations"));
+        return out;
+    }
+    out.path_kind = path->kind;
 
-    // Config-space step between retiming samples: tracked waypoints are
-    // already close together; planned paths have long segments whose palm
-    // speed must be resolved finely for the bell to come out right.
-    constexpr double kTrackedStep = 0.1, kPlannedStep = 0.02;
-    TimedPath timed;
-    if (track.all_valid) {
-        track.configs.back() = goal;
-        timed = densify(body, track.configs, kTrackedStep);
-    } else {
-        // Around the obstacle on the least curved palm path that stays clear;
-        // its goal posture is the detour's own (valid, converged) solve. A
-        // detour that has to bulge far is compared with RRT-Connect, whose
-        // shortcut joint path sometimes finds a straighter way past (an
-        // obstacle near one end needs a big symmetric bulge).
-        auto detour =
-            track_detour(body, body.standing_config, target, comfort, o.ik, o.planner, constraints);
-        if (detour) {
-            out.path_kind = PathKind::kDetour;
-            detour->configs.back() = detour->goal.config;
-            timed = densify(body, detour->configs, kTrackedStep);
-        }
-        constexpr double kCompareAbove = 1.05;  // straightness beyond which RRT is also tried
-        if (!detour || palm_straightness(body, timed) > kCompareAbove) {
-            const auto path =
-                plan_joint_path(body, body.standing_config, goal, o.planner, constraints, seed);
-            if (path.empty() && !detour) {
-                out.result =
-                    reject(RejectReason::kPlannerFailed,
-                           cat("no path within ", o.planner.rrt_max_iterations, " RRT iterations"));
+    constexpr double kMinTravelM = 1e-4;  // shorter reaches take no time
+    const ReachTiming timing =
+        plan_reach_timing(std::max(path->timed.arc_m.back(), kMinTravelM), params.velocity_mps,
+                          o.body_language.gaze_lead_s, o.timing);
+    out.timing = timing;
+    const ReachingBody reaching(*body, path->timed, timing, o.ik);
+    BodyLanguage language =
+        plan_body_language(*body, params, g.track.goal.config, timing, o.body_language);
+    // The trunk ahead of the hand and the free arm hanging where they can; a
+    // free arm that would touch the body follows the trunk more; the trunk
+    // falls back to the hand's own phase where the arm cannot keep up.
+    constexpr double kFollowSteps[] = {0.35, 0.6, 1.0};
+    Rejected last = reject(RejectReason::kFrameCheck, "no frames");
+    for (bool trunk_ahead : {true, false}) {
+        language.free_arm_follow = o.body_language.free_arm_follow;
+        for (int attempt = 0;; ++attempt) {
+            auto m = retime(reaching, *body, params, timing, language, o.fps, trunk_ahead);
+            if (!m) break;
+            auto bad = accept(*body, *m, timing, o);
+            if (!bad) {
+                out.result = std::move(*m);
                 return out;
             }
-            if (!path.empty()) {
-                TimedPath planned = densify(body, path, kPlannedStep);
-                if (!detour || palm_straightness(body, planned) < palm_straightness(body, timed)) {
-                    out.path_kind = PathKind::kPlanned;
-                    timed = std::move(planned);
-                }
-            }
+            last = std::move(*bad);
+            const bool clearance = m->metrics.min_clearance_m < o.clearance_margin_m;
+            if (!clearance || attempt >= int(std::size(kFollowSteps))) break;
+            language.free_arm_follow = std::max(language.free_arm_follow, kFollowSteps[attempt]);
         }
     }
-
-    // Minimum-jerk timing along the palm path, peak speed as requested.
-    const double length = timed.arc_m.back();
-    constexpr double kMinTravelM = 1e-4;  // shorter reaches take no time
-    const double duration =
-        std::max(min_jerk_duration_s(std::max(length, kMinTravelM), params.velocity_mps), 1.0 / o.fps);
-    Motion m;
-    m.source = MotionSource::kGroundTruth;
-    m.params = params;
-    m.duration_s = duration;
-    m.fps = o.fps;
-    auto pose_at = [&](double t) {
-        return pack_pose(
-            pose_body(body, config_at_arc(timed, length * min_jerk_fraction(t / duration))).pose);
-    };
-    m.keyframes.reserve(kKeyframeCount);
-    for (int k = 0; k < kKeyframeCount; ++k)
-        m.keyframes.push_back(pose_at(duration * k / kNetworkCount));
-    const int frames = static_cast<int>(std::ceil(duration * o.fps - 1e-9)) + 1;
-    m.frames.reserve(frames);
-    for (int f = 0; f < frames; ++f) m.frames.push_back(pose_at(std::min(f / o.fps, duration)));
-
-    auto metrics = measure_motion(body, m);
-    if (!metrics.ok()) {
-        out.result = reject(RejectReason::kFrameCheck, metrics.error().message);
-        return out;
-    }
-    m.metrics = *metrics;
-    constexpr double kFrameLimitToleranceRad = 1e-4;  // float storage of the pose vector
-    constexpr double kFootSlideToleranceM = 1e-4;
-    const MotionMetrics& q = m.metrics;
-    std::string bad;
-    if (q.min_clearance_m < o.clearance_margin_m)
-        bad = cat("frame clearance ", q.min_clearance_m * 1000, " mm");
-    else if (q.limit_violation_rad > kFrameLimitToleranceRad)
-        bad = cat("frame limit violation ", rad_to_deg(q.limit_violation_rad), " deg");
-    else if (q.max_foot_slide_m > kFootSlideToleranceM)
-        bad = cat("foot slide ", q.max_foot_slide_m * 1000, " mm");
-    else if (q.com_margin_m < 0)
-        bad = cat("frame COM ", -q.com_margin_m * 1000, " mm outside the feet");
-    else if (q.hand_position_error_m > o.position_tolerance_m ||
-             q.hand_rotation_error_rad > o.rotation_tolerance_rad)
-        bad = cat("final hand error ", q.hand_position_error_m * 1000, " mm, ",
-                  rad_to_deg(q.hand_rotation_error_rad), " deg");
-    if (bad.empty()) {
-        const auto palm = palm_trajectory_ws(s, m);
-        const SpeedProfile sp =
-            palm.ok() ? measure_speed_profile(*palm, m.fps, m.duration_s, params.velocity_mps)
-                      : SpeedProfile{0, 0, INFINITY};
-        if (sp.max_deviation_fraction > o.max_speed_deviation)
-            bad = cat("palm speed ", sp.max_deviation_fraction * 100,
-                      " % of the peak off the minimum-jerk profile");
-    }
-    if (!bad.empty()) {
-        out.result = reject(RejectReason::kFrameCheck, bad);
-        return out;
-    }
-    out.result = std::move(m);
+    out.result = std::move(last);
     return out;
 }
 

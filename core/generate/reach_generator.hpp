@@ -1,15 +1,20 @@
 #pragma once
 // One ground-truth reach motion (the paper's training data, section 2.3):
-// standing start, whole-body IK goal posture, a collision-free path (straight
-// palm line, RRT-Connect where the body is in the way), minimum-jerk timing
-// with the requested peak palm speed, keyframes and dense frames.
+// standing start, whole-body IK goal posture with the trunk bending only
+// toward the goal, a collision-free path (straight palm line, a detour or
+// RRT-Connect where the body is in the way), timing (core/generate/
+// reach_timing.hpp: gaze lead, minimum jerk no faster than Fitts's law, the
+// trunk ahead of the hand, a settle), the head and free arm
+// (core/generate/body_language.hpp), keyframes and dense frames.
 #include <array>
 #include <cstdint>
 #include <string>
 #include <string_view>
 #include <variant>
 
+#include "core/generate/body_language.hpp"
 #include "core/generate/reach_planner.hpp"
+#include "core/generate/reach_timing.hpp"
 #include "core/motion.hpp"
 
 namespace reachdb {
@@ -21,7 +26,7 @@ struct GenerateOptions {
     double position_tolerance_m = 0.001;
     double rotation_tolerance_rad = deg_to_rad(0.5);
     // Acceptance: the palm speed of every frame within this fraction of the
-    // requested peak of the minimum-jerk profile (measure_speed_profile). A
+    // planned peak of the minimum-jerk profile (measure_speed_profile). A
     // few tracked paths (about 0.1 %) keep a kink where the redundant arm
     // changes its solution and the palm stalls briefly; they are rejected.
     double max_speed_deviation = 0.05;
@@ -29,9 +34,18 @@ struct GenerateOptions {
     // free beyond trunk_full (Kaminski, Bock & Gentile 1995).
     double trunk_onset = 0.75;
     double trunk_full = 1.0;
+    // Acceptance: goal postures a person avoids (Soechting & Flanders 1989;
+    // docs/generator.md, "Arm posture"): the shoulder shrugged by more than
+    // this, the elbow further than max_elbow_behind_h (fraction of height)
+    // behind the chest, or a wrist angle within wrist_margin of its range's end.
+    double max_shrug_rad = deg_to_rad(20);
+    double max_elbow_behind_h = 0.05;
+    double wrist_margin = 0.1;  // fraction of the wrist's range
     IkOptions ik;
     PlannerOptions planner;
     PelvisTravel pelvis;
+    ReachTimingOptions timing;
+    BodyLanguageOptions body_language;
 
     Status validate() const;
 };
@@ -44,8 +58,9 @@ enum class RejectReason : int {
     kLegLimits,       // planting the feet would break a leg joint's range
     kPlannerFailed,   // no collision-free path within the RRT budget
     kFrameCheck,      // a dense frame broke the clearance or another bound
+    kUnnatural,       // the goal posture shrugs, pulls the elbow back or bends the wrist to its end
 };
-inline constexpr int kRejectReasonCount = 7;
+inline constexpr int kRejectReasonCount = 8;
 std::string_view reject_reason_name(RejectReason reason);
 
 struct Rejected {
@@ -57,6 +72,7 @@ struct ReachOutcome {
     std::variant<Motion, Rejected> result;
     PathKind path_kind = PathKind::kStraight;
     double trunk_use = 0;
+    ReachTiming timing;  // of the accepted motion
 
     bool accepted() const { return std::holds_alternative<Motion>(result); }
     const Motion& motion() const { return std::get<Motion>(result); }

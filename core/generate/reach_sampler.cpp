@@ -149,6 +149,16 @@ ReachWorkspace workspace_of(Skeleton skeleton, const SamplingOptions& o) {
 }
 }  // namespace
 
+namespace {
+Vec3 natural_elbow_ws(const ReachWorkspace& ws) {
+    // The fingers continue the forearm, and a relaxed elbow hangs below the
+    // shoulder: point them from there, so near goals do not need the wrist
+    // bent to its end (Soechting & Flanders 1989: the elbow stays low).
+    constexpr double kElbowDrop = 0.6;  // of the upper arm's length
+    return ws.shoulder_ws - Vec3(0, kElbowDrop * ws.skeleton.offset_ls[kRightForeArm].norm(), 0);
+}
+}  // namespace
+
 Result<ReachWorkspace> make_reach_workspace(double height_m, const SamplingOptions& o) {
     REACHDB_TRY(o.validate());
     auto s = make_skeleton(height_m);
@@ -195,7 +205,8 @@ Quat ReachWorkspace::natural_rotation(const Vec3& goal_ws) const {
     EulerAngles bend = EulerAngles::Zero();
     for (int a = 0; a < 2; ++a) bend[a] = 0.5 * (wrist.min_rad[a] + wrist.max_rad[a]);
     return canonical(
-        (neutral_hand(goal_ws - shoulder_ws) * quat_from_euler(bend, wrist.order)).normalized());
+        (neutral_hand(goal_ws - natural_elbow_ws(*this)) * quat_from_euler(bend, wrist.order))
+            .normalized());
 }
 
 ReachParams sample_reach(std::uint64_t seed, std::uint64_t index, const SamplingOptions& o) {
@@ -229,7 +240,7 @@ ReachParams sample_reach(std::uint64_t seed, std::uint64_t index, const Sampling
     p.goal_ws = goal;
 
     const JointLimits& wrist = wrist_limits();
-    const Quat base = neutral_hand(goal - ws.shoulder_ws);
+    const Quat base = neutral_hand(goal - natural_elbow_ws(ws));
     const double twist = deg_to_rad(uniform(-o.twist_range_deg, o.twist_range_deg));
     EulerAngles bend = EulerAngles::Zero();
     for (int a = 0; a < 2; ++a) {

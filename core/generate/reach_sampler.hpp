@@ -70,8 +70,8 @@ struct ReachWorkspace {
     // Inside the box, within reach of the leaning shoulder, clear of the
     // body and far enough from the standing palm: what sample_reach accepts.
     bool contains(const Vec3& goal_ws) const;
-    // Fingers from the shoulder toward the goal, thumb as near up as can be,
-    // no twist, the wrist at the middle of its flexion and deviation ranges.
+    // Fingers from a relaxed elbow (below the shoulder) toward the goal, thumb as near up as can
+    // be, no twist, the wrist at the middle of its flexion and deviation ranges.
     Quat natural_rotation(const Vec3& goal_ws) const;
 };
 

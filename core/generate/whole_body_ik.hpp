@@ -20,7 +20,8 @@ struct IkOptions {
     // Relative mobility of each DOF group: the arm does most of the work, the
     // trunk (pelvis, spine) joins as trunk_use rises (0..1, per target).
     double arm_weight = 1.0;
-    double clavicle_weight = 0.3;
+    double clavicle_weight =
+        0.1;  // the shoulder girdle joins late: no shrug for what the arm can do
     double spine_weight = 0.35;
     double pelvis_rotation_weight = 0.15;
     double pelvis_translation_weight = 0.05;  // per metre
@@ -40,8 +41,8 @@ struct IkOptions {
     // (the synthesis post-processing, core/nn/ik_correction.cpp). Off for the generator.
     bool require_clearance = false;
     double leg_limit_tolerance_rad = 1e-6;  // a step that bends a leg joint further is shortened
-    // The planted legs' soft zone (plant_legs, reach_body.hpp); 0, hard, for the generator.
-    double leg_soft_zone_m = 0;
+    // The planted legs' soft zone (plant_legs, reach_body.hpp): knees never lock straight.
+    double leg_soft_zone_m = kKneeSlackM;
 
     Status validate() const;
 };

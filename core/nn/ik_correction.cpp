@@ -45,22 +45,10 @@ constexpr double kEndHandToleranceRad = deg_to_rad(0.2);
 constexpr double kFadeS = 0.15;
 constexpr int kMinFadeFrames = 2;
 
-// The planted legs' soft zone (plant_legs, core/generate/reach_body.hpp): a
-// pelvis that sinks 1.7 mm in a frame from straight legs bends a hard
-// two-bone knee by 7 degrees at once. Softened by 1 cm, a knee follows the
-// pelvis by at most sqrt(2 / (zone * leg length)), 0.9 degrees per millimetre
-// for a 1.75 m body, and a pelvis at standing height bends the knees by 10
-// degrees, 3.7 mm lower (more zone, fewer pops but farther from the
-// generator's hard legs: docs/network.md, "Knee pops"). Faded in over the
-// first kFadeS on the minimum-jerk profile, so the start stays the standing
-// pose; whole from then on (every motion lasts longer, kMinDurationS), the
-// end correction's IK included, so the knees do not lock again at the end.
-constexpr double kLegSoftZoneM = 0.01;
-static_assert(kFadeS < kMinDurationS, "the zone is whole at every motion's last frame");
-
-double leg_soft_zone_m(std::size_t frame, double fps) {
-    return kLegSoftZoneM * min_jerk_weight(double(frame) / fps / kFadeS);
-}
+// The planted legs' soft zone: the generator's (kKneeSlackM, core/postures.hpp),
+// of which the soft-kneed standing start is the fixed point, so the first
+// frames do not dip and the knees never lock straight.
+constexpr double kLegSoftZoneM = kKneeSlackM;
 
 void copy_legs(const Pose& from, Pose& to) {
     to.root_ws = from.root_ws;
@@ -70,7 +58,8 @@ void copy_legs(const Pose& from, Pose& to) {
 
 // The pelvis (translation and rotation) moved toward standing just far
 // enough that both planted legs are within their ranges (standing is).
-ActiveConfig legs_in_range(const ReachBody& body, ActiveConfig q, double soft_zone_m = 0) {
+ActiveConfig legs_in_range(const ReachBody& body, ActiveConfig q,
+                           double soft_zone_m = kLegSoftZoneM) {
     auto fits = [&](const ActiveConfig& c) {
         return leg_limit_violation_rad(body, c, soft_zone_m) <= kLegLimitToleranceRad;
     };
@@ -202,12 +191,12 @@ class IkCorrector final : public MotionCorrector {
         return out;
     }
 
-    Status plant_feet(std::vector<PoseVector>& frames, double fps) override {
+    Status plant_feet(std::vector<PoseVector>& frames, double /*fps*/) override {
         pelvis_shift_m_.assign(frames.size(), Vec3::Zero());
         for (std::size_t f = 1; f < frames.size(); ++f) {
             auto pose = unpack_pose(frames[f]);
             REACHDB_TRY(pose);
-            const Pose p = planted(*pose, leg_soft_zone_m(f, fps));
+            const Pose p = planted(*pose, kLegSoftZoneM);
             pelvis_shift_m_[f] = pose->root_ws - p.root_ws;
             frames[f] = pack_pose(p);
         }
@@ -244,14 +233,14 @@ class IkCorrector final : public MotionCorrector {
         constexpr int kIkPasses = 2;
         for (int pass = 0; pass < kIkPasses; ++pass) {
             std::vector<char> moved(n, 0);
-            if (!separate_with_ik(poses, fps, fade, check, moved)) break;
+            if (!separate_with_ik(poses, fade, check, moved)) break;
             for (std::size_t f = 1; f < n; ++f) changed[f] = changed[f] || moved[f];
             check = moved;
         }
         for (std::size_t f = 1; f < n; ++f) {
             if (!changed[f]) continue;
             project_to_limits(poses[f]);
-            frames[f] = pack_pose(planted(unplanted(poses[f], f), leg_soft_zone_m(f, fps)));
+            frames[f] = pack_pose(planted(unplanted(poses[f], f), kLegSoftZoneM));
         }
         return {};
     }
@@ -332,8 +321,8 @@ class IkCorrector final : public MotionCorrector {
     // from the frame; the change spread over the neighbours as turns of the
     // joints, exact at the solved frames.
     // Returns whether any frame needed it.
-    bool separate_with_ik(std::vector<Pose>& poses, double fps, int fade,
-                          const std::vector<char>& check, std::vector<char>& changed) const {
+    bool separate_with_ik(std::vector<Pose>& poses, int fade, const std::vector<char>& check,
+                          std::vector<char>& changed) const {
         const std::size_t n = poses.size();
         std::vector<Correction> at(n);
         std::vector<char> known(n, 0);
@@ -357,7 +346,7 @@ class IkCorrector final : public MotionCorrector {
             const ActiveConfig own = config_from_pose(body_, unplanted(poses[f], f), false);
             const ActiveConfig seed = known[f - 1] && f > 1 ? ActiveConfig(own + carried) : own;
             IkOptions options = push_options_;
-            options.leg_soft_zone_m = leg_soft_zone_m(f, fps);
+            options.leg_soft_zone_m = kLegSoftZoneM;
             const IkResult r = solve_whole_body_ik(body_, t, seed, seed, options, kPushIterations);
             carried = r.config - own;
             if (f + 1 == n && (r.position_error_m > kEndPalmToleranceM ||

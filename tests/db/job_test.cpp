@@ -47,7 +47,8 @@ void run_job(Library& lib, int max_batches) {
 // Every row of a library except created_at, which is a wall-clock time.
 std::vector<std::string> rows_of(Library& lib) {
     auto s = lib.connection().prepare(
-        "SELECT m.id, m.seed, m.height_m, m.velocity_mps, m.goal_x, m.goal_y, m.goal_z, m.duration_s, "
+        "SELECT m.id, m.seed, m.height_m, m.velocity_mps, m.goal_x, m.goal_y, m.goal_z, "
+        "m.duration_s, "
         "m.jerk_mps3, hex(f.keyframes), hex(f.frames) FROM motions m JOIN motion_frames f ON "
         "f.motion_id = m.id "
         "ORDER BY m.id");

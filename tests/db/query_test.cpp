@@ -91,7 +91,8 @@ TEST_CASE("range queries over parameters and metrics", "[db][query]") {
     q.ranges = {{QueryField::kHeight, 1.6, 1.8}, {QueryField::kVelocity, 1.0, 1.5}};
     auto want = f.expected([](const MotionRecord& r) {
         const auto& p = r.motion.params;
-        return p.height_m >= 1.6 && p.height_m <= 1.8 && p.velocity_mps >= 1.0 && p.velocity_mps <= 1.5;
+        return p.height_m >= 1.6 && p.height_m <= 1.8 && p.velocity_mps >= 1.0 &&
+               p.velocity_mps <= 1.5;
     });
     REQUIRE(want.size() > 10);
     CHECK(ids_of(run_query(f.lib, q)) == want);

@@ -3,6 +3,7 @@ reachdb_add_tests(generate_tests
   min_jerk_test.cpp
   mirror_test.cpp
   reach_body_test.cpp
+  body_language_test.cpp
   reach_generator_test.cpp
   reach_planner_test.cpp
   reach_sampler_test.cpp

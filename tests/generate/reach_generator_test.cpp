@@ -47,7 +47,9 @@ TEST_CASE("a forward reach gives keyframes, frames and metrics within the target
     CHECK(m.metrics.path_straightness < 1.02);
     const ReachBody body = *make_reach_body(p.height_m);
     const auto palm = *palm_trajectory_ws(body.skeleton, m);
-    const SpeedProfile sp = measure_speed_profile(palm, m.fps, m.duration_s, p.velocity_mps);
+    // Fitts's law does not bind here: the requested peak speed is honoured.
+    const SpeedProfile sp =
+        measure_speed_profile(palm, m.fps, out->timing.lead_s, out->timing.hand_s, p.velocity_mps);
     CHECK(std::abs(sp.peak_error_fraction) < 0.03);
     CHECK(sp.max_deviation_fraction < 0.05);
 }
@@ -107,7 +109,9 @@ TEST_CASE("every frame of sampled reaches keeps the clearance, limits and feet",
         CHECK(m.com_margin_m >= 0);
         CHECK(m.hand_position_error_m < o.position_tolerance_m);
     }
-    CHECK(accepted >= 25);
+    // About 70 % of sampled requests are accepted; most refusals are goal
+    // postures a person avoids (RejectReason::kUnnatural).
+    CHECK(accepted >= 20);
 }
 
 TEST_CASE("near goals use the arm alone; low far goals bend the trunk", "[generate][reach]") {
@@ -139,7 +143,7 @@ TEST_CASE("where the body blocks the straight line, the palm goes around on a ge
           "[generate][reach][detour]") {
     // Sampled reaches (seed 1) whose straight palm line collides with the body.
     int detours = 0, accepted = 0;
-    for (std::uint64_t i : {490u, 602u, 6834u, 8869u, 8932u, 9939u}) {
+    for (std::uint64_t i : {16u, 139u, 183u, 263u, 474u, 490u}) {
         const ReachParams p = sample_reach(1, i);
         const GenerateOptions o;
         const auto out = generate_reach(p, o, i);

@@ -32,7 +32,8 @@ inline SyntheticReach random_reach(nn::Rng& rng) {
     const double lean = rng.uniform(), twist = rng.uniform() - 0.5;
     r.end.local[kRightArm] = axis_rotation(2, -1.4 * lift) * axis_rotation(1, 1.2 * swing);
     r.end.local[kRightForeArm] = axis_rotation(1, 1.0 * bend);
-    r.end.local[kSpine] = axis_rotation(0, 0.3 * lean) * axis_rotation(1, 0.1 * r.params.velocity_mps);
+    r.end.local[kSpine] =
+        axis_rotation(0, 0.3 * lean) * axis_rotation(1, 0.1 * r.params.velocity_mps);
     r.end.local[kRightHand] = axis_rotation(0, twist);
     r.end.root_ws.y() -= 0.03 * lean;
     const WorldPose w = forward_kinematics(sk, r.end);

@@ -1,0 +1,92 @@
+#include "core/generate/body_language.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/joint_limits.hpp"
+#include "core/text.hpp"
+
+namespace reachdb {
+
+namespace {
+// Eye height over body height (Drillis & Contini, via Winter Fig. 4.1: 0.936)
+// and the eyes' distance ahead of the skull base, a fraction of height.
+constexpr double kEyeHeightH = 0.936;
+constexpr double kEyeForwardH = 0.045;
+}  // namespace
+
+Quat chest_rotation_ws(const Pose& p) {
+    return p.local[kHips] * p.local[kSpine] * p.local[kSpine1] * p.local[kSpine2];
+}
+
+Status BodyLanguageOptions::validate() const {
+    if (!std::isfinite(gaze_lead_s) || gaze_lead_s < 0 || gaze_lead_s > 1)
+        return Error{cat("gaze lead ", gaze_lead_s, " s is out of range: valid is 0 to 1 s")};
+    if (!std::isfinite(eye_only_rad) || eye_only_rad < 0 || eye_only_rad > deg_to_rad(45))
+        return Error{cat("eye-only gaze range ", rad_to_deg(eye_only_rad),
+                         " deg is out of range: valid is 0 to 45 deg")};
+    for (double f : {head_share, head_turn_fraction, free_arm_follow})
+        if (!std::isfinite(f) || f < 0 || f > 1)
+            return Error{cat("body-language fraction ", f, " is out of range: valid is 0 to 1")};
+    if (!std::isfinite(min_head_turn_s) || min_head_turn_s <= 0 || min_head_turn_s > 2)
+        return Error{
+            cat("shortest head turn ", min_head_turn_s, " s is out of range: valid is (0, 2] s")};
+    return {};
+}
+
+Vec3 eye_position_ws(const Skeleton& s, const WorldPose& world) {
+    // The Head joint's height in the T-pose: the offsets from the root up.
+    double head_y = 0;
+    for (int j = kHead; j >= 0; j = kJointParents[j]) head_y += s.offset_ls[j].y();
+    const Vec3 eye_ls(0, kEyeHeightH * s.height_m - head_y, kEyeForwardH * s.height_m);
+    return to_world(world, kHead, eye_ls);
+}
+
+Quat gaze_end_rotation_ws(const Quat& start_ws, const Vec3& eye_ws, const Vec3& goal_ws,
+                          const BodyLanguageOptions& o) {
+    const Vec3 to_goal = goal_ws - eye_ws;
+    constexpr double kAtTheEyesM = 1e-6;  // a goal at the eyes has no direction
+    if (to_goal.norm() < kAtTheEyesM) return start_ws;
+    const Vec3 forward = start_ws * Vec3::UnitZ();
+    const Vec3 d = to_goal.normalized();
+    const double shift = std::acos(std::clamp(forward.dot(d), -1.0, 1.0));
+    if (shift <= o.eye_only_rad) return start_ws;
+    const double head = o.head_share * (shift - o.eye_only_rad);
+    // Fick gimbal (azimuth about the vertical, then elevation): the head
+    // turns and nods, it does not roll; each angle takes the same share.
+    const auto azimuth = [](const Vec3& v) { return std::atan2(v.x(), v.z()); };
+    const auto elevation = [](const Vec3& v) {
+        return std::atan2(v.y(), std::hypot(v.x(), v.z()));
+    };
+    double turn = azimuth(d) - azimuth(forward);
+    turn = std::remainder(turn, 2 * kPi);
+    const double share = head / shift;
+    const double az = azimuth(forward) + share * turn;
+    const double el = elevation(forward) + share * (elevation(d) - elevation(forward));
+    // +X turns +Z down, so an elevation up is a negative turn about X.
+    return (axis_rotation(1, az) * axis_rotation(0, -el)).normalized();
+}
+
+void set_head_rotation(Pose& p, const Quat& head_ws) {
+    const Quat cervical = canonical(chest_rotation_ws(p).conjugate() * head_ws);
+    const Quat half = Quat::Identity().slerp(0.5, cervical);
+    p.local[kNeck] = clamp_to_limits(kNeck, half);
+    p.local[kHead] = clamp_to_limits(kHead, (p.local[kNeck].conjugate() * cervical).normalized());
+}
+
+void hang_free_arm(Pose& p, const Quat& standing_arm_ws, const Quat& chest_turn_ws, double follow) {
+    // Only the upper arm's direction hangs: the arm carried with the trunk
+    // is swung (the shortest turn, no twist about the arm) back toward its
+    // standing direction. Its twist stays the carried one, which keeps the
+    // shoulder's axial rotation where the standing pose has it.
+    const Vec3 axis_ls = Vec3::UnitX();  // the left arm points along +X in the T-pose
+    const Quat carried_ws = chest_turn_ws * standing_arm_ws;
+    const Vec3 carried = carried_ws * axis_ls, hanging = standing_arm_ws * axis_ls;
+    const Quat full = Quat::FromTwoVectors(carried, hanging);
+    const Quat swing = Quat::Identity().slerp(1 - follow, full);
+    const Quat girdle_ws = chest_rotation_ws(p) * p.local[kLeftShoulder];
+    p.local[kLeftArm] = clamp_to_limits(
+        kLeftArm, canonical(girdle_ws.conjugate() * swing * carried_ws).normalized());
+}
+
+}  // namespace reachdb
