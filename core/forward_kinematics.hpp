@@ -29,6 +29,16 @@ inline Vec3 palm_position_ws(const Skeleton& skeleton, const WorldPose& world) {
 // T-pose hand: fingers along -X, palm facing -Y, thumb toward +Z.
 inline Quat palm_rotation_ws(const WorldPose& world) { return world.rotation_ws[kRightHand]; }
 
+// The point between the eyes (Skeleton::mid_eye_ls), world space.
+inline Vec3 mid_eye_ws(const Skeleton& skeleton, const WorldPose& world) {
+    return to_world(world, kHead, skeleton.mid_eye_ls);
+}
+
+// The way the face points: the Head frame's +Z (forward in the T-pose), world space.
+inline Vec3 head_forward_ws(const WorldPose& world) {
+    return world.rotation_ws[kHead] * Vec3::UnitZ();
+}
+
 // Whole-body centre of mass from Dempster's segment masses (Winter Table 4.1).
 Vec3 centre_of_mass_ws(const Skeleton& skeleton, const WorldPose& world);
 

@@ -25,6 +25,11 @@ constexpr double kHipJointHalfWidth = 0.051;  // hip joint centres, ~0.53 of hip
 constexpr double kNeckBaseY = 0.830;
 constexpr double kSkullBaseY = 0.890;
 constexpr double kPalmDepth = 0.012;  // palm surface below the hand axis
+constexpr double kEyeY = 0.936;       // Drillis & Contini eye height
+// Eyes ahead of the skull base: the head capsule's centre (0.010 H ahead,
+// body_capsules.cpp) plus most of its 0.055 m radius at 1.75 m, less the
+// depth of the eye in the face.
+constexpr double kEyeForward = 0.035;
 }  // namespace
 
 bool is_leaf(int joint) {
@@ -57,6 +62,7 @@ Result<Skeleton> make_skeleton(double height_m) {
     o[kNeck] = Vec3(0, kNeckBaseY - kChestY, 0) * h;
     o[kHead] = Vec3(0, kSkullBaseY - kNeckBaseY, 0) * h;
     s.end_site_ls[kHead] = Vec3(0, 1.0 - kSkullBaseY, 0) * h;
+    s.mid_eye_ls = Vec3(0, kEyeY - kSkullBaseY, kEyeForward) * h;
 
     // Arms in the T-pose, palms down. Clavicle from the sternum top to the
     // shoulder joint (humeral head just inside the acromion).

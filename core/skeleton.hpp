@@ -67,6 +67,9 @@ struct Skeleton {
     std::array<Vec3, kJointCount> end_site_ls;
     // Ankle (Foot joint) to the heel and to the toe tip on the ground, Foot frame.
     Vec3 heel_ls, toe_tip_ls;
+    // The point between the eyes, Head frame (whose +Z faces forward in the
+    // T-pose): where gaze lines start.
+    Vec3 mid_eye_ls;
 };
 
 // The humanoid for a body height, segment lengths scaled by the Drillis &

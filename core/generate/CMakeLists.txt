@@ -7,6 +7,7 @@ add_library(reachdb_generate
   clearance.cpp
   min_jerk.cpp
   motion_metrics.cpp
+  naturalness.cpp
   reach_body.cpp
   reach_generator.cpp
   reach_planner.cpp

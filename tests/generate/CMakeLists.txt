@@ -2,6 +2,7 @@ reachdb_add_tests(generate_tests
   batch_test.cpp
   min_jerk_test.cpp
   mirror_test.cpp
+  naturalness_test.cpp
   reach_body_test.cpp
   reach_generator_test.cpp
   reach_planner_test.cpp
