@@ -48,6 +48,9 @@ cairo_status_t append_png(void* closure, const unsigned char* data, unsigned int
     return CAIRO_STATUS_SUCCESS;
 }
 
+// Length of the drawn head direction, metres: clearly longer than the head.
+constexpr double kGazeLineM = 0.35;
+
 struct CairoDeleter {
     void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
     void operator()(cairo_t* c) const { cairo_destroy(c); }
@@ -72,6 +75,9 @@ Status write_keyframe_strip_png(const std::filesystem::path& path, std::span<con
                                 const StripOptions& o) {
     REACHDB_TRY(o.validate());
     if (motions.empty()) return Error{"no motions to draw"};
+    if (!o.row_titles.empty() && o.row_titles.size() != motions.size())
+        return Error{cat(o.row_titles.size(), " row titles for ", motions.size(),
+                         " motions: give none or one per motion")};
     const int cols = static_cast<int>(o.keyframes.size());
     const int rows = static_cast<int>(motions.size());
     const int label_px = 18;
@@ -86,6 +92,9 @@ Status write_keyframe_strip_png(const std::filesystem::path& path, std::span<con
     cairo_set_font_size(c, 11);
 
     const double yaw = deg_to_rad(o.view_yaw_deg);
+    const Vec3 screen_right(std::cos(yaw), 0, -std::sin(yaw));
+    const Vec3 toward_camera(std::sin(yaw), 0, std::cos(yaw));
+    const double px_per_m = o.cell_height_px / 2.3;  // 2.3 m of height fits the cell
     for (int row = 0; row < rows; ++row) {
         const Motion& m = motions[static_cast<std::size_t>(row)];
         if (m.keyframes.size() != static_cast<std::size_t>(kKeyframeCount))
@@ -94,22 +103,38 @@ Status write_keyframe_strip_png(const std::filesystem::path& path, std::span<con
         auto skeleton = make_skeleton(m.params.height_m);
         REACHDB_TRY(skeleton);
         const BodyCapsules body = make_body_capsules(*skeleton);
+        std::vector<WorldPose> worlds;
+        for (int k : o.keyframes) {
+            auto pose = unpack_pose(m.keyframes[static_cast<std::size_t>(k)]);
+            REACHDB_TRY(pose);
+            worlds.push_back(forward_kinematics(*skeleton, *pose));
+        }
+        // The row's figure and goal centred in the cells where they fit,
+        // else the figure's start a little left of centre.
+        double lo = m.params.goal_ws.dot(screen_right), hi = lo;
+        for (const WorldPose& w : worlds)
+            for (const Vec3& q : w.position_ws)
+                lo = std::min(lo, q.dot(screen_right)), hi = std::max(hi, q.dot(screen_right));
+        const double margin_m = 0.15;  // capsule radii and a little air
+        const double cell_m = o.cell_width_px / px_per_m;
+        const double centre_m =
+            hi - lo + 2 * margin_m <= cell_m
+                ? 0.5 * (lo + hi)
+                : worlds.front().position_ws[kHips].dot(screen_right) + 0.05 * cell_m;
         const double top = row * (o.cell_height_px + label_px);
         cairo_set_source_rgb(c, 0.1, 0.1, 0.1);
         cairo_move_to(c, 4, top + 13);
-        cairo_show_text(c, cat("height ", m.params.height_m, " m, peak speed ",
-                               std::round(m.params.velocity_mps * 100) / 100, " m/s, ",
-                               std::round(m.duration_s * 100) / 100, " s")
-                               .c_str());
+        cairo_show_text(
+            c, cat(o.row_titles.empty() ? "" : o.row_titles[static_cast<std::size_t>(row)] + ": ",
+                   "height ", m.params.height_m, " m, peak speed ",
+                   std::round(m.params.velocity_mps * 100) / 100, " m/s, ",
+                   std::round(m.duration_s * 100) / 100, " s")
+                   .c_str());
         for (int col = 0; col < cols; ++col) {
             const int k = o.keyframes[static_cast<std::size_t>(col)];
-            auto pose = unpack_pose(m.keyframes[static_cast<std::size_t>(k)]);
-            REACHDB_TRY(pose);
-            const WorldPose w = forward_kinematics(*skeleton, *pose);
-            // 2.3 m of height fits the cell; the figure stands a little left of centre.
-            Projection p{Vec3(std::cos(yaw), 0, -std::sin(yaw)),
-                         Vec3(std::sin(yaw), 0, std::cos(yaw)), o.cell_height_px / 2.3,
-                         col * o.cell_width_px + 0.45 * o.cell_width_px,
+            const WorldPose& w = worlds[static_cast<std::size_t>(col)];
+            Projection p{screen_right, toward_camera, px_per_m,
+                         (col + 0.5) * o.cell_width_px - px_per_m * centre_m,
                          top + label_px + o.cell_height_px * 0.96};
             cairo_set_source_rgb(c, 0.8, 0.8, 0.8);
             cairo_set_line_width(c, 1);
@@ -144,6 +169,23 @@ Status write_keyframe_strip_png(const std::filesystem::path& path, std::span<con
                 cairo_set_line_width(c, 2 * cap.radius_m * p.px_per_m);
                 cairo_move_to(c, p.x(s.a), p.y(s.a));
                 cairo_line_to(c, p.x(s.b), p.y(s.b));
+                cairo_stroke(c);
+            }
+            if (o.draw_gaze) {
+                const Vec3 eye = mid_eye_ws(*skeleton, w);
+                const Vec3 ahead = eye + kGazeLineM * head_forward_ws(w);
+                cairo_set_source_rgb(c, 0.55, 0.55, 0.55);
+                cairo_set_line_width(c, 1);
+                const double dash_px[] = {3, 3};
+                cairo_set_dash(c, dash_px, 2, 0);
+                cairo_move_to(c, p.x(eye), p.y(eye));
+                cairo_line_to(c, p.x(m.params.goal_ws), p.y(m.params.goal_ws));
+                cairo_stroke(c);
+                cairo_set_dash(c, nullptr, 0, 0);
+                cairo_set_source_rgb(c, 0.05, 0.6, 0.2);
+                cairo_set_line_width(c, 2.5);
+                cairo_move_to(c, p.x(eye), p.y(eye));
+                cairo_line_to(c, p.x(ahead), p.y(ahead));
                 cairo_stroke(c);
             }
             if (o.draw_goal) {
