@@ -225,7 +225,7 @@ std::vector<Row> criteria_rows(const std::vector<Sample>& gt, const std::vector<
                 fraction(s, [](const Sample& x) { return x.n.knee_flexion_min_rad == 0; });
             return Figure{cat(pct(f), " (exactly 0: ", pct(exact), ")"), f, f >= 1.0};
         });
-    add("knee flexion grows with lower goals: Spearman(goal height, end knee flexion)",
+    add("knee flexion grows with lower goals: Spearman(goal height, end knee)",
         cat("<= ", kKneeGoalSpearman), [&](const auto& s) {
             if (none(s)) return Figure{};
             const double r =
@@ -253,8 +253,7 @@ std::vector<Row> criteria_rows(const std::vector<Sample>& gt, const std::vector<
     const double gt_knee_step_p95 =
         quantile(column(gt, [&](const Sample& x) { return deg(x.n.knee_first_step_rad); }), 0.95);
     add("first-frame knee change, deg (p95 / max)",
-        cat("synthesized p95 <= ground truth p95 (", fixed(gt_knee_step_p95, 2), ")"),
-        [&](const auto& s) {
+        cat("synth p95 <= truth p95 (", fixed(gt_knee_step_p95, 2), ")"), [&](const auto& s) {
             if (none(s)) return Figure{};
             const auto v = column(s, [&](const Sample& x) { return deg(x.n.knee_first_step_rad); });
             const double p95 = quantile(v, 0.95);
@@ -319,7 +318,9 @@ Sample sample_of(const ReachBody& body, const Motion& m) {
     if (!n) die(n.error().message);
     s.n = *n;
     s.q = m.metrics;
-    const auto palm = palm_trajectory_ws(body.skeleton, m);
+    // palm_trajectory_ws follows the right palm: a left-hand reach's is its mirror's.
+    const auto palm =
+        palm_trajectory_ws(body.skeleton, m.hand == Hand::kLeft ? mirror_motion(m) : m);
     if (!palm) die(palm.error().message);
     s.speed_deviation = measure_speed_profile(*palm, m.fps, m.duration_s, m.params.velocity_mps)
                             .max_deviation_fraction;
@@ -419,10 +420,10 @@ int main(int argc, char** argv) {
                     static_cast<unsigned long long>(synth_failed), model_path);
     std::printf("; %.1f CPU-s\n\n", cpu_s);
     const std::vector<Row> rows = criteria_rows(gt, syn);
-    std::printf("%-74s | %-34s | %-38s | %-4s | %-38s | %-4s\n", "criterion", "target",
+    std::printf("%-74s | %-27s | %-46s | %-4s | %-46s | %-4s\n", "criterion", "target",
                 "ground truth", "", "synthesized", "");
     for (const Row& r : rows)
-        std::printf("%-74s | %-34s | %-38s | %-4s | %-38s | %-4s\n", r.criterion.c_str(),
+        std::printf("%-74s | %-27s | %-46s | %-4s | %-46s | %-4s\n", r.criterion.c_str(),
                     r.target.c_str(), r.truth.text.c_str(), pass_text(r.truth.pass).c_str(),
                     r.synth.text.c_str(), pass_text(r.synth.pass).c_str());
     if (json_path) {
