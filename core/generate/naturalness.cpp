@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "core/forward_kinematics.hpp"
 #include "core/mirror.hpp"
@@ -36,7 +37,7 @@ double onset_s(const Motion& m, const std::vector<double>& step_speed, double st
 }
 
 struct FrameFigures {
-    Vec3 palm_ws, chest_up_ws, free_upper_arm_ws, head_forward_ws, mid_eye_ws, hips_ws;
+    Vec3 palm_ws, chest_up_ws, free_upper_arm_ws, facing_ws, eye_ws, hips_ws;
     Quat chest_ws;
     double knee_rad[2];
 };
@@ -48,8 +49,8 @@ FrameFigures frame_figures(const Skeleton& sk, const Pose& pose) {
     f.chest_ws = w.rotation_ws[kSpine2];
     f.chest_up_ws = f.chest_ws * Vec3::UnitY();
     f.free_upper_arm_ws = (w.position_ws[kLeftForeArm] - w.position_ws[kLeftArm]).normalized();
-    f.head_forward_ws = head_forward_ws(w);
-    f.mid_eye_ws = mid_eye_ws(sk, w);
+    f.facing_ws = head_forward_ws(w);
+    f.eye_ws = mid_eye_ws(sk, w);
     f.hips_ws = w.position_ws[kHips];
     f.knee_rad[0] = rotation_angle(pose.local[kLeftLeg]);
     f.knee_rad[1] = rotation_angle(pose.local[kRightLeg]);
@@ -64,16 +65,17 @@ Result<NaturalnessMetrics> measure_naturalness(const Skeleton& skeleton, const M
     if (!(motion.fps > 0) || !(motion.duration_s > 0))
         return Error{cat("motion fps ", motion.fps, " and duration ", motion.duration_s,
                          " s: both must be > 0")};
+    const Motion& m = motion;
     // Every figure speaks of a right-hand reach; a left-hand one is measured in the mirror.
-    const Motion m = motion.hand == Hand::kLeft ? mirror_motion(motion) : motion;
+    const bool mirrored = m.hand == Hand::kLeft;
     std::vector<FrameFigures> frames;
     frames.reserve(m.frames.size());
     for (const PoseVector& v : m.frames) {
-        auto pose = unpack_pose(v);
+        auto pose = unpack_pose(mirrored ? mirror_pose(v) : v);
         REACHDB_TRY(pose);
         frames.push_back(frame_figures(skeleton, *pose));
     }
-    const Vec3& goal = m.params.goal_ws;
+    const Vec3 goal = mirrored ? mirror_point(m.params.goal_ws) : m.params.goal_ws;
     const FrameFigures& first = frames.front();
     const FrameFigures& last = frames.back();
     NaturalnessMetrics out;
@@ -86,15 +88,14 @@ Result<NaturalnessMetrics> measure_naturalness(const Skeleton& skeleton, const M
         const double dt = frame_time_s(m, f + 1) - frame_time_s(m, f);
         const double inv_dt = dt > 0 ? 1 / dt : 0;  // a repeated time has no speed
         palm_speed[f] = (frames[f + 1].palm_ws - frames[f].palm_ws).norm() * inv_dt;
-        head_speed[f] =
-            angle_between(frames[f + 1].head_forward_ws, frames[f].head_forward_ws) * inv_dt;
+        head_speed[f] = angle_between(frames[f + 1].facing_ws, frames[f].facing_ws) * inv_dt;
     }
     out.peak_palm_speed_mps = *std::max_element(palm_speed.begin(), palm_speed.end());
     out.end_palm_speed_mps = palm_speed.back();
     out.hand_onset_s = onset_s(m, palm_speed, 0);
     out.gaze_onset_s = onset_s(m, head_speed, kStillHeadRadps);
     out.gaze_leads = out.gaze_onset_s < out.hand_onset_s;  // false when either is NaN
-    out.head_goal_angle_end_rad = angle_between(last.head_forward_ws, goal - last.mid_eye_ws);
+    out.head_goal_angle_end_rad = angle_between(last.facing_ws, goal - last.eye_ws);
 
     // Trunk lean: the largest, and its horizontal direction against the goal's.
     std::size_t most = 0;
