@@ -6,7 +6,9 @@
 // of the "Measured" list: target, ground truth, synthesized, PASS/FAIL.
 // Figures in docs/RESULTS.md come from this program.
 // usage: naturalness_bench [--count 2000] [--seed 1] [--threads 1] [--hand right|left|both]
-//                          [--model chain.rdbn] [--json out.json]
+//                          [--model chain.rdbn [--no-ik]] [--json out.json]
+// --no-ik: the chain's motions without the IK post-processing, to tell what
+// the network does from what the post-processing does.
 #include <omp.h>
 
 #include <Eigen/Core>
@@ -335,6 +337,7 @@ int main(int argc, char** argv) {
     HandChoice hands = HandChoice::kRight;
     const char* model_path = nullptr;
     const char* json_path = nullptr;
+    bool post_process = true;
     for (int i = 1; i < argc; ++i) {
         const auto arg = [&](const char* name) {
             return !std::strcmp(argv[i], name) && i + 1 < argc;
@@ -347,6 +350,8 @@ int main(int argc, char** argv) {
             threads = std::atoi(argv[++i]);
         else if (arg("--model"))
             model_path = argv[++i];
+        else if (!std::strcmp(argv[i], "--no-ik"))
+            post_process = false;
         else if (arg("--json"))
             json_path = argv[++i];
         else if (arg("--hand")) {
@@ -368,6 +373,7 @@ int main(int argc, char** argv) {
     }
     nn::SynthesisParams synthesis;
     synthesis.corrector = nn::make_ik_corrector();
+    synthesis.post_process = post_process;
 
     std::vector<Sample> gt, syn;
     std::uint64_t accepted = 0, synth_failed = 0;
@@ -416,8 +422,9 @@ int main(int argc, char** argv) {
                 std::string(hand_choice_name(hands)).c_str(), threads,
                 static_cast<unsigned long long>(accepted));
     if (chain)
-        std::printf(", %zu synthesized (%llu failed) with %s", syn.size(),
-                    static_cast<unsigned long long>(synth_failed), model_path);
+        std::printf(", %zu synthesized (%llu failed) with %s%s", syn.size(),
+                    static_cast<unsigned long long>(synth_failed), model_path,
+                    post_process ? "" : " without post-processing");
     std::printf("; %.1f CPU-s\n\n", cpu_s);
     const std::vector<Row> rows = criteria_rows(gt, syn);
     std::printf("%-74s | %-27s | %-46s | %-4s | %-46s | %-4s\n", "criterion", "target",
@@ -427,11 +434,12 @@ int main(int argc, char** argv) {
                     r.target.c_str(), r.truth.text.c_str(), pass_text(r.truth.pass).c_str(),
                     r.synth.text.c_str(), pass_text(r.synth.pass).c_str());
     if (json_path) {
-        std::string j = cat("{\n  \"count\": ", count, ",\n  \"seed\": ", seed,
-                            ",\n  \"hands\": ", json_string(std::string(hand_choice_name(hands))),
-                            ",\n  \"accepted\": ", accepted, ",\n  \"synthesized\": ", syn.size(),
-                            ",\n  \"model\": ", model_path ? json_string(model_path) : "null",
-                            ",\n  \"rows\": [\n");
+        std::string j =
+            cat("{\n  \"count\": ", count, ",\n  \"seed\": ", seed,
+                ",\n  \"hands\": ", json_string(std::string(hand_choice_name(hands))),
+                ",\n  \"accepted\": ", accepted, ",\n  \"synthesized\": ", syn.size(),
+                ",\n  \"model\": ", model_path ? json_string(model_path) : "null",
+                ",\n  \"post_processed\": ", post_process ? "true" : "false", ",\n  \"rows\": [\n");
         for (std::size_t i = 0; i < rows.size(); ++i)
             j += cat("    {\"criterion\": ", json_string(rows[i].criterion),
                      ", \"target\": ", json_string(rows[i].target),
