@@ -4,13 +4,16 @@ find_package(ompl REQUIRED)
 find_package(Threads REQUIRED)
 add_library(reachdb_generate
   batch.cpp
+  body_language.cpp
   clearance.cpp
   min_jerk.cpp
   motion_metrics.cpp
+  naturalness.cpp
   reach_body.cpp
   reach_generator.cpp
   reach_planner.cpp
   reach_sampler.cpp
+  reach_timing.cpp
   two_bone_ik.cpp
   whole_body_ik.cpp
 )
