@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
             slide.add(q.max_foot_slide_m);
             limit.add(q.limit_violation_rad);
             com.add(q.com_margin_m);
-            jerk.add(q.jerk);
+            jerk.add(q.jerk_mps3);
             duration.add(m.duration_s);
             const PathKind kind = it.outcome.path_kind;
             planned += kind == PathKind::kPlanned;

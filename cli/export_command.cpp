@@ -341,7 +341,7 @@ json metrics_json(const MotionMetrics& mm) {
             {"max_foot_slide_m", number(mm.max_foot_slide_m)},
             {"limit_violation_rad", number(mm.limit_violation_rad)},
             {"com_margin_m", number(mm.com_margin_m)},
-            {"jerk_mps3", number(mm.jerk)},
+            {"jerk_mps3", number(mm.jerk_mps3)},
             {"path_straightness", number(mm.path_straightness)}};
 }
 

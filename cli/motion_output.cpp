@@ -47,7 +47,7 @@ const std::vector<Column>& columns() {
         {"limit_violation_rad",
          [](const db::MotionSummary& r) { return r.metrics.limit_violation_rad; }, 4},
         {"com_margin_m", [](const db::MotionSummary& r) { return r.metrics.com_margin_m; }, 4},
-        {"jerk_mps3", [](const db::MotionSummary& r) { return r.metrics.jerk; }, 2},
+        {"jerk_mps3", [](const db::MotionSummary& r) { return r.metrics.jerk_mps3; }, 2},
         {"straightness", [](const db::MotionSummary& r) { return r.metrics.path_straightness; }, 3},
         {"uncorrected_goal_error_m",
          [](const db::MotionSummary& r) { return r.metrics.uncorrected_hand_position_error_m; }, 4},

@@ -37,7 +37,7 @@ struct MotionMetrics {
     double limit_violation_rad = NAN;  // largest joint-range excess over the frames
     double com_margin_m =
         NAN;            // smallest distance of the COM projection inside the support polygon
-    double jerk = NAN;  // RMS jerk of the palm path, m/s^3
+    double jerk_mps3 = NAN;  // RMS jerk of the palm path, m/s^3
     double path_straightness = NAN;  // palm path length / straight distance, >= 1
     // Network motions: the residuals before the IK post-processing (the
     // fields above are after it); NaN when not post-processed.

@@ -21,7 +21,7 @@ inline constexpr MetricColumn kMetricColumns[] = {
     {"max_foot_slide_m", &MotionMetrics::max_foot_slide_m},
     {"limit_violation_rad", &MotionMetrics::limit_violation_rad},
     {"com_margin_m", &MotionMetrics::com_margin_m},
-    {"jerk_mps3", &MotionMetrics::jerk},
+    {"jerk_mps3", &MotionMetrics::jerk_mps3},
     {"path_straightness", &MotionMetrics::path_straightness},
     {"uncorrected_hand_position_error_m", &MotionMetrics::uncorrected_hand_position_error_m},
     {"uncorrected_hand_rotation_error_rad", &MotionMetrics::uncorrected_hand_rotation_error_rad},

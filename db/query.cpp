@@ -190,7 +190,7 @@ double MotionSummary::value(QueryField field) const {
         case QueryField::kComMargin:
             return metrics.com_margin_m;
         case QueryField::kJerk:
-            return metrics.jerk;
+            return metrics.jerk_mps3;
         case QueryField::kPathStraightness:
             return metrics.path_straightness;
         case QueryField::kUncorrectedHandPositionError:

@@ -136,7 +136,7 @@ Result<MotionMetrics> measure_motion(const ReachBody& body, const Motion& motion
     int n = 0;
     for (std::size_t i = 0; i + 3 < palm.size(); ++i, ++n)
         jerk2 += ((palm[i + 3] - 3 * palm[i + 2] + 3 * palm[i + 1] - palm[i]) * fps3).squaredNorm();
-    m.jerk = n > 0 ? std::sqrt(jerk2 / n) : 0.0;
+    m.jerk_mps3 = n > 0 ? std::sqrt(jerk2 / n) : 0.0;
     return m;
 }
 

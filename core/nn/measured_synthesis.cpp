@@ -23,7 +23,7 @@ bool finite_motion(const Motion& m) {
 // Every stored metric finite: min clearance is +inf only without capsule pairs, never here.
 bool finite_metrics(const MotionMetrics& mm) {
     for (double v : {mm.hand_position_error_m, mm.hand_rotation_error_rad, mm.min_clearance_m,
-                     mm.max_foot_slide_m, mm.limit_violation_rad, mm.com_margin_m, mm.jerk,
+                     mm.max_foot_slide_m, mm.limit_violation_rad, mm.com_margin_m, mm.jerk_mps3,
                      mm.path_straightness})
         if (!std::isfinite(v)) return false;
     return true;

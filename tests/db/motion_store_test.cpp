@@ -89,7 +89,7 @@ TEST_CASE("motions read back with their metadata and bit-identical frames", "[db
                                        m.max_foot_slide_m,
                                        m.limit_violation_rad,
                                        m.com_margin_m,
-                                       m.jerk,
+                                       m.jerk_mps3,
                                        m.path_straightness,
                                        m.uncorrected_hand_position_error_m,
                                        m.uncorrected_hand_rotation_error_rad,
@@ -141,7 +141,7 @@ TEST_CASE("a batch with a bad motion leaves the library as it was", "[db][store]
         CHECK_THAT(r.error().message, Catch::Contains("non-finite frame value"));
     }
     SECTION("infinite metric") {
-        batch[1].motion.metrics.jerk = INFINITY;
+        batch[1].motion.metrics.jerk_mps3 = INFINITY;
         CHECK_FALSE(insert_motions(lib, batch).ok());
     }
     SECTION("wrong keyframe count") {

@@ -48,7 +48,7 @@ struct Fixture {
             if (i % 4 == 0) r.sweep_id = sweep_id;
             if (i % 5 == 0) r.tags.push_back("left");
             if (i % 7 == 0) r.tags.push_back("slow");
-            if (i % 11 == 0) r.motion.metrics.jerk = NAN;
+            if (i % 11 == 0) r.motion.metrics.jerk_mps3 = NAN;
             if (i % 6 == 5) r.motion.hand = Hand::kLeft;
             if (r.motion.source == MotionSource::kNetwork) {
                 // Residuals before post-processing: larger than after, and measured for network
@@ -100,7 +100,7 @@ TEST_CASE("range queries over parameters and metrics", "[db][query]") {
     m.ranges = {{QueryField::kHandPositionError, -INFINITY, 0.01},
                 {QueryField::kJerk, 10, INFINITY}};
     CHECK(ids_of(run_query(f.lib, m)) == f.expected([](const MotionRecord& r) {
-        return r.motion.metrics.hand_position_error_m <= 0.01 && r.motion.metrics.jerk >= 10;
+        return r.motion.metrics.hand_position_error_m <= 0.01 && r.motion.metrics.jerk_mps3 >= 10;
     }));
 
     // Residuals before post-processing: only network motions have them.

@@ -163,7 +163,7 @@ TEST_CASE("the version 1 fixture migrates and keeps its motion", "[db][schema][m
     CHECK(m->record.motion.keyframes.size() == 11);
     CHECK(m->record.motion.frames.size() == 3);
     CHECK(m->record.motion.metrics.hand_position_error_m == 0.004);
-    CHECK(std::isnan(m->record.motion.metrics.jerk));
+    CHECK(std::isnan(m->record.motion.metrics.jerk_mps3));
     // Version 4: generated-motion index and split, unknown for older rows.
     CHECK_FALSE(m->record.gen_index.has_value());
     CHECK_FALSE(m->record.validation.has_value());
@@ -184,7 +184,7 @@ TEST_CASE("a version 4 library migrates to 5 and keeps its rows", "[db][schema][
     CHECK(m->record.gen_index == 3);
     CHECK(m->record.validation == true);
     CHECK(m->record.motion.params.goal_ws.isApprox(Vec3(-0.3, 1.1, 0.45)));
-    CHECK(m->record.motion.metrics.jerk == 12.5);
+    CHECK(m->record.motion.metrics.jerk_mps3 == 12.5);
     CHECK(m->record.motion.hand == Hand::kRight);
     CHECK(std::isnan(m->record.motion.metrics.uncorrected_foot_slide_m));
     CHECK(pragma(*lib, "SELECT count FROM job_rejections WHERE reason = 'unreachable'") == 2);

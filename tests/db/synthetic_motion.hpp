@@ -47,7 +47,7 @@ inline MotionMetrics random_metrics(std::mt19937_64& rng) {
     m.max_foot_slide_m = 0.01 * u(rng);
     m.limit_violation_rad = u(rng) < 0.8 ? 0.0 : 0.05 * u(rng);
     m.com_margin_m = 0.05 * u(rng);
-    m.jerk = 50.0 * u(rng);
+    m.jerk_mps3 = 50.0 * u(rng);
     m.path_straightness = 1.0 + 0.3 * u(rng);
     return m;
 }
