@@ -199,9 +199,8 @@ Status project_frames_to_limits(std::vector<PoseVector>& frames, std::size_t fir
                                 std::span<const int> joints) {
     const std::size_t end = last < 0 ? frames.size() : std::min(frames.size(), std::size_t(last));
     for (std::size_t f = first; f < end; ++f) {
-        auto pose = unpack_pose(frames[f]);
-        REACHDB_TRY(pose);
-        if (project_to_limits(*pose, joints)) frames[f] = pack_pose(*pose);
+        REACHDB_ASSIGN_OR_RETURN(auto pose, unpack_pose(frames[f]));
+        if (project_to_limits(pose, joints)) frames[f] = pack_pose(pose);
     }
     return {};
 }

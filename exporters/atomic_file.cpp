@@ -23,7 +23,7 @@ Status write_file_atomic(const std::filesystem::path& path, std::string_view byt
     name.insert(0, ".").append(".XXXXXX");  // hidden temporary beside the target
     std::string temp = (folder / name).string();
     const int fd = ::mkstemp(temp.data());
-    if (fd < 0) return Error{cat("cannot write in ", folder, ": ", std::strerror(errno))};
+    if (fd < 0) return io_error(cat("cannot write in ", folder, ": ", std::strerror(errno)));
     size_t written = 0;
     while (written < bytes.size()) {
         const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
@@ -32,7 +32,7 @@ Status write_file_atomic(const std::filesystem::path& path, std::string_view byt
             const std::string reason = std::strerror(errno);
             ::close(fd);
             ::unlink(temp.c_str());
-            return Error{cat("cannot write ", path, ": ", reason)};
+            return io_error(cat("cannot write ", path, ": ", reason));
         }
         written += static_cast<size_t>(n);
     }
@@ -42,7 +42,7 @@ Status write_file_atomic(const std::filesystem::path& path, std::string_view byt
     if (!synced || ::rename(temp.c_str(), path.c_str()) != 0) {
         const std::string reason = std::strerror(errno);
         ::unlink(temp.c_str());
-        return Error{cat("cannot write ", path, ": ", reason)};
+        return io_error(cat("cannot write ", path, ": ", reason));
     }
     return {};
 }

@@ -84,7 +84,10 @@ class Lexer {
     int line_ = 1;
 };
 
-Error at(int line, const std::string& message) { return Error{cat("line ", line, ": ", message)}; }
+// A malformed file: the line where reading stopped and what was wrong there.
+Error at(int line, const std::string& message) {
+    return corrupt_error(cat("line ", line, ": ", message));
+}
 
 // A finite decimal number: optional sign, digits, fraction, exponent.
 std::optional<double> to_number(std::string_view s) {
@@ -204,10 +207,9 @@ Status read_hierarchy(Lexer& lx, BvhClip& clip) {
             if (!root && open.back().end_site) return at(t->line, "JOINT inside an End Site");
             if (clip.joints.size() >= static_cast<size_t>(kBvhMaxJoints))
                 return at(t->line, cat("more than ", kBvhMaxJoints, " joints"));
-            auto name = read_joint_name(lx, *t);
-            REACHDB_TRY(name);
+            REACHDB_ASSIGN_OR_RETURN(auto name, read_joint_name(lx, *t));
             BvhJoint joint;
-            joint.name = std::move(*name);
+            joint.name = std::move(name);
             joint.parent = root ? -1 : open.back().joint;
             clip.joints.push_back(std::move(joint));
             open.push_back({static_cast<int>(clip.joints.size()) - 1, false});
@@ -218,9 +220,8 @@ Status read_hierarchy(Lexer& lx, BvhClip& clip) {
             if (block.offset_seen) return at(t->line, cat("second OFFSET in joint ", joint.name));
             Vec3 v;
             for (int a = 0; a < 3; ++a) {
-                auto x = read_number(lx, "an OFFSET coordinate");
-                REACHDB_TRY(x);
-                v[a] = *x;
+                REACHDB_ASSIGN_OR_RETURN(auto x, read_number(lx, "an OFFSET coordinate"));
+                v[a] = x;
             }
             block.offset_seen = true;
             if (block.end_site)
@@ -321,25 +322,23 @@ Result<double> read_frame_time(Lexer& lx) {
 }
 
 Status read_motion(Lexer& lx, BvhClip& clip) {
-    auto frame_count = read_frame_count(lx);
-    REACHDB_TRY(frame_count);
-    auto frame_time = read_frame_time(lx);
-    REACHDB_TRY(frame_time);
-    clip.frame_time_s = *frame_time;
+    REACHDB_ASSIGN_OR_RETURN(auto frame_count, read_frame_count(lx));
+    REACHDB_ASSIGN_OR_RETURN(auto frame_time, read_frame_time(lx));
+    clip.frame_time_s = frame_time;
     const long long channels = clip.channel_count();
-    if (channels * *frame_count > kBvhMaxValues)
-        return at(lx.line(), cat(*frame_count, " frames of ", channels,
+    if (channels * frame_count > kBvhMaxValues)
+        return at(lx.line(), cat(frame_count, " frames of ", channels,
                                  " channels exceed the limit of ", kBvhMaxValues, " values"));
     if (channels == 0) {
         // Frame lines would be empty: nothing to read.
-        clip.frames.assign(static_cast<size_t>(*frame_count), {});
+        clip.frames.assign(static_cast<size_t>(frame_count), {});
     } else {
-        clip.frames.reserve(static_cast<size_t>(*frame_count));
-        for (long long f = 0; f < *frame_count; ++f) {
+        clip.frames.reserve(static_cast<size_t>(frame_count));
+        for (long long f = 0; f < frame_count; ++f) {
             auto first = lx.next();
             if (!first)
                 return at(lx.line(),
-                          cat("file ends after ", f, " of the ", *frame_count, " frames declared"));
+                          cat("file ends after ", f, " of the ", frame_count, " frames declared"));
             std::vector<double> values;
             values.reserve(static_cast<size_t>(channels));
             const int line = first->line;
@@ -364,7 +363,7 @@ Status read_motion(Lexer& lx, BvhClip& clip) {
     }
     if (const auto extra = lx.next())
         return at(extra->line,
-                  cat("data after the ", *frame_count, " frames declared: ", shown(extra->text)));
+                  cat("data after the ", frame_count, " frames declared: ", shown(extra->text)));
     return {};
 }
 

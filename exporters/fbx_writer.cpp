@@ -267,9 +267,8 @@ Result<std::string> encode_fbx(const Skeleton& skeleton, std::span<const Pose> f
 
 Status write_fbx(const std::filesystem::path& path, const Skeleton& skeleton,
                  std::span<const Pose> frames, double fps, const FbxOptions& options) {
-    Result<std::string> bytes = encode_fbx(skeleton, frames, fps, options);
-    if (!bytes) return bytes.error();
-    return write_file_atomic(path, *bytes);
+    REACHDB_ASSIGN_OR_RETURN(auto bytes, encode_fbx(skeleton, frames, fps, options));
+    return write_file_atomic(path, bytes);
 }
 
 }  // namespace reachdb

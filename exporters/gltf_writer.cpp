@@ -167,9 +167,8 @@ Result<std::string> encode_glb(const Skeleton& skeleton, std::span<const Pose> f
 
 Status write_glb(const std::filesystem::path& path, const Skeleton& skeleton,
                  std::span<const Pose> frames, double fps, const GltfOptions& options) {
-    Result<std::string> bytes = encode_glb(skeleton, frames, fps, options);
-    if (!bytes) return bytes.error();
-    return write_file_atomic(path, *bytes);
+    REACHDB_ASSIGN_OR_RETURN(auto bytes, encode_glb(skeleton, frames, fps, options));
+    return write_file_atomic(path, bytes);
 }
 
 }  // namespace reachdb

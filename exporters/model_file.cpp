@@ -297,56 +297,58 @@ struct Payload {
 Result<Payload> unframe(std::string_view bytes, std::string_view name, const char (&magic)[8],
                         std::string_view kind) {
     if (bytes.size() < 8)
-        return Error{
-            cat(name, ": is truncated or not a reachdb ", kind, " (", bytes.size(), " bytes)")};
+        return corrupt_error(
+            cat(name, ": is truncated or not a reachdb ", kind, " (", bytes.size(), " bytes)"));
     const bool is_model = std::memcmp(bytes.data(), kModelMagic, 8) == 0;
     const bool is_checkpoint = std::memcmp(bytes.data(), kCheckpointMagic, 8) == 0;
     if (std::memcmp(bytes.data(), magic, 8) != 0) {
         if (is_model || is_checkpoint)
             return Error{cat(name, ": is a reachdb network ",
                              is_model ? "model" : "training checkpoint", ", not a ", kind)};
-        return Error{cat(name, ": is not a reachdb ", kind, " (bad magic number)")};
+        return corrupt_error(cat(name, ": is not a reachdb ", kind, " (bad magic number)"));
     }
     if (bytes.size() < kHeaderBytes + kChecksumBytes)
-        return Error{cat(name, ": is truncated: ", bytes.size(), " bytes, the header alone is ",
-                         kHeaderBytes + kChecksumBytes)};
+        return corrupt_error(cat(name, ": is truncated: ", bytes.size(),
+                                 " bytes, the header alone is ", kHeaderBytes + kChecksumBytes));
     Reader r(bytes.substr(8), name);
     const std::uint32_t version = r.u32("version");
     const std::uint32_t reserved = r.u32("reserved");
     const std::uint64_t payload = r.get<std::uint64_t>("payload size");
     if (version < kOldestModelFileVersion || version > kModelFileVersion)
-        return Error{cat(name, ": is ", kind, " file version ", version,
-                         ": this build reads versions ", kOldestModelFileVersion, " to ",
-                         kModelFileVersion)};
+        return unsupported_error(cat(name, ": is ", kind, " file version ", version,
+                                     ": this build reads versions ", kOldestModelFileVersion,
+                                     " to ", kModelFileVersion));
     // Every version so far writes 0 here (found by tests/fuzz/model_fuzz:
     // ignoring it let two different files decode to the same model).
     if (reserved != 0)
-        return Error{cat(name, ": has ", reserved, " in the reserved header field: valid is 0")};
+        return corrupt_error(
+            cat(name, ": has ", reserved, " in the reserved header field: valid is 0"));
     const std::uint64_t expected = kHeaderBytes + payload + kChecksumBytes;
     if (bytes.size() < expected)
-        return Error{cat(name, ": is truncated: ", bytes.size(), " bytes of ", expected)};
+        return corrupt_error(cat(name, ": is truncated: ", bytes.size(), " bytes of ", expected));
     if (bytes.size() > expected)
-        return Error{cat(name, ": has ", bytes.size() - expected, " bytes after the checksum")};
+        return corrupt_error(
+            cat(name, ": has ", bytes.size() - expected, " bytes after the checksum"));
     std::uint64_t stored;
     std::memcpy(&stored, bytes.data() + kHeaderBytes + payload, 8);
     if (stored != fnv1a(bytes.substr(0, kHeaderBytes + payload)))
-        return Error{cat(name, ": is corrupt (checksum mismatch)")};
+        return corrupt_error(cat(name, ": is corrupt (checksum mismatch)"));
     return Payload{bytes.substr(kHeaderBytes, payload), version};
 }
 
 Result<std::string> read_file(const std::filesystem::path& path) {
     std::ifstream in(path, std::ios::binary);
-    if (!in) return Error{cat("cannot open ", path, ": no such file or not readable")};
+    if (!in) return io_error(cat("cannot open ", path, ": no such file or not readable"));
     std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (in.bad()) return Error{cat("cannot read ", path)};
+    if (in.bad()) return io_error(cat("cannot read ", path));
     return bytes;
 }
 
 Status finish_reading(const Reader& r, std::string_view name) {
-    if (r.failed()) return Error{r.error()};
+    if (r.failed()) return corrupt_error(r.error());
     if (r.remaining() != 0)
-        return Error{
-            cat(name, ": has ", r.remaining(), " unread payload bytes (mismatched layout)")};
+        return corrupt_error(
+            cat(name, ": has ", r.remaining(), " unread payload bytes (mismatched layout)"));
     return {};
 }
 
@@ -403,12 +405,14 @@ Status check_network_shape(const nn::NetworkModel& m, const nn::TrainParams& p, 
     expected.insert(expected.end(), p.hidden_dims.begin(), p.hidden_dims.end());
     expected.push_back(kPoseDims);
     if (m.mlp.dims() != expected)
-        return Error{cat(name, ": network ", i, " has ", m.mlp.layers.size(),
-                         " layers not matching its configuration (", kInputDims, " inputs, ",
-                         p.hidden_dims.size(), " hidden layers, ", kPoseDims, " outputs)")};
+        return corrupt_error(cat(name, ": network ", i, " has ", m.mlp.layers.size(),
+                                 " layers not matching its configuration (", kInputDims,
+                                 " inputs, ", p.hidden_dims.size(), " hidden layers, ", kPoseDims,
+                                 " outputs)"));
     if (m.input_norm.dims() != kInputDims || m.output_norm.dims() != kPoseDims)
-        return Error{cat(name, ": network ", i, " normalisers have ", m.input_norm.dims(), " and ",
-                         m.output_norm.dims(), " dims: valid is ", kInputDims, " and ", kPoseDims)};
+        return corrupt_error(cat(name, ": network ", i, " normalisers have ", m.input_norm.dims(),
+                                 " and ", m.output_norm.dims(), " dims: valid is ", kInputDims,
+                                 " and ", kPoseDims));
     return {};
 }
 }  // namespace
@@ -433,18 +437,17 @@ std::string encode_model(const nn::NetworkChain& chain) {
 }
 
 Result<nn::NetworkChain> decode_model(std::string_view bytes, std::string_view name) {
-    auto payload = unframe(bytes, name, kModelMagic, "network model");
-    REACHDB_TRY(payload);
-    Reader r(payload->bytes, name);
+    REACHDB_ASSIGN_OR_RETURN(auto payload, unframe(bytes, name, kModelMagic, "network model"));
+    Reader r(payload.bytes, name);
     const std::uint32_t inputs = r.u32("input size"), outputs = r.u32("output size");
     const std::uint32_t networks = r.bounded("network count", kMaxNetworks);
     if (!r.failed() && (inputs != kInputDims || outputs != kPoseDims || networks != kNetworkCount))
-        return Error{cat(name, ": is a chain of ", networks, " networks of ", inputs, " -> ",
-                         outputs, ": this build uses ", kNetworkCount, " of ", kInputDims, " -> ",
-                         kPoseDims)};
+        return unsupported_error(cat(name, ": is a chain of ", networks, " networks of ", inputs,
+                                     " -> ", outputs, ": this build uses ", kNetworkCount, " of ",
+                                     kInputDims, " -> ", kPoseDims));
     nn::NetworkChain chain;
-    chain.params = get_params(r, payload->version);
-    chain.dataset = get_dataset(r, payload->version);
+    chain.params = get_params(r, payload.version);
+    chain.dataset = get_dataset(r, payload.version);
     for (std::uint32_t i = 0; i < networks && !r.failed(); ++i) {
         nn::NetworkMetrics m;
         m.train_loss = r.f64("train loss");
@@ -458,7 +461,8 @@ Result<nn::NetworkChain> decode_model(std::string_view bytes, std::string_view n
             REACHDB_TRY(check_network_shape(chain.networks.back(), chain.params, int(i), name));
     }
     REACHDB_TRY(finish_reading(r, name));
-    if (Status s = chain.validate(); !s.ok()) return Error{cat(name, ": ", s.error().message)};
+    if (Status s = chain.validate(); !s.ok())
+        return corrupt_error(cat(name, ": ", s.error().message));
     return chain;
 }
 
@@ -468,9 +472,8 @@ Status save_model(const std::filesystem::path& path, const nn::NetworkChain& cha
 }
 
 Result<nn::NetworkChain> load_model(const std::filesystem::path& path) {
-    auto bytes = read_file(path);
-    REACHDB_TRY(bytes);
-    return decode_model(*bytes, path.string());
+    REACHDB_ASSIGN_OR_RETURN(auto bytes, read_file(path));
+    return decode_model(bytes, path.string());
 }
 
 std::string encode_checkpoint(const nn::ChainTrainingState& s) {
@@ -484,18 +487,18 @@ std::string encode_checkpoint(const nn::ChainTrainingState& s) {
 }
 
 Result<nn::ChainTrainingState> decode_checkpoint(std::string_view bytes, std::string_view name) {
-    auto payload = unframe(bytes, name, kCheckpointMagic, "training checkpoint");
-    REACHDB_TRY(payload);
-    Reader r(payload->bytes, name);
+    REACHDB_ASSIGN_OR_RETURN(auto payload,
+                             unframe(bytes, name, kCheckpointMagic, "training checkpoint"));
+    Reader r(payload.bytes, name);
     nn::ChainTrainingState s;
-    s.params = get_params(r, payload->version);
-    s.dataset = get_dataset(r, payload->version);
+    s.params = get_params(r, payload.version);
+    s.dataset = get_dataset(r, payload.version);
     s.current = r.i32("current network");
     const std::uint32_t n = r.bounded("network count", kNetworkCount);
     if (!r.failed() && (s.current < 0 || s.current > kNetworkCount ||
                         long(n) < std::min<long>(s.current + 1, kNetworkCount)))
-        return Error{cat(name, ": is at network ", s.current, " with ", n,
-                         " started: valid is 0 to ", kNetworkCount)};
+        return corrupt_error(cat(name, ": is at network ", s.current, " with ", n,
+                                 " started: valid is 0 to ", kNetworkCount));
     for (std::uint32_t i = 0; i < n && !r.failed(); ++i) {
         s.networks.push_back(get_trainer_state(r));
         if (r.failed()) break;
@@ -511,9 +514,8 @@ Status save_checkpoint(const std::filesystem::path& path, const nn::ChainTrainin
 }
 
 Result<nn::ChainTrainingState> load_checkpoint(const std::filesystem::path& path) {
-    auto bytes = read_file(path);
-    REACHDB_TRY(bytes);
-    return decode_checkpoint(*bytes, path.string());
+    REACHDB_ASSIGN_OR_RETURN(auto bytes, read_file(path));
+    return decode_checkpoint(bytes, path.string());
 }
 
 }  // namespace reachdb

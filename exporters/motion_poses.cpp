@@ -10,7 +10,8 @@ Result<std::vector<Pose>> motion_poses(const Motion& motion) {
     poses.reserve(motion.frames.size());
     for (std::size_t f = 0; f < motion.frames.size(); ++f) {
         Result<Pose> pose = unpack_pose(motion.frames[f]);
-        if (!pose) return Error{cat("motion frame ", f, ": ", pose.error().message)};
+        if (!pose)
+            return Error{cat("motion frame ", f, ": ", pose.error().message), pose.error().kind};
         poses.push_back(std::move(*pose));
     }
     return poses;

@@ -91,9 +91,8 @@ Status write_keyframe_strip_png(const std::filesystem::path& path, std::span<con
         if (m.keyframes.size() != static_cast<std::size_t>(kKeyframeCount))
             return Error{cat("motion ", row, " has ", m.keyframes.size(),
                              " keyframes: ", kKeyframeCount, " are needed")};
-        auto skeleton = make_skeleton(m.params.height_m);
-        REACHDB_TRY(skeleton);
-        const BodyCapsules body = make_body_capsules(*skeleton);
+        REACHDB_ASSIGN_OR_RETURN(auto skeleton, make_skeleton(m.params.height_m));
+        const BodyCapsules body = make_body_capsules(skeleton);
         const double top = row * (o.cell_height_px + label_px);
         cairo_set_source_rgb(c, 0.1, 0.1, 0.1);
         cairo_move_to(c, 4, top + 13);
@@ -103,9 +102,9 @@ Status write_keyframe_strip_png(const std::filesystem::path& path, std::span<con
                                .c_str());
         for (int col = 0; col < cols; ++col) {
             const int k = o.keyframes[static_cast<std::size_t>(col)];
-            auto pose = unpack_pose(m.keyframes[static_cast<std::size_t>(k)]);
-            REACHDB_TRY(pose);
-            const WorldPose w = forward_kinematics(*skeleton, *pose);
+            REACHDB_ASSIGN_OR_RETURN(auto pose,
+                                     unpack_pose(m.keyframes[static_cast<std::size_t>(k)]));
+            const WorldPose w = forward_kinematics(skeleton, pose);
             // 2.3 m of height fits the cell; the figure stands a little left of centre.
             Projection p{Vec3(std::cos(yaw), 0, -std::sin(yaw)),
                          Vec3(std::sin(yaw), 0, std::cos(yaw)), o.cell_height_px / 2.3,
@@ -163,7 +162,7 @@ Status write_keyframe_strip_png(const std::filesystem::path& path, std::span<con
     }
     std::string png;
     if (cairo_surface_write_to_png_stream(surface.get(), append_png, &png) != CAIRO_STATUS_SUCCESS)
-        return Error{cat("cairo could not encode the PNG for ", path.string())};
+        return io_error(cat("cairo could not encode the PNG for ", path.string()));
     return write_file_atomic(path, png);
 }
 

@@ -38,7 +38,7 @@ Result<ChainDataset> make_chain_dataset(std::span<const Motion> motions) {
             return Error{cat("motion ", m, " has ", motion.keyframes.size(),
                              " keyframes: valid is ", kKeyframeCount)};
         if (Status s = motion.params.validate(); !s.ok())
-            return Error{cat("motion ", m, ": ", s.error().message)};
+            return Error{cat("motion ", m, ": ", s.error().message), s.error().kind};
         for (int k = 0; k < kKeyframeCount; ++k)
             for (int c = 0; c < kPoseDims; ++c) {
                 const float v = motion.keyframes[std::size_t(k)][std::size_t(c)];

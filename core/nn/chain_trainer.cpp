@@ -58,9 +58,8 @@ Result<ChainTrainingState> start_chain_training(const ChainDataset& dataset,
                                                 const TrainParams& params, std::string label,
                                                 const DataSplit& split) {
     REACHDB_TRY(params.validate());
-    auto checked = explicit_split(dataset.size(), split.validation);
-    REACHDB_TRY(checked);
-    if (checked->training != split.training)
+    REACHDB_ASSIGN_OR_RETURN(auto checked, explicit_split(dataset.size(), split.validation));
+    if (checked.training != split.training)
         return Error{cat("split has ", split.training.size(), " training and ",
                          split.validation.size(), " validation rows of ", dataset.size(),
                          ": valid is every other row in training")};
@@ -105,9 +104,8 @@ Status train_chain(const ChainDataset& dataset, ChainTrainingState& state,
                     : network_set(dataset, i, split.validation);
         const std::uint64_t seed = network_seed(p.seed, i);
         if (int(state.networks.size()) <= i) {
-            auto fresh = start_training(train, p, seed);
-            REACHDB_TRY(fresh);
-            state.networks.push_back(std::move(*fresh));
+            REACHDB_ASSIGN_OR_RETURN(auto fresh, start_training(train, p, seed));
+            state.networks.push_back(std::move(fresh));
         }
         TrainerState& ts = state.networks[std::size_t(i)];
         NetworkTrainer trainer(train, validation, p, seed, ts);

@@ -205,10 +205,9 @@ class IkCorrector final : public MotionCorrector {
     Status plant_feet(std::vector<PoseVector>& frames, double fps) override {
         pelvis_shift_m_.assign(frames.size(), Vec3::Zero());
         for (std::size_t f = 1; f < frames.size(); ++f) {
-            auto pose = unpack_pose(frames[f]);
-            REACHDB_TRY(pose);
-            const Pose p = planted(*pose, leg_soft_zone_m(f, fps));
-            pelvis_shift_m_[f] = pose->root_ws - p.root_ws;
+            REACHDB_ASSIGN_OR_RETURN(auto pose, unpack_pose(frames[f]));
+            const Pose p = planted(pose, leg_soft_zone_m(f, fps));
+            pelvis_shift_m_[f] = pose.root_ws - p.root_ws;
             frames[f] = pack_pose(p);
         }
         return {};
@@ -219,9 +218,8 @@ class IkCorrector final : public MotionCorrector {
         if (n < 2) return {};
         std::vector<Pose> poses(n);
         for (std::size_t f = 0; f < n; ++f) {
-            auto p = unpack_pose(frames[f]);
-            REACHDB_TRY(p);
-            poses[f] = *p;
+            REACHDB_ASSIGN_OR_RETURN(auto p, unpack_pose(frames[f]));
+            poses[f] = p;
         }
         // Most motions have no frame below the margin: one clearance per frame.
         std::vector<char> low(n, 0);
@@ -431,9 +429,8 @@ CorrectorFactory make_ik_corrector(const IkOptions& options) {
     return [options](const Skeleton& skeleton,
                      const ReachParams& params) -> Result<std::unique_ptr<MotionCorrector>> {
         REACHDB_TRY(options.validate());
-        auto body = make_reach_body(skeleton.height_m);
-        if (!body.ok()) return body.error();
-        return std::unique_ptr<MotionCorrector>(new IkCorrector(std::move(*body), params, options));
+        REACHDB_ASSIGN_OR_RETURN(auto body, make_reach_body(skeleton.height_m));
+        return std::unique_ptr<MotionCorrector>(new IkCorrector(std::move(body), params, options));
     };
 }
 

@@ -59,9 +59,8 @@ Result<WorldPose> world_of(const Skeleton& sk, const PoseVector& v, const JointS
     }
     std::optional<Pose> checked;
     if (!plain) {
-        auto pose = unpack_pose(v);
-        REACHDB_TRY(pose);
-        checked = *pose;
+        REACHDB_ASSIGN_OR_RETURN(auto pose, unpack_pose(v));
+        checked = pose;
     }
     WorldPose w;
     for (int j = 0; j < kJointCount; ++j) {
@@ -84,19 +83,19 @@ Result<SynthesisResiduals> residuals_of(const Skeleton& sk, const ReachParams& p
                                         const std::vector<PoseVector>& frames) {
     SynthesisResiduals r;
     const std::size_t n = frames.size();
-    auto first = world_of(sk, frames.front(), n == 1 ? kFeetAndPalmJoints : kFeetJoints);
-    REACHDB_TRY(first);
-    const auto feet0 = foot_points_ws(sk, *first);
+    REACHDB_ASSIGN_OR_RETURN(
+        auto first, world_of(sk, frames.front(), n == 1 ? kFeetAndPalmJoints : kFeetJoints));
+    const auto feet0 = foot_points_ws(sk, first);
     r.foot_slide_m = 0;  // the first frame slides by nothing
-    WorldPose last = *first;
+    WorldPose last = first;
     for (std::size_t f = 1; f < n; ++f) {
         const bool is_last = f + 1 == n;
-        auto w = world_of(sk, frames[f], is_last ? kFeetAndPalmJoints : kFeetJoints);
-        REACHDB_TRY(w);
-        const auto feet = foot_points_ws(sk, *w);
+        REACHDB_ASSIGN_OR_RETURN(
+            auto w, world_of(sk, frames[f], is_last ? kFeetAndPalmJoints : kFeetJoints));
+        const auto feet = foot_points_ws(sk, w);
         for (std::size_t i = 0; i < feet.size(); ++i)
             r.foot_slide_m = std::max(r.foot_slide_m, (feet[i] - feet0[i]).norm());
-        if (is_last) last = *w;
+        if (is_last) last = w;
     }
     r.hand_position_m = (palm_position_ws(sk, last) - p.goal_ws).norm();
     r.hand_rotation_rad = rotation_angle_between(palm_rotation_ws(last), p.goal_rot);
@@ -108,9 +107,9 @@ Result<double> palm_path_length_m(const Skeleton& sk, const KeyframeSpline& spli
     double length = 0;
     Vec3 previous = Vec3::Zero(), first = Vec3::Zero();
     for (int s = 0; s <= samples; ++s) {
-        auto w = world_of(sk, evaluate_pose(spline, double(s) / samples), kPalmJoints);
-        REACHDB_TRY(w);
-        const Vec3 palm = palm_position_ws(sk, *w);
+        REACHDB_ASSIGN_OR_RETURN(
+            auto w, world_of(sk, evaluate_pose(spline, double(s) / samples), kPalmJoints));
+        const Vec3 palm = palm_position_ws(sk, w);
         if (s == 0)
             first = palm;
         else
@@ -123,12 +122,12 @@ Result<double> palm_path_length_m(const Skeleton& sk, const KeyframeSpline& spli
 
 Status synthesize_one(const Skeleton& sk, const ReachParams& p, const PoseVector* keyframes,
                       const SynthesisParams& params, SynthesizedMotion& out) {
-    auto spline = fit_keyframe_spline(std::span<const PoseVector>(keyframes, kKeyframeCount));
-    REACHDB_TRY(spline);
+    REACHDB_ASSIGN_OR_RETURN(
+        auto spline, fit_keyframe_spline(std::span<const PoseVector>(keyframes, kKeyframeCount)));
     double straight_m = 0;
-    auto length = palm_path_length_m(sk, *spline, params.path_samples, straight_m);
-    REACHDB_TRY(length);
-    const double t_s = min_jerk_duration_s(*length, p.velocity_mps);
+    REACHDB_ASSIGN_OR_RETURN(auto length,
+                             palm_path_length_m(sk, spline, params.path_samples, straight_m));
+    const double t_s = min_jerk_duration_s(length, p.velocity_mps);
     // Frames exactly 1/fps apart: the duration rounds up to a whole frame.
     const int intervals = std::max(1, int(std::ceil(t_s * params.fps - 1e-9)));
     Motion& m = out.motion;
@@ -137,27 +136,23 @@ Status synthesize_one(const Skeleton& sk, const ReachParams& p, const PoseVector
     m.fps = params.fps;
     m.duration_s = intervals / params.fps;
     m.keyframes.assign(keyframes, keyframes + kKeyframeCount);
-    m.frames = sample_frames(*spline, intervals + 1);
+    m.frames = sample_frames(spline, intervals + 1);
     // The spline passes through them up to the QR solve's rounding; make the ends exact.
     m.frames.front() = keyframes[0];
     m.frames.back() = keyframes[kKeyframeCount - 1];
 
-    auto before = residuals_of(sk, p, m.frames);
-    REACHDB_TRY(before);
-    out.before = *before;
-    out.after = *before;
+    REACHDB_ASSIGN_OR_RETURN(auto before, residuals_of(sk, p, m.frames));
+    out.before = before;
+    out.after = before;
     if (params.post_process && params.corrector) {
-        auto corrector = params.corrector(sk, p);
-        if (!corrector.ok()) return corrector.error();  // REACHDB_TRY would copy the unique_ptr
+        REACHDB_ASSIGN_OR_RETURN(auto corrector, params.corrector(sk, p));
         // Every frame inside the joint ranges (the first is the standing
         // start, already inside): the network misses the zero-width angles
         // (clavicle, forearm and wrist twist) in every motion.
         REACHDB_TRY(project_frames_to_limits(m.frames, 1));
-        auto end_pose = unpack_pose(m.frames.back());
-        REACHDB_TRY(end_pose);
-        auto corrected = (*corrector)->correct_end(*end_pose);
-        REACHDB_TRY(corrected);
-        blend_end_correction(m.frames, pack_pose(*corrected));
+        REACHDB_ASSIGN_OR_RETURN(auto end_pose, unpack_pose(m.frames.back()));
+        REACHDB_ASSIGN_OR_RETURN(auto corrected, corrector->correct_end(end_pose));
+        blend_end_correction(m.frames, pack_pose(corrected));
         // A quaternion blend between two in-range poses can leave a range;
         // the corrected end is inside (the IK keeps its DOFs in bounds). The
         // blend turns only the joints the IK solves (core/generate
@@ -169,17 +164,16 @@ Status synthesize_one(const Skeleton& sk, const ReachParams& p, const PoseVector
             project_frames_to_limits(m.frames, 1, long(m.frames.size()) - 1, kSolvedJoints));
         // The blend moves the hips; the legs follow so the feet stay put. The
         // first frame is the standing start, already planted.
-        REACHDB_TRY((*corrector)->plant_feet(m.frames, params.fps));
-        REACHDB_TRY((*corrector)->push_apart(m.frames, params.fps));
-        auto after = residuals_of(sk, p, m.frames);
-        REACHDB_TRY(after);
-        out.after = *after;
+        REACHDB_TRY(corrector->plant_feet(m.frames, params.fps));
+        REACHDB_TRY(corrector->push_apart(m.frames, params.fps));
+        REACHDB_ASSIGN_OR_RETURN(auto after, residuals_of(sk, p, m.frames));
+        out.after = after;
         out.post_processed = true;
     }
     m.metrics.hand_position_error_m = out.after.hand_position_m;
     m.metrics.hand_rotation_error_rad = out.after.hand_rotation_rad;
     m.metrics.max_foot_slide_m = out.after.foot_slide_m;
-    if (straight_m > 0) m.metrics.path_straightness = *length / straight_m;
+    if (straight_m > 0) m.metrics.path_straightness = length / straight_m;
     return {};
 }
 }  // namespace
@@ -252,13 +246,12 @@ Result<std::vector<SynthesizedMotion>> synthesize(const NetworkChain& chain,
     for (long i = 0; i < n; ++i) {
         const ReachParams& p = requests[std::size_t(i)];
         if (Status s = p.validate(); !s.ok())
-            return Error{cat("request ", i, ": ", s.error().message)};
-        auto sk = make_skeleton(p.height_m);
-        REACHDB_TRY(sk);
-        const PoseVector start = pack_pose(standing_pose(*sk));
+            return Error{cat("request ", i, ": ", s.error().message), s.error().kind};
+        REACHDB_ASSIGN_OR_RETURN(auto sk, make_skeleton(p.height_m));
+        const PoseVector start = pack_pose(standing_pose(sk));
         for (int c = 0; c < kPoseDims; ++c) starts(i, c) = start[std::size_t(c)];
         conditions.row(i) = condition_row(p);
-        skeletons.push_back(std::move(*sk));
+        skeletons.push_back(std::move(sk));
     }
     for (long i = n; i < rows; ++i) {
         starts.row(i) = starts.row(0);

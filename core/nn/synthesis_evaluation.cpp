@@ -72,9 +72,8 @@ MotionErrorSummary summarise(const std::vector<MotionFigures>& figures,
 }
 
 Result<WorldPose> world_of(const Skeleton& sk, const PoseVector& v) {
-    auto pose = unpack_pose(v);
-    REACHDB_TRY(pose);
-    return forward_kinematics(sk, *pose);
+    REACHDB_ASSIGN_OR_RETURN(auto pose, unpack_pose(v));
+    return forward_kinematics(sk, pose);
 }
 
 // Mean joint distance at the keyframe times (see the header).
@@ -83,40 +82,34 @@ Result<double> joint_position_error_m(const Skeleton& sk, const Motion& truth,
     const std::size_t n = synth.frames.size();
     double sum = 0;
     for (int k = 0; k < kKeyframeCount; ++k) {
-        auto gt = world_of(sk, truth.keyframes[std::size_t(k)]);
-        REACHDB_TRY(gt);
+        REACHDB_ASSIGN_OR_RETURN(auto gt, world_of(sk, truth.keyframes[std::size_t(k)]));
         const double at = double(k) / double(kKeyframeCount - 1) * double(n - 1);
         const std::size_t f0 = std::min(std::size_t(std::floor(at)), n - 1);
         const std::size_t f1 = std::min(f0 + 1, n - 1);
         const double w = at - double(f0);
-        auto a = world_of(sk, synth.frames[f0]);
-        REACHDB_TRY(a);
-        auto b = world_of(sk, synth.frames[f1]);
-        REACHDB_TRY(b);
+        REACHDB_ASSIGN_OR_RETURN(auto a, world_of(sk, synth.frames[f0]));
+        REACHDB_ASSIGN_OR_RETURN(auto b, world_of(sk, synth.frames[f1]));
         for (int j = 0; j < kJointCount; ++j) {
             const Vec3 p =
-                (1 - w) * a->position_ws[std::size_t(j)] + w * b->position_ws[std::size_t(j)];
-            sum += (p - gt->position_ws[std::size_t(j)]).norm();
+                (1 - w) * a.position_ws[std::size_t(j)] + w * b.position_ws[std::size_t(j)];
+            sum += (p - gt.position_ws[std::size_t(j)]).norm();
         }
     }
     return sum / double(kKeyframeCount * kJointCount);
 }
 
 Result<MotionFigures> measure(const Motion& truth, const Motion& synth) {
-    auto body = make_reach_body(truth.params.height_m);
-    REACHDB_TRY(body);
-    auto metrics = measure_motion(*body, synth);
-    REACHDB_TRY(metrics);
-    auto joint = joint_position_error_m(body->skeleton, truth, synth);
-    REACHDB_TRY(joint);
+    REACHDB_ASSIGN_OR_RETURN(auto body, make_reach_body(truth.params.height_m));
+    REACHDB_ASSIGN_OR_RETURN(auto metrics, measure_motion(body, synth));
+    REACHDB_ASSIGN_OR_RETURN(auto joint, joint_position_error_m(body.skeleton, truth, synth));
     MotionFigures f;
     f.ok = true;
-    f.hand_position_m = metrics->hand_position_error_m;
-    f.hand_rotation_rad = metrics->hand_rotation_error_rad;
-    f.joint_position_m = *joint;
-    f.foot_slide_m = metrics->max_foot_slide_m;
-    f.min_clearance_m = metrics->min_clearance_m;
-    f.limit_violation_rad = metrics->limit_violation_rad;
+    f.hand_position_m = metrics.hand_position_error_m;
+    f.hand_rotation_rad = metrics.hand_rotation_error_rad;
+    f.joint_position_m = joint;
+    f.foot_slide_m = metrics.max_foot_slide_m;
+    f.min_clearance_m = metrics.min_clearance_m;
+    f.limit_violation_rad = metrics.limit_violation_rad;
     return f;
 }
 
@@ -193,13 +186,11 @@ Result<SynthesisEvaluation> evaluate_synthesis(const NetworkChain& chain,
             return Error{cat("motion ", i, " has ", truth[i].keyframes.size(),
                              " keyframes: valid is ", kKeyframeCount)};
     SynthesisEvaluation e;
-    auto before = evaluate_one_way(chain, truth, {}, params);
-    REACHDB_TRY(before);
-    e.before = *before;
+    REACHDB_ASSIGN_OR_RETURN(auto before, evaluate_one_way(chain, truth, {}, params));
+    e.before = before;
     if (corrector) {
-        auto after = evaluate_one_way(chain, truth, corrector, params);
-        REACHDB_TRY(after);
-        e.after = *after;
+        REACHDB_ASSIGN_OR_RETURN(auto after, evaluate_one_way(chain, truth, corrector, params));
+        e.after = after;
     }
     std::vector<MotionFigures> reference;
     for (const Motion& m : truth) {

@@ -83,10 +83,9 @@ Result<TrainerState> start_training(const SupervisedSet& train, const TrainParam
     std::vector<int> dims{int(train.inputs.cols())};
     dims.insert(dims.end(), params.hidden_dims.begin(), params.hidden_dims.end());
     dims.push_back(int(train.targets.cols()));
-    auto mlp = make_mlp(dims, params.init, seed);
-    REACHDB_TRY(mlp);
+    REACHDB_ASSIGN_OR_RETURN(auto mlp, make_mlp(dims, params.init, seed));
     TrainerState s;
-    s.model = {std::move(*mlp), fit_normalizer(train.inputs), fit_normalizer(train.targets)};
+    s.model = {std::move(mlp), fit_normalizer(train.inputs), fit_normalizer(train.targets)};
     s.best = s.model;
     s.optimizer = make_optimizer_state(params.optimizer, s.model.mlp);
     s.best_validation_loss = INFINITY;

@@ -38,6 +38,12 @@ std::string message_of(std::string_view bytes) {
     return r.ok() ? "" : r.error().message;
 }
 
+ErrorKind kind_of(std::string_view bytes) {
+    auto r = decode_model(bytes, "m.rnn");
+    REQUIRE_FALSE(r.ok());
+    return r.error().kind;
+}
+
 // Rewrite the checksum so a deliberate edit passes the integrity check.
 void fix_checksum(std::string& bytes) {
     std::uint64_t h = 0xcbf29ce484222325ull;
@@ -74,6 +80,7 @@ TEST_CASE("corrupt, truncated and mismatched model files are refused", "[nn][mod
     std::string flipped = good;
     flipped[good.size() / 2] ^= 0x10;
     CHECK(message_of(flipped) == "m.rnn: is corrupt (checksum mismatch)");
+    CHECK(kind_of(flipped) == ErrorKind::kCorrupt);
 
     CHECK(message_of(good.substr(0, good.size() - 100)).find("m.rnn: is truncated") == 0);
     CHECK(
@@ -84,6 +91,8 @@ TEST_CASE("corrupt, truncated and mismatched model files are refused", "[nn][mod
     std::string magic = good;
     magic[0] = 'X';
     CHECK(message_of(magic) == "m.rnn: is not a reachdb network model (bad magic number)");
+    CHECK(kind_of(magic) == ErrorKind::kCorrupt);
+    CHECK(kind_of(good.substr(0, good.size() - 100)) == ErrorKind::kCorrupt);
 
     std::string reserved = good;
     reserved[15] = char(0xa7);  // found by libFuzzer: decoded, then encoded with a 0 there
@@ -97,6 +106,7 @@ TEST_CASE("corrupt, truncated and mismatched model files are refused", "[nn][mod
     CHECK(message_of(version) == cat("m.rnn: is network model file version 9: this build reads "
                                      "versions 1 to ",
                                      kModelFileVersion));
+    CHECK(kind_of(version) == ErrorKind::kUnsupported);  // a newer build may read it
 
     // A chain of 9 networks is well-formed but not what this build runs.
     NetworkChain nine = small_chain();
@@ -118,6 +128,14 @@ TEST_CASE("corrupt, truncated and mismatched model files are refused", "[nn][mod
     const auto missing = load_model(temp_path("missing.rnn"));
     REQUIRE_FALSE(missing.ok());
     CHECK(missing.error().message.find("cannot open") == 0);
+    CHECK(missing.error().kind == ErrorKind::kIo);
+    // Not a model at all (a BVH header): the reader says corrupt, not I/O.
+    const auto text = temp_path("text.rnn");
+    std::ofstream(text) << "HIERARCHY\nROOT Hips\n";
+    const auto wrong = load_model(text);
+    std::filesystem::remove(text);
+    REQUIRE_FALSE(wrong.ok());
+    CHECK(wrong.error().kind == ErrorKind::kCorrupt);
 }
 
 TEST_CASE("checkpoints round-trip and refuse damage", "[nn][model_file]") {
