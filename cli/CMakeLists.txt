@@ -10,6 +10,7 @@ add_executable(reachdb
   motion_filter_options.cpp
   motion_output.cpp
   query_command.cpp
+  clip_writer.cpp
   export_command.cpp
   export_preset.cpp
   blend_space.cpp

@@ -1,10 +1,11 @@
 // reachdb check: SQLite's integrity check plus the domain checks of
 // db/library_check.hpp. Exit 0 when sound, 1 with the problems listed,
-// 2 when the file cannot be opened as a library at all.
+// else the code of the error that stopped it (cli/exit_codes.hpp).
 #include <iostream>
 #include <memory>
 
 #include "cli/commands.hpp"
+#include "cli/exit_codes.hpp"
 #include "db/library.hpp"
 #include "db/library_check.hpp"
 
@@ -12,26 +13,22 @@ namespace reachdb::cli {
 
 namespace {
 
-constexpr int kExitProblemsFound = 1;
-
 struct CheckOptions {
     std::string library = std::string(db::kDefaultLibraryPath);
 };
 
 // The number of problems; the library is closed on return.
 size_t run_check(const CheckOptions& o) {
-    auto lib = db::Library::open(o.library, {.access = db::Access::kReadOnly});
-    if (!lib) throw UsageError(lib.error().message);
-    auto report = db::check_library(*lib);
-    if (!report) throw UsageError(report.error().message);
-    for (const auto& p : report->problems) std::cout << o.library << ": " << p << '\n';
-    std::cout << o.library << ": " << (report->ok() ? "ok" : "PROBLEMS FOUND") << " ("
-              << report->motions_checked << " motions, " << report->frames_checked
+    auto lib = unwrap(db::Library::open(o.library, {.access = db::Access::kReadOnly}));
+    auto report = unwrap(db::check_library(lib));
+    for (const auto& p : report.problems) std::cout << o.library << ": " << p << '\n';
+    std::cout << o.library << ": " << (report.ok() ? "ok" : "PROBLEMS FOUND") << " ("
+              << report.motions_checked << " motions, " << report.frames_checked
               << " frames checked"
-              << (report->ok() ? ""
-                               : ", " + std::to_string(report->problems.size()) + " problem lines")
+              << (report.ok() ? ""
+                              : ", " + std::to_string(report.problems.size()) + " problem lines")
               << ")\n";
-    return report->problems.size();
+    return report.problems.size();
 }
 
 }  // namespace

@@ -1,15 +1,10 @@
 #pragma once
 // Every subcommand registers itself on the app; main.cpp only lists them.
 #include <CLI/CLI.hpp>
-#include <stdexcept>
-#include <string>
+
+#include "cli/command_failed.hpp"
 
 namespace reachdb::cli {
-
-// Bad input or a failed operation: main prints "reachdb: <message>" and exits 2.
-struct UsageError : std::runtime_error {
-    using std::runtime_error::runtime_error;
-};
 
 // A command that ran to its end with an outcome for scripts (check: problems
 // found): main exits with `code` after everything printed.

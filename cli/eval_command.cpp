@@ -154,54 +154,47 @@ void print_table(const json& j, const nn::ChainAccuracy& acc, const nn::ChainAcc
 int64_t store_summary(const EvalCli& cli, const nn::NetworkChain& chain, const json& summary) {
     std::ifstream in(cli.model, std::ios::binary);
     const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-    auto lib = db::Library::open(cli.library, {.access = db::Access::kReadWrite});
-    if (!lib) throw UsageError(lib.error().message);
-    auto found = db::find_model_by_sha256(*lib, db::sha256_hex(bytes));
-    if (!found) throw UsageError(found.error().message);
+    auto lib = unwrap(db::Library::open(cli.library, {.access = db::Access::kReadWrite}));
+    auto found = unwrap(db::find_model_by_sha256(lib, db::sha256_hex(bytes)));
     int64_t id = 0;
-    if (*found) {
-        id = **found;
+    if (found) {
+        id = *found;
     } else {
-        auto added = db::register_model(*lib, cli.model, chain);
-        if (!added) throw UsageError(added.error().message);
-        id = *added;
+        id = unwrap(db::register_model(lib, cli.model, chain));
     }
-    auto text = db::model_validation_metrics(*lib, id);
-    if (!text) throw UsageError(text.error().message);
-    json metrics = json::accept(*text) ? json::parse(*text) : json::object();
+    auto text = unwrap(db::model_validation_metrics(lib, id));
+    json metrics = json::accept(text) ? json::parse(text) : json::object();
     if (!metrics.is_object()) metrics = json::object();
     metrics["eval"] = summary;
-    if (Status s = db::set_model_validation_metrics(*lib, id, metrics.dump()); !s.ok())
-        throw UsageError(s.error().message);
+    check(db::set_model_validation_metrics(lib, id, metrics.dump()));
     return id;
 }
 
 void run_eval(const EvalCli& cli) {
     if (cli.limit < 0)
-        throw UsageError(cat("--limit ", cli.limit, " is invalid: valid is 0 (all) or more"));
+        fail(Error{cat("--limit ", cli.limit, " is invalid: valid is 0 (all) or more")});
     if (!(cli.fps > 0) || !std::isfinite(cli.fps))
-        throw UsageError(cat("--fps ", cli.fps, " is invalid: valid is a positive number"));
-    auto chain = load_model(cli.model);
-    if (!chain) throw UsageError(chain.error().message);
-    const TrainingSet set = load_training_set(cli.library, filter_from_label(chain->dataset.label));
-    auto rows = nn::validation_rows(*chain, set.dataset);
+        fail(Error{cat("--fps ", cli.fps, " is invalid: valid is a positive number")});
+    auto chain = unwrap(load_model(cli.model));
+    const TrainingSet set = load_training_set(cli.library, filter_from_label(chain.dataset.label));
+    auto rows = nn::validation_rows(chain, set.dataset);
     if (!rows)
-        throw UsageError(cat(cli.library, ": ", rows.error().message,
-                             " (evaluate on the library the model was trained on)"));
+        fail(Error{cat(cli.library, ": ", rows.error().message,
+                       " (evaluate on the library the model was trained on)"),
+                   rows.error().kind});
     if (cli.limit > 0 && std::size_t(cli.limit) < rows->size())
         rows->resize(std::size_t(cli.limit));
     const auto start = std::chrono::steady_clock::now();
     std::cerr << "reachdb: evaluating on " << rows->size() << " held-out motions\n";
-    const nn::ChainAccuracy acc = nn::evaluate_accuracy(*chain, set.dataset, *rows);
-    const nn::ChainAccuracy base = nn::evaluate_mean_baseline(*chain, set.dataset, *rows);
+    const nn::ChainAccuracy acc = nn::evaluate_accuracy(chain, set.dataset, *rows);
+    const nn::ChainAccuracy base = nn::evaluate_mean_baseline(chain, set.dataset, *rows);
     std::vector<Motion> truth;
     truth.reserve(rows->size());
     for (long r : *rows) truth.push_back(set.data.motions[std::size_t(r)]);
     nn::SynthesisEvaluationParams sp;
     sp.fps = cli.fps;
-    auto syn = nn::evaluate_synthesis(
-        *chain, truth, cli.no_ik ? nn::CorrectorFactory{} : nn::make_ik_corrector(), sp);
-    if (!syn) throw UsageError(syn.error().message);
+    auto syn = unwrap(nn::evaluate_synthesis(
+        chain, truth, cli.no_ik ? nn::CorrectorFactory{} : nn::make_ik_corrector(), sp));
     const double eval_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -223,16 +216,16 @@ void run_eval(const EvalCli& cli) {
           {"clearance_margin_m", sp.clearance_margin_m},
           {"limit_tolerance_rad", sp.limit_tolerance_rad},
           {"joint_error_times", "the 11 keyframe times of each motion's own duration"},
-          {"before_ik", summary_json(syn->before)},
-          {"after_ik", cli.no_ik ? json(nullptr) : summary_json(syn->after)},
-          {"ground_truth", summary_json(syn->ground_truth)}}},
+          {"before_ik", summary_json(syn.before)},
+          {"after_ik", cli.no_ik ? json(nullptr) : summary_json(syn.after)},
+          {"ground_truth", summary_json(syn.ground_truth)}}},
         {"seconds", eval_s},
     };
-    const int64_t id = store_summary(cli, *chain, j);
+    const int64_t id = store_summary(cli, chain, j);
     if (cli.json)
         std::cout << j.dump(2) << "\n";
     else
-        print_table(j, acc, base, *syn, !cli.no_ik, sp);
+        print_table(j, acc, base, syn, !cli.no_ik, sp);
     std::cerr << "reachdb: evaluated in " << fixed(eval_s, 1) << " s; summary stored in model "
               << id << "'s validation_metrics in " << cli.library << "\n";
 }

@@ -62,19 +62,17 @@ std::string rejection_text(const std::array<std::int64_t, kRejectReasonCount>& r
 std::array<std::int64_t, kRejectReasonCount> stored_rejections(db::Library& lib,
                                                                const db::Job& job) {
     std::array<std::int64_t, kRejectReasonCount> out{};
-    auto stmt = lib.cached("SELECT reason, count FROM job_rejections WHERE job_id = ?1");
-    if (!stmt) throw UsageError(stmt.error().message);
-    (*stmt)->bind(1, job.id);
+    auto stmt = unwrap(lib.cached("SELECT reason, count FROM job_rejections WHERE job_id = ?1"));
+    stmt->bind(1, job.id);
     for (;;) {
-        auto row = (*stmt)->step();
-        if (!row) throw UsageError(row.error().message);
-        if (!*row) break;
-        const std::string reason = (*stmt)->column_text(0);
+        auto row = unwrap(stmt->step());
+        if (!row) break;
+        const std::string reason = stmt->column_text(0);
         for (int r = 0; r < kRejectReasonCount; ++r)
             if (reason == reject_reason_name(static_cast<RejectReason>(r)))
-                out[r] += (*stmt)->column_int(1);
+                out[r] += stmt->column_int(1);
     }
-    (*stmt)->reset();
+    stmt->reset();
     return out;
 }
 
@@ -84,8 +82,7 @@ void write_batch(db::Library& lib, const db::Job& job, std::int64_t sweep_id, st
                  std::uint64_t first_item, const std::vector<BatchItem>& items,
                  std::array<std::int64_t, kRejectReasonCount>& rejected) {
     std::array<std::int64_t, kRejectReasonCount> batch_rejected{};
-    auto txn = db::WriteTransaction::begin(lib);
-    if (!txn) throw UsageError(txn.error().message);
+    auto txn = unwrap(db::WriteTransaction::begin(lib));
     std::vector<db::MotionRecord> records;
     std::vector<std::int64_t> job_items;
     job_items.reserve(items.size());
@@ -104,73 +101,67 @@ void write_batch(db::Library& lib, const db::Job& job, std::int64_t sweep_id, st
         record.validation = item.validation;
     }
     // One pass for the batch: the goals go into the R*Tree together (db/goal_rtree.hpp).
-    if (auto ids = db::insert_motions_in_transaction(lib, records, {&job, job_items}); !ids)
-        throw UsageError(ids.error().message);
-    auto up = lib.cached(
-        "INSERT INTO job_rejections (job_id, reason, count) VALUES (?1, ?2, ?3) "
-        "ON CONFLICT (job_id, reason) DO UPDATE SET count = count + excluded.count");
-    if (!up) throw UsageError(up.error().message);
+    unwrap(db::insert_motions_in_transaction(lib, records, {&job, job_items}));
+    auto up = unwrap(
+        lib.cached("INSERT INTO job_rejections (job_id, reason, count) VALUES (?1, ?2, ?3) "
+                   "ON CONFLICT (job_id, reason) DO UPDATE SET count = count + excluded.count"));
     for (int r = 0; r < kRejectReasonCount; ++r) {
         if (batch_rejected[r] == 0) continue;
-        (*up)->bind(1, job.id);
-        (*up)->bind(2, reject_reason_name(static_cast<RejectReason>(r)));
-        (*up)->bind(3, batch_rejected[r]);
-        if (auto s = (*up)->run(); !s) throw UsageError(s.error().message);
+        up->bind(1, job.id);
+        up->bind(2, reject_reason_name(static_cast<RejectReason>(r)));
+        up->bind(3, batch_rejected[r]);
+        check(up->run());
     }
-    if (auto s = txn->commit(); !s) throw UsageError(s.error().message);
+    check(txn.commit());
     for (int r = 0; r < kRejectReasonCount; ++r) rejected[r] += batch_rejected[r];
 }
 
 void run_generate(const GenerateCli& cli) {
     if (cli.count < 1)
-        throw UsageError(
-            cat("--count ", cli.count, " is invalid: valid is at least 1 motion index"));
-    if (cli.seed < 0) throw UsageError(cat("--seed ", cli.seed, " is invalid: valid is 0 or more"));
+        fail(Error{cat("--count ", cli.count, " is invalid: valid is at least 1 motion index")});
+    if (cli.seed < 0) fail(Error{cat("--seed ", cli.seed, " is invalid: valid is 0 or more")});
     SamplingOptions sampling = cli.sampling;
     const auto hands = parse_hand_choice(cli.hand);
     if (!hands)
-        throw UsageError(cat("--hand '", cli.hand, "' is invalid: valid is right, left or both"));
+        fail(Error{cat("--hand '", cli.hand, "' is invalid: valid is right, left or both")});
     sampling.hands = *hands;
     GenerateSpec spec = make_generate_spec(static_cast<std::uint64_t>(cli.count),
                                            static_cast<std::uint64_t>(cli.seed), cli.shard,
                                            cli.heights, cli.velocity, cli.goal_height_h,
                                            cli.rotation_tolerance_deg, sampling, cli.generate);
     if (cli.batch < 1 || cli.batch > kMaxBatch)
-        throw UsageError(cat("--batch ", cli.batch, " is out of range: valid is 1 to ", kMaxBatch));
+        fail(Error{cat("--batch ", cli.batch, " is out of range: valid is 1 to ", kMaxBatch)});
     if (cli.threads < 0 || cli.threads > 1024)
-        throw UsageError(
-            cat("--threads ", cli.threads, " is out of range: valid is 0 (all cores) to 1024"));
+        fail(Error{
+            cat("--threads ", cli.threads, " is out of range: valid is 0 (all cores) to 1024")});
 
-    auto lib = db::Library::open(cli.library, {.access = db::Access::kCreate});
-    if (!lib) throw UsageError(lib.error().message);
+    auto lib = unwrap(db::Library::open(cli.library, {.access = db::Access::kCreate}));
     const std::string config = spec.config_json();
     const std::string sweep_name = spec.sweep_name();
-    auto sweep_id = db::add_sweep(
-        *lib,
-        {sweep_name, cat("reachdb generate --count ", spec.count, " --seed ", spec.seed), config});
-    if (!sweep_id) throw UsageError(sweep_id.error().message);
+    auto sweep_id = unwrap(db::add_sweep(
+        lib,
+        {sweep_name, cat("reachdb generate --count ", spec.count, " --seed ", spec.seed), config}));
     const std::string key = cat(config, " shard ", spec.shard_index, "/", spec.shard_count);
     const std::uint64_t first_index = spec.shard_first();
     const std::uint64_t item_count = spec.shard_end() - first_index;
-    auto job = db::open_job(*lib, key, static_cast<std::int64_t>(item_count),
-                            cat(sweep_name, " shard ", spec.shard_index, "/", spec.shard_count));
-    if (!job) throw UsageError(job.error().message);
-    auto remaining = db::remaining_items(*lib, *job);
-    if (!remaining) throw UsageError(remaining.error().message);
-    auto rejected = stored_rejections(*lib, *job);
-    const std::uint64_t done_before = item_count - remaining->size();
+    auto job =
+        unwrap(db::open_job(lib, key, static_cast<std::int64_t>(item_count),
+                            cat(sweep_name, " shard ", spec.shard_index, "/", spec.shard_count)));
+    auto remaining = unwrap(db::remaining_items(lib, job));
+    auto rejected = stored_rejections(lib, job);
+    const std::uint64_t done_before = item_count - remaining.size();
 
     // Runs of consecutive remaining items, at most one batch each.
     struct Run {
         std::uint64_t first_item, count;
     };
     std::vector<Run> runs;
-    for (size_t k = 0; k < remaining->size();) {
+    for (size_t k = 0; k < remaining.size();) {
         size_t e = k + 1;
-        while (e < remaining->size() && e - k < static_cast<size_t>(cli.batch) &&
-               (*remaining)[e] == (*remaining)[e - 1] + 1)
+        while (e < remaining.size() && e - k < static_cast<size_t>(cli.batch) &&
+               remaining[e] == remaining[e - 1] + 1)
             ++e;
-        runs.push_back({static_cast<std::uint64_t>((*remaining)[k]), e - k});
+        runs.push_back({static_cast<std::uint64_t>(remaining[k]), e - k});
         k = e;
     }
     auto batch_options = [&](const Run& run) {
@@ -196,11 +187,10 @@ void run_generate(const GenerateCli& cli) {
     if (!runs.empty())
         next = std::async(std::launch::async, generate_batch, batch_options(runs[0]));
     for (size_t r = 0; r < runs.size(); ++r) {
-        auto items = next.get();
-        if (!items) throw UsageError(items.error().message);
+        auto items = unwrap(next.get());
         if (r + 1 < runs.size())
             next = std::async(std::launch::async, generate_batch, batch_options(runs[r + 1]));
-        write_batch(*lib, *job, *sweep_id, spec.seed, runs[r].first_item, *items, rejected);
+        write_batch(lib, job, sweep_id, spec.seed, runs[r].first_item, items, rejected);
         done_now += runs[r].count;
         const double t = elapsed_s();
         if (tty &&
@@ -208,7 +198,7 @@ void run_generate(const GenerateCli& cli) {
              r + 1 == runs.size())) {
             last_draw = std::chrono::steady_clock::now();
             const double rate = static_cast<double>(done_now) / t;
-            const double eta = static_cast<double>(remaining->size() - done_now) / rate;
+            const double eta = static_cast<double>(remaining.size() - done_now) / rate;
             std::cerr << "\r\033[K" << done_before + done_now << "/" << item_count << " ("
                       << static_cast<int>(100.0 * static_cast<double>(done_before + done_now) /
                                           static_cast<double>(item_count))

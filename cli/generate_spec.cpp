@@ -30,9 +30,8 @@ double parse_number(const std::string& option, const std::string& text) {
     } catch (const std::exception&) {
         used = 0;
     }
-    if (used == 0 || used != text.size())
-        throw UsageError(cat(option, " '", text, "' is not a number"));
-    if (!std::isfinite(v)) throw UsageError(cat(option, " '", text, "' is not a finite number"));
+    if (used == 0 || used != text.size()) fail(Error{cat(option, " '", text, "' is not a number")});
+    if (!std::isfinite(v)) fail(Error{cat(option, " '", text, "' is not a finite number")});
     return v;
 }
 
@@ -47,15 +46,15 @@ std::vector<double> parse_range(const std::string& option, const std::string& te
         begin = colon + 1;
     }
     if (out.size() < min_parts || out.size() > max_parts)
-        throw UsageError(cat(option, " '", text, "' is not ", form));
+        fail(Error{cat(option, " '", text, "' is not ", form)});
     return out;
 }
 
 std::uint64_t parse_count(const std::string& text, const std::string& shard) {
     if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos ||
         text.size() > 7)
-        throw UsageError(
-            cat("--shard '", shard, "' is invalid: valid is K/N with 0 <= K < N <= ", kMaxShards));
+        fail(Error{
+            cat("--shard '", shard, "' is invalid: valid is K/N with 0 <= K < N <= ", kMaxShards)});
     return std::stoull(text);
 }
 
@@ -112,23 +111,23 @@ GenerateSpec make_generate_spec(std::uint64_t count, std::uint64_t seed, const s
                                 const std::string& goal_height_h, double rotation_tolerance_deg,
                                 const SamplingOptions& sampling, const GenerateOptions& generate) {
     GenerateSpec spec;
-    if (count == 0) throw UsageError("--count 0 is invalid: valid is at least 1 motion index");
+    if (count == 0) fail(Error{"--count 0 is invalid: valid is at least 1 motion index"});
     if (count > kMaxCount)
-        throw UsageError(cat("--count ", count, " is too large: valid is 1 to ", kMaxCount));
+        fail(Error{cat("--count ", count, " is too large: valid is 1 to ", kMaxCount)});
     if (seed > kMaxSeed)
-        throw UsageError(cat("--seed ", seed, " is too large: valid is 0 to ", kMaxSeed));
+        fail(Error{cat("--seed ", seed, " is too large: valid is 0 to ", kMaxSeed)});
     spec.count = count;
     spec.seed = seed;
     const size_t slash = shard.find('/');
     if (slash == std::string::npos)
-        throw UsageError(
-            cat("--shard '", shard, "' is invalid: valid is K/N with 0 <= K < N <= ", kMaxShards));
+        fail(Error{
+            cat("--shard '", shard, "' is invalid: valid is K/N with 0 <= K < N <= ", kMaxShards)});
     spec.shard_index = parse_count(shard.substr(0, slash), shard);
     spec.shard_count = parse_count(shard.substr(slash + 1), shard);
     if (spec.shard_count < 1 || spec.shard_count > kMaxShards ||
         spec.shard_index >= spec.shard_count)
-        throw UsageError(
-            cat("--shard '", shard, "' is invalid: valid is K/N with 0 <= K < N <= ", kMaxShards));
+        fail(Error{
+            cat("--shard '", shard, "' is invalid: valid is K/N with 0 <= K < N <= ", kMaxShards)});
 
     spec.sampling = sampling;
     auto h = parse_range("--heights", heights, 2, 3, "MIN:MAX or MIN:MAX:STEP in metres");
@@ -164,10 +163,9 @@ GenerateSpec make_generate_spec(std::uint64_t count, std::uint64_t seed, const s
         {"--max-speed-deviation", generate.max_speed_deviation},
     };
     for (const auto& [name, value] : scalars)
-        if (!std::isfinite(value))
-            throw UsageError(cat(name, " ", value, " is not a finite number"));
-    if (auto s = spec.sampling.validate(); !s) throw UsageError(s.error().message);
-    if (auto s = spec.generate.validate(); !s) throw UsageError(s.error().message);
+        if (!std::isfinite(value)) fail(Error{cat(name, " ", value, " is not a finite number")});
+    check(spec.sampling.validate());
+    check(spec.generate.validate());
     return spec;
 }
 

@@ -25,7 +25,7 @@ struct GenerateSpec {
     std::string sweep_name() const;  // "generate-" + 12 hex digits of the config's SHA-256
 };
 
-// Throws UsageError with a one-line message naming the bad option.
+// Throws CommandFailed (cli/command_failed.hpp) with a one-line message naming the bad option.
 GenerateSpec make_generate_spec(std::uint64_t count, std::uint64_t seed, const std::string& shard,
                                 const std::string& heights, const std::string& velocity,
                                 const std::string& goal_height_h, double rotation_tolerance_deg,

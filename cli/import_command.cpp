@@ -24,7 +24,7 @@ struct ImportOptions {
 
 std::string read_file(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw UsageError(cat("file '", path, "' cannot be read"));
+    if (!in) fail(Error{cat("file '", path, "' cannot be read")});
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
@@ -50,27 +50,24 @@ db::ImportedClip to_imported(const BvhClip& clip, std::string name, std::string 
 }
 
 void run_import(const ImportOptions& o) {
-    auto lib = db::Library::open(o.library, {.access = db::Access::kCreate});
-    if (!lib) throw UsageError(lib.error().message);
+    auto lib = unwrap(db::Library::open(o.library, {.access = db::Access::kCreate}));
     std::vector<db::ImportedClip> clips;
     for (const std::string& path : o.files) {
         std::string bytes = read_file(path);
-        auto earlier = db::find_imported(*lib, bytes);
-        if (!earlier) throw UsageError(earlier.error().message);
-        if (*earlier) {
-            std::cout << "reachdb: " << path << " is already motion " << **earlier << ", skipped\n";
+        auto earlier = unwrap(db::find_imported(lib, bytes));
+        if (earlier) {
+            std::cout << "reachdb: " << path << " is already motion " << *earlier << ", skipped\n";
             continue;
         }
         auto clip = parse_bvh(
             bytes, metres_per_unit(o.units == "m" ? BvhUnits::kMetres : BvhUnits::kCentimetres));
-        if (!clip) throw UsageError(cat(path, ": ", clip.error().message));
+        if (!clip) fail(Error{cat(path, ": ", clip.error().message), clip.error().kind});
         clips.push_back(to_imported(*clip, path, std::move(bytes), o.tags));
     }
     // All files in one transaction: a bad file imports none of them.
-    auto ids = db::import_clips(*lib, clips);
-    if (!ids) throw UsageError(ids.error().message);
+    auto ids = unwrap(db::import_clips(lib, clips));
     for (size_t i = 0; i < clips.size(); ++i)
-        std::cout << "reachdb: imported " << clips[i].file.file_name << " as motion " << (*ids)[i]
+        std::cout << "reachdb: imported " << clips[i].file.file_name << " as motion " << ids[i]
                   << " (" << clips[i].skeleton.joint_names.size() << " joints, "
                   << clips[i].channel_values.size() / std::max(clips[i].channel_count, 1)
                   << " frames at " << clips[i].fps << " fps)\n";

@@ -72,41 +72,39 @@ nlohmann::ordered_json to_json(const std::vector<db::LibraryInfo::Named>& rows,
 }
 
 void run_info(const InfoOptions& o) {
-    auto lib = db::Library::open(o.library, {.access = db::Access::kReadOnly});
-    if (!lib) throw UsageError(lib.error().message);
-    auto info = db::library_info(*lib);
-    if (!info) throw UsageError(info.error().message);
+    auto lib = unwrap(db::Library::open(o.library, {.access = db::Access::kReadOnly}));
+    auto info = unwrap(db::library_info(lib));
     auto& out = std::cout;
     if (o.json) {
         nlohmann::ordered_json j;
-        j["library"] = info->path;
-        j["schema_version"] = info->schema_version;
-        j["motions"] = info->motion_count;
-        j["by_source"] = info->count_by_source;
-        j["by_hand"] = info->count_by_hand;
-        j["parameters"] = to_json(info->parameters);
-        j["metrics"] = to_json(info->metrics);
-        j["models"] = to_json(info->models, "sha256");
-        j["sweeps"] = to_json(info->sweeps, "config");
-        j["tags"] = to_json(info->tags, "detail");
-        j["jobs"] = to_json(info->jobs, "progress");
+        j["library"] = info.path;
+        j["schema_version"] = info.schema_version;
+        j["motions"] = info.motion_count;
+        j["by_source"] = info.count_by_source;
+        j["by_hand"] = info.count_by_hand;
+        j["parameters"] = to_json(info.parameters);
+        j["metrics"] = to_json(info.metrics);
+        j["models"] = to_json(info.models, "sha256");
+        j["sweeps"] = to_json(info.sweeps, "config");
+        j["tags"] = to_json(info.tags, "detail");
+        j["jobs"] = to_json(info.jobs, "progress");
         out << j.dump(2) << '\n';
         return;
     }
-    out << info->path << ": schema version " << info->schema_version << ", " << info->motion_count
-        << " motion" << (info->motion_count == 1 ? "" : "s") << '\n';
+    out << info.path << ": schema version " << info.schema_version << ", " << info.motion_count
+        << " motion" << (info.motion_count == 1 ? "" : "s") << '\n';
     for (const char* source : {"ground-truth", "network", "imported"}) {
-        auto it = info->count_by_source.find(source);
-        out << "  " << source << ": " << (it == info->count_by_source.end() ? 0 : it->second)
+        auto it = info.count_by_source.find(source);
+        out << "  " << source << ": " << (it == info.count_by_source.end() ? 0 : it->second)
             << '\n';
     }
     for (const char* hand : {"right", "left"}) {
-        auto it = info->count_by_hand.find(hand);
-        out << "  " << hand << " hand: " << (it == info->count_by_hand.end() ? 0 : it->second)
+        auto it = info.count_by_hand.find(hand);
+        out << "  " << hand << " hand: " << (it == info.count_by_hand.end() ? 0 : it->second)
             << '\n';
     }
-    print_distributions(out, "parameters", info->parameters);
-    print_distributions(out, "metrics", info->metrics);
+    print_distributions(out, "parameters", info.parameters);
+    print_distributions(out, "metrics", info.metrics);
     auto list = [&](const char* title, const std::vector<db::LibraryInfo::Named>& rows,
                     const char* unit) {
         out << title << ": " << (rows.empty() ? "none" : "") << '\n';
@@ -114,11 +112,11 @@ void run_info(const InfoOptions& o) {
             out << "  " << r.id << "  " << r.name << "  " << r.motion_count << ' ' << unit
                 << (r.detail.empty() ? "" : "  " + r.detail.substr(0, 72)) << '\n';
     };
-    list("models", info->models, "motions");
-    list("sweeps", info->sweeps, "motions");
-    list("tags", info->tags, "motions");
-    out << "jobs: " << (info->jobs.empty() ? "none" : "") << '\n';
-    for (const auto& j : info->jobs)
+    list("models", info.models, "motions");
+    list("sweeps", info.sweeps, "motions");
+    list("tags", info.tags, "motions");
+    out << "jobs: " << (info.jobs.empty() ? "none" : "") << '\n';
+    for (const auto& j : info.jobs)
         out << "  " << j.id << "  " << j.name << "  " << j.detail << '\n';
 }
 

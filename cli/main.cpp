@@ -1,29 +1,28 @@
 // reachdb: builds databases of natural reach motions and exports them.
+#include <exception>
 #include <iostream>
 
+#include "cli/command_failed.hpp"
 #include "cli/commands.hpp"
-
-namespace {
-// Exit codes: 0 success, 1 a check that found problems, 2 bad input or failure.
-constexpr int kExitBadInput = 2;
-}  // namespace
+#include "cli/exit_codes.hpp"
 
 int main(int argc, char** argv) {
+    namespace cli = reachdb::cli;
     CLI::App app{"reachdb: databases of natural human reach motions", "reachdb"};
     app.set_version_flag("--version", std::string("reachdb ") + REACHDB_VERSION);
     app.require_subcommand(1);
-    reachdb::cli::add_skeleton_command(app);
-    reachdb::cli::add_query_command(app);
-    reachdb::cli::add_info_command(app);
-    reachdb::cli::add_check_command(app);
-    reachdb::cli::add_import_command(app);
-    reachdb::cli::add_export_command(app);
-    reachdb::cli::add_generate_command(app);
-    reachdb::cli::add_merge_command(app);
-    reachdb::cli::add_synth_command(app);
-    reachdb::cli::add_sweep_command(app);
-    reachdb::cli::add_train_command(app);
-    reachdb::cli::add_eval_command(app);
+    cli::add_skeleton_command(app);
+    cli::add_query_command(app);
+    cli::add_info_command(app);
+    cli::add_check_command(app);
+    cli::add_import_command(app);
+    cli::add_export_command(app);
+    cli::add_generate_command(app);
+    cli::add_merge_command(app);
+    cli::add_synth_command(app);
+    cli::add_sweep_command(app);
+    cli::add_train_command(app);
+    cli::add_eval_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -34,12 +33,16 @@ int main(int argc, char** argv) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
         std::cerr << "reachdb: " << e.what() << "\n";
-        return kExitBadInput;
-    } catch (const reachdb::cli::CommandExit& e) {
+        return cli::kExitBadInput;
+    } catch (const cli::CommandExit& e) {
         return e.code;
-    } catch (const reachdb::cli::UsageError& e) {
-        std::cerr << "reachdb: " << e.what() << "\n";
-        return kExitBadInput;
+    } catch (const cli::CommandFailed& e) {
+        std::cerr << "reachdb: " << e.error.message << "\n";
+        return cli::exit_code(e.error.kind);
+    } catch (const std::exception& e) {
+        // Last resort: a bug, not an outcome; one line instead of an abort.
+        std::cerr << "reachdb: internal error: " << e.what() << "\n";
+        return cli::kExitInternal;
     }
-    return 0;
+    return cli::kExitOk;
 }

@@ -49,10 +49,10 @@ struct SweepInfo {
 template <typename Row>
 void each_row(db::Library& lib, std::string_view sql, Row&& row) {
     auto stmt = lib.connection().prepare(sql);
-    if (!stmt) throw UsageError(cat(lib.path(), ": ", stmt.error().message));
+    if (!stmt) fail(Error{cat(lib.path(), ": ", stmt.error().message), stmt.error().kind});
     for (;;) {
         auto r = stmt->step();
-        if (!r) throw UsageError(cat(lib.path(), ": ", r.error().message));
+        if (!r) fail(Error{cat(lib.path(), ": ", r.error().message), r.error().kind});
         if (!*r) break;
         row(*stmt);
     }
@@ -64,10 +64,9 @@ void run_merge(const MergeCli& cli) {
     std::vector<db::Library> parts;
     for (const std::string& p : cli.parts) {
         if (fs::weakly_canonical(p) == out_path)
-            throw UsageError(cat("part '", p, "' is the output file: merge writes a new library"));
-        auto lib = db::Library::open(p, {.access = db::Access::kReadOnly});
-        if (!lib) throw UsageError(lib.error().message);
-        parts.push_back(std::move(*lib));
+            fail(Error{cat("part '", p, "' is the output file: merge writes a new library")});
+        auto lib = unwrap(db::Library::open(p, {.access = db::Access::kReadOnly}));
+        parts.push_back(std::move(lib));
     }
 
     std::map<std::string, SweepInfo> sweeps;
@@ -79,17 +78,16 @@ void run_merge(const MergeCli& cli) {
             info.description = s.column_text(1);
             info.config = s.column_text(2);
         });
-        each_row(
-            lib,
-            "SELECT m.id, m.gen_index, s.name FROM motions m "
-            "LEFT JOIN sweeps s ON s.id = m.sweep_id ORDER BY m.id",
-            [&](db::Statement& s) {
-                if (s.is_null(1) || s.is_null(2))
-                    throw UsageError(cat(lib.path(), ": motion ", s.column_int(0),
-                                         " is not from reachdb generate (no sweep or index): merge "
-                                         "takes generate shards only"));
-                entries.push_back({s.column_text(2), s.column_int(1), k, s.column_int(0)});
-            });
+        each_row(lib,
+                 "SELECT m.id, m.gen_index, s.name FROM motions m "
+                 "LEFT JOIN sweeps s ON s.id = m.sweep_id ORDER BY m.id",
+                 [&](db::Statement& s) {
+                     if (s.is_null(1) || s.is_null(2))
+                         fail(Error{cat(lib.path(), ": motion ", s.column_int(0),
+                                        " is not from reachdb generate (no sweep or index): merge "
+                                        "takes generate shards only")});
+                     entries.push_back({s.column_text(2), s.column_int(1), k, s.column_int(0)});
+                 });
         // The jobs that made the shard: all must be finished.
         each_row(
             lib,
@@ -102,10 +100,9 @@ void run_merge(const MergeCli& cli) {
                 if (mark == std::string::npos || key.rfind("{\"command\":\"generate\"", 0) != 0)
                     return;
                 if (s.column_int(3) != s.column_int(2))
-                    throw UsageError(cat(lib.path(), ": generate job ", s.column_int(0),
-                                         " is unfinished (", s.column_int(3), " of ",
-                                         s.column_int(2),
-                                         " indices): re-run its command to finish it first"));
+                    fail(Error{cat(lib.path(), ": generate job ", s.column_int(0),
+                                   " is unfinished (", s.column_int(3), " of ", s.column_int(2),
+                                   " indices): re-run its command to finish it first")});
                 const std::string config = key.substr(0, mark);
                 unsigned long long shard_k = 0, shard_n = 0;
                 if (std::sscanf(key.c_str() + mark + kShardMark.size(), "%llu/%llu", &shard_k,
@@ -116,31 +113,29 @@ void run_merge(const MergeCli& cli) {
                     if (i.config == config) info = &i;
                 if (!info) return;
                 if (info->shard_count != 0 && info->shard_count != shard_n)
-                    throw UsageError(cat(lib.path(), ": shard ", shard_k, "/", shard_n,
-                                         " does not match the other parts' ", info->shard_count,
-                                         " shards"));
+                    fail(Error{cat(lib.path(), ": shard ", shard_k, "/", shard_n,
+                                   " does not match the other parts' ", info->shard_count,
+                                   " shards")});
                 info->shard_count = shard_n;
                 if (!info->shards_seen.insert(shard_k).second)
-                    throw UsageError(
-                        cat(lib.path(), ": shard ", shard_k, "/", shard_n, " is given twice"));
+                    fail(Error{
+                        cat(lib.path(), ": shard ", shard_k, "/", shard_n, " is given twice")});
                 info->item_total += s.column_int(2);
-                auto rej = lib.connection().prepare(
-                    "SELECT reason, count FROM job_rejections WHERE job_id = ?1");
-                if (!rej) throw UsageError(rej.error().message);
-                rej->bind(1, s.column_int(0));
+                auto rej = unwrap(lib.connection().prepare(
+                    "SELECT reason, count FROM job_rejections WHERE job_id = ?1"));
+                rej.bind(1, s.column_int(0));
                 for (;;) {
-                    auto r = rej->step();
-                    if (!r) throw UsageError(r.error().message);
-                    if (!*r) break;
-                    info->rejections[rej->column_text(0)] += rej->column_int(1);
+                    auto r = unwrap(rej.step());
+                    if (!r) break;
+                    info->rejections[rej.column_text(0)] += rej.column_int(1);
                 }
             });
     }
     for (const auto& [name, info] : sweeps)
         if (info.shard_count == 0 || info.shards_seen.size() != info.shard_count)
-            throw UsageError(cat("sweep ", name, ": ", info.shards_seen.size(), " of ",
-                                 info.shard_count == 0 ? std::string("?") : cat(info.shard_count),
-                                 " shards given: merge needs every shard"));
+            fail(Error{cat("sweep ", name, ": ", info.shards_seen.size(), " of ",
+                           info.shard_count == 0 ? std::string("?") : cat(info.shard_count),
+                           " shards given: merge needs every shard")});
 
     std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
         return std::tie(a.sweep, a.gen_index) < std::tie(b.sweep, b.gen_index);
@@ -148,36 +143,32 @@ void run_merge(const MergeCli& cli) {
     for (size_t i = 1; i < entries.size(); ++i)
         if (entries[i].sweep == entries[i - 1].sweep &&
             entries[i].gen_index == entries[i - 1].gen_index)
-            throw UsageError(cat("motion index ", entries[i].gen_index, " of sweep ",
-                                 entries[i].sweep, " is in both ", cli.parts[entries[i - 1].part],
-                                 " and ", cli.parts[entries[i].part]));
+            fail(Error{cat("motion index ", entries[i].gen_index, " of sweep ", entries[i].sweep,
+                           " is in both ", cli.parts[entries[i - 1].part], " and ",
+                           cli.parts[entries[i].part])});
 
-    auto out = db::Library::open(cli.out, {.access = db::Access::kCreate});
-    if (!out) throw UsageError(out.error().message);
-    auto existing = db::motion_count(*out);
-    if (!existing) throw UsageError(existing.error().message);
-    if (*existing != 0)
-        throw UsageError(cat("output '", cli.out, "' already holds ", *existing,
-                             " motions: merge writes a new or empty library"));
+    auto out = unwrap(db::Library::open(cli.out, {.access = db::Access::kCreate}));
+    auto existing = unwrap(db::motion_count(out));
+    if (existing != 0)
+        fail(Error{cat("output '", cli.out, "' already holds ", existing,
+                       " motions: merge writes a new or empty library")});
     std::map<std::string, int64_t> sweep_ids;
     for (const auto& [name, info] : sweeps) {
-        auto id = db::add_sweep(*out, {name, info.description, info.config});
-        if (!id) throw UsageError(id.error().message);
-        sweep_ids[name] = *id;
+        auto id = unwrap(db::add_sweep(out, {name, info.description, info.config}));
+        sweep_ids[name] = id;
     }
 
     std::vector<db::MotionRecord> batch;
     for (size_t i = 0; i < entries.size(); ++i) {
         const Entry& e = entries[i];
         auto m = db::read_motion(parts[e.part], e.id);
-        if (!m) throw UsageError(cat(cli.parts[e.part], ": ", m.error().message));
+        if (!m) fail(Error{cat(cli.parts[e.part], ": ", m.error().message), m.error().kind});
         db::MotionRecord r = std::move(m->record);
         r.skeleton_id.reset();  // the humanoid of its height in the output
         r.sweep_id = sweep_ids.at(e.sweep);
         batch.push_back(std::move(r));
         if (batch.size() == kMergeBatch || i + 1 == entries.size()) {
-            if (auto ids = db::insert_motions(*out, batch); !ids)
-                throw UsageError(ids.error().message);
+            unwrap(db::insert_motions(out, batch));
             batch.clear();
         }
     }
@@ -185,26 +176,22 @@ void run_merge(const MergeCli& cli) {
     // The unsharded job, finished, as a single run leaves it.
     int64_t rejected_total = 0;
     for (const auto& [name, info] : sweeps) {
-        auto job = db::open_job(*out, cat(info.config, kShardMark, "0/1"), info.item_total,
-                                cat(name, " shard 0/1"));
-        if (!job) throw UsageError(job.error().message);
+        auto job = unwrap(db::open_job(out, cat(info.config, kShardMark, "0/1"), info.item_total,
+                                       cat(name, " shard 0/1")));
         std::vector<int64_t> items(static_cast<size_t>(info.item_total));
         for (size_t k = 0; k < items.size(); ++k) items[k] = static_cast<int64_t>(k);
-        auto txn = db::WriteTransaction::begin(*out);
-        if (!txn) throw UsageError(txn.error().message);
-        if (auto s = db::mark_items_done(*out, {&*job, items}); !s)
-            throw UsageError(s.error().message);
+        auto txn = unwrap(db::WriteTransaction::begin(out));
+        check(db::mark_items_done(out, {&job, items}));
         for (const auto& [reason, count] : info.rejections) {
-            auto ins = out->cached(
-                "INSERT INTO job_rejections (job_id, reason, count) VALUES (?1, ?2, ?3)");
-            if (!ins) throw UsageError(ins.error().message);
-            (*ins)->bind(1, job->id);
-            (*ins)->bind(2, reason);
-            (*ins)->bind(3, count);
-            if (auto s = (*ins)->run(); !s) throw UsageError(s.error().message);
+            auto ins = unwrap(out.cached(
+                "INSERT INTO job_rejections (job_id, reason, count) VALUES (?1, ?2, ?3)"));
+            ins->bind(1, job.id);
+            ins->bind(2, reason);
+            ins->bind(3, count);
+            check(ins->run());
             rejected_total += count;
         }
-        if (auto s = txn->commit(); !s) throw UsageError(s.error().message);
+        check(txn.commit());
     }
     std::cerr << "reachdb: merged " << entries.size() << " motions of " << sweeps.size() << " sweep"
               << (sweeps.size() == 1 ? "" : "s") << " from " << parts.size() << " parts into "

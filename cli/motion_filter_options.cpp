@@ -1,5 +1,6 @@
 #include "cli/motion_filter_options.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -37,14 +38,12 @@ Result<db::QueryRange> parse_range(std::string_view option, db::QueryField field
     db::QueryRange r{field, -INFINITY, INFINITY};
     const auto lo = text.substr(0, colon), hi = text.substr(colon + 1);
     if (!lo.empty()) {
-        auto v = parse_number(option, lo);
-        if (!v) return v.error();
-        r.min = *v;
+        REACHDB_ASSIGN_OR_RETURN(auto v, parse_number(option, lo));
+        r.min = v;
     }
     if (!hi.empty()) {
-        auto v = parse_number(option, hi);
-        if (!v) return v.error();
-        r.max = *v;
+        REACHDB_ASSIGN_OR_RETURN(auto v, parse_number(option, hi));
+        r.max = v;
     }
     if (r.min > r.max)
         return Error{cat(option, " '", text, "' is empty: the minimum is above the maximum")};
@@ -59,9 +58,8 @@ Result<Vec3> parse_point(std::string_view option, std::string_view text) {
         if ((a < 2) == (comma == std::string_view::npos))
             return Error{cat(option, " '", text, "' is not a point: valid is X,Y,Z in metres")};
         const auto part = text.substr(start, a < 2 ? comma - start : std::string_view::npos);
-        auto v = parse_number(option, part);
-        if (!v) return v.error();
-        p[a] = *v;
+        REACHDB_ASSIGN_OR_RETURN(auto v, parse_number(option, part));
+        p[a] = v;
         start = comma + 1;
     }
     return p;
@@ -135,18 +133,16 @@ Result<db::Query> to_query(const MotionFilterOptions& o) {
     };
     for (const auto& r : range_options) {
         if (r.text->empty()) continue;
-        auto range = parse_range(r.option, r.field, *r.text);
-        if (!range) return range.error();
-        q.ranges.push_back(*range);
+        REACHDB_ASSIGN_OR_RETURN(auto range, parse_range(r.option, r.field, *r.text));
+        q.ranges.push_back(range);
     }
     for (const std::string& text : o.ranges) {
         const auto eq = text.find('=');
         if (eq == std::string::npos) return Error{cat("--range '", text, "' is not FIELD=MIN:MAX")};
-        auto field = db::parse_query_field(text.substr(0, eq));
-        if (!field) return field.error();
-        auto range = parse_range(cat("--range ", text.substr(0, eq)), *field, text.substr(eq + 1));
-        if (!range) return range.error();
-        q.ranges.push_back(*range);
+        REACHDB_ASSIGN_OR_RETURN(auto field, db::parse_query_field(text.substr(0, eq)));
+        REACHDB_ASSIGN_OR_RETURN(auto range, parse_range(cat("--range ", text.substr(0, eq)), field,
+                                                         text.substr(eq + 1)));
+        q.ranges.push_back(range);
     }
     const struct {
         const char* option;
@@ -165,34 +161,30 @@ Result<db::Query> to_query(const MotionFilterOptions& o) {
     };
     for (const auto& b : bounds) {
         if (b.text->empty()) continue;
-        auto v = parse_number(b.option, *b.text);
-        if (!v) return v.error();
-        q.ranges.push_back(b.upper ? db::QueryRange{b.field, -INFINITY, *v}
-                                   : db::QueryRange{b.field, *v, INFINITY});
+        REACHDB_ASSIGN_OR_RETURN(auto v, parse_number(b.option, *b.text));
+        q.ranges.push_back(b.upper ? db::QueryRange{b.field, -INFINITY, v}
+                                   : db::QueryRange{b.field, v, INFINITY});
     }
     if (!o.goal_box.empty()) {
         const auto colon = o.goal_box.find(':');
         if (colon == std::string::npos)
             return Error{cat("--goal-box '", o.goal_box, "' is not X0,Y0,Z0:X1,Y1,Z1")};
-        auto lo = parse_point("--goal-box", std::string_view(o.goal_box).substr(0, colon));
-        if (!lo) return lo.error();
-        auto hi = parse_point("--goal-box", std::string_view(o.goal_box).substr(colon + 1));
-        if (!hi) return hi.error();
-        q.goal_box = db::GoalBox{*lo, *hi};
+        REACHDB_ASSIGN_OR_RETURN(
+            auto lo, parse_point("--goal-box", std::string_view(o.goal_box).substr(0, colon)));
+        REACHDB_ASSIGN_OR_RETURN(
+            auto hi, parse_point("--goal-box", std::string_view(o.goal_box).substr(colon + 1)));
+        q.goal_box = db::GoalBox{lo, hi};
     }
     if (!o.goal_near.empty()) {
-        auto p = parse_point("--goal-near", o.goal_near);
-        if (!p) return p.error();
-        db::GoalNear near{*p, std::nullopt, std::nullopt};
+        REACHDB_ASSIGN_OR_RETURN(auto p, parse_point("--goal-near", o.goal_near));
+        db::GoalNear near{p, std::nullopt, std::nullopt};
         if (!o.radius.empty()) {
-            auto r = parse_number("--radius", o.radius);
-            if (!r) return r.error();
-            near.radius_m = *r;
+            REACHDB_ASSIGN_OR_RETURN(auto r, parse_number("--radius", o.radius));
+            near.radius_m = r;
         }
         if (!o.k.empty()) {
-            auto k = parse_integer("--k", o.k);
-            if (!k) return k.error();
-            near.k = *k;
+            REACHDB_ASSIGN_OR_RETURN(auto k, parse_integer("--k", o.k));
+            near.k = k;
         }
         if (near.radius_m.has_value() == near.k.has_value())
             return Error{"--goal-near needs exactly one of --radius or --k"};
@@ -224,17 +216,47 @@ Result<db::Query> to_query(const MotionFilterOptions& o) {
     q.tags = o.tags;
     if (!o.order.empty()) {
         auto f = db::parse_query_field(o.order);
-        if (!f) return Error{cat("--order: ", f.error().message)};
+        if (!f) return Error{cat("--order: ", f.error().message), f.error().kind};
         q.order_by = *f;
     }
     q.descending = o.descending;
     if (!o.limit.empty()) {
-        auto n = parse_integer("--limit", o.limit);
-        if (!n) return n.error();
-        q.limit = *n;
+        REACHDB_ASSIGN_OR_RETURN(auto n, parse_integer("--limit", o.limit));
+        q.limit = n;
     }
     REACHDB_TRY(q.validate());
     return q;
+}
+
+Result<std::vector<int64_t>> parse_motion_ids(const std::vector<std::string>& args,
+                                              std::istream& in) {
+    std::vector<std::string> tokens;
+    for (const std::string& a : args) {
+        if (a == "-") {
+            std::string t;
+            while (in >> t) tokens.push_back(t);
+            continue;
+        }
+        size_t start = 0;
+        while (start <= a.size()) {
+            const size_t comma = std::min(a.find(',', start), a.size());
+            if (comma > start) tokens.push_back(a.substr(start, comma - start));
+            start = comma + 1;
+        }
+    }
+    std::vector<int64_t> ids;
+    for (const std::string& t : tokens) {
+        int64_t v = 0;
+        auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+        if (ec != std::errc() || end != t.data() + t.size() || v < 1)
+            return Error{
+                cat("--ids: '", t,
+                    "' is not a motion id: valid are positive integers, or - to read stdin")};
+        ids.push_back(v);
+    }
+    if (ids.empty())
+        return Error{"--ids: no motion ids given (valid: ids, or - to read them from stdin)"};
+    return ids;
 }
 
 }  // namespace reachdb::cli

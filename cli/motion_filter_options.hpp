@@ -4,6 +4,8 @@
 // and limit, parsed into a db::Query. One place, so both commands accept
 // exactly the same filters.
 #include <CLI/CLI.hpp>
+#include <cstdint>
+#include <istream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -39,5 +41,10 @@ std::shared_ptr<MotionFilterOptions> add_motion_filter_options(CLI::App* command
 
 // The query the options describe; bad values are errors naming the option.
 Result<db::Query> to_query(const MotionFilterOptions& options);
+
+// "--ids 3,4 -": motion ids separated by commas or whitespace; "-" reads
+// more from `in` (stdin). Errors name the bad id; at least one is needed.
+Result<std::vector<int64_t>> parse_motion_ids(const std::vector<std::string>& args,
+                                              std::istream& in);
 
 }  // namespace reachdb::cli

@@ -19,17 +19,14 @@ struct QueryOptions {
 };
 
 void run_query(const QueryOptions& o, const MotionFilterOptions& filters) {
-    auto query = to_query(filters);
-    if (!query) throw UsageError(query.error().message);
-    auto lib = db::Library::open(o.library, {.access = db::Access::kReadOnly});
-    if (!lib) throw UsageError(lib.error().message);
-    auto rows = db::run_query(*lib, *query);
-    if (!rows) throw UsageError(rows.error().message);
+    auto query = unwrap(to_query(filters));
+    auto lib = unwrap(db::Library::open(o.library, {.access = db::Access::kReadOnly}));
+    auto rows = unwrap(db::run_query(lib, query));
     const MotionOutput format = o.json  ? MotionOutput::kJson
                                 : o.csv ? MotionOutput::kCsv
                                 : o.ids ? MotionOutput::kIds
                                         : MotionOutput::kTable;
-    write_motions(std::cout, *rows, format, query->goal_near.has_value());
+    write_motions(std::cout, rows, format, query.goal_near.has_value());
 }
 
 }  // namespace

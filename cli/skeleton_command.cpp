@@ -27,17 +27,14 @@ struct SkeletonOptions {
 };
 
 void run_skeleton(const SkeletonOptions& o) {
-    auto skeleton = make_skeleton(o.height_m);
-    if (!skeleton) throw UsageError(skeleton.error().message);
+    auto skeleton = unwrap(make_skeleton(o.height_m));
     if (!(o.fps >= kMinFps && o.fps <= kMaxFps))
-        throw UsageError(
-            cat("--fps ", o.fps, " is out of range: valid is ", kMinFps, " to ", kMaxFps));
+        fail(Error{cat("--fps ", o.fps, " is out of range: valid is ", kMinFps, " to ", kMaxFps)});
     const BvhUnits units = o.units == "m" ? BvhUnits::kMetres : BvhUnits::kCentimetres;
     const std::vector<Pose> poses =
-        o.demo_motion ? demo_motion(*skeleton, o.fps) : std::vector<Pose>{rest_pose(*skeleton)};
-    const BvhClip clip = humanoid_clip(*skeleton, poses, o.fps, units);
-    if (Status s = write_file_atomic(o.output, format_bvh(clip)); !s)
-        throw UsageError(s.error().message);
+        o.demo_motion ? demo_motion(skeleton, o.fps) : std::vector<Pose>{rest_pose(skeleton)};
+    const BvhClip clip = humanoid_clip(skeleton, poses, o.fps, units);
+    check(write_file_atomic(o.output, format_bvh(clip)));
     std::cout << "reachdb: wrote " << o.output << " (" << clip.frames.size() << " frame"
               << (clip.frames.size() == 1 ? "" : "s") << ", " << o.units << ")\n";
 }

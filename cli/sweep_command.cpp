@@ -80,10 +80,9 @@ PreparedBatch prepare(const SweepContext& c, std::vector<int64_t> items) {
         request_items.push_back(item);
     }
     b.items = std::move(items);
-    auto measured = nn::synthesize_measured(*c.chain, requests, c.synthesis);
-    if (!measured) throw UsageError(measured.error().message);
-    for (std::size_t k = 0; k < measured->size(); ++k) {
-        nn::MeasuredMotion& m = (*measured)[k];
+    auto measured = unwrap(nn::synthesize_measured(*c.chain, requests, c.synthesis));
+    for (std::size_t k = 0; k < measured.size(); ++k) {
+        nn::MeasuredMotion& m = measured[k];
         db::MotionRecord r;
         if (m.motion) {
             r.motion = std::move(*m.motion);
@@ -105,13 +104,11 @@ PreparedBatch prepare(const SweepContext& c, std::vector<int64_t> items) {
 }
 
 int64_t sweep_motion_count(db::Library& lib, int64_t sweep_id) {
-    auto stmt = lib.cached("SELECT count(*) FROM motions WHERE sweep_id = ?1");
-    if (!stmt) throw UsageError(stmt.error().message);
-    (*stmt)->bind(1, sweep_id);
-    auto row = (*stmt)->step();
-    if (!row) throw UsageError(row.error().message);
-    const int64_t n = (*stmt)->column_int(0);
-    (*stmt)->reset();
+    auto stmt = unwrap(lib.cached("SELECT count(*) FROM motions WHERE sweep_id = ?1"));
+    stmt->bind(1, sweep_id);
+    unwrap(stmt->step());  // count(*) always gives one row
+    const int64_t n = stmt->column_int(0);
+    stmt->reset();
     return n;
 }
 
@@ -119,11 +116,11 @@ int64_t sweep_motion_count(db::Library& lib, int64_t sweep_id) {
 // paper's model were copied several times as the buffer grew.
 std::string read_bytes(const std::string& path) {
     std::ifstream in(path, std::ios::binary | std::ios::ate);
-    if (!in) throw UsageError(cat("--model '", path, "' cannot be read"));
+    if (!in) fail(Error{cat("--model '", path, "' cannot be read")});
     std::string bytes(static_cast<std::size_t>(in.tellg()), '\0');
     in.seekg(0);
     if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size())))
-        throw UsageError(cat("--model '", path, "' cannot be read"));
+        fail(Error{cat("--model '", path, "' cannot be read")});
     return bytes;
 }
 
@@ -132,48 +129,43 @@ void run_sweep(const SweepCli& cli) {
     so.ik = !cli.no_ik;
     SweepSpec spec = make_sweep_spec(so);
     if (cli.batch < 1 || cli.batch > kMaxBatch)
-        throw UsageError(cat("--batch ", cli.batch, " is out of range: valid is 1 to ", kMaxBatch));
+        fail(Error{cat("--batch ", cli.batch, " is out of range: valid is 1 to ", kMaxBatch)});
     if (cli.threads < 0 || cli.threads > 1024)
-        throw UsageError(
-            cat("--threads ", cli.threads, " is out of range: valid is 0 (all cores) to 1024"));
-    auto chain = load_model(cli.model);
-    if (!chain) throw UsageError(chain.error().message);
+        fail(Error{
+            cat("--threads ", cli.threads, " is out of range: valid is 0 (all cores) to 1024")});
+    auto chain = unwrap(load_model(cli.model));
     spec.model_sha256 = db::sha256_hex(read_bytes(cli.model));
     if (cli.threads > 0) {
         omp_set_num_threads(cli.threads);
         Eigen::setNbThreads(cli.threads);
     }
 
-    auto lib = db::Library::open(cli.library, {.access = db::Access::kCreate});
-    if (!lib) throw UsageError(lib.error().message);
-    auto model_id = db::register_model(*lib, cli.model, *chain);
-    if (!model_id) throw UsageError(model_id.error().message);
+    auto lib = unwrap(db::Library::open(cli.library, {.access = db::Access::kCreate}));
+    auto model_id = unwrap(db::register_model(lib, cli.model, chain));
     const std::string config = spec.config_json();
     const std::string name = cli.name.empty() ? spec.default_name() : cli.name;
-    auto sweep_id = db::add_sweep(*lib, {name, cat("reachdb sweep --model ", cli.model), config});
-    if (!sweep_id) throw UsageError(sweep_id.error().message);
+    auto sweep_id =
+        unwrap(db::add_sweep(lib, {name, cat("reachdb sweep --model ", cli.model), config}));
     const auto item_count = static_cast<int64_t>(spec.item_count());
-    auto job = db::open_job(*lib, config, item_count, name);
-    if (!job) throw UsageError(job.error().message);
-    auto remaining = db::remaining_items(*lib, *job);
-    if (!remaining) throw UsageError(remaining.error().message);
-    const int64_t done_before = item_count - static_cast<int64_t>(remaining->size());
+    auto job = unwrap(db::open_job(lib, config, item_count, name));
+    auto remaining = unwrap(db::remaining_items(lib, job));
+    const int64_t done_before = item_count - static_cast<int64_t>(remaining.size());
 
     SweepContext ctx;
     ctx.spec = &spec;
-    ctx.chain = &*chain;
+    ctx.chain = &chain;
     ctx.synthesis.fps = spec.fps;
     ctx.synthesis.post_process = spec.ik;
     if (spec.ik) ctx.synthesis.corrector = nn::make_ik_corrector();
-    ctx.model_id = *model_id;
-    ctx.sweep_id = *sweep_id;
+    ctx.model_id = model_id;
+    ctx.sweep_id = sweep_id;
     ctx.threads = cli.threads;
     std::vector<std::vector<int64_t>> batches;
-    for (std::size_t k = 0; k < remaining->size(); k += static_cast<std::size_t>(cli.batch))
+    for (std::size_t k = 0; k < remaining.size(); k += static_cast<std::size_t>(cli.batch))
         batches.emplace_back(
-            remaining->begin() + static_cast<std::ptrdiff_t>(k),
-            remaining->begin() + static_cast<std::ptrdiff_t>(std::min(
-                                     remaining->size(), k + static_cast<std::size_t>(cli.batch))));
+            remaining.begin() + static_cast<std::ptrdiff_t>(k),
+            remaining.begin() + static_cast<std::ptrdiff_t>(std::min(
+                                    remaining.size(), k + static_cast<std::size_t>(cli.batch))));
 
     const bool tty = !cli.quiet && isatty(STDERR_FILENO);
     const auto start = std::chrono::steady_clock::now();
@@ -191,8 +183,7 @@ void run_sweep(const SweepCli& cli) {
         PreparedBatch b = next.get();
         if (r + 1 < batches.size())
             next = std::async(std::launch::async, prepare, std::cref(ctx), batches[r + 1]);
-        auto ids = db::insert_motions(*lib, b.records, {&*job, b.items});
-        if (!ids) throw UsageError(ids.error().message);
+        auto ids = unwrap(db::insert_motions(lib, b.records, {&job, b.items}));
         done_now += static_cast<int64_t>(b.items.size());
         stored_now += static_cast<int64_t>(b.records.size());
         outside_now += b.outside;
@@ -203,7 +194,7 @@ void run_sweep(const SweepCli& cli) {
             last_draw_s = t;
             const double rate = static_cast<double>(done_now) / t;
             const double eta =
-                static_cast<double>(static_cast<int64_t>(remaining->size()) - done_now) / rate;
+                static_cast<double>(static_cast<int64_t>(remaining.size()) - done_now) / rate;
             std::cerr << "\r\033[K" << done_before + done_now << "/" << item_count << " ("
                       << 100 * (done_before + done_now) / std::max<int64_t>(1, item_count) << "%)  "
                       << static_cast<long long>(rate) << " items/s  ETA " << format_duration(eta)
@@ -213,11 +204,11 @@ void run_sweep(const SweepCli& cli) {
     }
     if (tty && !batches.empty()) std::cerr << "\n";
     const double t = elapsed_s();
-    const int64_t in_sweep = sweep_motion_count(*lib, *sweep_id);
+    const int64_t in_sweep = sweep_motion_count(lib, sweep_id);
     std::cerr << "reachdb: " << (batches.empty() ? "job already complete: " : "") << "sweep '"
               << name << "' in " << cli.library << ": " << in_sweep << " motions stored of "
               << item_count << " items, "
-              << item_count - in_sweep - static_cast<int64_t>(remaining->size()) + done_now
+              << item_count - in_sweep - static_cast<int64_t>(remaining.size()) + done_now
               << " skipped (goal outside the workspace or synthesis failed)";
     if (done_now > 0)
         std::cerr << "; this run " << stored_now << " stored, " << outside_now

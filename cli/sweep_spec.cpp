@@ -34,9 +34,9 @@ double parse_value(const std::string& option, const std::string& whole, const st
     char* end = nullptr;
     const double v = text.empty() ? 0 : std::strtod(begin, &end);
     if (text.empty() || end != begin + text.size())
-        throw UsageError(cat(option, " '", whole, "': '", text, "' is not a number"));
+        fail(Error{cat(option, " '", whole, "': '", text, "' is not a number")});
     if (!std::isfinite(v))
-        throw UsageError(cat(option, " '", whole, "': '", text, "' is not a finite number"));
+        fail(Error{cat(option, " '", whole, "': '", text, "' is not a finite number")});
     return v;
 }
 
@@ -58,30 +58,28 @@ SweepAxis parse_axis(const std::string& option, const std::string& text, bool ra
     a.option = option;
     const auto colon = split(text, ':');
     if (colon.size() > 3)
-        throw UsageError(
-            cat(option, " '", text, "' is invalid: valid is MIN:MAX:STEP, A,B,C or one value"));
+        fail(Error{
+            cat(option, " '", text, "' is invalid: valid is MIN:MAX:STEP, A,B,C or one value")});
     if (colon.size() >= 2) {
         const double lo = parse_value(option, text, colon[0]),
                      hi = parse_value(option, text, colon[1]);
         if (hi < lo)
-            throw UsageError(
-                cat(option, " '", text, "' is invalid: MAX ", hi, " is below MIN ", lo));
+            fail(Error{cat(option, " '", text, "' is invalid: MAX ", hi, " is below MIN ", lo)});
         if (colon.size() == 2) {
             if (!random)
-                throw UsageError(
-                    cat(option, " '", text,
-                        "' is a range: a grid needs MIN:MAX:STEP (MIN:MAX is for --random draws)"));
+                fail(Error{cat(
+                    option, " '", text,
+                    "' is a range: a grid needs MIN:MAX:STEP (MIN:MAX is for --random draws)")});
             a.min = lo, a.max = hi;
             return a;
         }
         const double step = parse_value(option, text, colon[2]);
         if (!(step > 0))
-            throw UsageError(
-                cat(option, " '", text, "' is invalid: STEP ", step, " must be above 0"));
+            fail(Error{cat(option, " '", text, "' is invalid: STEP ", step, " must be above 0")});
         const double steps = std::floor((hi - lo) / step + kStepSlack);
         if (steps + 1 > static_cast<double>(kMaxAxisValues))
-            throw UsageError(cat(option, " '", text, "' has ", steps + 1,
-                                 " values: valid is at most ", kMaxAxisValues, " per parameter"));
+            fail(Error{cat(option, " '", text, "' has ", steps + 1, " values: valid is at most ",
+                           kMaxAxisValues, " per parameter")});
         for (std::uint64_t k = 0; k <= static_cast<std::uint64_t>(steps); ++k)
             a.values.push_back(round_grid(lo + static_cast<double>(k) * step));
         return a;
@@ -96,8 +94,7 @@ void check_axis(const SweepAxis& a, double lo, double hi, bool open_lo, const ch
     auto bad = [&](double v) { return !(open_lo ? v > lo : v >= lo) || v > hi; };
     std::vector<double> ends = a.is_range() ? std::vector<double>{a.min, a.max} : a.values;
     for (double v : ends)
-        if (bad(v))
-            throw UsageError(cat(a.option, " value ", v, " is out of range: valid is ", what));
+        if (bad(v)) fail(Error{cat(a.option, " value ", v, " is out of range: valid is ", what)});
 }
 
 double draw(const SweepAxis& a, std::mt19937_64& rng) {
@@ -127,16 +124,15 @@ const ReachWorkspace& WorkspaceCache::at(double height_m) {
         if (h == height_m) return ws;
     constexpr std::size_t kMaxEntries = 64;  // random heights never repeat: keep the recent ones
     if (entries_.size() >= kMaxEntries) entries_.erase(entries_.begin());
-    auto ws = make_reach_workspace(height_m);
-    if (!ws) throw UsageError(ws.error().message);
-    entries_.emplace_back(height_m, std::move(*ws));
+    auto ws = unwrap(make_reach_workspace(height_m));
+    entries_.emplace_back(height_m, std::move(ws));
     return entries_.back().second;
 }
 
 Vec3 parse_point(const std::string& option, const std::string& text) {
     const auto parts = split(text, ',');
     if (parts.size() != 3)
-        throw UsageError(cat(option, " '", text, "' is invalid: valid is X,Y,Z in metres"));
+        fail(Error{cat(option, " '", text, "' is invalid: valid is X,Y,Z in metres")});
     Vec3 p;
     for (int i = 0; i < 3; ++i) p[i] = parse_value(option, text, parts[std::size_t(i)]);
     return p;
@@ -145,14 +141,13 @@ Vec3 parse_point(const std::string& option, const std::string& text) {
 Quat parse_quaternion(const std::string& option, const std::string& text) {
     const auto parts = split(text, ',');
     if (parts.size() != 4)
-        throw UsageError(
-            cat(option, " '", text, "' is invalid: valid is W,X,Y,Z, a unit quaternion"));
+        fail(Error{cat(option, " '", text, "' is invalid: valid is W,X,Y,Z, a unit quaternion")});
     double c[4];
     for (int i = 0; i < 4; ++i) c[i] = parse_value(option, text, parts[std::size_t(i)]);
     Quat q(c[0], c[1], c[2], c[3]);
     if (std::abs(q.norm() - 1) > kUnitQuatTolerance)
-        throw UsageError(cat(option, " '", text, "' has length ", q.norm(),
-                             ": valid is a unit quaternion W,X,Y,Z"));
+        fail(Error{cat(option, " '", text, "' has length ", q.norm(),
+                       ": valid is a unit quaternion W,X,Y,Z")});
     return canonical(q.normalized());
 }
 
@@ -244,19 +239,18 @@ std::string SweepSpec::default_name() const {
 SweepSpec make_sweep_spec(const SweepOptions& o) {
     SweepSpec spec;
     if (o.random < 0)
-        throw UsageError(cat("--random ", o.random, " is invalid: valid is at least 1 draw"));
-    if (o.seed < 0) throw UsageError(cat("--seed ", o.seed, " is invalid: valid is 0 or more"));
+        fail(Error{cat("--random ", o.random, " is invalid: valid is at least 1 draw")});
+    if (o.seed < 0) fail(Error{cat("--seed ", o.seed, " is invalid: valid is 0 or more")});
     const bool random = o.random > 0;
     spec.random = static_cast<std::uint64_t>(o.random);
     spec.seed = static_cast<std::uint64_t>(o.seed);
     if (!std::isfinite(o.fps) || o.fps <= 0 || o.fps > 1000)
-        throw UsageError(
-            cat("--fps ", o.fps, " is out of range: valid is above 0 to 1000 frames/s"));
+        fail(Error{cat("--fps ", o.fps, " is out of range: valid is above 0 to 1000 frames/s")});
     spec.fps = o.fps;
     spec.ik = o.ik;
 
     auto axis = [&](const char* option, const std::string& text) {
-        if (text.empty()) throw UsageError(cat(option, " is required"));
+        if (text.empty()) fail(Error{cat(option, " is required")});
         return parse_axis(option, text, random);
     };
     spec.heights = axis("--heights", o.heights);
@@ -268,8 +262,8 @@ SweepSpec make_sweep_spec(const SweepOptions& o) {
     for (double v : spec.velocities.is_range() ? std::vector<double>{spec.velocities.min}
                                                : spec.velocities.values)
         if (v < kMinSpeedMps)
-            throw UsageError(cat("--velocities value ", v, " is out of range: valid is ",
-                                 kMinSpeedMps, " to ", kMaxSpeedMps, " m/s"));
+            fail(Error{cat("--velocities value ", v, " is out of range: valid is ", kMinSpeedMps,
+                           " to ", kMaxSpeedMps, " m/s")});
     const bool any_goal = !o.goal_x.empty() || !o.goal_y.empty() || !o.goal_z.empty();
     spec.workspace_goals = random && !any_goal;
     if (!spec.workspace_goals) {
@@ -284,9 +278,9 @@ SweepSpec make_sweep_spec(const SweepOptions& o) {
         spec.rotation = SweepSpec::Rotation::kNatural;
     } else if (o.goal_rot == "sampled") {
         if (!spec.workspace_goals)
-            throw UsageError(
-                "--goal-rot sampled needs --random draws with goals from the workspace "
-                "(no --goal-x/y/z): valid otherwise are natural or W,X,Y,Z;...");
+            fail(
+                Error{"--goal-rot sampled needs --random draws with goals from the workspace "
+                      "(no --goal-x/y/z): valid otherwise are natural or W,X,Y,Z;..."});
         spec.rotation = SweepSpec::Rotation::kSampled;
     } else {
         spec.rotation = SweepSpec::Rotation::kList;
@@ -296,12 +290,11 @@ SweepSpec make_sweep_spec(const SweepOptions& o) {
 
     const std::uint64_t n = spec.item_count();
     if (n > kMaxSweepItems)
-        throw UsageError(cat("the sweep has ",
-                             n > kMaxSweepItems ? cat("over ", kMaxSweepItems) : cat(n),
-                             " motions: valid is at most ", kMaxSweepItems));
+        fail(Error{cat("the sweep has ", n > kMaxSweepItems ? cat("over ", kMaxSweepItems) : cat(n),
+                       " motions: valid is at most ", kMaxSweepItems)});
     if (n > kMaxSweepWithoutYes && !o.yes)
-        throw UsageError(cat("the sweep has ", n, " motions, more than ", kMaxSweepWithoutYes,
-                             ": check the steps, or pass --yes"));
+        fail(Error{cat("the sweep has ", n, " motions, more than ", kMaxSweepWithoutYes,
+                       ": check the steps, or pass --yes")});
     return spec;
 }
 

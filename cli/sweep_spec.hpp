@@ -73,10 +73,11 @@ struct SweepSpec {
     std::string default_name() const;  // "sweep-" + 12 hex digits of the config's SHA-256
 };
 
-// Throws UsageError with a one-line message naming the bad option and value.
+// Throws CommandFailed (cli/command_failed.hpp) with a one-line message naming the bad option and
+// value.
 SweepSpec make_sweep_spec(const SweepOptions& options);
 
-// "0.35,1.1,0.45" -> a point; "w,x,y,z" -> a unit quaternion (w >= 0). Throw UsageError.
+// "0.35,1.1,0.45" -> a point; "w,x,y,z" -> a unit quaternion (w >= 0). Throws CommandFailed.
 Vec3 parse_point(const std::string& option, const std::string& text);
 Quat parse_quaternion(const std::string& option, const std::string& text);
 

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <optional>
 
+#include "cli/clip_writer.hpp"
 #include "cli/commands.hpp"
 #include "cli/sweep_spec.hpp"
 #include "core/nn/ik_correction.hpp"
@@ -15,10 +16,6 @@
 #include "db/library.hpp"
 #include "db/model_registry.hpp"
 #include "db/motion_store.hpp"
-#include "exporters/atomic_file.hpp"
-#include "exporters/bvh.hpp"
-#include "exporters/fbx_writer.hpp"
-#include "exporters/gltf_writer.hpp"
 #include "exporters/model_file.hpp"
 #include "exporters/motion_poses.hpp"
 
@@ -37,47 +34,27 @@ struct SynthCli {
     bool no_ik = false;
 };
 
-enum class ClipFormat { kBvh, kFbx, kGlb };
-
-ClipFormat clip_format(const std::string& out) {
+ExportFormat clip_format(const std::string& out) {
     std::string ext = fs::path(out).extension().string();
     for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (ext == ".bvh") return ClipFormat::kBvh;
-    if (ext == ".fbx") return ClipFormat::kFbx;
-    if (ext == ".glb") return ClipFormat::kGlb;
-    throw UsageError(cat("-o '", out, "' has extension '", ext, "': valid are .bvh, .fbx, .glb"));
+    if (ext == ".bvh") return ExportFormat::kBvh;
+    if (ext == ".fbx") return ExportFormat::kFbx;
+    if (ext == ".glb") return ExportFormat::kGlb;
+    fail(Error{cat("-o '", out, "' has extension '", ext, "': valid are .bvh, .fbx, .glb")});
 }
 
-// The units of `reachdb export` without a preset: BVH and FBX in centimetres, glb in metres.
-Status write_clip(const fs::path& path, ClipFormat format, const Motion& motion) {
-    auto poses = motion_poses(motion);
-    REACHDB_TRY(poses);
-    auto skeleton = make_skeleton(motion.params.height_m);
-    REACHDB_TRY(skeleton);
-    const std::string name = path.stem().string();
-    switch (format) {
-        case ClipFormat::kBvh:
-            return write_file_atomic(path,
-                                     format_bvh(humanoid_clip(*skeleton, *poses, motion.fps)));
-        case ClipFormat::kFbx: {
-            FbxOptions o;
-            o.clip_name = name;
-            return write_fbx(path, *skeleton, *poses, motion.fps, o);
-        }
-        case ClipFormat::kGlb: {
-            GltfOptions o;
-            o.clip_name = name;
-            return write_glb(path, *skeleton, *poses, motion.fps, o);
-        }
-    }
-    return Error{"unknown clip format"};
+// In the units of `reachdb export` without a preset: BVH and FBX in centimetres, glb in metres.
+Status write_motion_clip(const fs::path& path, ExportFormat format, const Motion& motion) {
+    REACHDB_ASSIGN_OR_RETURN(auto poses, motion_poses(motion));
+    REACHDB_ASSIGN_OR_RETURN(auto skeleton, make_skeleton(motion.params.height_m));
+    return write_clip(path, format, default_preset(), skeleton, poses, motion.fps);
 }
 
 std::string mm(double m) { return cat(std::round(m * 1e5) / 100, " mm"); }
 std::string deg(double rad) { return cat(std::round(rad_to_deg(rad) * 1000) / 1000, " deg"); }
 
 void run_synth(const SynthCli& cli) {
-    const ClipFormat format = clip_format(cli.out);
+    const ExportFormat format = clip_format(cli.out);
     SweepOptions so;
     so.heights = cat(cli.height_m);
     so.velocities = cat(cli.velocity_mps);
@@ -88,9 +65,9 @@ void run_synth(const SynthCli& cli) {
     so.ik = !cli.no_ik;
     // The same checks and rules as one item of a sweep.
     if (!std::isfinite(cli.height_m))
-        throw UsageError(cat("--height ", cli.height_m, " is not a finite number"));
+        fail(Error{cat("--height ", cli.height_m, " is not a finite number")});
     if (!std::isfinite(cli.velocity_mps))
-        throw UsageError(cat("--velocity ", cli.velocity_mps, " is not a finite number"));
+        fail(Error{cat("--velocity ", cli.velocity_mps, " is not a finite number")});
     const SweepSpec spec = make_sweep_spec(so);
     WorkspaceCache workspaces;
     ReachParams request = spec.request(0, workspaces);
@@ -102,30 +79,25 @@ void run_synth(const SynthCli& cli) {
                   << " is outside the workspace the training data "
                   << "covers for a " << cli.height_m << " m body (a sweep would skip it)\n";
 
-    auto chain = load_model(cli.model);
-    if (!chain) throw UsageError(chain.error().message);
+    auto chain = unwrap(load_model(cli.model));
     nn::SynthesisParams sp;
     sp.fps = spec.fps;
     sp.post_process = spec.ik;
     sp.corrector = nn::make_ik_corrector();
-    auto out = nn::synthesize_measured(*chain, std::span(&request, 1), sp);
-    if (!out) throw UsageError(out.error().message);
-    const nn::MeasuredMotion& m = out->front();
-    if (!m.motion) throw UsageError(cat("synthesis failed: ", m.failure));
-    if (auto s = write_clip(cli.out, format, *m.motion); !s) throw UsageError(s.error().message);
+    auto out = unwrap(nn::synthesize_measured(chain, std::span(&request, 1), sp));
+    const nn::MeasuredMotion& m = out.front();
+    if (!m.motion) fail(Error{cat("synthesis failed: ", m.failure)});
+    check(write_motion_clip(cli.out, format, *m.motion));
 
     std::optional<int64_t> stored;
     if (!cli.library.empty()) {
-        auto lib = db::Library::open(cli.library, {.access = db::Access::kCreate});
-        if (!lib) throw UsageError(lib.error().message);
-        auto model_id = db::register_model(*lib, cli.model, *chain);
-        if (!model_id) throw UsageError(model_id.error().message);
+        auto lib = unwrap(db::Library::open(cli.library, {.access = db::Access::kCreate}));
+        auto model_id = unwrap(db::register_model(lib, cli.model, chain));
         db::MotionRecord record;
         record.motion = *m.motion;
-        record.model_id = *model_id;
-        auto ids = db::insert_motions(*lib, std::span(&record, 1));
-        if (!ids) throw UsageError(ids.error().message);
-        stored = ids->front();
+        record.model_id = model_id;
+        auto ids = unwrap(db::insert_motions(lib, std::span(&record, 1)));
+        stored = ids.front();
     }
     const Motion& motion = *m.motion;
     std::cout << cli.out << ": " << motion.frames.size() << " frames at " << motion.fps << " fps, "

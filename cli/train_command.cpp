@@ -71,14 +71,14 @@ std::vector<int> parse_hidden(const std::string& text) {
             used = 0;
         }
         if (used == 0 || used != part.size() || v < 1 || v > kMaxWidth)
-            throw UsageError(cat("--hidden '", text,
-                                 "' is invalid: valid is comma-separated widths 1 to ", kMaxWidth,
-                                 ", e.g. 800,600"));
+            fail(
+                Error{cat("--hidden '", text, "' is invalid: valid is comma-separated widths 1 to ",
+                          kMaxWidth, ", e.g. 800,600")});
         dims.push_back(v);
     }
     if (dims.empty() || text.back() == ',')
-        throw UsageError(
-            cat("--hidden '", text, "' is invalid: valid is comma-separated widths, e.g. 800,600"));
+        fail(Error{cat("--hidden '", text,
+                       "' is invalid: valid is comma-separated widths, e.g. 800,600")});
     return dims;
 }
 
@@ -86,44 +86,44 @@ nn::TrainParams train_params(const TrainCli& cli) {
     nn::TrainParams p;
     p.hidden_dims = parse_hidden(cli.hidden);
     auto kind = nn::parse_optimizer(cli.optimizer);
-    if (!kind) throw UsageError(cat("--optimizer: ", kind.error().message));
+    if (!kind) fail(Error{cat("--optimizer: ", kind.error().message), kind.error().kind});
     auto schedule = nn::parse_schedule(cli.schedule);
-    if (!schedule) throw UsageError(cat("--schedule: ", schedule.error().message));
+    if (!schedule)
+        fail(Error{cat("--schedule: ", schedule.error().message), schedule.error().kind});
     if (cli.inputs == "chained")
         p.inputs = nn::TrainingInputs::kChained;
     else if (cli.inputs != "ground-truth")
-        throw UsageError(
-            cat("--inputs '", cli.inputs, "' is invalid: valid is ground-truth or chained"));
+        fail(
+            Error{cat("--inputs '", cli.inputs, "' is invalid: valid is ground-truth or chained")});
     if (cli.epochs < 1)
-        throw UsageError(cat("--epochs ", cli.epochs, " is invalid: valid is at least 1"));
-    if (cli.batch < 1)
-        throw UsageError(cat("--batch ", cli.batch, " is invalid: valid is at least 1"));
+        fail(Error{cat("--epochs ", cli.epochs, " is invalid: valid is at least 1")});
+    if (cli.batch < 1) fail(Error{cat("--batch ", cli.batch, " is invalid: valid is at least 1")});
     if (cli.patience < 0)
-        throw UsageError(
-            cat("--patience ", cli.patience, " is invalid: valid is 0 (off) or more epochs"));
+        fail(Error{
+            cat("--patience ", cli.patience, " is invalid: valid is 0 (off) or more epochs")});
     if (!(cli.dropout >= 0 && cli.dropout < 1))
-        throw UsageError(cat("--dropout ", cli.dropout, " is invalid: valid is 0 to below 1"));
-    if (cli.seed < 0) throw UsageError(cat("--seed ", cli.seed, " is invalid: valid is 0 or more"));
+        fail(Error{cat("--dropout ", cli.dropout, " is invalid: valid is 0 to below 1")});
+    if (cli.seed < 0) fail(Error{cat("--seed ", cli.seed, " is invalid: valid is 0 or more")});
     if (cli.threads < 0 || cli.threads > 1024)
-        throw UsageError(
-            cat("--threads ", cli.threads, " is out of range: valid is 0 (automatic) to 1024"));
+        fail(Error{
+            cat("--threads ", cli.threads, " is out of range: valid is 0 (automatic) to 1024")});
     if (cli.stop_after_epochs < 0)
-        throw UsageError(cat("--stop-after-epochs ", cli.stop_after_epochs,
-                             " is invalid: valid is 0 (off) or more"));
+        fail(Error{cat("--stop-after-epochs ", cli.stop_after_epochs,
+                       " is invalid: valid is 0 (off) or more")});
     p.optimizer.kind = *kind;
     p.optimizer.schedule = *schedule;
     p.optimizer.learning_rate =
         std::isnan(cli.learning_rate) ? default_learning_rate(*kind) : cli.learning_rate;
     if (!(p.optimizer.learning_rate > 0) || !std::isfinite(p.optimizer.learning_rate))
-        throw UsageError(cat("--learning-rate ", p.optimizer.learning_rate,
-                             " is invalid: valid is a positive number"));
+        fail(Error{cat("--learning-rate ", p.optimizer.learning_rate,
+                       " is invalid: valid is a positive number")});
     p.epochs = cli.epochs;
     p.batch_size = cli.batch;
     p.patience = cli.patience;
     p.dropout_rate = float(cli.dropout);
     p.seed = std::uint64_t(cli.seed);
     p.threads = cli.threads;
-    if (Status s = p.validate(); !s.ok()) throw UsageError(s.error().message);
+    check(p.validate());
     return p;
 }
 
@@ -131,12 +131,11 @@ nn::TrainParams train_params(const TrainCli& cli) {
 void check_writable(const std::string& option, const std::filesystem::path& path) {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec))
-        throw UsageError(
-            cat(option, " '", path.string(), "' is a directory: valid is a file path"));
+        fail(Error{cat(option, " '", path.string(), "' is a directory: valid is a file path")});
     const std::filesystem::path dir = path.parent_path().empty() ? "." : path.parent_path();
     if (!std::filesystem::is_directory(dir, ec) || ::access(dir.c_str(), W_OK) != 0)
-        throw UsageError(cat(option, " '", path.string(), "' cannot be written: folder '",
-                             dir.string(), "' does not exist or is not writable"));
+        fail(Error{cat(option, " '", path.string(), "' cannot be written: folder '", dir.string(),
+                       "' does not exist or is not writable")});
 }
 
 // The first configuration field two runs disagree on, as "epochs 5 vs 10"; empty when equal.
@@ -165,23 +164,22 @@ nn::ChainTrainingState start_or_resume(const TrainCli& cli, const std::string& c
                                        const TrainingSet& set, const nn::TrainParams& params) {
     const std::string label = training_label(cli.library, cli.filter);
     auto fresh = nn::start_chain_training(set.dataset, params, label, set.split);
-    if (!fresh) throw UsageError(cat(cli.library, ": ", fresh.error().message));
+    if (!fresh) fail(Error{cat(cli.library, ": ", fresh.error().message), fresh.error().kind});
     std::error_code ec;
     if (!std::filesystem::exists(checkpoint, ec)) return std::move(*fresh);
     auto state = load_checkpoint(checkpoint);
     if (!state)
-        throw UsageError(
-            cat("cannot resume: ", state.error().message, " (delete it to start afresh)"));
+        fail(Error{cat("cannot resume: ", state.error().message, " (delete it to start afresh)"),
+                   state.error().kind});
     const nn::DatasetIdentity &was = state->dataset, &now = fresh->dataset;
     if (was.hash != now.hash || was.motions != now.motions ||
         was.validation_rows != now.validation_rows)
-        throw UsageError(cat("checkpoint '", checkpoint, "' was made from another dataset (",
-                             was.motions, " motions, ", was.label, "; now ", now.motions,
-                             "): delete it or give another --checkpoint to start afresh"));
+        fail(Error{cat("checkpoint '", checkpoint, "' was made from another dataset (", was.motions,
+                       " motions, ", was.label, "; now ", now.motions,
+                       "): delete it or give another --checkpoint to start afresh")});
     if (const std::string diff = config_difference(state->params, params); !diff.empty())
-        throw UsageError(cat("checkpoint '", checkpoint, "' was made with another configuration (",
-                             diff,
-                             "): re-run with the same options, or delete it to start afresh"));
+        fail(Error{cat("checkpoint '", checkpoint, "' was made with another configuration (", diff,
+                       "): re-run with the same options, or delete it to start afresh")});
     return std::move(*state);
 }
 
@@ -197,18 +195,17 @@ void print_summary(const nn::NetworkChain& chain, std::ostream& out) {
 
 void run_train(const TrainCli& cli) {
     const nn::TrainParams params = train_params(cli);
-    if (cli.output.empty()) throw UsageError("-o/--output is required: the model file to write");
+    if (cli.output.empty()) fail(Error{"-o/--output is required: the model file to write"});
     const std::string checkpoint = cli.checkpoint.empty() ? cli.output + ".ckpt" : cli.checkpoint;
     check_writable("-o", cli.output);
     check_writable("--checkpoint", checkpoint);
     if (std::filesystem::path(checkpoint) == std::filesystem::path(cli.output))
-        throw UsageError(
-            cat("--checkpoint '", checkpoint, "' is the output file: valid is another path"));
+        fail(Error{
+            cat("--checkpoint '", checkpoint, "' is the output file: valid is another path")});
 
     // The model is registered in the library at the end: open it for writing
     // now (migrating an older schema) so hours of training never end in "read-only".
-    if (auto lib = db::Library::open(cli.library, {.access = db::Access::kReadWrite}); !lib)
-        throw UsageError(lib.error().message);
+    unwrap(db::Library::open(cli.library, {.access = db::Access::kReadWrite}));
     const TrainingSet set = load_training_set(cli.library, cli.filter);
     nn::ChainTrainingState state = start_or_resume(cli, checkpoint, set, params);
     const bool resumed = state.current > 0 || !state.networks.empty();
@@ -248,33 +245,32 @@ void run_train(const TrainCli& cli) {
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);
     if (tty && epochs_this_run > 0) std::cerr << "\n";
-    if (!saved.ok()) throw UsageError(cat("cannot save the checkpoint: ", saved.error().message));
-    if (!trained.ok()) throw UsageError(trained.error().message);
+    if (!saved.ok())
+        fail(Error{cat("cannot save the checkpoint: ", saved.error().message), saved.error().kind});
+    check(trained);
     if (!state.done()) {
         const std::string where = cat("network ", state.current + 1, "/", kNetworkCount);
         if (g_stop_signal != 0)
-            throw UsageError(cat("interrupted by signal ", int(g_stop_signal), " at ", where,
-                                 ": checkpoint saved to '", checkpoint,
-                                 "'; re-run the same command to resume"));
+            fail(Error{cat("interrupted by signal ", int(g_stop_signal), " at ", where,
+                           ": checkpoint saved to '", checkpoint,
+                           "'; re-run the same command to resume")});
         std::cerr << "reachdb: stopped after " << epochs_this_run
                   << " epochs (--stop-after-epochs) at " << where << ": checkpoint saved to '"
                   << checkpoint << "'; re-run the same command to resume\n";
         return;
     }
 
-    auto chain = nn::finish_chain(state);
-    if (!chain) throw UsageError(chain.error().message);
-    if (Status s = save_model(cli.output, *chain); !s.ok()) throw UsageError(s.error().message);
-    auto lib = db::Library::open(cli.library, {.access = db::Access::kReadWrite});
-    if (!lib) throw UsageError(lib.error().message);
-    auto id = db::register_model(*lib, cli.output, *chain, cli.name);
+    auto chain = unwrap(nn::finish_chain(state));
+    check(save_model(cli.output, chain));
+    auto lib = unwrap(db::Library::open(cli.library, {.access = db::Access::kReadWrite}));
+    auto id = db::register_model(lib, cli.output, chain, cli.name);
     if (!id)
-        throw UsageError(
-            cat("cannot register the model in ", cli.library, ": ", id.error().message));
+        fail(Error{cat("cannot register the model in ", cli.library, ": ", id.error().message),
+                   id.error().kind});
     std::error_code ec;
     std::filesystem::remove(checkpoint, ec);
 
-    print_summary(*chain, std::cout);
+    print_summary(chain, std::cout);
     std::cout << "trained " << epochs_this_run << " epochs in this run, " << std::fixed
               << std::setprecision(1) << seconds << " s of training, " << std::setprecision(0)
               << (seconds > 0 ? samples / seconds : 0.0) << " samples/s; model written to "

@@ -56,24 +56,23 @@ TrainingSet load_training_set(const std::string& library_path, const TrainingFil
         o.velocity = f.velocity;
         o.tags = f.tags;
         o.limit = f.limit;
-        auto q = to_query(o);
-        if (!q) throw UsageError(q.error().message);
-        query = std::move(*q);
+        query = unwrap(to_query(o));
     }
-    auto lib = db::Library::open(library_path, {.access = db::Access::kReadOnly});
-    if (!lib) throw UsageError(lib.error().message);
-    auto data = db::load_training_data(*lib, query);
-    if (!data) throw UsageError(cat(library_path, ": ", data.error().message));
+    auto lib = unwrap(db::Library::open(library_path, {.access = db::Access::kReadOnly}));
+    auto data = db::load_training_data(lib, query);
+    if (!data) fail(Error{cat(library_path, ": ", data.error().message), data.error().kind});
     if (data->motions.empty())
-        throw UsageError(cat(library_path, " has no ground-truth motions",
-                             f.empty() ? "" : " matching the filters",
-                             ": generate some with `reachdb generate`"));
+        fail(Error{cat(library_path, " has no ground-truth motions",
+                       f.empty() ? "" : " matching the filters",
+                       ": generate some with `reachdb generate`")});
     auto split = db::library_split(*data);
     if (!split)
-        throw UsageError(cat(library_path, ": ", data->motions.size(),
-                             " ground-truth motions: ", split.error().message));
+        fail(Error{cat(library_path, ": ", data->motions.size(),
+                       " ground-truth motions: ", split.error().message),
+                   split.error().kind});
     auto dataset = nn::make_chain_dataset(data->motions);
-    if (!dataset) throw UsageError(cat(library_path, ": ", dataset.error().message));
+    if (!dataset)
+        fail(Error{cat(library_path, ": ", dataset.error().message), dataset.error().kind});
     TrainingSet set{std::move(*data), std::move(*dataset), std::move(*split), 0};
     set.load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return set;

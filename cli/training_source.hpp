@@ -40,7 +40,7 @@ struct TrainingSet {
     double load_s = 0;    // reading the library
 };
 
-// Loads and checks the data: one-line errors (UsageError) for a missing
+// Loads and checks the data: one-line errors (CommandFailed) for a missing
 // library, no motions, a split without training or validation motions.
 TrainingSet load_training_set(const std::string& library_path, const TrainingFilter& filter);
 

@@ -9,6 +9,7 @@ add_library(reachdb_core
   mirror.cpp
   pose.cpp
   postures.cpp
+  resample.cpp
   skeleton.cpp
 )
 target_include_directories(reachdb_core PUBLIC ${PROJECT_SOURCE_DIR})

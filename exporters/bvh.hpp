@@ -80,6 +80,16 @@ BvhClip humanoid_clip(const Skeleton& skeleton, std::span<const Pose> poses, dou
 // caller applies them to.
 Result<std::vector<Pose>> humanoid_poses(const BvhClip& clip);
 
+// The humanoid skeleton a clip of the reachdb humanoid's joints describes:
+// its own offsets and end sites in metres; the rest (heel and toe, which the
+// writers do not use for joints) from the standard humanoid.
+Skeleton humanoid_skeleton_of(const BvhClip& clip);
+
+// The unit of a file whose joint offsets are known in metres (a library
+// stores imported skeletons in metres, not the unit they came in): 1 when
+// the first non-zero offset read as metres matches, else the clip's own.
+double metres_per_unit_from_offsets(const BvhClip& clip, std::span<const Vec3> offsets_m);
+
 // Local rotation and translation (metres) of a joint at a frame.
 Quat bvh_local_rotation(const BvhClip& clip, int joint, int frame);
 Vec3 bvh_local_translation_m(const BvhClip& clip, int joint, int frame);

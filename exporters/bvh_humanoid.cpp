@@ -1,5 +1,6 @@
 // The reachdb humanoid as a BVH clip and back (declared in exporters/bvh.hpp).
 #include <cassert>
+#include <cmath>
 
 #include "core/euler.hpp"
 #include "core/text.hpp"
@@ -52,24 +53,26 @@ BvhClip humanoid_clip(const Skeleton& skeleton, std::span<const Pose> poses, dou
 
 Result<std::vector<Pose>> humanoid_poses(const BvhClip& clip) {
     if (clip.joints.size() != static_cast<size_t>(kJointCount))
-        return Error{cat("BVH has ", clip.joints.size(), " joints: valid is the ", kJointCount,
-                         " joints of the reachdb humanoid")};
+        return unsupported_error(cat("BVH has ", clip.joints.size(), " joints: valid is the ",
+                                     kJointCount, " joints of the reachdb humanoid"));
     for (int j = 0; j < kJointCount; ++j) {
         const BvhJoint& joint = clip.joints[j];
         if (joint.name != kJointNames[j])
-            return Error{cat("BVH joint ", j, " is '", joint.name, "': the reachdb humanoid has '",
-                             kJointNames[j], "' there")};
+            return unsupported_error(cat("BVH joint ", j, " is '", joint.name,
+                                         "': the reachdb humanoid has '", kJointNames[j],
+                                         "' there"));
         if (joint.parent != kJointParents[j]) {
             const std::string parent = joint.parent < 0 ? "none" : clip.joints[joint.parent].name;
-            return Error{cat("BVH joint ", joint.name, " has parent ", parent,
-                             ": the reachdb humanoid has ",
-                             kJointParents[j] < 0 ? "none" : kJointNames[kJointParents[j]])};
+            return unsupported_error(
+                cat("BVH joint ", joint.name, " has parent ", parent, ": the reachdb humanoid has ",
+                    kJointParents[j] < 0 ? "none" : kJointNames[kJointParents[j]]));
         }
         if (j != kHips)
             for (BvhChannel c : joint.channels)
                 if (static_cast<int>(c) <= static_cast<int>(BvhChannel::kZposition))
-                    return Error{cat("BVH joint ", joint.name, " has a ", channel_name(c),
-                                     " channel: only the root (Hips) may move")};
+                    return unsupported_error(cat("BVH joint ", joint.name, " has a ",
+                                                 channel_name(c),
+                                                 " channel: only the root (Hips) may move"));
     }
     std::vector<Pose> poses;
     poses.reserve(clip.frames.size());
@@ -81,6 +84,32 @@ Result<std::vector<Pose>> humanoid_poses(const BvhClip& clip) {
         poses.push_back(pose);
     }
     return poses;
+}
+
+Skeleton humanoid_skeleton_of(const BvhClip& clip) {
+    Skeleton s = *make_skeleton(1.75);
+    for (size_t i = 0; i < clip.joints.size(); ++i) {
+        const int j = joint_index(clip.joints[i].name);
+        if (j < 0) continue;
+        s.offset_ls[j] = clip.joints[i].offset * clip.metres_per_unit;
+        if (clip.joints[i].end_site)
+            s.end_site_ls[j] = *clip.joints[i].end_site * clip.metres_per_unit;
+    }
+    return s;
+}
+
+double metres_per_unit_from_offsets(const BvhClip& clip, std::span<const Vec3> offsets_m) {
+    // The file is in metres when its offsets read as metres match the stored
+    // ones to this relative error (else it is in its parsed unit).
+    constexpr double kUnitMatchRelTolerance = 1e-3;
+    for (size_t i = 0; i < clip.joints.size() && i < offsets_m.size(); ++i) {
+        const double file_units = clip.joints[i].offset.norm();
+        if (file_units == 0) continue;
+        return std::abs(offsets_m[i].norm() / file_units - 1.0) < kUnitMatchRelTolerance
+                   ? 1.0
+                   : clip.metres_per_unit;
+    }
+    return clip.metres_per_unit;
 }
 
 }  // namespace reachdb

@@ -36,6 +36,12 @@ reachdb_cli_error(output-is-directory "^reachdb: output \"[^\n]*\" is a director
 reachdb_cli_error(output-folder-missing "does not exist"
   skeleton -o ${cli_out}/no/such/folder/x.bvh)
 
+# The file system refusing is exit 3 (cli/exit_codes.hpp), not bad input.
+# As root chmod stops nothing, so the writes go where no one can create a
+# file: /proc.
+reachdb_expect(cli:output-not-writable-exit-3 3 "^reachdb: cannot write in \"/proc\": [^\n]*\n$"
+  ${reachdb_exe} skeleton -o /proc/reachdb-never.bvh)
+
 # Successful writes, then the file is checked for its header and frame count.
 add_test(NAME cli:skeleton-write COMMAND ${reachdb_exe} skeleton --height 1.80 -o ${cli_out}/skeleton.bvh)
 set_tests_properties(cli:skeleton-write PROPERTIES
@@ -53,3 +59,8 @@ add_test(NAME cli:demo-motion-file
   COMMAND ${CMAKE_COMMAND} -DFILE=${cli_out}/demo.bvh "-DEXPECT=OFFSET 0.000000 0.981000 0.000000.*Frames: 37\nFrame Time: 0.04166666667\n"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_file.cmake)
 set_tests_properties(cli:demo-motion-file PROPERTIES FIXTURES_REQUIRED cli_demo)
+
+# Another writer holds the library: exit 4 (try again later).
+add_test(NAME cli:library-busy-exit-4
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/busy_library.py ${reachdb_exe} ${cli_out}/busy)
+set_tests_properties(cli:library-busy-exit-4 PROPERTIES TIMEOUT 120)

@@ -5,6 +5,8 @@ reachdb_add_tests(core_tests
   forward_kinematics_test.cpp
   joint_limits_test.cpp
   pose_test.cpp
+  resample_test.cpp
+  result_test.cpp
   skeleton_test.cpp
   LIBS reachdb_core
 )

@@ -8,6 +8,7 @@ import json
 import os
 import re
 import shutil
+import sqlite3
 import stat
 import subprocess
 import sys
@@ -195,26 +196,42 @@ def case_bad_arguments():
     print("ok: %d bad arguments, one line each, exit 2" % len(cases))
 
 
+def damaged_library(name, motion_id):
+    """A copy of the library whose motion's frame BLOB is cut short: reading
+    that motion fails for real, after the clips before it were written."""
+    path = os.path.join(WORK, name)
+    shutil.copyfile(LIB, path)
+    con = sqlite3.connect(path)
+    con.execute("UPDATE motion_frames SET frames = substr(frames, 1, 20) WHERE motion_id = ?", (motion_id,))
+    con.commit()
+    con.close()
+    return path
+
+
 def case_atomic():
-    # A forced failure after two clips: the new --out folder is removed again.
+    # Motion 3 unreadable: the export fails after two clips and removes the new --out folder.
+    damaged = damaged_library("damaged.db", 3)
     out = fresh("atomic-new")
-    p = run(["export", LIB, "--format", "fbx", "--out", out], expect=2,
-            env={"REACHDB_EXPORT_FAIL_AFTER_CLIPS": "2"})
-    if "forced failure after 2 clips" not in p.stderr or os.path.exists(out):
-        fail("forced failure left %s: %s" % (out, p.stderr))
+    p = run(["export", damaged, "--format", "fbx", "--out", out], expect=2)
+    if "motion 3" not in p.stderr or p.stderr.count("\n") != 1 or os.path.exists(out):
+        fail("failed export left %s: %s" % (out, p.stderr))
     # Into an existing folder with a file of its own: the file stays, nothing else appears.
     out = fresh("atomic-existing")
     os.makedirs(out)
     with open(os.path.join(out, "keep.txt"), "w") as f:
         f.write("mine")
-    run(["export", LIB, "--format", "glb", "--out", out], expect=2, env={"REACHDB_EXPORT_FAIL_AFTER_CLIPS": "5"})
+    run(["export", damaged, "--format", "glb", "--out", out], expect=2)
     if os.listdir(out) != ["keep.txt"]:
         fail("after a failed export %s holds %s" % (out, os.listdir(out)))
+    # An --out below a file: the environment refuses (exit 3), nothing is created.
+    p = run(["export", LIB, "--format", "glb", "--out", os.path.join(out, "keep.txt", "clips")], expect=3)
+    if "cannot be created" not in p.stderr or os.listdir(out) != ["keep.txt"]:
+        fail("--out below a file: %s, %s" % (p.stderr, os.listdir(out)))
     # A folder that cannot be written (not as root: root writes anyway).
     if os.geteuid() != 0:
         os.chmod(out, stat.S_IRUSR | stat.S_IXUSR)
         try:
-            run(["export", LIB, "--format", "glb", "--out", out], expect=2)
+            run(["export", LIB, "--format", "glb", "--out", out], expect=3)
         finally:
             os.chmod(out, stat.S_IRWXU)
         if os.listdir(out) != ["keep.txt"]:

@@ -251,6 +251,9 @@ TEST_CASE("bvh reader reports malformed input with its line", "[exporters][bvh]"
     for (const Case& c : cases) {
         INFO(c.text);
         CHECK_THAT(error_of(c.text), Catch::Contains(c.expected));
+        auto clip = parse_bvh(c.text);
+        REQUIRE_FALSE(clip.ok());
+        CHECK(clip.error().kind == ErrorKind::kCorrupt);
     }
 }
 
@@ -282,6 +285,7 @@ TEST_CASE("humanoid_poses rejects a hierarchy that is not ours", "[exporters][bv
     auto foreign = parse_bvh(kSmallBvh);
     REQUIRE(foreign.ok());
     CHECK_THAT(humanoid_poses(*foreign).error().message, Catch::Contains("2 joints"));
+    CHECK(humanoid_poses(*foreign).error().kind == ErrorKind::kUnsupported);
     const Skeleton s = *make_skeleton(1.80);
     const Pose rest = rest_pose(s);
     BvhClip clip = humanoid_clip(s, std::span(&rest, 1), 30.0);

@@ -60,15 +60,15 @@ TEST_CASE("the hand is part of the config and the job key", "[generate_cli][conf
 }
 
 TEST_CASE("bad options are usage errors", "[generate_cli][options]") {
-    CHECK_THROWS_AS(spec_of(0, "0/1"), UsageError);
-    CHECK_THROWS_AS(spec_of(10, "3/2"), UsageError);
-    CHECK_THROWS_AS(spec_of(10, "1/0"), UsageError);
-    CHECK_THROWS_AS(spec_of(10, "-1/2"), UsageError);
-    CHECK_THROWS_AS(spec_of(10, "1"), UsageError);
-    CHECK_THROWS_AS(spec_of(10, "0/1", "1.5:3:0.1"), UsageError);
-    CHECK_THROWS_AS(spec_of(10, "0/1", "1.5:inf"), UsageError);
-    CHECK_THROWS_AS(spec_of(10, "0/1", "1.5:2:0.1:4"), UsageError);
-    CHECK_THROWS_AS(spec_of(10, "0/1", "1.5:x"), UsageError);
+    CHECK_THROWS_AS(spec_of(0, "0/1"), CommandFailed);
+    CHECK_THROWS_AS(spec_of(10, "3/2"), CommandFailed);
+    CHECK_THROWS_AS(spec_of(10, "1/0"), CommandFailed);
+    CHECK_THROWS_AS(spec_of(10, "-1/2"), CommandFailed);
+    CHECK_THROWS_AS(spec_of(10, "1"), CommandFailed);
+    CHECK_THROWS_AS(spec_of(10, "0/1", "1.5:3:0.1"), CommandFailed);
+    CHECK_THROWS_AS(spec_of(10, "0/1", "1.5:inf"), CommandFailed);
+    CHECK_THROWS_AS(spec_of(10, "0/1", "1.5:2:0.1:4"), CommandFailed);
+    CHECK_THROWS_AS(spec_of(10, "0/1", "1.5:x"), CommandFailed);
 }
 
 }  // namespace reachdb::cli

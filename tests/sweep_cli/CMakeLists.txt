@@ -46,7 +46,8 @@ reachdb_sweep_error(synth-extension "^reachdb: -o 'clip.txt' has extension '.txt
   synth ${work}/model/model.rdbn --goal=-0.3,1.1,0.4 -o clip.txt)
 reachdb_sweep_error(synth-bad-goal "^reachdb: --goal '0.3,1.1' is invalid: valid is X,Y,Z in metres\n$"
   synth ${work}/model/model.rdbn --goal=0.3,1.1 -o clip.bvh)
-reachdb_sweep_error(missing-model "^reachdb: .*absent.rdbn.*\n$"
+# A missing file is the file system refusing (ErrorKind::kIo): exit 3.
+reachdb_expect(sweep_cli:missing-model 3 "^reachdb: .*absent.rdbn.*\n$" ${exe}
   sweep ${never} --model ${work}/absent.rdbn --heights 1.7 --velocities 1 ${ok_goals})
 
 # The spec's grammar, grid order and canonical JSON without the binary.

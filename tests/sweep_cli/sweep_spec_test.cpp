@@ -103,7 +103,7 @@ TEST_CASE("bad sweep specs are refused naming the value", "[cli][sweep]") {
         change(o);
         try {
             make_sweep_spec(o);
-        } catch (const UsageError& e) {
+        } catch (const CommandFailed& e) {
             return std::string(e.what());
         }
         return std::string("accepted");

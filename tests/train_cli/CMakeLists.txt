@@ -37,5 +37,7 @@ reachdb_train_error(bad-dropout "^reachdb: --dropout 1 is invalid: valid is 0 to
   train ${work}/missing.db -o ${never}.rdbn --dropout 1)
 reachdb_train_error(unwritable-output "^reachdb: -o '/nonexistent/m.rdbn' cannot be written: folder '/nonexistent' does not exist or is not writable\n$"
   train ${work}/missing.db -o /nonexistent/m.rdbn)
-reachdb_train_error(eval-missing-model "^reachdb: cannot open .*missing.rdbn.*: no such file or not readable\n$"
+# A missing file is the file system refusing (ErrorKind::kIo): exit 3.
+reachdb_expect(train_cli:eval-missing-model 3
+  "^reachdb: cannot open .*missing.rdbn.*: no such file or not readable\n$" ${exe}
   eval ${work}/missing.db --model ${work}/missing.rdbn)

@@ -1,0 +1,53 @@
+#include "cli/clip_writer.hpp"
+
+#include <string>
+
+#include "exporters/atomic_file.hpp"
+#include "exporters/bvh.hpp"
+#include "exporters/fbx_writer.hpp"
+#include "exporters/gltf_writer.hpp"
+
+namespace reachdb::cli {
+
+std::string_view clip_units(ExportFormat format, const ExportPreset& preset) {
+    switch (format) {
+        case ExportFormat::kBvh:
+            return unit_name(preset.bvh_units);
+        case ExportFormat::kFbx:
+            return unit_name(preset.fbx_units);
+        case ExportFormat::kGlb:
+            return "m";
+    }
+    return "m";
+}
+
+Status write_clip(const std::filesystem::path& path, ExportFormat format,
+                  const ExportPreset& preset, const Skeleton& skeleton, std::span<const Pose> poses,
+                  double fps) {
+    const std::string clip_name = path.stem().string();
+    switch (format) {
+        case ExportFormat::kBvh: {
+            const BvhUnits units = preset.bvh_units == LengthUnit::kMetres ? BvhUnits::kMetres
+                                                                           : BvhUnits::kCentimetres;
+            return write_file_atomic(path, format_bvh(humanoid_clip(skeleton, poses, fps, units)));
+        }
+        case ExportFormat::kFbx: {
+            FbxOptions fo;
+            fo.units = preset.fbx_units == LengthUnit::kMetres ? FbxUnits::kMetres
+                                                               : FbxUnits::kCentimetres;
+            fo.clip_name = clip_name;
+            fo.with_mesh = preset.fbx_mesh;
+            fo.with_root_joint = preset.root_joint;
+            return write_fbx(path, skeleton, poses, fps, fo);
+        }
+        case ExportFormat::kGlb: {
+            GltfOptions go;
+            go.clip_name = clip_name;
+            go.with_root_joint = preset.root_joint;
+            return write_glb(path, skeleton, poses, fps, go);
+        }
+    }
+    return Error{"unknown clip format"};
+}
+
+}  // namespace reachdb::cli

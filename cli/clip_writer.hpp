@@ -1,0 +1,24 @@
+#pragma once
+// One clip of the reachdb humanoid in a format and the units a preset sets
+// (`reachdb export`, and `reachdb synth` with the default preset).
+#include <filesystem>
+#include <span>
+#include <string_view>
+
+#include "cli/export_preset.hpp"
+#include "core/pose.hpp"
+#include "core/result.hpp"
+#include "core/skeleton.hpp"
+
+namespace reachdb::cli {
+
+// The length unit a clip of `format` is written in: "cm" or "m" (glb always m).
+std::string_view clip_units(ExportFormat format, const ExportPreset& preset);
+
+// Writes the clip atomically (exporters/atomic_file.hpp); its name inside
+// FBX and glb files is the file's stem.
+Status write_clip(const std::filesystem::path& path, ExportFormat format,
+                  const ExportPreset& preset, const Skeleton& skeleton, std::span<const Pose> poses,
+                  double fps);
+
+}  // namespace reachdb::cli

@@ -1,0 +1,68 @@
+#pragma once
+// manifest.json of an export folder (docs/export.md, "Manifest"; schema:
+// schemas/export-manifest.schema.json). Lengths in metres, angles in
+// radians whatever the clips' units; NaN and nullopt are written as null.
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/math.hpp"
+#include "core/motion.hpp"
+
+namespace reachdb {
+
+inline constexpr const char* kManifestName = "manifest.json";
+inline constexpr int kManifestVersion = 1;
+
+// The frame every writer writes: Y up, the character facing +Z, its left on +X.
+nlohmann::ordered_json world_axes_json();
+
+struct ManifestModel {
+    int64_t id = 0;
+    std::string name;  // empty when the library no longer has it
+};
+
+struct ManifestClip {
+    std::string file;
+    int64_t motion_id = 0;
+    std::string source;  // "ground-truth", "network", "imported"
+    std::optional<ManifestModel> model;
+    std::optional<int64_t> sweep_id, seed;
+    double height_m = NAN, velocity_mps = NAN;
+    Vec3 goal_ws = Vec3::Constant(NAN);        // palm centre at the end, start frame
+    Quat goal_rot = Quat(NAN, NAN, NAN, NAN);  // RightHand world rotation at the end
+    double duration_s = NAN;
+    double fps = 0;  // as written
+    int64_t frame_count = 0;
+    std::string units;          // "cm" or "m"
+    bool axes_unknown = false;  // written back byte for byte as imported: null
+    MotionMetrics metrics;
+    std::vector<double> blend_coordinates;  // with a blend space only
+};
+
+struct ManifestSkipped {
+    int64_t motion_id = 0;
+    std::string source, reason;
+};
+
+struct ManifestSweep {
+    int64_t id = 0;
+    std::string name, description, config_json;  // config as stored (JSON, else kept as text)
+};
+
+struct ExportManifest {
+    std::string created_at, library, clip_format;
+    std::string preset, preset_note;  // empty: null
+    std::string units;
+    std::optional<double> fps;  // the resampling rate; nullopt: each motion's own
+    std::vector<ManifestClip> clips;
+    std::vector<ManifestSkipped> skipped;
+    std::vector<ManifestSweep> sweeps;
+    nlohmann::ordered_json blend_space;  // null without --blend-space (cli/blend_space.hpp)
+};
+
+nlohmann::ordered_json manifest_json(const ExportManifest& manifest);
+
+}  // namespace reachdb
