@@ -190,8 +190,8 @@ double min_jerk_weight(double tau) {
     return t * t * t * (10 - 15 * t + 6 * t * t);
 }
 
-double min_jerk_duration_s(double path_length_m, double peak_speed_mps) {
-    return std::max(kMinDurationS, kMinJerkPeakOverMean * path_length_m / peak_speed_mps);
+double min_jerk_duration_s(double path_length_m, double velocity_mps) {
+    return std::max(kMinDurationS, kMinJerkPeakOverMean * path_length_m / velocity_mps);
 }
 
 void blend_end_correction(std::vector<PoseVector>& frames, const PoseVector& end_corrected) {

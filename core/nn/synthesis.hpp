@@ -71,8 +71,9 @@ Result<std::vector<SynthesizedMotion>> synthesize(const NetworkChain& chain,
                                                   std::span<const ReachParams> requests,
                                                   const SynthesisParams& params);
 
-// Minimum-jerk duration of a palm path length at a peak speed, at least kMinDurationS.
-double min_jerk_duration_s(double path_length_m, double peak_speed_mps);
+// Minimum-jerk duration of a palm path length at the reach velocity (peak
+// palm speed), at least kMinDurationS.
+double min_jerk_duration_s(double path_length_m, double velocity_mps);
 inline constexpr double kMinJerkPeakOverMean = 1.875;
 // Below this a reach is not a movement but a twitch (fewer than ~6 frames at
 // 30 fps); the shortest human reaches take several hundred milliseconds.
