@@ -22,21 +22,22 @@ std::string_view clip_units(ExportFormat format, const ExportPreset& preset) {
 }
 
 Status write_clip(const std::filesystem::path& path, ExportFormat format,
-                  const ExportPreset& preset, const Skeleton& skeleton, std::span<const Pose> poses,
-                  double fps) {
+                  const ExportPreset& preset, BvhRootOffset root_offset, const Skeleton& skeleton,
+                  std::span<const Pose> poses, double fps) {
     const std::string clip_name = path.stem().string();
     switch (format) {
         case ExportFormat::kBvh: {
             const BvhUnits units = preset.bvh_units == LengthUnit::kMetres ? BvhUnits::kMetres
                                                                            : BvhUnits::kCentimetres;
-            return write_file_atomic(path, format_bvh(humanoid_clip(skeleton, poses, fps, units)));
+            return write_file_atomic(
+                path, format_bvh(humanoid_clip(skeleton, poses, fps, units, root_offset)));
         }
         case ExportFormat::kFbx: {
             FbxOptions fo;
             fo.units = preset.fbx_units == LengthUnit::kMetres ? FbxUnits::kMetres
                                                                : FbxUnits::kCentimetres;
             fo.clip_name = clip_name;
-            fo.with_mesh = preset.fbx_mesh;
+            fo.with_mesh = preset.body_mesh;
             fo.with_root_joint = preset.root_joint;
             return write_fbx(path, skeleton, poses, fps, fo);
         }
@@ -44,6 +45,7 @@ Status write_clip(const std::filesystem::path& path, ExportFormat format,
             GltfOptions go;
             go.clip_name = clip_name;
             go.with_root_joint = preset.root_joint;
+            go.with_mesh = preset.body_mesh;
             return write_glb(path, skeleton, poses, fps, go);
         }
     }

@@ -9,6 +9,7 @@
 #include "core/pose.hpp"
 #include "core/result.hpp"
 #include "core/skeleton.hpp"
+#include "exporters/bvh.hpp"
 
 namespace reachdb::cli {
 
@@ -16,9 +17,9 @@ namespace reachdb::cli {
 std::string_view clip_units(ExportFormat format, const ExportPreset& preset);
 
 // Writes the clip atomically (exporters/atomic_file.hpp); its name inside
-// FBX and glb files is the file's stem.
+// FBX and glb files is the file's stem; root_offset is for BVH only.
 Status write_clip(const std::filesystem::path& path, ExportFormat format,
-                  const ExportPreset& preset, const Skeleton& skeleton, std::span<const Pose> poses,
-                  double fps);
+                  const ExportPreset& preset, BvhRootOffset root_offset, const Skeleton& skeleton,
+                  std::span<const Pose> poses, double fps);
 
 }  // namespace reachdb::cli

@@ -51,6 +51,7 @@ struct ExportOptions {
     std::string out;
     std::vector<std::string> ids;
     std::string preset, blend_space, fps;
+    std::string bvh_root_offset = "zero";
     bool force = false;
 };
 
@@ -59,11 +60,17 @@ struct ExportSettings {
     ExportPreset preset = default_preset();
     std::optional<double> fps;
     std::vector<BlendAxis> blend_axes;
+    BvhRootOffset bvh_root_offset = BvhRootOffset::kZero;
 };
 
 ExportSettings to_settings(const ExportOptions& o) {
     ExportSettings s;
     s.format = unwrap(parse_format(o.format));
+    auto root_offset = parse_root_offset(o.bvh_root_offset);
+    if (!root_offset)
+        fail(Error{cat("--bvh-root-offset: ", root_offset.error().message),
+                   root_offset.error().kind});
+    s.bvh_root_offset = *root_offset;
     if (!o.preset.empty()) s.preset = unwrap(find_preset(o.preset));
     s.fps = s.preset.fps;
     if (!o.fps.empty()) {
@@ -147,8 +154,8 @@ Result<WrittenClip> write_imported(db::Library& lib, const db::MotionSummary& m,
     const std::vector<Pose> frames = resample_poses(*poses, fps, w.clip.fps);
     w.clip.frame_count = static_cast<int64_t>(frames.size());
     w.clip.units = clip_units(s.format, s.preset);
-    REACHDB_TRY(write_clip(dir / w.clip.file, s.format, s.preset, humanoid_skeleton_of(*clip),
-                           frames, w.clip.fps));
+    REACHDB_TRY(write_clip(dir / w.clip.file, s.format, s.preset, s.bvh_root_offset,
+                           humanoid_skeleton_of(*clip), frames, w.clip.fps));
     return w;
 }
 
@@ -167,7 +174,8 @@ Result<WrittenClip> write_generated(db::Library& lib, const db::MotionSummary& m
     const std::vector<Pose> frames = resample_poses(*poses, motion.fps, w.clip.fps);
     w.clip.frame_count = static_cast<int64_t>(frames.size());
     w.clip.units = clip_units(s.format, s.preset);
-    REACHDB_TRY(write_clip(dir / w.clip.file, s.format, s.preset, *skeleton, frames, w.clip.fps));
+    REACHDB_TRY(write_clip(dir / w.clip.file, s.format, s.preset, s.bvh_root_offset, *skeleton,
+                           frames, w.clip.fps));
     return w;
 }
 
@@ -287,6 +295,9 @@ void add_export_command(CLI::App& app) {
     cmd->add_option("--fps", o->fps, "Resample every clip to this frame rate");
     cmd->add_option("--blend-space", o->blend_space,
                     "1 to 3 axes among height, velocity, goal.x, goal.y, goal.z, duration");
+    cmd->add_option("--bvh-root-offset", o->bvh_root_offset,
+                    "BVH root OFFSET: zero (every reader agrees) or rest (the rest Hips)")
+        ->capture_default_str();
     cmd->add_flag("--force", o->force, "Replace files of the same names in --out");
     auto filters = add_motion_filter_options(cmd);
     cmd->callback([o, filters] { run_export(*o, *filters); });

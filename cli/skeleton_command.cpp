@@ -22,6 +22,7 @@ struct SkeletonOptions {
     double height_m = 1.75;
     std::string output;
     std::string units = "cm";
+    std::string root_offset = "zero";
     double fps = 30.0;
     bool demo_motion = false;
 };
@@ -31,9 +32,13 @@ void run_skeleton(const SkeletonOptions& o) {
     if (!(o.fps >= kMinFps && o.fps <= kMaxFps))
         fail(Error{cat("--fps ", o.fps, " is out of range: valid is ", kMinFps, " to ", kMaxFps)});
     const BvhUnits units = o.units == "m" ? BvhUnits::kMetres : BvhUnits::kCentimetres;
+    auto parsed = parse_root_offset(o.root_offset);
+    if (!parsed)
+        fail(Error{cat("--bvh-root-offset: ", parsed.error().message), parsed.error().kind});
+    const auto root_offset = *parsed;
     const std::vector<Pose> poses =
         o.demo_motion ? demo_motion(skeleton, o.fps) : std::vector<Pose>{rest_pose(skeleton)};
-    const BvhClip clip = humanoid_clip(skeleton, poses, o.fps, units);
+    const BvhClip clip = humanoid_clip(skeleton, poses, o.fps, units, root_offset);
     check(write_file_atomic(o.output, format_bvh(clip)));
     std::cout << "reachdb: wrote " << o.output << " (" << clip.frames.size() << " frame"
               << (clip.frames.size() == 1 ? "" : "s") << ", " << o.units << ")\n";
@@ -51,6 +56,9 @@ void add_skeleton_command(CLI::App& app) {
         ->check(CLI::IsMember({"cm", "m"}))
         ->capture_default_str();
     cmd->add_option("--fps", o->fps, cat("Frames per second (", kMinFps, " to ", kMaxFps, ")"))
+        ->capture_default_str();
+    cmd->add_option("--bvh-root-offset", o->root_offset,
+                    "Root OFFSET: zero (every reader agrees) or rest (the rest Hips)")
         ->capture_default_str();
     cmd->add_flag(
         "--demo-motion", o->demo_motion,

@@ -47,7 +47,8 @@ ExportFormat clip_format(const std::string& out) {
 Status write_motion_clip(const fs::path& path, ExportFormat format, const Motion& motion) {
     REACHDB_ASSIGN_OR_RETURN(auto poses, motion_poses(motion));
     REACHDB_ASSIGN_OR_RETURN(auto skeleton, make_skeleton(motion.params.height_m));
-    return write_clip(path, format, default_preset(), skeleton, poses, motion.fps);
+    return write_clip(path, format, default_preset(), BvhRootOffset::kZero, skeleton, poses,
+                      motion.fps);
 }
 
 std::string mm(double m) { return cat(std::round(m * 1e5) / 100, " mm"); }
