@@ -42,7 +42,8 @@ reachdb_db_cli(query-near-needs-one 2 "^reachdb: --goal-near needs exactly one o
   query ${lib} --goal-near 1,2,3)
 reachdb_db_cli(query-bad-source 2 "valid are ground-truth, network, imported" query ${lib} --source mocap)
 reachdb_db_cli(query-two-formats 2 "excludes" query ${lib} --json --csv)
-reachdb_db_cli(query-missing 2 "^reachdb: library '.*missing.db' does not exist\n$" query ${out}/missing.db)
+# A missing library is the file system refusing (ErrorKind::kIo): exit 3.
+reachdb_db_cli(query-missing 3 "^reachdb: library '.*missing.db' does not exist\n$" query ${out}/missing.db)
 reachdb_db_cli(query-not-library 2 "is not a reachdb library \\(file is not a database\\)"
   query ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt)
 reachdb_db_cli(info 0 "schema version 6, 200 motions\n  ground-truth: 200\n.*  right hand: 150\n  left hand: 50\n.*goal-error \\(m\\) +200 .*uncorrected-foot-slide \\(m\\) +50 .*jobs: \n  1  db_test_writer  200 of 200 items done"

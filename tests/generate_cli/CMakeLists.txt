@@ -39,7 +39,8 @@ reachdb_generate_error(bad-range "^reachdb: --velocity '1' is not MIN:MAX in m/s
   generate ${never} --count 10 --velocity 1)
 reachdb_generate_error(bad-hand "^reachdb: --hand 'up' is invalid: valid is right, left or both\n$"
   generate ${never} --count 10 --hand up)
-reachdb_generate_error(merge-missing-part "^reachdb: .*missing.db' does not exist\n$"
+# A missing part is the file system refusing (ErrorKind::kIo): exit 3.
+reachdb_expect(generate_cli:merge-missing-part 3 "^reachdb: .*missing.db' does not exist\n$" ${exe}
   merge ${work}/merged-never.db ${work}/missing.db)
 
 # The option checks and shard bounds without the binary.

@@ -21,7 +21,8 @@ function(reachdb_train_error name regex)
   reachdb_expect(train_cli:${name} 2 "${regex}" ${exe} ${ARGN})
 endfunction()
 set(never ${work}/never)
-reachdb_train_error(missing-library "^reachdb: library '.*missing.db' does not exist\n$"
+# A missing library is the file system refusing (ErrorKind::kIo): exit 3.
+reachdb_expect(train_cli:missing-library 3 "^reachdb: library '.*missing.db' does not exist\n$" ${exe}
   train ${work}/missing.db -o ${never}.rdbn)
 reachdb_train_error(epochs-0 "^reachdb: --epochs 0 is invalid: valid is at least 1\n$"
   train ${work}/missing.db -o ${never}.rdbn --epochs 0)
