@@ -324,8 +324,16 @@ Sample sample_of(const ReachBody& body, const Motion& m) {
     const auto palm =
         palm_trajectory_ws(body.skeleton, m.hand == Hand::kLeft ? mirror_motion(m) : m);
     if (!palm) die(palm.error().message);
-    s.speed_deviation = measure_speed_profile(*palm, m.fps, m.duration_s, m.params.velocity_mps)
-                            .max_deviation_fraction;
+    // The palm's travel as the timing rule places it in the clip (gaze lead,
+    // minimum jerk no faster than Fitts's law, settle), for its path length.
+    double length_m = 0;
+    for (std::size_t i = 1; i < palm->size(); ++i) length_m += ((*palm)[i] - (*palm)[i - 1]).norm();
+    const GenerateOptions g;
+    const ReachTiming t =
+        plan_reach_timing(length_m, m.params.velocity_mps, g.body_language.gaze_lead_s, g.timing);
+    s.speed_deviation =
+        measure_speed_profile(*palm, m.fps, t.lead_s, t.hand_s, t.peak_speed_mps(length_m))
+            .max_deviation_fraction;
     s.goal_height_h = m.params.goal_ws.y() / m.params.height_m;
     return s;
 }

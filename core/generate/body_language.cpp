@@ -8,13 +8,6 @@
 
 namespace reachdb {
 
-namespace {
-// Eye height over body height (Drillis & Contini, via Winter Fig. 4.1: 0.936)
-// and the eyes' distance ahead of the skull base, a fraction of height.
-constexpr double kEyeHeightH = 0.936;
-constexpr double kEyeForwardH = 0.045;
-}  // namespace
-
 Quat chest_rotation_ws(const Pose& p) {
     return p.local[kHips] * p.local[kSpine] * p.local[kSpine1] * p.local[kSpine2];
 }
@@ -32,14 +25,6 @@ Status BodyLanguageOptions::validate() const {
         return Error{
             cat("shortest head turn ", min_head_turn_s, " s is out of range: valid is (0, 2] s")};
     return {};
-}
-
-Vec3 eye_position_ws(const Skeleton& s, const WorldPose& world) {
-    // The Head joint's height in the T-pose: the offsets from the root up.
-    double head_y = 0;
-    for (int j = kHead; j >= 0; j = kJointParents[j]) head_y += s.offset_ls[j].y();
-    const Vec3 eye_ls(0, kEyeHeightH * s.height_m - head_y, kEyeForwardH * s.height_m);
-    return to_world(world, kHead, eye_ls);
 }
 
 Quat gaze_end_rotation_ws(const Quat& start_ws, const Vec3& eye_ws, const Vec3& goal_ws,

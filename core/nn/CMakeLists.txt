@@ -13,7 +13,8 @@ add_library(reachdb_nn
   synthesis.cpp
   trainer.cpp
 )
-target_link_libraries(reachdb_nn PUBLIC reachdb_core OpenMP::OpenMP_CXX)
+# reachdb_generate for the timing rule the ground truth is made with.
+target_link_libraries(reachdb_nn PUBLIC reachdb_core reachdb_generate OpenMP::OpenMP_CXX)
 
 # The synthesis post-processing on the generator's whole-body IK.
 add_library(reachdb_nn_ik ik_correction.cpp measured_synthesis.cpp synthesis_evaluation.cpp)

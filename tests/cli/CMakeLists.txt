@@ -36,6 +36,12 @@ reachdb_cli_error(output-is-directory "^reachdb: output \"[^\n]*\" is a director
 reachdb_cli_error(output-folder-missing "does not exist"
   skeleton -o ${cli_out}/no/such/folder/x.bvh)
 
+# The file system refusing is exit 3 (cli/exit_codes.hpp), not bad input.
+# As root chmod stops nothing, so the writes go where no one can create a
+# file: /proc.
+reachdb_expect(cli:output-not-writable-exit-3 3 "^reachdb: cannot write in \"/proc\": [^\n]*\n$"
+  ${reachdb_exe} skeleton -o /proc/reachdb-never.bvh)
+
 # Successful writes, then the file is checked for its header and frame count.
 add_test(NAME cli:skeleton-write COMMAND ${reachdb_exe} skeleton --height 1.80 -o ${cli_out}/skeleton.bvh)
 set_tests_properties(cli:skeleton-write PROPERTIES
@@ -66,3 +72,8 @@ set_tests_properties(cli:rest-root-offset-file PROPERTIES FIXTURES_REQUIRED cli_
 reachdb_cli_error(bad-root-offset
   "^reachdb: --bvh-root-offset: unknown BVH root offset 'hips': valid are zero, rest\n$"
   skeleton --bvh-root-offset hips -o ${cli_out}/never.bvh)
+
+# Another writer holds the library: exit 4 (try again later).
+add_test(NAME cli:library-busy-exit-4
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/busy_library.py ${reachdb_exe} ${cli_out}/busy)
+set_tests_properties(cli:library-busy-exit-4 PROPERTIES TIMEOUT 120)

@@ -67,7 +67,7 @@ TEST_CASE("the head turns toward the goal before the hand moves and ends looking
     const Motion m = generated(reach_to(Vec3(-0.05, -0.75, 0.4)));
     const Skeleton s = *make_skeleton(kHeightM);
     const auto w = frames_ws(m);
-    const Vec3 eye = eye_position_ws(s, w.back());
+    const Vec3 eye = mid_eye_ws(s, w.back());
     const Vec3 look = w.back().rotation_ws[kHead] * Vec3::UnitZ();
     const double off = std::acos(look.dot((m.params.goal_ws - eye).normalized()));
     CHECK(off < deg_to_rad(30));  // the issue's p95 bound; the neck's range takes the rest

@@ -98,7 +98,7 @@ TEST_CASE("a briefly trained chain beats predicting the mean", "[nn][chain]") {
             CHECK(m.motion.frames.front() == m.motion.keyframes.front());
             CHECK_FALSE(m.post_processed);  // no corrector given
             CHECK(m.after.hand_position_m == m.before.hand_position_m);
-            // Duration from the palm path: T = 1.875 L / v, rounded up to a whole frame.
+            // Duration from the palm path by the timing rule, rounded up to a whole frame.
             const Skeleton sk = *make_skeleton(requests[i].height_m);
             double length = 0;
             for (std::size_t f = 1; f < m.motion.frames.size(); ++f)
@@ -107,7 +107,7 @@ TEST_CASE("a briefly trained chain beats predicting the mean", "[nn][chain]") {
                            palm_position_ws(
                                sk, forward_kinematics(sk, *unpack_pose(m.motion.frames[f - 1]))))
                               .norm();
-            const double t = min_jerk_duration_s(length, requests[i].velocity_mps);
+            const double t = clip_duration_s(length, requests[i].velocity_mps);
             // The path measured on 64 spline samples vs the dense frames differs by < 2 %.
             constexpr double kPathSamplingTolerance = 0.02;
             CHECK(m.motion.duration_s >= t * (1 - kPathSamplingTolerance));

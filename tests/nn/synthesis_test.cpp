@@ -2,14 +2,20 @@
 
 #include <catch2/catch.hpp>
 
+#include "core/generate/reach_generator.hpp"
 #include "tests/nn/synthetic_motions.hpp"
 
 using namespace reachdb;
 using namespace reachdb::nn;
 
-TEST_CASE("the minimum-jerk rule sets the duration", "[nn][synthesis]") {
-    CHECK(min_jerk_duration_s(0.8, 1.5) == Approx(1.875 * 0.8 / 1.5));
-    CHECK(min_jerk_duration_s(0.0, 1.5) == kMinDurationS);
+TEST_CASE("the ground truth's timing rule sets the duration", "[nn][synthesis]") {
+    const GenerateOptions g;
+    const double lead_settle = g.body_language.gaze_lead_s + g.timing.settle_s;
+    // A long reach: minimum jerk at the requested peak speed.
+    CHECK(clip_duration_s(0.8, 1.5) == Approx(lead_settle + 1.875 * 0.8 / 1.5));
+    // A short fast one: Fitts's law, not a flick.
+    CHECK(clip_duration_s(0.1, 2.0) == Approx(lead_settle + fitts_duration_s(0.1, g.timing)));
+    CHECK(clip_duration_s(0.0, 1.5) > lead_settle);
     CHECK(min_jerk_weight(0) == 0);
     CHECK(min_jerk_weight(0.5) == Approx(0.5));
     CHECK(min_jerk_weight(1) == 1);
