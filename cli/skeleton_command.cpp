@@ -28,19 +28,18 @@ struct SkeletonOptions {
 };
 
 void run_skeleton(const SkeletonOptions& o) {
-    auto skeleton = make_skeleton(o.height_m);
-    if (!skeleton) throw UsageError(skeleton.error().message);
+    auto skeleton = unwrap(make_skeleton(o.height_m));
     if (!(o.fps >= kMinFps && o.fps <= kMaxFps))
-        throw UsageError(
-            cat("--fps ", o.fps, " is out of range: valid is ", kMinFps, " to ", kMaxFps));
+        fail(Error{cat("--fps ", o.fps, " is out of range: valid is ", kMinFps, " to ", kMaxFps)});
     const BvhUnits units = o.units == "m" ? BvhUnits::kMetres : BvhUnits::kCentimetres;
-    auto root_offset = parse_root_offset(o.root_offset);
-    if (!root_offset) throw UsageError(cat("--bvh-root-offset: ", root_offset.error().message));
+    auto parsed = parse_root_offset(o.root_offset);
+    if (!parsed)
+        fail(Error{cat("--bvh-root-offset: ", parsed.error().message), parsed.error().kind});
+    const auto root_offset = *parsed;
     const std::vector<Pose> poses =
-        o.demo_motion ? demo_motion(*skeleton, o.fps) : std::vector<Pose>{rest_pose(*skeleton)};
-    const BvhClip clip = humanoid_clip(*skeleton, poses, o.fps, units, *root_offset);
-    if (Status s = write_file_atomic(o.output, format_bvh(clip)); !s)
-        throw UsageError(s.error().message);
+        o.demo_motion ? demo_motion(skeleton, o.fps) : std::vector<Pose>{rest_pose(skeleton)};
+    const BvhClip clip = humanoid_clip(skeleton, poses, o.fps, units, root_offset);
+    check(write_file_atomic(o.output, format_bvh(clip)));
     std::cout << "reachdb: wrote " << o.output << " (" << clip.frames.size() << " frame"
               << (clip.frames.size() == 1 ? "" : "s") << ", " << o.units << ")\n";
 }

@@ -100,14 +100,13 @@ Status write_keyframe_strip_png(const std::filesystem::path& path, std::span<con
         if (m.keyframes.size() != static_cast<std::size_t>(kKeyframeCount))
             return Error{cat("motion ", row, " has ", m.keyframes.size(),
                              " keyframes: ", kKeyframeCount, " are needed")};
-        auto skeleton = make_skeleton(m.params.height_m);
-        REACHDB_TRY(skeleton);
-        const BodyCapsules body = make_body_capsules(*skeleton);
+        REACHDB_ASSIGN_OR_RETURN(const Skeleton skeleton, make_skeleton(m.params.height_m));
+        const BodyCapsules body = make_body_capsules(skeleton);
         std::vector<WorldPose> worlds;
         for (int k : o.keyframes) {
-            auto pose = unpack_pose(m.keyframes[static_cast<std::size_t>(k)]);
-            REACHDB_TRY(pose);
-            worlds.push_back(forward_kinematics(*skeleton, *pose));
+            REACHDB_ASSIGN_OR_RETURN(const Pose pose,
+                                     unpack_pose(m.keyframes[static_cast<std::size_t>(k)]));
+            worlds.push_back(forward_kinematics(skeleton, pose));
         }
         // The row's figure and goal centred in the cells where they fit,
         // else the figure's start a little left of centre.
@@ -172,7 +171,7 @@ Status write_keyframe_strip_png(const std::filesystem::path& path, std::span<con
                 cairo_stroke(c);
             }
             if (o.draw_gaze) {
-                const Vec3 eye = mid_eye_ws(*skeleton, w);
+                const Vec3 eye = mid_eye_ws(skeleton, w);
                 const Vec3 ahead = eye + kGazeLineM * head_forward_ws(w);
                 cairo_set_source_rgb(c, 0.55, 0.55, 0.55);
                 cairo_set_line_width(c, 1);
@@ -205,7 +204,7 @@ Status write_keyframe_strip_png(const std::filesystem::path& path, std::span<con
     }
     std::string png;
     if (cairo_surface_write_to_png_stream(surface.get(), append_png, &png) != CAIRO_STATUS_SUCCESS)
-        return Error{cat("cairo could not encode the PNG for ", path.string())};
+        return io_error(cat("cairo could not encode the PNG for ", path.string()));
     return write_file_atomic(path, png);
 }
 

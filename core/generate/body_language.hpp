@@ -38,9 +38,6 @@ struct BodyLanguageOptions {
 Quat gaze_end_rotation_ws(const Quat& start_ws, const Vec3& eye_ws, const Vec3& goal_ws,
                           const BodyLanguageOptions& options);
 
-// Mid-eye point of a posed skeleton, world space.
-Vec3 eye_position_ws(const Skeleton& skeleton, const WorldPose& world);
-
 // Sets Neck and Head so that the head's world rotation is `head_ws` as far
 // as the cervical ranges allow (each joint takes half of the turn, clamped
 // to its range).

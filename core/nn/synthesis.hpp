@@ -71,12 +71,11 @@ Result<std::vector<SynthesizedMotion>> synthesize(const NetworkChain& chain,
                                                   std::span<const ReachParams> requests,
                                                   const SynthesisParams& params);
 
-// Minimum-jerk duration of a palm path length at a peak speed, at least kMinDurationS.
-double min_jerk_duration_s(double path_length_m, double peak_speed_mps);
-inline constexpr double kMinJerkPeakOverMean = 1.875;
-// Below this a reach is not a movement but a twitch (fewer than ~6 frames at
-// 30 fps); the shortest human reaches take several hundred milliseconds.
-inline constexpr double kMinDurationS = 0.2;
+// A clip's duration for its palm path length and reach velocity by the
+// ground truth's own timing rule (core/generate/reach_timing.hpp: gaze lead,
+// minimum jerk no faster than Fitts's law, settle), so synthesized clips
+// spread their keyframes over the time the networks learnt.
+double clip_duration_s(double path_length_m, double velocity_mps);
 
 // The minimum-jerk position profile s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5.
 double min_jerk_weight(double tau);
