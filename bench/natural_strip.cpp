@@ -13,6 +13,7 @@
 
 #include "core/generate/naturalness.hpp"
 #include "core/generate/reach_generator.hpp"
+#include "core/generate/reach_sampler.hpp"
 #include "exporters/preview_png.hpp"
 
 using namespace reachdb;
@@ -66,17 +67,28 @@ int main(int argc, char** argv) {
     StripOptions o;
     o.cell_width_px = 210;
     o.draw_gaze = true;
-    for (const Request& r : requests()) {
+    for (Request r : requests()) {
         auto out = generate_reach(r.params, {}, seed);
+        std::string title = r.name;
+        if (out && !out->accepted() && out->rejected().reason == RejectReason::kUnnatural) {
+            // A hand rotation the generator now refuses as one a person
+            // avoids: the same goal with today's natural rotation, said in the title.
+            std::fprintf(stderr, "natural_strip: %s: %s; drawn with the natural hand rotation\n",
+                         r.name, out->rejected().detail.c_str());
+            r.params.goal_rot =
+                make_reach_workspace(r.params.height_m)->natural_rotation(r.params.goal_ws);
+            out = generate_reach(r.params, {}, seed);
+            title += " (natural hand rotation)";
+        }
         if (!out) {
             std::fprintf(stderr, "natural_strip: %s: %s\n", r.name, out.error().message.c_str());
             return 2;
         }
-        if (!out->accepted()) {
-            std::fprintf(stderr, "natural_strip: %s: rejected (%s: %s)\n", r.name,
+        if (!out->accepted()) {  // said, and left out of the pictures
+            std::fprintf(stderr, "natural_strip: %s: rejected (%s: %s), not drawn\n", r.name,
                          std::string(reject_reason_name(out->rejected().reason)).c_str(),
                          out->rejected().detail.c_str());
-            return 1;
+            continue;
         }
         const Motion& m = out->motion();
         const auto n = measure_naturalness(*make_skeleton(m.params.height_m), m);
@@ -94,7 +106,7 @@ int main(int argc, char** argv) {
             n->free_arm_natural ? "natural" : "not natural", rad_to_deg(n->knee_flexion_min_rad),
             rad_to_deg(n->knee_flexion_end_rad), n->end_palm_speed_mps, 1000 * n->end_drift_m);
         rows.push_back(m);
-        o.row_titles.push_back(r.name);
+        o.row_titles.push_back(title);
     }
     const std::string prefix = argv[1];
     for (const auto& [suffix, yaw_deg] :

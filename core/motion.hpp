@@ -50,6 +50,12 @@ struct MotionMetrics {
         NAN;                 // smallest distance of the COM projection inside the support polygon
     double jerk_mps3 = NAN;  // RMS jerk of the palm path, m/s^3
     double path_straightness = NAN;  // palm path length / straight distance, >= 1
+    // The body around the hand (issue 13; core/generate/naturalness.hpp
+    // measures more): the head's facing against the line from the eyes to
+    // the goal at the last frame, the fastest and the last palm speed.
+    double head_goal_angle_rad = NAN;
+    double peak_hand_speed_mps = NAN;
+    double end_hand_speed_mps = NAN;
     // Network motions: the residuals before the IK post-processing (the
     // fields above are after it); NaN when not post-processed.
     double uncorrected_hand_position_error_m = NAN;

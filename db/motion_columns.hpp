@@ -53,6 +53,12 @@ inline constexpr MetricColumn kMetricColumns[] = {
      &MotionMetrics::uncorrected_hand_rotation_error_rad, 5, "uncorrected_rotation_error_rad", 4},
     {"uncorrected_foot_slide_m", "uncorrected-foot-slide", "m",
      &MotionMetrics::uncorrected_foot_slide_m, 5, "uncorrected_foot_slide_m", 4},
+    {"head_goal_angle_rad", "head-goal-angle", "rad", &MotionMetrics::head_goal_angle_rad, 7,
+     "head_goal_angle_rad", 3},
+    {"peak_hand_speed_mps", "peak-speed", "m/s", &MotionMetrics::peak_hand_speed_mps, 7,
+     "peak_speed_mps", 3},
+    {"end_hand_speed_mps", "end-speed", "m/s", &MotionMetrics::end_hand_speed_mps, 7,
+     "end_speed_mps", 4},
 };
 inline constexpr int kMetricCount = static_cast<int>(std::size(kMetricColumns));
 

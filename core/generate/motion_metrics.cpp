@@ -131,6 +131,14 @@ Result<MotionMetrics> measure_motion(const ReachBody& body, const Motion& motion
     const double straight = (palm.back() - palm.front()).norm();
     constexpr double kNoTravelM = 1e-6;  // a reach that does not move has no straightness
     m.path_straightness = straight > kNoTravelM ? length / straight : 1.0;
+    const Vec3 to_goal = motion.params.goal_ws - mid_eye_ws(s, last);
+    m.head_goal_angle_rad =
+        std::acos(std::clamp(head_forward_ws(last).dot(to_goal.normalized()), -1.0, 1.0));
+    m.peak_hand_speed_mps = 0;
+    for (std::size_t i = 1; i < palm.size(); ++i)
+        m.peak_hand_speed_mps =
+            std::max(m.peak_hand_speed_mps, (palm[i] - palm[i - 1]).norm() * motion.fps);
+    m.end_hand_speed_mps = (palm.back() - palm[palm.size() - 2]).norm() * motion.fps;
     const double fps3 = motion.fps * motion.fps * motion.fps;
     double jerk2 = 0;
     int n = 0;

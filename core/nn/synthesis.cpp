@@ -1,12 +1,11 @@
 #include "core/nn/synthesis.hpp"
 
-#include "core/generate/reach_generator.hpp"
-
 #include <cmath>
 #include <initializer_list>
 #include <optional>
 
 #include "core/forward_kinematics.hpp"
+#include "core/generate/reach_generator.hpp"
 #include "core/limit_projection.hpp"
 #include "core/nn/keyframe_spline.hpp"
 #include "core/nn/network_model.hpp"
