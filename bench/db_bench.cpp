@@ -1,6 +1,6 @@
 // Motion library benchmark: bulk insert rates (keyframes only, and with 60
 // dense frames) and goal query latencies (radius, k nearest) in a library of
-// 1,000,000 motions. Figures recorded in docs/database.md.
+// 1,000,000 motions. Figures recorded on docs/RESULTS.md ("Database").
 //
 //   build/bench/db_bench [--dir DIR] [--motions N] [--dense-motions N]
 //                        [--query-library N] [--queries N] [--batch N]

@@ -3,7 +3,7 @@
 // (worst N: also list the N motions furthest off the minimum-jerk speed
 // profile; baseline: the generator before detours, waypoint catch-up, jump
 // splitting and the speed check, for an A/B under the same machine load)
-// Figures in docs/generator.md come from this program.
+// Figures on docs/RESULTS.md ("Generator") come from this program.
 #include <algorithm>
 #include <array>
 #include <chrono>

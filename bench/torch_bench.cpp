@@ -11,7 +11,7 @@
 // reachdb's initial weights and every epoch's sample order (epoch_order) per
 // seed, so the runs are paired: only the dropout masks differ, and with
 // --dropout 0 nothing does (the validation MSEs must agree to float rounding).
-// Figures in docs/network.md.
+// Figures on docs/RESULTS.md ("Training").
 //   nn_torch_bench [--motions N] [--network K] [--epochs E] [--threads T] [--seeds S]
 //                  [--dropout R] [--same-start] [--dir D]
 #include <algorithm>

@@ -1,6 +1,6 @@
 #pragma once
 // A pose of the humanoid and its 91-float vector; the 100-float network
-// input. The one place where these layouts are defined (docs/pose-layout.md).
+// input. The one place where these layouts are defined (documented in docs/conventions.md).
 #include <array>
 #include <span>
 

@@ -328,8 +328,8 @@ BodyLanguage plan_body_language(const ReachBody& body, const ReachParams& params
     // The eyes of the end posture, the head still as at standing relative to
     // the chest: near enough for the direction to the goal.
     const WorldPose end = pose_body(body, goal).world;
-    b.head_end_ws = gaze_end_rotation_ws(b.head_start_ws, mid_eye_ws(body.skeleton, end),
-                                         params.goal_ws, o);
+    b.head_end_ws =
+        gaze_end_rotation_ws(b.head_start_ws, mid_eye_ws(body.skeleton, end), params.goal_ws, o);
     return b;
 }
 

@@ -24,7 +24,7 @@ reachdb_db_cli(query-table 0 "^ *id  source +height_m  velocity_mps.*distance_m\
   query ${lib} --height 1.5:1.95 --velocity 0.5:2.0 --goal-near 0.4,1.2,0.5 --k 8 --max-goal-error 0.02)
 reachdb_db_cli(query-json 0 "^\\[\n  {\n    \"id\": [0-9]+,\n    \"source\": \"ground-truth\""
   query ${lib} --goal-near 0,1.2,0.4 --radius 0.5 --json)
-reachdb_db_cli(query-csv 0 "^id,source,hand,skeleton_id,created_at,height_m,.*,straightness,uncorrected_goal_error_m,uncorrected_rotation_error_rad,uncorrected_foot_slide_m\n[0-9]+,ground-truth,(right|left),"
+reachdb_db_cli(query-csv 0 "^id,source,hand,skeleton_id,created_at,height_m,.*,straightness,uncorrected_goal_error_m,uncorrected_rotation_error_rad,uncorrected_foot_slide_m,head_goal_angle_rad,peak_speed_mps,end_speed_mps\n[0-9]+,ground-truth,(right|left),"
   query ${lib} --goal-box=-0.5,0.5,0:0.5,1.5,0.8 --order velocity --desc --csv)
 reachdb_db_cli(query-hand 0 "^4\n8\n12\n$" query ${lib} --hand left --limit 3 --ids)
 reachdb_db_cli(query-hand-near 0 "\n8 motions\n$" query ${lib} --hand right --goal-near 0.4,1.2,0.5 --k 8)

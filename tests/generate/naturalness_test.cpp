@@ -59,8 +59,12 @@ TEST_CASE("a still motion: nothing moves, leads or drifts", "[generate][naturaln
     CHECK_FALSE(n.gaze_leads);
     CHECK(n.trunk_lean_rad == 0);
     CHECK(std::isnan(n.trunk_lean_goal_angle_rad));
-    // The standing knees are straight: exactly locked.
-    CHECK(n.knee_flexion_min_rad == 0);
+    // The standing knees are soft (core/postures.hpp kKneeSlackM): flexed
+    // as the standing pose has them, not locked.
+    CHECK(n.knee_flexion_min_rad ==
+          Approx(rotation_angle_between(standing.local[kLeftLeg], Quat::Identity()))
+              .margin(kFloatTolRad));
+    CHECK(n.knee_flexion_min_rad > deg_to_rad(3));
     CHECK(n.knee_first_step_rad == 0);
     // The standing arm hangs 10 degrees out from vertical (core/postures.cpp).
     CHECK(n.free_arm_from_vertical_max_rad == Approx(deg_to_rad(10)).margin(kFloatTolRad));
