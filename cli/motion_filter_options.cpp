@@ -162,6 +162,9 @@ Result<db::Query> to_query(const MotionFilterOptions& o) {
     for (const auto& b : bounds) {
         if (b.text->empty()) continue;
         REACHDB_ASSIGN_OR_RETURN(auto v, parse_number(b.option, *b.text));
+        // Upper bounds are of errors, slides, excesses, jerk and straightness: never negative.
+        if (b.upper && v < 0)
+            return Error{cat(b.option, " ", *b.text, " is invalid: valid is 0 or more")};
         q.ranges.push_back(b.upper ? db::QueryRange{b.field, -INFINITY, v}
                                    : db::QueryRange{b.field, v, INFINITY});
     }

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <future>
 #include <iostream>
@@ -232,13 +233,25 @@ void add_sweep_command(CLI::App& app) {
     cmd->add_option("--goal-z", s.goal_z, "Goal Z, metres in front (+Z)");
     cmd->add_option(
            "--goal-rot", s.goal_rot,
-           "natural (fingers from the shoulder toward the goal, thumb up, wrist mid-range), "
+           "natural (fingers from a relaxed elbow toward the goal, thumb up, wrist mid-range), "
            "sampled "
            "(--random without goal axes: the generator's random rotations) or W,X,Y,Z;W,X,Y,Z;...")
         ->capture_default_str();
     cmd->add_option("--random", s.random,
                     "N random draws instead of the grid: MIN:MAX uniform, lists uniform "
-                    "over their values; without --goal-x/y/z goals from the workspace");
+                    "over their values; without --goal-x/y/z goals from the workspace")
+        ->check(CLI::Validator(
+            [](std::string& text) -> std::string {
+                // 0 would silently mean the grid.
+                char* end = nullptr;
+                const long long n = std::strtoll(text.c_str(), &end, 10);
+                return end != text.c_str() && *end == '\0' && n >= 1
+                           ? std::string()
+                           : text +
+                                 " is invalid: valid is a count of at least 1 (leave --random "
+                                 "out for the grid)";
+            },
+            "N >= 1"));
     cmd->add_option("--seed", s.seed, "Seed of the random draws")->capture_default_str();
     cmd->add_option("--fps", s.fps, "Dense frame rate, frames/s")->capture_default_str();
     cmd->add_flag("--no-ik", o->no_ik, "No IK post-processing");

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -295,7 +296,17 @@ void add_train_command(CLI::App& app) {
     cmd->add_option("--optimizer", o->optimizer, "sgd (the paper's), momentum or adam")
         ->capture_default_str();
     cmd->add_option("--learning-rate", o->learning_rate,
-                    "Base learning rate (default: sgd/momentum 0.01, adam 0.001)");
+                    "Base learning rate (default: sgd/momentum 0.01, adam 0.001)")
+        ->check(CLI::Validator(
+            [](std::string& text) -> std::string {
+                // NaN is the default's sentinel: given, it is refused, not taken as the default.
+                char* end = nullptr;
+                const double v = std::strtod(text.c_str(), &end);
+                return end != text.c_str() && *end == '\0' && std::isfinite(v) && v > 0
+                           ? std::string()
+                           : text + " is invalid: valid is a positive finite number";
+            },
+            "RATE > 0"));
     cmd->add_option("--schedule", o->schedule, "Learning-rate schedule: constant, step or cosine")
         ->capture_default_str();
     cmd->add_option("--inputs", o->inputs,

@@ -29,6 +29,7 @@ reachdb_db_cli(query-csv 0 "^id,source,hand,skeleton_id,created_at,height_m,.*,s
 reachdb_db_cli(query-hand 0 "^4\n8\n12\n$" query ${lib} --hand left --limit 3 --ids)
 reachdb_db_cli(query-hand-near 0 "\n8 motions\n$" query ${lib} --hand right --goal-near 0.4,1.2,0.5 --k 8)
 reachdb_db_cli(query-uncorrected 0 "\n50 motions\n$" query ${lib} --range uncorrected-goal-error=0:1)
+reachdb_db_cli(query-negative-bound 2 "^reachdb: --max-goal-error -1 is invalid: valid is 0 or more\n$" query ${lib} --max-goal-error=-1)
 reachdb_db_cli(query-bad-hand 2 "^reachdb: --hand: hand 'both' is unknown: valid are right, left\n$" query ${lib} --hand both)
 reachdb_db_cli(query-ids 0 "^1\n2\n3\n$" query ${lib} --limit 3 --ids)
 reachdb_db_cli(query-range 0 "\n[0-9]+ motions\n$" query ${lib} --range jerk=:20 --range seed=10:50 --min-clearance 0)

@@ -32,8 +32,11 @@ reachdb_train_error(bad-schedule "^reachdb: --schedule: learning-rate schedule '
   train ${work}/missing.db -o ${never}.rdbn --schedule linear)
 reachdb_train_error(bad-hidden "^reachdb: --hidden '64,x' is invalid: valid is comma-separated widths 1 to 65536, e.g. 800,600\n$"
   train ${work}/missing.db -o ${never}.rdbn --hidden 64,x)
-reachdb_train_error(bad-rate "^reachdb: --learning-rate -1 is invalid: valid is a positive number\n$"
+reachdb_train_error(bad-rate "^reachdb: --learning-rate: -1 is invalid: valid is a positive finite number\n$"
   train ${work}/missing.db -o ${never}.rdbn --learning-rate=-1)
+# NaN is the default's sentinel: given, it is refused, not taken as the default.
+reachdb_train_error(nan-rate "^reachdb: --learning-rate: nan is invalid: valid is a positive finite number\n$"
+  train ${work}/missing.db -o ${never}.rdbn --learning-rate nan)
 reachdb_train_error(bad-dropout "^reachdb: --dropout 1 is invalid: valid is 0 to below 1\n$"
   train ${work}/missing.db -o ${never}.rdbn --dropout 1)
 reachdb_train_error(unwritable-output "^reachdb: -o '/nonexistent/m.rdbn' cannot be written: folder '/nonexistent' does not exist or is not writable\n$"
