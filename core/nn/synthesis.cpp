@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "core/forward_kinematics.hpp"
+#include "core/generate/min_jerk.hpp"
 #include "core/generate/reach_generator.hpp"
 #include "core/limit_projection.hpp"
 #include "core/nn/keyframe_spline.hpp"
@@ -186,10 +187,7 @@ Status SynthesisParams::validate() const {
     return {};
 }
 
-double min_jerk_weight(double tau) {
-    const double t = std::clamp(tau, 0.0, 1.0);
-    return t * t * t * (10 - 15 * t + 6 * t * t);
-}
+double min_jerk_weight(double tau) { return min_jerk_fraction(tau); }
 
 double clip_duration_s(double path_length_m, double velocity_mps) {
     const GenerateOptions g;

@@ -77,7 +77,8 @@ Result<std::vector<SynthesizedMotion>> synthesize(const NetworkChain& chain,
 // spread their keyframes over the time the networks learnt.
 double clip_duration_s(double path_length_m, double velocity_mps);
 
-// The minimum-jerk position profile s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5.
+// The minimum-jerk position profile s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5
+// (core/generate/min_jerk.hpp min_jerk_fraction, the generator's own).
 double min_jerk_weight(double tau);
 
 // Blends the correction end_corrected vs frames.back() into every frame with
