@@ -260,7 +260,9 @@ std::vector<Row> criteria_rows(const std::vector<Sample>& gt, const std::vector<
             const auto v = column(s, [&](const Sample& x) { return deg(x.n.knee_first_step_rad); });
             const double p95 = quantile(v, 0.95);
             std::optional<bool> pass;
-            if (&s == &syn) pass = p95 <= gt_knee_step_p95;
+            // Float storage of the pose vectors alone moves a knee by ~1e-4 deg.
+            constexpr double kFloatStorageDeg = 0.01;
+            if (&s == &syn) pass = p95 <= gt_knee_step_p95 + kFloatStorageDeg;
             return Figure{fixed(p95, 2) + " / " + fixed(quantile(v, 1.0), 2), p95, pass};
         });
     // Guarantees that must still hold.

@@ -59,16 +59,34 @@ void set_head_rotation(Pose& p, const Quat& head_ws) {
     p.local[kHead] = clamp_to_limits(kHead, (p.local[kNeck].conjugate() * cervical).normalized());
 }
 
-void hang_free_arm(Pose& p, const Quat& standing_arm_ws, const Quat& chest_turn_ws, double follow) {
-    // Only the upper arm's direction hangs: the arm carried with the trunk
+// A counterbalancing arm swings no further than this beyond the trunk's carry
+// (a deep lateral bend would otherwise lift it above the horizontal).
+constexpr double kMaxCounterSwingRad = deg_to_rad(15);
+constexpr double kEarlySwingRad = deg_to_rad(8);
+
+void hang_free_arm(Pose& p, const FreeArm& arm, const Quat& chest_turn_ws) {
+    // Only the upper arm's direction moves: the arm carried with the trunk
     // is swung (the shortest turn, no twist about the arm) back toward its
-    // standing direction. Its twist stays the carried one, which keeps the
-    // shoulder's axial rotation where the standing pose has it.
+    // standing direction, or away from the goal. Its twist stays the carried
+    // one, which keeps the shoulder's axial rotation where the standing pose
+    // has it.
     const Vec3 axis_ls = Vec3::UnitX();  // the left arm points along +X in the T-pose
-    const Quat carried_ws = chest_turn_ws * standing_arm_ws;
-    const Vec3 carried = carried_ws * axis_ls, hanging = standing_arm_ws * axis_ls;
-    const Quat full = Quat::FromTwoVectors(carried, hanging);
-    const Quat swing = Quat::Identity().slerp(1 - follow, full);
+    const Quat carried_ws = chest_turn_ws * arm.standing_arm_ws;
+    const Vec3 carried = carried_ws * axis_ls, hanging = arm.standing_arm_ws * axis_ls;
+    Quat swing = Quat::Identity().slerp(1 - arm.follow, Quat::FromTwoVectors(carried, hanging));
+    if (arm.counter_swing > 0) {
+        // The swing away begins with the carry, as large as it at first (up
+        // to kEarlySwingRad), so the arm leaves the hanging cone already
+        // swinging, then grows as counter_swing of it.
+        const double carry_rad = std::acos(std::clamp(carried.dot(hanging), -1.0, 1.0));
+        const double swing_rad =
+            std::min(kMaxCounterSwingRad,
+                     std::max(arm.counter_swing * carry_rad, std::min(carry_rad, kEarlySwingRad)));
+        const Vec3 axis = carried.cross(arm.away_ws);
+        constexpr double kParallel = 1e-9;  // an arm along the away direction has no swing axis
+        swing = axis.norm() < kParallel ? Quat::Identity()
+                                        : Quat(Eigen::AngleAxisd(swing_rad, axis.normalized()));
+    }
     const Quat girdle_ws = chest_rotation_ws(p) * p.local[kLeftShoulder];
     p.local[kLeftArm] = clamp_to_limits(
         kLeftArm, canonical(girdle_ws.conjugate() * swing * carried_ws).normalized());

@@ -43,13 +43,23 @@ Quat gaze_end_rotation_ws(const Quat& start_ws, const Vec3& eye_ws, const Vec3& 
 // to its range).
 void set_head_rotation(Pose& pose, const Quat& head_ws);
 
-// Sets the left upper arm so that it keeps its world rotation of the
-// standing pose (`standing_arm_ws`) but for `follow` of the trunk's turn
-// since standing (`chest_turn_ws`, the Spine2 world rotation times its
-// standing inverse); forearm and hand keep their local rotations. Clamped to
-// the shoulder's range.
-void hang_free_arm(Pose& pose, const Quat& standing_arm_ws, const Quat& chest_turn_ws,
-                   double follow);
+// How the free (left) upper arm moves with the trunk: it keeps its world
+// rotation of the standing pose (`standing_arm_ws`) but for `follow` of the
+// trunk's turn since standing (`chest_turn_ws`, the Spine2 world rotation
+// times its standing inverse), so it hangs. Where hanging would put it
+// through the body (a trunk bent sideways or far forward leaves the
+// shoulder above the flank or the thigh), `counter_swing` > 0 instead
+// carries it with the trunk and swings it further away from the goal (along
+// the horizontal unit `away_ws`) by counter_swing times the trunk's carry
+// angle: the counterbalancing arm of a far reach. Forearm and hand keep
+// their local rotations; clamped to the shoulder's range.
+struct FreeArm {
+    Quat standing_arm_ws = Quat::Identity();
+    double follow = 0;
+    double counter_swing = 0;
+    Vec3 away_ws = Vec3::Zero();
+};
+void hang_free_arm(Pose& pose, const FreeArm& arm, const Quat& chest_turn_ws);
 
 // The chest's (Spine2) world rotation of a pose.
 Quat chest_rotation_ws(const Pose& pose);

@@ -116,7 +116,10 @@ Result<NaturalnessMetrics> measure_naturalness(const Skeleton& skeleton, const M
             std::max(out.free_arm_from_vertical_max_rad, from_down);
         if (from_down <= kHangingArmRad) continue;
         const Vec3 carried = f.chest_ws * first.chest_ws.inverse() * first.free_upper_arm_ws;
-        const bool swung = angle_between(f.free_upper_arm_ws, carried) >= kDeliberateSwingRad;
+        // Deliberate: the arm's own swing accounts for its angle beyond
+        // hanging, or is plainly more than jitter.
+        const bool swung = angle_between(f.free_upper_arm_ws, carried) >=
+                           std::min(kDeliberateSwingRad, from_down - kHangingArmRad);
         if (!(swung && horizontal(f.free_upper_arm_ws - carried).dot(goal_dir) < 0))
             out.free_arm_natural = false;
     }

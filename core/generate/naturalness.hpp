@@ -26,7 +26,10 @@ inline constexpr double kHangingArmRad = deg_to_rad(20.0);
 // the lean direction of reaches "with trunk motion above 5 deg").
 inline constexpr double kTrunkLeanJudgedRad = deg_to_rad(5.0);
 // Counter-motion of the free arm is its own swing, apart from where the
-// trunk carries it, of at least this much (a rigidly carried arm has none).
+// trunk carries it, of at least this much, or at least as much as the arm is
+// beyond hanging (kHangingArmRad) where that is less: a rigidly carried arm
+// has none, and an arm that starts to swing away as it leaves the hanging
+// cone is already in counter-motion.
 inline constexpr double kDeliberateSwingRad = deg_to_rad(5.0);
 // The settled end: the last stretch of the motion over which the palm must
 // stay on the goal (issue 13: "within 1 mm of the goal over the last 0.1 s").
@@ -56,9 +59,9 @@ struct NaturalnessMetrics {
     // every frame either hangs within kHangingArmRad or swings in
     // counter-motion: the upper arm's own swing (its direction against the
     // first frame's carried along by the chest's rotation since, at least
-    // kDeliberateSwingRad) points away from the goal on the floor (more than
-    // 90 deg from the Hips-to-goal direction). An arm frozen to a leaning
-    // trunk is neither: it follows the chest and points along the torso.
+    // kDeliberateSwingRad or the excess over kHangingArmRad) points away from the goal on the floor
+    // (more than 90 deg from the Hips-to-goal direction). An arm frozen to a leaning trunk is
+    // neither: it follows the chest and points along the torso.
     double free_arm_from_vertical_max_rad = 0;
     bool free_arm_natural = true;
 

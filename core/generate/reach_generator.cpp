@@ -303,14 +303,14 @@ class ReachingBody {
 
 // The head and free arm over the reaching body (core/generate/body_language.hpp).
 struct BodyLanguage {
-    Quat head_start_ws, head_end_ws, free_arm_ws;
+    Quat head_start_ws, head_end_ws;
+    FreeArm free_arm;
     double head_turn_s = 0;
-    double free_arm_follow = 0;
 
     Pose apply(const Pose& reaching, double t) const {
         Pose p = reaching;
         set_head_rotation(p, head_start_ws.slerp(min_jerk_fraction(t / head_turn_s), head_end_ws));
-        hang_free_arm(p, free_arm_ws, chest_rotation_ws(p), free_arm_follow);
+        hang_free_arm(p, free_arm, chest_rotation_ws(p));
         return p;
     }
 };
@@ -320,8 +320,11 @@ BodyLanguage plan_body_language(const ReachBody& body, const ReachParams& params
                                 const BodyLanguageOptions& o) {
     BodyLanguage b;
     b.head_start_ws = body.standing_world.rotation_ws[kHead];
-    b.free_arm_ws = body.standing_world.rotation_ws[kLeftArm];
-    b.free_arm_follow = o.free_arm_follow;
+    b.free_arm.standing_arm_ws = body.standing_world.rotation_ws[kLeftArm];
+    b.free_arm.follow = o.free_arm_follow;
+    Vec3 to_goal = params.goal_ws - body.standing_world.position_ws[kHips];
+    to_goal.y() = 0;
+    if (to_goal.norm() > 0) b.free_arm.away_ws = -to_goal.normalized();
     b.head_turn_s =
         std::min(timing.duration_s(),
                  std::max(o.min_head_turn_s, timing.lead_s + o.head_turn_fraction * timing.hand_s));
@@ -539,12 +542,13 @@ ReachOutcome generate_reach(const ReachBody& standing_body, const ReachParams& p
     BodyLanguage language =
         plan_body_language(*body, params, g.track.goal.config, timing, o.body_language);
     // The trunk ahead of the hand and the free arm hanging where they can; a
-    // free arm that would touch the body follows the trunk more; the trunk
-    // falls back to the hand's own phase where the arm cannot keep up.
-    constexpr double kFollowSteps[] = {0.35, 0.6, 1.0};
+    // free arm that would touch the body swings away from the goal instead,
+    // further on each retry; the trunk falls back to the hand's own phase
+    // where the arm cannot keep up.
+    constexpr double kCounterSwingSteps[] = {0.35, 0.6, 1.0};
     Rejected last = reject(RejectReason::kFrameCheck, "no frames");
     for (bool trunk_ahead : {true, false}) {
-        language.free_arm_follow = o.body_language.free_arm_follow;
+        language.free_arm.counter_swing = 0;
         for (int attempt = 0;; ++attempt) {
             auto m = retime(reaching, *body, params, timing, language, o.fps, trunk_ahead);
             if (!m) break;
@@ -555,8 +559,8 @@ ReachOutcome generate_reach(const ReachBody& standing_body, const ReachParams& p
             }
             last = std::move(*bad);
             const bool clearance = m->metrics.min_clearance_m < o.clearance_margin_m;
-            if (!clearance || attempt >= int(std::size(kFollowSteps))) break;
-            language.free_arm_follow = std::max(language.free_arm_follow, kFollowSteps[attempt]);
+            if (!clearance || attempt >= int(std::size(kCounterSwingSteps))) break;
+            language.free_arm.counter_swing = kCounterSwingSteps[attempt];
         }
     }
     out.result = std::move(last);

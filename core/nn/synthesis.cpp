@@ -1,5 +1,6 @@
 #include "core/nn/synthesis.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <initializer_list>
 #include <optional>
@@ -129,9 +130,9 @@ Status synthesize_one(const Skeleton& sk, const ReachParams& p, const PoseVector
     double straight_m = 0;
     REACHDB_ASSIGN_OR_RETURN(auto length,
                              palm_path_length_m(sk, spline, params.path_samples, straight_m));
-    const double t_s = clip_duration_s(length, p.velocity_mps);
+    const ReachTiming timing = clip_timing(length, p.velocity_mps);
     // Frames exactly 1/fps apart: the duration rounds up to a whole frame.
-    const int intervals = std::max(1, int(std::ceil(t_s * params.fps - 1e-9)));
+    const int intervals = std::max(1, int(std::ceil(timing.duration_s() * params.fps - 1e-9)));
     Motion& m = out.motion;
     m.source = MotionSource::kNetwork;
     m.params = p;
@@ -146,25 +147,25 @@ Status synthesize_one(const Skeleton& sk, const ReachParams& p, const PoseVector
     REACHDB_ASSIGN_OR_RETURN(auto before, residuals_of(sk, p, m.frames));
     out.before = before;
     out.after = before;
-    if (params.post_process && params.corrector) {
-        REACHDB_ASSIGN_OR_RETURN(auto corrector, params.corrector(sk, p));
+    const bool correct = params.post_process && params.corrector;
+    std::unique_ptr<MotionCorrector> corrector;
+    if (correct) {
+        REACHDB_ASSIGN_OR_RETURN(auto made, params.corrector(sk, p));
+        corrector = std::move(made);
         // Every frame inside the joint ranges (the first is the standing
         // start, already inside): the network misses the zero-width angles
         // (clavicle, forearm and wrist twist) in every motion.
         REACHDB_TRY(project_frames_to_limits(m.frames, 1));
         REACHDB_ASSIGN_OR_RETURN(auto end_pose, unpack_pose(m.frames.back()));
         REACHDB_ASSIGN_OR_RETURN(auto corrected, corrector->correct_end(end_pose));
-        blend_end_correction(m.frames, pack_pose(corrected));
+        blend_end_correction(m.frames, pack_pose(corrected), params.fps, timing);
+    }
+    anchor_ends(m.frames, params.fps, timing);
+    if (correct) {
         // A quaternion blend between two in-range poses can leave a range;
-        // the corrected end is inside (the IK keeps its DOFs in bounds). The
-        // blend turns only the joints the IK solves (core/generate
-        // kRotationGroups: pelvis, spine, right arm) and the legs, which
-        // plant_feet re-solves next; the others it leaves as they were.
-        static constexpr int kSolvedJoints[] = {
-            kHips, kSpine, kSpine1, kSpine2, kRightShoulder, kRightArm, kRightForeArm, kRightHand};
-        REACHDB_TRY(
-            project_frames_to_limits(m.frames, 1, long(m.frames.size()) - 1, kSolvedJoints));
-        // The blend moves the hips; the legs follow so the feet stay put. The
+        // the corrected end is inside (the IK keeps its DOFs in bounds).
+        REACHDB_TRY(project_frames_to_limits(m.frames, 1, long(m.frames.size()) - 1));
+        // The blends move the hips; the legs follow so the feet stay put. The
         // first frame is the standing start, already planted.
         REACHDB_TRY(corrector->plant_feet(m.frames, params.fps));
         REACHDB_TRY(corrector->push_apart(m.frames, params.fps));
@@ -189,13 +190,56 @@ Status SynthesisParams::validate() const {
 
 double min_jerk_weight(double tau) { return min_jerk_fraction(tau); }
 
-double clip_duration_s(double path_length_m, double velocity_mps) {
-    const GenerateOptions g;
-    return plan_reach_timing(path_length_m, velocity_mps, g.body_language.gaze_lead_s, g.timing)
-        .duration_s();
+double eased(double t_s, double t0_s, double t1_s) {
+    if (!(t1_s > t0_s)) return t_s >= t1_s ? 1.0 : 0.0;
+    return min_jerk_weight(std::clamp((t_s - t0_s) / (t1_s - t0_s), 0.0, 1.0));
 }
 
-void blend_end_correction(std::vector<PoseVector>& frames, const PoseVector& end_corrected) {
+ReachTiming clip_timing(double path_length_m, double velocity_mps) {
+    const GenerateOptions g;
+    return plan_reach_timing(path_length_m, velocity_mps, g.body_language.gaze_lead_s, g.timing);
+}
+
+double clip_duration_s(double path_length_m, double velocity_mps) {
+    return clip_timing(path_length_m, velocity_mps).duration_s();
+}
+
+void anchor_ends(std::vector<PoseVector>& frames, double fps, const ReachTiming& timing) {
+    const std::size_t n = frames.size();
+    if (n < 2) return;
+    const PoseVector start = frames.front(), end = frames.back();
+    const double depart_s = timing.lead_s, released_s = depart_s + kDepartFraction * timing.hand_s;
+    const double arrive_s = timing.lead_s + timing.hand_s;
+    const double easing_s = arrive_s - kArriveFraction * timing.hand_s;
+    for (std::size_t f = 1; f + 1 < n; ++f) {
+        const double t = double(f) / fps;
+        const double to_start = 1 - eased(t, depart_s, released_s);
+        const double to_end = eased(t, easing_s, arrive_s);
+        PoseVector& v = frames[f];
+        if (to_end >= 1) {
+            v = end;  // exactly, not up to the slerp's rounding
+            continue;
+        }
+        const auto ease = [&v](const PoseVector& target, double w, bool head_too) {
+            if (w <= 0) return;
+            for (int c = 0; c < 3; ++c) v[c] += float(w * (target[c] - v[c]));
+            for (int j = 0; j < kJointCount; ++j) {
+                if (!head_too && (j == kNeck || j == kHead)) continue;
+                const int q = joint_quat_index(j);
+                const Quat a = Quat(v[q], v[q + 1], v[q + 2], v[q + 3]).normalized();
+                const Quat b(target[q], target[q + 1], target[q + 2], target[q + 3]);
+                const Quat r = canonical(a.slerp(w, b.normalized()).normalized());
+                v[q] = float(r.w()), v[q + 1] = float(r.x()), v[q + 2] = float(r.y()),
+                v[q + 3] = float(r.z());
+            }
+        };
+        ease(start, to_start, false);
+        ease(end, to_end, true);
+    }
+}
+
+void blend_end_correction(std::vector<PoseVector>& frames, const PoseVector& end_corrected,
+                          double fps, const ReachTiming& timing) {
     if (frames.empty()) return;
     const PoseVector end = frames.back();
     const int n = int(frames.size());
@@ -208,7 +252,8 @@ void blend_end_correction(std::vector<PoseVector>& frames, const PoseVector& end
         delta[std::size_t(j)] = (b.normalized() * a.normalized().conjugate()).normalized();
     }
     for (int f = 0; f < n; ++f) {
-        const double w = n > 1 ? min_jerk_weight(double(f) / (n - 1)) : 1.0;
+        const double w =
+            f + 1 == n ? 1.0 : eased(f / fps, timing.lead_s, timing.lead_s + timing.hand_s);
         PoseVector& v = frames[std::size_t(f)];
         for (int c = 0; c < 3; ++c) v[c] += float(w * (end_corrected[c] - end[c]));
         for (int j = 0; j < kJointCount; ++j) {

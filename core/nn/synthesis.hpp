@@ -3,8 +3,10 @@
 // parameters -> chained evaluation from the standing start pose -> cubic
 // B-spline through the 11 keyframes -> dense frames at the requested fps.
 // The duration follows from the synthesised palm path length L and the
-// requested peak speed v by the minimum-jerk rule T = 1.875 L / v (Flash &
-// Hogan 1985; shared/reference/human-body.md, "Reach kinematics").
+// requested peak speed v by the ground truth's timing rule (gaze lead, then
+// minimum jerk T = 1.875 L / v no faster than Fitts's law, then a settle),
+// and the clip's ends are held as the ground truth holds them (anchor_ends):
+// the body still while the gaze leads, the hand at rest on the goal at the end.
 // Post-processing (paper, section 2.3: "can be further post-processed using
 // inverse kinematics") projects every frame into the joint ranges, corrects
 // the end pose so the palm meets the goal, blends that correction in over
@@ -15,6 +17,7 @@
 #include <span>
 #include <vector>
 
+#include "core/generate/reach_timing.hpp"
 #include "core/nn/network_chain.hpp"
 #include "core/skeleton.hpp"
 
@@ -75,15 +78,31 @@ Result<std::vector<SynthesizedMotion>> synthesize(const NetworkChain& chain,
 // ground truth's own timing rule (core/generate/reach_timing.hpp: gaze lead,
 // minimum jerk no faster than Fitts's law, settle), so synthesized clips
 // spread their keyframes over the time the networks learnt.
+ReachTiming clip_timing(double path_length_m, double velocity_mps);
 double clip_duration_s(double path_length_m, double velocity_mps);
+
+// The clip's ends held as the ground truth holds them, whatever the
+// keyframes between do: every joint but the neck and head stays at the start
+// pose (frames.front()) while the gaze leads (t < timing.lead_s) and is
+// released over the first kDepartFraction of the hand's travel; every joint
+// eases onto the end pose (frames.back()) over the last kArriveFraction of
+// the travel and stays there through the settle. The weights are minimum-jerk
+// ramps, so no joint's velocity jumps. Frame f is at t = f / fps.
+inline constexpr double kDepartFraction = 0.25, kArriveFraction = 0.25;
+void anchor_ends(std::vector<PoseVector>& frames, double fps, const ReachTiming& timing);
 
 // The minimum-jerk position profile s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5
 // (core/generate/min_jerk.hpp min_jerk_fraction, the generator's own).
 double min_jerk_weight(double tau);
 
-// Blends the correction end_corrected vs frames.back() into every frame with
-// the weight min_jerk_weight(f / (n - 1)): the first frame is unchanged, the
-// last becomes end_corrected.
-void blend_end_correction(std::vector<PoseVector>& frames, const PoseVector& end_corrected);
+// The minimum-jerk ramp from 0 at t0_s to 1 at t1_s (0 before, 1 after).
+double eased(double t_s, double t0_s, double t1_s);
+
+// Blends the correction end_corrected vs frames.back() into every frame (at
+// t = f / fps) with the weight eased(t, lead_s, lead_s + hand_s): nothing
+// while the gaze leads, the whole correction once the hand arrives; the last
+// frame becomes end_corrected.
+void blend_end_correction(std::vector<PoseVector>& frames, const PoseVector& end_corrected,
+                          double fps, const ReachTiming& timing);
 
 }  // namespace reachdb::nn

@@ -6,6 +6,7 @@
 #include "core/nn/chain_evaluation.hpp"
 #include "core/nn/chain_trainer.hpp"
 #include "core/nn/ik_correction.hpp"
+#include "core/nn/keyframe_spline.hpp"
 #include "core/nn/synthesis.hpp"
 #include "core/postures.hpp"
 #include "exporters/model_file.hpp"
@@ -98,17 +99,25 @@ TEST_CASE("a briefly trained chain beats predicting the mean", "[nn][chain]") {
             CHECK(m.motion.frames.front() == m.motion.keyframes.front());
             CHECK_FALSE(m.post_processed);  // no corrector given
             CHECK(m.after.hand_position_m == m.before.hand_position_m);
-            // Duration from the palm path by the timing rule, rounded up to a whole frame.
+            // Duration from the palm path of the keyframes' spline by the
+            // timing rule, rounded up to a whole frame (the clip's frames
+            // are held still at the ends, so their path is shorter).
             const Skeleton sk = *make_skeleton(requests[i].height_m);
+            const auto spline = fit_keyframe_spline(m.motion.keyframes);
+            REQUIRE(spline.ok());
+            constexpr int kSamples = 600;
             double length = 0;
-            for (std::size_t f = 1; f < m.motion.frames.size(); ++f)
-                length += (palm_position_ws(
-                               sk, forward_kinematics(sk, *unpack_pose(m.motion.frames[f]))) -
-                           palm_position_ws(
-                               sk, forward_kinematics(sk, *unpack_pose(m.motion.frames[f - 1]))))
-                              .norm();
+            for (int s = 1; s <= kSamples; ++s)
+                length +=
+                    (palm_position_ws(
+                         sk, forward_kinematics(
+                                 sk, *unpack_pose(evaluate_pose(*spline, double(s) / kSamples)))) -
+                     palm_position_ws(
+                         sk, forward_kinematics(sk, *unpack_pose(evaluate_pose(
+                                                        *spline, double(s - 1) / kSamples)))))
+                        .norm();
             const double t = clip_duration_s(length, requests[i].velocity_mps);
-            // The path measured on 64 spline samples vs the dense frames differs by < 2 %.
+            // The path measured on 64 spline samples vs 600 differs by < 2 %.
             constexpr double kPathSamplingTolerance = 0.02;
             CHECK(m.motion.duration_s >= t * (1 - kPathSamplingTolerance));
             CHECK(m.motion.duration_s <= t * (1 + kPathSamplingTolerance) + 1.0 / 60);
