@@ -1,7 +1,9 @@
 // The body around the hand (issue 13): gaze, trunk, free arm, knees, timing.
 #include "core/generate/body_language.hpp"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
+#include <cmath>
 
 #include "core/generate/motion_metrics.hpp"
 #include "core/generate/reach_generator.hpp"
@@ -29,6 +31,10 @@ Motion generated(const ReachParams& p) {
     REQUIRE(out.ok());
     if (!out->accepted()) FAIL(out->rejected().detail);
     return out->motion();
+}
+
+double angle_between(const Vec3& a, const Vec3& b) {
+    return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0));
 }
 
 std::vector<WorldPose> frames_ws(const Motion& m) {
@@ -146,4 +152,35 @@ TEST_CASE("short fast reaches are not flicks: Fitts's law sets a floor, the hand
     CHECK((palm[n - 1] - palm[n - 2]).norm() * m.fps < 0.03);  // at rest at the end
     for (std::size_t f = 0; f < n; ++f)
         if (double(n - 1 - f) / m.fps <= 0.1) CHECK((palm[f] - m.params.goal_ws).norm() < 0.001);
+}
+
+TEST_CASE("a free arm that cannot hang swings away from the goal, not with the trunk",
+          "[generate][body][arm]") {
+    const Skeleton s = *make_skeleton(kHeightM);
+    const Pose standing = standing_pose(s);
+    const Quat standing_arm_ws = forward_kinematics(s, standing).rotation_ws[kLeftArm];
+    // The trunk bent 30 deg sideways toward a goal on the right (-X): about +Z.
+    Pose bent = standing;
+    bent.local[kSpine] = axis_rotation(2, deg_to_rad(-30)) * bent.local[kSpine];
+    const Quat chest_turn = chest_rotation_ws(bent) * chest_rotation_ws(standing).conjugate();
+    const auto upper_arm = [&](const Pose& p) {
+        const WorldPose w = forward_kinematics(s, p);
+        return Vec3((w.position_ws[kLeftForeArm] - w.position_ws[kLeftArm]).normalized());
+    };
+    Pose carried = bent;
+    hang_free_arm(carried, {standing_arm_ws, 1.0, 0.0, Vec3::Zero()}, chest_turn);
+    Pose hanging = bent;
+    hang_free_arm(hanging, {standing_arm_ws, 0.0, 0.0, Vec3::Zero()}, chest_turn);
+    CHECK(angle_between(upper_arm(hanging), upper_arm(standing)) < deg_to_rad(0.5));
+    const Vec3 away = Vec3::UnitX();  // the goal is on the right
+    for (double counter : {0.35, 0.6, 1.0}) {
+        Pose swung = bent;
+        hang_free_arm(swung, {standing_arm_ws, 0.0, counter, away}, chest_turn);
+        const Vec3 d = upper_arm(swung) - upper_arm(carried);
+        const double swing = angle_between(upper_arm(swung), upper_arm(carried));
+        INFO("counter swing " << counter << ": " << rad_to_deg(swing) << " deg");
+        CHECK(swing >= deg_to_rad(8) - 1e-6);   // at least the early swing
+        CHECK(swing <= deg_to_rad(15) + 1e-6);  // at most the cap
+        CHECK(d.x() > 0);                       // away from the goal
+    }
 }
