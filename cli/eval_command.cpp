@@ -71,7 +71,14 @@ json summary_json(const nn::MotionErrorSummary& s) {
             {"min_clearance_m", spread_json(s.min_clearance_m)},
             {"limit_violation_rad", spread_json(s.limit_violation_rad)},
             {"collision_rate", number(s.collision_rate)},
-            {"limit_violation_rate", number(s.limit_violation_rate)}};
+            {"limit_violation_rate", number(s.limit_violation_rate)},
+            {"head_goal_angle_rad", spread_json(s.head_goal_angle_rad)},
+            {"end_hand_speed_mps", spread_json(s.end_hand_speed_mps)},
+            {"end_drift_m", spread_json(s.end_drift_m)},
+            {"knee_first_step_rad", spread_json(s.knee_first_step_rad)},
+            {"gaze_leads_rate", number(s.gaze_leads_rate)},
+            {"trunk_toward_rate", number(s.trunk_toward_rate)},
+            {"free_arm_natural_rate", number(s.free_arm_natural_rate)}};
 }
 
 std::string fixed(double v, int digits) {
@@ -144,6 +151,20 @@ void print_table(const json& j, const nn::ChainAccuracy& acc, const nn::ChainAcc
          [](const auto& s) { return cat(fixed(100 * s.collision_rate, 1), " %"); });
     line(cat("joint-limit violation rate (> ", fixed(sp.limit_tolerance_rad * deg, 1), " deg)"),
          [](const auto& s) { return cat(fixed(100 * s.limit_violation_rate, 1), " %"); });
+    const auto percent = [](double rate) { return cat(fixed(100 * rate, 1), " %"); };
+    line("head-to-goal angle at the end, deg",
+         [&](const auto& s) { return spread_text(s.head_goal_angle_rad, deg, 1); });
+    line("gaze onset before hand onset", [&](const auto& s) { return percent(s.gaze_leads_rate); });
+    line("trunk lean toward the goal (> 5 deg)",
+         [&](const auto& s) { return percent(s.trunk_toward_rate); });
+    line("free arm hanging or counter-moving",
+         [&](const auto& s) { return percent(s.free_arm_natural_rate); });
+    line("last-frame palm speed, m/s",
+         [](const auto& s) { return spread_text(s.end_hand_speed_mps, 1, 3); });
+    line("palm off the goal, last 0.1 s, mm",
+         [](const auto& s) { return spread_text(s.end_drift_m, 1e3, 1); });
+    line("first-frame knee change, deg",
+         [&](const auto& s) { return spread_text(s.knee_first_step_rad, deg, 2); });
     line("motions measured / failed",
          [](const auto& s) { return cat(s.motions, " / ", s.failed); });
     out << "(joint position error: at the 11 keyframe times of each motion's own duration)\n";

@@ -1,6 +1,7 @@
 #include "db/training_data.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/text.hpp"
 #include "db/frame_blob.hpp"
@@ -16,7 +17,8 @@ constexpr std::string_view kScanSql =
     "SELECT m.id, m.height_m, m.velocity_mps, m.goal_x, m.goal_y, m.goal_z, m.goal_qw, m.goal_qx, "
     "m.goal_qy, m.goal_qz, m.is_validation, m.duration_s, m.fps, m.hand_position_error_m, "
     "m.hand_rotation_error_rad, m.min_clearance_m, m.max_foot_slide_m, m.limit_violation_rad, "
-    "f.keyframes FROM motions m JOIN motion_frames f ON f.motion_id = m.id "
+    "m.head_goal_angle_rad, m.end_hand_speed_mps, f.keyframes FROM motions m JOIN motion_frames f "
+    "ON f.motion_id = m.id "
     "WHERE m.source = 'ground-truth'";
 
 // Libraries of schema 5 on record the reaching hand; the chain is trained on
@@ -88,7 +90,13 @@ Result<TrainingData> load_training_data(Library& library, const std::optional<Qu
         m.metrics.min_clearance_m = stmt->column_double(15);
         m.metrics.max_foot_slide_m = stmt->column_double(16);
         m.metrics.limit_violation_rad = stmt->column_double(17);
-        auto keyframes = decode_pose_frames(stmt->column_blob(18));
+        // NULL in motions measured before the naturalness columns (schema 7).
+        const auto optional = [&](int col) {
+            return stmt->is_null(col) ? NAN : stmt->column_double(col);
+        };
+        m.metrics.head_goal_angle_rad = optional(18);
+        m.metrics.end_hand_speed_mps = optional(19);
+        auto keyframes = decode_pose_frames(stmt->column_blob(20));
         if (!keyframes) return Error{cat("motion ", id, " keyframes: ", keyframes.error().message)};
         m.keyframes = std::move(*keyframes);
         data.ids.push_back(id);

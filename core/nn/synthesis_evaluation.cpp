@@ -6,6 +6,7 @@
 
 #include "core/forward_kinematics.hpp"
 #include "core/generate/motion_metrics.hpp"
+#include "core/generate/naturalness.hpp"
 #include "core/text.hpp"
 
 namespace reachdb::nn {
@@ -16,7 +17,19 @@ struct MotionFigures {
     bool ok = false;
     double hand_position_m = NAN, hand_rotation_rad = NAN, joint_position_m = NAN,
            foot_slide_m = NAN, min_clearance_m = NAN, limit_violation_rad = NAN;
+    double head_goal_angle_rad = NAN, end_hand_speed_mps = NAN, end_drift_m = NAN,
+           knee_first_step_rad = NAN;
+    // 1 or 0; NaN where not measured (trunk: a lean too small to judge).
+    double gaze_leads = NAN, trunk_toward = NAN, free_arm_natural = NAN;
 };
+
+// The share of 1s among the finite values; NaN when there are none.
+double rate_of(const std::vector<double>& v) {
+    double yes = 0, n = 0;
+    for (double x : v)
+        if (std::isfinite(x)) yes += x, n += 1;
+    return n > 0 ? yes / n : NAN;
+}
 
 Spread spread_of(std::vector<double> v) {
     Spread s;
@@ -42,6 +55,7 @@ MotionErrorSummary summarise(const std::vector<MotionFigures>& figures,
                              const SynthesisEvaluationParams& p) {
     MotionErrorSummary s;
     std::vector<double> hand, rot, joint, slide, clearance, limit;
+    std::vector<double> head, end_speed, drift, knee, gaze, trunk, arm;
     long collisions = 0, violations = 0;
     for (const MotionFigures& f : figures) {
         if (!f.ok) {
@@ -55,6 +69,13 @@ MotionErrorSummary summarise(const std::vector<MotionFigures>& figures,
         slide.push_back(f.foot_slide_m);
         clearance.push_back(f.min_clearance_m);
         limit.push_back(f.limit_violation_rad);
+        head.push_back(f.head_goal_angle_rad);
+        end_speed.push_back(f.end_hand_speed_mps);
+        drift.push_back(f.end_drift_m);
+        knee.push_back(f.knee_first_step_rad);
+        gaze.push_back(f.gaze_leads);
+        trunk.push_back(f.trunk_toward);
+        arm.push_back(f.free_arm_natural);
         collisions += f.min_clearance_m < p.clearance_margin_m;
         violations += f.limit_violation_rad > p.limit_tolerance_rad;
     }
@@ -64,6 +85,13 @@ MotionErrorSummary summarise(const std::vector<MotionFigures>& figures,
     s.foot_slide_m = spread_of(slide);
     s.min_clearance_m = spread_of(clearance);
     s.limit_violation_rad = spread_of(limit);
+    s.head_goal_angle_rad = spread_of(head);
+    s.end_hand_speed_mps = spread_of(end_speed);
+    s.end_drift_m = spread_of(drift);
+    s.knee_first_step_rad = spread_of(knee);
+    s.gaze_leads_rate = rate_of(gaze);
+    s.trunk_toward_rate = rate_of(trunk);
+    s.free_arm_natural_rate = rate_of(arm);
     if (s.motions > 0) {
         s.collision_rate = double(collisions) / double(s.motions);
         s.limit_violation_rate = double(violations) / double(s.motions);
@@ -102,6 +130,7 @@ Result<MotionFigures> measure(const Motion& truth, const Motion& synth) {
     REACHDB_ASSIGN_OR_RETURN(auto body, make_reach_body(truth.params.height_m));
     REACHDB_ASSIGN_OR_RETURN(auto metrics, measure_motion(body, synth));
     REACHDB_ASSIGN_OR_RETURN(auto joint, joint_position_error_m(body.skeleton, truth, synth));
+    REACHDB_ASSIGN_OR_RETURN(auto natural, measure_naturalness(body.skeleton, synth));
     MotionFigures f;
     f.ok = true;
     f.hand_position_m = metrics.hand_position_error_m;
@@ -110,6 +139,15 @@ Result<MotionFigures> measure(const Motion& truth, const Motion& synth) {
     f.foot_slide_m = metrics.max_foot_slide_m;
     f.min_clearance_m = metrics.min_clearance_m;
     f.limit_violation_rad = metrics.limit_violation_rad;
+    f.head_goal_angle_rad = natural.head_goal_angle_end_rad;
+    f.end_hand_speed_mps = natural.end_palm_speed_mps;
+    f.end_drift_m = natural.end_drift_m;
+    f.knee_first_step_rad = natural.knee_first_step_rad;
+    f.gaze_leads = natural.gaze_leads;
+    constexpr double kTowardRad = kPi / 2;  // the lean's direction within 90 deg of the goal's
+    if (std::isfinite(natural.trunk_lean_goal_angle_rad))
+        f.trunk_toward = natural.trunk_lean_goal_angle_rad <= kTowardRad;
+    f.free_arm_natural = natural.free_arm_natural;
     return f;
 }
 
@@ -202,6 +240,8 @@ Result<SynthesisEvaluation> evaluate_synthesis(const NetworkChain& chain,
         f.foot_slide_m = m.metrics.max_foot_slide_m;
         f.min_clearance_m = m.metrics.min_clearance_m;
         f.limit_violation_rad = m.metrics.limit_violation_rad;
+        f.head_goal_angle_rad = m.metrics.head_goal_angle_rad;
+        f.end_hand_speed_mps = m.metrics.end_hand_speed_mps;
         reference.push_back(f);
     }
     e.ground_truth = summarise(reference, params);

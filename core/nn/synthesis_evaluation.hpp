@@ -44,6 +44,13 @@ struct MotionErrorSummary {
         limit_violation_rad;
     double collision_rate = NAN;        // share of motions with min clearance < margin
     double limit_violation_rate = NAN;  // share of motions with a violation > tolerance
+    // Naturalness (core/generate/naturalness.hpp, issue 13). The ground
+    // truth's reference has the figures its stored metrics hold (head-goal
+    // angle, end speed); the others need its dense frames and stay NaN.
+    Spread head_goal_angle_rad, end_hand_speed_mps, end_drift_m, knee_first_step_rad;
+    double gaze_leads_rate = NAN;        // the head starts turning before the hand moves
+    double trunk_toward_rate = NAN;      // of the leans > 5 deg: toward the goal
+    double free_arm_natural_rate = NAN;  // hanging or in counter-motion in every frame
 };
 
 struct SynthesisEvaluation {

@@ -67,6 +67,7 @@ case $mode in
     "$exe" eval "$lib" --model "$work/m.rdbn" > "$work/table.txt"
     grep -q "^  chained (as synthesized) " "$work/table.txt"
     grep -q "^  final hand position error, mm " "$work/table.txt"
+    grep -q "^  free arm hanging or counter-moving .*%" "$work/table.txt"
     "$exe" eval "$lib" --model "$work/m.rdbn" --json --limit 30 > "$work/eval.json"
     "$sqlite3" "$lib" "SELECT validation_metrics FROM models" > "$work/stored.json"
     "$python3" - "$work/eval.json" "$work/stored.json" <<'PY'
@@ -92,6 +93,14 @@ assert after["hand_position_m"]["p95"] < 0.001, after["hand_position_m"]
 assert after["hand_position_m"]["mean"] < before["hand_position_m"]["mean"]
 assert after["foot_slide_m"]["max"] < 0.001, after["foot_slide_m"]
 assert syn["ground_truth"]["collision_rate"] == 0
+# Naturalness (issue 13): synthesized clips end at rest on the goal after
+# the IK, their knees do not dip in the first frame, and the shares are shares.
+assert after["end_hand_speed_mps"]["max"] < 0.03, after["end_hand_speed_mps"]
+assert after["end_drift_m"]["p95"] < 0.001, after["end_drift_m"]
+assert after["knee_first_step_rad"]["max"] < 0.001, after["knee_first_step_rad"]
+for k in ("gaze_leads_rate", "free_arm_natural_rate"):
+    assert 0 <= after[k] <= 1, (k, after[k])
+assert syn["ground_truth"]["head_goal_angle_rad"]["mean"] < 0.5, syn["ground_truth"]["head_goal_angle_rad"]
 assert stored["eval"] == e, "eval summary not stored in the models row"
 assert len(stored["networks"]) == 10
 PY
