@@ -13,6 +13,7 @@
 #include "cli/commands.hpp"
 #include "cli/duration_text.hpp"
 #include "cli/generate_spec.hpp"
+#include "cli/new_library_guard.hpp"
 #include "core/generate/batch.hpp"
 #include "core/text.hpp"
 #include "db/catalog.hpp"
@@ -125,6 +126,7 @@ void run_generate(const GenerateCli& cli) {
         fail(Error{
             cat("--threads ", cli.threads, " is out of range: valid is 0 (all cores) to 1024")});
 
+    NewLibraryGuard guard(cli.library);
     auto lib = unwrap(db::Library::open(cli.library, {.access = db::Access::kCreate}));
     const std::string config = spec.config_json();
     const std::string sweep_name = spec.sweep_name();
@@ -139,26 +141,15 @@ void run_generate(const GenerateCli& cli) {
                             cat(sweep_name, " shard ", spec.shard_index, "/", spec.shard_count)));
     auto remaining = unwrap(db::remaining_items(lib, job));
     auto rejected = stored_rejections(lib, job);
-    const std::uint64_t done_before = item_count - remaining.size();
+    const std::uint64_t left_before = static_cast<std::uint64_t>(remaining.count());
+    const std::uint64_t done_before = item_count - left_before;
 
-    // Runs of consecutive remaining items, at most one batch each.
-    struct Run {
-        std::uint64_t first_item, count;
-    };
-    std::vector<Run> runs;
-    for (size_t k = 0; k < remaining.size();) {
-        size_t e = k + 1;
-        while (e < remaining.size() && e - k < static_cast<size_t>(cli.batch) &&
-               remaining[e] == remaining[e - 1] + 1)
-            ++e;
-        runs.push_back({static_cast<std::uint64_t>(remaining[k]), e - k});
-        k = e;
-    }
-    auto batch_options = [&](const Run& run) {
+    // Each batch is a run of consecutive remaining items, taken as it is due.
+    auto batch_options = [&](const db::ItemRange& run) {
         BatchOptions o;
         o.seed = spec.seed;
-        o.first_index = first_index + run.first_item;
-        o.count = run.count;
+        o.first_index = first_index + static_cast<std::uint64_t>(run.first);
+        o.count = static_cast<std::uint64_t>(run.size());
         o.threads = cli.threads;
         o.sampling = spec.sampling;
         o.generate = spec.generate;
@@ -173,22 +164,26 @@ void run_generate(const GenerateCli& cli) {
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     };
     // The next batch generates on the worker threads while this one is written.
+    db::ItemRange run = remaining.take(cli.batch);
     std::future<Result<std::vector<BatchItem>>> next;
-    if (!runs.empty())
-        next = std::async(std::launch::async, generate_batch, batch_options(runs[0]));
-    for (size_t r = 0; r < runs.size(); ++r) {
+    if (!run.empty()) next = std::async(std::launch::async, generate_batch, batch_options(run));
+    while (!run.empty()) {
         auto items = unwrap(next.get());
-        if (r + 1 < runs.size())
-            next = std::async(std::launch::async, generate_batch, batch_options(runs[r + 1]));
-        write_batch(lib, job, sweep_id, spec.seed, runs[r].first_item, items, rejected);
-        done_now += runs[r].count;
+        const db::ItemRange following = remaining.take(cli.batch);
+        if (!following.empty())
+            next = std::async(std::launch::async, generate_batch, batch_options(following));
+        write_batch(lib, job, sweep_id, spec.seed, static_cast<std::uint64_t>(run.first), items,
+                    rejected);
+        guard.keep();  // a resumable job is under way
+        done_now += static_cast<std::uint64_t>(run.size());
+        run = following;
         const double t = elapsed_s();
         if (tty &&
             (t - std::chrono::duration<double>(last_draw - start).count() >= kProgressPeriodS ||
-             r + 1 == runs.size())) {
+             run.empty())) {
             last_draw = std::chrono::steady_clock::now();
             const double rate = static_cast<double>(done_now) / t;
-            const double eta = static_cast<double>(remaining.size() - done_now) / rate;
+            const double eta = static_cast<double>(left_before - done_now) / rate;
             std::cerr << "\r\033[K" << done_before + done_now << "/" << item_count << " ("
                       << static_cast<int>(100.0 * static_cast<double>(done_before + done_now) /
                                           static_cast<double>(item_count))
@@ -197,12 +192,12 @@ void run_generate(const GenerateCli& cli) {
                       << std::flush;
         }
     }
-    if (tty && !runs.empty()) std::cerr << "\n";
+    if (tty && done_now > 0) std::cerr << "\n";
     std::int64_t rejected_total = 0;
     for (auto n : rejected) rejected_total += n;
     const double t = elapsed_s();
     const auto total_done = done_before + done_now;
-    std::cerr << "reachdb: " << (runs.empty() ? "job already complete: " : "generated ")
+    std::cerr << "reachdb: " << (left_before == 0 ? "job already complete: " : "generated ")
               << total_done << " of " << item_count << " indices " << first_index << ".."
               << spec.shard_end() << " (shard " << spec.shard_index << "/" << spec.shard_count
               << ", seed " << spec.seed << ") into " << cli.library << ": "

@@ -14,9 +14,11 @@
 #include <fstream>
 #include <future>
 #include <iostream>
+#include <numeric>
 
 #include "cli/commands.hpp"
 #include "cli/duration_text.hpp"
+#include "cli/new_library_guard.hpp"
 #include "cli/sweep_spec.hpp"
 #include "core/nn/ik_correction.hpp"
 #include "core/nn/measured_synthesis.hpp"
@@ -132,6 +134,7 @@ void run_sweep(const SweepCli& cli) {
         Eigen::setNbThreads(cli.threads);
     }
 
+    NewLibraryGuard guard(cli.library);
     auto lib = unwrap(db::Library::open(cli.library, {.access = db::Access::kCreate}));
     auto model_id = unwrap(db::register_model(lib, cli.model, chain));
     const std::string config = spec.config_json();
@@ -141,7 +144,8 @@ void run_sweep(const SweepCli& cli) {
     const auto item_count = static_cast<int64_t>(spec.item_count());
     auto job = unwrap(db::open_job(lib, config, item_count, name));
     auto remaining = unwrap(db::remaining_items(lib, job));
-    const int64_t done_before = item_count - static_cast<int64_t>(remaining.size());
+    const int64_t left_before = remaining.count();
+    const int64_t done_before = item_count - left_before;
 
     SweepContext ctx;
     ctx.spec = &spec;
@@ -152,12 +156,13 @@ void run_sweep(const SweepCli& cli) {
     ctx.model_id = model_id;
     ctx.sweep_id = sweep_id;
     ctx.threads = cli.threads;
-    std::vector<std::vector<int64_t>> batches;
-    for (std::size_t k = 0; k < remaining.size(); k += static_cast<std::size_t>(cli.batch))
-        batches.emplace_back(
-            remaining.begin() + static_cast<std::ptrdiff_t>(k),
-            remaining.begin() + static_cast<std::ptrdiff_t>(std::min(
-                                    remaining.size(), k + static_cast<std::size_t>(cli.batch))));
+    // Each batch is a run of consecutive remaining items, taken as it is due.
+    auto next_batch = [&] {
+        const db::ItemRange run = remaining.take(cli.batch);
+        std::vector<int64_t> items(static_cast<std::size_t>(run.size()));
+        std::iota(items.begin(), items.end(), run.first);
+        return items;
+    };
 
     const bool tty = !cli.quiet && isatty(STDERR_FILENO);
     const auto start = std::chrono::steady_clock::now();
@@ -168,25 +173,25 @@ void run_sweep(const SweepCli& cli) {
     int64_t done_now = 0, stored_now = 0, outside_now = 0, failed_now = 0;
     std::string first_failure;
     // The next batch is synthesized on worker threads while this one is written.
+    std::vector<int64_t> batch = next_batch();
     std::future<PreparedBatch> next;
-    if (!batches.empty())
-        next = std::async(std::launch::async, prepare, std::cref(ctx), batches[0]);
-    for (std::size_t r = 0; r < batches.size(); ++r) {
+    if (!batch.empty()) next = std::async(std::launch::async, prepare, std::cref(ctx), batch);
+    while (!batch.empty()) {
         PreparedBatch b = next.get();
-        if (r + 1 < batches.size())
-            next = std::async(std::launch::async, prepare, std::cref(ctx), batches[r + 1]);
+        batch = next_batch();
+        if (!batch.empty()) next = std::async(std::launch::async, prepare, std::cref(ctx), batch);
         auto ids = unwrap(db::insert_motions(lib, b.records, {&job, b.items}));
+        guard.keep();  // a resumable job is under way
         done_now += static_cast<int64_t>(b.items.size());
         stored_now += static_cast<int64_t>(b.records.size());
         outside_now += b.outside;
         failed_now += b.failed;
         if (first_failure.empty()) first_failure = b.first_failure;
         const double t = elapsed_s();
-        if (tty && (t - last_draw_s >= kProgressPeriodS || r + 1 == batches.size())) {
+        if (tty && (t - last_draw_s >= kProgressPeriodS || batch.empty())) {
             last_draw_s = t;
             const double rate = static_cast<double>(done_now) / t;
-            const double eta =
-                static_cast<double>(static_cast<int64_t>(remaining.size()) - done_now) / rate;
+            const double eta = static_cast<double>(left_before - done_now) / rate;
             std::cerr << "\r\033[K" << done_before + done_now << "/" << item_count << " ("
                       << 100 * (done_before + done_now) / std::max<int64_t>(1, item_count) << "%)  "
                       << static_cast<long long>(rate) << " items/s  ETA " << format_duration(eta)
@@ -194,14 +199,13 @@ void run_sweep(const SweepCli& cli) {
                       << " failed" << std::flush;
         }
     }
-    if (tty && !batches.empty()) std::cerr << "\n";
+    if (tty && done_now > 0) std::cerr << "\n";
     const double t = elapsed_s();
     auto stored = unwrap(db::sweep_motion_count(lib, sweep_id));
     const int64_t in_sweep = stored;
-    std::cerr << "reachdb: " << (batches.empty() ? "job already complete: " : "") << "sweep '"
+    std::cerr << "reachdb: " << (left_before == 0 ? "job already complete: " : "") << "sweep '"
               << name << "' in " << cli.library << ": " << in_sweep << " motions stored of "
-              << item_count << " items, "
-              << item_count - in_sweep - static_cast<int64_t>(remaining.size()) + done_now
+              << item_count << " items, " << item_count - in_sweep - left_before + done_now
               << " skipped (goal outside the workspace or synthesis failed)";
     if (done_now > 0)
         std::cerr << "; this run " << stored_now << " stored, " << outside_now

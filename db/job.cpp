@@ -1,5 +1,8 @@
 #include "db/job.hpp"
 
+#include <algorithm>
+#include <cassert>
+
 #include "core/text.hpp"
 
 namespace reachdb::db {
@@ -46,20 +49,35 @@ Result<Job> open_job(Library& library, std::string_view key, int64_t item_count,
     return *job;
 }
 
-Result<std::vector<int64_t>> remaining_items(Library& library, const Job& job) {
+RemainingItems::RemainingItems(std::vector<ItemRange> runs) : runs_(std::move(runs)) {
+    for (const ItemRange& r : runs_) count_ += r.size();
+}
+
+ItemRange RemainingItems::take(int64_t max_items) {
+    assert(max_items >= 1);
+    while (next_run_ < runs_.size() && runs_[next_run_].empty()) ++next_run_;
+    if (next_run_ == runs_.size()) return {};
+    ItemRange& run = runs_[next_run_];
+    const ItemRange out{run.first, std::min(run.end, run.first + max_items)};
+    run.first = out.end;
+    count_ -= out.size();
+    return out;
+}
+
+Result<RemainingItems> remaining_items(Library& library, const Job& job) {
     auto stmt =
         library.cached("SELECT item_index FROM job_items WHERE job_id = ?1 ORDER BY item_index");
     if (!stmt) return stmt.error();
     (*stmt)->bind(1, job.id);
-    std::vector<int64_t> remaining;
-    int64_t next = 0;
+    std::vector<ItemRange> runs;
+    int64_t next = 0;  // the first item not known to be done
     REACHDB_TRY((*stmt)->each_row([&](Statement& s) {
         const int64_t done = s.column_int(0);
-        for (; next < done && next < job.item_count; ++next) remaining.push_back(next);
+        if (next < done) runs.push_back({next, std::min(done, job.item_count)});
         next = done + 1;
     }));
-    for (; next < job.item_count; ++next) remaining.push_back(next);
-    return remaining;
+    if (next < job.item_count) runs.push_back({next, job.item_count});
+    return RemainingItems(std::move(runs));
 }
 
 Result<int64_t> done_item_count(Library& library, const Job& job) {

@@ -30,8 +30,30 @@ struct Job {
 Result<Job> open_job(Library& library, std::string_view key, int64_t item_count,
                      std::string_view description = "");
 
-// Items not yet done, ascending.
-Result<std::vector<int64_t>> remaining_items(Library& library, const Job& job);
+// Consecutive items [first, end).
+struct ItemRange {
+    int64_t first = 0, end = 0;
+    int64_t size() const { return end - first; }
+    bool empty() const { return end <= first; }
+};
+
+// The items not yet done, as ascending runs of consecutive items: memory
+// grows with the gaps the done items leave, not with item_count (a job of
+// 10^12 items starts at once).
+class RemainingItems {
+  public:
+    explicit RemainingItems(std::vector<ItemRange> runs);
+    int64_t count() const { return count_; }  // items left, in all
+    // The next at most max_items consecutive items (max_items >= 1); empty when none is left.
+    ItemRange take(int64_t max_items);
+
+  private:
+    std::vector<ItemRange> runs_;
+    size_t next_run_ = 0;
+    int64_t count_ = 0;
+};
+
+Result<RemainingItems> remaining_items(Library& library, const Job& job);
 Result<int64_t> done_item_count(Library& library, const Job& job);
 
 // Items of a job to mark done with a batch; empty when no job.

@@ -39,18 +39,17 @@ int main(int argc, char** argv) {
     if (!job) return 2;
     auto remaining = remaining_items(*lib, *job);
     if (!remaining) return 2;
-    for (size_t start = 0; start < remaining->size(); start += static_cast<size_t>(batch)) {
+    for (ItemRange run = remaining->take(batch); !run.empty(); run = remaining->take(batch)) {
         std::vector<int64_t> items;
         std::vector<MotionRecord> records;
-        for (size_t i = start; i < remaining->size() && i < start + static_cast<size_t>(batch);
-             ++i) {
-            items.push_back((*remaining)[i]);
-            std::mt19937_64 rng(static_cast<uint64_t>((*remaining)[i]));
+        for (int64_t item = run.first; item < run.end; ++item) {
+            items.push_back(item);
+            std::mt19937_64 rng(static_cast<uint64_t>(item));
             MotionRecord r;
             r.motion = reachdb::testing::random_motion(rng, static_cast<int>(dense));
-            r.seed = (*remaining)[i];
+            r.seed = item;
             // Every fourth a left-hand reach with residuals before post-processing (schema 5).
-            if ((*remaining)[i] % 4 == 3) {
+            if (item % 4 == 3) {
                 MotionMetrics& m = r.motion.metrics;
                 r.motion.hand = Hand::kLeft;
                 m.uncorrected_hand_position_error_m = 2 * m.hand_position_error_m;

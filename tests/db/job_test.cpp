@@ -1,6 +1,7 @@
 #include "db/job.hpp"
 
 #include <catch2/catch.hpp>
+#include <numeric>
 
 #include "db/motion_store.hpp"
 #include "db/query.hpp"
@@ -32,13 +33,12 @@ void run_job(Library& lib, int max_batches) {
     REQUIRE(job.ok());
     auto remaining = remaining_items(lib, *job);
     REQUIRE(remaining.ok());
-    int batches = 0;
-    for (size_t start = 0; start < remaining->size() && batches < max_batches;
-         start += kBatch, ++batches) {
-        const size_t end = std::min(start + kBatch, remaining->size());
+    for (int batches = 0; batches < max_batches; ++batches) {
+        const ItemRange run = remaining->take(static_cast<int64_t>(kBatch));
+        if (run.empty()) break;
         std::vector<MotionRecord> records;
-        std::vector<int64_t> items(remaining->begin() + static_cast<std::ptrdiff_t>(start),
-                                   remaining->begin() + static_cast<std::ptrdiff_t>(end));
+        std::vector<int64_t> items(static_cast<size_t>(run.size()));
+        std::iota(items.begin(), items.end(), run.first);
         for (int64_t i : items) records.push_back(item_motion(i));
         REQUIRE(insert_motions(lib, records, {&*job, items}).ok());
     }
@@ -80,8 +80,8 @@ TEST_CASE("an interrupted job resumes to the same rows as an uninterrupted run",
         CHECK(*done_item_count(*lib, *job) == 3 * static_cast<int64_t>(kBatch));
         auto left = remaining_items(*lib, *job);
         REQUIRE(left.ok());
-        CHECK(left->front() == 21);
-        CHECK(left->size() == kItems - 21);
+        CHECK(left->count() == kItems - 21);
+        CHECK(left->take(kItems).first == 21);
         // A batch that fails mid-way marks nothing done.
         std::vector<MotionRecord> records = {item_motion(21), item_motion(22)};
         records[1].motion.params.velocity_mps = NAN;
@@ -94,7 +94,7 @@ TEST_CASE("an interrupted job resumes to the same rows as an uninterrupted run",
         REQUIRE(lib.ok());
         run_job(*lib, 1000);
         auto job = open_job(*lib, kKey, kItems);
-        CHECK(remaining_items(*lib, *job)->empty());
+        CHECK(remaining_items(*lib, *job)->count() == 0);
         CHECK(rows_of(*lib) == rows_of(*whole));
         CHECK(rows_of(*lib).size() == kItems);
     }
@@ -117,4 +117,28 @@ TEST_CASE("job keys and items are checked", "[db][job]") {
     CHECK_THAT(insert_motions(*lib, {}, {&*job, twice}).error().message,
                Catch::Contains("already done"));
     CHECK(*done_item_count(*lib, *job) == 1);
+}
+
+TEST_CASE("the remaining items of a huge job are runs, taken a batch at a time", "[db][job]") {
+    TempDir dir;
+    auto lib = Library::open(dir / "huge.db", {.access = Access::kCreate});
+    REQUIRE(lib.ok());
+    constexpr int64_t kHuge = 1'000'000'000'000;  // `reachdb generate`'s largest --count
+    auto job = open_job(*lib, "huge", kHuge);
+    REQUIRE(job.ok());
+    const std::vector<int64_t> done = {0, 1, 5, kHuge - 1};
+    REQUIRE(insert_motions(*lib, {}, {&*job, done}).ok());
+    auto left = remaining_items(*lib, *job);
+    REQUIRE(left.ok());
+    CHECK(left->count() == kHuge - 4);
+    // Runs stop at done items: 2..4, then 6.. in pieces of at most 1000.
+    const ItemRange a = left->take(1000);
+    CHECK((a.first == 2 && a.end == 5));
+    const ItemRange b = left->take(1000);
+    CHECK((b.first == 6 && b.end == 1006));
+    CHECK(left->count() == kHuge - 4 - 3 - 1000);
+    const ItemRange rest = left->take(kHuge);
+    CHECK((rest.first == 1006 && rest.end == kHuge - 1));
+    CHECK(left->take(1).empty());
+    CHECK(left->count() == 0);
 }
