@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/json_text.hpp"
 #include "cli/training_source.hpp"
 #include "core/nn/chain_evaluation.hpp"
 #include "core/nn/ik_correction.hpp"
@@ -223,7 +224,7 @@ void run_eval(const EvalCli& cli) {
     };
     const int64_t id = store_summary(cli, chain, j);
     if (cli.json)
-        std::cout << j.dump(2) << "\n";
+        std::cout << json_text(j) << "\n";
     else
         print_table(j, acc, base, syn, !cli.no_ik, sp);
     std::cerr << "reachdb: evaluated in " << fixed(eval_s, 1) << " s; summary stored in model "

@@ -18,6 +18,7 @@
 #include "cli/clip_writer.hpp"
 #include "cli/commands.hpp"
 #include "cli/export_preset.hpp"
+#include "cli/json_text.hpp"
 #include "cli/motion_filter_options.hpp"
 #include "core/resample.hpp"
 #include "core/text.hpp"
@@ -271,7 +272,7 @@ void run_export(const ExportOptions& o, const MotionFilterOptions& filters) {
         manifest.blend_space =
             blend_space_json(blend_space_layout(settings.blend_axes, coordinates));
     check(write_file_atomic(folder.staging() / kManifestName,
-                            manifest_json(manifest).dump(2) + "\n"));
+                            json_text(manifest_json(manifest)) + "\n"));
     files.push_back(kManifestName);  // last: a manifest means every clip is there
     check(folder.publish(files, o.force));
     std::cout << "reachdb: exported " << files.size() - 1 << " " << format_name(settings.format)

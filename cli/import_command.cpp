@@ -6,7 +6,9 @@
 #include <memory>
 
 #include "cli/commands.hpp"
+#include "cli/new_library_guard.hpp"
 #include "core/text.hpp"
+#include "core/utf8.hpp"
 #include "db/imported_clip.hpp"
 #include "db/library.hpp"
 #include "exporters/bvh.hpp"
@@ -50,6 +52,7 @@ db::ImportedClip to_imported(const BvhClip& clip, std::string name, std::string 
 }
 
 void run_import(const ImportOptions& o) {
+    NewLibraryGuard guard(o.library);
     auto lib = unwrap(db::Library::open(o.library, {.access = db::Access::kCreate}));
     std::vector<db::ImportedClip> clips;
     for (const std::string& path : o.files) {
@@ -62,10 +65,14 @@ void run_import(const ImportOptions& o) {
         auto clip = parse_bvh(
             bytes, metres_per_unit(o.units == "m" ? BvhUnits::kMetres : BvhUnits::kCentimetres));
         if (!clip) fail(Error{cat(path, ": ", clip.error().message), clip.error().kind});
+        for (const BvhJoint& j : clip->joints)
+            if (auto s = check_utf8("joint name", j.name); !s)
+                fail(Error{cat(path, ": ", s.error().message)});
         clips.push_back(to_imported(*clip, path, std::move(bytes), o.tags));
     }
     // All files in one transaction: a bad file imports none of them.
     auto ids = unwrap(db::import_clips(lib, clips));
+    guard.keep();
     for (size_t i = 0; i < clips.size(); ++i)
         std::cout << "reachdb: imported " << clips[i].file.file_name << " as motion " << ids[i]
                   << " (" << clips[i].skeleton.joint_names.size() << " joints, "

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/json_text.hpp"
 #include "db/library.hpp"
 #include "db/library_info.hpp"
 #include "db/query.hpp"
@@ -88,7 +89,7 @@ void run_info(const InfoOptions& o) {
         j["sweeps"] = to_json(info.sweeps, "config");
         j["tags"] = to_json(info.tags, "detail");
         j["jobs"] = to_json(info.jobs, "progress");
-        out << j.dump(2) << '\n';
+        out << json_text(j) << '\n';
         return;
     }
     out << info.path << ": schema version " << info.schema_version << ", " << info.motion_count

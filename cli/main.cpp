@@ -5,6 +5,7 @@
 #include "cli/command_failed.hpp"
 #include "cli/commands.hpp"
 #include "cli/exit_codes.hpp"
+#include "core/utf8.hpp"
 
 int main(int argc, char** argv) {
     namespace cli = reachdb::cli;
@@ -23,6 +24,13 @@ int main(int argc, char** argv) {
     cli::add_sweep_command(app);
     cli::add_train_command(app);
     cli::add_eval_command(app);
+    // Names and paths go into JSON (info --json, manifests), which holds
+    // only UTF-8: refused here rather than failing in a writer later.
+    for (int i = 1; i < argc; ++i)
+        if (auto s = reachdb::check_utf8("argument", argv[i]); !s) {
+            std::cerr << "reachdb: " << s.error().message << "\n";
+            return cli::kExitBadInput;
+        }
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/json_text.hpp"
 #include "db/motion_columns.hpp"
 
 namespace reachdb::cli {
@@ -115,7 +116,7 @@ void write_motions(std::ostream& out, std::span<const db::MotionSummary> rows, M
                 }
                 array.push_back(std::move(o));
             }
-            out << array.dump(2) << '\n';
+            out << json_text(array) << '\n';
             return;
         }
         case MotionOutput::kTable: {

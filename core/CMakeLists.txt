@@ -11,6 +11,7 @@ add_library(reachdb_core
   postures.cpp
   resample.cpp
   skeleton.cpp
+  utf8.cpp
 )
 target_include_directories(reachdb_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(reachdb_core PUBLIC Eigen3::Eigen)
