@@ -337,6 +337,10 @@ Result<Payload> unframe(std::string_view bytes, std::string_view name, const cha
 }
 
 Result<std::string> read_file(const std::filesystem::path& path) {
+    // A folder opens as a stream and throws on the first read (libstdc++).
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+        return Error{cat(path, " is a folder: valid is a network model file (.rdbn)")};
     std::ifstream in(path, std::ios::binary);
     if (!in) return io_error(cat("cannot open ", path, ": no such file or not readable"));
     std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

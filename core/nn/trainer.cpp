@@ -30,6 +30,13 @@ const char* training_inputs_name(TrainingInputs inputs) {
 Status TrainParams::validate() const {
     for (int d : hidden_dims)
         if (d < 1) return Error{cat("hidden layer width ", d, ": valid is at least 1")};
+    std::int64_t hidden_weights = 0;
+    for (std::size_t l = 0; l + 1 < hidden_dims.size(); ++l)
+        hidden_weights += std::int64_t{hidden_dims[l]} * hidden_dims[l + 1];
+    if (hidden_weights > kMaxHiddenWeights)
+        return Error{cat("hidden layers of ", hidden_weights,
+                         " weights between them are too many: valid is at most ", kMaxHiddenWeights,
+                         " (e.g. 800,600 holds 480000)")};
     if (epochs < 1) return Error{cat("epochs ", epochs, ": valid is at least 1")};
     if (batch_size < 1) return Error{cat("batch size ", batch_size, ": valid is at least 1")};
     if (!(dropout_rate >= 0 && dropout_rate < 1))

@@ -21,6 +21,13 @@ namespace reachdb::nn {
 enum class TrainingInputs { kGroundTruth = 0, kChained = 1 };
 const char* training_inputs_name(TrainingInputs inputs);  // "ground-truth", "chained"
 
+// The most weights the hidden layers may hold between them (w1*w2 + w2*w3
+// ...): 10^8 floats are 400 MB a copy, and training keeps about six copies
+// of a network (weights, best, gradient, two Adam moments, the checkpoint)
+// while the chain keeps all ten, so the bound keeps a chain within the
+// memory of a 24 GB machine. The paper's 800,600 holds 480,000.
+inline constexpr std::int64_t kMaxHiddenWeights = 100'000'000;
+
 struct TrainParams {
     std::vector<int> hidden_dims = {800, 600};  // paper, section 2.2
     int epochs = 100;
