@@ -9,6 +9,7 @@
 
 #include "cli/clip_writer.hpp"
 #include "cli/commands.hpp"
+#include "cli/new_library_guard.hpp"
 #include "cli/sweep_spec.hpp"
 #include "core/nn/ik_correction.hpp"
 #include "core/nn/measured_synthesis.hpp"
@@ -80,6 +81,13 @@ void run_synth(const SynthCli& cli) {
                   << " is outside the workspace the training data "
                   << "covers for a " << cli.height_m << " m body (a sweep would skip it)\n";
 
+    // The library before any work: a refused library writes no clip.
+    std::optional<NewLibraryGuard> guard;
+    std::optional<db::Library> lib;
+    if (!cli.library.empty()) {
+        guard.emplace(cli.library);
+        lib = unwrap(db::Library::open(cli.library, {.access = db::Access::kCreate}));
+    }
     auto chain = unwrap(load_model(cli.model));
     nn::SynthesisParams sp;
     sp.fps = spec.fps;
@@ -88,17 +96,26 @@ void run_synth(const SynthCli& cli) {
     auto out = unwrap(nn::synthesize_measured(chain, std::span(&request, 1), sp));
     const nn::MeasuredMotion& m = out.front();
     if (!m.motion) fail(Error{cat("synthesis failed: ", m.failure)});
-    check(write_motion_clip(cli.out, format, *m.motion));
 
+    // The motion is stored in a transaction that commits once the clip is
+    // written: both are there or neither.
+    std::optional<db::WriteTransaction> txn;
     std::optional<int64_t> stored;
-    if (!cli.library.empty()) {
-        auto lib = unwrap(db::Library::open(cli.library, {.access = db::Access::kCreate}));
-        auto model_id = unwrap(db::register_model(lib, cli.model, chain));
+    if (lib) {
+        txn.emplace(unwrap(db::WriteTransaction::begin(*lib)));
         db::MotionRecord record;
         record.motion = *m.motion;
-        record.model_id = model_id;
-        auto ids = unwrap(db::insert_motions(lib, std::span(&record, 1)));
-        stored = ids.front();
+        record.model_id = unwrap(db::register_model(*lib, cli.model, chain));
+        stored = unwrap(db::insert_motions_in_transaction(*lib, std::span(&record, 1))).front();
+    }
+    check(write_motion_clip(cli.out, format, *m.motion));
+    if (txn) {
+        if (Status committed = txn->commit(); !committed) {
+            std::error_code ec;
+            fs::remove(cli.out, ec);
+            fail(std::move(committed).error());
+        }
+        guard->keep();
     }
     const Motion& motion = *m.motion;
     std::cout << cli.out << ": " << motion.frames.size() << " frames at " << motion.fps << " fps, "
