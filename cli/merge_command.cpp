@@ -3,20 +3,24 @@
 // (so the same ids), skeletons created in that order (the same ids), frame
 // BLOBs copied bit for bit, and the finished job with its rejection counts,
 // so re-running the unsharded generate command on the result does nothing.
+// Atomic: the output appears whole when the merge succeeds, or not at all.
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <set>
 #include <tuple>
 
 #include "cli/commands.hpp"
+#include "cli/new_library_guard.hpp"
 #include "core/text.hpp"
 #include "db/catalog.hpp"
 #include "db/job.hpp"
 #include "db/library.hpp"
 #include "db/motion_store.hpp"
+#include "exporters/owned_temp.hpp"
 
 namespace reachdb::cli {
 
@@ -126,11 +130,25 @@ void run_merge(const MergeCli& cli) {
                            " is in both ", cli.parts[entries[i - 1].part], " and ",
                            cli.parts[entries[i].part])});
 
-    auto out = unwrap(db::Library::open(cli.out, {.access = db::Access::kCreate}));
-    auto existing = unwrap(db::motion_count(out));
-    if (existing != 0)
-        fail(Error{cat("output '", cli.out, "' already holds ", existing,
-                       " motions: merge writes a new or empty library")});
+    if (fs::exists(out_path)) {
+        auto existing_lib = unwrap(db::Library::open(cli.out, {.access = db::Access::kReadOnly}));
+        auto existing = unwrap(db::motion_count(existing_lib));
+        if (existing != 0)
+            fail(Error{cat("output '", cli.out, "' already holds ", existing,
+                           " motions: merge writes a new or empty library")});
+    }
+    // Written beside the output under a name of this process and renamed over
+    // it at the end: a killed merge leaves no partial library at the output,
+    // and the next merge into it removes the killed one's file.
+    const fs::path folder = out_path.parent_path();
+    const std::string temp_prefix = cat(".", out_path.filename().string(), ".merge-");
+    std::error_code ec;
+    for (const fs::path& stale : find_owned_temps(folder, temp_prefix).stale) fs::remove(stale, ec);
+    const fs::path temp_path = folder / owned_temp_name(temp_prefix);
+    NewLibraryGuard temp_guard(temp_path);
+    std::optional<db::Library> out_lib;
+    out_lib.emplace(unwrap(db::Library::open(temp_path, {.access = db::Access::kCreate})));
+    db::Library& out = *out_lib;
     std::map<std::string, int64_t> sweep_ids;
     for (const auto& [name, info] : sweeps) {
         auto id = unwrap(db::add_sweep(out, {name, info.description, info.config}));
@@ -167,6 +185,13 @@ void run_merge(const MergeCli& cli) {
         }
         check(txn.commit());
     }
+    out_lib.reset();  // closed: the WAL is checkpointed into the file and removed
+    for (const char* suffix : {"-wal", "-shm"}) fs::remove(out_path.string() + suffix, ec);
+    fs::rename(temp_path, out_path, ec);
+    if (ec)
+        fail(io_error(
+            cat("cannot move the merged library to '", cli.out, "' (", ec.message(), ")")));
+    temp_guard.keep();
     std::cerr << "reachdb: merged " << entries.size() << " motions of " << sweeps.size() << " sweep"
               << (sweeps.size() == 1 ? "" : "s") << " from " << parts.size() << " parts into "
               << cli.out << " (" << rejected_total << " rejected indices counted)\n";

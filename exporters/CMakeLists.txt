@@ -17,6 +17,7 @@ add_library(reachdb_exporters
   gltf_writer.cpp
   model_file.cpp
   motion_poses.cpp
+  owned_temp.cpp
   staged_folder.cpp
 )
 find_package(nlohmann_json 3 REQUIRED)

@@ -3,6 +3,14 @@
 // all (the folder counterpart of atomic_file.hpp): files are written into a
 // hidden temporary folder inside the destination (same file system, so
 // renames are atomic), then renamed into it in the order given.
+//
+// Killed with -9: the temporary folder is named for its process
+// (.reachdb-export-<pid>-XXXXXX) and the next create() in the destination
+// removes those of processes gone. While files move, a marker
+// .reachdb-publishing-<pid> in the destination lists them; the next
+// create() finds a dead run's marker and removes the files it lists (its
+// manifest among them), so the folder holds no half-published export and a
+// re-run publishes in full.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -13,8 +21,9 @@ namespace reachdb {
 
 class StagedFolder {
   public:
-    // Creates `destination` when missing and a hidden .reachdb-export-XXXXXX
-    // folder inside it. Errors: kIo when either cannot be created.
+    // Creates `destination` when missing and the hidden staging folder inside
+    // it, after clearing what killed runs left there (above). Errors: kIo when
+    // either cannot be created; kBusy while another run publishes into it.
     static Result<StagedFolder> create(const std::filesystem::path& destination);
 
     StagedFolder(StagedFolder&& other) noexcept;
