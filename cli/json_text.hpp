@@ -8,9 +8,11 @@
 
 namespace reachdb::cli {
 
-// Indented by 2, without a trailing newline.
-inline std::string json_text(const nlohmann::json& j) {
-    return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+// Indented by 2, without a trailing newline; for json and ordered_json alike
+// (a conversion would sort an ordered_json's keys).
+template <class Json>
+std::string json_text(const Json& j) {
+    return j.dump(2, ' ', false, Json::error_handler_t::replace);
 }
 
 }  // namespace reachdb::cli
