@@ -8,5 +8,6 @@ reachdb_add_tests(core_tests
   resample_test.cpp
   result_test.cpp
   skeleton_test.cpp
+  utf8_test.cpp
   LIBS reachdb_core
 )
