@@ -7,8 +7,8 @@
 #   generate-huge  --count 10^12 starts at once in little memory and resumes
 #   litter         failed synth / import leave no clip and no empty library
 #   export-kill    kill -9 of export at random moments and while publishing;
-#                  the re-run clears the litter and publishes every clip (TOOL:
-#                  db_test_writer, which makes the library)
+#                  the re-run clears the litter and publishes every clip; a live
+#                  run's marker is busy (TOOL: db_test_writer, which makes the library)
 #   merge-kill     kill -9 of merge while it writes: no partial output, and the
 #                  re-run gives the same library as an uninterrupted merge
 set -eu
@@ -153,6 +153,12 @@ case $mode in
     t1=$(date +%s%N)
     complete_export "$work/ref" 300
     span_ms=$(( (t1 - t0) / 1000000 ))
+    # A marker whose process runs (this shell) is another export publishing: busy.
+    mkdir -p "$work/busy"
+    : > "$work/busy/.reachdb-publishing-$$"
+    expect 4 "is being published into by \.reachdb-publishing-$$: another export is writing there$" \
+      "$exe" export "$work/lib.db" --format bvh --out "$work/busy"
+    [ "$(ls -A "$work/busy")" = ".reachdb-publishing-$$" ] || fail "a busy export touched the folder"
     echo "a whole export takes $span_ms ms"
     # 4 kills at random moments, then kills while the files move into the
     # folder until 2 landed there (the move lasts milliseconds: at most 16 tries).
@@ -184,7 +190,12 @@ case $mode in
       [ $i -le 4 ] || [ "$files" -eq 0 ] || publishing_kills=$((publishing_kills + 1))
       echo "kill $i: $files files, $(ls -a "$out" 2>/dev/null | grep -c '^\.reachdb-' || true) temporaries"
       # The same command again: the killed run's litter goes, every clip comes.
-      "$exe" export "$work/lib.db" --format bvh --out "$out" > "$work/rerun.txt" 2>&1 \
+      # Killed after its files all moved and its marker went (only the staging
+      # folder left to remove), the export is complete: replacing it takes --force.
+      force=
+      set -- "$out"/.reachdb-publishing-*
+      if [ -f "$out/manifest.json" ] && [ ! -e "$1" ]; then force=--force; fi
+      "$exe" export "$work/lib.db" --format bvh --out "$out" $force > "$work/rerun.txt" 2>&1 \
         || fail "re-run after kill $i: $(cat "$work/rerun.txt")"
       complete_export "$out" 300
       rm -rf "$out"
