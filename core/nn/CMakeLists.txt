@@ -1,6 +1,7 @@
 # reachdb_nn: the network chain of the paper on Eigen + OpenMP. Knows no files.
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 add_library(reachdb_nn
+  affine.cpp
   chain_dataset.cpp
   chain_evaluation.cpp
   chain_trainer.cpp

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/nn/affine.hpp"
 #include "core/nn/random.hpp"
 #include "core/text.hpp"
 
@@ -134,7 +135,8 @@ void mlp_forward(const Mlp& mlp, const MatrixRM& x, MatrixRM& y, MlpBuffers& buf
     for (std::size_t l = 0; l < n_layers; ++l) {
         const bool last = l + 1 == n_layers;
         MatrixRM& z = last ? y : (l % 2 == 0 ? buffers.a : buffers.b);
-        layer_forward(mlp.layers[l], *a, !last, z);
+        affine_rows(*a, mlp.layers[l].weights, mlp.layers[l].bias, z);
+        if (!last) elu_inplace(z);
         a = &z;
     }
 }

@@ -45,9 +45,10 @@ struct Mlp {
 // A network with initialised weights and zero biases; dims has at least two entries.
 Result<Mlp> make_mlp(std::span<const int> dims, WeightInit init, std::uint64_t seed);
 
-// Inference: y = f(x), no dropout. x is #samples by input_dims. A row's
-// outputs do not depend on the other rows when #samples is a multiple of 4
-// (Eigen's product kernels; docs/sweep.md, "Determinism").
+// Inference: y = f(x), no dropout, on the calling thread. x is #samples by
+// input_dims. A row's outputs do not depend on the other rows (affine_rows;
+// docs/sweep.md, "Determinism"); training's forward pass uses Eigen's
+// threaded GEMM, whose last bits differ.
 void mlp_forward(const Mlp& mlp, const MatrixRM& x, MatrixRM& y);
 
 // Hidden activations of mlp_forward, kept between calls so repeated inference

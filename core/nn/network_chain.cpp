@@ -11,10 +11,11 @@ namespace {
 // A network output quaternion shorter than this carries no direction; it
 // becomes the identity rather than noise blown up by the division.
 constexpr float kMinQuaternionNorm = 1e-6f;
-// Rows a thread takes through the whole chain at once: a multiple of 4 so a
-// row's bits do not depend on the chunking (synthesize pads to 4), and 256
-// rows of the widest activation (800 floats) are 800 kB, within a core's L2.
-constexpr long kChainChunkRows = 256;
+// Rows a thread takes through the whole chain at once: 64 rows of the widest
+// activation (800 floats) are 200 kB, within a core's L2 beside the weights'
+// column tile (affine_rows), and a batch of 500 is 8 chunks, so a thread
+// slowed by another process takes fewer of them (dynamic schedule).
+constexpr long kChainChunkRows = 64;
 
 bool finite(const Normalizer& n) { return n.mean.allFinite() && n.stddev.allFinite(); }
 }  // namespace
@@ -92,9 +93,7 @@ void run_networks(std::span<const NetworkModel> networks, const MatrixRM& starts
     const long chunks = (n + kChainChunkRows - 1) / kChainChunkRows;
     // Chunks of rows, each through all ten networks by one thread: no barrier
     // between the 30 products and their ELU passes, and a chunk's activations
-    // stay in cache from layer to layer. Inside the parallel region Eigen runs
-    // each product on the calling thread; a single chunk keeps Eigen's own
-    // threading (the caller decides, as synthesize does for small batches).
+    // stay in cache from layer to layer.
 #pragma omp parallel if (chunks > 1)
     {
         MatrixRM input, output;

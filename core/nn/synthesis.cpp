@@ -232,18 +232,7 @@ Result<std::vector<SynthesizedMotion>> synthesize(const NetworkChain& chain,
     const long n = long(requests.size());
     std::vector<Skeleton> skeletons;
     skeletons.reserve(requests.size());
-    // Eigen's product kernel takes the samples 4 at a time (its nr: the
-    // columns of the transposed product); rows beyond the last whole group of
-    // 4 go through a 1-column kernel whose sums differ in the last float bits
-    // (a batch of 5, the 17th row of 17). Padded to a multiple of 4 with
-    // copies of row 0, a motion's keyframes do not depend on which requests
-    // share its batch (measured: blocks of 4, 8 and 16 rows at any offset
-    // equal the same rows of a 2,048 batch; 1 or 2 rows differ, so a single
-    // request costs 4 rows, not a matrix-vector product).
-    constexpr long kChainRowMultiple = 4;
-    const long rows =
-        n == 0 ? 0 : (n + kChainRowMultiple - 1) / kChainRowMultiple * kChainRowMultiple;
-    MatrixRM starts(rows, kPoseDims), conditions(rows, kConditionDims);
+    MatrixRM starts(n, kPoseDims), conditions(n, kConditionDims);
     for (long i = 0; i < n; ++i) {
         const ReachParams& p = requests[std::size_t(i)];
         if (Status s = p.validate(); !s.ok())
@@ -254,21 +243,9 @@ Result<std::vector<SynthesizedMotion>> synthesize(const NetworkChain& chain,
         conditions.row(i) = condition_row(p);
         skeletons.push_back(std::move(sk));
     }
-    for (long i = n; i < rows; ++i) {
-        starts.row(i) = starts.row(0);
-        conditions.row(i) = conditions.row(0);
-    }
+    // Each row's keyframes are the same bits whatever shares its batch (affine_rows).
     MatrixRM keyframes;
-    {
-        // A few rows are no work for two threads, but Eigen splits each
-        // product anyway, and on busy cores every split waits for the slower
-        // thread: a padded single motion took 870 ms instead of 10 ms at load
-        // 13. Below ~5e7 FLOP per product one thread is faster (docs/network.md).
-        constexpr long kParallelChainMinRows = 64;
-        std::optional<ThreadScope> serial;
-        if (rows < kParallelChainMinRows) serial.emplace(1);
-        run_chain(chain, starts, conditions, keyframes);
-    }
+    run_chain(chain, starts, conditions, keyframes);
 
     std::vector<SynthesizedMotion> out(requests.size());
     std::vector<Status> status(requests.size());

@@ -1,0 +1,17 @@
+#pragma once
+// z = x W + b for inference, one row at a time in the same operations: every
+// output is bias + x(r, 0) W(0, c) + x(r, 1) W(1, c) + ... in that order, so a
+// row's bits do not depend on the other rows, their count, the chunking or
+// the thread count (docs/sweep.md, "Determinism"). W is read unpacked from
+// its row-major storage, once per block of rows: a single motion costs one
+// pass over the weights, where Eigen's GEMM first copies ("packs") all of W
+// (docs/network.md, "Where the time goes").
+#include "core/nn/mlp.hpp"
+
+namespace reachdb::nn {
+
+// x is #rows by w.rows(), w #inputs by #outputs, bias 1 by #outputs; z becomes
+// #rows by #outputs. Runs on the calling thread.
+void affine_rows(const MatrixRM& x, const MatrixRM& w, const RowVector& bias, MatrixRM& z);
+
+}  // namespace reachdb::nn
