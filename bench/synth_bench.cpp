@@ -242,8 +242,19 @@ int main(int argc, char** argv) {
     std::filesystem::remove(path + "-shm");
     std::filesystem::remove(model_path);
 
-    // 4. Single-motion latency (one thread's worth: a batch of one).
+    // 4. Single-motion latency (one thread's worth: a batch of one), and the
+    // chain's share of it: one row through the ten networks.
     const int singles = quick ? 10 : 50;
+    {
+        MatrixRM one_kf;
+        t0 = Clock::now();
+        c0 = bench::process_cpu_seconds();
+        for (int i = 0; i < singles; ++i)
+            run_chain(chain, starts.middleRows(i, 1), conditions.middleRows(i, 1), one_kf);
+        std::printf("single motion, keyframes only: %.3f ms, %.3f CPU-ms\n",
+                    seconds_since(t0) / singles * 1e3,
+                    (bench::process_cpu_seconds() - c0) / singles * 1e3);
+    }
     for (bool ik : {false, true}) {
         t0 = Clock::now();
         c0 = bench::process_cpu_seconds();

@@ -9,12 +9,14 @@ using Eigen::internal::pmadd;
 using Eigen::internal::pstoreu;
 using Packet = Eigen::internal::packet_traits<float>::type;
 constexpr long kLanes = Eigen::internal::packet_traits<float>::size;
-// A register tile of kTileRows rows by kTilePackets packets of outputs: 16
-// accumulators with AVX-512 (32 registers), 8 with 16 registers, leaving room
-// for the W packets and the broadcast input. Eight rows share each W packet
-// loaded (8 x 2 ran at twice the speed of 4 x 4 on 64 rows of 800 x 600).
-constexpr long kTileRows = 8;
-constexpr long kTilePackets = EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32 ? 2 : 1;
+// A register tile of kTileRows rows by kTilePackets packets of outputs: with
+// AVX-512 (32 registers) 12 x 2 = 24 accumulators, 2 W packets and the
+// broadcast input; with 16 registers (SSE, AVX) 3 x 4. Each W packet loaded
+// serves every row of the tile. On 64 rows of the paper's layers, 12 x 2 ran
+// at 0.9-2.2x Eigen's GEMM and 3 x 4 (SSE) at 0.7-1.1x (noisy, under load).
+constexpr bool kManyRegisters = EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32;
+constexpr long kTileRows = kManyRegisters ? 12 : 3;
+constexpr long kTilePackets = kManyRegisters ? 2 : 4;
 
 struct Operands {
     const float* x;  // row-major, stride depth
@@ -47,10 +49,14 @@ void tile(const Operands& o, long r0, long c0) {
             pstoreu(o.z + (r0 + r) * o.outputs + c0 + p * kLanes, acc[r][p]);
 }
 
+// Every row through tiles of Packets packets at column c0: whole tiles of
+// kTileRows rows, then 4, then single rows (the same operations per row).
 template <long Packets>
 void rows_of_tile(const Operands& o, long rows, long c0) {
     long r = 0;
     for (; r + kTileRows <= rows; r += kTileRows) tile<kTileRows, Packets>(o, r, c0);
+    if constexpr (kTileRows > 4)
+        for (; r + 4 <= rows; r += 4) tile<4, Packets>(o, r, c0);
     for (; r < rows; ++r) tile<1, Packets>(o, r, c0);
 }
 }  // namespace
@@ -61,7 +67,7 @@ void affine_rows(const MatrixRM& x, const MatrixRM& w, const RowVector& bias, Ma
     z.resize(rows, outputs);
     const Operands o{x.data(), w.data(), bias.data(), z.data(), depth, outputs};
     // Column tiles outside, rows inside: a tile's slice of W (#inputs by 32
-    // floats, 100 kB for 800 inputs) stays in L2 while every row uses it.
+    // floats, 100 kB for 800 inputs with AVX-512) stays in L2 while every row uses it.
     long c = 0;
     for (; c + kTilePackets * kLanes <= outputs; c += kTilePackets * kLanes)
         rows_of_tile<kTilePackets>(o, rows, c);

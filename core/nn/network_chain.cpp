@@ -11,11 +11,12 @@ namespace {
 // A network output quaternion shorter than this carries no direction; it
 // becomes the identity rather than noise blown up by the division.
 constexpr float kMinQuaternionNorm = 1e-6f;
-// Rows a thread takes through the whole chain at once: 64 rows of the widest
-// activation (800 floats) are 200 kB, within a core's L2 beside the weights'
-// column tile (affine_rows), and a batch of 500 is 8 chunks, so a thread
-// slowed by another process takes fewer of them (dynamic schedule).
-constexpr long kChainChunkRows = 64;
+// Rows a thread takes through the whole chain at once: 96 rows (8 of
+// affine_rows' 12-row tiles) of the widest activation (800 floats) are
+// 300 kB, within a core's L2 beside the weights' column tile, and a batch of
+// 500 is 6 chunks, so a thread slowed by another process takes fewer of them
+// (dynamic schedule).
+constexpr long kChainChunkRows = 96;
 
 bool finite(const Normalizer& n) { return n.mean.allFinite() && n.stddev.allFinite(); }
 }  // namespace

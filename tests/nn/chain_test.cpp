@@ -164,8 +164,9 @@ TEST_CASE("a briefly trained chain beats predicting the mean", "[nn][chain]") {
 }
 
 TEST_CASE("a row's keyframes do not depend on the rows chained with it", "[nn][chain]") {
-    // An untrained chain of the right shape: more rows than one chunk of
-    // run_chain (256), so chunks, threads and the last partial chunk all occur.
+    // An untrained chain of the right shape: many chunks of run_chain (96
+    // rows), so chunks, threads and the last partial chunk all occur; hidden
+    // widths 24 and 16 take affine_rows' whole-packet and padded-tail paths.
     NetworkChain chain;
     const int dims[] = {kInputDims, 24, 16, kPoseDims};
     for (int i = 0; i < kNetworkCount; ++i) {
@@ -185,12 +186,17 @@ TEST_CASE("a row's keyframes do not depend on the rows chained with it", "[nn][c
     }
     MatrixRM all;
     run_chain(chain, starts, conditions, all);
-    // Blocks of 4 rows (synthesize pads to 4) anywhere in the batch.
-    for (long first : {0L, 3L, 254L, 257L, 596L}) {
-        MatrixRM part;
-        run_chain(chain, starts.middleRows(first, 4), conditions.middleRows(first, 4), part);
-        INFO("rows " << first << " to " << first + 3);
-        CHECK(part == all.middleRows(first, 4));
+    // Blocks of any size anywhere in the batch, on one thread and on two.
+    for (int threads : {1, 2}) {
+        const ThreadScope scope(threads);
+        for (long count : {1L, 3L, 4L, 13L, 70L})
+            for (long first : {0L, 3L, 94L, 257L, 599L - count}) {
+                MatrixRM part;
+                run_chain(chain, starts.middleRows(first, count),
+                          conditions.middleRows(first, count), part);
+                INFO(threads << " threads, rows " << first << " to " << first + count - 1);
+                CHECK(part == all.middleRows(first, count));
+            }
     }
     // synthesize: a request alone gives the bits it has in a batch.
     std::vector<ReachParams> requests;

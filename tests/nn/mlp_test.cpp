@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "core/nn/affine.hpp"
 #include "core/nn/random.hpp"
 #include "core/nn/trainer.hpp"
 
@@ -132,4 +133,31 @@ TEST_CASE("the hidden ELU is exact above zero, exp(z) - 1 below, wherever a valu
     shifted = x.bottomRows(x.rows() - 1);
     mlp_forward(mlp, shifted, y_shifted);
     CHECK(y_shifted == y.bottomRows(x.rows() - 1));
+}
+
+TEST_CASE("affine_rows is x W + b, each row alone the same bits", "[nn][affine]") {
+    // The paper's shapes and odd ones: whole register tiles, single packets,
+    // the padded tail (91 = 5 x 16 + 11; 7 < one packet), row counts off the
+    // 8-row tile.
+    const long shapes[][3] = {{19, 100, 800}, {11, 800, 600}, {9, 600, 91}, {3, 5, 7}};
+    for (const auto& [rows, inputs, outputs] : shapes) {
+        const MatrixRM x = random_matrix(rows, inputs, 1), w = random_matrix(inputs, outputs, 2);
+        const RowVector b = random_matrix(1, outputs, 3);
+        MatrixRM z;
+        affine_rows(x, w, b, z);
+        REQUIRE(z.rows() == rows);
+        REQUIRE(z.cols() == outputs);
+        const Eigen::MatrixXd reference =
+            (x.cast<double>() * w.cast<double>()).rowwise() + b.cast<double>();
+        // float sums of up to 800 products of unit normals: ~sqrt(800) x 2^-24
+        // relative per term, far below 1e-3 absolute.
+        constexpr double kFloatSumTolerance = 1e-3;
+        INFO(rows << " x " << inputs << " x " << outputs);
+        CHECK((z.cast<double>() - reference).cwiseAbs().maxCoeff() < kFloatSumTolerance);
+        for (long r = 0; r < rows; ++r) {
+            MatrixRM one;
+            affine_rows(x.row(r), w, b, one);
+            CHECK(one == z.row(r));
+        }
+    }
 }
