@@ -10,7 +10,10 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(REACHDB_NATIVE "Optimise for the host's instruction set (-march=native)" OFF)
+# On by default: the build runs where it is built, and -march=native (AVX-512
+# and FMA where present) makes the chain 2-5x faster (docs/network.md, "Build
+# flags"). OFF for binaries that must run on other x86-64 machines.
+option(REACHDB_NATIVE "Optimise for the host's instruction set (-march=native)" ON)
 option(REACHDB_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(REACHDB_WERROR "Treat warnings as errors" ON)
 option(REACHDB_FUZZ "Build libFuzzer targets (needs clang)" OFF)
