@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/integer_option.hpp"
 #include "cli/training_source.hpp"
 #include "core/nn/chain_evaluation.hpp"
 #include "core/nn/ik_correction.hpp"
@@ -242,7 +243,8 @@ void add_eval_command(CLI::App& app) {
     cmd->add_option("--model", o->model, "Model file (.rdbn)")->required();
     cmd->add_flag("--json", o->json, "Print the summary as JSON");
     cmd->add_option("--limit", o->limit, "Evaluate only the first N held-out motions (0: all)")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(int64_in(0, std::numeric_limits<std::int64_t>::max()));
     cmd->add_flag("--no-ik", o->no_ik, "Skip the figures after the IK post-processing");
     cmd->add_option("--fps", o->fps, "Frame rate of the synthesized motions")
         ->capture_default_str();

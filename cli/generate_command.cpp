@@ -13,6 +13,7 @@
 #include "cli/commands.hpp"
 #include "cli/duration_text.hpp"
 #include "cli/generate_spec.hpp"
+#include "cli/integer_option.hpp"
 #include "core/generate/batch.hpp"
 #include "core/text.hpp"
 #include "db/catalog.hpp"
@@ -226,9 +227,11 @@ void add_generate_command(CLI::App& app) {
     cmd->add_option("library", o->library, "Library file (created when missing)")
         ->capture_default_str();
     cmd->add_option("--count", o->count, "Sampled motion indices 0..count-1 (accepted + rejected)")
-        ->required();
+        ->required()
+        ->check(int64_in(1, std::int64_t(kMaxGenerateCount)));
     cmd->add_option("--seed", o->seed, "Run seed: motion i depends only on (seed, i)")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(seed_value());
     cmd->add_option("--shard", o->shard,
                     "K/N: only the contiguous index range [count*K/N, count*(K+1)/N); merge the N "
                     "files with `reachdb merge`")

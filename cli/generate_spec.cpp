@@ -16,8 +16,6 @@ namespace {
 
 // Beyond this many shards a slice is a handful of motions: a typo, not a cluster.
 constexpr std::uint64_t kMaxShards = 1'000'000;
-// count * kMaxShards must fit in 64 bits (the shard bounds).
-constexpr std::uint64_t kMaxCount = 1'000'000'000'000;
 // Seeds are stored in an SQLite INTEGER (signed 64 bits).
 constexpr std::uint64_t kMaxSeed =
     static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
@@ -112,8 +110,8 @@ GenerateSpec make_generate_spec(std::uint64_t count, std::uint64_t seed, const s
                                 const SamplingOptions& sampling, const GenerateOptions& generate) {
     GenerateSpec spec;
     if (count == 0) fail(Error{"--count 0 is invalid: valid is at least 1 motion index"});
-    if (count > kMaxCount)
-        fail(Error{cat("--count ", count, " is too large: valid is 1 to ", kMaxCount)});
+    if (count > kMaxGenerateCount)
+        fail(Error{cat("--count ", count, " is too large: valid is 1 to ", kMaxGenerateCount)});
     if (seed > kMaxSeed)
         fail(Error{cat("--seed ", seed, " is too large: valid is 0 to ", kMaxSeed)});
     spec.count = count;

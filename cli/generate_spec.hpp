@@ -9,6 +9,9 @@
 
 namespace reachdb::cli {
 
+// count * the shard limit (1,000,000) must fit in 64 bits (the shard bounds).
+inline constexpr std::uint64_t kMaxGenerateCount = 1'000'000'000'000;
+
 struct GenerateSpec {
     std::uint64_t count = 0;
     std::uint64_t seed = 1;

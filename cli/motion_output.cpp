@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "db/motion_columns.hpp"
@@ -14,15 +15,19 @@ namespace reachdb::cli {
 
 namespace {
 
-// Every column of a summary, in output order; NaN means not set. The
-// metrics follow the parameters, from db/motion_columns.hpp.
+// One value: not set, an integer column (ids, counts, seeds: printed exactly,
+// also above 2^53), or a real (NaN also means not set).
+using Cell = std::variant<std::monostate, int64_t, double>;
+
+// Every column of a summary, in output order. The metrics follow the
+// parameters, from db/motion_columns.hpp.
 struct Column {
     std::string_view name;
-    std::function<double(const db::MotionSummary&)> get;
-    int precision;  // digits after the point in the table
+    std::function<Cell(const db::MotionSummary&)> get;
+    int precision;  // digits after the point in the table (reals)
 };
 
-double opt(const std::optional<int64_t>& v) { return v ? static_cast<double>(*v) : NAN; }
+Cell opt(const std::optional<int64_t>& v) { return v ? Cell(*v) : Cell(); }
 
 const std::vector<Column>& columns() {
     static const std::vector<Column> c = [] {
@@ -38,8 +43,7 @@ const std::vector<Column>& columns() {
             {"goal_qz", [](const db::MotionSummary& r) { return r.goal_rot.z(); }, 3},
             {"duration_s", [](const db::MotionSummary& r) { return r.duration_s; }, 3},
             {"fps", [](const db::MotionSummary& r) { return r.fps; }, 1},
-            {"frames",
-             [](const db::MotionSummary& r) { return static_cast<double>(r.frame_count); }, 0},
+            {"frames", [](const db::MotionSummary& r) { return Cell(r.frame_count); }, 0},
             {"model_id", [](const db::MotionSummary& r) { return opt(r.model_id); }, 0},
             {"sweep_id", [](const db::MotionSummary& r) { return opt(r.sweep_id); }, 0},
             {"seed", [](const db::MotionSummary& r) { return opt(r.seed); }, 0},
@@ -62,17 +66,25 @@ constexpr const char* kTableColumns[] = {"height_m",    "velocity_mps", "goal_x"
                                          "goal_z",      "duration_s",   "frames", "goal_error_m",
                                          "clearance_m", "jerk_mps3"};
 
-std::string exact(double v) {
-    if (std::isnan(v)) return "";
+bool is_set(const Cell& c) {
+    const double* real = std::get_if<double>(&c);
+    return !std::holds_alternative<std::monostate>(c) && !(real && std::isnan(*real));
+}
+
+// Integers as they are, reals round-tripping; "" when not set.
+std::string exact(const Cell& c) {
+    if (!is_set(c)) return "";
+    if (const int64_t* i = std::get_if<int64_t>(&c)) return std::to_string(*i);
     char buf[32];
-    std::snprintf(buf, sizeof buf, "%.17g", v);
+    std::snprintf(buf, sizeof buf, "%.17g", std::get<double>(c));
     return buf;
 }
 
-std::string fixed(double v, int precision) {
-    if (std::isnan(v)) return "-";
+std::string fixed(const Cell& c, int precision) {
+    if (!is_set(c)) return "-";
+    if (const int64_t* i = std::get_if<int64_t>(&c)) return std::to_string(*i);
     char buf[48];
-    std::snprintf(buf, sizeof buf, "%.*f", precision, v);
+    std::snprintf(buf, sizeof buf, "%.*f", precision, std::get<double>(c));
     return buf;
 }
 
@@ -107,11 +119,14 @@ void write_motions(std::ostream& out, std::span<const db::MotionSummary> rows, M
                 o["skeleton_id"] = r.skeleton_id;
                 o["created_at"] = r.created_at;
                 for (const auto& c : cols) {
-                    const double v = c.get(r);
-                    if (std::isnan(v))
-                        o[std::string(c.name)] = nullptr;
+                    const Cell v = c.get(r);
+                    auto& field = o[std::string(c.name)];
+                    if (!is_set(v))
+                        field = nullptr;
+                    else if (const int64_t* i = std::get_if<int64_t>(&v))
+                        field = *i;
                     else
-                        o[std::string(c.name)] = v;
+                        field = std::get<double>(v);
                 }
                 array.push_back(std::move(o));
             }

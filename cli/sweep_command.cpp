@@ -10,13 +10,13 @@
 #include <Eigen/Core>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <future>
 #include <iostream>
 
 #include "cli/commands.hpp"
 #include "cli/duration_text.hpp"
+#include "cli/integer_option.hpp"
 #include "cli/sweep_spec.hpp"
 #include "core/nn/ik_correction.hpp"
 #include "core/nn/measured_synthesis.hpp"
@@ -240,19 +240,13 @@ void add_sweep_command(CLI::App& app) {
     cmd->add_option("--random", s.random,
                     "N random draws instead of the grid: MIN:MAX uniform, lists uniform "
                     "over their values; without --goal-x/y/z goals from the workspace")
-        ->check(CLI::Validator(
-            [](std::string& text) -> std::string {
-                // 0 would silently mean the grid.
-                char* end = nullptr;
-                const long long n = std::strtoll(text.c_str(), &end, 10);
-                return end != text.c_str() && *end == '\0' && n >= 1
-                           ? std::string()
-                           : text +
-                                 " is invalid: valid is a count of at least 1 (leave --random "
-                                 "out for the grid)";
-            },
-            "N >= 1"));
-    cmd->add_option("--seed", s.seed, "Seed of the random draws")->capture_default_str();
+        // 0 would silently mean the grid.
+        ->check(int64_in(
+            1, std::int64_t(kMaxSweepItems),
+            cat("a count of 1 to ", kMaxSweepItems, " (leave --random out for the grid)")));
+    cmd->add_option("--seed", s.seed, "Seed of the random draws")
+        ->capture_default_str()
+        ->check(seed_value());
     cmd->add_option("--fps", s.fps, "Dense frame rate, frames/s")->capture_default_str();
     cmd->add_flag("--no-ik", o->no_ik, "No IK post-processing");
     cmd->add_flag("--yes", s.yes, cat("Allow more than ", kMaxSweepWithoutYes, " motions"));

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "cli/commands.hpp"
+#include "cli/integer_option.hpp"
 #include "cli/training_source.hpp"
 #include "core/nn/chain_trainer.hpp"
 #include "core/text.hpp"
@@ -321,6 +322,7 @@ void add_train_command(CLI::App& app) {
     cmd->add_option("--dropout", o->dropout, "Dropout rate on the hidden layers (paper: 0.5)")
         ->capture_default_str();
     cmd->add_option("--seed", o->seed, "Seed of initialisation, shuffles and dropout")
+        ->check(seed_value())
         ->capture_default_str();
     cmd->add_option("--threads", o->threads,
                     "Threads, 0: automatic (deterministic per seed and thread count)")

@@ -25,8 +25,10 @@ set(never ${work}/never.db)
 set(m --model ${work}/model/model.rdbn)
 set(ok_goals --goal-x=-0.3 --goal-y 1.1 --goal-z 0.4)
 # --random 0 would silently run the grid.
-reachdb_sweep_error(random-0 "^reachdb: --random: 0 is invalid: valid is a count of at least 1 \\(leave --random out for the grid\\)\n$"
+reachdb_sweep_error(random-0 "^reachdb: --random: 0 is invalid: valid is a count of 1 to 100000000 \\(leave --random out for the grid\\)\n$"
   sweep ${never} ${m} --random 0 --heights 1.7 --velocities 1 ${ok_goals})
+reachdb_sweep_error(seed-overflow "^reachdb: --seed: 99999999999999999999 is invalid: valid is 0 to 9223372036854775807\n$"
+  sweep ${never} ${m} --random 5 --seed 99999999999999999999 --heights 1.7 --velocities 1 ${ok_goals})
 reachdb_sweep_error(step-0 "^reachdb: --heights '1.5:1.8:0' is invalid: STEP 0 must be above 0\n$"
   sweep ${never} ${m} --heights 1.5:1.8:0 --velocities 1 ${ok_goals})
 reachdb_sweep_error(max-below-min "^reachdb: --velocities '2:1:0.5' is invalid: MAX 1 is below MIN 2\n$"
