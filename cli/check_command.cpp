@@ -6,6 +6,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/exit_codes.hpp"
+#include "core/text.hpp"
 #include "db/library.hpp"
 #include "db/library_check.hpp"
 
@@ -21,7 +22,9 @@ struct CheckOptions {
 size_t run_check(const CheckOptions& o) {
     auto lib = unwrap(db::Library::open(o.library, {.access = db::Access::kReadOnly}));
     auto report = unwrap(db::check_library(lib));
-    for (const auto& p : report.problems) std::cout << o.library << ": " << p << '\n';
+    // Problems quote names from the file (joints, imported file names).
+    for (const auto& p : report.problems)
+        std::cout << printable(o.library) << ": " << printable(p) << '\n';
     std::cout << o.library << ": " << (report.ok() ? "ok" : "PROBLEMS FOUND") << " ("
               << report.motions_checked << " motions, " << report.frames_checked
               << " frames checked"

@@ -5,6 +5,7 @@
 #include "cli/command_failed.hpp"
 #include "cli/commands.hpp"
 #include "cli/exit_codes.hpp"
+#include "core/text.hpp"
 
 int main(int argc, char** argv) {
     namespace cli = reachdb::cli;
@@ -32,16 +33,17 @@ int main(int argc, char** argv) {
     } catch (const CLI::CallForVersion& e) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
-        std::cerr << "reachdb: " << e.what() << "\n";
+        // Messages quote user and file text: printed with its control bytes escaped.
+        std::cerr << "reachdb: " << reachdb::printable(e.what()) << "\n";
         return cli::kExitBadInput;
     } catch (const cli::CommandExit& e) {
         return e.code;
     } catch (const cli::CommandFailed& e) {
-        std::cerr << "reachdb: " << e.error.message << "\n";
+        std::cerr << "reachdb: " << reachdb::printable(e.error.message) << "\n";
         return cli::exit_code(e.error.kind);
     } catch (const std::exception& e) {
         // Last resort: a bug, not an outcome; one line instead of an abort.
-        std::cerr << "reachdb: internal error: " << e.what() << "\n";
+        std::cerr << "reachdb: internal error: " << reachdb::printable(e.what()) << "\n";
         return cli::kExitInternal;
     }
     return cli::kExitOk;

@@ -108,8 +108,8 @@ std::optional<long long> to_count(std::string_view s) {
 
 std::string shown(std::string_view token) {
     constexpr size_t kShownChars = 40;  // keep messages one short line
-    if (token.size() <= kShownChars) return cat("'", token, "'");
-    return cat("'", token.substr(0, kShownChars), "...'");
+    if (token.size() <= kShownChars) return quote(token);
+    return quote(cat(token.substr(0, kShownChars), "..."));
 }
 
 Result<double> read_number(Lexer& lx, std::string_view what) {
