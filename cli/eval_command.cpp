@@ -1,9 +1,12 @@
-// reachdb eval: a trained chain on the held-out split of the library it was
-// trained on: the output-vector MSE (teacher-forced and chained, raw and
-// normalised, against the mean-motion baseline and the paper's 0.0002), and
-// synthesized motions against the ground truth of the same parameters,
-// before and after the IK post-processing. The summary is stored in the
-// model's validation_metrics in the library.
+// reachdb eval: a trained chain on ground-truth motions it never trained on:
+// the validation split of the library it was trained on (with the motions
+// added since), or the whole of any other library. Reported: the
+// output-vector MSE (teacher-forced and chained, raw and normalised, against
+// the mean-motion baseline and the paper's 0.0002), and synthesized motions
+// against the ground truth of the same parameters, before and after the IK
+// post-processing. On its own library the summary is stored in the model's
+// validation_metrics; on another it is only printed (those metrics are of
+// the model's own split), and a failed evaluation is never stored.
 #include <chrono>
 #include <fstream>
 #include <iomanip>
@@ -12,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/fps_option.hpp"
 #include "cli/integer_option.hpp"
 #include "cli/training_source.hpp"
 #include "core/nn/chain_evaluation.hpp"
@@ -100,13 +104,23 @@ std::string low_spread_text(const nn::Spread& s, double scale, int digits) {
                fixed(s.min * scale, digits));
 }
 
+// The split names of the summary's "split".
+constexpr const char* kModelSplit = "model-validation";  // the library it was trained on
+constexpr const char* kWholeLibrary = "whole-library";   // a library it never saw
+
+std::string split_text(const std::string& split) {
+    return split == kModelSplit
+               ? "the model's validation split of its training library, and motions added since"
+               : "the whole library: the model never saw it";
+}
+
 void print_table(const json& j, const nn::ChainAccuracy& acc, const nn::ChainAccuracy& base,
                  const nn::SynthesisEvaluation& syn, bool with_ik,
                  const nn::SynthesisEvaluationParams& sp) {
     std::ostream& out = std::cout;
     out << "model " << j["model"].get<std::string>() << " on " << j["held_out_motions"].get<long>()
-        << " held-out motions of " << j["library"].get<std::string>()
-        << " (the library's split)\n\n";
+        << " held-out motions of " << j["library"].get<std::string>() << " ("
+        << split_text(j["split"].get<std::string>()) << ")\n\n";
     out << std::left << std::setw(34) << "MSE of the output vector" << std::setw(14) << "raw"
         << "normalised\n";
     auto row = [&](const std::string& name, double raw, double norm) {
@@ -174,24 +188,19 @@ int64_t store_summary(const EvalCli& cli, const nn::NetworkChain& chain, const j
 void run_eval(const EvalCli& cli) {
     if (cli.limit < 0)
         fail(Error{cat("--limit ", cli.limit, " is invalid: valid is 0 (all) or more")});
-    if (!(cli.fps > 0) || !std::isfinite(cli.fps))
-        fail(Error{cat("--fps ", cli.fps, " is invalid: valid is a positive number")});
+    check_fps_option(cli.fps);
     auto chain = unwrap(load_model(cli.model));
     const TrainingSet set = load_training_set(cli.library, filter_from_label(chain.dataset.label));
-    auto rows = nn::validation_rows(chain, set.dataset);
-    if (!rows)
-        fail(Error{cat(cli.library, ": ", rows.error().message,
-                       " (evaluate on the library the model was trained on)"),
-                   rows.error().kind});
-    if (cli.limit > 0 && std::size_t(cli.limit) < rows->size())
-        rows->resize(std::size_t(cli.limit));
+    nn::HeldOut held_out = nn::held_out_rows(chain, set.dataset);
+    std::vector<long>& rows = held_out.rows;
+    if (cli.limit > 0 && std::size_t(cli.limit) < rows.size()) rows.resize(std::size_t(cli.limit));
     const auto start = std::chrono::steady_clock::now();
-    std::cerr << "reachdb: evaluating on " << rows->size() << " held-out motions\n";
-    const nn::ChainAccuracy acc = nn::evaluate_accuracy(chain, set.dataset, *rows);
-    const nn::ChainAccuracy base = nn::evaluate_mean_baseline(chain, set.dataset, *rows);
+    std::cerr << "reachdb: evaluating on " << rows.size() << " held-out motions\n";
+    const nn::ChainAccuracy acc = nn::evaluate_accuracy(chain, set.dataset, rows);
+    const nn::ChainAccuracy base = nn::evaluate_mean_baseline(chain, set.dataset, rows);
     std::vector<Motion> truth;
-    truth.reserve(rows->size());
-    for (long r : *rows) truth.push_back(set.data.motions[std::size_t(r)]);
+    truth.reserve(rows.size());
+    for (long r : rows) truth.push_back(set.data.motions[std::size_t(r)]);
     nn::SynthesisEvaluationParams sp;
     sp.fps = cli.fps;
     auto syn = unwrap(nn::evaluate_synthesis(
@@ -202,7 +211,8 @@ void run_eval(const EvalCli& cli) {
     json j = {
         {"model", cli.model},
         {"library", cli.library},
-        {"held_out_motions", long(rows->size())},
+        {"held_out_motions", long(rows.size())},
+        {"split", held_out.trained_here ? kModelSplit : kWholeLibrary},
         {"paper_mse", kPaperMse},
         {"mse",
          {{"teacher_forced",
@@ -222,11 +232,21 @@ void run_eval(const EvalCli& cli) {
           {"ground_truth", summary_json(syn.ground_truth)}}},
         {"seconds", eval_s},
     };
-    const int64_t id = store_summary(cli, chain, j);
     if (cli.json)
         std::cout << j.dump(2) << "\n";
     else
         print_table(j, acc, base, syn, !cli.no_ik, sp);
+    std::cout.flush();
+    if (syn.before.motions == 0)
+        fail(
+            Error{cat("every one of the ", syn.before.failed,
+                      " syntheses failed: nothing measured, the model's stored metrics are kept")});
+    if (!held_out.trained_here) {
+        std::cerr << "reachdb: evaluated in " << fixed(eval_s, 1)
+                  << " s; not stored: the model was not trained on " << cli.library << "\n";
+        return;
+    }
+    const int64_t id = store_summary(cli, chain, j);
     std::cerr << "reachdb: evaluated in " << fixed(eval_s, 1) << " s; summary stored in model "
               << id << "'s validation_metrics in " << cli.library << "\n";
 }
@@ -236,10 +256,14 @@ void run_eval(const EvalCli& cli) {
 void add_eval_command(CLI::App& app) {
     auto* cmd = app.add_subcommand(
         "eval",
-        "Evaluate a trained chain on the held-out split of the library it was trained on: output "
-        "MSE and synthesized motions against the ground truth, before and after the IK correction");
+        "Evaluate a trained chain on motions it never trained on (the validation split of its "
+        "training library, or the whole of any other library): output MSE and synthesized "
+        "motions against the ground truth, before and after the IK correction");
     auto o = std::make_shared<EvalCli>();
-    cmd->add_option("library", o->library, "Library the model was trained on")->required();
+    cmd->add_option("library", o->library,
+                    "Ground-truth library: the model's own (its validation split) or any other "
+                    "(all of it)")
+        ->required();
     cmd->add_option("--model", o->model, "Model file (.rdbn)")->required();
     cmd->add_flag("--json", o->json, "Print the summary as JSON");
     cmd->add_option("--limit", o->limit, "Evaluate only the first N held-out motions (0: all)")

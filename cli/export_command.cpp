@@ -76,10 +76,9 @@ ExportSettings to_settings(const ExportOptions& o) {
     if (!o.fps.empty()) {
         char* end = nullptr;
         const double fps = std::strtod(o.fps.c_str(), &end);
-        if (end != o.fps.c_str() + o.fps.size() || !std::isfinite(fps) || fps <= 0 ||
-            fps > kMaxExportFps)
+        if (end != o.fps.c_str() + o.fps.size() || !valid_fps(fps))
             fail(Error{cat("--fps '", o.fps, "' is not a frame rate: valid are numbers in (0, ",
-                           kMaxExportFps, "]")});
+                           kMaxFps, "]")});
         s.fps = fps;
     }
     if (!o.blend_space.empty()) s.blend_axes = unwrap(parse_blend_axes(o.blend_space));

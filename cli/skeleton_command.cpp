@@ -6,6 +6,7 @@
 
 #include "cli/commands.hpp"
 #include "core/demo_motion.hpp"
+#include "core/motion.hpp"
 #include "core/postures.hpp"
 #include "core/skeleton.hpp"
 #include "core/text.hpp"
@@ -16,7 +17,6 @@ namespace reachdb::cli {
 
 namespace {
 constexpr double kMinFps = 1.0;
-constexpr double kMaxFps = 1000.0;
 
 struct SkeletonOptions {
     double height_m = 1.75;

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "cli/commands.hpp"
+#include "cli/fps_option.hpp"
 #include "core/text.hpp"
 #include "db/sha256.hpp"
 
@@ -244,8 +245,7 @@ SweepSpec make_sweep_spec(const SweepOptions& o) {
     const bool random = o.random > 0;
     spec.random = static_cast<std::uint64_t>(o.random);
     spec.seed = static_cast<std::uint64_t>(o.seed);
-    if (!std::isfinite(o.fps) || o.fps <= 0 || o.fps > 1000)
-        fail(Error{cat("--fps ", o.fps, " is out of range: valid is above 0 to 1000 frames/s")});
+    check_fps_option(o.fps);
     spec.fps = o.fps;
     spec.ik = o.ik;
 
@@ -253,8 +253,8 @@ SweepSpec make_sweep_spec(const SweepOptions& o) {
         if (text.empty()) fail(Error{cat(option, " is required")});
         return parse_axis(option, text, random);
     };
-    spec.heights = axis("--heights", o.heights);
-    spec.velocities = axis("--velocities", o.velocities);
+    spec.heights = axis(o.names.heights.c_str(), o.heights);
+    spec.velocities = axis(o.names.velocities.c_str(), o.velocities);
     check_axis(spec.heights, kMinHeightM, kMaxHeightM, false,
                cat(kMinHeightM, " to ", kMaxHeightM, " m").c_str());
     check_axis(spec.velocities, 0, kMaxSpeedMps, true,
@@ -262,14 +262,14 @@ SweepSpec make_sweep_spec(const SweepOptions& o) {
     for (double v : spec.velocities.is_range() ? std::vector<double>{spec.velocities.min}
                                                : spec.velocities.values)
         if (v < kMinSpeedMps)
-            fail(Error{cat("--velocities value ", v, " is out of range: valid is ", kMinSpeedMps,
-                           " to ", kMaxSpeedMps, " m/s")});
+            fail(Error{cat(spec.velocities.option, " value ", v, " is out of range: valid is ",
+                           kMinSpeedMps, " to ", kMaxSpeedMps, " m/s")});
     const bool any_goal = !o.goal_x.empty() || !o.goal_y.empty() || !o.goal_z.empty();
     spec.workspace_goals = random && !any_goal;
     if (!spec.workspace_goals) {
-        spec.goal_x = axis("--goal-x", o.goal_x);
-        spec.goal_y = axis("--goal-y", o.goal_y);
-        spec.goal_z = axis("--goal-z", o.goal_z);
+        spec.goal_x = axis(o.names.goal_x.c_str(), o.goal_x);
+        spec.goal_y = axis(o.names.goal_y.c_str(), o.goal_y);
+        spec.goal_z = axis(o.names.goal_z.c_str(), o.goal_z);
         const std::string goal_range = cat(-kMaxGoalM, " to ", kMaxGoalM, " m");
         for (const SweepAxis* a : {&spec.goal_x, &spec.goal_y, &spec.goal_z})
             check_axis(*a, -kMaxGoalM, kMaxGoalM, false, goal_range.c_str());
@@ -285,7 +285,7 @@ SweepSpec make_sweep_spec(const SweepOptions& o) {
     } else {
         spec.rotation = SweepSpec::Rotation::kList;
         for (const std::string& q : split(o.goal_rot, ';'))
-            spec.rotations.push_back(parse_quaternion("--goal-rot", q));
+            spec.rotations.push_back(parse_quaternion(o.names.goal_rot, q));
     }
 
     const std::uint64_t n = spec.item_count();

@@ -33,6 +33,11 @@ struct SweepOptions {
     double fps = 30;
     bool ik = true;
     bool yes = false;  // allow more than kMaxSweepWithoutYes motions
+    // The option each value came from, as messages name it: synth passes its own.
+    struct Names {
+        std::string heights = "--heights", velocities = "--velocities", goal_x = "--goal-x",
+                    goal_y = "--goal-y", goal_z = "--goal-z", goal_rot = "--goal-rot";
+    } names;
 };
 
 // Without --yes a sweep is at most this many motions: larger is more often a

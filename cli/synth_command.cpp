@@ -64,6 +64,7 @@ void run_synth(const SynthCli& cli) {
     if (!cli.goal_rot.empty()) so.goal_rot = cli.goal_rot;
     so.fps = cli.fps;
     so.ik = !cli.no_ik;
+    so.names = {"--height", "--velocity", "--goal X", "--goal Y", "--goal Z", "--goal-rot"};
     // The same checks and rules as one item of a sweep.
     if (!std::isfinite(cli.height_m))
         fail(Error{cat("--height ", cli.height_m, " is not a finite number")});

@@ -77,6 +77,12 @@ inline Result<Hand> parse_hand(std::string_view text) {
     return Error{cat("hand '", text, "' is unknown: valid are right, left")};
 }
 
+// Frame rates a motion may have, frames/s: above 0 to kMaxFps. Above it a
+// value is a unit mistake; the store, synthesis, the exporters and every
+// command's --fps take this one bound.
+inline constexpr double kMaxFps = 1000.0;
+inline bool valid_fps(double fps) { return fps > 0 && fps <= kMaxFps; }  // false for NaN
+
 struct Motion {
     MotionSource source = MotionSource::kGroundTruth;
     Hand hand = Hand::kRight;

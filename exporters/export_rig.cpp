@@ -92,8 +92,8 @@ std::vector<Eigen::Isometry3d> rig_rest_world(const ExportRig& rig) {
 Quat root_joint_rotation() { return axis_rotation(0, kPi / 2); }
 
 Status validate_clip(std::span<const Pose> frames, double fps) {
-    if (!std::isfinite(fps) || fps <= 0 || fps > kMaxExportFps)
-        return Error{cat("frame rate ", fps, " fps: valid is above 0 and at most ", kMaxExportFps)};
+    if (!valid_fps(fps))
+        return Error{cat("frame rate ", fps, " fps: valid is above 0 and at most ", kMaxFps)};
     if (frames.empty()) return Error{"clip has 0 frames: valid is at least 1"};
     for (std::size_t f = 0; f < frames.size(); ++f) {
         const Pose& pose = frames[f];

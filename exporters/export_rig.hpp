@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/math.hpp"
+#include "core/motion.hpp"
 #include "core/pose.hpp"
 #include "core/result.hpp"
 #include "core/skeleton.hpp"
@@ -52,9 +53,8 @@ std::vector<Eigen::Isometry3d> rig_rest_world(const ExportRig& rig);
 Quat root_joint_rotation();
 
 // Checks shared by the writers: at least one frame, a frame rate in
-// (0, kMaxExportFps], finite poses with unit quaternions (errors name the
-// frame and joint).
-inline constexpr double kMaxExportFps = 1000.0;
+// (0, kMaxFps] (core/motion.hpp), finite poses with unit quaternions (errors
+// name the frame and joint).
 Status validate_clip(std::span<const Pose> frames, double fps);
 
 }  // namespace reachdb

@@ -431,8 +431,8 @@ std::string_view reject_reason_name(RejectReason r) {
 }
 
 Status GenerateOptions::validate() const {
-    if (!std::isfinite(fps) || fps < 1 || fps > 1000)
-        return Error{cat("fps ", fps, " is out of range: valid is 1 to 1000")};
+    if (!(fps >= 1 && fps <= kMaxFps))
+        return Error{cat("fps ", fps, " is out of range: valid is 1 to ", kMaxFps)};
     if (!std::isfinite(clearance_margin_m) || clearance_margin_m < 0 || clearance_margin_m > 0.05)
         return Error{cat("clearance margin ", clearance_margin_m,
                          " m is out of range: valid is 0 to 0.05 m")};

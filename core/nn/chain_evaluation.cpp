@@ -1,5 +1,7 @@
 #include "core/nn/chain_evaluation.hpp"
 
+#include <numeric>
+
 #include "core/nn/chain_trainer.hpp"
 #include "core/text.hpp"
 
@@ -62,6 +64,24 @@ Result<std::vector<long>> validation_rows(const NetworkChain& chain, const Chain
                          chain.dataset.motions, " motions, '", chain.dataset.label,
                          "'): its validation split is unknown")};
     return training_split(chain.dataset, chain.params).validation;
+}
+
+HeldOut held_out_rows(const NetworkChain& chain, const ChainDataset& dataset) {
+    const long trained = chain.dataset.motions;
+    HeldOut out;
+    if (trained > 0 && trained <= dataset.size()) {
+        const ChainDataset prefix{dataset.keyframes.topRows(trained),
+                                  dataset.conditions.topRows(trained)};
+        if (auto rows = validation_rows(chain, prefix)) {
+            out.trained_here = true;
+            out.rows = std::move(*rows);
+            for (long r = trained; r < dataset.size(); ++r) out.rows.push_back(r);
+            return out;
+        }
+    }
+    out.rows.resize(std::size_t(dataset.size()));
+    std::iota(out.rows.begin(), out.rows.end(), 0L);
+    return out;
 }
 
 ChainAccuracy evaluate_accuracy(const NetworkChain& chain, const ChainDataset& dataset,

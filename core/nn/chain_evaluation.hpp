@@ -27,6 +27,18 @@ struct ChainAccuracy {
 // seeded split); fails when the dataset is not that one (hash or size differ).
 Result<std::vector<long>> validation_rows(const NetworkChain& chain, const ChainDataset& dataset);
 
+// The rows of a dataset the chain never trained on. The model knows its
+// training data by content (DatasetIdentity: the hash of its rows), not by
+// file name: a dataset that begins with those rows is the library it was
+// trained on (the same file, or one grown since, or a copy), and gives the
+// model's validation split plus the rows added after training; any other
+// dataset is a library the model never saw, held out whole.
+struct HeldOut {
+    std::vector<long> rows;
+    bool trained_here = false;  // the dataset begins with the model's own
+};
+HeldOut held_out_rows(const NetworkChain& chain, const ChainDataset& dataset);
+
 // On the given motion rows of the dataset (e.g. the validation split).
 ChainAccuracy evaluate_accuracy(const NetworkChain& chain, const ChainDataset& dataset,
                                 std::span<const long> rows);

@@ -16,7 +16,6 @@
 namespace reachdb::nn {
 
 namespace {
-constexpr double kMaxFps = 1000;
 // A handful of motions takes well under a millisecond; threads would only add wake-up latency.
 constexpr long kParallelMinMotions = 16;
 
@@ -181,7 +180,7 @@ Status synthesize_one(const Skeleton& sk, const ReachParams& p, const PoseVector
 }  // namespace
 
 Status SynthesisParams::validate() const {
-    if (!(fps > 0 && fps <= kMaxFps))
+    if (!valid_fps(fps))
         return Error{cat("frame rate ", fps, " fps: valid is 0 < fps <= ", kMaxFps)};
     if (path_samples < 1) return Error{cat("path samples ", path_samples, ": valid is at least 1")};
     return {};

@@ -56,6 +56,21 @@ TEST_CASE("a briefly trained chain beats predicting the mean", "[nn][chain]") {
     CHECK(validation_rows(chain, *make_chain_dataset(test::synthetic_motions(400, 22)))
               .error()
               .message.find("is not the one the model was trained on") != std::string::npos);
+    // The library it was trained on gives its split; grown since, the new rows
+    // too; a library it never saw is held out whole.
+    const HeldOut own = held_out_rows(chain, d);
+    CHECK(own.trained_here);
+    CHECK(own.rows == held_out);
+    std::vector<Motion> grown_motions = motions;
+    for (const Motion& m : test::synthetic_motions(30, 23)) grown_motions.push_back(m);
+    const HeldOut grown = held_out_rows(chain, *make_chain_dataset(grown_motions));
+    CHECK(grown.trained_here);
+    REQUIRE(grown.rows.size() == held_out.size() + 30);
+    CHECK(grown.rows.back() == 429);
+    const HeldOut foreign =
+        held_out_rows(chain, *make_chain_dataset(test::synthetic_motions(50, 22)));
+    CHECK_FALSE(foreign.trained_here);
+    CHECK(foreign.rows.size() == 50);
     const ChainAccuracy acc = evaluate_accuracy(chain, d, held_out);
     const ChainAccuracy base = evaluate_mean_baseline(chain, d, held_out);
     INFO("teacher-forced " << acc.teacher_forced_normalized_mean << ", chained "

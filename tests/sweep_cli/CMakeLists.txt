@@ -51,6 +51,15 @@ reachdb_sweep_error(synth-extension "^reachdb: -o 'clip.txt' has extension '.txt
   synth ${work}/model/model.rdbn --goal=-0.3,1.1,0.4 -o clip.txt)
 reachdb_sweep_error(synth-bad-goal "^reachdb: --goal '0.3,1.1' is invalid: valid is X,Y,Z in metres\n$"
   synth ${work}/model/model.rdbn --goal=0.3,1.1 -o clip.bvh)
+# synth's messages name synth's options (they named the sweep's --heights, --goal-x).
+reachdb_sweep_error(synth-height "^reachdb: --height value 3 is out of range: valid is 1.4 to 2.1 m\n$"
+  synth ${work}/model/model.rdbn --height 3 --goal=-0.3,1.1,0.4 -o clip.bvh)
+reachdb_sweep_error(synth-velocity "^reachdb: --velocity value 9 is out of range: valid is above 0 to 5 m/s\n$"
+  synth ${work}/model/model.rdbn --velocity 9 --goal=-0.3,1.1,0.4 -o clip.bvh)
+reachdb_sweep_error(synth-goal-x "^reachdb: --goal X value 5 is out of range: valid is -3 to 3 m\n$"
+  synth ${work}/model/model.rdbn --goal=5,1.1,0.4 -o clip.bvh)
+reachdb_sweep_error(synth-fps "^reachdb: --fps 1001 is out of range: valid is above 0 to 1000 frames/s\n$"
+  synth ${work}/model/model.rdbn --fps 1001 --goal=-0.3,1.1,0.4 -o clip.bvh)
 # A missing file is the file system refusing (ErrorKind::kIo): exit 3.
 reachdb_expect(sweep_cli:missing-model 3 "^reachdb: .*absent.rdbn.*\n$" ${exe}
   sweep ${never} --model ${work}/absent.rdbn --heights 1.7 --velocities 1 ${ok_goals})

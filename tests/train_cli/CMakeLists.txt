@@ -39,6 +39,8 @@ reachdb_train_error(nan-rate "^reachdb: --learning-rate: nan is invalid: valid i
   train ${work}/missing.db -o ${never}.rdbn --learning-rate nan)
 reachdb_train_error(seed-overflow "^reachdb: --seed: 99999999999999999999 is invalid: valid is 0 to 9223372036854775807\n$"
   train ${work}/missing.db -o ${never}.rdbn --seed 99999999999999999999)
+reachdb_train_error(eval-limit-overflow "^reachdb: --limit: 99999999999999999999 is invalid: valid is 0 to 9223372036854775807\n$"
+  eval ${work}/missing.db --model ${never}.rdbn --limit 99999999999999999999)
 reachdb_train_error(bad-dropout "^reachdb: --dropout 1 is invalid: valid is 0 to below 1\n$"
   train ${work}/missing.db -o ${never}.rdbn --dropout 1)
 reachdb_train_error(unwritable-output "^reachdb: -o '/nonexistent/m.rdbn' cannot be written: folder '/nonexistent' does not exist or is not writable\n$"

@@ -65,6 +65,7 @@ case $mode in
     # shellcheck disable=SC2086
     "$exe" train "$lib" -o "$work/m.rdbn" $small --batch 16 > /dev/null
     "$exe" eval "$lib" --model "$work/m.rdbn" > "$work/table.txt"
+    grep -q "^model .*m.rdbn on 43 held-out motions of .*lib.db (the model's validation split of its training library, and motions added since)$" "$work/table.txt"
     grep -q "^  chained (as synthesized) " "$work/table.txt"
     grep -q "^  final hand position error, mm " "$work/table.txt"
     "$exe" eval "$lib" --model "$work/m.rdbn" --json --limit 30 > "$work/eval.json"
@@ -74,6 +75,7 @@ import json, sys
 e = json.load(open(sys.argv[1]))
 stored = json.load(open(sys.argv[2]))
 assert e["held_out_motions"] == 30, e["held_out_motions"]
+assert e["split"] == "model-validation", e["split"]
 mse = e["mse"]
 # The chain must beat predicting the mean motion, chained as in synthesis.
 for unit in ("raw", "normalized"):
@@ -95,10 +97,26 @@ assert syn["ground_truth"]["collision_rate"] == 0
 assert stored["eval"] == e, "eval summary not stored in the models row"
 assert len(stored["networks"]) == 10
 PY
-    # Another library (another dataset) has no known split for this model.
+    # A frame rate no motion may have is refused before anything runs, and the
+    # stored metrics stay as they were (it used to run, fail every synthesis
+    # and store the empty result).
+    if "$exe" eval "$lib" --model "$work/m.rdbn" --fps 1001 2> "$work/fps.txt"; then exit 1; fi
+    grep -qx "reachdb: --fps 1001 is out of range: valid is above 0 to 1000 frames/s" "$work/fps.txt"
+    "$sqlite3" "$lib" "SELECT validation_metrics FROM models" | cmp - "$work/stored.json"
+    # A library the model never saw is held out whole; the result is printed, not
+    # stored, in either library.
     "$exe" generate "$work/other.db" --count 300 --seed 4 --quiet
-    if "$exe" eval "$work/other.db" --model "$work/m.rdbn" 2> "$work/err.txt"; then exit 1; fi
-    grep -q "is not the one the model was trained on .*(evaluate on the library the model was trained on)$" "$work/err.txt"
+    "$exe" eval "$work/other.db" --model "$work/m.rdbn" --json --no-ik > "$work/other.json" 2> "$work/other.txt"
+    grep -q "not stored: the model was not trained on .*other.db$" "$work/other.txt"
+    others=$("$sqlite3" "$work/other.db" "SELECT count(*) FROM motions WHERE source = 'ground-truth' AND hand = 'right'")
+    "$python3" - "$work/other.json" "$others" <<'PY'
+import json, sys
+e = json.load(open(sys.argv[1]))
+assert e["split"] == "whole-library", e["split"]
+assert e["held_out_motions"] == int(sys.argv[2]), (e["held_out_motions"], sys.argv[2])
+PY
+    [ "$("$sqlite3" "$work/other.db" "SELECT count(*) FROM models")" -eq 0 ]
+    "$sqlite3" "$lib" "SELECT validation_metrics FROM models" | cmp - "$work/stored.json"
     ;;
   bad-data)
     # No ground-truth motions, then a single one (no split possible): one line, exit 2, nothing written.
