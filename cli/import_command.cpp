@@ -7,6 +7,7 @@
 
 #include "cli/commands.hpp"
 #include "core/text.hpp"
+#include "db/frame_blob.hpp"
 #include "db/imported_clip.hpp"
 #include "db/library.hpp"
 #include "exporters/bvh.hpp"
@@ -40,7 +41,7 @@ db::ImportedClip to_imported(const BvhClip& clip, std::string name, std::string 
     }
     out.channel_count = clip.channel_count();
     for (const auto& frame : clip.frames)
-        for (double v : frame) out.channel_values.push_back(static_cast<float>(v));
+        for (double v : frame) out.channel_values.push_back(db::to_float32(v));
     out.fps = 1.0 / clip.frame_time_s;
     out.duration_s =
         clip.frames.empty() ? 0.0 : static_cast<double>(clip.frames.size() - 1) * clip.frame_time_s;
@@ -56,7 +57,8 @@ void run_import(const ImportOptions& o) {
         std::string bytes = read_file(path);
         auto earlier = unwrap(db::find_imported(lib, bytes));
         if (earlier) {
-            std::cout << "reachdb: " << path << " is already motion " << *earlier << ", skipped\n";
+            std::cout << "reachdb: " << printable(path) << " is already motion " << *earlier
+                      << ", skipped\n";
             continue;
         }
         auto clip = parse_bvh(
@@ -67,8 +69,8 @@ void run_import(const ImportOptions& o) {
     // All files in one transaction: a bad file imports none of them.
     auto ids = unwrap(db::import_clips(lib, clips));
     for (size_t i = 0; i < clips.size(); ++i)
-        std::cout << "reachdb: imported " << clips[i].file.file_name << " as motion " << ids[i]
-                  << " (" << clips[i].skeleton.joint_names.size() << " joints, "
+        std::cout << "reachdb: imported " << printable(clips[i].file.file_name) << " as motion "
+                  << ids[i] << " (" << clips[i].skeleton.joint_names.size() << " joints, "
                   << clips[i].channel_values.size() / std::max(clips[i].channel_count, 1)
                   << " frames at " << clips[i].fps << " fps)\n";
 }

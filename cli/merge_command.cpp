@@ -16,6 +16,7 @@
 #include "db/catalog.hpp"
 #include "db/job.hpp"
 #include "db/library.hpp"
+#include "db/library_check.hpp"
 #include "db/motion_store.hpp"
 
 namespace reachdb::cli {
@@ -51,6 +52,27 @@ template <class T>
 T unwrap_from(db::Library& lib, Result<T> r) {
     if (!r) fail(Error{cat(lib.path(), ": ", r.error().message), r.error().kind});
     return std::move(r).value();
+}
+
+// Every motion's frames as `reachdb check` judges them (db::pose_frames_problem),
+// before anything is written: a damaged shard refuses the merge with a count.
+void check_frames(std::vector<db::Library>& parts, const std::vector<std::string>& names,
+                  const std::vector<Entry>& entries) {
+    int64_t bad = 0;
+    std::string first;
+    for (const Entry& e : entries) {
+        auto m = db::read_motion(parts[e.part], e.id);
+        if (!m) fail(Error{cat(names[e.part], ": ", m.error().message), m.error().kind});
+        const Motion& motion = m->record.motion;
+        auto problem = db::pose_frames_problem(motion.keyframes, "keyframe");
+        if (!problem) problem = db::pose_frames_problem(motion.frames, "frame");
+        if (problem && bad++ == 0)
+            first = cat(names[e.part], " motion ", e.id, ": ", problem->line);
+    }
+    if (bad > 0)
+        fail(corrupt_error(cat(bad, " of ", entries.size(),
+                               " motions fail the frame check of `reachdb check` (first: ", first,
+                               "): nothing merged")));
 }
 
 void run_merge(const MergeCli& cli) {
@@ -125,6 +147,8 @@ void run_merge(const MergeCli& cli) {
             fail(Error{cat("motion index ", entries[i].gen_index, " of sweep ", entries[i].sweep,
                            " is in both ", cli.parts[entries[i - 1].part], " and ",
                            cli.parts[entries[i].part])});
+
+    check_frames(parts, cli.parts, entries);
 
     auto out = unwrap(db::Library::open(cli.out, {.access = db::Access::kCreate}));
     auto existing = unwrap(db::motion_count(out));

@@ -50,6 +50,13 @@ Status check_json_text(std::string_view what, const std::string& text) {
 
 }  // namespace
 
+std::optional<std::string> joint_offset_problem(const Vec3& o) {
+    if (o.allFinite() && o.norm() <= kMaxJointOffsetM) return std::nullopt;
+    return cat("offset ", o.x(), " ", o.y(), " ", o.z(),
+               " m is invalid: valid is finite as a 32-bit float and at most ", kMaxJointOffsetM,
+               " m long");
+}
+
 Result<int64_t> add_skeleton(Library& library, const SkeletonRecord& sk) {
     const size_t n = sk.joint_names.size();
     if (n == 0 || sk.joint_parents.size() != n || sk.offsets_m.size() != n)
@@ -58,17 +65,21 @@ Result<int64_t> add_skeleton(Library& library, const SkeletonRecord& sk) {
                          " offsets: they must be equal and non-zero")};
     for (size_t i = 0; i < n; ++i) {
         if (sk.joint_parents[i] < -1 || sk.joint_parents[i] >= static_cast<int>(i))
-            return Error{cat("skeleton joint ", i, " '", sk.joint_names[i], "' has parent ",
+            return Error{cat("skeleton joint ", i, " ", quote(sk.joint_names[i]), " has parent ",
                              sk.joint_parents[i], ": valid is -1 or an earlier joint")};
-        if (!sk.offsets_m[i].allFinite())
-            return Error{cat("skeleton joint '", sk.joint_names[i], "' has a non-finite offset")};
         if (sk.joint_names[i].find('\n') != std::string::npos)
-            return Error{cat("skeleton joint name '", sk.joint_names[i], "' holds a line break")};
+            return Error{
+                cat("skeleton joint name ", quote(sk.joint_names[i]), " holds a line break")};
     }
     std::vector<float> offsets;
     offsets.reserve(3 * n);
-    for (const Vec3& o : sk.offsets_m)
-        for (int a = 0; a < 3; ++a) offsets.push_back(static_cast<float>(o[a]));
+    for (size_t i = 0; i < n; ++i) {
+        const Vec3& o = sk.offsets_m[i];
+        const float stored[3] = {to_float32(o.x()), to_float32(o.y()), to_float32(o.z())};
+        if (auto problem = joint_offset_problem(Vec3(stored[0], stored[1], stored[2])))
+            return Error{cat("skeleton joint ", quote(sk.joint_names[i]), " ", *problem)};
+        offsets.insert(offsets.end(), stored, stored + 3);
+    }
     const auto blob = encode_frame_blob(offsets, 3);
     auto stmt = library.cached(
         "INSERT INTO skeletons (kind, height_m, joint_count, joint_names, joint_parents, offsets) "
@@ -263,8 +274,17 @@ Result<std::optional<int64_t>> find_model(Library& library, const std::string& i
     return find_by_id_or_name(library, "models", id_or_name);
 }
 
-Result<std::optional<int64_t>> find_sweep(Library& library, const std::string& id_or_name) {
-    return find_by_id_or_name(library, "sweeps", id_or_name);
+Result<std::optional<int64_t>> find_sweep(Library& library, const std::string& name) {
+    REACHDB_ASSIGN_OR_RETURN(Statement * s,
+                             library.cached("SELECT id FROM sweeps WHERE name = ?1"));
+    s->bind(1, name);
+    return s->first_int();
+}
+
+Result<std::optional<int64_t>> find_sweep_id(Library& library, int64_t id) {
+    REACHDB_ASSIGN_OR_RETURN(Statement * s, library.cached("SELECT id FROM sweeps WHERE id = ?1"));
+    s->bind(1, id);
+    return s->first_int();
 }
 
 Result<std::vector<SweepRecord>> list_sweeps(Library& library) {

@@ -24,6 +24,13 @@ struct SkeletonRecord {
 
 // The humanoid of make_skeleton(height_m), one row per distinct height.
 Result<int64_t> humanoid_skeleton_id(Library& library, double height_m);
+// A joint offset no skeleton has, as a problem ("offset 1e+306 0 0 m is
+// ..."), or nullopt: judged on the stored float32 metres (a double that
+// overflows the conversion becomes inf), refused by add_skeleton and
+// reported by `reachdb check` with the same words.
+inline constexpr double kMaxJointOffsetM = 100.0;  // longer is a unit mistake, not a bone
+std::optional<std::string> joint_offset_problem(const Vec3& stored_offset_m);
+
 // A new row for an imported hierarchy (never shared: clips may differ subtly).
 Result<int64_t> add_skeleton(Library& library, const SkeletonRecord& skeleton);
 Result<SkeletonRecord> read_skeleton(Library& library, int64_t skeleton_id);
@@ -58,6 +65,8 @@ Result<std::vector<std::string>> motion_tags(Library& library, int64_t motion_id
 
 // A model or sweep named by id ("12") or by name; nullopt when there is none.
 Result<std::optional<int64_t>> find_model(Library& library, const std::string& id_or_name);
-Result<std::optional<int64_t>> find_sweep(Library& library, const std::string& id_or_name);
+// Sweeps by name (a name may be "1": never read as an id), or by id.
+Result<std::optional<int64_t>> find_sweep(Library& library, const std::string& name);
+Result<std::optional<int64_t>> find_sweep_id(Library& library, int64_t id);
 
 }  // namespace reachdb::db

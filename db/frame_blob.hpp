@@ -9,6 +9,7 @@
 //   offset 8  u32  frame count
 //   offset 12 f32  values
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -26,6 +27,16 @@ struct FrameBlobHeader {
     uint16_t dims = 0;
     uint32_t frame_count = 0;
 };
+
+// A double as the float32 that stores it, beyond the float range +-inf as
+// IEEE 754 rounding gives: a plain static_cast is undefined there (GCC
+// assumed it in range and a 1e308 offset passed a finite check as 1e306).
+inline float to_float32(double v) {
+    constexpr double kMax = std::numeric_limits<float>::max();
+    if (v > kMax) return std::numeric_limits<float>::infinity();
+    if (v < -kMax) return -std::numeric_limits<float>::infinity();
+    return static_cast<float>(v);
+}
 
 // Encode frame_count x dims floats (values.size() must equal their product).
 std::vector<uint8_t> encode_frame_blob(std::span<const float> values, int dims);

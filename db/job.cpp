@@ -84,8 +84,9 @@ Status mark_items_done(Library& library, const JobItems& job_items) {
         ins->bind(2, item);
         if (auto s = ins->run(); !s) {
             if (ins->last_error_code() != SQLITE_CONSTRAINT_PRIMARYKEY) return s;
-            return busy_error(cat("job '", job.key, "' item ", item,
-                                  " is already done: another run of this job is writing"));
+            return busy_error(cat("another run of this job is writing to library '", library.path(),
+                                  "' (it has done item ", item, " of job ", job.id,
+                                  "): try again when it has finished; a re-run resumes"));
         }
     }
     return {};

@@ -9,6 +9,7 @@
 #include "core/motion.hpp"
 #include "core/skeleton.hpp"
 #include "core/text.hpp"
+#include "db/catalog.hpp"
 #include "db/frame_blob.hpp"
 #include "db/motion_columns.hpp"
 #include "db/sha256.hpp"
@@ -48,34 +49,29 @@ Status report_rows(Library& lib, Problems& problems, const std::string& kind,
         [&](Statement& s) { problems.add(kind, cat("motion ", s.column_int(0), ": ", kind)); });
 }
 
-// Finite values, and unit quaternions at every joint of each pose frame.
-void check_pose_values(const std::vector<PoseVector>& frames, int64_t id, const char* what,
-                       Problems& problems) {
+}  // namespace
+
+std::optional<FrameProblem> pose_frames_problem(std::span<const PoseVector> frames,
+                                                std::string_view what) {
     for (size_t f = 0; f < frames.size(); ++f) {
         const PoseVector& p = frames[f];
-        for (float v : p) {
-            if (!std::isfinite(v)) {
-                problems.add(cat(what, " value not finite"),
-                             cat("motion ", id, ": ", what, " ", f, " holds a non-finite value"));
-                return;
-            }
-        }
+        for (float v : p)
+            if (!std::isfinite(v))
+                return FrameProblem{cat(what, " value not finite"),
+                                    cat(what, " ", f, " holds a non-finite value")};
         for (int j = 0; j < kJointCount; ++j) {
             const int q = joint_quat_index(j);
             const double n = std::sqrt(double{p[q]} * p[q] + double{p[q + 1]} * p[q + 1] +
                                        double{p[q + 2]} * p[q + 2] + double{p[q + 3]} * p[q + 3]);
-            if (std::abs(n - 1.0) > kUnitQuatTolerance) {
-                problems.add(
+            if (std::abs(n - 1.0) > kUnitQuatTolerance)
+                return FrameProblem{
                     cat(what, " quaternion not unit"),
-                    cat("motion ", id, ": ", what, " ", f, " joint ", kJointNames[j],
-                        " quaternion has norm ", n, ": valid is 1 +- ", kUnitQuatTolerance));
-                return;
-            }
+                    cat(what, " ", f, " joint ", kJointNames[j], " quaternion has norm ", n,
+                        ": valid is 1 +- ", kUnitQuatTolerance)};
         }
     }
+    return std::nullopt;
 }
-
-}  // namespace
 
 Result<CheckReport> check_library(Library& lib) {
     CheckReport report;
@@ -169,6 +165,23 @@ Result<CheckReport> check_library(Library& lib) {
     }
 
     {
+        // Skeleton offsets as stored, judged as the store judges them on the way in.
+        REACHDB_ASSIGN_OR_RETURN(Statement ids, c.prepare("SELECT id FROM skeletons ORDER BY id"));
+        std::vector<int64_t> skeletons;
+        REACHDB_TRY(ids.each_row([&](Statement& s) { skeletons.push_back(s.column_int(0)); }));
+        for (int64_t id : skeletons) {
+            auto sk = read_skeleton(lib, id);
+            if (!sk) {
+                problems.add("skeleton unreadable", cat("skeleton ", id, ": ", sk.error().message));
+                continue;
+            }
+            for (size_t j = 0; j < sk->offsets_m.size(); ++j)
+                if (auto problem = joint_offset_problem(sk->offsets_m[j]))
+                    problems.add("skeleton offset", cat("skeleton ", id, " joint ",
+                                                        quote(sk->joint_names[j]), ": ", *problem));
+        }
+    }
+    {
         // Imported files must still be the bytes that were imported.
         REACHDB_ASSIGN_OR_RETURN(Statement files,
                                  c.prepare("SELECT motion_id, file_name, sha256, bytes FROM "
@@ -223,7 +236,8 @@ Result<CheckReport> check_library(Library& lib) {
             auto poses = decode_pose_frames(blob);
             if (!poses) continue;  // reported by the header check above
             report.frames_checked += static_cast<int64_t>(poses->size());
-            check_pose_values(*poses, id, names[b], problems);
+            if (auto p = pose_frames_problem(*poses, names[b]))
+                problems.add(p->kind, cat("motion ", id, ": ", p->line));
         }
         if (!imported && want[0] != kKeyframeCount)
             problems.add("keyframe count", cat("motion ", id, ": ", want[0],

@@ -14,9 +14,6 @@ namespace reachdb::db {
 
 namespace {
 
-// Highest frame rate a motion may claim; above it a value is a unit mistake.
-constexpr double kMaxFps = 1000.0;
-
 bool all_finite(std::span<const float> values) {
     return std::all_of(values.begin(), values.end(), [](float v) { return std::isfinite(v); });
 }
@@ -60,7 +57,7 @@ Status MotionRecord::validate() const {
     // A one-frame imported clip lasts 0 s; a generated motion always moves.
     if (!std::isfinite(m.duration_s) || m.duration_s < 0 || (!imported && m.duration_s == 0))
         return Error{cat("motion duration ", m.duration_s, " s is not positive and finite")};
-    if (!std::isfinite(m.fps) || m.fps <= 0 || m.fps > kMaxFps)
+    if (!valid_fps(m.fps))
         return Error{cat("motion fps ", m.fps, " is out of range: valid is above 0 to ", kMaxFps)};
     if (!all_finite(pose_floats(m.keyframes)))
         return Error{"motion has a non-finite keyframe value"};
@@ -233,6 +230,9 @@ Status validate_batch(std::span<const MotionRecord> records) {
 Result<std::vector<int64_t>> insert_validated_batch(Library& library,
                                                     std::span<const MotionRecord> records,
                                                     const JobItems& job_items) {
+    // Items first: a run of the same job that already wrote one is busy
+    // (mark_items_done), not a UNIQUE constraint on the motion rows.
+    REACHDB_TRY(mark_items_done(library, job_items));
     const std::string created_at = utc_timestamp();
     std::vector<int64_t> ids;
     ids.reserve(records.size());
@@ -245,7 +245,6 @@ Result<std::vector<int64_t>> insert_validated_batch(Library& library,
         ids.push_back(*id);
     }
     REACHDB_TRY(insert_goals(library, goals));
-    REACHDB_TRY(mark_items_done(library, job_items));
     return ids;
 }
 }  // namespace

@@ -9,7 +9,7 @@ set(work ${CMAKE_CURRENT_BINARY_DIR}/out)
 add_executable(generate_cli_hand_check hand_check.cpp)
 target_link_libraries(generate_cli_hand_check PRIVATE reachdb_db reachdb_core)
 
-foreach(mode same-seed shards interrupt hands)
+foreach(mode same-seed shards interrupt hands concurrent)
   add_test(NAME generate_cli:${mode}
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/generate_cli_test.sh ${mode} ${exe} ${SQLITE3_SHELL} ${work}/${mode}
             $<TARGET_FILE:generate_cli_hand_check>)
