@@ -107,7 +107,10 @@ std::shared_ptr<MotionFilterOptions> add_motion_filter_options(CLI::App* cmd) {
     cmd->add_option("--source", o->source, "ground-truth, network or imported")->group(g);
     cmd->add_option("--hand", o->hand, "right or left: the reaching hand")->group(g);
     cmd->add_option("--model", o->model, "Motions of this model (id or name)")->group(g);
-    cmd->add_option("--sweep", o->sweep, "Motions of this sweep (id or name)")->group(g);
+    cmd->add_option("--sweep", o->sweep, "Motions of the sweep of this name (any text, \"1\" too)")
+        ->group(g);
+    cmd->add_option("--sweep-id", o->sweep_id, "Motions of the sweep of this id (reachdb info)")
+        ->group(g);
     cmd->add_option("--tag", o->tags, "Motions with this tag (repeat for all of several)")
         ->group(g)
         ->allow_extra_args(false);
@@ -207,6 +210,10 @@ Result<db::Query> to_query(const MotionFilterOptions& o) {
     }
     if (!o.model.empty()) q.model = o.model;
     if (!o.sweep.empty()) q.sweep = o.sweep;
+    if (!o.sweep_id.empty()) {
+        REACHDB_ASSIGN_OR_RETURN(auto id, parse_integer("--sweep-id", o.sweep_id));
+        q.sweep_id = id;
+    }
     q.tags = o.tags;
     if (!o.order.empty()) {
         auto f = db::parse_query_field(o.order);

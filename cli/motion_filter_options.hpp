@@ -22,13 +22,15 @@ struct MotionFilterOptions {
     // Metric bounds (upper for errors and costs, lower for margins).
     std::string max_goal_error, max_rotation_error, min_clearance, max_foot_slide,
         max_limit_violation, min_com_margin, max_jerk, max_straightness;
-    std::string goal_box;      // "X0,Y0,Z0:X1,Y1,Z1"
-    std::string goal_near;     // "X,Y,Z"
-    std::string radius;        // metres, with goal_near
-    std::string k;             // count of nearest goals, with goal_near
-    std::string source;        // ground-truth, network, imported
-    std::string hand;          // right, left
-    std::string model, sweep;  // id or name
+    std::string goal_box;   // "X0,Y0,Z0:X1,Y1,Z1"
+    std::string goal_near;  // "X,Y,Z"
+    std::string radius;     // metres, with goal_near
+    std::string k;          // count of nearest goals, with goal_near
+    std::string source;     // ground-truth, network, imported
+    std::string hand;       // right, left
+    std::string model;      // id or name
+    std::string sweep;      // name
+    std::string sweep_id;   // id
     std::vector<std::string> tags;
     std::string order;  // a query field
     bool descending = false;

@@ -1,5 +1,7 @@
 #include "db/library.hpp"
 
+#include <sys/statvfs.h>
+
 #include <chrono>
 #include <ctime>
 #include <system_error>
@@ -32,6 +34,14 @@ constexpr int kWalAutocheckpointPages = 10000;
 // the most Debian's SQLite allows (SQLITE_MAX_MMAP_SIZE 0x7fff0000); pages
 // past it are read as before. Writers keep plain I/O.
 constexpr int64_t kReaderMmapBytes = 0x7fff0000;
+
+// The file system holding `path` (its folder when the file is missing) is mounted read-only.
+bool on_read_only_file_system(const std::filesystem::path& path, bool exists) {
+    const std::filesystem::path probe =
+        exists ? path : (path.has_parent_path() ? path.parent_path() : ".");
+    struct statvfs st {};
+    return statvfs(probe.c_str(), &st) == 0 && (st.f_flag & ST_RDONLY) != 0;
+}
 }  // namespace
 
 Status OpenOptions::validate() const {
@@ -57,9 +67,22 @@ Result<Library> Library::open(const std::filesystem::path& path, const OpenOptio
     if (exists && std::filesystem::is_directory(path, ec))
         return io_error(cat("library '", name, "' is a directory, not a file"));
 
-    const auto mode = options.access == Access::kReadOnly    ? Connection::Mode::kReadOnly
-                      : options.access == Access::kReadWrite ? Connection::Mode::kReadWrite
-                                                             : Connection::Mode::kReadWriteCreate;
+    auto mode = options.access == Access::kReadOnly    ? Connection::Mode::kReadOnly
+                : options.access == Access::kReadWrite ? Connection::Mode::kReadWrite
+                                                       : Connection::Mode::kReadWriteCreate;
+    // SQLite cannot read a WAL library where it cannot create the -shm file,
+    // unless told the file cannot change, which a read-only mount guarantees.
+    if (on_read_only_file_system(path, exists)) {
+        if (options.access != Access::kReadOnly)
+            return io_error(cat("library '", name,
+                                "' is on a read-only file system: this command writes to it"));
+        const std::filesystem::path wal = name + "-wal";
+        if (std::filesystem::exists(wal, ec) && std::filesystem::file_size(wal, ec) > 0)
+            return io_error(cat("library '", name,
+                                "' is on a read-only file system with unfinished writes in '",
+                                wal.string(), "': open it once where it is writable"));
+        mode = Connection::Mode::kImmutable;
+    }
     Library lib;
     REACHDB_ASSIGN_OR_RETURN(lib.conn_, Connection::open(name, mode));
     lib.options_ = options;

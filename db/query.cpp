@@ -205,6 +205,7 @@ Status Query::validate() const {
         if (t.empty()) return Error{"a tag filter is empty"};
     if (model && model->empty()) return Error{"the model filter is empty"};
     if (sweep && sweep->empty()) return Error{"the sweep filter is empty"};
+    if (sweep && sweep_id) return Error{"a sweep is selected by its name or by its id, not both"};
     return {};
 }
 
@@ -254,10 +255,15 @@ Result<std::string> build_sql(Library& library, const Query& q, SqlBuilder& b) {
         if (!*id) return Error{cat("no model '", *q.model, "' in library '", library.path(), "'")};
         b.where(cat("m.model_id = ", b.param(**id)));
     }
-    if (q.sweep) {
-        auto id = find_sweep(library, *q.sweep);
+    if (q.sweep || q.sweep_id) {
+        auto id = q.sweep ? find_sweep(library, *q.sweep) : find_sweep_id(library, *q.sweep_id);
         if (!id) return id.error();
-        if (!*id) return Error{cat("no sweep '", *q.sweep, "' in library '", library.path(), "'")};
+        if (!*id)
+            return Error{
+                cat("no sweep ",
+                    q.sweep ? cat("named ", quote(*q.sweep)) : cat("with id ", *q.sweep_id),
+                    " in library ", quote(library.path()),
+                    " (a sweep is selected by its name or, separately, by its id)")};
         b.where(cat("m.sweep_id = ", b.param(**id)));
     }
     for (const std::string& tag : q.tags)

@@ -103,7 +103,8 @@ struct Query {
     std::optional<MotionSource> source;
     std::optional<Hand> hand;
     std::optional<std::string> model;    // id or name
-    std::optional<std::string> sweep;    // id or name
+    std::optional<std::string> sweep;    // name (a name may be "1")
+    std::optional<int64_t> sweep_id;     // id
     std::vector<std::string> tags;       // all of them
     std::optional<QueryField> order_by;  // default: distance with goal_near, else id
     bool descending = false;

@@ -1,12 +1,39 @@
 #include "db/sqlite.hpp"
 
+#include <cctype>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 
 #include "core/text.hpp"
 
 namespace reachdb::db {
 
 namespace {
+// Debian's SQLite is built with SQLITE_USE_URI: a name beginning "file:" would
+// be read as a URI. "./" in front keeps it a file name.
+std::string literal_name(const std::string& path) {
+    return path.rfind("file:", 0) == 0 ? "./" + path : path;
+}
+
+// file:<absolute path, percent-encoded>?immutable=1 (RFC 3986 unreserved
+// characters and '/' stay as they are).
+std::string immutable_uri(const std::string& path) {
+    std::error_code ec;
+    const std::string abs = std::filesystem::absolute(path, ec).string();
+    std::string uri = "file:";
+    for (unsigned char c : ec ? path : abs) {
+        if (std::isalnum(c) || c == '/' || c == '-' || c == '.' || c == '_' || c == '~') {
+            uri += static_cast<char>(c);
+        } else {
+            char hex[4];
+            std::snprintf(hex, sizeof hex, "%%%02X", c);
+            uri += hex;
+        }
+    }
+    return uri + "?immutable=1";
+}
+
 // SQLite's extended message for a failure on a connection.
 std::string message_of(sqlite3* db, int rc) {
     if (db) return sqlite3_errmsg(db);
@@ -34,9 +61,14 @@ Error sqlite_error(int rc, std::string message) {
 
 Result<Connection> Connection::open(const std::string& path, Mode mode) {
     int flags = SQLITE_OPEN_NOMUTEX;
+    std::string name = literal_name(path);
     switch (mode) {
         case Mode::kReadOnly:
             flags |= SQLITE_OPEN_READONLY;
+            break;
+        case Mode::kImmutable:
+            flags |= SQLITE_OPEN_READONLY | SQLITE_OPEN_URI;
+            name = immutable_uri(path);
             break;
         case Mode::kReadWrite:
             flags |= SQLITE_OPEN_READWRITE;
@@ -47,7 +79,7 @@ Result<Connection> Connection::open(const std::string& path, Mode mode) {
     }
     Connection c;
     c.path_ = path;
-    const int rc = sqlite3_open_v2(path.c_str(), &c.db_, flags, nullptr);
+    const int rc = sqlite3_open_v2(name.c_str(), &c.db_, flags, nullptr);
     if (rc != SQLITE_OK)
         return sqlite_error(rc, cat("cannot open library '", path, "': ", message_of(c.db_, rc)));
     REACHDB_TRY(c.check(sqlite3_extended_result_codes(c.db_, 1), "extended result codes"));

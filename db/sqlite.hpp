@@ -21,8 +21,13 @@ class Statement;
 // One open SQLite connection. Move-only; closes on destruction.
 class Connection {
   public:
-    enum class Mode { kReadOnly, kReadWrite, kReadWriteCreate };
+    // kImmutable: read-only, and SQLite told the file cannot change (no locks,
+    // no -shm file): for a file on a read-only file system, where a WAL
+    // library cannot otherwise be read.
+    enum class Mode { kReadOnly, kImmutable, kReadWrite, kReadWriteCreate };
 
+    // `path` is a file name taken literally, never an SQLite URI ("file:x.db"
+    // opens the file named "file:x.db").
     static Result<Connection> open(const std::string& path, Mode mode);
 
     Connection() = default;

@@ -69,14 +69,35 @@ reachdb_db_damage(check-frame-count 1 "motion 5: row says 6 frames, BLOB holds 5
   -DMODE=sql "-DSQL=UPDATE motions SET frame_count = 6 WHERE id = 5")
 reachdb_db_damage(check-infinite 1 "motion 6: velocity_mps is not a finite number"
   -DMODE=sql "-DSQL=UPDATE motions SET velocity_mps = 9e999 WHERE id = 6")
+# A skeleton offset made inf (float32 0x7f800000) and one 1000 m long (0x447a0000 = 1000 as float32).
+reachdb_db_damage(check-skeleton-offset 1 "skeleton 1 joint 'Hips': offset inf .* m is invalid: valid is finite as a 32-bit float and at most 100 m long\n.*skeleton 1 joint 'Spine': offset 1000 .*PROBLEMS FOUND"
+  -DMODE=sql "-DSQL=UPDATE skeletons SET offsets = CAST(substr(offsets, 1, 12) || X'0000807F' || substr(offsets, 17, 8) || X'00007A44' || substr(offsets, 29) AS BLOB) WHERE id = 1")
 reachdb_db_damage(check-truncated 2 "^reachdb: library .* is damaged \\(database disk image is malformed\\)"
   -DMODE=truncate -DBYTES=8192)
 reachdb_db_damage(check-header-only 2 "^reachdb: library .* is damaged" -DMODE=truncate -DBYTES=60)
+
+# A library on a read-only file system: read where only reading, a clear exit 3 where writing.
+add_test(NAME db_cli:read-only-file-system
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/read_only_library.sh ${exe} ${out}/read-only)
+# Terminal control bytes from a file are escaped in the message that quotes them.
+add_test(NAME db_cli:control-bytes-escaped
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/control_bytes.sh ${exe} ${out}/control-bytes)
+# --sweep selects by name (also a name like "1"), --sweep-id by id.
+add_test(NAME db_cli:sweep-by-name
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/sweep_by_name.sh ${exe} ${SQLITE3_SHELL} ${out}/sweep-by-name)
+# A path beginning "file:" is a file name, not an SQLite URI (it used to open "lit.db").
+add_test(NAME db_cli:file-prefix-literal
+  COMMAND sh -c "rm -rf uri && mkdir uri && cd uri && \"$1\" generate file:lit.db --count 3 --threads 1 --quiet && test -e file:lit.db && test ! -e lit.db && \"$1\" info file:lit.db" sh ${exe}
+  WORKING_DIRECTORY ${out})
+set_tests_properties(db_cli:file-prefix-literal PROPERTIES PASS_REGULAR_EXPRESSION "motions")
 
 # BVH of a different skeleton: imported with its hierarchy, bytes unchanged.
 add_test(NAME db_cli:import-roundtrip
   COMMAND ${CMAKE_COMMAND} -DEXE=${exe} -DSQLITE3=${SQLITE3_SHELL} -DWORK=${out}/imported.db
           -DBVH=${CMAKE_CURRENT_SOURCE_DIR}/fixtures/mocap_arm.bvh
           -P ${CMAKE_CURRENT_SOURCE_DIR}/import_roundtrip.cmake)
+# 1e308 cm is finite as a double and inf as the stored float32: refused after the conversion.
+reachdb_expect(db_cli:import-huge-offset 2 "^reachdb: .*huge_offset.bvh: skeleton joint 'Chest' offset 0 inf 0 m is invalid: valid is finite as a 32-bit float and at most 100 m long\n$"
+  ${exe} import ${out}/huge-offset.db ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/huge_offset.bvh)
 reachdb_db_cli(import-bad-file 2 "^reachdb: .*bad-nan.bvh: line 20: frame 1: expected a finite number"
   import ${out}/never.db ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/bvh/bad-nan.bvh)
