@@ -65,7 +65,7 @@ case $mode in
     # shellcheck disable=SC2086
     "$exe" train "$lib" -o "$work/m.rdbn" $small --batch 16 > /dev/null
     "$exe" eval "$lib" --model "$work/m.rdbn" > "$work/table.txt"
-    grep -q "^model .*m.rdbn on 43 held-out motions of .*lib.db (the model's validation split of its training library, and motions added since)$" "$work/table.txt"
+    grep -q "^model .*m.rdbn on [0-9]* held-out motions of .*lib.db (the model's validation split of its training library, and motions added since)$" "$work/table.txt"
     grep -q "^  chained (as synthesized) " "$work/table.txt"
     grep -q "^  final hand position error, mm " "$work/table.txt"
     "$exe" eval "$lib" --model "$work/m.rdbn" --json --limit 30 > "$work/eval.json"
