@@ -214,7 +214,7 @@ TEST_CASE("source, model, sweep and tag filters", "[db][query]") {
     CHECK(ids_of(run_query(f.lib, m)) ==
           f.expected([&](const MotionRecord& r) { return r.model_id == f.model_id; }));
     Query w;
-    w.sweep = std::to_string(f.sweep_id);
+    w.sweep_id = f.sweep_id;
     CHECK(ids_of(run_query(f.lib, w)) ==
           f.expected([&](const MotionRecord& r) { return r.sweep_id == f.sweep_id; }));
     Query t;
