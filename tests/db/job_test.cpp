@@ -114,7 +114,7 @@ TEST_CASE("job keys and items are checked", "[db][job]") {
                Catch::Contains("out of range"));
     const std::vector<int64_t> twice = {3};
     REQUIRE(insert_motions(*lib, {}, {&*job, twice}).ok());
-    CHECK_THAT(insert_motions(*lib, {}, {&*job, twice}).error().message,
-               Catch::Contains("already done"));
+    // An item done already: another run of the same job wrote it (busy).
+    CHECK(insert_motions(*lib, {}, {&*job, twice}).error().kind == ErrorKind::kBusy);
     CHECK(*done_item_count(*lib, *job) == 1);
 }
