@@ -25,8 +25,10 @@ set(never ${work}/never.db)
 set(m --model ${work}/model/model.rdbn)
 set(ok_goals --goal-x=-0.3 --goal-y 1.1 --goal-z 0.4)
 # --random 0 would silently run the grid.
-reachdb_sweep_error(random-0 "^reachdb: --random: 0 is invalid: valid is a count of at least 1 \\(leave --random out for the grid\\)\n$"
+reachdb_sweep_error(random-0 "^reachdb: --random: 0 is invalid: valid is a count of 1 to 100000000 \\(leave --random out for the grid\\)\n$"
   sweep ${never} ${m} --random 0 --heights 1.7 --velocities 1 ${ok_goals})
+reachdb_sweep_error(seed-overflow "^reachdb: --seed: 99999999999999999999 is invalid: valid is 0 to 9223372036854775807\n$"
+  sweep ${never} ${m} --random 5 --seed 99999999999999999999 --heights 1.7 --velocities 1 ${ok_goals})
 reachdb_sweep_error(step-0 "^reachdb: --heights '1.5:1.8:0' is invalid: STEP 0 must be above 0\n$"
   sweep ${never} ${m} --heights 1.5:1.8:0 --velocities 1 ${ok_goals})
 reachdb_sweep_error(max-below-min "^reachdb: --velocities '2:1:0.5' is invalid: MAX 1 is below MIN 2\n$"
@@ -49,6 +51,15 @@ reachdb_sweep_error(synth-extension "^reachdb: -o 'clip.txt' has extension '.txt
   synth ${work}/model/model.rdbn --goal=-0.3,1.1,0.4 -o clip.txt)
 reachdb_sweep_error(synth-bad-goal "^reachdb: --goal '0.3,1.1' is invalid: valid is X,Y,Z in metres\n$"
   synth ${work}/model/model.rdbn --goal=0.3,1.1 -o clip.bvh)
+# synth's messages name synth's options (they named the sweep's --heights, --goal-x).
+reachdb_sweep_error(synth-height "^reachdb: --height value 3 is out of range: valid is 1.4 to 2.1 m\n$"
+  synth ${work}/model/model.rdbn --height 3 --goal=-0.3,1.1,0.4 -o clip.bvh)
+reachdb_sweep_error(synth-velocity "^reachdb: --velocity value 9 is out of range: valid is above 0 to 5 m/s\n$"
+  synth ${work}/model/model.rdbn --velocity 9 --goal=-0.3,1.1,0.4 -o clip.bvh)
+reachdb_sweep_error(synth-goal-x "^reachdb: --goal X value 5 is out of range: valid is -3 to 3 m\n$"
+  synth ${work}/model/model.rdbn --goal=5,1.1,0.4 -o clip.bvh)
+reachdb_sweep_error(synth-fps "^reachdb: --fps 1001 is out of range: valid is above 0 to 1000 frames/s\n$"
+  synth ${work}/model/model.rdbn --fps 1001 --goal=-0.3,1.1,0.4 -o clip.bvh)
 # A missing file is the file system refusing (ErrorKind::kIo): exit 3.
 reachdb_expect(sweep_cli:missing-model 3 "^reachdb: .*absent.rdbn.*\n$" ${exe}
   sweep ${never} --model ${work}/absent.rdbn --heights 1.7 --velocities 1 ${ok_goals})
