@@ -104,8 +104,8 @@ void print_table(const json& j, const nn::ChainAccuracy& acc, const nn::ChainAcc
                  const nn::SynthesisEvaluationParams& sp) {
     std::ostream& out = std::cout;
     out << "model " << j["model"].get<std::string>() << " on " << j["held_out_motions"].get<long>()
-        << " held-out motions of " << j["library"].get<std::string>()
-        << " (the library's split)\n\n";
+        << " held-out motions of " << j["library"].get<std::string>() << " (the library's split)\n"
+        << "recipe: " << j["recipe"].get<std::string>() << "\n\n";
     out << std::left << std::setw(34) << "MSE of the output vector" << std::setw(14) << "raw"
         << "normalised\n";
     auto row = [&](const std::string& name, double raw, double norm) {
@@ -202,6 +202,7 @@ void run_eval(const EvalCli& cli) {
         {"model", cli.model},
         {"library", cli.library},
         {"held_out_motions", long(rows->size())},
+        {"recipe", nn::recipe_text(chain.params)},
         {"paper_mse", kPaperMse},
         {"mse",
          {{"teacher_forced",

@@ -42,6 +42,9 @@ struct TrainCli {
     double learning_rate = NAN;  // default: the optimizer's (sgd 0.01, momentum 0.01, adam 0.001)
     std::string schedule = "constant";
     std::string inputs = "chained";
+    std::string outputs = "pose";
+    std::string goal_input = "world";
+    std::string hand_loss = "0,0";
     int patience = 10;
     std::string hidden = "800,600";
     double dropout = 0.5;
@@ -83,6 +86,21 @@ std::vector<int> parse_hidden(const std::string& text) {
     return dims;
 }
 
+// "POSITION,ROTATION": the two weights of the hand loss, each >= 0.
+nn::HandLossParams parse_hand_loss(const std::string& text) {
+    nn::HandLossParams h;
+    char* end = nullptr;
+    h.position_weight = std::strtod(text.c_str(), &end);
+    const bool comma = end != text.c_str() && *end == ',';
+    const char* rest = comma ? end + 1 : end;
+    if (comma) h.rotation_weight = std::strtod(rest, &end);
+    if (!comma || end == rest || *end != '\0' || !h.validate().ok())
+        fail(Error{cat("--hand-loss '", text,
+                       "' is invalid: valid is POSITION,ROTATION weights >= 0, e.g. 1,1 (0,0: the "
+                       "pose MSE alone)")});
+    return h;
+}
+
 nn::TrainParams train_params(const TrainCli& cli) {
     nn::TrainParams p;
     p.hidden_dims = parse_hidden(cli.hidden);
@@ -96,6 +114,15 @@ nn::TrainParams train_params(const TrainCli& cli) {
     else if (cli.inputs != "ground-truth")
         fail(
             Error{cat("--inputs '", cli.inputs, "' is invalid: valid is ground-truth or chained")});
+    if (cli.outputs == "change")
+        p.outputs = nn::TrainingOutputs::kChange;
+    else if (cli.outputs != "pose")
+        fail(Error{cat("--outputs '", cli.outputs, "' is invalid: valid is pose or change")});
+    if (cli.goal_input == "palm")
+        p.goal_input = nn::GoalInput::kFromPalm;
+    else if (cli.goal_input != "world")
+        fail(Error{cat("--goal-input '", cli.goal_input, "' is invalid: valid is world or palm")});
+    p.hand_loss = parse_hand_loss(cli.hand_loss);
     if (cli.epochs < 1)
         fail(Error{cat("--epochs ", cli.epochs, " is invalid: valid is at least 1")});
     if (cli.batch < 1) fail(Error{cat("--batch ", cli.batch, " is invalid: valid is at least 1")});
@@ -312,6 +339,18 @@ void add_train_command(CLI::App& app) {
     cmd->add_option("--inputs", o->inputs,
                     "Input pose of networks 2-10: chained (the previous networks' prediction, as "
                     "in synthesis) or ground-truth (the paper's teacher forcing)")
+        ->capture_default_str();
+    cmd->add_option("--outputs", o->outputs,
+                    "What each network predicts: pose (the next keyframe, the paper's) or change "
+                    "(its change from the input keyframe)")
+        ->capture_default_str();
+    cmd->add_option("--goal-input", o->goal_input,
+                    "The goal position each network sees: world (the paper's) or palm (from the "
+                    "input pose's palm)")
+        ->capture_default_str();
+    cmd->add_option("--hand-loss", o->hand_loss,
+                    "POSITION,ROTATION weights of the palm position and hand rotation error "
+                    "(through forward kinematics) beside the pose MSE; 0,0 is the paper's loss")
         ->capture_default_str();
     cmd->add_option("--patience", o->patience,
                     "Early stopping: epochs without a better validation loss, 0 = off")

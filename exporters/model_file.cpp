@@ -192,6 +192,10 @@ void put_params(Writer& w, const nn::TrainParams& p) {
     w.put(p.dropout_rate);
     w.put(p.input_dropout_rate);
     w.u32(std::uint32_t(p.inputs));
+    w.u32(std::uint32_t(p.outputs));
+    w.u32(std::uint32_t(p.goal_input));
+    w.f64(p.hand_loss.position_weight);
+    w.f64(p.hand_loss.rotation_weight);
     w.u32(std::uint32_t(p.optimizer.kind));
     w.f64(p.optimizer.learning_rate);
     w.f64(p.optimizer.momentum);
@@ -221,6 +225,12 @@ nn::TrainParams get_params(Reader& r, std::uint32_t version) {
     p.input_dropout_rate = r.f32("input dropout rate");
     p.inputs = version >= 3 ? nn::TrainingInputs(r.bounded("training inputs", 1))
                             : nn::TrainingInputs::kGroundTruth;  // all there was before v3
+    if (version >= 4) {  // before: whole poses, the world goal, the pose MSE alone
+        p.outputs = nn::TrainingOutputs(r.bounded("training outputs", 1));
+        p.goal_input = nn::GoalInput(r.bounded("goal input", 1));
+        p.hand_loss.position_weight = r.f64("hand position weight");
+        p.hand_loss.rotation_weight = r.f64("hand rotation weight");
+    }
     p.optimizer.kind = nn::OptimizerKind(r.bounded("optimizer", 2));
     p.optimizer.learning_rate = r.f64("learning rate");
     p.optimizer.momentum = r.f64("momentum");

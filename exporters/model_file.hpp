@@ -17,9 +17,12 @@
 namespace reachdb {
 
 // Version 2 added the dataset's held-out rows (a split given by the caller),
-// version 3 the training inputs (ground truth or chained); older files still
-// load (their split is the seeded one, their inputs the ground truth).
-inline constexpr std::uint32_t kModelFileVersion = 3;
+// version 3 the training inputs (ground truth or chained), version 4 the
+// training outputs (pose or change), the goal input (world or from the
+// palm) and the hand loss weights; older files still load (their split is
+// the seeded one, their inputs the ground truth, their outputs whole poses
+// from the world goal, trained on the pose MSE alone).
+inline constexpr std::uint32_t kModelFileVersion = 4;
 inline constexpr std::uint32_t kOldestModelFileVersion = 1;
 
 std::string encode_model(const nn::NetworkChain& chain);

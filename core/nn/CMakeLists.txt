@@ -4,6 +4,7 @@ add_library(reachdb_nn
   chain_dataset.cpp
   chain_evaluation.cpp
   chain_trainer.cpp
+  hand_loss.cpp
   keyframe_spline.cpp
   mlp.cpp
   network_chain.cpp

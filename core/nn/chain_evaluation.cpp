@@ -79,7 +79,11 @@ ChainAccuracy evaluate_accuracy(const NetworkChain& chain, const ChainDataset& d
             const NetworkModel& net = chain.networks[std::size_t(i)];
             // Teacher-forced: the network's own output, as its training loss saw it.
             input.leftCols(kPoseDims) = truth.middleCols(i * kPoseDims, kPoseDims);
+            input.rightCols(kConditionDims) = conditions;
+            if (chain.params.goal_input == GoalInput::kFromPalm) goal_from_palm(input);
             predict(net, input, output);
+            if (chain.params.outputs == TrainingOutputs::kChange)
+                output += input.leftCols(kPoseDims);
             target = truth.middleCols((i + 1) * kPoseDims, kPoseDims);
             add_errors(output, target, net.output_norm, s.tf_raw[std::size_t(i)],
                        s.tf_norm[std::size_t(i)]);
@@ -102,6 +106,8 @@ ChainAccuracy evaluate_mean_baseline(const NetworkChain& chain, const ChainDatas
         for (int i = 0; i < kNetworkCount; ++i) {
             const NetworkModel& net = chain.networks[std::size_t(i)];
             output = net.output_norm.mean.replicate(truth.rows(), 1);
+            if (chain.params.outputs == TrainingOutputs::kChange)
+                output += truth.middleCols(i * kPoseDims, kPoseDims);
             target = truth.middleCols((i + 1) * kPoseDims, kPoseDims);
             add_errors(output, target, net.output_norm, s.tf_raw[std::size_t(i)],
                        s.tf_norm[std::size_t(i)]);

@@ -5,7 +5,8 @@
 //  - teacher-forced: each network fed the ground-truth keyframe i;
 //  - chained: each network fed the previous network's output, as in synthesis;
 // and in two units: raw (pose units: metres, quaternion components) and
-// normalised (divided by each output's training standard deviation).
+// normalised (divided by each output's training standard deviation: of the
+// pose, or of its change for TrainingOutputs::kChange).
 #include <span>
 #include <vector>
 
@@ -32,7 +33,9 @@ ChainAccuracy evaluate_accuracy(const NetworkChain& chain, const ChainDataset& d
                                 std::span<const long> rows);
 
 // MSE of predicting every output as the training mean (the trivial
-// baseline), in the same units: raw per network and overall.
+// baseline), in the same units: raw per network and overall. For a chain of
+// change outputs the mean change is added to the true keyframe i (the
+// normalised units are then those of the change).
 ChainAccuracy evaluate_mean_baseline(const NetworkChain& chain, const ChainDataset& dataset,
                                      std::span<const long> rows);
 

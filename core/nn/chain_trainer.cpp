@@ -23,11 +23,14 @@ void advance_inputs(const ChainDataset& dataset, const ChainTrainingState& state
     }
     MatrixRM steps;
     for (; through < network; ++through) {
-        run_networks(std::span(&state.networks[std::size_t(through)].best, 1), poses,
+        run_networks(std::span(&state.networks[std::size_t(through)].best, 1), state.params, poses,
                      dataset.conditions, steps);
         poses = steps.rightCols(kPoseDims);
     }
 }
+
+// Targets as their change from the input pose (TrainingOutputs::kChange).
+void to_changes(SupervisedSet& set) { set.targets -= set.inputs.leftCols(kPoseDims); }
 
 std::string hex(std::uint64_t v) {
     std::ostringstream out;
@@ -97,11 +100,19 @@ Status train_chain(const ChainDataset& dataset, ChainTrainingState& state,
         const int i = state.current;
         const bool chained = p.inputs == TrainingInputs::kChained;
         if (chained) advance_inputs(dataset, state, i, chained_poses, chained_through);
-        const SupervisedSet train = chained ? network_set(dataset, i, split.training, chained_poses)
-                                            : network_set(dataset, i, split.training);
-        const SupervisedSet validation =
-            chained ? network_set(dataset, i, split.validation, chained_poses)
-                    : network_set(dataset, i, split.validation);
+        SupervisedSet train = chained ? network_set(dataset, i, split.training, chained_poses)
+                                      : network_set(dataset, i, split.training);
+        SupervisedSet validation = chained
+                                       ? network_set(dataset, i, split.validation, chained_poses)
+                                       : network_set(dataset, i, split.validation);
+        if (p.goal_input == GoalInput::kFromPalm) {
+            goal_from_palm(train.inputs);
+            goal_from_palm(validation.inputs);
+        }
+        if (p.outputs == TrainingOutputs::kChange) {
+            to_changes(train);
+            to_changes(validation);
+        }
         const std::uint64_t seed = network_seed(p.seed, i);
         if (int(state.networks.size()) <= i) {
             REACHDB_ASSIGN_OR_RETURN(auto fresh, start_training(train, p, seed));

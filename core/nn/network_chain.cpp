@@ -80,11 +80,11 @@ void renormalize_quaternions(Eigen::Ref<MatrixRM> poses) {
 
 void run_chain(const NetworkChain& chain, const MatrixRM& starts, const MatrixRM& conditions,
                MatrixRM& keyframes) {
-    run_networks(chain.networks, starts, conditions, keyframes);
+    run_networks(chain.networks, chain.params, starts, conditions, keyframes);
 }
 
-void run_networks(std::span<const NetworkModel> networks, const MatrixRM& starts,
-                  const MatrixRM& conditions, MatrixRM& keyframes) {
+void run_networks(std::span<const NetworkModel> networks, const TrainParams& recipe,
+                  const MatrixRM& starts, const MatrixRM& conditions, MatrixRM& keyframes) {
     const long n = starts.rows();
     const int count = int(networks.size());
     keyframes.resize(n, (count + 1) * kPoseDims);
@@ -97,7 +97,7 @@ void run_networks(std::span<const NetworkModel> networks, const MatrixRM& starts
     // threading (the caller decides, as synthesize does for small batches).
 #pragma omp parallel if (chunks > 1)
     {
-        MatrixRM input, output;
+        MatrixRM input, output, relative;
         MlpBuffers buffers;
 #pragma omp for schedule(dynamic, 1)
         for (long c = 0; c < chunks; ++c) {
@@ -112,13 +112,24 @@ void run_networks(std::span<const NetworkModel> networks, const MatrixRM& starts
                      net.input_norm.mean.head(kPoseDims).array())
                         .rowwise() *
                     inv.head(kPoseDims).array();
+                const bool from_palm = recipe.goal_input == GoalInput::kFromPalm;
+                if (from_palm) {  // the raw input, its goal made relative to the pose's palm
+                    relative.resize(rows, kInputDims);
+                    relative << keyframes.block(r0, i * kPoseDims, rows, kPoseDims),
+                        conditions.middleRows(r0, rows);
+                    goal_from_palm(relative);
+                }
+                const Eigen::Ref<const MatrixRM> condition =
+                    from_palm ? Eigen::Ref<const MatrixRM>(relative.rightCols(kConditionDims))
+                              : Eigen::Ref<const MatrixRM>(conditions.middleRows(r0, rows));
                 input.rightCols(kConditionDims) =
-                    (conditions.middleRows(r0, rows).array().rowwise() -
-                     net.input_norm.mean.tail(kConditionDims).array())
+                    (condition.array().rowwise() - net.input_norm.mean.tail(kConditionDims).array())
                         .rowwise() *
                     inv.tail(kConditionDims).array();
                 mlp_forward(net.mlp, input, output, buffers);
                 net.output_norm.denormalize(output);
+                if (recipe.outputs == TrainingOutputs::kChange)
+                    output += keyframes.block(r0, i * kPoseDims, rows, kPoseDims);
                 renormalize_quaternions(output);
                 keyframes.block(r0, (i + 1) * kPoseDims, rows, kPoseDims) = output;
             }

@@ -40,8 +40,9 @@ void run_chain(const NetworkChain& chain, const MatrixRM& starts, const MatrixRM
                MatrixRM& keyframes);
 
 // The same through any sequence of networks (the first ones of a chain in
-// training): keyframes becomes #motions by (networks.size() + 1) * kPoseDims.
-void run_networks(std::span<const NetworkModel> networks, const MatrixRM& starts,
-                  const MatrixRM& conditions, MatrixRM& keyframes);
+// training) trained by `recipe` (its outputs and goal input): keyframes
+// becomes #motions by (networks.size() + 1) * kPoseDims.
+void run_networks(std::span<const NetworkModel> networks, const TrainParams& recipe,
+                  const MatrixRM& starts, const MatrixRM& conditions, MatrixRM& keyframes);
 
 }  // namespace reachdb::nn

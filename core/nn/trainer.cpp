@@ -10,11 +10,27 @@
 #endif
 
 #include "core/nn/random.hpp"
+#include "core/pose.hpp"
 #include "core/text.hpp"
 
 namespace reachdb::nn {
 
 namespace {
+// The hand targets of a set's rows; its heights and target poses come from
+// validated motions (make_chain_dataset), so a failure is a bug.
+std::vector<HandTarget> hand_targets(const SupervisedSet& set, TrainingOutputs outputs) {
+    std::vector<HandTarget> targets;
+    targets.reserve(std::size_t(set.size()));
+    RowVector pose(kPoseDims);
+    for (long r = 0; r < set.size(); ++r) {
+        pose = set.targets.row(r);
+        if (outputs == TrainingOutputs::kChange) pose += set.inputs.row(r).head(kPoseDims);
+        targets.push_back(*make_hand_target(set.inputs(r, kInputHeightIndex),
+                                            std::span<const float>(pose.data(), kPoseDims)));
+    }
+    return targets;
+}
+
 // Rows evaluated at once for the validation loss: big enough for efficient
 // GEMMs, small enough to keep the activations (rows x 800 floats) in cache-ish memory.
 constexpr long kEvaluationBatch = 4096;
@@ -25,6 +41,25 @@ constexpr std::uint64_t kDropoutStream = 0x4450;
 
 const char* training_inputs_name(TrainingInputs inputs) {
     return inputs == TrainingInputs::kChained ? "chained" : "ground-truth";
+}
+
+const char* training_outputs_name(TrainingOutputs outputs) {
+    return outputs == TrainingOutputs::kChange ? "change" : "pose";
+}
+
+const char* goal_input_name(GoalInput goal) {
+    return goal == GoalInput::kFromPalm ? "palm" : "world";
+}
+
+std::string recipe_text(const TrainParams& p) {
+    std::string hidden;
+    for (int d : p.hidden_dims) hidden += (hidden.empty() ? "" : ",") + std::to_string(d);
+    return cat("inputs ", training_inputs_name(p.inputs), ", goal from ",
+               goal_input_name(p.goal_input), ", outputs ", training_outputs_name(p.outputs),
+               ", hand loss ", p.hand_loss.position_weight, ",", p.hand_loss.rotation_weight,
+               ", hidden ", hidden, ", dropout ", p.dropout_rate, ", ",
+               optimizer_name(p.optimizer.kind), " ", p.optimizer.learning_rate, " ",
+               schedule_name(p.optimizer.schedule), ", ", p.epochs, " epochs");
 }
 
 Status TrainParams::validate() const {
@@ -39,10 +74,15 @@ Status TrainParams::validate() const {
     if (inputs != TrainingInputs::kGroundTruth && inputs != TrainingInputs::kChained)
         return Error{
             cat("training inputs ", int(inputs), ": valid is 0 (ground truth) or 1 (chained)")};
+    if (outputs != TrainingOutputs::kPose && outputs != TrainingOutputs::kChange)
+        return Error{cat("training outputs ", int(outputs), ": valid is 0 (pose) or 1 (change)")};
+    if (goal_input != GoalInput::kWorld && goal_input != GoalInput::kFromPalm)
+        return Error{cat("goal input ", int(goal_input), ": valid is 0 (world) or 1 (palm)")};
     if (patience < 0) return Error{cat("patience ", patience, ": valid is >= 0 (0 = off)")};
     if (!(validation_fraction > 0 && validation_fraction < 1))
         return Error{cat("validation fraction ", validation_fraction, ": valid is 0 < f < 1")};
     if (threads < 0) return Error{cat("threads ", threads, ": valid is >= 0 (0 = all)")};
+    REACHDB_TRY(hand_loss.validate());
     return optimizer.validate();
 }
 
@@ -80,6 +120,11 @@ Result<TrainerState> start_training(const SupervisedSet& train, const TrainParam
     if (train.targets.rows() != train.size())
         return Error{cat("training set has ", train.size(), " inputs but ", train.targets.rows(),
                          " targets: valid is one target per input")};
+    if (params.hand_loss.enabled() &&
+        (train.inputs.cols() != kInputDims || train.targets.cols() != kPoseDims))
+        return Error{cat("the hand loss needs a network of ", kInputDims, " inputs and ", kPoseDims,
+                         " outputs (a pose): this one maps ", train.inputs.cols(), " to ",
+                         train.targets.cols())};
     std::vector<int> dims{int(train.inputs.cols())};
     dims.insert(dims.end(), params.hidden_dims.begin(), params.hidden_dims.end());
     dims.push_back(int(train.targets.cols()));
@@ -107,18 +152,53 @@ NetworkTrainer::NetworkTrainer(const SupervisedSet& train, const SupervisedSet& 
     state.model.input_norm.normalize(val_x_);
     state.model.output_norm.normalize(val_y_);
     grads_ = state.model.mlp.zeros_like();
+    if (params.hand_loss.enabled()) {
+        train_hand_ = hand_targets(train, params.outputs);
+        val_hand_ = hand_targets(validation, params.outputs);
+    }
+}
+
+double NetworkTrainer::add_hand_loss(Eigen::Ref<const MatrixRM> x, const MatrixRM& out,
+                                     const std::vector<HandTarget>& targets,
+                                     std::span<const long> rows, float scale,
+                                     MatrixRM* d_out) const {
+    if (targets.empty()) return 0;
+    const Normalizer& norm = state_.model.output_norm;
+    const Normalizer& in = state_.model.input_norm;
+    const bool change = params_.outputs == TrainingOutputs::kChange;
+    RowVector pose(kPoseDims), grad(kPoseDims);
+    double sum = 0;
+    for (long r = 0; r < out.rows(); ++r) {
+        pose = out.row(r).cwiseProduct(norm.stddev) + norm.mean;
+        if (change)
+            pose += x.row(r).head(kPoseDims).cwiseProduct(in.stddev.head(kPoseDims)) +
+                    in.mean.head(kPoseDims);
+        grad.setZero();
+        const HandError e =
+            hand_error(std::span<const float>(pose.data(), kPoseDims),
+                       targets[std::size_t(rows[std::size_t(r)])], params_.hand_loss,
+                       d_out ? std::span<float>(grad.data(), kPoseDims) : std::span<float>());
+        sum += e.loss;
+        // d pose / d normalised output = stddev.
+        if (d_out) d_out->row(r) += scale * grad.cwiseProduct(norm.stddev);
+    }
+    return sum;
 }
 
 double NetworkTrainer::validation_loss(const Mlp& mlp) const {
     if (val_x_.rows() == 0) return NAN;
-    double sum = 0;
+    double sum = 0, hand_sum = 0;
     MatrixRM y;
+    std::vector<long> rows;
     for (long start = 0; start < val_x_.rows(); start += kEvaluationBatch) {
         const long n = std::min(kEvaluationBatch, val_x_.rows() - start);
         mlp_forward(mlp, val_x_.middleRows(start, n), y);
         sum += mean_squared_error(y, val_y_.middleRows(start, n)) * double(y.size());
+        rows.resize(std::size_t(n));
+        std::iota(rows.begin(), rows.end(), start);
+        hand_sum += add_hand_loss(val_x_.middleRows(start, n), y, val_hand_, rows, 0, nullptr);
     }
-    return sum / double(val_y_.size());
+    return sum / double(val_y_.size()) + hand_sum / double(val_y_.rows());
 }
 
 EpochReport NetworkTrainer::run_epoch() {
@@ -151,6 +231,10 @@ EpochReport NetworkTrainer::run_epoch() {
         d_out_.noalias() = out - batch_y_;
         loss_sum += double(d_out_.squaredNorm()) / double(d_out_.size());
         d_out_ *= 2.0f / float(d_out_.size());
+        loss_sum += add_hand_loss(batch_x_, out, train_hand_,
+                                  std::span(order).subspan(std::size_t(start), std::size_t(b)),
+                                  1.0f / float(b), &d_out_) /
+                    double(b);
         mlp_backward(s.model.mlp, ws_, d_out_, grads_);
         optimizer_step(params_.optimizer, lr, grads_, s.optimizer, s.model.mlp);
         ++batches;

@@ -5,8 +5,10 @@
 // All state lives in TrainerState so a run can stop after any epoch and
 // resume from a checkpoint with the same result as an uninterrupted run.
 #include <cstdint>
+#include <string>
 #include <vector>
 
+#include "core/nn/hand_loss.hpp"
 #include "core/nn/network_model.hpp"
 #include "core/nn/optimizer.hpp"
 
@@ -21,6 +23,19 @@ namespace reachdb::nn {
 enum class TrainingInputs { kGroundTruth = 0, kChained = 1 };
 const char* training_inputs_name(TrainingInputs inputs);  // "ground-truth", "chained"
 
+// What network i's 91 outputs are: keyframe i + 1 itself (the paper) or its
+// change from the input keyframe i, which the chain adds back before the
+// quaternions are renormalised. A change is small, so its normalised units
+// are finer than the whole pose's.
+enum class TrainingOutputs { kPose = 0, kChange = 1 };
+const char* training_outputs_name(TrainingOutputs outputs);  // "pose", "change"
+
+// Where the goal position in a network's input is measured from: the world
+// origin (the paper: the standing start's frame) or the palm of the input
+// pose, in world axes, so each network sees how far the hand still has to go.
+enum class GoalInput { kWorld = 0, kFromPalm = 1 };
+const char* goal_input_name(GoalInput goal);  // "world", "palm"
+
 struct TrainParams {
     std::vector<int> hidden_dims = {800, 600};  // paper, section 2.2
     int epochs = 100;
@@ -30,7 +45,12 @@ struct TrainParams {
     // Chained by default: 3x lower chained MSE than the paper's teacher forcing
     // at the same epochs (docs/network.md, "Chained training").
     TrainingInputs inputs = TrainingInputs::kChained;
+    TrainingOutputs outputs = TrainingOutputs::kPose;
+    GoalInput goal_input = GoalInput::kWorld;
     OptimizerParams optimizer;
+    // The palm and hand rotation of the predicted pose beside the pose MSE;
+    // off (the paper's loss) by default.
+    HandLossParams hand_loss;
     WeightInit init = WeightInit::kGlorotUniform;
     // Stop when the validation loss has not improved for this many epochs and
     // keep the best weights; 0 trains all epochs (and still keeps the best).
@@ -43,6 +63,11 @@ struct TrainParams {
 
     Status validate() const;
 };
+
+// The recipe in one line, for eval and logs: "inputs chained, goal from
+// palm, outputs change, hand loss 1,1, hidden 800,600, dropout 0.5, adam
+// 0.001 cosine, 10 epochs".
+std::string recipe_text(const TrainParams& params);
 
 // Below this many FLOPs per training batch, a second thread costs more in
 // synchronisation than it gains (measured: a 100-64-64-91 network with batch
@@ -60,9 +85,11 @@ struct SupervisedSet {
     long size() const { return inputs.rows(); }
 };
 
+// The losses below are the normalised MSE plus, when TrainParams::hand_loss
+// is on, the mean hand terms (core/nn/hand_loss.hpp).
 struct EpochRecord {
-    double train_loss = 0;       // mean normalised MSE over the epoch's batches, with dropout
-    double validation_loss = 0;  // normalised MSE of the validation set, no dropout
+    double train_loss = 0;       // mean loss over the epoch's batches, with dropout
+    double validation_loss = 0;  // loss of the validation set, no dropout
     double learning_rate = 0;
 };
 
@@ -98,11 +125,19 @@ class NetworkTrainer {
                    const TrainParams& params, std::uint64_t seed, TrainerState& state);
     // One epoch; state.finished says when to stop calling.
     EpochReport run_epoch();
-    // Normalised MSE of an Mlp on the normalised validation set.
+    // The loss of an Mlp on the validation set.
     double validation_loss(const Mlp& mlp) const;
 
   private:
+    // Adds the hand terms of rows of normalised outputs (row r is the sample
+    // targets[rows[r]]) to d_out (scaled by `scale`, may be empty); returns their sum.
+    // x: the rows' normalised inputs (their pose is the base of change outputs).
+    double add_hand_loss(Eigen::Ref<const MatrixRM> x, const MatrixRM& out,
+                         const std::vector<HandTarget>& targets, std::span<const long> rows,
+                         float scale, MatrixRM* d_out) const;
+
     MatrixRM train_x_, train_y_, val_x_, val_y_;
+    std::vector<HandTarget> train_hand_, val_hand_;  // empty unless the hand loss is on
     TrainParams params_;
     ThreadScope threads_;
     std::uint64_t seed_;

@@ -24,6 +24,30 @@ constexpr double kHandOnGoalM = 0.005;
 // Legs re-solved by two-bone IK onto the planted ankles: heel and toe tips
 // stay put to float rounding of the pose vector (1e-7 rad x ~1 m lever).
 constexpr double kFeetPlantedM = 1e-4;
+// The hand loss must cut the chained end palm error by a clear margin, not noise.
+constexpr double kHandLossGain = 0.8;
+
+// Mean palm to goal distance at the chain's last keyframe (before any IK), metres.
+double mean_end_palm_error_m(const NetworkChain& chain, const std::vector<Motion>& motions,
+                             const std::vector<long>& rows) {
+    const ChainDataset d = *make_chain_dataset(motions);
+    MatrixRM starts(long(rows.size()), kPoseDims), conditions(long(rows.size()), kConditionDims),
+        keyframes;
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+        starts.row(long(r)) = d.keyframes.row(rows[r]).head(kPoseDims);
+        conditions.row(long(r)) = d.conditions.row(rows[r]);
+    }
+    run_chain(chain, starts, conditions, keyframes);
+    double sum = 0;
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+        const Motion& m = motions[std::size_t(rows[r])];
+        const Skeleton sk = *make_skeleton(m.params.height_m);
+        const auto last = keyframes.row(long(r)).tail(kPoseDims);
+        const Pose pose = *unpack_pose(std::span<const float>(last.data(), kPoseDims));
+        sum += (palm_position_ws(sk, forward_kinematics(sk, pose)) - m.params.goal_ws).norm();
+    }
+    return sum / double(rows.size());
+}
 }  // namespace
 
 TEST_CASE("a briefly trained chain beats predicting the mean", "[nn][chain]") {
@@ -79,6 +103,47 @@ TEST_CASE("a briefly trained chain beats predicting the mean", "[nn][chain]") {
         INFO("chained MSE, ground-truth inputs " << without.chained_raw_mean << ", chained inputs "
                                                  << acc.chained_raw_mean);
         CHECK(acc.chained_raw_mean < without.chained_raw_mean);
+    }
+
+    SECTION("the hand loss brings the chained palm nearer the goal") {
+        TrainParams ph = p;
+        ph.hand_loss = {1, 1};
+        const NetworkChain hand = train_quick(d, ph);
+        const double with_m = mean_end_palm_error_m(hand, motions, held_out);
+        const double without_m = mean_end_palm_error_m(chain, motions, held_out);
+        INFO("end palm to goal, chained: pose MSE " << without_m << " m, with the hand loss "
+                                                    << with_m << " m");
+        CHECK(with_m < kHandLossGain * without_m);
+        CHECK(hand.params.hand_loss.position_weight == 1);
+    }
+
+    SECTION("change outputs and the goal from the palm: as the chain runs them") {
+        TrainParams pc = p;
+        pc.outputs = TrainingOutputs::kChange;
+        pc.goal_input = GoalInput::kFromPalm;
+        const NetworkChain change = train_quick(d, pc);
+        const ChainAccuracy c = evaluate_accuracy(change, d, held_out);
+        INFO("chained raw MSE: pose outputs " << acc.chained_raw_mean << ", change outputs "
+                                              << c.chained_raw_mean);
+        CHECK(c.chained_raw_mean < kChainedBar * base.chained_raw_mean);
+        // Network 1 by hand: its input's goal minus the start's palm, the
+        // start + its denormalised output, quaternions renormalised.
+        MatrixRM starts = d.keyframes.topRows(4).leftCols(kPoseDims), keyframes, output;
+        run_chain(change, starts, d.conditions.topRows(4), keyframes);
+        MatrixRM input(4, kInputDims);
+        input << starts, d.conditions.topRows(4);
+        const Motion& first = motions.front();
+        const Skeleton sk = *make_skeleton(first.params.height_m);
+        const Vec3 start_palm =
+            palm_position_ws(sk, forward_kinematics(sk, *unpack_pose(first.keyframes[0])));
+        goal_from_palm(input);
+        for (int a = 0; a < 3; ++a)
+            CHECK(input(0, kInputGoalPosIndex + a) ==
+                  Approx(first.params.goal_ws[a] - start_palm[a]).margin(1e-5));
+        predict(change.networks[0], input, output);
+        output += starts;
+        renormalize_quaternions(output);
+        CHECK((output - keyframes.middleCols(kPoseDims, kPoseDims)).cwiseAbs().maxCoeff() < 1e-5f);
     }
 
     SECTION("synthesis produces motions following the minimum-jerk duration rule") {

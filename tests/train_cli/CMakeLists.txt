@@ -39,6 +39,14 @@ reachdb_train_error(nan-rate "^reachdb: --learning-rate: nan is invalid: valid i
   train ${work}/missing.db -o ${never}.rdbn --learning-rate nan)
 reachdb_train_error(bad-dropout "^reachdb: --dropout 1 is invalid: valid is 0 to below 1\n$"
   train ${work}/missing.db -o ${never}.rdbn --dropout 1)
+reachdb_train_error(bad-outputs "^reachdb: --outputs 'delta' is invalid: valid is pose or change\n$"
+  train ${work}/missing.db -o ${never}.rdbn --outputs delta)
+reachdb_train_error(bad-goal-input "^reachdb: --goal-input 'hand' is invalid: valid is world or palm\n$"
+  train ${work}/missing.db -o ${never}.rdbn --goal-input hand)
+reachdb_train_error(bad-hand-loss "^reachdb: --hand-loss '1,-2' is invalid: valid is POSITION,ROTATION weights >= 0, e.g. 1,1 \\(0,0: the pose MSE alone\\)\n$"
+  train ${work}/missing.db -o ${never}.rdbn --hand-loss=1,-2)
+reachdb_train_error(hand-loss-one-weight "^reachdb: --hand-loss '1' is invalid: valid is POSITION,ROTATION weights >= 0, e.g. 1,1 \\(0,0: the pose MSE alone\\)\n$"
+  train ${work}/missing.db -o ${never}.rdbn --hand-loss 1)
 reachdb_train_error(unwritable-output "^reachdb: -o '/nonexistent/m.rdbn' cannot be written: folder '/nonexistent' does not exist or is not writable\n$"
   train ${work}/missing.db -o /nonexistent/m.rdbn)
 # A missing file is the file system refusing (ErrorKind::kIo): exit 3.
