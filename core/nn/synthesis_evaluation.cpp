@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <utility>
 
 #include "core/forward_kinematics.hpp"
 #include "core/generate/motion_metrics.hpp"
@@ -51,47 +52,48 @@ Spread spread_of(std::vector<double> v) {
     return s;
 }
 
+// Each figure of a motion and the summary field it is summarised into.
+constexpr std::pair<double MotionFigures::*, Spread MotionErrorSummary::*> kSpreads[] = {
+    {&MotionFigures::hand_position_m, &MotionErrorSummary::hand_position_m},
+    {&MotionFigures::hand_rotation_rad, &MotionErrorSummary::hand_rotation_rad},
+    {&MotionFigures::joint_position_m, &MotionErrorSummary::joint_position_m},
+    {&MotionFigures::foot_slide_m, &MotionErrorSummary::foot_slide_m},
+    {&MotionFigures::min_clearance_m, &MotionErrorSummary::min_clearance_m},
+    {&MotionFigures::limit_violation_rad, &MotionErrorSummary::limit_violation_rad},
+    {&MotionFigures::head_goal_angle_rad, &MotionErrorSummary::head_goal_angle_rad},
+    {&MotionFigures::end_hand_speed_mps, &MotionErrorSummary::end_hand_speed_mps},
+    {&MotionFigures::end_drift_m, &MotionErrorSummary::end_drift_m},
+    {&MotionFigures::knee_first_step_rad, &MotionErrorSummary::knee_first_step_rad},
+};
+constexpr std::pair<double MotionFigures::*, double MotionErrorSummary::*> kRates[] = {
+    {&MotionFigures::gaze_leads, &MotionErrorSummary::gaze_leads_rate},
+    {&MotionFigures::trunk_toward, &MotionErrorSummary::trunk_toward_rate},
+    {&MotionFigures::free_arm_natural, &MotionErrorSummary::free_arm_natural_rate},
+};
+
 MotionErrorSummary summarise(const std::vector<MotionFigures>& figures,
                              const SynthesisEvaluationParams& p) {
     MotionErrorSummary s;
-    std::vector<double> hand, rot, joint, slide, clearance, limit;
-    std::vector<double> head, end_speed, drift, knee, gaze, trunk, arm;
+    std::vector<const MotionFigures*> measured;
     long collisions = 0, violations = 0;
     for (const MotionFigures& f : figures) {
         if (!f.ok) {
             ++s.failed;
             continue;
         }
-        ++s.motions;
-        hand.push_back(f.hand_position_m);
-        rot.push_back(f.hand_rotation_rad);
-        joint.push_back(f.joint_position_m);
-        slide.push_back(f.foot_slide_m);
-        clearance.push_back(f.min_clearance_m);
-        limit.push_back(f.limit_violation_rad);
-        head.push_back(f.head_goal_angle_rad);
-        end_speed.push_back(f.end_hand_speed_mps);
-        drift.push_back(f.end_drift_m);
-        knee.push_back(f.knee_first_step_rad);
-        gaze.push_back(f.gaze_leads);
-        trunk.push_back(f.trunk_toward);
-        arm.push_back(f.free_arm_natural);
+        measured.push_back(&f);
         collisions += f.min_clearance_m < p.clearance_margin_m;
         violations += f.limit_violation_rad > p.limit_tolerance_rad;
     }
-    s.hand_position_m = spread_of(hand);
-    s.hand_rotation_rad = spread_of(rot);
-    s.joint_position_m = spread_of(joint);
-    s.foot_slide_m = spread_of(slide);
-    s.min_clearance_m = spread_of(clearance);
-    s.limit_violation_rad = spread_of(limit);
-    s.head_goal_angle_rad = spread_of(head);
-    s.end_hand_speed_mps = spread_of(end_speed);
-    s.end_drift_m = spread_of(drift);
-    s.knee_first_step_rad = spread_of(knee);
-    s.gaze_leads_rate = rate_of(gaze);
-    s.trunk_toward_rate = rate_of(trunk);
-    s.free_arm_natural_rate = rate_of(arm);
+    s.motions = long(measured.size());
+    const auto column = [&](double MotionFigures::*figure) {
+        std::vector<double> v;
+        v.reserve(measured.size());
+        for (const MotionFigures* f : measured) v.push_back(f->*figure);
+        return v;
+    };
+    for (const auto& [figure, spread] : kSpreads) s.*spread = spread_of(column(figure));
+    for (const auto& [figure, rate] : kRates) s.*rate = rate_of(column(figure));
     if (s.motions > 0) {
         s.collision_rate = double(collisions) / double(s.motions);
         s.limit_violation_rate = double(violations) / double(s.motions);
