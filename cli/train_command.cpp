@@ -46,6 +46,7 @@ struct TrainCli {
     std::string outputs = "pose";
     std::string goal_input = "world";
     std::string hand_loss = "0,0";
+    std::string hand_loss_from = "root";
     int patience = 10;
     std::string hidden = "800,600";
     double dropout = 0.5;
@@ -124,6 +125,11 @@ nn::TrainParams train_params(const TrainCli& cli) {
     else if (cli.goal_input != "world")
         fail(Error{cat("--goal-input '", cli.goal_input, "' is invalid: valid is world or palm")});
     p.hand_loss = parse_hand_loss(cli.hand_loss);
+    auto from = nn::parse_hand_loss_from(cli.hand_loss_from);
+    if (!from)
+        fail(Error{cat("--hand-loss-from '", cli.hand_loss_from,
+                       "' is invalid: valid is root, pelvis or spine")});
+    p.hand_loss.from = *from;
     if (cli.epochs < 1)
         fail(Error{cat("--epochs ", cli.epochs, " is invalid: valid is at least 1")});
     if (cli.batch < 1) fail(Error{cat("--batch ", cli.batch, " is invalid: valid is at least 1")});
@@ -174,7 +180,6 @@ std::string config_difference(const nn::TrainParams& a, const nn::TrainParams& b
         c.params = p;
         auto j = nlohmann::json::parse(db::training_config_json(c));
         j.erase("dataset");
-        j["threads"] = p.threads;  // products split by thread count round differently
         j["beta"] = {p.optimizer.beta1, p.optimizer.beta2, p.optimizer.epsilon};
         j["step"] = {p.optimizer.step_epochs, p.optimizer.step_factor, p.optimizer.min_fraction};
         return j;
@@ -353,6 +358,11 @@ void add_train_command(CLI::App& app) {
                     "POSITION,ROTATION weights of the palm position and hand rotation error "
                     "(through forward kinematics) beside the pose MSE; 0,0 is the paper's loss")
         ->capture_default_str();
+    cmd->add_option("--hand-loss-from", o->hand_loss_from,
+                    "What the hand loss may move: root (the root position and the chain to the "
+                    "hand), pelvis (not the root position) or spine (the trunk and arm only; the "
+                    "legs and pelvis follow the pose MSE)")
+        ->capture_default_str();
     cmd->add_option("--patience", o->patience,
                     "Early stopping: epochs without a better validation loss, 0 = off")
         ->capture_default_str();
@@ -364,7 +374,8 @@ void add_train_command(CLI::App& app) {
         ->check(seed_value())
         ->capture_default_str();
     cmd->add_option("--threads", o->threads,
-                    "Threads, 0: automatic (deterministic per seed and thread count)")
+                    "Threads, 0: automatic (all cores or one, whichever runs faster as the load "
+                    "changes); the weights are the same on any count")
         ->capture_default_str();
     cmd->add_option("--name", o->name,
                     "Name of the models row (default: the file name without extension)");

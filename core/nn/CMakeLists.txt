@@ -2,6 +2,7 @@
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 add_library(reachdb_nn
   affine.cpp
+  block_product.cpp
   chain_dataset.cpp
   chain_evaluation.cpp
   chain_trainer.cpp
@@ -13,6 +14,7 @@ add_library(reachdb_nn
   normalizer.cpp
   optimizer.cpp
   synthesis.cpp
+  thread_chooser.cpp
   trainer.cpp
 )
 # reachdb_generate for the timing rule the ground truth is made with.

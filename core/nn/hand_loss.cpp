@@ -44,6 +44,24 @@ Status HandLossParams::validate() const {
     return {};
 }
 
+Result<HandLossFrom> parse_hand_loss_from(std::string_view text) {
+    for (HandLossFrom f : {HandLossFrom::kRoot, HandLossFrom::kPelvis, HandLossFrom::kSpine})
+        if (text == hand_loss_from_name(f)) return f;
+    return Error{cat("hand loss from '", text, "': valid is root, pelvis or spine")};
+}
+
+std::string_view hand_loss_from_name(HandLossFrom from) {
+    switch (from) {
+        case HandLossFrom::kRoot:
+            return "root";
+        case HandLossFrom::kPelvis:
+            return "pelvis";
+        case HandLossFrom::kSpine:
+            return "spine";
+    }
+    return "?";
+}
+
 Result<HandTarget> make_hand_target(double height_m, std::span<const float> target_pose) {
     REACHDB_ASSIGN_OR_RETURN(auto skeleton, make_skeleton(height_m));
     REACHDB_ASSIGN_OR_RETURN(auto pose, unpack_pose(target_pose));
@@ -111,12 +129,14 @@ HandError hand_error(std::span<const float> pose, const HandTarget& target,
 
     const Vec3 g_palm = 2 * cp * d_palm;
     const Vec4 g_hand = 2 * cr * d_rot;
-    for (int a = 0; a < 3; ++a) grad[std::size_t(kPoseRootIndex + a)] += float(g_palm[a]);
+    if (params.from == HandLossFrom::kRoot)
+        for (int a = 0; a < 3; ++a) grad[std::size_t(kPoseRootIndex + a)] += float(g_palm[a]);
+    const int first_moved = params.from == HandLossFrom::kSpine ? 1 : 0;  // index in kHandChain
     // after[k] = local[k + 1] * ... * local[n - 1]: the hand's rotation in joint k's frame.
     std::array<Quat, n> after;
     after[n - 1] = Quat::Identity();
     for (int k = n - 2; k >= 0; --k) after[k] = local[k + 1] * after[k + 1];
-    for (int k = 0; k < n; ++k) {
+    for (int k = first_moved; k < n; ++k) {
         if (norm[k] < kMinQuaternionNorm) continue;  // the identity taken: no gradient
         const Quat before = k == 0 ? Quat::Identity() : world[k - 1];
         // palm - origin_k = before * (local_k r local_k*), r in joint k's frame.

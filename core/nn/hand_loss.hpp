@@ -6,7 +6,9 @@
 // pose MSE weighs a hip quaternion error like a finger's; these terms
 // weigh what a reach is for (docs/network.md, "Hand loss").
 #include <array>
+#include <cstdint>
 #include <span>
+#include <string_view>
 
 #include "core/nn/mlp.hpp"
 #include "core/skeleton.hpp"
@@ -24,10 +26,24 @@ inline constexpr std::array<int, kHandChainLength> kHandChain = {
 inline constexpr double kHandLossLengthM = 0.1;
 inline constexpr double kHandLossAngleRad = 0.1;
 
+// Which part of the chain the hand terms' gradient moves. From the root, the
+// cheapest way to put the palm on the goal is to slide the pelvis toward it
+// (d palm / d root = I), which the pose MSE then fights and the feet pay
+// for (docs/RESULTS.md, "Recipes"); from the spine, the legs and pelvis are
+// the pose MSE's alone and the hand terms turn the trunk and the arm.
+enum class HandLossFrom : std::uint8_t {
+    kRoot,    // the root position and every joint of the chain
+    kPelvis,  // the joints of the chain, Hips included; not the root position
+    kSpine,   // Spine to RightHand
+};
+Result<HandLossFrom> parse_hand_loss_from(std::string_view text);
+std::string_view hand_loss_from_name(HandLossFrom from);
+
 struct HandLossParams {
     // 0 and 0 is the paper's loss: the pose MSE alone.
     double position_weight = 0;  // per (kHandLossLengthM)^2 of squared palm error
     double rotation_weight = 0;  // per (kHandLossAngleRad)^2 of squared hand angle error
+    HandLossFrom from = HandLossFrom::kRoot;
     bool enabled() const { return position_weight > 0 || rotation_weight > 0; }
     Status validate() const;
 };
@@ -65,7 +81,8 @@ void goal_from_palm(Eigen::Ref<MatrixRM> inputs);
 
 // The hand terms of a raw predicted pose (kPoseDims floats; quaternions need
 // not be unit: they are normalised as the chain renormalises them). When
-// grad is not empty (kPoseDims), d loss / d pose is added to it.
+// grad is not empty (kPoseDims), d loss / d pose is added to it for the
+// entries params.from lets the hand terms move (the others get none).
 HandError hand_error(std::span<const float> pose, const HandTarget& target,
                      const HandLossParams& params, std::span<float> grad = {});
 

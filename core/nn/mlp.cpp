@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/nn/affine.hpp"
+#include "core/nn/block_product.hpp"
 #include "core/nn/random.hpp"
 #include "core/text.hpp"
 
@@ -40,12 +41,9 @@ void elu_inplace(MatrixRM& z) {
     }
 }
 
-// z = x W + b (ELU'd if hidden): z starts as the bias so the product adds into
-// it, one pass instead of zeroing, multiplying and adding the bias.
+// z = x W + b (ELU'd if hidden).
 void layer_forward(const Layer& layer, const MatrixRM& x, bool hidden, MatrixRM& z) {
-    z.resize(x.rows(), layer.weights.cols());
-    z.rowwise() = layer.bias;
-    z.noalias() += x * layer.weights;
+    block_product(x, layer.weights, Transpose::kNone, z, &layer.bias);
     if (hidden) elu_inplace(z);
 }
 
@@ -181,10 +179,10 @@ void mlp_backward(const Mlp& mlp, MlpWorkspace& ws, const MatrixRM& d_output, Ml
     ws.delta = d_output;  // dL/dZ of the linear output layer
     for (std::size_t l = n_layers; l-- > 0;) {
         const MatrixRM& a = ws.activations[l];
-        grads.layers[l].weights.noalias() = a.transpose() * ws.delta;
+        block_product(a, ws.delta, Transpose::kA, grads.layers[l].weights);
         grads.layers[l].bias = ws.delta.colwise().sum();
         if (l == 0) break;
-        ws.delta_next.noalias() = ws.delta * mlp.layers[l].weights.transpose();
+        block_product(ws.delta, mlp.layers[l].weights, Transpose::kB, ws.delta_next);
         const MatrixRM& mask = ws.masks[l];
         // a = h * m with m in {0, 1/(1-rate)}: dL/dh = dL/da * m, and h = a (1 - rate) where
         // the unit is kept (dropped units already have zero error).

@@ -57,9 +57,10 @@ std::string recipe_text(const TrainParams& p) {
     return cat("inputs ", training_inputs_name(p.inputs), ", goal from ",
                goal_input_name(p.goal_input), ", outputs ", training_outputs_name(p.outputs),
                ", hand loss ", p.hand_loss.position_weight, ",", p.hand_loss.rotation_weight,
-               ", hidden ", hidden, ", dropout ", p.dropout_rate, ", ",
-               optimizer_name(p.optimizer.kind), " ", p.optimizer.learning_rate, " ",
-               schedule_name(p.optimizer.schedule), ", ", p.epochs, " epochs");
+               " from ", hand_loss_from_name(p.hand_loss.from), ", hidden ", hidden, ", dropout ",
+               p.dropout_rate, ", ", optimizer_name(p.optimizer.kind), " ",
+               p.optimizer.learning_rate, " ", schedule_name(p.optimizer.schedule), ", ", p.epochs,
+               " epochs");
 }
 
 Status TrainParams::validate() const {
@@ -151,7 +152,10 @@ NetworkTrainer::NetworkTrainer(const SupervisedSet& train, const SupervisedSet& 
       val_x_(validation.inputs),
       val_y_(validation.targets),
       params_(params),
-      threads_(training_threads(params, state.model.mlp.dims())),
+      eigen_threads_(1),
+      threads_(params.threads > 0
+                   ? ThreadChooser::fixed(params.threads)
+                   : ThreadChooser::automatic(training_threads(params, state.model.mlp.dims()))),
       seed_(seed),
       state_(state) {
     state.model.input_norm.normalize(train_x_);
@@ -222,6 +226,10 @@ EpochReport NetworkTrainer::run_epoch() {
     double loss_sum = 0;
     long batches = 0;
     for (long start = 0; start < n; start += batch) {
+        const auto batch_t0 = std::chrono::steady_clock::now();
+#ifdef _OPENMP
+        omp_set_num_threads(threads_.next());
+#endif
         const long b = std::min(batch, n - start);
         batch_x_.resize(b, in_dims);
         batch_y_.resize(b, out_dims);
@@ -245,6 +253,8 @@ EpochReport NetworkTrainer::run_epoch() {
         mlp_backward(s.model.mlp, ws_, d_out_, grads_);
         optimizer_step(params_.optimizer, lr, grads_, s.optimizer, s.model.mlp);
         ++batches;
+        threads_.record(
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - batch_t0).count());
     }
     const auto t1 = std::chrono::steady_clock::now();
 

@@ -11,6 +11,7 @@
 #include "core/nn/hand_loss.hpp"
 #include "core/nn/network_model.hpp"
 #include "core/nn/optimizer.hpp"
+#include "core/nn/thread_chooser.hpp"
 
 namespace reachdb::nn {
 
@@ -64,8 +65,11 @@ struct TrainParams {
     int patience = 10;
     double validation_fraction = 0.1;  // of the motions (paper: 60,000 of 600,000)
     std::uint64_t seed = 1;
-    // 0 = automatic: every core for networks big enough to gain from them
-    // (kMinParallelBatchFlops), one thread for small ones.
+    // 0 = automatic: for networks big enough to gain from threads
+    // (kMinParallelBatchFlops), every core or one thread, whichever the
+    // batches are measured to run faster on as the load changes
+    // (ThreadChooser); one thread for small ones. The weights are the same
+    // on any thread count (block_product.hpp).
     int threads = 0;
 
     Status validate() const;
@@ -82,7 +86,8 @@ std::string recipe_text(const TrainParams& params);
 // network at batch 128 does 450 MFLOP.
 inline constexpr double kMinParallelBatchFlops = 5e7;
 
-// The thread count training uses for a network shape and batch (params.threads unless 0).
+// The most threads training uses for a network shape and batch
+// (params.threads unless 0; automatic ones may run on fewer).
 int training_threads(const TrainParams& params, std::span<const int> dims);
 
 // Inputs and targets in raw units, one sample per row.
@@ -146,7 +151,8 @@ class NetworkTrainer {
     MatrixRM train_x_, train_y_, val_x_, val_y_;
     std::vector<HandTarget> train_hand_, val_hand_;  // empty unless the hand loss is on
     TrainParams params_;
-    ThreadScope threads_;
+    ThreadScope eigen_threads_;  // one: the blocks of block_product are the parallel work
+    ThreadChooser threads_;
     std::uint64_t seed_;
     TrainerState& state_;
     Mlp grads_;

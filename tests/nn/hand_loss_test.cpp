@@ -65,6 +65,24 @@ TEST_CASE("the hand terms measure the palm and hand rotation by forward kinemati
     }
 }
 
+// d loss / d pose for every entry by central differences.
+std::array<double, kPoseDims> numeric_gradient(const PoseVector& pose, const HandTarget& t,
+                                               const HandLossParams& weights) {
+    // A step of 1e-3 on pose entries of order 1: truncation ~1e-6 of the
+    // gradient, the float step's rounding ~1e-4 relative at worst.
+    constexpr float kStep = 1e-3f;
+    std::array<double, kPoseDims> g{};
+    for (int i = 0; i < kPoseDims; ++i) {
+        PoseVector plus = pose, minus = pose;
+        plus[std::size_t(i)] += kStep;
+        minus[std::size_t(i)] -= kStep;
+        const double step = double(plus[std::size_t(i)]) - double(minus[std::size_t(i)]);
+        g[std::size_t(i)] =
+            (hand_error(plus, t, weights).loss - hand_error(minus, t, weights).loss) / step;
+    }
+    return g;
+}
+
 TEST_CASE("the hand loss gradient equals central finite differences", "[nn][hand_loss]") {
     std::mt19937 rng(16);
     const HandLossParams weights{0.7, 1.3};
@@ -74,26 +92,49 @@ TEST_CASE("the hand loss gradient equals central finite differences", "[nn][hand
         PoseVector pose = random_pose(rng, true);
         std::array<float, kPoseDims> grad{};
         hand_error(pose, t, weights, grad);
-        // A step of 1e-3 on pose entries of order 1: truncation ~1e-6 of the
-        // gradient, the float step's rounding ~1e-4 relative at worst.
-        constexpr float kStep = 1e-3f;
         double largest = 0;
         for (float g : grad) largest = std::max(largest, double(std::abs(g)));
         REQUIRE(largest > 1);  // the errors are not near zero: the test tests something
+        const auto numeric = numeric_gradient(pose, t, weights);
         for (int i = 0; i < kPoseDims; ++i) {
-            PoseVector plus = pose, minus = pose;
-            plus[std::size_t(i)] += kStep;
-            minus[std::size_t(i)] -= kStep;
-            const double step = double(plus[std::size_t(i)]) - double(minus[std::size_t(i)]);
-            const double numeric =
-                (hand_error(plus, t, weights).loss - hand_error(minus, t, weights).loss) / step;
             INFO("trial " << trial << " entry " << i);
-            CHECK(std::abs(numeric - grad[std::size_t(i)]) < 1e-3 * largest);
+            CHECK(std::abs(numeric[std::size_t(i)] - grad[std::size_t(i)]) < 1e-3 * largest);
         }
         // Joints off the chain do not move the hand.
         for (int j : {kHead, kLeftArm, kRightUpLeg, kLeftToeBase})
             for (int c = 0; c < 4; ++c) CHECK(grad[std::size_t(joint_quat_index(j) + c)] == 0);
     }
+}
+
+TEST_CASE("the hand loss moves only what its 'from' allows", "[nn][hand_loss]") {
+    std::mt19937 rng(17);
+    const HandTarget t = *make_hand_target(1.75, random_pose(rng, false));
+    const PoseVector pose = random_pose(rng, true);
+    std::array<float, kPoseDims> all{};
+    hand_error(pose, t, {0.7, 1.3, HandLossFrom::kRoot}, all);
+    for (HandLossFrom from : {HandLossFrom::kPelvis, HandLossFrom::kSpine}) {
+        INFO(hand_loss_from_name(from));
+        const HandLossParams weights{0.7, 1.3, from};
+        std::array<float, kPoseDims> grad{};
+        const HandError e = hand_error(pose, t, weights, grad);
+        CHECK(e.loss == hand_error(pose, t, {0.7, 1.3}).loss);  // the loss is the same
+        const int hips = joint_quat_index(kHips);
+        for (int i = 0; i < kPoseDims; ++i) {
+            const bool root = i >= kPoseRootIndex && i < kPoseRootIndex + 3;
+            const bool pelvis = i >= hips && i < hips + 4;
+            const bool frozen = root || (pelvis && from == HandLossFrom::kSpine);
+            INFO("entry " << i);
+            if (frozen) {
+                CHECK(all[std::size_t(i)] != 0);  // it would have moved
+                CHECK(grad[std::size_t(i)] == 0);
+            } else {
+                CHECK(grad[std::size_t(i)] == all[std::size_t(i)]);
+            }
+        }
+    }
+    CHECK(*parse_hand_loss_from("spine") == HandLossFrom::kSpine);
+    CHECK(parse_hand_loss_from("legs").error().message ==
+          "hand loss from 'legs': valid is root, pelvis or spine");
 }
 
 TEST_CASE("hand loss weights are checked", "[nn][hand_loss]") {

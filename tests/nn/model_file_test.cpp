@@ -204,19 +204,21 @@ TEST_CASE("a given split is stored with the model; version 1 files still load",
     REQUIRE(ckpt.ok());
     CHECK(ckpt->dataset.validation_rows == std::vector<long>{1, 4, 9});
 
-    // Older versions are the current one without the fields added since: v3
-    // has no training outputs, goal input and hand loss weights (u32, u32,
-    // f64, f64 after the training inputs), v2 no training inputs (u32 after the input dropout
+    // Older versions are the current one without the fields added since: v4
+    // has no hand loss from (u32 after the hand loss weights), v3 no training
+    // outputs, goal input and hand loss weights (u32, u32, f64, f64 after the
+    // training inputs), v2 no training inputs (u32 after the input dropout
     // rate), v1 neither the row count after the label (a seeded split).
     // (Files before version 3 were trained on ground-truth inputs, before
     // version 4 on whole poses and the pose MSE.)
     NetworkChain teacher_forced = small_chain();
     teacher_forced.params.inputs = TrainingInputs::kGroundTruth;
-    const std::string v4 = encode_model(teacher_forced);
+    teacher_forced.params.hand_loss.from = HandLossFrom::kSpine;
+    const std::string v5 = encode_model(teacher_forced);
     constexpr std::size_t kInputsAt = 24 + 12 + 12 + 16;  // header, dims, hidden widths, 4 params
     constexpr std::size_t kOutputsAt = kInputsAt + 4, kOutputsBytes = 4 + 4 + 8 + 8;
     std::uint32_t inputs = 1;
-    std::memcpy(&inputs, v4.data() + kInputsAt, 4);
+    std::memcpy(&inputs, v5.data() + kInputsAt, 4);
     REQUIRE(inputs == std::uint32_t(TrainingInputs::kGroundTruth));
     const auto older = [](std::string bytes, std::size_t at, std::size_t count,
                           std::uint8_t version) {
@@ -229,19 +231,27 @@ TEST_CASE("a given split is stored with the model; version 1 files still load",
         fix_checksum(bytes);
         return bytes;
     };
+    const std::string v4 = older(v5, kOutputsAt + kOutputsBytes, 4, 4);
+    const auto old4 = decode_model(v4, "v4.rnn");
+    REQUIRE(old4.ok());
+    CHECK(old4->params.hand_loss.from == HandLossFrom::kRoot);
+    teacher_forced.params.hand_loss.from = HandLossFrom::kRoot;
+    const std::string current = encode_model(teacher_forced);
+    CHECK(encode_model(*old4) == current);
+
     const std::string v3 = older(v4, kOutputsAt, kOutputsBytes, 3);
     const auto old3 = decode_model(v3, "v3.rnn");
     REQUIRE(old3.ok());
     CHECK(old3->params.outputs == TrainingOutputs::kPose);
     CHECK(old3->params.goal_input == GoalInput::kWorld);
     CHECK_FALSE(old3->params.hand_loss.enabled());
-    CHECK(encode_model(*old3) == v4);
+    CHECK(encode_model(*old3) == current);
 
     const std::string v2 = older(v3, kInputsAt, 4, 2);
     const auto old2 = decode_model(v2, "v2.rnn");
     REQUIRE(old2.ok());
     CHECK(old2->params.inputs == TrainingInputs::kGroundTruth);
-    CHECK(encode_model(*old2) == v4);
+    CHECK(encode_model(*old2) == current);
 
     const std::string label = "synthetic 40, seed 8";
     const std::size_t at = v2.find(label) + label.size();
@@ -251,7 +261,7 @@ TEST_CASE("a given split is stored with the model; version 1 files still load",
     const auto old = decode_model(older(v2, at, 4, 1), "v1.rnn");
     REQUIRE(old.ok());
     CHECK(old->dataset.validation_rows.empty());
-    CHECK(encode_model(*old) == v4);
+    CHECK(encode_model(*old) == current);
 }
 
 TEST_CASE("the model file keeps the recipe: training outputs and hand loss weights",
@@ -259,13 +269,15 @@ TEST_CASE("the model file keeps the recipe: training outputs and hand loss weigh
     NetworkChain c = small_chain();
     c.params.outputs = TrainingOutputs::kChange;
     c.params.goal_input = GoalInput::kFromPalm;
-    c.params.hand_loss = {0.5, 2};
+    c.params.hand_loss = {0.5, 2, HandLossFrom::kPelvis};
     const auto loaded = decode_model(encode_model(c), "m.rnn");
     REQUIRE(loaded.ok());
     CHECK(loaded->params.outputs == TrainingOutputs::kChange);
     CHECK(loaded->params.goal_input == GoalInput::kFromPalm);
     CHECK(loaded->params.hand_loss.position_weight == 0.5);
     CHECK(loaded->params.hand_loss.rotation_weight == 2);
-    CHECK(recipe_text(loaded->params).find("goal from palm, outputs change, hand loss 0.5,2") !=
+    CHECK(loaded->params.hand_loss.from == HandLossFrom::kPelvis);
+    CHECK(recipe_text(loaded->params)
+              .find("goal from palm, outputs change, hand loss 0.5,2 from pelvis") !=
           std::string::npos);
 }

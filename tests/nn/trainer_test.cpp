@@ -163,3 +163,49 @@ TEST_CASE("training parameters and schedules are validated", "[nn][trainer]") {
     CHECK(o.rate_at(0, 100) == Approx(0.1));
     CHECK(o.rate_at(99, 100) == Approx(0.01));
 }
+
+TEST_CASE("training gives the same weights on one thread and on two", "[nn][trainer]") {
+    // The paper's widths, so block_product splits every product into blocks.
+    const SupervisedSet tr = known_function(400, 8), va = known_function(100, 9);
+    TrainParams p = small_params(OptimizerKind::kAdam, 1e-3);
+    p.hidden_dims = {800, 600};
+    p.batch_size = 128;
+    p.epochs = 1;
+    p.dropout_rate = 0.5f;
+    p.threads = 1;
+    const TrainerState one = train(tr, va, p);
+    p.threads = 2;
+    const TrainerState two = train(tr, va, p);
+    CHECK(same_weights(one.model.mlp, two.model.mlp));
+    p.threads = 0;  // automatic: switches between 1 and every core as it measures
+    CHECK(same_weights(one.model.mlp, train(tr, va, p).model.mlp));
+}
+
+TEST_CASE("the automatic thread count runs on whichever count was measured faster",
+          "[nn][trainer]") {
+    using C = ThreadChooser;
+    // Units run as a machine would: `one_s` at one thread, `all_s` at four.
+    const auto run = [](C& c, int units, double one_s, double all_s) {
+        std::vector<int> counts;
+        for (int u = 0; u < units; ++u) {
+            counts.push_back(c.next());
+            c.record(counts.back() == 1 ? one_s : all_s);
+        }
+        return counts;
+    };
+    C idle = C::automatic(4);
+    std::vector<int> counts = run(idle, C::kWindow, 0.04, 0.012);
+    CHECK(std::count(counts.begin(), counts.end(), 1) == C::kProbe);  // only its probe
+    // Another process takes the cores: the next window probes and drops to one thread.
+    counts = run(idle, C::kWindow, 0.04, 0.16);
+    CHECK(std::count(counts.begin(), counts.end(), 4) == C::kProbe);
+    CHECK(counts.back() == 1);
+    // And back when they are free again.
+    counts = run(idle, C::kWindow, 0.04, 0.012);
+    CHECK(counts.back() == 4);
+    C fixed = C::fixed(3);
+    counts = run(fixed, C::kWindow, 0.01, 1.0);
+    CHECK(std::count(counts.begin(), counts.end(), 3) == C::kWindow);
+    C single = C::automatic(1);
+    CHECK(run(single, 20, 1, 1) == std::vector<int>(20, 1));
+}
