@@ -42,6 +42,7 @@ struct EvalCli {
     std::int64_t limit = 0;  // 0: every held-out motion
     bool no_ik = false;
     double fps = 30;
+    std::string weights;  // empty: as stored
 };
 
 using nlohmann::json;
@@ -129,7 +130,8 @@ void print_table(const json& j, const nn::ChainAccuracy& acc, const nn::ChainAcc
     out << "model " << j["model"].get<std::string>() << " on " << j["held_out_motions"].get<long>()
         << " held-out motions of " << j["library"].get<std::string>() << " ("
         << split_text(j["split"].get<std::string>()) << ")\n"
-        << "recipe: " << j["recipe"].get<std::string>() << "\n\n";
+        << "recipe: " << j["recipe"].get<std::string>() << ", weights "
+        << j["weights"].get<std::string>() << "\n\n";
     out << std::left << std::setw(34) << "MSE of the output vector" << std::setw(14) << "raw"
         << "normalised\n";
     auto row = [&](const std::string& name, double raw, double norm) {
@@ -213,6 +215,18 @@ void run_eval(const EvalCli& cli) {
         fail(Error{cat("--limit ", cli.limit, " is invalid: valid is 0 (all) or more")});
     check_fps_option(cli.fps);
     auto chain = unwrap(load_model(cli.model));
+    const bool rounded =
+        !cli.weights.empty() && cli.weights != nn::weight_precision_name(chain.weights);
+    if (!cli.weights.empty()) {
+        auto precision = nn::parse_weight_precision(cli.weights);
+        if (!precision)
+            fail(Error{
+                cat("--weights '", cli.weights, "' is invalid: valid is float32 or float16")});
+        if (rounded && *precision == nn::WeightPrecision::kFloat32)
+            fail(Error{cat("--weights float32: ", cli.model,
+                           " stores float16 weights; their float32 values are gone")});
+        nn::round_weights(chain, *precision);
+    }
     const TrainingSet set = load_training_set(cli.library, filter_from_label(chain.dataset.label));
     nn::HeldOut held_out = nn::held_out_rows(chain, set.dataset);
     std::vector<long>& rows = held_out.rows;
@@ -237,6 +251,7 @@ void run_eval(const EvalCli& cli) {
         {"held_out_motions", long(rows.size())},
         {"split", held_out.trained_here ? kModelSplit : kWholeLibrary},
         {"recipe", nn::recipe_text(chain.params)},
+        {"weights", std::string(nn::weight_precision_name(chain.weights))},
         {"paper_mse", kPaperMse},
         {"mse",
          {{"teacher_forced",
@@ -265,9 +280,11 @@ void run_eval(const EvalCli& cli) {
         fail(
             Error{cat("every one of the ", syn.before.failed,
                       " syntheses failed: nothing measured, the model's stored metrics are kept")});
-    if (!held_out.trained_here) {
-        std::cerr << "reachdb: evaluated in " << fixed(eval_s, 1)
-                  << " s; not stored: the model was not trained on " << cli.library << "\n";
+    if (!held_out.trained_here || rounded) {
+        std::cerr << "reachdb: evaluated in " << fixed(eval_s, 1) << " s; not stored: "
+                  << (rounded ? cat("the weights were rounded to ", cli.weights, ", not the file's")
+                              : cat("the model was not trained on ", cli.library))
+                  << "\n";
         return;
     }
     const int64_t id = store_summary(cli, chain, j);
@@ -296,6 +313,9 @@ void add_eval_command(CLI::App& app) {
     cmd->add_flag("--no-ik", o->no_ik, "Skip the figures after the IK post-processing");
     cmd->add_option("--fps", o->fps, "Frame rate of the synthesized motions")
         ->capture_default_str();
+    cmd->add_option("--weights", o->weights,
+                    "Evaluate with the weights rounded to float16 (what a float16 model file "
+                    "would give, to the bit) or as stored (float32)");
     cmd->callback([o] { run_eval(*o); });
 }
 

@@ -47,6 +47,7 @@ struct TrainCli {
     std::string goal_input = "world";
     std::string hand_loss = "0,0";
     std::string hand_loss_from = "root";
+    std::string weights = "float32";
     int patience = 10;
     std::string hidden = "800,600";
     double dropout = 0.5;
@@ -230,6 +231,8 @@ void print_summary(const nn::NetworkChain& chain, std::ostream& out) {
 void run_train(const TrainCli& cli) {
     const nn::TrainParams params = train_params(cli);
     if (cli.output.empty()) fail(Error{"-o/--output is required: the model file to write"});
+    if (!nn::parse_weight_precision(cli.weights))
+        fail(Error{cat("--weights '", cli.weights, "' is invalid: valid is float32 or float16")});
     const std::string checkpoint = cli.checkpoint.empty() ? cli.output + ".ckpt" : cli.checkpoint;
     check_writable("-o", cli.output);
     check_writable("--checkpoint", checkpoint);
@@ -295,6 +298,7 @@ void run_train(const TrainCli& cli) {
     }
 
     auto chain = unwrap(nn::finish_chain(state));
+    nn::round_weights(chain, *nn::parse_weight_precision(cli.weights));  // checked at the start
     check(save_model(cli.output, chain));
     auto lib = unwrap(db::Library::open(cli.library, {.access = db::Access::kReadWrite}));
     auto id = db::register_model(lib, cli.output, chain, cli.name);
@@ -362,6 +366,10 @@ void add_train_command(CLI::App& app) {
                     "What the hand loss may move: root (the root position and the chain to the "
                     "hand), pelvis (not the root position) or spine (the trunk and arm only; the "
                     "legs and pelvis follow the pose MSE)")
+        ->capture_default_str();
+    cmd->add_option("--weights", o->weights,
+                    "How the model file stores the weights: float32, or float16 (half the "
+                    "size; the checkpoint keeps float32)")
         ->capture_default_str();
     cmd->add_option("--patience", o->patience,
                     "Early stopping: epochs without a better validation loss, 0 = off")

@@ -56,6 +56,10 @@ class Writer {
     void floats(const float* p, long n) {
         if (n > 0) out.append(reinterpret_cast<const char*>(p), std::size_t(n) * 4);
     }
+    // Each value as IEEE half, rounded to the nearest (Eigen::half).
+    void halves(const float* p, long n) {
+        for (long i = 0; i < n; ++i) put(Eigen::numext::bit_cast<std::uint16_t>(Eigen::half(p[i])));
+    }
     std::string out;
 };
 
@@ -99,6 +103,15 @@ class Reader {
         std::memcpy(p, b_.data() + pos_, std::size_t(n) * 4);
         pos_ += std::size_t(n) * 4;
     }
+    void halves(float* p, long n, const char* what) {
+        if (!need(std::size_t(n) * 2, what)) return;
+        for (long i = 0; i < n; ++i) {
+            std::uint16_t bits = 0;
+            std::memcpy(&bits, b_.data() + pos_ + std::size_t(i) * 2, 2);
+            p[i] = float(Eigen::numext::bit_cast<Eigen::half>(bits));
+        }
+        pos_ += std::size_t(n) * 2;
+    }
     std::size_t remaining() const { return b_.size() - pos_; }
 
   private:
@@ -119,17 +132,23 @@ class Reader {
 
 // --- pieces -----------------------------------------------------------------
 
-void put_mlp(Writer& w, const nn::Mlp& mlp) {
+// Weights as `precision` says, biases always float32 (they are few).
+void put_mlp(Writer& w, const nn::Mlp& mlp,
+             nn::WeightPrecision precision = nn::WeightPrecision::kFloat32) {
     const std::vector<int> dims = mlp.dims();
     w.u32(std::uint32_t(dims.size()));
     for (int d : dims) w.u32(std::uint32_t(d));
     for (const nn::Layer& l : mlp.layers) {
-        w.floats(l.weights.data(), l.weights.size());
+        if (precision == nn::WeightPrecision::kFloat16)
+            w.halves(l.weights.data(), l.weights.size());
+        else
+            w.floats(l.weights.data(), l.weights.size());
         w.floats(l.bias.data(), l.bias.size());
     }
 }
 
-nn::Mlp get_mlp(Reader& r) {
+nn::Mlp get_mlp(Reader& r, nn::WeightPrecision precision = nn::WeightPrecision::kFloat32) {
+    const std::size_t weight_bytes = precision == nn::WeightPrecision::kFloat16 ? 2 : 4;
     nn::Mlp mlp;
     const std::uint32_t n = r.bounded("layer count", kMaxLayers);
     if (r.failed()) return mlp;
@@ -142,14 +161,18 @@ nn::Mlp get_mlp(Reader& r) {
     }
     for (std::size_t l = 0; l + 1 < dims.size() && !r.failed(); ++l) {
         // Check the size before allocating: a damaged width must not ask for gigabytes.
-        const std::size_t bytes = std::size_t(dims[l] + 1) * std::size_t(dims[l + 1]) * 4;
+        const std::size_t bytes =
+            (std::size_t(dims[l]) * weight_bytes + 4) * std::size_t(dims[l + 1]);
         if (bytes > r.remaining()) {
             r.fail(cat("is truncated: layer ", l + 1, " of ", dims[l], " x ", dims[l + 1],
                        " needs ", bytes, " bytes, ", r.remaining(), " left"));
             break;
         }
         nn::Layer layer{MatrixRM(dims[l], dims[l + 1]), RowVector(dims[l + 1])};
-        r.floats(layer.weights.data(), layer.weights.size(), "weights");
+        if (precision == nn::WeightPrecision::kFloat16)
+            r.halves(layer.weights.data(), layer.weights.size(), "weights");
+        else
+            r.floats(layer.weights.data(), layer.weights.size(), "weights");
         r.floats(layer.bias.data(), layer.bias.size(), "biases");
         mlp.layers.push_back(std::move(layer));
     }
@@ -170,17 +193,19 @@ nn::Normalizer get_normalizer(Reader& r) {
     return n;
 }
 
-void put_model(Writer& w, const nn::NetworkModel& m) {
+void put_model(Writer& w, const nn::NetworkModel& m,
+               nn::WeightPrecision precision = nn::WeightPrecision::kFloat32) {
     put_normalizer(w, m.input_norm);
     put_normalizer(w, m.output_norm);
-    put_mlp(w, m.mlp);
+    put_mlp(w, m.mlp, precision);
 }
 
-nn::NetworkModel get_model(Reader& r) {
+nn::NetworkModel get_model(Reader& r,
+                           nn::WeightPrecision precision = nn::WeightPrecision::kFloat32) {
     nn::NetworkModel m;
     m.input_norm = get_normalizer(r);
     m.output_norm = get_normalizer(r);
-    m.mlp = get_mlp(r);
+    m.mlp = get_mlp(r, precision);
     return m;
 }
 
@@ -441,6 +466,7 @@ std::string encode_model(const nn::NetworkChain& chain) {
     w.u32(std::uint32_t(chain.networks.size()));
     put_params(w, chain.params);
     put_dataset(w, chain.dataset);
+    w.u32(std::uint32_t(chain.weights));
     for (std::size_t i = 0; i < chain.networks.size(); ++i) {
         const nn::NetworkMetrics& m = chain.metrics[i];
         w.f64(m.train_loss);
@@ -448,7 +474,7 @@ std::string encode_model(const nn::NetworkChain& chain) {
         w.i32(m.best_epoch);
         w.i32(m.epochs_run);
         w.u8(m.early_stopped);
-        put_model(w, chain.networks[i]);
+        put_model(w, chain.networks[i], chain.weights);
     }
     return frame(kModelMagic, w.out);
 }
@@ -465,6 +491,8 @@ Result<nn::NetworkChain> decode_model(std::string_view bytes, std::string_view n
     nn::NetworkChain chain;
     chain.params = get_params(r, payload.version);
     chain.dataset = get_dataset(r, payload.version);
+    if (payload.version >= 6)  // before: float32 weights
+        chain.weights = nn::WeightPrecision(r.bounded("weight precision", 1));
     for (std::uint32_t i = 0; i < networks && !r.failed(); ++i) {
         nn::NetworkMetrics m;
         m.train_loss = r.f64("train loss");
@@ -473,7 +501,7 @@ Result<nn::NetworkChain> decode_model(std::string_view bytes, std::string_view n
         m.epochs_run = r.i32("epochs run");
         m.early_stopped = r.u8("early-stop flag");
         chain.metrics.push_back(m);
-        chain.networks.push_back(get_model(r));
+        chain.networks.push_back(get_model(r, chain.weights));
         if (!r.failed())
             REACHDB_TRY(check_network_shape(chain.networks.back(), chain.params, int(i), name));
     }

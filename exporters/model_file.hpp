@@ -19,11 +19,13 @@ namespace reachdb {
 // Version 2 added the dataset's held-out rows (a split given by the caller),
 // version 3 the training inputs (ground truth or chained), version 4 the
 // training outputs (pose or change), the goal input (world or from the
-// palm) and the hand loss weights, version 5 what the hand loss moves;
+// palm) and the hand loss weights, version 5 what the hand loss moves,
+// version 6 the weights' precision (float32 or float16; biases and
+// normalisers always float32);
 // older files still load (their split is the seeded one, their inputs the
 // ground truth, their outputs whole poses from the world goal, trained on
 // the pose MSE alone, a hand loss that moved the root).
-inline constexpr std::uint32_t kModelFileVersion = 5;
+inline constexpr std::uint32_t kModelFileVersion = 6;
 inline constexpr std::uint32_t kOldestModelFileVersion = 1;
 
 std::string encode_model(const nn::NetworkChain& chain);

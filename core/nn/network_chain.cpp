@@ -67,6 +67,24 @@ Status NetworkChain::validate_shape() const {
     return {};
 }
 
+Result<WeightPrecision> parse_weight_precision(std::string_view text) {
+    if (text == "float32") return WeightPrecision::kFloat32;
+    if (text == "float16") return WeightPrecision::kFloat16;
+    return Error{cat("weight precision '", text, "': valid is float32 or float16")};
+}
+
+std::string_view weight_precision_name(WeightPrecision precision) {
+    return precision == WeightPrecision::kFloat16 ? "float16" : "float32";
+}
+
+void round_weights(NetworkChain& chain, WeightPrecision precision) {
+    chain.weights = precision;
+    if (precision == WeightPrecision::kFloat32) return;
+    for (NetworkModel& m : chain.networks)
+        for (Layer& l : m.mlp.layers)
+            l.weights = l.weights.unaryExpr([](float w) { return float(Eigen::half(w)); });
+}
+
 void renormalize_quaternions(Eigen::Ref<MatrixRM> poses) {
     for (long r = 0; r < poses.rows(); ++r)
         for (int j = 0; j < kJointCount; ++j) {

@@ -2,7 +2,9 @@
 // The chain of kNetworkCount networks (paper, Figure 1): network i maps
 // keyframe i and the reach parameters to keyframe i + 1; evaluated in
 // sequence, each output (quaternions renormalised) feeds the next network.
+#include <cstdint>
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include "core/nn/chain_dataset.hpp"
@@ -17,11 +19,19 @@ struct NetworkMetrics {
     bool early_stopped = false;
 };
 
+// How a chain's weights are stored: float16 halves the file (and what a
+// single motion reads); the chain computes in float32 either way, on the
+// stored values.
+enum class WeightPrecision : std::uint8_t { kFloat32, kFloat16 };
+Result<WeightPrecision> parse_weight_precision(std::string_view text);
+std::string_view weight_precision_name(WeightPrecision precision);
+
 struct NetworkChain {
     std::vector<NetworkModel> networks;   // kNetworkCount
     std::vector<NetworkMetrics> metrics;  // one per network
     TrainParams params;                   // how the networks were trained
     DatasetIdentity dataset;              // on what
+    WeightPrecision weights = WeightPrecision::kFloat32;
 
     // kNetworkCount networks of kInputDims inputs and kPoseDims outputs with
     // matching normalisers and finite parameters (reads every weight).
@@ -29,6 +39,10 @@ struct NetworkChain {
     // The shapes only: cheap enough to run before every synthesis.
     Status validate_shape() const;
 };
+
+// Every weight rounded to the nearest float16 value (biases and normalisers
+// kept): the chain a float16 model file holds, to the bit.
+void round_weights(NetworkChain& chain, WeightPrecision precision);
 
 // In place, every pose row of a #rows by kPoseDims block: unit quaternions with w >= 0.
 void renormalize_quaternions(Eigen::Ref<MatrixRM> poses);

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cstring>
 #include <filesystem>
@@ -214,11 +215,18 @@ TEST_CASE("a given split is stored with the model; version 1 files still load",
     NetworkChain teacher_forced = small_chain();
     teacher_forced.params.inputs = TrainingInputs::kGroundTruth;
     teacher_forced.params.hand_loss.from = HandLossFrom::kSpine;
-    const std::string v5 = encode_model(teacher_forced);
+    const std::string v6 = encode_model(teacher_forced);
+    // v5 has no weight precision (u32 after the dataset): where float16
+    // differs first, after the 24-byte header (its sizes and checksum differ too).
+    NetworkChain halves = teacher_forced;
+    round_weights(halves, WeightPrecision::kFloat16);
+    const std::string v6_halves = encode_model(halves);
+    const std::size_t precision_at = std::size_t(
+        std::mismatch(v6.begin() + 24, v6.end(), v6_halves.begin() + 24).first - v6.begin());
     constexpr std::size_t kInputsAt = 24 + 12 + 12 + 16;  // header, dims, hidden widths, 4 params
     constexpr std::size_t kOutputsAt = kInputsAt + 4, kOutputsBytes = 4 + 4 + 8 + 8;
     std::uint32_t inputs = 1;
-    std::memcpy(&inputs, v5.data() + kInputsAt, 4);
+    std::memcpy(&inputs, v6.data() + kInputsAt, 4);
     REQUIRE(inputs == std::uint32_t(TrainingInputs::kGroundTruth));
     const auto older = [](std::string bytes, std::size_t at, std::size_t count,
                           std::uint8_t version) {
@@ -231,6 +239,11 @@ TEST_CASE("a given split is stored with the model; version 1 files still load",
         fix_checksum(bytes);
         return bytes;
     };
+    const std::string v5 = older(v6, precision_at, 4, 5);
+    const auto old5 = decode_model(v5, "v5.rnn");
+    REQUIRE(old5.ok());
+    CHECK(old5->weights == WeightPrecision::kFloat32);
+    CHECK(encode_model(*old5) == v6);
     const std::string v4 = older(v5, kOutputsAt + kOutputsBytes, 4, 4);
     const auto old4 = decode_model(v4, "v4.rnn");
     REQUIRE(old4.ok());
@@ -262,6 +275,34 @@ TEST_CASE("a given split is stored with the model; version 1 files still load",
     REQUIRE(old.ok());
     CHECK(old->dataset.validation_rows.empty());
     CHECK(encode_model(*old) == current);
+}
+
+TEST_CASE("a float16 model file holds the float16-rounded chain, in about half the bytes",
+          "[nn][model_file]") {
+    const NetworkChain c = small_chain();
+    NetworkChain h = c;
+    round_weights(h, WeightPrecision::kFloat16);
+    const std::string full = encode_model(c), half = encode_model(h);
+    long weights = 0;
+    for (const NetworkModel& m : c.networks)
+        for (const Layer& l : m.mlp.layers) weights += l.weights.size();
+    CHECK(full.size() - half.size() == std::size_t(weights) * 2);
+    const auto loaded = decode_model(half, "h.rdbn");
+    REQUIRE(loaded.ok());
+    CHECK(loaded->weights == WeightPrecision::kFloat16);
+    bool changed = false;
+    for (std::size_t i = 0; i < c.networks.size(); ++i)
+        for (std::size_t l = 0; l < c.networks[i].mlp.layers.size(); ++l) {
+            const MatrixRM& got = loaded->networks[i].mlp.layers[l].weights;
+            CHECK(got == h.networks[i].mlp.layers[l].weights);  // to the bit
+            changed = changed || got != c.networks[i].mlp.layers[l].weights;
+            CHECK((got - c.networks[i].mlp.layers[l].weights).cwiseAbs().maxCoeff() <=
+                  c.networks[i].mlp.layers[l].weights.cwiseAbs().maxCoeff() / 1024);
+        }
+    CHECK(changed);  // the rounding happened
+    CHECK(encode_model(*loaded) == half);
+    CHECK(parse_weight_precision("bfloat16").error().message ==
+          "weight precision 'bfloat16': valid is float32 or float16");
 }
 
 TEST_CASE("the model file keeps the recipe: training outputs and hand loss weights",

@@ -51,6 +51,8 @@ reachdb_train_error(bad-hand-loss "^reachdb: --hand-loss '1,-2' is invalid: vali
   train ${work}/missing.db -o ${never}.rdbn --hand-loss=1,-2)
 reachdb_train_error(hand-loss-one-weight "^reachdb: --hand-loss '1' is invalid: valid is POSITION,ROTATION weights >= 0, e.g. 1,1 \\(0,0: the pose MSE alone\\)\n$"
   train ${work}/missing.db -o ${never}.rdbn --hand-loss 1)
+reachdb_train_error(bad-weights "^reachdb: --weights 'half' is invalid: valid is float32 or float16\n$"
+  train ${work}/missing.db -o ${never}.rdbn --weights half)
 reachdb_train_error(bad-hand-loss-from "^reachdb: --hand-loss-from 'legs' is invalid: valid is root, pelvis or spine\n$"
   train ${work}/missing.db -o ${never}.rdbn --hand-loss 1,1 --hand-loss-from legs)
 reachdb_train_error(unwritable-output "^reachdb: -o '/nonexistent/m.rdbn' cannot be written: folder '/nonexistent' does not exist or is not writable\n$"

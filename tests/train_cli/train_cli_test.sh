@@ -35,6 +35,24 @@ case $mode in
     grep -q "resuming from '$work/b.rdbn.ckpt' at network" "$work/resume.txt"
     cmp "$work/a.rdbn" "$work/b.rdbn"
     [ ! -e "$work/b.rdbn.ckpt" ]
+    # float16 weights: the same training stored in about half the bytes, and
+    # its eval is what eval of the float32 model with rounded weights gives.
+    # shellcheck disable=SC2086
+    "$exe" train "$lib" -o "$work/h.rdbn" $quick --weights float16 --name h > /dev/null
+    full=$(stat -c %s "$work/a.rdbn") half=$(stat -c %s "$work/h.rdbn")
+    [ $((half * 10)) -lt $((full * 6)) ] || { echo "float16 file $half bytes, float32 $full"; exit 1; }
+    "$exe" eval "$lib" --model "$work/h.rdbn" --json --no-ik > "$work/h.json"
+    "$exe" eval "$lib" --model "$work/a.rdbn" --json --no-ik --weights float16 > "$work/a16.json" 2> "$work/a16.txt"
+    grep -q "not stored: the weights were rounded to float16, not the file's" "$work/a16.txt"
+    "$python3" - "$work/h.json" "$work/a16.json" <<'PY'
+import json, sys
+h, a = (json.load(open(p)) for p in sys.argv[1:3])
+assert h["weights"] == a["weights"] == "float16", (h["weights"], a["weights"])
+assert h["mse"] == a["mse"], "float16 file and rounded float32 model differ"
+assert h["synthesis"]["before_ik"] == a["synthesis"]["before_ik"]
+PY
+    if "$exe" eval "$lib" --model "$work/h.rdbn" --weights float32 2> "$work/up.txt"; then exit 1; fi
+    grep -q "^reachdb: --weights float32: $work/h.rdbn stores float16 weights; their float32 values are gone$" "$work/up.txt"
     ;;
   signal)
     # SIGINT after the first checkpoint: stops after that epoch with the
