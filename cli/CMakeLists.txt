@@ -15,6 +15,7 @@ add_executable(reachdb
   export_command.cpp
   export_preset.cpp
   blend_space.cpp
+  blend_space_json.cpp
   synth_command.cpp
   sweep_command.cpp
   sweep_spec.cpp

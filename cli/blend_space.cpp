@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 
 #include "core/text.hpp"
@@ -12,11 +13,63 @@ namespace {
 constexpr BlendAxis kAllAxes[] = {BlendAxis::kHeight, BlendAxis::kVelocity, BlendAxis::kGoalX,
                                   BlendAxis::kGoalY,  BlendAxis::kGoalZ,    BlendAxis::kDuration};
 constexpr size_t kMaxBlendAxes = 3;
+// The reach parameters a blend space can be split by (duration follows from them).
+// cat() writes doubles with 6 significant digits, as names and messages show them.
+constexpr BlendAxis kSplitAxes[] = {BlendAxis::kHeight, BlendAxis::kVelocity, BlendAxis::kGoalX,
+                                    BlendAxis::kGoalY, BlendAxis::kGoalZ};
 
 // The index of value among the sorted distinct values (within the tolerance).
 size_t grid_index(const std::vector<double>& values, double v) {
     auto it = std::lower_bound(values.begin(), values.end(), v - kGridValueTolerance);
     return static_cast<size_t>(it - values.begin());
+}
+
+// The distinct values (within the tolerance) of v, ascending.
+std::vector<double> distinct(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    std::vector<double> out;
+    for (double x : v)
+        if (out.empty() || x - out.back() > kGridValueTolerance) out.push_back(x);
+    return out;
+}
+
+// Each motion's cell among the distinct values of the given parameters.
+std::vector<std::vector<size_t>> cells(std::span<const BlendAxis> params,
+                                       std::span<const db::MotionSummary> motions) {
+    std::vector<std::vector<size_t>> out(motions.size());
+    for (BlendAxis p : params) {
+        std::vector<double> v;
+        for (const auto& m : motions) v.push_back(axis_value(p, m));
+        const std::vector<double> values = distinct(v);
+        for (size_t i = 0; i < motions.size(); ++i) out[i].push_back(grid_index(values, v[i]));
+    }
+    return out;
+}
+
+std::string point_text(std::span<const BlendAxis> axes, const db::MotionSummary& m) {
+    std::string out;
+    for (BlendAxis a : axes)
+        out += cat(out.empty() ? "" : ", ", axis_name(a), " ", axis_value(a, m));
+    return out;
+}
+
+// Two triangles per cell of a 2-D grid, in clips' indices (counter-clockwise in the axes' plane).
+std::vector<std::array<size_t, 3>> grid_triangles(const BlendSpaceLayout& layout,
+                                                  std::span<const std::vector<double>> coords) {
+    const size_t n0 = layout.axes[0].values.size(), n1 = layout.axes[1].values.size();
+    std::vector<size_t> at(n0 * n1);
+    for (size_t c = 0; c < coords.size(); ++c)
+        at[grid_index(layout.axes[0].values, coords[c][0]) * n1 +
+           grid_index(layout.axes[1].values, coords[c][1])] = c;
+    std::vector<std::array<size_t, 3>> out;
+    for (size_t i = 0; i + 1 < n0; ++i)
+        for (size_t j = 0; j + 1 < n1; ++j) {
+            const size_t a = at[i * n1 + j], b = at[(i + 1) * n1 + j], c = at[(i + 1) * n1 + j + 1],
+                         d = at[i * n1 + j + 1];
+            out.push_back({a, b, c});
+            out.push_back({a, c, d});
+        }
+    return out;
 }
 }  // namespace
 
@@ -95,15 +148,11 @@ BlendSpaceLayout blend_space_layout(std::span<const BlendAxis> axes,
     for (size_t a = 0; a < axes.size(); ++a) {
         std::vector<double> v;
         for (const auto& c : coordinates) v.push_back(c[a]);
-        std::sort(v.begin(), v.end());
-        BlendAxisLayout axis{.axis = axes[a],
-                             .min = v.empty() ? 0 : v.front(),
-                             .max = v.empty() ? 0 : v.back(),
-                             .values = {}};
-        for (double x : v)
-            if (axis.values.empty() || x - axis.values.back() > kGridValueTolerance)
-                axis.values.push_back(x);
-        layout.axes.push_back(std::move(axis));
+        const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+        layout.axes.push_back({.axis = axes[a],
+                               .min = v.empty() ? 0 : *lo,
+                               .max = v.empty() ? 0 : *hi,
+                               .values = distinct(std::move(v))});
     }
     // A grid: as many clips as combinations, and no combination twice.
     size_t combinations = 1;
@@ -127,69 +176,63 @@ BlendSpaceLayout blend_space_layout(std::span<const BlendAxis> axes,
     return layout;
 }
 
-nlohmann::ordered_json blend_space_json(const BlendSpaceLayout& layout) {
-    using json = nlohmann::ordered_json;
-    json axes = json::array();
-    std::string names;
-    for (const auto& a : layout.axes) {
-        json o;
-        o["name"] = axis_name(a.axis);
-        o["unit"] = axis_unit(a.axis);
-        o["min"] = a.min;
-        o["max"] = a.max;
-        o["distinct_values"] = a.values.size();
-        // Divisions are segments between grid values (Unreal's "Grid Divisions").
-        if (layout.on_grid) {
-            o["grid_divisions"] = a.values.size() > 1 ? a.values.size() - 1 : 1;
-            o["values"] = a.values;
-        } else {
-            o["grid_divisions"] = nullptr;
-            o["values"] = nullptr;
+Result<std::vector<BlendSpace>> split_blend_spaces(std::span<const BlendAxis> axes,
+                                                   std::span<const db::MotionSummary> motions) {
+    const std::vector<std::vector<size_t>> point = cells(axes, motions);
+    const bool shared = std::set(point.begin(), point.end()).size() < point.size();
+    std::vector<BlendAxis> others;
+    if (shared)
+        for (BlendAxis p : kSplitAxes)
+            if (std::find(axes.begin(), axes.end(), p) == axes.end()) others.push_back(p);
+    // A space per combination of the others' values, in ascending order of them.
+    const std::vector<std::vector<size_t>> group = cells(others, motions);
+    std::map<std::vector<size_t>, std::vector<size_t>> members;
+    for (size_t i = 0; i < motions.size(); ++i) members[group[i]].push_back(i);
+    // Name a space by the other parameters that differ between spaces.
+    std::vector<BlendAxis> named;
+    for (size_t o = 0; o < others.size(); ++o)
+        if (std::any_of(group.begin(), group.end(), [&](const auto& g) { return g[o] != 0; }))
+            named.push_back(others[o]);
+
+    std::vector<BlendSpace> spaces;
+    for (const auto& [key, clips] : members) {
+        BlendSpace space;
+        space.clips = clips;
+        const db::MotionSummary& first = motions[clips.front()];
+        for (BlendAxis p : named) space.fixed.emplace_back(p, axis_value(p, first));
+        space.name = named.empty() ? "all" : "";
+        for (const auto& [p, v] : space.fixed)
+            space.name += cat(space.name.empty() ? "" : " ", axis_name(p), "=", v);
+        std::map<std::vector<size_t>, size_t> seen;
+        for (size_t c : clips) {
+            const auto [it, fresh] = seen.emplace(point[c], c);
+            if (!fresh)
+                return Error{
+                    cat("--blend-space: motions ", motions[it->second].id, " and ", motions[c].id,
+                        " sit on the same point (", point_text(axes, motions[c]),
+                        ") with the same other parameters: an engine blend space takes one "
+                        "clip per point; select one of them (--ids, filters)")};
         }
-        axes.push_back(std::move(o));
-        names += cat(names.empty() ? "" : ", ", axis_name(a.axis));
+        std::vector<std::vector<double>>& coords = space.coordinates;
+        for (size_t c : clips) {
+            coords.emplace_back();
+            for (BlendAxis a : axes) coords.back().push_back(axis_value(a, motions[c]));
+            space.mean_duration_s += motions[c].duration_s / static_cast<double>(clips.size());
+        }
+        space.layout = blend_space_layout(axes, coords);
+        for (const BlendAxisLayout& a : space.layout.axes)
+            if (a.values.size() < 2)
+                return Error{cat("--blend-space: axis '", axis_name(a.axis),
+                                 "' has the single value ", a.min, " ", axis_unit(a.axis),
+                                 " in blend space '", space.name, "' (", clips.size(),
+                                 clips.size() == 1 ? " clip" : " clips",
+                                 "): an engine axis needs two values or more; drop the axis or "
+                                 "select more motions")};
+        if (axes.size() == 2 && space.layout.on_grid)
+            space.triangles = grid_triangles(space.layout, coords);
+        spaces.push_back(std::move(space));
     }
-    const size_t n = layout.axes.size();
-    json engines;
-    if (n == 1) {
-        engines["unity"] =
-            cat("Animator: Create Blend Tree, Blend Type 1D, Parameter '", names,
-                "'; uncheck Automate Thresholds; add one Motion per clip with Threshold = "
-                "its blend_coordinates[0]");
-        engines["unreal"] =
-            cat("Create a Blend Space 1D on the clips' Skeleton; Horizontal Axis '", names,
-                "', Minimum/Maximum Axis Value = axes[0].min/max, Grid Divisions = "
-                "axes[0].grid_divisions (if on_grid); drop each clip at its blend_coordinates");
-        engines["godot"] =
-            cat("AnimationTree root AnimationNodeBlendSpace1D: min_space/max_space = "
-                "axes[0].min/max, snap = (max-min)/grid_divisions; add_blend_point(animation "
-                "node of each clip, blend_coordinates[0])");
-    } else {
-        engines["unity"] = cat(
-            "Animator: Create Blend Tree, Blend Type 2D Freeform Cartesian, Parameters '", names,
-            "' (x, y); add one Motion per clip with Pos X/Pos Y = its "
-            "blend_coordinates; Freeform Cartesian suits parameters that are not directions",
-            n == 3 ? "; for the third axis, nest one 2D tree per axes[2].values in a 1D tree" : "");
-        engines["unreal"] =
-            cat("Create a Blend Space on the clips' Skeleton; Horizontal Axis = axes[0], "
-                "Vertical Axis = axes[1] with Minimum/Maximum Axis Value = min/max and Grid "
-                "Divisions = grid_divisions (if on_grid); place each clip at its blend_coordinates",
-                n == 3 ? "; a third axis needs one Blend Space per axes[2].values, blended in the "
-                         "Anim Graph"
-                       : "");
-        engines["godot"] =
-            cat("AnimationTree root AnimationNodeBlendSpace2D: min_space/max_space = (axes[0].min, "
-                "axes[1].min)/(axes[0].max, axes[1].max), snap = (max-min)/grid_divisions; "
-                "add_blend_point(animation node of each clip, Vector2(blend_coordinates))",
-                n == 3 ? "; a third axis needs one BlendSpace2D per axes[2].values inside an "
-                         "AnimationNodeBlendSpace1D"
-                       : "");
-    }
-    json out;
-    out["axes"] = std::move(axes);
-    out["on_grid"] = layout.on_grid;
-    out["engines"] = std::move(engines);
-    return out;
+    return spaces;
 }
 
 }  // namespace reachdb::cli

@@ -1,12 +1,15 @@
 #pragma once
-// Blend-space layout of an export (`reachdb export --blend-space`): one to
-// three motion parameters as axes, their ranges, whether the clips sit on a
-// full grid of them (and its divisions), and each clip's coordinates; plus
-// a note per engine on building the blend space from the manifest.
-#include <nlohmann/json.hpp>
+// Blend spaces of an export (`reachdb export --blend-space`): one to three
+// motion parameters as axes; the clips split into one blend space per
+// combination of the other parameters when they would otherwise share
+// points (an engine blend space takes one clip per point); each space's
+// ranges, whether its clips sit on a full grid (and its divisions), and the
+// triangulation of a 2-D grid (docs/export.md, "Blend spaces").
+#include <array>
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/result.hpp"
@@ -45,7 +48,24 @@ struct BlendSpaceLayout {
 BlendSpaceLayout blend_space_layout(std::span<const BlendAxis> axes,
                                     std::span<const std::vector<double>> coordinates);
 
-// The manifest's "blend_space" object (docs/export.md, schemas/export-manifest.schema.json).
-nlohmann::ordered_json blend_space_json(const BlendSpaceLayout& layout);
+struct BlendSpace {
+    std::string name;  // "all", or the other parameters it holds: "goal.x=-0.5 goal.y=0.9"
+    std::vector<std::pair<BlendAxis, double>> fixed;  // those parameters and their values
+    BlendSpaceLayout layout;
+    std::vector<size_t> clips;                     // indices into the motions given, one per point
+    std::vector<std::vector<double>> coordinates;  // of each clip, in the order of the axes
+    // Two axes on a grid: two triangles per grid cell, indices into clips
+    // (engines' own triangulation of a grid makes zero-area triangles).
+    std::vector<std::array<size_t, 3>> triangles;
+    double mean_duration_s = 0;  // of its clips: the time-normalised duration
+};
+
+// The blend spaces of motions whose axis values are all finite: one space
+// of all of them when no two share a point, else one per combination of
+// the parameters that are not axes (height, velocity, goal.x, goal.y,
+// goal.z). Refused (kInvalidInput, one line) when two motions still share a
+// point, or an axis of a space has a single value (engines need min < max).
+Result<std::vector<BlendSpace>> split_blend_spaces(std::span<const BlendAxis> axes,
+                                                   std::span<const db::MotionSummary> motions);
 
 }  // namespace reachdb::cli

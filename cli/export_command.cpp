@@ -15,6 +15,7 @@
 #include <set>
 
 #include "cli/blend_space.hpp"
+#include "cli/blend_space_json.hpp"
 #include "cli/clip_writer.hpp"
 #include "cli/commands.hpp"
 #include "cli/export_preset.hpp"
@@ -33,6 +34,7 @@
 #include "exporters/clip_names.hpp"
 #include "exporters/export_manifest.hpp"
 #include "exporters/export_rig.hpp"
+#include "exporters/godot_import.hpp"
 #include "exporters/motion_poses.hpp"
 #include "exporters/staged_folder.hpp"
 
@@ -54,6 +56,7 @@ struct ExportOptions {
     std::string preset, blend_space, fps;
     std::string bvh_root_offset = "zero";
     bool force = false;
+    bool normalize_time = false;
 };
 
 struct ExportSettings {
@@ -62,6 +65,7 @@ struct ExportSettings {
     std::optional<double> fps;
     std::vector<BlendAxis> blend_axes;
     BvhRootOffset bvh_root_offset = BvhRootOffset::kZero;
+    bool normalize_time = false;  // each blend space's clips resampled to its mean duration
 };
 
 ExportSettings to_settings(const ExportOptions& o) {
@@ -83,6 +87,11 @@ ExportSettings to_settings(const ExportOptions& o) {
         s.fps = fps;
     }
     if (!o.blend_space.empty()) s.blend_axes = unwrap(parse_blend_axes(o.blend_space));
+    if (o.normalize_time && s.blend_axes.empty())
+        fail(
+            Error{"--normalize-time needs --blend-space: it resamples the clips of each blend "
+                  "space to one duration"});
+    s.normalize_time = o.normalize_time;
     return s;
 }
 
@@ -159,8 +168,11 @@ Result<WrittenClip> write_imported(db::Library& lib, const db::MotionSummary& m,
     return w;
 }
 
+// duration_s: the clip stretched onto this duration (a time-normalised blend
+// space), else at its own.
 Result<WrittenClip> write_generated(db::Library& lib, const db::MotionSummary& m,
-                                    const ExportSettings& s, const fs::path& dir) {
+                                    const ExportSettings& s, const fs::path& dir,
+                                    std::optional<double> duration_s) {
     REACHDB_ASSIGN_OR_RETURN(auto stored, db::read_motion(lib, m.id));
     const Motion& motion = stored.record.motion;
     auto poses = motion_poses(motion);
@@ -171,7 +183,10 @@ Result<WrittenClip> write_generated(db::Library& lib, const db::MotionSummary& m
     WrittenClip w;
     w.clip.file = file_name(reach_clip_stem(m.id, m.height_m, m.velocity_mps, m.goal_ws), s.format);
     w.clip.fps = s.fps.value_or(motion.fps);
-    const std::vector<Pose> frames = resample_poses(*poses, motion.fps, w.clip.fps);
+    const std::vector<Pose> frames =
+        duration_s ? resample_to_count(
+                         *poses, static_cast<size_t>(std::llround(*duration_s * w.clip.fps)) + 1)
+                   : resample_poses(*poses, motion.fps, w.clip.fps);
     w.clip.frame_count = static_cast<int64_t>(frames.size());
     w.clip.units = clip_units(s.format, s.preset);
     REACHDB_TRY(write_clip(dir / w.clip.file, s.format, s.preset, s.bvh_root_offset, *skeleton,
@@ -221,42 +236,65 @@ void run_export(const ExportOptions& o, const MotionFilterOptions& filters) {
         fail(Error{cat("--out '", o.out, "' is a file: valid is a folder (created when missing)")});
     auto lib = unwrap(db::Library::open(o.library, {.access = db::Access::kReadOnly}));
     const std::vector<db::MotionSummary> rows = select_motions(lib, o, filters);
+    ExportManifest manifest;
+    // With a blend space, motions without its parameters are skipped and the
+    // rest split into blend spaces, refused before anything is written.
+    std::vector<db::MotionSummary> motions;
+    for (const db::MotionSummary& m : rows) {
+        const auto missing =
+            std::find_if(settings.blend_axes.begin(), settings.blend_axes.end(),
+                         [&](BlendAxis a) { return !std::isfinite(axis_value(a, m)); });
+        if (missing == settings.blend_axes.end()) {
+            motions.push_back(m);
+            continue;
+        }
+        manifest.skipped.push_back(
+            {m.id, std::string(source_name(m.source)),
+             cat("no ", axis_name(*missing),
+                 " value for the blend space (imported clips have no reach parameters)")});
+    }
+    std::vector<BlendSpace> spaces;
+    std::vector<size_t> space_of(motions.size());
+    if (!settings.blend_axes.empty())
+        spaces = unwrap(split_blend_spaces(settings.blend_axes, motions));
+    for (size_t s = 0; s < spaces.size(); ++s)
+        for (size_t c : spaces[s].clips) space_of[c] = s;
+    std::vector<std::string> clip_files(motions.size());
     auto created = StagedFolder::create(out);
     if (!created) fail(Error{cat("--out ", created.error().message), created.error().kind});
     StagedFolder folder = std::move(created).value();  // removed again on any failure below
 
-    ExportManifest manifest;
     std::vector<std::string> files;
-    std::vector<std::vector<double>> coordinates;
     std::map<int64_t, std::string> model_names;
-    for (const db::MotionSummary& m : rows) {
-        std::vector<double> coords;
-        std::string missing;
-        for (BlendAxis a : settings.blend_axes) {
-            coords.push_back(axis_value(a, m));
-            if (!std::isfinite(coords.back()) && missing.empty())
-                missing = std::string(axis_name(a));
-        }
-        if (!missing.empty()) {
-            manifest.skipped.push_back(
-                {m.id, std::string(source_name(m.source)),
-                 cat("no ", missing,
-                     " value for the blend space (imported clips have no reach parameters)")});
-            continue;
-        }
-        WrittenClip w = unwrap(m.source == MotionSource::kImported
-                                   ? write_imported(lib, m, settings, folder.staging())
-                                   : write_generated(lib, m, settings, folder.staging()));
+    for (size_t i = 0; i < motions.size(); ++i) {
+        const db::MotionSummary& m = motions[i];
+        const BlendSpace* space = spaces.empty() ? nullptr : &spaces[space_of[i]];
+        std::optional<double> duration_s;
+        if (space && settings.normalize_time) duration_s = space->mean_duration_s;
+        WrittenClip w =
+            unwrap(m.source == MotionSource::kImported
+                       ? write_imported(lib, m, settings, folder.staging())
+                       : write_generated(lib, m, settings, folder.staging(), duration_s));
         if (w.skip_reason) {
             manifest.skipped.push_back({m.id, std::string(source_name(m.source)), *w.skip_reason});
             std::cerr << "reachdb: motion " << m.id << " skipped: " << *w.skip_reason << "\n";
             continue;
         }
         describe(w.clip, lib, m, model_names);
-        w.clip.blend_coordinates = coords;
+        if (space) {
+            for (BlendAxis a : settings.blend_axes)
+                w.clip.blend_coordinates.push_back(axis_value(a, m));
+            w.clip.blend_space = space->name;
+        }
         files.push_back(w.clip.file);
+        clip_files[i] = w.clip.file;
+        if (settings.preset.godot_import && settings.format != ExportFormat::kBvh) {
+            w.clip.import_settings = w.clip.file + kGodotImportExtension;
+            check(write_file_atomic(folder.staging() / w.clip.import_settings,
+                                    godot_import_settings(w.clip.fps)));
+            files.push_back(w.clip.import_settings);
+        }
         manifest.clips.push_back(std::move(w.clip));
-        coordinates.push_back(std::move(coords));
     }
 
     manifest.created_at = db::utc_timestamp();
@@ -269,13 +307,16 @@ void run_export(const ExportOptions& o, const MotionFilterOptions& filters) {
     manifest.sweeps = sweeps_of(lib, manifest.clips);
     if (!settings.blend_axes.empty())
         manifest.blend_space =
-            blend_space_json(blend_space_layout(settings.blend_axes, coordinates));
+            blend_space_json(settings.blend_axes, spaces, clip_files, settings.normalize_time);
     check(write_file_atomic(folder.staging() / kManifestName,
                             json_text(manifest_json(manifest)) + "\n"));
     files.push_back(kManifestName);  // last: a manifest means every clip is there
     check(folder.publish(files, o.force));
-    std::cout << "reachdb: exported " << files.size() - 1 << " " << format_name(settings.format)
-              << " clips and " << kManifestName << " to " << out.string();
+    std::cout << "reachdb: exported " << manifest.clips.size() << " "
+              << format_name(settings.format) << " clips";
+    if (!spaces.empty())
+        std::cout << " in " << spaces.size() << " blend space" << (spaces.size() == 1 ? "" : "s");
+    std::cout << " and " << kManifestName << " to " << out.string();
     if (!manifest.skipped.empty())
         std::cout << " (" << manifest.skipped.size() << " skipped, see the manifest)";
     std::cout << "\n";
@@ -298,6 +339,9 @@ void add_export_command(CLI::App& app) {
     cmd->add_option("--bvh-root-offset", o->bvh_root_offset,
                     "BVH root OFFSET: zero (every reader agrees) or rest (the rest Hips)")
         ->capture_default_str();
+    cmd->add_flag("--normalize-time", o->normalize_time,
+                  "Resample the clips of each blend space to its mean duration (engines that "
+                  "blend at absolute time, Godot 3)");
     cmd->add_flag("--force", o->force, "Replace files of the same names in --out");
     auto filters = add_motion_filter_options(cmd);
     cmd->callback([o, filters] { run_export(*o, *filters); });

@@ -65,9 +65,11 @@ Result<ExportPreset> find_preset(std::string_view name) {
             .bvh_units = LengthUnit::kMetres,
             .fbx_units = LengthUnit::kMetres,
             .fps = 30.0,
+            .godot_import = true,
             .note =
-                "Godot: glb in metres (1 unit = 1 m), import fps 30 (the scene importer's "
-                "default bake rate)"};
+                "Godot 3: glb in metres (1 unit = 1 m); each clip's .import sidecar sets "
+                "animation/fps to the clip's rate and the optimizer off (the defaults, 15 fps "
+                "and the optimizer on, move joints by centimetres); keep it beside the clip"};
     return Error{cat("unknown preset '", name, "': valid are blender, unity, unreal, godot")};
 }
 

@@ -28,6 +28,7 @@ struct ExportPreset {
     std::optional<double> fps;  // resample to this rate; nullopt keeps each motion's
     bool body_mesh = false;     // skinned capsule body in FBX and glb (Unreal: its Skeleton)
     bool root_joint = false;    // ground-level "root" joint for root motion
+    bool godot_import = false;  // a Godot `.import` sidecar beside each FBX and glb clip
     std::string note;           // one line for the manifest: how to import
 };
 

@@ -1,19 +1,19 @@
 #include "core/resample.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
-#include <cstddef>
 
 namespace reachdb {
 
-std::vector<Pose> resample_poses(std::span<const Pose> in, double fps_in, double fps_out) {
-    if (in.size() < 2 || fps_in == fps_out) return {in.begin(), in.end()};
-    const double span_s = static_cast<double>(in.size() - 1) / fps_in;
-    const auto count = static_cast<std::size_t>(std::llround(span_s * fps_out)) + 1;
+namespace {
+// count poses, pose i at source frame min(i * frames_per_step, #in - 1).
+std::vector<Pose> sample_poses(std::span<const Pose> in, std::size_t count,
+                               double frames_per_step) {
     std::vector<Pose> out(count);
     for (std::size_t i = 0; i < count; ++i) {
         const double src =
-            std::min(static_cast<double>(i) / fps_out * fps_in, static_cast<double>(in.size() - 1));
+            std::min(static_cast<double>(i) * frames_per_step, static_cast<double>(in.size() - 1));
         const auto k = std::min(static_cast<std::size_t>(src), in.size() - 2);
         const double a = src - static_cast<double>(k);
         out[i].root_ws = (1 - a) * in[k].root_ws + a * in[k + 1].root_ws;
@@ -24,6 +24,21 @@ std::vector<Pose> resample_poses(std::span<const Pose> in, double fps_in, double
         }
     }
     return out;
+}
+}  // namespace
+
+std::vector<Pose> resample_poses(std::span<const Pose> in, double fps_in, double fps_out) {
+    if (in.size() < 2 || fps_in == fps_out) return {in.begin(), in.end()};
+    const double span_s = static_cast<double>(in.size() - 1) / fps_in;
+    const auto count = static_cast<std::size_t>(std::llround(span_s * fps_out)) + 1;
+    return sample_poses(in, count, fps_in / fps_out);
+}
+
+std::vector<Pose> resample_to_count(std::span<const Pose> in, std::size_t count) {
+    assert(count >= 2);
+    if (in.size() < 2) return {in.begin(), in.end()};
+    return sample_poses(in, count,
+                        static_cast<double>(in.size() - 1) / static_cast<double>(count - 1));
 }
 
 }  // namespace reachdb

@@ -1,5 +1,7 @@
 #pragma once
-// Poses of a clip at another frame rate over the same span.
+// Poses of a clip at another frame rate over the same span, or stretched to
+// a given frame count (time-normalised blend spaces).
+#include <cstddef>
 #include <span>
 #include <vector>
 
@@ -13,5 +15,11 @@ namespace reachdb {
 // poses or equal rates return the input. Rates are positive (checked by the
 // callers' options).
 std::vector<Pose> resample_poses(std::span<const Pose> in, double fps_in, double fps_out);
+
+// #in poses -> count poses, the first and last at the first and last of in
+// and the rest evenly between (the clip's time scaled by (count - 1) /
+// (#in - 1)), interpolated as above. Fewer than two poses return the input;
+// count is at least 2.
+std::vector<Pose> resample_to_count(std::span<const Pose> in, std::size_t count);
 
 }  // namespace reachdb

@@ -10,6 +10,7 @@ add_library(reachdb_exporters
   bvh_humanoid.cpp
   clip_names.cpp
   export_manifest.cpp
+  godot_import.cpp
   export_rig.cpp
   fbx_binary.cpp
   fbx_scene.cpp

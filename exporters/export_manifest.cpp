@@ -44,7 +44,11 @@ json clip_json(const ManifestClip& m) {
     c["units"] = m.units;
     c["axes"] = m.axes_unknown ? json(nullptr) : world_axes_json();
     c["metrics"] = metrics_json(m.metrics);
-    if (!m.blend_coordinates.empty()) c["blend_coordinates"] = m.blend_coordinates;
+    c["import_settings"] = text_or_null(m.import_settings);
+    if (!m.blend_coordinates.empty()) {
+        c["blend_space"] = m.blend_space;
+        c["blend_coordinates"] = m.blend_coordinates;
+    }
     return c;
 }
 

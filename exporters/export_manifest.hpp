@@ -14,7 +14,8 @@
 namespace reachdb {
 
 inline constexpr const char* kManifestName = "manifest.json";
-inline constexpr int kManifestVersion = 1;
+// 2: blend_space holds one or more blend spaces (issue 20); clips' import_settings.
+inline constexpr int kManifestVersion = 2;
 
 // The frame every writer writes: Y up, the character facing +Z, its left on +X.
 nlohmann::ordered_json world_axes_json();
@@ -40,6 +41,8 @@ struct ManifestClip {
     bool axes_unknown = false;  // written back byte for byte as imported: null
     MotionMetrics metrics;
     std::vector<double> blend_coordinates;  // with a blend space only
+    std::string blend_space;                // its name, with a blend space only
+    std::string import_settings;            // the Godot sidecar's file name, or empty: null
 };
 
 struct ManifestSkipped {
@@ -60,7 +63,7 @@ struct ExportManifest {
     std::vector<ManifestClip> clips;
     std::vector<ManifestSkipped> skipped;
     std::vector<ManifestSweep> sweeps;
-    nlohmann::ordered_json blend_space;  // null without --blend-space (cli/blend_space.hpp)
+    nlohmann::ordered_json blend_space;  // null without --blend-space (cli/blend_space_json.hpp)
 };
 
 nlohmann::ordered_json manifest_json(const ExportManifest& manifest);

@@ -36,6 +36,7 @@ add_subdirectory(db_cli)
 add_subdirectory(export_cli)
 add_subdirectory(failure_cli)
 add_subdirectory(generate_cli)
+add_subdirectory(godot)
 add_subdirectory(sweep_cli)
 add_subdirectory(train_cli)
 

@@ -51,3 +51,22 @@ TEST_CASE("resampling keeps the span and interpolates roots and rotations", "[co
             }
     }
 }
+
+TEST_CASE("resampling to a frame count stretches the clip onto it", "[core][resample]") {
+    const std::vector<Pose> in = ramp(31);
+    SECTION("31 -> 16 frames: every other source frame, the ends kept") {
+        const std::vector<Pose> out = resample_to_count(in, 16);
+        REQUIRE(out.size() == 16);
+        CHECK(out[0].root_ws.x() == Approx(0).margin(kEps));
+        CHECK(out[1].root_ws.x() == Approx(2).margin(kEps));
+        CHECK(out[15].root_ws.x() == Approx(30).margin(kEps));
+    }
+    SECTION("31 -> 41 frames: in between values interpolated") {
+        const std::vector<Pose> out = resample_to_count(in, 41);
+        REQUIRE(out.size() == 41);
+        CHECK(out[1].root_ws.x() == Approx(0.75).margin(kEps));
+        CHECK(out[40].root_ws.x() == Approx(30).margin(kEps));
+        const double angle = Eigen::AngleAxisd(out[2].local[kRightForeArm]).angle();
+        CHECK(angle == Approx(0.15).margin(kEps));
+    }
+}

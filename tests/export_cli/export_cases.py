@@ -47,7 +47,8 @@ def manifest(out):
         m = json.load(f)
     with open(SCHEMA) as f:
         jsonschema.validate(m, json.load(f))
-    listed = sorted([c["file"] for c in m["clips"]] + ["manifest.json"])
+    listed = sorted([c["file"] for c in m["clips"]] + [c["import_settings"] for c in m["clips"] if c["import_settings"]]
+                    + ["manifest.json"])
     present = sorted(os.listdir(out))
     if listed != present:
         fail("%s holds %s, the manifest lists %s" % (out, present, listed))
@@ -108,25 +109,63 @@ def case_blend_space():
          "--preset", "unity"])
     m = manifest(out)
     b = m["blend_space"]
-    axes = {a["name"]: a for a in b["axes"]}
-    if not b["on_grid"] or axes["height"]["values"] != [1.6, 1.8] or axes["height"]["grid_divisions"] != 1:
-        fail("height axis: %s" % b)
+    if m["version"] != 2 or b["axes"] != ["height", "goal.y"] or b["split_by"] != [] or len(b["spaces"]) != 1:
+        fail("one blend space of the whole grid: %s" % b)
+    space = b["spaces"][0]
+    axes = {a["name"]: a for a in space["axes"]}
+    if not space["on_grid"] or axes["height"]["values"] != [1.6, 1.8] or axes["height"]["grid_divisions"] != 1:
+        fail("height axis: %s" % space)
     if axes["goal.y"]["values"] != [1.0, 1.2, 1.4] or axes["goal.y"]["grid_divisions"] != 2:
         fail("goal.y axis: %s" % axes["goal.y"])
     for c in m["clips"]:
-        if c["blend_coordinates"] != [c["height_m"], c["goal"]["position_m"][1]]:
+        if c["blend_coordinates"] != [c["height_m"], c["goal"]["position_m"][1]] or c["blend_space"] != "all":
             fail("coordinates of %s: %s" % (c["file"], c["blend_coordinates"]))
-    if "2D Freeform Cartesian" not in b["engines"]["unity"] or "BlendSpace2D" not in b["engines"]["godot"]:
-        fail("engine notes: %s" % b["engines"])
-    # Loose motions break the grid; imported clips have no parameters: skipped with a reason.
-    out = fresh("blend-all")
-    run(["export", LIB, "--format", "glb", "--out", out, "--blend-space", "velocity"])
+    if space["clips"] != [c["file"] for c in m["clips"]] or space["coordinates"] != [c["blend_coordinates"] for c in m["clips"]]:
+        fail("the space's clips: %s" % space["clips"])
+    # Two triangles per cell of the 2 x 3 grid, each with positive area.
+    if len(space["triangles"]) != 4:
+        fail("triangles: %s" % space["triangles"])
+    for t in space["triangles"]:
+        (ax, ay), (bx, by), (cx, cy) = (space["coordinates"][i] for i in t)
+        if abs((bx - ax) * (cy - ay) - (cx - ax) * (by - ay)) < 1e-9:
+            fail("triangle %s has no area" % t)
+    notes = b["engines"]
+    if ("2D Freeform Cartesian" not in notes["unity"] or "normalised time" not in notes["unity"]
+            or "Sync Groups" not in notes["unreal"] or "auto_triangles off" not in notes["godot"]
+            or "max_space set before min_space" not in notes["godot"] or "--normalize-time" not in notes["godot"]):
+        fail("engine notes: %s" % notes)
+    # One axis over a grid of two: one blend space per value of the other (goal.y).
+    out = fresh("blend-split")
+    run(["export", LIB, "--sweep", "grid-h-gy", "--format", "glb", "--out", out, "--blend-space", "height"])
+    b = manifest(out)["blend_space"]
+    names = [s["name"] for s in b["spaces"]]
+    if b["split_by"] != ["goal.y"] or names != ["goal.y=1", "goal.y=1.2", "goal.y=1.4"]:
+        fail("split by goal.y: %s" % names)
+    for space in b["spaces"]:
+        a = space["axes"][0]
+        if (len(space["clips"]) != 2 or a["values"] != [1.6, 1.8] or a["grid_divisions"] != 1
+                or space["triangles"] is not None or list(space["fixed"]) != ["goal.y"]):
+            fail("space %s" % space)
+    # Time-normalised: every clip of a space on the space's mean duration.
+    out = fresh("blend-normalized")
+    run(["export", LIB, "--sweep", "grid-h-gy", "--format", "bvh", "--out", out, "--blend-space", "height",
+         "--normalize-time", "--fps", "60"])
     m = manifest(out)
-    if m["blend_space"]["on_grid"] or m["blend_space"]["axes"][0]["values"] is not None:
-        fail("all motions are not a grid: %s" % m["blend_space"])
-    if len(m["skipped"]) != 2 or "blend space" not in m["skipped"][0]["reason"]:
+    for space in m["blend_space"]["spaces"]:
+        clips = [c for c in m["clips"] if c["file"] in space["clips"]]
+        mean = sum(c["duration_s"] for c in clips) / len(clips)
+        if abs(space["duration_s"] - mean) > 1e-9 or any(c["frame_count"] != round(mean * 60) + 1 for c in clips):
+            fail("normalised %s: %s, %s" % (space["name"], space["duration_s"], [c["frame_count"] for c in clips]))
+    if not m["blend_space"]["time_normalized"]:
+        fail("time_normalized is false")
+    # Imported clips have no parameters: skipped with a reason.
+    out = fresh("blend-imported")
+    run(["export", LIB, "--ids", "1,4,9,10", "--format", "glb", "--out", out, "--blend-space", "height"])
+    m = manifest(out)
+    if len(m["skipped"]) != 2 or "blend space" not in m["skipped"][0]["reason"] or len(m["clips"]) != 2:
         fail("imported clips in a blend space: %s" % m["skipped"])
-    print("ok: blend space grid %s" % [a["distinct_values"] for a in b["axes"]])
+    print("ok: blend spaces: a grid %s with triangles, split by goal.y, time-normalised"
+          % [a["distinct_values"] for a in axes.values()])
 
 
 def case_imported():
@@ -164,6 +203,16 @@ def case_presets():
         c = m["clips"][0]
         if m["preset"] != preset or c["units"] != units or c["fps"] != fps:
             fail("%s: %s %s %g fps" % (preset, fmt, c["units"], c["fps"]))
+        # Godot's import settings beside the clip: its rate, the keyframe optimizer off.
+        if preset == "godot":
+            if c["import_settings"] != c["file"] + ".import":
+                fail("godot: import_settings %s" % c["import_settings"])
+            with open(os.path.join(out, c["import_settings"])) as f:
+                text = f.read()
+            if "animation/fps=30\n" not in text or "animation/optimizer/enabled=false\n" not in text:
+                fail("godot sidecar:\n" + text)
+        elif c["import_settings"] is not None:
+            fail("%s: a Godot sidecar %s" % (preset, c["import_settings"]))
         # 7 frames at 30 fps span 0.2 s: 24 fps gives round(0.2 * 24) + 1 = 6 frames.
         if c["frame_count"] != round(0.2 * fps) + 1:
             fail("%s: %d frames" % (preset, c["frame_count"]))
@@ -181,6 +230,14 @@ def case_bad_arguments():
          r"^reachdb: --blend-space: unknown axis 'colour': valid are height, velocity, goal.x"),
         (["--format", "fbx", "--out", fresh("bad"), "--blend-space", "height,goal.x,goal.y,velocity"],
          r"^reachdb: --blend-space 'height,goal.x,goal.y,velocity' has 4 axes: valid are 1 to 3\n$"),
+        (["--format", "fbx", "--out", fresh("bad"), "--blend-space", "height"],
+         r"^reachdb: --blend-space: motions 7 and 8 sit on the same point \(height 1.7\) with the same other "
+         r"parameters: an engine blend space takes one clip per point"),
+        (["--format", "fbx", "--out", fresh("bad"), "--sweep", "grid-h-gy", "--blend-space", "velocity"],
+         r"^reachdb: --blend-space: axis 'velocity' has the single value 1.2 m/s in blend space 'height=1.6 goal.y=1' "
+         r"\(1 clip\): an engine axis needs two values or more"),
+        (["--format", "fbx", "--out", fresh("bad"), "--normalize-time"],
+         r"^reachdb: --normalize-time needs --blend-space"),
         (["--format", "fbx", "--out", fresh("bad"), "--ids", "7,x"], r"^reachdb: --ids: 'x' is not a motion id"),
         (["--format", "fbx", "--out", fresh("bad"), "--ids", "999"], r"^reachdb: --ids: motion 999 is not in the library"),
         (["--format", "fbx", "--out", fresh("bad"), "--preset", "maya"], r"^reachdb: unknown preset 'maya': valid are"),

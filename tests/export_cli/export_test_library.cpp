@@ -1,5 +1,7 @@
 // A library for the export tests: a sweep of synthetic humanoid motions on a
-// 2 x 3 grid of height x goal.y (plus two off-grid motions outside the sweep),
+// 2 x 3 grid of height x goal.y at one velocity (plus two off-grid motions
+// outside the sweep with the same parameters as each other, so a blend space
+// of them has two clips on one point),
 // inserted through db/motion_store.hpp. Poses are seeded random unit
 // quaternions (tests/db/synthetic_motion.hpp): only the writers' agreement
 // matters here, not whether the motion is a reach.
@@ -17,6 +19,7 @@ using namespace reachdb::db;
 namespace {
 constexpr int kDenseFrames = 7;  // 0.2 s at 30 fps: short, so Blender checks stay quick
 constexpr uint64_t kSeed = 20261214;
+constexpr double kGridVelocityMps = 1.2;
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -46,6 +49,7 @@ int main(int argc, char** argv) {
             MotionRecord r;
             r.motion = reachdb::testing::random_motion(rng, kDenseFrames);
             r.motion.params.height_m = h;
+            r.motion.params.velocity_mps = kGridVelocityMps;
             r.motion.params.goal_ws = Vec3(0.35, gy, 0.45);
             r.sweep_id = *sweep;
             r.seed = ++seed;
@@ -55,6 +59,9 @@ int main(int argc, char** argv) {
     for (int i = 0; i < 2; ++i) {
         MotionRecord r;
         r.motion = reachdb::testing::random_motion(rng, kDenseFrames);
+        r.motion.params.height_m = 1.7;
+        r.motion.params.velocity_mps = 0.9;
+        r.motion.params.goal_ws = Vec3(-0.3, 1.1, 0.4);
         r.tags = {"loose"};
         records.push_back(std::move(r));
     }
