@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <set>
 
@@ -53,21 +54,31 @@ std::string point_text(std::span<const BlendAxis> axes, const db::MotionSummary&
     return out;
 }
 
-// Two triangles per cell of a 2-D grid, in clips' indices (counter-clockwise in the axes' plane).
+// Two triangles per cell of a 2-D grid, one for a cell missing one corner
+// (a grid with holes, e.g. goals a sweep's workspace rejected), in clips'
+// indices, counter-clockwise in the axes' plane.
 std::vector<std::array<size_t, 3>> grid_triangles(const BlendSpaceLayout& layout,
                                                   std::span<const std::vector<double>> coords) {
+    constexpr size_t kHole = SIZE_MAX;
     const size_t n0 = layout.axes[0].values.size(), n1 = layout.axes[1].values.size();
-    std::vector<size_t> at(n0 * n1);
+    std::vector<size_t> at(n0 * n1, kHole);
     for (size_t c = 0; c < coords.size(); ++c)
         at[grid_index(layout.axes[0].values, coords[c][0]) * n1 +
            grid_index(layout.axes[1].values, coords[c][1])] = c;
     std::vector<std::array<size_t, 3>> out;
     for (size_t i = 0; i + 1 < n0; ++i)
         for (size_t j = 0; j + 1 < n1; ++j) {
-            const size_t a = at[i * n1 + j], b = at[(i + 1) * n1 + j], c = at[(i + 1) * n1 + j + 1],
-                         d = at[i * n1 + j + 1];
-            out.push_back({a, b, c});
-            out.push_back({a, c, d});
+            const size_t corners[] = {at[i * n1 + j], at[(i + 1) * n1 + j],
+                                      at[(i + 1) * n1 + j + 1], at[i * n1 + j + 1]};
+            std::vector<size_t> present;
+            for (size_t c : corners)
+                if (c != kHole) present.push_back(c);
+            if (present.size() == 4) {
+                out.push_back({present[0], present[1], present[2]});
+                out.push_back({present[0], present[2], present[3]});
+            } else if (present.size() == 3) {
+                out.push_back({present[0], present[1], present[2]});
+            }
         }
     return out;
 }
@@ -171,6 +182,7 @@ BlendSpaceLayout blend_space_layout(std::span<const BlendAxis> axes,
             if (std::abs((a.values[i + 1] - a.values[i]) - (a.values[1] - a.values[0])) >
                 kGridValueTolerance)
                 even = false;
+    layout.evenly_spaced = even;
     layout.on_grid = even && !coordinates.empty() && combinations == coordinates.size() &&
                      seen.size() == combinations;
     return layout;
@@ -228,7 +240,7 @@ Result<std::vector<BlendSpace>> split_blend_spaces(std::span<const BlendAxis> ax
                                  clips.size() == 1 ? " clip" : " clips",
                                  "): an engine axis needs two values or more; drop the axis or "
                                  "select more motions")};
-        if (axes.size() == 2 && space.layout.on_grid)
+        if (axes.size() == 2 && space.layout.evenly_spaced)
             space.triangles = grid_triangles(space.layout, coords);
         spaces.push_back(std::move(space));
     }

@@ -42,6 +42,7 @@ struct BlendSpaceLayout {
     // Every combination of the axes' distinct values is exactly one clip,
     // and each axis's values are evenly spaced.
     bool on_grid = false;
+    bool evenly_spaced = false;  // each axis's values, whether or not every combination is a clip
 };
 
 // coordinates: #clips by #axes, finite.
@@ -54,8 +55,9 @@ struct BlendSpace {
     BlendSpaceLayout layout;
     std::vector<size_t> clips;                     // indices into the motions given, one per point
     std::vector<std::vector<double>> coordinates;  // of each clip, in the order of the axes
-    // Two axes on a grid: two triangles per grid cell, indices into clips
-    // (engines' own triangulation of a grid makes zero-area triangles).
+    // Two evenly spaced axes: two triangles per grid cell (one where a corner
+    // is missing), indices into clips; engines' own triangulation of a grid
+    // makes zero-area triangles.
     std::vector<std::array<size_t, 3>> triangles;
     double mean_duration_s = 0;  // of its clips: the time-normalised duration
 };

@@ -10,7 +10,7 @@ extends SceneTree
 
 const Util = preload("res://check_util.gd")
 
-const kBlendToleranceRad = 1e-3  # Godot blends in 32-bit floats: ~1e-6 rad
+const kBlendToleranceRad = 1e-4  # Godot blends in 32-bit floats: ~1e-6 rad
 const kBlendToleranceM = 1e-4
 
 
@@ -120,8 +120,12 @@ func _pose(skeleton):
 	return {"world": world, "local": local}
 
 
+# The angle between two rotations, radians; atan2 of the chord rather than
+# acos of the dot, which loses ~1e-3 rad near 0 in 32-bit floats.
 static func _angle(a, b):
-	return 2.0 * acos(min(1.0, abs(a.dot(b))))
+	if a.dot(b) < 0:
+		b = -b
+	return 4.0 * atan2((a - b).length(), (a + b).length())
 
 
 static func _stem(file):
