@@ -4,6 +4,9 @@
 # the three formats of the same motions (docs/export.md).
 add_executable(export_test_library export_test_library.cpp)
 target_link_libraries(export_test_library PRIVATE reachdb_db)
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(clip_fk_reference clip_fk_reference.cpp)
+target_link_libraries(clip_fk_reference PRIVATE reachdb_db reachdb_exporters nlohmann_json::nlohmann_json)
 
 find_program(BLENDER blender)
 set(work ${CMAKE_CURRENT_BINARY_DIR}/work)
@@ -25,6 +28,10 @@ if(BLENDER)
   add_test(NAME export_cli:blender-same-positions COMMAND /usr/bin/python3 ${driver} blender ${common} ${BLENDER})
   set_tests_properties(export_cli:blender-same-positions PROPERTIES FIXTURES_REQUIRED export_cli_library
                        TIMEOUT 900)
+  # scripts/blender/reachdb_nla.py on a blend-space export, checked against our FK.
+  add_test(NAME export_cli:blender-nla COMMAND /usr/bin/python3 ${driver} blender-nla ${common} ${BLENDER}
+                                               $<TARGET_FILE:clip_fk_reference>)
+  set_tests_properties(export_cli:blender-nla PROPERTIES FIXTURES_REQUIRED export_cli_library TIMEOUT 300)
 else()
   add_test(NAME export_cli:blender-same-positions COMMAND ${CMAKE_COMMAND} -E echo "blender not found: skipped")
 endif()

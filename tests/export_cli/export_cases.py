@@ -1,5 +1,5 @@
 """`reachdb export` test cases, one per CTest test (tests/export_cli/CMakeLists.txt).
-   /usr/bin/python3 export_cases.py CASE REACHDB TEST_LIBRARY_TOOL WORK SCHEMA MOCAP_BVH COMPARE_SCRIPT [BLENDER]
+   /usr/bin/python3 export_cases.py CASE REACHDB TEST_LIBRARY_TOOL WORK SCHEMA MOCAP_BVH COMPARE_SCRIPT [BLENDER [FK_REFERENCE]]
 The setup case builds WORK/library.db: export_test_library's synthetic
 humanoid motions (a 2 x 3 sweep grid + 2 loose ones) plus two imported BVH
 files: `reachdb skeleton --demo-motion` (our humanoid) and a 6-joint mocap arm.
@@ -17,6 +17,8 @@ import jsonschema  # Debian python3-jsonschema (scripts/bootstrap)
 
 CASE, EXE, TOOL, WORK, SCHEMA, MOCAP, COMPARE = sys.argv[1:8]
 BLENDER = sys.argv[8] if len(sys.argv) > 8 else None
+FK_REFERENCE = sys.argv[9] if len(sys.argv) > 9 else None
+HERE = os.path.dirname(os.path.abspath(__file__))
 LIB = os.path.join(WORK, "library.db")
 DEMO = os.path.join(WORK, "demo.bvh")
 GRID_COUNT, LOOSE_COUNT = 6, 2
@@ -134,6 +136,12 @@ def case_blend_space():
             or "Sync Groups" not in notes["unreal"] or "auto_triangles off" not in notes["godot"]
             or "max_space set before min_space" not in notes["godot"] or "--normalize-time" not in notes["godot"]):
         fail("engine notes: %s" % notes)
+    # A grid with a hole (motion 3 left out): one triangle for the cell missing a corner.
+    out = fresh("blend-hole")
+    run(["export", LIB, "--ids", "1,2,4,5,6", "--format", "glb", "--out", out, "--blend-space", "height,goal.y"])
+    space = manifest(out)["blend_space"]["spaces"][0]
+    if space["on_grid"] or space["axes"][0]["grid_divisions"] is not None or len(space["triangles"]) != 3:
+        fail("grid with a hole: %s" % space)
     # One axis over a grid of two: one blend space per value of the other (goal.y).
     out = fresh("blend-split")
     run(["export", LIB, "--sweep", "grid-h-gy", "--format", "glb", "--out", out, "--blend-space", "height"])
@@ -340,6 +348,28 @@ def case_blender():
     print("\n".join(l for l in p.stdout.splitlines() if l.startswith(("same:", "OK", "FAIL"))))
     if p.returncode != 0 or "OK: formats agree" not in p.stdout:
         fail("Blender, imported: %s\n%s" % (p.stdout[-3000:], p.stderr[-2000:]))
+
+
+def case_blender_nla():
+    # Over goal.y, so one space per height: an armature has one body height
+    # (the clips animate joint rotations and the Hips only).
+    out = fresh("blender-nla")
+    run(["export", LIB, "--sweep", "grid-h-gy", "--format", "glb", "--out", out, "--blend-space", "goal.y"])
+    manifest(out)
+    reference = os.path.join(WORK, "blender-nla-reference.json")
+    subprocess.run([FK_REFERENCE, LIB, os.path.join(out, "manifest.json"), reference], check=True)
+    saved = os.path.join(WORK, "blender-nla.blend")
+    nla = os.path.join(HERE, "..", "..", "scripts", "blender", "reachdb_nla.py")
+    p = subprocess.run([BLENDER, "-b", "--factory-startup", "--python-exit-code", "1", "--python", nla, "--",
+                        os.path.join(out, "manifest.json"), saved], capture_output=True, text=True)
+    if p.returncode != 0 or "reachdb_nla: 3 NLA tracks" not in p.stdout:
+        fail("reachdb_nla.py: %s\n%s" % (p.stdout[-3000:], p.stderr[-2000:]))
+    check = os.path.join(HERE, "..", "interop_fbx", "blender_check_nla.py")
+    p = subprocess.run([BLENDER, "-b", saved, "--python-exit-code", "1", "--python", check, "--",
+                        os.path.join(out, "manifest.json"), reference], capture_output=True, text=True)
+    print("\n".join(l for l in p.stdout.splitlines() if l.startswith(("OK", "FAIL"))))
+    if p.returncode != 0 or "OK: " not in p.stdout:
+        fail("NLA check: %s\n%s" % (p.stdout[-3000:], p.stderr[-2000:]))
 
 
 globals()["case_" + CASE.replace("-", "_")]()

@@ -3,14 +3,10 @@
 # sidecars match our forward kinematics within 1 mm, and the AnimationTree
 # that scripts/godot/reachdb_blend_tree.gd builds from the manifest plays
 # each clip at its own point and blends between them (docs/export.md).
-find_package(nlohmann_json 3 REQUIRED)
-add_executable(godot_reference godot_reference.cpp)
-target_link_libraries(godot_reference PRIVATE reachdb_db reachdb_exporters nlohmann_json::nlohmann_json)
-
 find_program(GODOT godot3)
 find_program(XVFB_RUN xvfb-run)
 set(driver ${CMAKE_CURRENT_SOURCE_DIR}/godot_cases.py)
-set(common $<TARGET_FILE:reachdb> $<TARGET_FILE:export_test_library> $<TARGET_FILE:godot_reference>
+set(common $<TARGET_FILE:reachdb> $<TARGET_FILE:export_test_library> $<TARGET_FILE:clip_fk_reference>
            ${CMAKE_CURRENT_BINARY_DIR}/work ${GODOT} ${XVFB_RUN})
 if(GODOT AND XVFB_RUN)
   add_test(NAME godot:import COMMAND /usr/bin/python3 ${driver} setup ${common})

@@ -1,9 +1,10 @@
 // reachdb's forward kinematics of every frame of an export's clips, the
-// reference the Godot checks compare with (tests/godot/godot_cases.py):
+// reference the Godot and Blender checks compare with (tests/godot/godot_cases.py,
+// tests/export_cli/export_cases.py):
 // each clip's motion read from the library and resampled as `reachdb
 // export` wrote it (to its rate, or stretched onto its frame count when the
 // blend space is time-normalised).
-//   godot_reference LIBRARY MANIFEST OUT.json
+//   clip_fk_reference LIBRARY MANIFEST OUT.json
 // OUT.json: { "<file>": [ { "<joint>": [x, y, z] } per frame ] }, metres, Y up.
 #include <cstdio>
 #include <fstream>
@@ -19,12 +20,12 @@ using namespace reachdb;
 
 int main(int argc, char** argv) {
     if (argc != 4) {
-        std::fprintf(stderr, "usage: godot_reference LIBRARY MANIFEST OUT.json\n");
+        std::fprintf(stderr, "usage: clip_fk_reference LIBRARY MANIFEST OUT.json\n");
         return 2;
     }
     auto lib = db::Library::open(argv[1], {.access = db::Access::kReadOnly});
     if (!lib) {
-        std::fprintf(stderr, "godot_reference: %s\n", lib.error().message.c_str());
+        std::fprintf(stderr, "clip_fk_reference: %s\n", lib.error().message.c_str());
         return 2;
     }
     const nlohmann::json manifest = nlohmann::json::parse(std::ifstream(argv[2]));
@@ -34,7 +35,7 @@ int main(int argc, char** argv) {
     for (const auto& clip : manifest["clips"]) {
         auto stored = db::read_motion(*lib, clip["motion_id"].get<int64_t>());
         if (!stored) {
-            std::fprintf(stderr, "godot_reference: %s\n", stored.error().message.c_str());
+            std::fprintf(stderr, "clip_fk_reference: %s\n", stored.error().message.c_str());
             return 1;
         }
         const Motion& motion = stored->record.motion;
@@ -45,7 +46,7 @@ int main(int argc, char** argv) {
             stretched ? resample_to_count(poses, frame_count)
                       : resample_poses(poses, motion.fps, clip["fps"].get<double>());
         if (frames.size() != frame_count) {
-            std::fprintf(stderr, "godot_reference: %zu frames, the manifest says %zu\n",
+            std::fprintf(stderr, "clip_fk_reference: %zu frames, the manifest says %zu\n",
                          frames.size(), frame_count);
             return 1;
         }
