@@ -229,6 +229,28 @@ std::vector<ManifestSweep> sweeps_of(db::Library& lib, const std::vector<Manifes
     return out;
 }
 
+// The motions that have every axis's parameter; the others (imported clips)
+// are skipped with the reason.
+std::vector<db::MotionSummary> with_blend_parameters(const std::vector<db::MotionSummary>& rows,
+                                                     std::span<const BlendAxis> axes,
+                                                     std::vector<ManifestSkipped>& skipped) {
+    std::vector<db::MotionSummary> out;
+    for (const db::MotionSummary& m : rows) {
+        const auto missing = std::find_if(axes.begin(), axes.end(), [&](BlendAxis a) {
+            return !std::isfinite(axis_value(a, m));
+        });
+        if (missing == axes.end()) {
+            out.push_back(m);
+            continue;
+        }
+        skipped.push_back(
+            {m.id, std::string(source_name(m.source)),
+             cat("no ", axis_name(*missing),
+                 " value for the blend space (imported clips have no reach parameters)")});
+    }
+    return out;
+}
+
 void run_export(const ExportOptions& o, const MotionFilterOptions& filters) {
     const ExportSettings settings = to_settings(o);
     const fs::path out(o.out);
@@ -237,22 +259,9 @@ void run_export(const ExportOptions& o, const MotionFilterOptions& filters) {
     auto lib = unwrap(db::Library::open(o.library, {.access = db::Access::kReadOnly}));
     const std::vector<db::MotionSummary> rows = select_motions(lib, o, filters);
     ExportManifest manifest;
-    // With a blend space, motions without its parameters are skipped and the
-    // rest split into blend spaces, refused before anything is written.
-    std::vector<db::MotionSummary> motions;
-    for (const db::MotionSummary& m : rows) {
-        const auto missing =
-            std::find_if(settings.blend_axes.begin(), settings.blend_axes.end(),
-                         [&](BlendAxis a) { return !std::isfinite(axis_value(a, m)); });
-        if (missing == settings.blend_axes.end()) {
-            motions.push_back(m);
-            continue;
-        }
-        manifest.skipped.push_back(
-            {m.id, std::string(source_name(m.source)),
-             cat("no ", axis_name(*missing),
-                 " value for the blend space (imported clips have no reach parameters)")});
-    }
+    // The blend spaces are laid out, or refused, before anything is written.
+    const std::vector<db::MotionSummary> motions =
+        with_blend_parameters(rows, settings.blend_axes, manifest.skipped);
     std::vector<BlendSpace> spaces;
     std::vector<size_t> space_of(motions.size());
     if (!settings.blend_axes.empty())
