@@ -2,12 +2,11 @@
 // usage: generate_strip <out.png> [seed=1] [model.rdbn]
 // With a model (docs/img/synthesis-strip.png), each right-hand reach is
 // followed by the network chain's motion for the same parameters, after the
-// post-processing, drawn at the keyframe times of its dense frames.
+// post-processing (the strip draws dense frames at the keyframe times).
 // Picks, from motions 0, 1, 2, ... of the seed (hands chosen per index, as
 // `reachdb generate --hand both`), the first accepted right-hand low front
 // reach, overhead reach, far lateral reach and reach around the body (a
 // detour or an RRT path), and the first left-hand reach.
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <vector>
@@ -86,17 +85,12 @@ int main(int argc, char** argv) {
         }
         rows.clear();
         for (std::size_t i = 0; i < truth.size(); ++i) {
-            Motion net = (*out)[i].motion;
-            // The strip draws keyframes: take the post-processed dense frames at their times.
-            const std::size_t last = net.frames.size() - 1;
-            for (int k = 0; k < kKeyframeCount; ++k)
-                net.keyframes[std::size_t(k)] =
-                    net.frames[std::size_t(std::lround(double(k) * last / (kKeyframeCount - 1)))];
+            // The strip draws the post-processed dense frames at the keyframe times.
             std::printf(
                 "network for row %zu: palm error %.1f mm before, %.1f mm after post-processing\n",
                 i, 1000 * (*out)[i].before.hand_position_m, 1000 * (*out)[i].after.hand_position_m);
             rows.push_back(truth[i]);
-            rows.push_back(std::move(net));
+            rows.push_back((*out)[i].motion);
         }
     }
     if (const Status s = write_keyframe_strip_png(argv[1], rows); !s.ok()) {

@@ -13,6 +13,8 @@ add_executable(reachdb
   query_command.cpp
   clip_writer.cpp
   export_command.cpp
+  preview_command.cpp
+  view_command.cpp
   export_preset.cpp
   blend_space.cpp
   synth_command.cpp
@@ -22,7 +24,7 @@ add_executable(reachdb
   eval_command.cpp
   training_source.cpp
 )
-target_link_libraries(reachdb PRIVATE reachdb_db reachdb_exporters reachdb_generate CLI11::CLI11)
+target_link_libraries(reachdb PRIVATE reachdb_db reachdb_exporters reachdb_preview reachdb_viewer reachdb_generate CLI11::CLI11)
 target_link_libraries(reachdb PRIVATE reachdb_nn_ik)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(reachdb PRIVATE nlohmann_json::nlohmann_json)

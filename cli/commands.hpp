@@ -12,17 +12,19 @@ struct CommandExit {
     int code;
 };
 
-void add_skeleton_command(CLI::App& app);
-void add_query_command(CLI::App& app);
-void add_info_command(CLI::App& app);
-void add_check_command(CLI::App& app);
-void add_import_command(CLI::App& app);
-void add_export_command(CLI::App& app);
 void add_generate_command(CLI::App& app);
-void add_merge_command(CLI::App& app);
-void add_synth_command(CLI::App& app);
-void add_sweep_command(CLI::App& app);
 void add_train_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
+void add_synth_command(CLI::App& app);
+void add_sweep_command(CLI::App& app);
+void add_query_command(CLI::App& app);
+void add_info_command(CLI::App& app);
+void add_export_command(CLI::App& app);
+void add_preview_command(CLI::App& app);
+void add_view_command(CLI::App& app);
+void add_import_command(CLI::App& app);
+void add_merge_command(CLI::App& app);
+void add_check_command(CLI::App& app);
+void add_skeleton_command(CLI::App& app);
 
 }  // namespace reachdb::cli

@@ -280,7 +280,7 @@ void run_eval(const EvalCli& cli) {
 void add_eval_command(CLI::App& app) {
     auto* cmd = app.add_subcommand(
         "eval",
-        "Evaluate a trained chain on motions it never trained on (the validation split of its "
+        "Evaluate a trained chain on motions it never trained on\n(the validation split of its "
         "training library, or the whole of any other library): output MSE and synthesized "
         "motions against the ground truth, before and after the IK correction");
     auto o = std::make_shared<EvalCli>();

@@ -86,30 +86,6 @@ ExportSettings to_settings(const ExportOptions& o) {
     return s;
 }
 
-std::vector<db::MotionSummary> select_motions(db::Library& lib, const ExportOptions& o,
-                                              const MotionFilterOptions& filters) {
-    const db::Query query = unwrap(to_query(filters));
-    if (o.ids.empty()) {
-        auto rows = unwrap(db::run_query(lib, query));
-        if (rows.empty()) fail(Error{"no motions match the filters: nothing to export"});
-        return rows;
-    }
-    // Each id through the same query, so ids and filters combine (both must hold).
-    std::vector<db::MotionSummary> out;
-    std::set<int64_t> seen;
-    for (int64_t id : unwrap(parse_motion_ids(o.ids, std::cin))) {
-        if (!seen.insert(id).second) continue;
-        db::Query q = query;
-        q.ranges.push_back({db::QueryField::kId, static_cast<double>(id), static_cast<double>(id)});
-        auto rows = unwrap(db::run_query(lib, q));
-        if (rows.empty())
-            fail(Error{
-                cat("--ids: motion ", id, " is not in the library or does not match the filters")});
-        out.push_back(rows.front());
-    }
-    return out;
-}
-
 std::string file_name(const std::string& stem, ExportFormat f) {
     return cat(stem, ".", format_name(f));
 }
@@ -220,7 +196,8 @@ void run_export(const ExportOptions& o, const MotionFilterOptions& filters) {
     if (fs::exists(out) && !fs::is_directory(out))
         fail(Error{cat("--out '", o.out, "' is a file: valid is a folder (created when missing)")});
     auto lib = unwrap(db::Library::open(o.library, {.access = db::Access::kReadOnly}));
-    const std::vector<db::MotionSummary> rows = select_motions(lib, o, filters);
+    const std::vector<db::MotionSummary> rows =
+        unwrap(select_motions(lib, o.ids, filters, "export", std::cin));
     auto created = StagedFolder::create(out);
     if (!created) fail(Error{cat("--out ", created.error().message), created.error().kind});
     StagedFolder folder = std::move(created).value();  // removed again on any failure below

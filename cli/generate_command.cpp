@@ -215,7 +215,8 @@ void run_generate(const GenerateCli& cli) {
 void add_generate_command(CLI::App& app) {
     auto* cmd = app.add_subcommand(
         "generate",
-        "Generate ground-truth reach motions into a library (resumable: re-run the same command to "
+        "Generate ground-truth reach motions into a library\n(resumable: re-run the same command "
+        "to "
         "continue). --count is the number of sampled indices; rejected samples are counted by "
         "reason");
     auto o = std::make_shared<GenerateCli>();

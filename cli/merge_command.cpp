@@ -226,8 +226,8 @@ void run_merge(const MergeCli& cli) {
 void add_merge_command(CLI::App& app) {
     auto* cmd = app.add_subcommand(
         "merge",
-        "Merge the shard files of `reachdb generate --shard K/N` into one new library, "
-        "identical in rows and frame bytes to a single-machine run");
+        "Merge the shards of `generate --shard K/N` into one library\n"
+        "A new library, identical in rows and frame bytes to a single-machine run");
     auto o = std::make_shared<MergeCli>();
     cmd->add_option("out", o->out, "Output library (new or empty)")->required();
     cmd->add_option("parts", o->parts, "Shard libraries, every shard of each run")->required();

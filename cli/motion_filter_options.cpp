@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <set>
 
 #include "core/text.hpp"
 
@@ -258,6 +259,33 @@ Result<std::vector<int64_t>> parse_motion_ids(const std::vector<std::string>& ar
     if (ids.empty())
         return Error{"--ids: no motion ids given (valid: ids, or - to read them from stdin)"};
     return ids;
+}
+
+Result<std::vector<db::MotionSummary>> select_motions(db::Library& library,
+                                                      const std::vector<std::string>& ids,
+                                                      const MotionFilterOptions& filters,
+                                                      std::string_view what, std::istream& in) {
+    REACHDB_ASSIGN_OR_RETURN(const db::Query query, to_query(filters));
+    if (ids.empty()) {
+        REACHDB_ASSIGN_OR_RETURN(auto rows, db::run_query(library, query));
+        if (rows.empty()) return Error{cat("no motions match the filters: nothing to ", what)};
+        return rows;
+    }
+    // Each id through the same query, so ids and filters combine (both must hold).
+    std::vector<db::MotionSummary> out;
+    std::set<int64_t> seen;
+    REACHDB_ASSIGN_OR_RETURN(const auto parsed, parse_motion_ids(ids, in));
+    for (int64_t id : parsed) {
+        if (!seen.insert(id).second) continue;
+        db::Query q = query;
+        q.ranges.push_back({db::QueryField::kId, static_cast<double>(id), static_cast<double>(id)});
+        REACHDB_ASSIGN_OR_RETURN(auto rows, db::run_query(library, q));
+        if (rows.empty())
+            return Error{
+                cat("--ids: motion ", id, " is not in the library or does not match the filters")};
+        out.push_back(rows.front());
+    }
+    return out;
 }
 
 }  // namespace reachdb::cli

@@ -1,5 +1,5 @@
 #pragma once
-// The motion filter options shared by `reachdb query` and `reachdb export`:
+// The motion filter options shared by `reachdb query`, `export`, `preview` and `view`:
 // ranges, goal box / radius / k nearest, source, model, sweep, tags, order
 // and limit, parsed into a db::Query. One place, so both commands accept
 // exactly the same filters.
@@ -8,9 +8,11 @@
 #include <istream>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/result.hpp"
+#include "db/library.hpp"
 #include "db/query.hpp"
 
 namespace reachdb::cli {
@@ -48,5 +50,14 @@ Result<db::Query> to_query(const MotionFilterOptions& options);
 // more from `in` (stdin). Errors name the bad id; at least one is needed.
 Result<std::vector<int64_t>> parse_motion_ids(const std::vector<std::string>& args,
                                               std::istream& in);
+
+// The motions a command works on (export, preview, view): those matching the
+// filters, or with --ids (`ids` non-empty, read as parse_motion_ids) each id
+// in the order given, once, each also matching the filters. Fails when none
+// match, saying there is nothing to `what` ("export").
+Result<std::vector<db::MotionSummary>> select_motions(db::Library& library,
+                                                      const std::vector<std::string>& ids,
+                                                      const MotionFilterOptions& filters,
+                                                      std::string_view what, std::istream& in);
 
 }  // namespace reachdb::cli

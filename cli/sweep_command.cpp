@@ -220,8 +220,8 @@ void run_sweep(const SweepCli& cli) {
 
 void add_sweep_command(CLI::App& app) {
     auto* cmd = app.add_subcommand("sweep",
-                                   "Synthesize a parameter-swept set of reach motions with a "
-                                   "trained network chain into a library "
+                                   "Synthesize a parameter sweep of reaches into a library\n"
+                                   "with a trained network chain "
                                    "(resumable: re-run the same command to continue). Each "
                                    "parameter is MIN:MAX:STEP, A,B,C or one "
                                    "value; the sweep is their product, or --random N draws");

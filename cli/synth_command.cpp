@@ -137,7 +137,7 @@ void run_synth(const SynthCli& cli) {
 
 void add_synth_command(CLI::App& app) {
     auto* cmd = app.add_subcommand(
-        "synth", "Synthesize one reach motion with a trained network chain and write it as a clip");
+        "synth", "Synthesize one reach motion as a clip with a trained network chain");
     auto o = std::make_shared<SynthCli>();
     cmd->add_option("model", o->model, "Model file (reachdb train)")->required();
     cmd->add_option("--height", o->height_m, "Body height, metres (1.40 to 2.10)")

@@ -28,3 +28,28 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 add_library(reachdb_preview preview_png.cpp)
 target_link_libraries(reachdb_preview PUBLIC reachdb_exporters PRIVATE PkgConfig::CAIRO)
+
+# reachdb_viewer: the self-contained HTML page of `reachdb view`, with three.js
+# r111 and its OrbitControls from Debian's libjs-three built in (no download
+# at build or view time; scripts/bootstrap installs the package).
+set(REACHDB_THREE_DIR /usr/share/javascript/three CACHE PATH "libjs-three: three.min.js, examples/js")
+set(viewer_assets ${CMAKE_CURRENT_SOURCE_DIR}/viewer_page.html ${REACHDB_THREE_DIR}/three.min.js
+                  ${REACHDB_THREE_DIR}/examples/js/controls/OrbitControls.js)
+foreach(asset ${viewer_assets})
+  if(NOT EXISTS ${asset})
+    message(FATAL_ERROR "${asset} not found: install Debian's libjs-three (scripts/bootstrap)")
+  endif()
+endforeach()
+# The assets go in by the assembler's .incbin, which a compiler cache does not
+# see: that one file is compiled without the launcher, so an edited page is
+# never a stale cache hit.
+add_library(reachdb_viewer_assets OBJECT viewer_assets.cpp)
+target_include_directories(reachdb_viewer_assets PRIVATE ${PROJECT_SOURCE_DIR})
+set_target_properties(reachdb_viewer_assets PROPERTIES CXX_COMPILER_LAUNCHER "")
+set_source_files_properties(viewer_assets.cpp PROPERTIES OBJECT_DEPENDS "${viewer_assets}")
+target_compile_definitions(reachdb_viewer_assets PRIVATE
+  REACHDB_VIEWER_PAGE_HTML="${CMAKE_CURRENT_SOURCE_DIR}/viewer_page.html"
+  REACHDB_THREE_JS="${REACHDB_THREE_DIR}/three.min.js"
+  REACHDB_ORBIT_CONTROLS_JS="${REACHDB_THREE_DIR}/examples/js/controls/OrbitControls.js")
+add_library(reachdb_viewer viewer_html.cpp $<TARGET_OBJECTS:reachdb_viewer_assets>)
+target_link_libraries(reachdb_viewer PUBLIC reachdb_exporters)

@@ -68,4 +68,12 @@ BodyMesh make_body_mesh(const Skeleton& skeleton) {
     return mesh;
 }
 
+BodyPart body_part(int joint, Hand reaching_hand) {
+    const bool right_arm = joint >= kRightShoulder && joint <= kRightHand;
+    const bool left_arm = joint >= kLeftShoulder && joint <= kLeftHand;
+    if (reaching_hand == Hand::kRight ? right_arm : left_arm) return BodyPart::kReachingArm;
+    if (left_arm || (joint >= kLeftUpLeg && joint <= kLeftToeBase)) return BodyPart::kLeftSide;
+    return BodyPart::kBody;
+}
+
 }  // namespace reachdb

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/math.hpp"
+#include "core/motion.hpp"
 #include "core/skeleton.hpp"
 
 namespace reachdb {
@@ -16,5 +17,11 @@ struct BodyMesh {
 };
 
 BodyMesh make_body_mesh(const Skeleton& skeleton);
+
+// How the previews colour a segment (exporters/preview_png.hpp and the
+// viewer page): the reaching arm stands out, the left side is darker (the far
+// side from the front-right camera), the rest is the body's colour.
+enum class BodyPart { kReachingArm, kLeftSide, kBody };
+BodyPart body_part(int joint, Hand reaching_hand);
 
 }  // namespace reachdb

@@ -9,8 +9,11 @@
 
 #include "core/body_capsules.hpp"
 #include "core/forward_kinematics.hpp"
+#include "core/generate/min_jerk.hpp"
+#include "core/mirror.hpp"
 #include "core/text.hpp"
 #include "exporters/atomic_file.hpp"
+#include "exporters/body_mesh.hpp"
 
 namespace reachdb {
 
@@ -23,24 +26,19 @@ struct Projection {
     double depth(const Vec3& p) const { return -p.dot(toward_camera); }  // larger is farther
 };
 
-// Colours: the reaching arm stands out, the left side is darker (further away).
-void segment_colour(int joint, double& r, double& g, double& b) {
-    if (joint >= kRightShoulder && joint <= kRightHand) {
-        r = 0.85;
-        g = 0.45;
-        b = 0.10;
-        return;
+// The fill of each body part (exporters/body_mesh.hpp body_part), RGB 0..1.
+void segment_colour(int joint, Hand hand, double& r, double& g, double& b) {
+    switch (body_part(joint, hand)) {
+        case BodyPart::kReachingArm:
+            r = 0.85, g = 0.45, b = 0.10;
+            return;
+        case BodyPart::kLeftSide:
+            r = 0.35, g = 0.45, b = 0.60;
+            return;
+        case BodyPart::kBody:
+            break;
     }
-    if ((joint >= kLeftShoulder && joint <= kLeftHand) ||
-        (joint >= kLeftUpLeg && joint <= kLeftToeBase)) {
-        r = 0.35;
-        g = 0.45;
-        b = 0.60;
-        return;
-    }
-    r = 0.45;
-    g = 0.60;
-    b = 0.80;
+    r = 0.45, g = 0.60, b = 0.80;
 }
 
 cairo_status_t append_png(void* closure, const unsigned char* data, unsigned int length) {
@@ -55,6 +53,95 @@ struct CairoDeleter {
     void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
     void operator()(cairo_t* c) const { cairo_destroy(c); }
 };
+
+// The colour of the palm path and of the measured speed curve.
+constexpr double kPathRgb[] = {0.85, 0.45, 0.10};
+
+// The pose shown at keyframe k: the dense frame nearest its time, t = k/10 of
+// the motion, or the keyframe itself when the motion has no frames.
+const PoseVector& pose_at_keyframe(const Motion& m, int k) {
+    if (m.frames.empty()) return m.keyframes[static_cast<std::size_t>(k)];
+    const std::size_t last = m.frames.size() - 1;
+    return m.frames[static_cast<std::size_t>(
+        std::lround(double(k) * double(last) / (kKeyframeCount - 1)))];
+}
+
+// The reaching palm's centre per dense frame (or per keyframe), world space,
+// metres; a left hand's as the mirror image of the mirrored pose's right palm.
+Result<std::vector<Vec3>> palm_path_ws(const Skeleton& skeleton, const Motion& m) {
+    const std::vector<PoseVector>& poses = m.frames.empty() ? m.keyframes : m.frames;
+    const bool left = m.hand == Hand::kLeft;
+    std::vector<Vec3> path;
+    for (const PoseVector& v : poses) {
+        REACHDB_ASSIGN_OR_RETURN(const Pose pose, unpack_pose(left ? mirror_pose(v) : v));
+        const Vec3 palm = palm_position_ws(skeleton, forward_kinematics(skeleton, pose));
+        path.push_back(left ? mirror_point(palm) : palm);
+    }
+    return path;
+}
+
+void stroke_polyline(cairo_t* c, const std::vector<std::pair<double, double>>& xy) {
+    for (std::size_t i = 0; i < xy.size(); ++i)
+        (i == 0 ? cairo_move_to : cairo_line_to)(c, xy[i].first, xy[i].second);
+    cairo_stroke(c);
+}
+
+// Palm speed (m/s) over time (s) in the box (x0, y0, w, h) px, beside the
+// minimum-jerk profile of the same path length and peak speed, centred on
+// the measured peak: a palm on the minimum-jerk profile draws one curve.
+void draw_speed_panel(cairo_t* c, const std::vector<Vec3>& palm_ws, double fps, double x0,
+                      double y0, double w, double h) {
+    std::vector<double> speed_mps(palm_ws.size(), 0.0);
+    double length_m = 0;
+    for (std::size_t i = 1; i < palm_ws.size(); ++i) {
+        const double step_m = (palm_ws[i] - palm_ws[i - 1]).norm();
+        length_m += step_m;
+        speed_mps[i] = step_m * fps;
+    }
+    const auto peak = std::max_element(speed_mps.begin(), speed_mps.end());
+    const double peak_mps = *peak;
+    const double peak_t_s = double(peak - speed_mps.begin()) / fps;
+    const double duration_s = double(std::max<std::size_t>(palm_ws.size(), 2) - 1) / fps;
+    const double top_mps = std::max(0.1, 1.15 * peak_mps);
+    auto px = [&](double t_s, double v_mps) {
+        return std::pair{x0 + w * t_s / duration_s, y0 + h - h * v_mps / top_mps};
+    };
+    cairo_set_source_rgb(c, 0.6, 0.6, 0.6);
+    cairo_set_line_width(c, 1);
+    cairo_move_to(c, x0, y0);
+    cairo_line_to(c, x0, y0 + h);
+    cairo_line_to(c, x0 + w, y0 + h);
+    cairo_stroke(c);
+    if (peak_mps > 0) {
+        const double mj_duration_s = min_jerk_duration_s(length_m, peak_mps);
+        const double mj_start_s = peak_t_s - 0.5 * mj_duration_s;
+        std::vector<std::pair<double, double>> mj;
+        for (int i = 0; i <= 100; ++i) {
+            const double t_s = duration_s * i / 100.0;
+            const double tau = (t_s - mj_start_s) / mj_duration_s;
+            mj.push_back(px(
+                t_s, tau <= 0 || tau >= 1 ? 0.0 : length_m / mj_duration_s * min_jerk_rate(tau)));
+        }
+        cairo_set_source_rgb(c, 0.3, 0.3, 0.3);
+        const double dash_px[] = {4, 3};
+        cairo_set_dash(c, dash_px, 2, 0);
+        stroke_polyline(c, mj);
+        cairo_set_dash(c, nullptr, 0, 0);
+    }
+    std::vector<std::pair<double, double>> measured;
+    for (std::size_t i = 0; i < speed_mps.size(); ++i)
+        measured.push_back(px(double(i) / fps, speed_mps[i]));
+    cairo_set_source_rgb(c, kPathRgb[0], kPathRgb[1], kPathRgb[2]);
+    cairo_set_line_width(c, 2);
+    stroke_polyline(c, measured);
+    cairo_set_source_rgb(c, 0.2, 0.2, 0.2);
+    cairo_move_to(c, x0 + 4, y0 + 12);
+    cairo_show_text(c, cat("palm speed, peak ", std::round(peak_mps * 100) / 100, " m/s").c_str());
+    cairo_move_to(c, x0 + 4, y0 + 26);
+    cairo_show_text(c, "dashed: minimum jerk");
+    cairo_move_to(c, x0 + w - 40, y0 + h + 13);
+    cairo_show_text(c, cat(std::round(duration_s * 100) / 100, " s").c_str());
+}
 }  // namespace
 
 Status StripOptions::validate() const {
@@ -81,8 +168,10 @@ Status write_keyframe_strip_png(const std::filesystem::path& path, std::span<con
     const int cols = static_cast<int>(o.keyframes.size());
     const int rows = static_cast<int>(motions.size());
     const int label_px = 18;
-    std::unique_ptr<cairo_surface_t, CairoDeleter> surface(cairo_image_surface_create(
-        CAIRO_FORMAT_RGB24, cols * o.cell_width_px, rows * (o.cell_height_px + label_px)));
+    const int plot_width_px = o.draw_plot ? 2 * o.cell_width_px : 0;
+    std::unique_ptr<cairo_surface_t, CairoDeleter> surface(
+        cairo_image_surface_create(CAIRO_FORMAT_RGB24, cols * o.cell_width_px + plot_width_px,
+                                   rows * (o.cell_height_px + label_px)));
     std::unique_ptr<cairo_t, CairoDeleter> cr(cairo_create(surface.get()));
     cairo_t* c = cr.get();
     cairo_set_source_rgb(c, 1, 1, 1);
@@ -104,9 +193,12 @@ Status write_keyframe_strip_png(const std::filesystem::path& path, std::span<con
         const BodyCapsules body = make_body_capsules(skeleton);
         std::vector<WorldPose> worlds;
         for (int k : o.keyframes) {
-            REACHDB_ASSIGN_OR_RETURN(const Pose pose,
-                                     unpack_pose(m.keyframes[static_cast<std::size_t>(k)]));
+            REACHDB_ASSIGN_OR_RETURN(const Pose pose, unpack_pose(pose_at_keyframe(m, k)));
             worlds.push_back(forward_kinematics(skeleton, pose));
+        }
+        std::vector<Vec3> palm_ws;
+        if (o.draw_plot) {
+            REACHDB_ASSIGN_OR_RETURN(palm_ws, palm_path_ws(skeleton, m));
         }
         // The row's figure and goal centred in the cells where they fit,
         // else the figure's start a little left of centre.
@@ -157,7 +249,7 @@ Status write_keyframe_strip_png(const std::filesystem::path& path, std::span<con
             for (const Stroke& s : strokes) {
                 const Capsule& cap = body.capsules[static_cast<std::size_t>(s.capsule)];
                 double r, g, b;
-                segment_colour(cap.joint, r, g, b);
+                segment_colour(cap.joint, m.hand, r, g, b);
                 // Dark outline first, then the fill: reads as a solid limb.
                 cairo_set_source_rgb(c, 0.15, 0.15, 0.2);
                 cairo_set_line_width(c, 2 * cap.radius_m * p.px_per_m + 2);
@@ -187,6 +279,13 @@ Status write_keyframe_strip_png(const std::filesystem::path& path, std::span<con
                 cairo_line_to(c, p.x(ahead), p.y(ahead));
                 cairo_stroke(c);
             }
+            if (o.draw_plot) {  // thin, over the body: where the palm goes and went
+                std::vector<std::pair<double, double>> xy;
+                for (const Vec3& q : palm_ws) xy.push_back({p.x(q), p.y(q)});
+                cairo_set_source_rgb(c, kPathRgb[0], kPathRgb[1], kPathRgb[2]);
+                cairo_set_line_width(c, 1.2);
+                stroke_polyline(c, xy);
+            }
             if (o.draw_goal) {
                 const double gx = p.x(m.params.goal_ws), gy = p.y(m.params.goal_ws);
                 cairo_set_source_rgb(c, 0.85, 0.1, 0.1);
@@ -200,6 +299,13 @@ Status write_keyframe_strip_png(const std::filesystem::path& path, std::span<con
             cairo_set_source_rgb(c, 0.3, 0.3, 0.3);
             cairo_move_to(c, col * o.cell_width_px + 6, top + label_px + 14);
             cairo_show_text(c, cat("t = ", k, "/10").c_str());
+        }
+        if (o.draw_plot) {
+            const double pad_px = 24;
+            draw_speed_panel(c, palm_ws,
+                             m.frames.empty() ? (kKeyframeCount - 1) / m.duration_s : m.fps,
+                             cols * o.cell_width_px + pad_px, top + label_px + pad_px,
+                             plot_width_px - 2 * pad_px, o.cell_height_px - 3 * pad_px);
         }
     }
     std::string png;

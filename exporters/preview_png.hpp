@@ -1,8 +1,9 @@
 #pragma once
-// A picture of reach motions for docs and eyeballing: each motion is a row of
-// keyframes drawn as body capsules from the front-right three-quarter view
-// (like the paper's Figure 2 image series) or from the right side, written as
-// PNG through cairo.
+// A picture of reach motions for docs and eyeballing (`reachdb preview`): each
+// motion is a row of keyframes drawn as body capsules from the front-right
+// three-quarter view (like the paper's Figure 2 image series) or from the
+// right side, optionally with the palm path and its speed against minimum
+// jerk, written as PNG through cairo.
 #include <filesystem>
 #include <span>
 #include <string>
@@ -26,13 +27,19 @@ struct StripOptions {
     // Where the head faces: a green line from the mid-eye point along the
     // head's forward axis, beside a thin grey line from the eyes to the goal.
     bool draw_gaze = false;
+    // The palm path over the whole motion in every cell, and a panel at the
+    // row's end with the palm speed over time beside the minimum-jerk profile
+    // of the same path length and peak speed (Flash & Hogan 1985).
+    bool draw_plot = false;
     std::vector<std::string> row_titles;  // empty or one per motion: starts each row's label
 
     Status validate() const;
 };
 
-// Fails on an empty list, a motion without keyframes or a bad pose vector,
-// and on I/O errors (the file appears whole or not at all).
+// The poses drawn are the dense frames nearest each keyframe's time (what an
+// exported clip plays, after any post-processing), or the keyframes of a
+// motion without frames. Fails on an empty list, a motion without keyframes
+// or a bad pose vector, and on I/O errors (the file appears whole or not at all).
 Status write_keyframe_strip_png(const std::filesystem::path& path, std::span<const Motion> motions,
                                 const StripOptions& options = {});
 
