@@ -25,7 +25,7 @@ struct PreviewOptions {
     std::vector<std::string> ids;
     std::string out;
     std::string view = "three-quarter";
-    bool plot = false;
+    bool plot = false, gaze = false;
 };
 
 double view_yaw_deg(const std::string& view) {
@@ -38,6 +38,7 @@ void run_preview(const PreviewOptions& o, const MotionFilterOptions& filters) {
     StripOptions strip;
     strip.view_yaw_deg = view_yaw_deg(o.view);
     strip.draw_plot = o.plot;
+    strip.draw_gaze = o.gaze;
     auto lib = unwrap(db::Library::open(o.library, {.access = db::Access::kReadOnly}));
     std::vector<db::MotionSummary> rows =
         unwrap(select_motions(lib, o.ids, filters, "draw", std::cin));
@@ -75,6 +76,8 @@ void add_preview_command(CLI::App& app) {
     cmd->add_option("--ids", o->ids, "Motion ids (commas or spaces; - reads them from stdin)");
     cmd->add_flag("--plot", o->plot,
                   "Add the palm path and its speed profile beside minimum jerk to each row");
+    cmd->add_flag("--gaze", o->gaze,
+                  "Draw where the head faces (green) beside the line from the eyes to the goal");
     cmd->add_option("--view", o->view, "Camera: three-quarter (front right) or side (right)")
         ->capture_default_str();
     auto filters = add_motion_filter_options(cmd);

@@ -6,8 +6,8 @@
 //
 // Each clip is stored as the world-space axis end points of the body
 // capsules (core/body_capsules.hpp) per dense frame, in millimetres as
-// little-endian int16 in base64: 19 capsules x 2 points x 3 values x 2 bytes
-// is 228 bytes a frame, about 14 KB of page for a 1.5 s clip at 30 fps. All
+// little-endian int16 in base64: 18 capsules x 2 points x 3 values x 2 bytes
+// is 216 bytes a frame, about 14 KB of page for a 1.5 s clip at 30 fps. All
 // text (titles, notes from imported files) goes into the page as JSON with
 // <, > and & escaped, and the page sets it as text, never as markup.
 #include <cstdint>

@@ -19,10 +19,11 @@ GENERATED = 30
 # exporters/preview_png.hpp defaults: 6 keyframe cells of 170 x 300 px under an 18 px label.
 CELL_W, CELL_H, LABEL_H, COLS = 170, 300, 18, 6
 # The capsule fill colours of exporters/preview_png.cpp and the goal cross.
-BODY, REACH_ARM, GOAL = "7399cc", "d97319", "d91a1a"
+BODY, REACH_ARM, GOAL, GAZE = "7399cc", "d97319", "d91a1a", "0d9933"
 TOLERANCE = 6  # per channel, 0..255: cairo rounds 0.45 * 255 either way; antialiased edges differ more
 MIN_BODY_PX = 2000  # one figure of 6 cells fills far more; a blank or broken drawing none
 MIN_ARM_PX = 300
+MIN_GAZE_PX = 6 * 20  # a 0.35 m line 2.5 px wide in each of the 6 cells is ~100 px long
 MAX_SHEET_ROWS = 24  # cli/preview_command.cpp
 
 
@@ -85,6 +86,10 @@ def case_strip():
     with open(path, "rb") as a, open(side, "rb") as b:
         if a.read() == b.read():
             fail("--view side drew the same picture as the three-quarter view")
+    gaze = out_path("gaze.png")
+    run(["preview", LIB, "--ids", "1", "--gaze", "-o", gaze])
+    if colours(path, GAZE)[2] != 0 or colours(gaze, GAZE)[2] < MIN_GAZE_PX:
+        fail("--gaze does not add the head's direction in green")
 
 
 def case_plot():
