@@ -1,5 +1,6 @@
 #include "exporters/motion_poses.hpp"
 
+#include "core/forward_kinematics.hpp"
 #include "core/text.hpp"
 
 namespace reachdb {
@@ -15,6 +16,19 @@ Result<std::vector<Pose>> motion_poses(const Motion& motion) {
         poses.push_back(std::move(*pose));
     }
     return poses;
+}
+
+Result<std::vector<Vec3>> palm_path_ws(const Skeleton& skeleton, const Motion& motion) {
+    const std::vector<PoseVector>& poses = motion.frames.empty() ? motion.keyframes : motion.frames;
+    const int hand = motion.hand == Hand::kLeft ? kLeftHand : kRightHand;
+    std::vector<Vec3> path;
+    path.reserve(poses.size());
+    for (const PoseVector& v : poses) {
+        REACHDB_ASSIGN_OR_RETURN(const Pose pose, unpack_pose(v));
+        path.push_back(
+            to_world(forward_kinematics(skeleton, pose), hand, skeleton.end_site_ls[hand]));
+    }
+    return path;
 }
 
 }  // namespace reachdb

@@ -10,10 +10,10 @@
 #include "core/body_capsules.hpp"
 #include "core/forward_kinematics.hpp"
 #include "core/generate/min_jerk.hpp"
-#include "core/mirror.hpp"
 #include "core/text.hpp"
 #include "exporters/atomic_file.hpp"
 #include "exporters/body_mesh.hpp"
+#include "exporters/motion_poses.hpp"
 
 namespace reachdb {
 
@@ -64,20 +64,6 @@ const PoseVector& pose_at_keyframe(const Motion& m, int k) {
     const std::size_t last = m.frames.size() - 1;
     return m.frames[static_cast<std::size_t>(
         std::lround(double(k) * double(last) / (kKeyframeCount - 1)))];
-}
-
-// The reaching palm's centre per dense frame (or per keyframe), world space,
-// metres; a left hand's as the mirror image of the mirrored pose's right palm.
-Result<std::vector<Vec3>> palm_path_ws(const Skeleton& skeleton, const Motion& m) {
-    const std::vector<PoseVector>& poses = m.frames.empty() ? m.keyframes : m.frames;
-    const bool left = m.hand == Hand::kLeft;
-    std::vector<Vec3> path;
-    for (const PoseVector& v : poses) {
-        REACHDB_ASSIGN_OR_RETURN(const Pose pose, unpack_pose(left ? mirror_pose(v) : v));
-        const Vec3 palm = palm_position_ws(skeleton, forward_kinematics(skeleton, pose));
-        path.push_back(left ? mirror_point(palm) : palm);
-    }
-    return path;
 }
 
 void stroke_polyline(cairo_t* c, const std::vector<std::pair<double, double>>& xy) {

@@ -8,6 +8,7 @@
 #include "core/text.hpp"
 #include "exporters/atomic_file.hpp"
 #include "exporters/body_mesh.hpp"
+#include "exporters/motion_poses.hpp"
 #include "exporters/viewer_assets.hpp"
 
 namespace reachdb {
@@ -43,6 +44,20 @@ std::string_view part_name(BodyPart part) {
     return "body";
 }
 
+// x y z of p in mm as little-endian int16, appended to bytes.
+Status append_mm(std::string& bytes, const Vec3& p_ws, int64_t motion_id) {
+    for (int a = 0; a < 3; ++a) {
+        const double mm = std::round(1000 * p_ws[a]);
+        if (!(std::abs(mm) <= 32767))
+            return Error{cat("motion ", motion_id, ": a body point ", p_ws[a],
+                             " m from the origin: the viewer holds up to 32.767 m")};
+        const auto q = static_cast<uint16_t>(static_cast<int16_t>(mm));
+        bytes += static_cast<char>(q & 0xff);
+        bytes += static_cast<char>(q >> 8);
+    }
+    return {};
+}
+
 Result<ordered_json> clip_json(const ViewerClip& clip) {
     const Motion& m = clip.motion;
     if (m.frames.empty()) return Error{cat("motion ", clip.id, " has no frames to play")};
@@ -61,16 +76,11 @@ Result<ordered_json> clip_json(const ViewerClip& clip) {
         const WorldPose w = forward_kinematics(skeleton, pose);
         for (const Capsule& c : body.capsules)
             for (const Vec3& p : {to_world(w, c.joint, c.a_ls), to_world(w, c.joint, c.b_ls)})
-                for (int a = 0; a < 3; ++a) {
-                    const double mm = std::round(1000 * p[a]);
-                    if (!(std::abs(mm) <= 32767))
-                        return Error{cat("motion ", clip.id, ": a body point ", p[a],
-                                         " m from the origin: the viewer holds up to 32.767 m")};
-                    const auto q = static_cast<uint16_t>(static_cast<int16_t>(mm));
-                    points += static_cast<char>(q & 0xff);
-                    points += static_cast<char>(q >> 8);
-                }
+                REACHDB_TRY(append_mm(points, p, clip.id));
     }
+    REACHDB_ASSIGN_OR_RETURN(const std::vector<Vec3> palm_ws, palm_path_ws(skeleton, m));
+    std::string palm;
+    for (const Vec3& p : palm_ws) REACHDB_TRY(append_mm(palm, p, clip.id));
     ordered_json figures = ordered_json::object();
     for (const auto& [name, value] : clip.figures)
         if (std::isfinite(value)) figures[name] = value;
@@ -87,7 +97,8 @@ Result<ordered_json> clip_json(const ViewerClip& clip) {
         {"frame_count", m.frames.size()},
         {"figures", figures},
         {"capsules", capsules},
-        {"points_mm_int16_base64", base64(points)}};
+        {"points_mm_int16_base64", base64(points)},
+        {"palm_mm_int16_base64", base64(palm)}};
 }
 
 // JSON inside <script type="application/json">: no "</script" and no "<!--"
