@@ -67,9 +67,9 @@ void run_preview(const PreviewOptions& o, const MotionFilterOptions& filters) {
 }  // namespace
 
 void add_preview_command(CLI::App& app) {
-    auto* cmd = app.add_subcommand(
-        "preview",
-        "Draw motions as keyframe filmstrips in a PNG\none row per motion, the goal marked");
+    auto* cmd = app.add_subcommand("preview",
+                                   "Draw motions as keyframe filmstrips in a PNG\nOne row per "
+                                   "motion (a contact sheet for several), the goal marked");
     auto o = std::make_shared<PreviewOptions>();
     cmd->add_option("library", o->library, "Library file")->required();
     cmd->add_option("-o,--out", o->out, "PNG file to write")->required();

@@ -221,7 +221,7 @@ void run_sweep(const SweepCli& cli) {
 void add_sweep_command(CLI::App& app) {
     auto* cmd = app.add_subcommand("sweep",
                                    "Synthesize a parameter sweep of reaches into a library\n"
-                                   "with a trained network chain "
+                                   "With a trained network chain "
                                    "(resumable: re-run the same command to continue). Each "
                                    "parameter is MIN:MAX:STEP, A,B,C or one "
                                    "value; the sweep is their product, or --random N draws");

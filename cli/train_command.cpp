@@ -311,7 +311,7 @@ void run_train(const TrainCli& cli) {
 void add_train_command(CLI::App& app) {
     auto* cmd = app.add_subcommand(
         "train",
-        "Train the network chain on a library's ground-truth motions\nholding out the library's "
+        "Train the network chain on a library's ground-truth motions\nHolds out the library's "
         "validation split (resumable: re-run the same command to continue from its checkpoint)");
     auto o = std::make_shared<TrainCli>();
     cmd->add_option("library", o->library, "Library file with ground-truth motions")->required();

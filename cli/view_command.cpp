@@ -75,7 +75,7 @@ void run_view(const ViewOptions& o, const MotionFilterOptions& filters) {
 void add_view_command(CLI::App& app) {
     auto* cmd = app.add_subcommand(
         "view",
-        "Write an HTML page that plays motions in 3D\nself-contained: three.js is inlined, "
+        "Write an HTML page that plays motions in 3D\nSelf-contained: three.js is inlined, "
         "nothing is fetched when it is opened");
     auto o = std::make_shared<ViewOptions>();
     cmd->add_option("library", o->library, "Library file")->required();

@@ -6,8 +6,13 @@ file(MAKE_DIRECTORY ${cli_out})
 add_test(NAME cli:version COMMAND ${reachdb_exe} --version)
 set_tests_properties(cli:version PROPERTIES PASS_REGULAR_EXPRESSION "^reachdb ${PROJECT_VERSION}")
 
+# Every command in workflow order, one line each (issue 17).
+set(help_list "Subcommands:\n")
+foreach(command generate train eval synth sweep query info export preview view import merge check skeleton)
+  string(APPEND help_list "  ${command} +[^\n]+\n")
+endforeach()
 add_test(NAME cli:help COMMAND ${reachdb_exe} --help)
-set_tests_properties(cli:help PROPERTIES PASS_REGULAR_EXPRESSION "skeleton")
+set_tests_properties(cli:help PROPERTIES PASS_REGULAR_EXPRESSION "${help_list}")
 
 add_test(NAME cli:skeleton-help COMMAND ${reachdb_exe} skeleton --help)
 set_tests_properties(cli:skeleton-help PROPERTIES PASS_REGULAR_EXPRESSION "--height.*--demo-motion")
