@@ -22,8 +22,8 @@
 
 namespace reachdb {
 
-// Clips in one page: 500 clips of 1.5 s are about 7 MB beside three.js'
-// 0.9 MB, which a browser opens in a second or two.
+// Clips in one page: 500 generated reaches (1 to 3 s each) are about 8 MB
+// with three.js (0.9 MB of it).
 inline constexpr std::size_t kMaxViewerClips = 500;
 
 struct ViewerClip {
