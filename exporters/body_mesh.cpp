@@ -76,4 +76,16 @@ BodyPart body_part(int joint, Hand reaching_hand) {
     return BodyPart::kBody;
 }
 
+Rgb body_part_rgb(BodyPart part) {
+    switch (part) {
+        case BodyPart::kReachingArm:
+            return {0.85, 0.45, 0.10};
+        case BodyPart::kLeftSide:
+            return {0.35, 0.45, 0.60};
+        case BodyPart::kBody:
+            break;
+    }
+    return {0.45, 0.60, 0.80};
+}
+
 }  // namespace reachdb

@@ -24,4 +24,10 @@ BodyMesh make_body_mesh(const Skeleton& skeleton);
 enum class BodyPart { kReachingArm, kLeftSide, kBody };
 BodyPart body_part(int joint, Hand reaching_hand);
 
+struct Rgb {
+    double r, g, b;  // 0..1
+};
+// The fill of each part in the previews; the palm path takes the arm's.
+Rgb body_part_rgb(BodyPart part);
+
 }  // namespace reachdb

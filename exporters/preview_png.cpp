@@ -26,21 +26,6 @@ struct Projection {
     double depth(const Vec3& p) const { return -p.dot(toward_camera); }  // larger is farther
 };
 
-// The fill of each body part (exporters/body_mesh.hpp body_part), RGB 0..1.
-void segment_colour(int joint, Hand hand, double& r, double& g, double& b) {
-    switch (body_part(joint, hand)) {
-        case BodyPart::kReachingArm:
-            r = 0.85, g = 0.45, b = 0.10;
-            return;
-        case BodyPart::kLeftSide:
-            r = 0.35, g = 0.45, b = 0.60;
-            return;
-        case BodyPart::kBody:
-            break;
-    }
-    r = 0.45, g = 0.60, b = 0.80;
-}
-
 cairo_status_t append_png(void* closure, const unsigned char* data, unsigned int length) {
     static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
     return CAIRO_STATUS_SUCCESS;
@@ -54,8 +39,12 @@ struct CairoDeleter {
     void operator()(cairo_t* c) const { cairo_destroy(c); }
 };
 
-// The colour of the palm path and of the measured speed curve.
-constexpr double kPathRgb[] = {0.85, 0.45, 0.10};
+void set_colour(cairo_t* c, const Rgb& colour) {
+    cairo_set_source_rgb(c, colour.r, colour.g, colour.b);
+}
+
+// The palm path and the measured speed curve take the reaching arm's colour.
+Rgb path_colour() { return body_part_rgb(BodyPart::kReachingArm); }
 
 // The pose shown at keyframe k: the dense frame nearest its time, t = k/10 of
 // the motion, or the keyframe itself when the motion has no frames.
@@ -117,7 +106,7 @@ void draw_speed_panel(cairo_t* c, const std::vector<Vec3>& palm_ws, double fps, 
     std::vector<std::pair<double, double>> measured;
     for (std::size_t i = 0; i < speed_mps.size(); ++i)
         measured.push_back(px(double(i) / fps, speed_mps[i]));
-    cairo_set_source_rgb(c, kPathRgb[0], kPathRgb[1], kPathRgb[2]);
+    set_colour(c, path_colour());
     cairo_set_line_width(c, 2);
     stroke_polyline(c, measured);
     cairo_set_source_rgb(c, 0.2, 0.2, 0.2);
@@ -234,15 +223,13 @@ Status write_keyframe_strip_png(const std::filesystem::path& path, std::span<con
                       [](const Stroke& x, const Stroke& y) { return x.depth > y.depth; });
             for (const Stroke& s : strokes) {
                 const Capsule& cap = body.capsules[static_cast<std::size_t>(s.capsule)];
-                double r, g, b;
-                segment_colour(cap.joint, m.hand, r, g, b);
                 // Dark outline first, then the fill: reads as a solid limb.
                 cairo_set_source_rgb(c, 0.15, 0.15, 0.2);
                 cairo_set_line_width(c, 2 * cap.radius_m * p.px_per_m + 2);
                 cairo_move_to(c, p.x(s.a), p.y(s.a));
                 cairo_line_to(c, p.x(s.b), p.y(s.b));
                 cairo_stroke(c);
-                cairo_set_source_rgb(c, r, g, b);
+                set_colour(c, body_part_rgb(body_part(cap.joint, m.hand)));
                 cairo_set_line_width(c, 2 * cap.radius_m * p.px_per_m);
                 cairo_move_to(c, p.x(s.a), p.y(s.a));
                 cairo_line_to(c, p.x(s.b), p.y(s.b));
@@ -268,7 +255,7 @@ Status write_keyframe_strip_png(const std::filesystem::path& path, std::span<con
             if (o.draw_plot) {  // thin, over the body: where the palm goes and went
                 std::vector<std::pair<double, double>> xy;
                 for (const Vec3& q : palm_ws) xy.push_back({p.x(q), p.y(q)});
-                cairo_set_source_rgb(c, kPathRgb[0], kPathRgb[1], kPathRgb[2]);
+                set_colour(c, path_colour());
                 cairo_set_line_width(c, 1.2);
                 stroke_polyline(c, xy);
             }

@@ -1,5 +1,6 @@
 #include "exporters/viewer_html.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -28,6 +29,17 @@ std::string base64(std::string_view bytes) {
         for (std::size_t k = 0; k < 3; ++k)
             v = v << 8 | (k < n ? static_cast<unsigned char>(bytes[i + k]) : 0u);
         for (std::size_t k = 0; k < 4; ++k) out += k <= n ? kDigits[(v >> (18 - 6 * k)) & 63] : '=';
+    }
+    return out;
+}
+
+// "#rrggbb" for the page's materials.
+std::string css_colour(const Rgb& c) {
+    std::string out = "#";
+    for (double v : {c.r, c.g, c.b}) {
+        const int byte = static_cast<int>(std::lround(255 * std::clamp(v, 0.0, 1.0)));
+        out += "0123456789abcdef"[byte >> 4];
+        out += "0123456789abcdef"[byte & 15];
     }
     return out;
 }
@@ -151,7 +163,11 @@ Result<std::string> viewer_html(const ViewerPage& page) {
         REACHDB_ASSIGN_OR_RETURN(auto j, clip_json(c));
         clips.push_back(std::move(j));
     }
-    const ordered_json data = {{"title", page.title}, {"notes", page.notes}, {"clips", clips}};
+    ordered_json colours = ordered_json::object();
+    for (BodyPart part : {BodyPart::kReachingArm, BodyPart::kLeftSide, BodyPart::kBody})
+        colours[std::string(part_name(part))] = css_colour(body_part_rgb(part));
+    const ordered_json data = {
+        {"title", page.title}, {"notes", page.notes}, {"colours", colours}, {"clips", clips}};
     std::string html(viewer_template_html());
     // The data first: its text is escaped, so no marker can appear inside it.
     REACHDB_TRY(replace_once(html, "<!--REACHDB_DATA-->", script_safe_json(data)));
