@@ -68,4 +68,24 @@ BodyMesh make_body_mesh(const Skeleton& skeleton) {
     return mesh;
 }
 
+BodyPart body_part(int joint, Hand reaching_hand) {
+    const bool right_arm = joint >= kRightShoulder && joint <= kRightHand;
+    const bool left_arm = joint >= kLeftShoulder && joint <= kLeftHand;
+    if (reaching_hand == Hand::kRight ? right_arm : left_arm) return BodyPart::kReachingArm;
+    if (left_arm || (joint >= kLeftUpLeg && joint <= kLeftToeBase)) return BodyPart::kLeftSide;
+    return BodyPart::kBody;
+}
+
+Rgb body_part_rgb(BodyPart part) {
+    switch (part) {
+        case BodyPart::kReachingArm:
+            return {0.85, 0.45, 0.10};
+        case BodyPart::kLeftSide:
+            return {0.35, 0.45, 0.60};
+        case BodyPart::kBody:
+            break;
+    }
+    return {0.45, 0.60, 0.80};
+}
+
 }  // namespace reachdb
