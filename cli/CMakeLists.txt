@@ -27,5 +27,8 @@ add_executable(reachdb
 )
 target_link_libraries(reachdb PRIVATE reachdb_db reachdb_exporters reachdb_preview reachdb_viewer reachdb_generate CLI11::CLI11)
 target_link_libraries(reachdb PRIVATE reachdb_nn_ik)
+# The model synth, sweep and eval use when given none (cli/model_option.hpp).
+target_compile_definitions(reachdb PRIVATE
+  REACHDB_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/models/reach-chain.rdbn")
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(reachdb PRIVATE nlohmann_json::nlohmann_json)

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/model_option.hpp"
 #include "cli/fps_option.hpp"
 #include "cli/integer_option.hpp"
 #include "cli/json_text.hpp"
@@ -305,7 +306,7 @@ void add_eval_command(CLI::App& app) {
                     "Ground-truth library: the model's own (its validation split) or any other "
                     "(all of it)")
         ->required();
-    cmd->add_option("--model", o->model, "Model file (.rdbn)")->required();
+    cmd->add_option("--model", o->model, "Model file (.rdbn; default: the shipped model)");
     cmd->add_flag("--json", o->json, "Print the summary as JSON");
     cmd->add_option("--limit", o->limit, "Evaluate only the first N held-out motions (0: all)")
         ->capture_default_str()
@@ -316,7 +317,10 @@ void add_eval_command(CLI::App& app) {
     cmd->add_option("--weights", o->weights,
                     "Evaluate with the weights rounded to float16 (what a float16 model file "
                     "would give, to the bit) or as stored (float32)");
-    cmd->callback([o] { run_eval(*o); });
+    cmd->callback([o] {
+        o->model = model_or_default(o->model);
+        run_eval(*o);
+    });
 }
 
 }  // namespace reachdb::cli

@@ -16,6 +16,7 @@
 #include <numeric>
 
 #include "cli/commands.hpp"
+#include "cli/model_option.hpp"
 #include "cli/duration_text.hpp"
 #include "cli/integer_option.hpp"
 #include "cli/new_library_guard.hpp"
@@ -229,7 +230,8 @@ void add_sweep_command(CLI::App& app) {
     SweepOptions& s = o->spec;
     cmd->add_option("library", o->library, "Library file (created when missing)")
         ->capture_default_str();
-    cmd->add_option("--model", o->model, "Model file (reachdb train)")->required();
+    cmd->add_option("--model", o->model,
+                    "Model file (reachdb train; default: the shipped model)");
     cmd->add_option("--heights", s.heights, "Body heights, metres (1.40 to 2.10)")->required();
     cmd->add_option("--velocities", s.velocities, "Peak hand speeds, m/s")->required();
     cmd->add_option("--goal-x", s.goal_x, "Goal X, metres (+X is the character's left)");
@@ -261,7 +263,10 @@ void add_sweep_command(CLI::App& app) {
         ->capture_default_str();
     cmd->add_option("--threads", o->threads, "Threads, 0: all cores")->capture_default_str();
     cmd->add_flag("--quiet", o->quiet, "No progress line on a terminal");
-    cmd->callback([o] { run_sweep(*o); });
+    cmd->callback([o] {
+        o->model = model_or_default(o->model);
+        run_sweep(*o);
+    });
 }
 
 }  // namespace reachdb::cli

@@ -9,6 +9,7 @@
 
 #include "cli/clip_writer.hpp"
 #include "cli/commands.hpp"
+#include "cli/model_option.hpp"
 #include "cli/new_library_guard.hpp"
 #include "cli/sweep_spec.hpp"
 #include "core/nn/ik_correction.hpp"
@@ -139,7 +140,7 @@ void add_synth_command(CLI::App& app) {
     auto* cmd = app.add_subcommand(
         "synth", "Synthesize one reach motion as a clip with a trained network chain");
     auto o = std::make_shared<SynthCli>();
-    cmd->add_option("model", o->model, "Model file (reachdb train)")->required();
+    cmd->add_option("model", o->model, "Model file (reachdb train; default: the shipped model)");
     cmd->add_option("--height", o->height_m, "Body height, metres (1.40 to 2.10)")
         ->capture_default_str();
     cmd->add_option("--velocity", o->velocity_mps, "Peak hand speed, m/s")->capture_default_str();
@@ -156,7 +157,10 @@ void add_synth_command(CLI::App& app) {
     cmd->add_option("-o,--out", o->out, "Clip file: .bvh, .fbx or .glb")->required();
     cmd->add_option("--library", o->library,
                     "Also store the motion in this library (created when missing)");
-    cmd->callback([o] { run_synth(*o); });
+    cmd->callback([o] {
+        o->model = model_or_default(o->model);
+        run_synth(*o);
+    });
 }
 
 }  // namespace reachdb::cli
