@@ -51,6 +51,7 @@ add_compile_definitions(REACHDB_VERSION="${PROJECT_VERSION}")
 
 add_subdirectory(core)
 add_subdirectory(core/generate)
+add_subdirectory(core/blend)
 add_subdirectory(exporters)
 add_subdirectory(db)
 add_subdirectory(cli)

@@ -23,6 +23,7 @@ function(reachdb_expect name expected regex exe)
 endfunction()
 
 add_subdirectory(core)
+add_subdirectory(blend)
 add_subdirectory(exporters_fbx)
 add_subdirectory(exporters)
 add_subdirectory(cli)

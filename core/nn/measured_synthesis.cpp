@@ -29,19 +29,19 @@ bool finite_metrics(const MotionMetrics& mm) {
     return true;
 }
 
-// The chain on the whole batch; when one request fails it, each request alone.
-std::vector<Result<SynthesizedMotion>> synthesize_each(const NetworkChain& chain,
+// The maker on the whole batch; when one request fails it, each request alone.
+std::vector<Result<SynthesizedMotion>> synthesize_each(const MotionMaker& maker,
                                                        std::span<const ReachParams> requests,
                                                        const SynthesisParams& params) {
     std::vector<Result<SynthesizedMotion>> out;
     out.reserve(requests.size());
-    auto all = synthesize(chain, requests, params);
+    auto all = maker(requests, params);
     if (all) {
         for (SynthesizedMotion& m : *all) out.emplace_back(std::move(m));
         return out;
     }
     for (std::size_t i = 0; i < requests.size(); ++i) {
-        auto one = synthesize(chain, requests.subspan(i, 1), params);
+        auto one = maker(requests.subspan(i, 1), params);
         if (one)
             out.emplace_back(std::move(one->front()));
         else
@@ -54,9 +54,15 @@ std::vector<Result<SynthesizedMotion>> synthesize_each(const NetworkChain& chain
 Result<std::vector<MeasuredMotion>> synthesize_measured(const NetworkChain& chain,
                                                         std::span<const ReachParams> requests,
                                                         const SynthesisParams& params) {
-    REACHDB_TRY(params.validate());
     REACHDB_TRY(chain.validate_shape());
-    std::vector<Result<SynthesizedMotion>> synthesized = synthesize_each(chain, requests, params);
+    return synthesize_measured(chain_maker(chain), requests, params);
+}
+
+Result<std::vector<MeasuredMotion>> synthesize_measured(const MotionMaker& maker,
+                                                        std::span<const ReachParams> requests,
+                                                        const SynthesisParams& params) {
+    REACHDB_TRY(params.validate());
+    std::vector<Result<SynthesizedMotion>> synthesized = synthesize_each(maker, requests, params);
     // One body per distinct height (a grid has a few), made before the parallel loop.
     std::map<double, ReachBody> bodies;
     for (const ReachParams& p : requests) {

@@ -25,5 +25,9 @@ struct MeasuredMotion {
 Result<std::vector<MeasuredMotion>> synthesize_measured(const NetworkChain& chain,
                                                         std::span<const ReachParams> requests,
                                                         const SynthesisParams& params);
+// The same for any maker of motions (a blending method, core/blend).
+Result<std::vector<MeasuredMotion>> synthesize_measured(const MotionMaker& maker,
+                                                        std::span<const ReachParams> requests,
+                                                        const SynthesisParams& params);
 
 }  // namespace reachdb::nn

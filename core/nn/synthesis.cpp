@@ -123,13 +123,17 @@ Result<double> palm_path_length_m(const Skeleton& sk, const KeyframeSpline& spli
 }
 
 Status synthesize_one(const Skeleton& sk, const ReachParams& p, const PoseVector* keyframes,
-                      const SynthesisParams& params, SynthesizedMotion& out) {
+                      double duration_s, const SynthesisParams& params, SynthesizedMotion& out) {
     REACHDB_ASSIGN_OR_RETURN(
         auto spline, fit_keyframe_spline(std::span<const PoseVector>(keyframes, kKeyframeCount)));
     double straight_m = 0;
     REACHDB_ASSIGN_OR_RETURN(auto length,
                              palm_path_length_m(sk, spline, params.path_samples, straight_m));
-    const ReachTiming timing = clip_timing(length, p.velocity_mps);
+    ReachTiming timing = clip_timing(length, p.velocity_mps);
+    if (std::isfinite(duration_s)) {
+        const double scale = duration_s / timing.duration_s();
+        timing.lead_s *= scale, timing.hand_s *= scale, timing.settle_s *= scale;
+    }
     // Frames exactly 1/fps apart: the duration rounds up to a whole frame.
     const int intervals = std::max(1, int(std::ceil(timing.duration_s() * params.fps - 1e-9)));
     Motion& m = out.motion;
@@ -274,8 +278,6 @@ Result<std::vector<SynthesizedMotion>> synthesize(const NetworkChain& chain,
     REACHDB_TRY(params.validate());
     REACHDB_TRY(chain.validate_shape());  // weights are checked where a chain is made or loaded
     const long n = long(requests.size());
-    std::vector<Skeleton> skeletons;
-    skeletons.reserve(requests.size());
     MatrixRM starts(n, kPoseDims), conditions(n, kConditionDims);
     for (long i = 0; i < n; ++i) {
         const ReachParams& p = requests[std::size_t(i)];
@@ -285,28 +287,54 @@ Result<std::vector<SynthesizedMotion>> synthesize(const NetworkChain& chain,
         const PoseVector start = pack_pose(standing_pose(sk));
         for (int c = 0; c < kPoseDims; ++c) starts(i, c) = start[std::size_t(c)];
         conditions.row(i) = condition_row(p);
-        skeletons.push_back(std::move(sk));
     }
     // Each row's keyframes are the same bits whatever shares its batch (affine_rows).
     MatrixRM keyframes;
     run_chain(chain, starts, conditions, keyframes);
+    std::vector<KeyframeRequest> made(requests.size());
+    for (long i = 0; i < n; ++i) {
+        KeyframeRequest& r = made[std::size_t(i)];
+        r.params = requests[std::size_t(i)];
+        for (int k = 0; k < kKeyframeCount; ++k)
+            for (int c = 0; c < kPoseDims; ++c)
+                r.keyframes[std::size_t(k)][std::size_t(c)] = keyframes(i, k * kPoseDims + c);
+    }
+    return synthesize_keyframes(made, params);
+}
 
+Result<std::vector<SynthesizedMotion>> synthesize_keyframes(
+    std::span<const KeyframeRequest> requests, const SynthesisParams& params) {
+    REACHDB_TRY(params.validate());
+    const long n = long(requests.size());
+    std::vector<Skeleton> skeletons;
+    skeletons.reserve(requests.size());
+    for (long i = 0; i < n; ++i) {
+        const ReachParams& p = requests[std::size_t(i)].params;
+        if (Status s = p.validate(); !s.ok())
+            return Error{cat("request ", i, ": ", s.error().message), s.error().kind};
+        REACHDB_ASSIGN_OR_RETURN(auto sk, make_skeleton(p.height_m));
+        skeletons.push_back(std::move(sk));
+    }
     std::vector<SynthesizedMotion> out(requests.size());
     std::vector<Status> status(requests.size());
     // Motions are independent; each is computed whole by one thread.
 #pragma omp parallel for schedule(dynamic, 16) if (n >= kParallelMinMotions)
     for (long i = 0; i < n; ++i) {
-        std::array<PoseVector, kKeyframeCount> kf;
-        for (int k = 0; k < kKeyframeCount; ++k)
-            for (int c = 0; c < kPoseDims; ++c)
-                kf[std::size_t(k)][std::size_t(c)] = keyframes(i, k * kPoseDims + c);
-        status[std::size_t(i)] = synthesize_one(skeletons[std::size_t(i)], requests[std::size_t(i)],
-                                                kf.data(), params, out[std::size_t(i)]);
+        const KeyframeRequest& r = requests[std::size_t(i)];
+        status[std::size_t(i)] =
+            synthesize_one(skeletons[std::size_t(i)], r.params, r.keyframes.data(), r.duration_s,
+                           params, out[std::size_t(i)]);
     }
     for (long i = 0; i < n; ++i)
         if (!status[std::size_t(i)].ok())
             return Error{cat("request ", i, ": ", status[std::size_t(i)].error().message)};
     return out;
+}
+
+MotionMaker chain_maker(const NetworkChain& chain) {
+    return [&chain](std::span<const ReachParams> requests, const SynthesisParams& params) {
+        return synthesize(chain, requests, params);
+    };
 }
 
 }  // namespace reachdb::nn

@@ -74,6 +74,29 @@ Result<std::vector<SynthesizedMotion>> synthesize(const NetworkChain& chain,
                                                   std::span<const ReachParams> requests,
                                                   const SynthesisParams& params);
 
+// The keyframes of one request from any source (the chain, a blend of
+// example motions, core/blend), to be made a motion as the chain's are.
+struct KeyframeRequest {
+    ReachParams params;
+    std::array<PoseVector, kKeyframeCount> keyframes;
+    // The clip's duration, seconds; NaN: from the palm path length and the
+    // velocity by clip_timing. Given, clip_timing's phases are scaled to it.
+    double duration_s = NAN;
+};
+
+// The spline, timing, end anchoring and post-processing of synthesize on
+// keyframes made elsewhere; the same bits as synthesize for the chain's.
+Result<std::vector<SynthesizedMotion>> synthesize_keyframes(
+    std::span<const KeyframeRequest> requests, const SynthesisParams& params);
+
+// Any maker of motions for a batch of requests (the chain, a blending
+// method, the generator), so evaluation and sweeps take any of them.
+using MotionMaker = std::function<Result<std::vector<SynthesizedMotion>>(
+    std::span<const ReachParams> requests, const SynthesisParams& params)>;
+
+// The chain as a MotionMaker (it must outlive the maker).
+MotionMaker chain_maker(const NetworkChain& chain);
+
 // A clip's duration for its palm path length and reach velocity by the
 // ground truth's own timing rule (core/generate/reach_timing.hpp: gaze lead,
 // minimum jerk no faster than Fitts's law, settle), so synthesized clips

@@ -1,6 +1,7 @@
 #include "core/nn/synthesis_evaluation.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <optional>
 #include <utility>
@@ -17,7 +18,8 @@ namespace {
 struct MotionFigures {
     bool ok = false;
     double hand_position_m = NAN, hand_rotation_rad = NAN, joint_position_m = NAN,
-           foot_slide_m = NAN, min_clearance_m = NAN, limit_violation_rad = NAN;
+           foot_slide_m = NAN, min_clearance_m = NAN, limit_violation_rad = NAN, pose_mse = NAN,
+           jerk_mps3 = NAN;
     double head_goal_angle_rad = NAN, end_hand_speed_mps = NAN, end_drift_m = NAN,
            knee_first_step_rad = NAN;
     // 1 or 0; NaN where not measured (trunk: a lean too small to judge).
@@ -60,6 +62,8 @@ constexpr std::pair<double MotionFigures::*, Spread MotionErrorSummary::*> kSpre
     {&MotionFigures::foot_slide_m, &MotionErrorSummary::foot_slide_m},
     {&MotionFigures::min_clearance_m, &MotionErrorSummary::min_clearance_m},
     {&MotionFigures::limit_violation_rad, &MotionErrorSummary::limit_violation_rad},
+    {&MotionFigures::pose_mse, &MotionErrorSummary::pose_mse},
+    {&MotionFigures::jerk_mps3, &MotionErrorSummary::jerk_mps3},
     {&MotionFigures::head_goal_angle_rad, &MotionErrorSummary::head_goal_angle_rad},
     {&MotionFigures::end_hand_speed_mps, &MotionErrorSummary::end_hand_speed_mps},
     {&MotionFigures::end_drift_m, &MotionErrorSummary::end_drift_m},
@@ -128,6 +132,35 @@ Result<double> joint_position_error_m(const Skeleton& sk, const Motion& truth,
     return sum / double(kKeyframeCount * kJointCount);
 }
 
+// Pose-vector MSE at the keyframe times 1..10 (see the header).
+double pose_mse(const Motion& truth, const Motion& synth) {
+    const std::size_t n = synth.frames.size();
+    double sum = 0;
+    for (int k = 1; k < kKeyframeCount; ++k) {
+        const PoseVector& gt = truth.keyframes[std::size_t(k)];
+        const double at = double(k) / double(kKeyframeCount - 1) * double(n - 1);
+        const std::size_t f0 = std::min(std::size_t(std::floor(at)), n - 1);
+        const std::size_t f1 = std::min(f0 + 1, n - 1);
+        const double w = at - double(f0);
+        PoseVector v;
+        for (int c = 0; c < kPoseDims; ++c)
+            v[std::size_t(c)] = float((1 - w) * synth.frames[f0][std::size_t(c)] +
+                                      w * synth.frames[f1][std::size_t(c)]);
+        for (int j = 0; j < kJointCount; ++j) {
+            const std::size_t q = std::size_t(joint_quat_index(j));
+            double dot = 0;
+            for (std::size_t c = 0; c < 4; ++c) dot += double(v[q + c]) * gt[q + c];
+            if (dot < 0)
+                for (std::size_t c = 0; c < 4; ++c) v[q + c] = -v[q + c];
+        }
+        for (int c = 0; c < kPoseDims; ++c) {
+            const double d = double(v[std::size_t(c)]) - gt[std::size_t(c)];
+            sum += d * d;
+        }
+    }
+    return sum / double((kKeyframeCount - 1) * kPoseDims);
+}
+
 Result<MotionFigures> measure(const Motion& truth, const Motion& synth) {
     REACHDB_ASSIGN_OR_RETURN(auto body, make_reach_body(truth.params.height_m));
     REACHDB_ASSIGN_OR_RETURN(auto metrics, measure_motion(body, synth));
@@ -141,6 +174,8 @@ Result<MotionFigures> measure(const Motion& truth, const Motion& synth) {
     f.foot_slide_m = metrics.max_foot_slide_m;
     f.min_clearance_m = metrics.min_clearance_m;
     f.limit_violation_rad = metrics.limit_violation_rad;
+    f.pose_mse = pose_mse(truth, synth);
+    f.jerk_mps3 = metrics.jerk_mps3;
     f.head_goal_angle_rad = natural.head_goal_angle_end_rad;
     f.end_hand_speed_mps = natural.end_palm_speed_mps;
     f.end_drift_m = natural.end_drift_m;
@@ -155,22 +190,21 @@ Result<MotionFigures> measure(const Motion& truth, const Motion& synth) {
 
 // Synthesized motions of a batch of requests; a batch the corrector refuses
 // is redone one motion at a time, so one hard request costs only itself.
-std::vector<std::optional<SynthesizedMotion>> synthesize_each(const NetworkChain& chain,
+std::vector<std::optional<SynthesizedMotion>> synthesize_each(const MotionMaker& maker,
                                                               std::span<const ReachParams> requests,
                                                               const SynthesisParams& sp) {
     std::vector<std::optional<SynthesizedMotion>> out(requests.size());
-    auto all = synthesize(chain, requests, sp);
+    auto all = maker(requests, sp);
     if (all) {
         for (std::size_t i = 0; i < requests.size(); ++i) out[i] = std::move((*all)[i]);
         return out;
     }
     for (std::size_t i = 0; i < requests.size(); ++i)
-        if (auto one = synthesize(chain, requests.subspan(i, 1), sp)) out[i] = std::move((*one)[0]);
+        if (auto one = maker(requests.subspan(i, 1), sp)) out[i] = std::move((*one)[0]);
     return out;
 }
 
-Result<MotionErrorSummary> evaluate_one_way(const NetworkChain& chain,
-                                            std::span<const Motion> truth,
+Result<MotionErrorSummary> evaluate_one_way(const MotionMaker& maker, std::span<const Motion> truth,
                                             const CorrectorFactory& corrector,
                                             const SynthesisEvaluationParams& p) {
     SynthesisParams sp;
@@ -178,11 +212,14 @@ Result<MotionErrorSummary> evaluate_one_way(const NetworkChain& chain,
     sp.corrector = corrector;
     sp.post_process = bool(corrector);
     std::vector<MotionFigures> figures(truth.size());
+    double making_s = 0;
     for (std::size_t start = 0; start < truth.size(); start += std::size_t(p.batch)) {
         const std::size_t n = std::min(std::size_t(p.batch), truth.size() - start);
         std::vector<ReachParams> requests;
         for (std::size_t i = 0; i < n; ++i) requests.push_back(truth[start + i].params);
-        const auto synth = synthesize_each(chain, requests, sp);
+        const auto begin = std::chrono::steady_clock::now();
+        const auto synth = synthesize_each(maker, requests, sp);
+        making_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
         std::vector<Status> status(n);
 #pragma omp parallel for schedule(dynamic, 8)
         for (long i = 0; i < long(n); ++i) {
@@ -198,7 +235,9 @@ Result<MotionErrorSummary> evaluate_one_way(const NetworkChain& chain,
             if (!status[i].ok())
                 return Error{cat("motion ", start + i, ": ", status[i].error().message)};
     }
-    return summarise(figures, p);
+    MotionErrorSummary s = summarise(figures, p);
+    if (!truth.empty()) s.seconds_per_motion = making_s / double(truth.size());
+    return s;
 }
 
 }  // namespace
@@ -220,16 +259,24 @@ Result<SynthesisEvaluation> evaluate_synthesis(const NetworkChain& chain,
                                                std::span<const Motion> truth,
                                                const CorrectorFactory& corrector,
                                                const SynthesisEvaluationParams& params) {
+    REACHDB_TRY(chain.validate_shape());
+    return evaluate_synthesis(chain_maker(chain), truth, corrector, params);
+}
+
+Result<SynthesisEvaluation> evaluate_synthesis(const MotionMaker& maker,
+                                               std::span<const Motion> truth,
+                                               const CorrectorFactory& corrector,
+                                               const SynthesisEvaluationParams& params) {
     REACHDB_TRY(params.validate());
     for (std::size_t i = 0; i < truth.size(); ++i)
         if (truth[i].keyframes.size() != std::size_t(kKeyframeCount))
             return Error{cat("motion ", i, " has ", truth[i].keyframes.size(),
                              " keyframes: valid is ", kKeyframeCount)};
     SynthesisEvaluation e;
-    REACHDB_ASSIGN_OR_RETURN(auto before, evaluate_one_way(chain, truth, {}, params));
+    REACHDB_ASSIGN_OR_RETURN(auto before, evaluate_one_way(maker, truth, {}, params));
     e.before = before;
     if (corrector) {
-        REACHDB_ASSIGN_OR_RETURN(auto after, evaluate_one_way(chain, truth, corrector, params));
+        REACHDB_ASSIGN_OR_RETURN(auto after, evaluate_one_way(maker, truth, corrector, params));
         e.after = after;
     }
     std::vector<MotionFigures> reference;
@@ -242,6 +289,8 @@ Result<SynthesisEvaluation> evaluate_synthesis(const NetworkChain& chain,
         f.foot_slide_m = m.metrics.max_foot_slide_m;
         f.min_clearance_m = m.metrics.min_clearance_m;
         f.limit_violation_rad = m.metrics.limit_violation_rad;
+        f.pose_mse = 0;
+        f.jerk_mps3 = m.metrics.jerk_mps3;
         f.head_goal_angle_rad = m.metrics.head_goal_angle_rad;
         f.end_hand_speed_mps = m.metrics.end_hand_speed_mps;
         reference.push_back(f);

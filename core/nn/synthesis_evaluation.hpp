@@ -12,6 +12,12 @@
 // joint world positions interpolated linearly between the two nearest frames.
 // The error is the mean over those 11 times and the 22 joints of the
 // distance between the joint origins, world space.
+//
+// Pose MSE: the network's definition (chain_evaluation.hpp: the mean squared
+// error of the 91-float pose vector, raw units) on the motion as delivered:
+// at the 10 keyframe times t = k/10, k = 1..10, the synthesized pose is the
+// dense frames' component-wise linear interpolation, each joint quaternion
+// first put in the ground truth's hemisphere (q and -q are one rotation).
 #include <span>
 
 #include "core/nn/synthesis.hpp"
@@ -41,7 +47,8 @@ struct MotionErrorSummary {
     long motions = 0;  // measured
     long failed = 0;   // synthesis or post-processing refused
     Spread hand_position_m, hand_rotation_rad, joint_position_m, foot_slide_m, min_clearance_m,
-        limit_violation_rad;
+        limit_violation_rad, pose_mse, jerk_mps3;
+    double seconds_per_motion = NAN;    // wall time making the motions (with the corrector if any)
     double collision_rate = NAN;        // share of motions with min clearance < margin
     double limit_violation_rate = NAN;  // share of motions with a violation > tolerance
     // Naturalness (core/generate/naturalness.hpp, issue 13). The ground
@@ -62,6 +69,12 @@ struct SynthesisEvaluation {
 // `truth` are ground-truth motions with keyframes, params and metrics (dense
 // frames are not needed). An empty corrector skips the `after` figures.
 Result<SynthesisEvaluation> evaluate_synthesis(const NetworkChain& chain,
+                                               std::span<const Motion> truth,
+                                               const CorrectorFactory& corrector,
+                                               const SynthesisEvaluationParams& params);
+
+// The same for any maker of motions (a blending method, the generator).
+Result<SynthesisEvaluation> evaluate_synthesis(const MotionMaker& maker,
                                                std::span<const Motion> truth,
                                                const CorrectorFactory& corrector,
                                                const SynthesisEvaluationParams& params);
