@@ -18,3 +18,10 @@ add_executable(natural_strip natural_strip.cpp)
 target_link_libraries(natural_strip PRIVATE reachdb_generate reachdb_preview)
 add_executable(naturalness_bench naturalness_bench.cpp)
 target_link_libraries(naturalness_bench PRIVATE reachdb_generate reachdb_nn_ik reachdb_exporters)
+# The chain, the generator and the blending methods over the example library's size (plots by cairo).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BENCH_CAIRO REQUIRED IMPORTED_TARGET cairo)
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(blend_scaling blend_scaling.cpp)
+target_link_libraries(blend_scaling PRIVATE reachdb_blend reachdb_nn_ik reachdb_db reachdb_exporters
+  PkgConfig::BENCH_CAIRO nlohmann_json::nlohmann_json)

@@ -16,6 +16,8 @@ add_executable(reachdb
   export_preset.cpp
   blend_space.cpp
   synth_command.cpp
+  blend_command.cpp
+  clip_request.cpp
   sweep_command.cpp
   sweep_spec.cpp
   train_command.cpp
@@ -23,6 +25,6 @@ add_executable(reachdb
   training_source.cpp
 )
 target_link_libraries(reachdb PRIVATE reachdb_db reachdb_exporters reachdb_generate CLI11::CLI11)
-target_link_libraries(reachdb PRIVATE reachdb_nn_ik)
+target_link_libraries(reachdb PRIVATE reachdb_nn_ik reachdb_blend)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(reachdb PRIVATE nlohmann_json::nlohmann_json)

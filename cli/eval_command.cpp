@@ -7,20 +7,27 @@
 // post-processing. On its own library the summary is stored in the model's
 // validation_metrics; on another it is only printed (those metrics are of
 // the model's own split), and a failed evaluation is never stored.
+#include <omp.h>
+
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <iterator>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "cli/commands.hpp"
 #include "cli/fps_option.hpp"
 #include "cli/integer_option.hpp"
 #include "cli/json_text.hpp"
 #include "cli/training_source.hpp"
+#include "core/blend/blend_method.hpp"
+#include "core/blend/generator_maker.hpp"
 #include "core/nn/chain_evaluation.hpp"
 #include "core/nn/ik_correction.hpp"
+#include "core/nn/measured_synthesis.hpp"
 #include "core/nn/synthesis_evaluation.hpp"
 #include "core/text.hpp"
 #include "db/model_metrics.hpp"
@@ -42,6 +49,10 @@ struct EvalCli {
     std::int64_t limit = 0;  // 0: every held-out motion
     bool no_ik = false;
     double fps = 30;
+    // Set: the methods compared (network, generator, knn, rbf, barycentric) on n held-out requests.
+    std::vector<std::string> methods;
+    std::int64_t n = 2000;
+    int threads = 0;
 };
 
 using nlohmann::json;
@@ -69,6 +80,9 @@ json spread_json(const nn::Spread& s) {
 
 json summary_json(const nn::MotionErrorSummary& s) {
     return {{"motions", s.motions},
+            {"pose_mse", spread_json(s.pose_mse)},
+            {"jerk_mps3", spread_json(s.jerk_mps3)},
+            {"seconds_per_motion", number(s.seconds_per_motion)},
             {"failed", s.failed},
             {"hand_position_m", spread_json(s.hand_position_m)},
             {"hand_rotation_rad", spread_json(s.hand_rotation_rad)},
@@ -208,7 +222,151 @@ int64_t store_summary(const EvalCli& cli, const nn::NetworkChain& chain, const j
     return id;
 }
 
+// The methods `--methods` compares, in the order of the report.
+constexpr const char* kMethodNames[] = {"network", "generator", "knn", "rbf", "barycentric"};
+
+// One row of the comparison: a method's figures raw and after the IK.
+struct MethodResult {
+    std::string name;
+    nn::SynthesisEvaluation e;
+};
+
+void print_comparison(const json& j, const std::vector<MethodResult>& results, bool with_ik) {
+    std::ostream& out = std::cout;
+    out << "## Methods on " << j["requests"].get<long>() << " held-out requests of "
+        << j["library"].get<std::string>() << "\n\n"
+        << "held out: " << j["split"].get<std::string>()
+        << "; examples for blending: " << j["examples"].get<long>()
+        << " training motions; ground truth: the generator\n\n";
+    const double deg = 180.0 / 3.14159265358979323846;
+    out << "| method | IK | pose MSE | hand mm (mean / p95) | hand rot deg (mean / p95) | "
+           "joint mm | foot slide mm | collision % | limit % | jerk m/s^3 | ms / motion | "
+           "failed |\n"
+        << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    auto row = [&](const std::string& name, const char* ik, const nn::MotionErrorSummary& s) {
+        out << "| " << name << " | " << ik << " | " << sci(s.pose_mse.mean) << " | "
+            << fixed(s.hand_position_m.mean * 1e3, 1) << " / "
+            << fixed(s.hand_position_m.p95 * 1e3, 1) << " | "
+            << fixed(s.hand_rotation_rad.mean * deg, 2) << " / "
+            << fixed(s.hand_rotation_rad.p95 * deg, 2) << " | "
+            << fixed(s.joint_position_m.mean * 1e3, 1) << " | "
+            << fixed(s.foot_slide_m.mean * 1e3, 2) << " | " << fixed(100 * s.collision_rate, 1)
+            << " | " << fixed(100 * s.limit_violation_rate, 1) << " | "
+            << fixed(s.jerk_mps3.mean, 1) << " | " << fixed(s.seconds_per_motion * 1e3, 3) << " | "
+            << s.failed << " |\n";
+    };
+    for (const MethodResult& r : results) {
+        row(r.name, "raw", r.e.before);
+        if (with_ik) row(r.name, "after", r.e.after);
+    }
+    out << "\n(pose MSE: the 91-float pose vector at the keyframe times 1..10, raw units; joint "
+           "error at the 11 keyframe times of each motion's own duration; the generator's rows "
+           "are its own motions, which need no IK)\n";
+}
+
+// `reachdb eval LIBRARY --methods ...`: each method against the generator's
+// ground truth for the same held-out requests; the blending methods draw on
+// the training split.
+void run_comparison(const EvalCli& cli) {
+    if (cli.n < 1) fail(Error{cat("--n ", cli.n, " is invalid: valid is at least 1 request")});
+    check_fps_option(cli.fps);
+    if (cli.threads < 0)
+        fail(Error{cat("--threads ", cli.threads, " is invalid: valid is 0 (all cores) or more")});
+    if (cli.threads > 0) omp_set_num_threads(cli.threads);
+    bool network = false;
+    for (const std::string& m : cli.methods) {
+        if (std::find(std::begin(kMethodNames), std::end(kMethodNames), m) ==
+            std::end(kMethodNames))
+            fail(Error{cat("--methods '", m,
+                           "' is unknown: valid are network, generator, knn, rbf, barycentric")});
+        network = network || m == "network";
+    }
+    if (network && cli.model.empty())
+        fail(Error{"--methods network needs --model: the chain to evaluate"});
+    std::optional<nn::NetworkChain> chain;
+    if (!cli.model.empty()) chain = unwrap(load_model(cli.model));
+    const TrainingSet set = load_training_set(
+        cli.library, chain ? filter_from_label(chain->dataset.label) : TrainingFilter{});
+    // Held out: the model's validation split (and motions added since) with a
+    // model, else the library's own split (is_validation of each generated motion).
+    std::vector<long> held;
+    std::string split;
+    if (chain) {
+        nn::HeldOut h = nn::held_out_rows(*chain, set.dataset);
+        held = std::move(h.rows);
+        split = split_text(h.trained_here ? kModelSplit : kWholeLibrary);
+    } else {
+        held = set.split.validation;
+        split = "the library's validation split";
+    }
+    std::vector<bool> is_held(set.data.motions.size(), false);
+    for (long r : held) is_held[std::size_t(r)] = true;
+    std::vector<Motion> examples;
+    for (std::size_t r = 0; r < set.data.motions.size(); ++r)
+        if (!is_held[r]) examples.push_back(set.data.motions[r]);
+    if (examples.empty())
+        fail(Error{cat(cli.library, ": no training motions left for the blending examples")});
+    if (std::size_t(cli.n) < held.size()) held.resize(std::size_t(cli.n));
+
+    // The ground truth of each request by the generator (a request it now
+    // rejects is left out and counted).
+    std::vector<ReachParams> requests;
+    for (long r : held) requests.push_back(set.data.motions[std::size_t(r)].params);
+    nn::SynthesisParams gp;
+    gp.fps = cli.fps;
+    const auto generated = unwrap(nn::synthesize_measured(blend::generator_maker(), requests, gp));
+    std::vector<Motion> truth;
+    for (const nn::MeasuredMotion& m : generated)
+        if (m.motion) truth.push_back(*m.motion);
+    if (truth.empty()) fail(Error{"the generator rejected every held-out request"});
+    std::cerr << "reachdb: " << truth.size() << " requests (" << requests.size() - truth.size()
+              << " rejected by the generator), " << examples.size() << " examples\n";
+
+    const auto set_of = unwrap(blend::ExampleSet::make(examples));
+    nn::SynthesisEvaluationParams sp;
+    sp.fps = cli.fps;
+    const nn::CorrectorFactory corrector =
+        cli.no_ik ? nn::CorrectorFactory{} : nn::make_ik_corrector();
+    std::vector<MethodResult> results;
+    for (const char* name : kMethodNames) {
+        if (std::find(cli.methods.begin(), cli.methods.end(), name) == cli.methods.end()) continue;
+        std::cerr << "reachdb: " << name << "\n";
+        MethodResult r;
+        r.name = name;
+        const std::string n = name;
+        if (n == "network") {
+            r.e = unwrap(nn::evaluate_synthesis(*chain, truth, corrector, sp));
+        } else if (n == "generator") {
+            r.e = unwrap(nn::evaluate_synthesis(blend::generator_maker(), truth, corrector, sp));
+        } else {
+            const auto method = unwrap(blend::make_method(unwrap(blend::parse_method(n)), set_of));
+            r.e = unwrap(
+                nn::evaluate_synthesis(blend::blend_maker(*method, set_of), truth, corrector, sp));
+        }
+        results.push_back(std::move(r));
+    }
+    json methods = json::object();
+    for (const MethodResult& r : results)
+        methods[r.name] = {{"raw", summary_json(r.e.before)},
+                           {"after_ik", cli.no_ik ? json(nullptr) : summary_json(r.e.after)}};
+    const json j = {{"library", cli.library},
+                    {"model", cli.model.empty() ? json(nullptr) : json(cli.model)},
+                    {"split", split},
+                    {"requests", long(truth.size())},
+                    {"rejected_by_generator", long(requests.size() - truth.size())},
+                    {"examples", long(examples.size())},
+                    {"fps", cli.fps},
+                    {"threads", cli.threads},
+                    {"methods", methods}};
+    if (cli.json)
+        std::cout << json_text(j) << "\n";
+    else
+        print_comparison(j, results, !cli.no_ik);
+}
+
 void run_eval(const EvalCli& cli) {
+    if (!cli.methods.empty()) return run_comparison(cli);
+    if (cli.model.empty()) fail(Error{"--model is required: the chain to evaluate (or --methods)"});
     if (cli.limit < 0)
         fail(Error{cat("--limit ", cli.limit, " is invalid: valid is 0 (all) or more")});
     check_fps_option(cli.fps);
@@ -288,7 +446,16 @@ void add_eval_command(CLI::App& app) {
                     "Ground-truth library: the model's own (its validation split) or any other "
                     "(all of it)")
         ->required();
-    cmd->add_option("--model", o->model, "Model file (.rdbn)")->required();
+    cmd->add_option("--model", o->model, "Model file (.rdbn); with --methods, optional");
+    cmd->add_option("--methods", o->methods,
+                    "Compare methods against the generator's ground truth: network, generator, "
+                    "knn, rbf, barycentric (comma-separated)")
+        ->delimiter(',');
+    cmd->add_option("--n", o->n, "With --methods: held-out requests, the first N")
+        ->capture_default_str()
+        ->check(int64_in(1, std::numeric_limits<std::int64_t>::max()));
+    cmd->add_option("--threads", o->threads, "With --methods: threads, 0: all cores")
+        ->capture_default_str();
     cmd->add_flag("--json", o->json, "Print the summary as JSON");
     cmd->add_option("--limit", o->limit, "Evaluate only the first N held-out motions (0: all)")
         ->capture_default_str()

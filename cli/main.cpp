@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
     cli::add_generate_command(app);
     cli::add_merge_command(app);
     cli::add_synth_command(app);
+    cli::add_blend_command(app);
     cli::add_sweep_command(app);
     cli::add_train_command(app);
     cli::add_eval_command(app);

@@ -24,6 +24,7 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(blend)
+add_subdirectory(blend_cli)
 add_subdirectory(exporters_fbx)
 add_subdirectory(exporters)
 add_subdirectory(cli)

@@ -110,42 +110,65 @@ Result<WorldPose> world_of(const Skeleton& sk, const PoseVector& v) {
     return forward_kinematics(sk, pose);
 }
 
+// The two dense frames around keyframe time k/10 of a motion and the weight of the second.
+struct FramePair {
+    std::size_t f0, f1;
+    double w;
+};
+FramePair frames_at_keyframe(const Motion& m, int k) {
+    const std::size_t n = m.frames.size();
+    const double at = double(k) / double(kKeyframeCount - 1) * double(n - 1);
+    const std::size_t f0 = std::min(std::size_t(std::floor(at)), n - 1);
+    return {f0, std::min(f0 + 1, n - 1), at - double(f0)};
+}
+
+// The joint world positions at keyframe time k/10 of the dense frames.
+Result<std::array<Vec3, kJointCount>> joints_at_keyframe(const Skeleton& sk, const Motion& m,
+                                                         int k) {
+    const FramePair at = frames_at_keyframe(m, k);
+    REACHDB_ASSIGN_OR_RETURN(auto a, world_of(sk, m.frames[at.f0]));
+    REACHDB_ASSIGN_OR_RETURN(auto b, world_of(sk, m.frames[at.f1]));
+    std::array<Vec3, kJointCount> p;
+    for (std::size_t j = 0; j < p.size(); ++j)
+        p[j] = (1 - at.w) * a.position_ws[j] + at.w * b.position_ws[j];
+    return p;
+}
+
+// The pose vector at keyframe time k/10: of the keyframes when the motion
+// has no dense frames (a library's training data), else of the frames.
+PoseVector pose_at_keyframe(const Motion& m, int k) {
+    if (m.frames.empty()) return m.keyframes[std::size_t(k)];
+    const FramePair at = frames_at_keyframe(m, k);
+    PoseVector v;
+    for (std::size_t c = 0; c < v.size(); ++c)
+        v[c] = float((1 - at.w) * m.frames[at.f0][c] + at.w * m.frames[at.f1][c]);
+    return v;
+}
+
 // Mean joint distance at the keyframe times (see the header).
 Result<double> joint_position_error_m(const Skeleton& sk, const Motion& truth,
                                       const Motion& synth) {
-    const std::size_t n = synth.frames.size();
     double sum = 0;
     for (int k = 0; k < kKeyframeCount; ++k) {
-        REACHDB_ASSIGN_OR_RETURN(auto gt, world_of(sk, truth.keyframes[std::size_t(k)]));
-        const double at = double(k) / double(kKeyframeCount - 1) * double(n - 1);
-        const std::size_t f0 = std::min(std::size_t(std::floor(at)), n - 1);
-        const std::size_t f1 = std::min(f0 + 1, n - 1);
-        const double w = at - double(f0);
-        REACHDB_ASSIGN_OR_RETURN(auto a, world_of(sk, synth.frames[f0]));
-        REACHDB_ASSIGN_OR_RETURN(auto b, world_of(sk, synth.frames[f1]));
-        for (int j = 0; j < kJointCount; ++j) {
-            const Vec3 p =
-                (1 - w) * a.position_ws[std::size_t(j)] + w * b.position_ws[std::size_t(j)];
-            sum += (p - gt.position_ws[std::size_t(j)]).norm();
+        std::array<Vec3, kJointCount> gt;
+        if (truth.frames.empty()) {
+            REACHDB_ASSIGN_OR_RETURN(auto w, world_of(sk, truth.keyframes[std::size_t(k)]));
+            for (std::size_t j = 0; j < gt.size(); ++j) gt[j] = w.position_ws[j];
+        } else {
+            REACHDB_ASSIGN_OR_RETURN(gt, joints_at_keyframe(sk, truth, k));
         }
+        REACHDB_ASSIGN_OR_RETURN(auto p, joints_at_keyframe(sk, synth, k));
+        for (std::size_t j = 0; j < gt.size(); ++j) sum += (p[j] - gt[j]).norm();
     }
     return sum / double(kKeyframeCount * kJointCount);
 }
 
 // Pose-vector MSE at the keyframe times 1..10 (see the header).
 double pose_mse(const Motion& truth, const Motion& synth) {
-    const std::size_t n = synth.frames.size();
     double sum = 0;
     for (int k = 1; k < kKeyframeCount; ++k) {
-        const PoseVector& gt = truth.keyframes[std::size_t(k)];
-        const double at = double(k) / double(kKeyframeCount - 1) * double(n - 1);
-        const std::size_t f0 = std::min(std::size_t(std::floor(at)), n - 1);
-        const std::size_t f1 = std::min(f0 + 1, n - 1);
-        const double w = at - double(f0);
-        PoseVector v;
-        for (int c = 0; c < kPoseDims; ++c)
-            v[std::size_t(c)] = float((1 - w) * synth.frames[f0][std::size_t(c)] +
-                                      w * synth.frames[f1][std::size_t(c)]);
+        const PoseVector gt = pose_at_keyframe(truth, k);
+        PoseVector v = pose_at_keyframe(synth, k);
         for (int j = 0; j < kJointCount; ++j) {
             const std::size_t q = std::size_t(joint_quat_index(j));
             double dot = 0;

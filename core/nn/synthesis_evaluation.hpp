@@ -11,13 +11,16 @@
 // synthesized motion's dense frames are sampled at frame k/10 * (n - 1),
 // joint world positions interpolated linearly between the two nearest frames.
 // The error is the mean over those 11 times and the 22 joints of the
-// distance between the joint origins, world space.
+// distance between the joint origins, world space. A ground truth with
+// dense frames (made afresh by the generator) is sampled the same way as
+// the synthesized motion, so a motion scores exactly zero against itself.
 //
 // Pose MSE: the network's definition (chain_evaluation.hpp: the mean squared
 // error of the 91-float pose vector, raw units) on the motion as delivered:
 // at the 10 keyframe times t = k/10, k = 1..10, the synthesized pose is the
-// dense frames' component-wise linear interpolation, each joint quaternion
-// first put in the ground truth's hemisphere (q and -q are one rotation).
+// dense frames' component-wise linear interpolation (the ground truth's
+// too when it has dense frames), each joint quaternion first put in the
+// ground truth's hemisphere (q and -q are one rotation).
 #include <span>
 
 #include "core/nn/synthesis.hpp"

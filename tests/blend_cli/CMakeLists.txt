@@ -1,0 +1,33 @@
+# `reachdb blend`, `reachdb eval --methods` and `reachdb sweep --method`, the
+# real binary on a real library made by `reachdb generate`: clips written by
+# each blending method, the comparison finite and sensibly ordered (the
+# generator scores zero against its own ground truth), one-line errors.
+find_program(SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+set(exe $<TARGET_FILE:reachdb>)
+set(work ${CMAKE_CURRENT_BINARY_DIR}/out)
+
+foreach(mode blend eval)
+  add_test(NAME blend_cli:${mode}
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/blend_cli_test.sh ${mode} ${exe} ${SYSTEM_PYTHON3}
+            ${CMAKE_CURRENT_SOURCE_DIR} ${work}/${mode})
+  set_tests_properties(blend_cli:${mode} PROPERTIES TIMEOUT 300)
+endforeach()
+
+set(missing ${work}/missing.db)
+reachdb_expect(blend_cli:bad-method 2
+  "^reachdb: blending method 'idw' is unknown: valid are knn, rbf, barycentric\n$" ${exe}
+  blend ${missing} --method idw --goal=-0.3,1.2,0.4 -o ${work}/never.bvh)
+reachdb_expect(blend_cli:bad-extension 2
+  "^reachdb: -o '.*never.txt' has extension '.txt': valid are .bvh, .fbx, .glb\n$" ${exe}
+  blend ${missing} --goal=-0.3,1.2,0.4 -o ${work}/never.txt)
+reachdb_expect(blend_cli:missing-library 3 "^reachdb: library '.*missing.db' does not exist\n$"
+  ${exe} blend ${missing} --goal=-0.3,1.2,0.4 -o ${work}/never.bvh)
+reachdb_expect(blend_cli:eval-bad-method 2
+  "^reachdb: --methods 'idw' is unknown: valid are network, generator, knn, rbf, barycentric\n$"
+  ${exe} eval ${missing} --methods knn,idw)
+reachdb_expect(blend_cli:eval-network-needs-model 2
+  "^reachdb: --methods network needs --model: the chain to evaluate\n$"
+  ${exe} eval ${missing} --methods network,knn)
+reachdb_expect(blend_cli:eval-needs-model-or-methods 2
+  "^reachdb: --model is required: the chain to evaluate \\(or --methods\\)\n$"
+  ${exe} eval ${missing})
