@@ -1,6 +1,7 @@
 // reachdb sweep: a parameter-swept set of network motions into a library
 // (docs/sweep.md): the model registered, the sweep recorded, a resumable job
-// over the sweep's items, each batch synthesized at once through the chain,
+// over the sweep's items, each batch synthesized at once through the chain
+// (or, --method generator, made by the ground-truth generator),
 // measured, and inserted with its job items in one transaction. Item i's
 // motion depends only on the spec, the model and i's synthesis chunk, so a
 // resumed run stores the same rows as an uninterrupted one.
@@ -14,12 +15,14 @@
 #include <future>
 #include <iostream>
 #include <numeric>
+#include <optional>
 
 #include "cli/commands.hpp"
 #include "cli/duration_text.hpp"
 #include "cli/integer_option.hpp"
 #include "cli/new_library_guard.hpp"
 #include "cli/sweep_spec.hpp"
+#include "core/blend/generator_maker.hpp"
 #include "core/nn/ik_correction.hpp"
 #include "core/nn/measured_synthesis.hpp"
 #include "core/text.hpp"
@@ -41,7 +44,7 @@ constexpr double kProgressPeriodS = 0.5;  // progress redraws at most this often
 
 struct SweepCli {
     std::string library = std::string(db::kDefaultLibraryPath);
-    std::string model, name;
+    std::string model, name, method = "network";
     SweepOptions spec;
     int batch = kDefaultBatch;
     int threads = 0;
@@ -59,9 +62,10 @@ struct PreparedBatch {
 
 struct SweepContext {
     const SweepSpec* spec;
-    const nn::NetworkChain* chain;
+    nn::MotionMaker maker;
     nn::SynthesisParams synthesis;
-    int64_t model_id = 0, sweep_id = 0;
+    std::optional<int64_t> model_id;  // network motions
+    int64_t sweep_id = 0;
     int threads = 0;
 };
 
@@ -83,7 +87,7 @@ PreparedBatch prepare(const SweepContext& c, std::vector<int64_t> items) {
         request_items.push_back(item);
     }
     b.items = std::move(items);
-    auto measured = unwrap(nn::synthesize_measured(*c.chain, requests, c.synthesis));
+    auto measured = unwrap(nn::synthesize_measured(c.maker, requests, c.synthesis));
     for (std::size_t k = 0; k < measured.size(); ++k) {
         nn::MeasuredMotion& m = measured[k];
         db::MotionRecord r;
@@ -92,6 +96,8 @@ PreparedBatch prepare(const SweepContext& c, std::vector<int64_t> items) {
             r.model_id = c.model_id;
             r.sweep_id = c.sweep_id;
             r.gen_index = request_items[k];
+            // The generator's motions are ground truth for training, not held out.
+            if (!c.model_id) r.validation = false;
             if (c.spec->random > 0) r.seed = static_cast<int64_t>(c.spec->seed);
             if (auto s = r.validate(); !s) m.failure = s.error().message;
         }
@@ -127,8 +133,25 @@ void run_sweep(const SweepCli& cli) {
     if (cli.threads < 0 || cli.threads > 1024)
         fail(Error{
             cat("--threads ", cli.threads, " is out of range: valid is 0 (all cores) to 1024")});
-    auto chain = unwrap(load_model(cli.model));
-    spec.model_sha256 = db::sha256_hex(read_bytes(cli.model));
+    // Blended motions would need a motion source of their own in the schema.
+    if (cli.method == "knn" || cli.method == "rbf" || cli.method == "barycentric")
+        fail(unsupported_error(cat("--method ", cli.method,
+                                   ": the library has no motion source for blended motions yet; "
+                                   "valid here are network and generator (reachdb blend makes "
+                                   "one blended clip, reachdb eval --methods measures them)")));
+    if (cli.method != "network" && cli.method != "generator")
+        fail(Error{cat("--method '", cli.method,
+                       "' is unknown: valid are network, generator, knn, rbf, barycentric")});
+    const bool network = cli.method == "network";
+    if (network && cli.model.empty()) fail(Error{"--method network needs --model"});
+    if (!network && !cli.model.empty())
+        fail(Error{cat("--model is for --method network, not ", cli.method)});
+    spec.method = cli.method;
+    std::optional<nn::NetworkChain> chain;
+    if (network) {
+        chain = unwrap(load_model(cli.model));
+        spec.model_sha256 = db::sha256_hex(read_bytes(cli.model));
+    }
     if (cli.threads > 0) {
         omp_set_num_threads(cli.threads);
         Eigen::setNbThreads(cli.threads);
@@ -136,11 +159,14 @@ void run_sweep(const SweepCli& cli) {
 
     NewLibraryGuard guard(cli.library);
     auto lib = unwrap(db::Library::open(cli.library, {.access = db::Access::kCreate}));
-    auto model_id = unwrap(db::register_model(lib, cli.model, chain));
+    std::optional<int64_t> model_id;
+    if (chain) model_id = unwrap(db::register_model(lib, cli.model, *chain));
     const std::string config = spec.config_json();
     const std::string name = cli.name.empty() ? spec.default_name() : cli.name;
-    auto sweep_id =
-        unwrap(db::add_sweep(lib, {name, cat("reachdb sweep --model ", cli.model), config}));
+    auto sweep_id = unwrap(db::add_sweep(lib, {name,
+                                               network ? cat("reachdb sweep --model ", cli.model)
+                                                       : cat("reachdb sweep --method ", cli.method),
+                                               config}));
     const auto item_count = static_cast<int64_t>(spec.item_count());
     auto job = unwrap(db::open_job(lib, config, item_count, name));
     auto remaining = unwrap(db::remaining_items(lib, job));
@@ -149,7 +175,7 @@ void run_sweep(const SweepCli& cli) {
 
     SweepContext ctx;
     ctx.spec = &spec;
-    ctx.chain = &chain;
+    ctx.maker = chain ? nn::chain_maker(*chain) : blend::generator_maker();
     ctx.synthesis.fps = spec.fps;
     ctx.synthesis.post_process = spec.ik;
     if (spec.ik) ctx.synthesis.corrector = nn::make_ik_corrector();
@@ -229,7 +255,11 @@ void add_sweep_command(CLI::App& app) {
     SweepOptions& s = o->spec;
     cmd->add_option("library", o->library, "Library file (created when missing)")
         ->capture_default_str();
-    cmd->add_option("--model", o->model, "Model file (reachdb train)")->required();
+    cmd->add_option("--model", o->model, "Model file (reachdb train), for --method network");
+    cmd->add_option("--method", o->method,
+                    "What makes the motions: network (the chain of --model) or generator (the "
+                    "ground-truth pipeline for each item)")
+        ->capture_default_str();
     cmd->add_option("--heights", s.heights, "Body heights, metres (1.40 to 2.10)")->required();
     cmd->add_option("--velocities", s.velocities, "Peak hand speeds, m/s")->required();
     cmd->add_option("--goal-x", s.goal_x, "Goal X, metres (+X is the character's left)");

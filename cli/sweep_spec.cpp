@@ -205,6 +205,8 @@ std::string SweepSpec::config_json() const {
     json j;
     j["command"] = "sweep";
     j["model_sha256"] = model_sha256;
+    // Only when not the chain: a network sweep's configuration (and its job) stays as it was.
+    if (method != "network") j["method"] = method;
     j["mode"] = random > 0 ? "random" : "grid";
     if (random > 0) j["random"] = {{"count", random}, {"seed", seed}};
     j["heights_m"] = axis_json(heights);

@@ -66,8 +66,9 @@ struct SweepSpec {
     std::uint64_t seed = 1;
     double fps = 30;
     bool ik = true;
-    SamplingOptions workspace;  // the sampler's workspace, its defaults
-    std::string model_sha256;   // of the model file: another model makes other rows
+    SamplingOptions workspace;       // the sampler's workspace, its defaults
+    std::string model_sha256;        // of the model file: another model makes other rows
+    std::string method = "network";  // or "generator": what makes the motions
 
     std::uint64_t item_count() const;
     // The parameters of item i (grid: heights outermost, then velocities, x,

@@ -78,9 +78,16 @@ nn::KeyframeRequest blend_keyframes(const ExampleSet& set, const BlendWeights& w
         const auto of = [&](std::size_t i) -> const PoseVector& {
             return set.motion(weights.examples[i]).keyframes[std::size_t(k)];
         };
+        // Each example's root scaled to the request's body (segment lengths
+        // scale with height, core/skeleton.hpp): a taller example's pelvis
+        // would otherwise lift the request's feet off the floor.
         for (int c = 0; c < 3; ++c) {
             double x = 0;
-            for (std::size_t i = 0; i < n; ++i) x += weights.weights[i] * of(i)[std::size_t(c)];
+            for (std::size_t i = 0; i < n; ++i) {
+                const double scale =
+                    request.height_m / set.motion(weights.examples[i]).params.height_m;
+                x += weights.weights[i] * scale * of(i)[std::size_t(c)];
+            }
             v[std::size_t(c)] = float(x);
         }
         for (int j = 0; j < kJointCount; ++j) {

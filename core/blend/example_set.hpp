@@ -62,6 +62,7 @@ struct BlendWeights {
 // The weighted blend: keyframe k of the result from keyframe k of each
 // example (the keyframes sit at the same normalised times t = k/10 of every
 // motion, so this is the time alignment); the root position linearly, each
+// example's scaled by the request's height over its own, each
 // joint's quaternion as the normalised weighted sum with every example's
 // quaternion in the hemisphere of the largest weight's; the duration the
 // weighted sum of the examples'.

@@ -6,7 +6,7 @@ find_program(SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 set(exe $<TARGET_FILE:reachdb>)
 set(work ${CMAKE_CURRENT_BINARY_DIR}/out)
 
-foreach(mode blend eval)
+foreach(mode blend eval sweep)
   add_test(NAME blend_cli:${mode}
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/blend_cli_test.sh ${mode} ${exe} ${SYSTEM_PYTHON3}
             ${CMAKE_CURRENT_SOURCE_DIR} ${work}/${mode})
@@ -31,3 +31,12 @@ reachdb_expect(blend_cli:eval-network-needs-model 2
 reachdb_expect(blend_cli:eval-needs-model-or-methods 2
   "^reachdb: --model is required: the chain to evaluate \\(or --methods\\)\n$"
   ${exe} eval ${missing})
+reachdb_expect(blend_cli:sweep-blend-unsupported 2
+  "^reachdb: --method knn: the library has no motion source for blended motions yet; valid here are network and generator .*\n$"
+  ${exe} sweep ${work}/never.db --method knn --heights 1.75 --velocities 1.2 --goal-x=-0.3 --goal-y 1.1 --goal-z 0.4)
+reachdb_expect(blend_cli:sweep-generator-no-model 2
+  "^reachdb: --model is for --method network, not generator\n$"
+  ${exe} sweep ${work}/never.db --method generator --model ${work}/m.rdbn --heights 1.75 --velocities 1.2 --goal-x=-0.3 --goal-y 1.1 --goal-z 0.4)
+reachdb_expect(blend_cli:sweep-network-needs-model 2
+  "^reachdb: --method network needs --model\n$"
+  ${exe} sweep ${work}/never.db --heights 1.75 --velocities 1.2 --goal-x=-0.3 --goal-y 1.1 --goal-z 0.4)

@@ -28,5 +28,18 @@ case $mode in
     "$exe" eval "$lib" --methods knn --n 4 --threads 1 --no-ik > "$work/eval.md"
     grep -q "^| knn | raw |" "$work/eval.md"
     ;;
+  sweep)
+    # The generator fills a library like the chain does: ground-truth rows, no model.
+    out="$work/swept.db"
+    "$exe" sweep "$out" --method generator --heights 1.75 --velocities 1.2 --goal-x=-0.3 \
+      --goal-y 1.0,1.2 --goal-z 0.35,0.45 --threads 1 --quiet 2> "$work/sweep.txt"
+    grep -q "4 motions stored of 4 items" "$work/sweep.txt"
+    "$exe" query "$out" --source ground-truth --ids > "$work/ids.txt"
+    [ "$(wc -l < "$work/ids.txt")" -eq 4 ] || { cat "$work/ids.txt"; exit 1; }
+    # Re-run: the job is complete, nothing added.
+    "$exe" sweep "$out" --method generator --heights 1.75 --velocities 1.2 --goal-x=-0.3 \
+      --goal-y 1.0,1.2 --goal-z 0.35,0.45 --threads 1 --quiet 2> "$work/again.txt"
+    grep -q "job already complete" "$work/again.txt"
+    ;;
   *) echo "unknown mode $mode"; exit 2 ;;
 esac
