@@ -25,3 +25,5 @@ find_package(nlohmann_json 3 REQUIRED)
 add_executable(blend_scaling blend_scaling.cpp)
 target_link_libraries(blend_scaling PRIVATE reachdb_blend reachdb_nn_ik reachdb_db reachdb_exporters
   PkgConfig::BENCH_CAIRO nlohmann_json::nlohmann_json)
+add_executable(threads_bench threads_bench.cpp)
+target_link_libraries(threads_bench PRIVATE reachdb_nn)
