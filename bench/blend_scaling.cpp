@@ -4,9 +4,9 @@
 // (SIZES, comma-separated, default 1000,10000,all; the examples are the
 // first N training motions by id) and over the parameters that vary (goal
 // only: height 1.70-1.80 m and velocity 1.0-1.4 m/s; goal + height: the
-// velocity band only; all: goal + height + velocity). Held out: the model's
-// validation split of LIBRARY (the library's own split when the model was
-// trained elsewhere); the first REQUESTS (default 300) of them in each
+// velocity band only; all: goal + height + velocity). Held out: the
+// library's own split (the model's validation split when it was trained on
+// LIBRARY with it); the first REQUESTS (default 300) of them in each
 // regime, ground truth made afresh by the generator. Per method: pose MSE,
 // final hand error, mean joint error, time per motion, raw and after the IK;
 // memory of the examples (keyframes + the method's index) or of the
@@ -208,13 +208,23 @@ int main(int argc, char** argv) {
     const db::TrainingData data = must(db::load_training_data(lib), "load");
     const nn::NetworkChain chain = must(load_model(model), model.c_str());
     const nn::ChainDataset dataset = must(nn::make_chain_dataset(data.motions), "dataset");
-    nn::HeldOut held = nn::held_out_rows(chain, dataset);
-    if (!held.trained_here) held.rows = must(db::library_split(data), "split").validation;
+    // Held out: the library's own split (is_validation), which is the
+    // model's validation split for a model trained on the library with its
+    // split (reachdb train's default); motions added after training keep
+    // their own flags, so a grown library gives the blending methods more
+    // examples while the chain stays the one trained on the original.
+    nn::HeldOut held;
+    held.rows = must(db::library_split(data), "split").validation;
+    const nn::HeldOut model_held = nn::held_out_rows(chain, dataset);
     std::vector<bool> is_held(data.motions.size(), false);
     for (long r : held.rows) is_held[std::size_t(r)] = true;
+    long model_rows_in_split = 0;
+    for (long r : model_held.rows) model_rows_in_split += is_held[std::size_t(r)];
     std::cerr << "blend_scaling: " << data.motions.size() << " motions, " << held.rows.size()
-              << " held out (" << (held.trained_here ? "the model's split" : "the library's")
-              << ")\n";
+              << " held out by the library's split; of the model's " << model_held.rows.size()
+              << " held-out rows ("
+              << (model_held.trained_here ? "trained here" : "a foreign library") << ") "
+              << model_rows_in_split << " are in it\n";
 
     const std::vector<Regime> regimes = {{"goal only", true, true},
                                          {"goal + height", false, true},
