@@ -13,8 +13,11 @@ add_executable(reachdb
   query_command.cpp
   clip_writer.cpp
   export_command.cpp
+  preview_command.cpp
+  view_command.cpp
   export_preset.cpp
   blend_space.cpp
+  blend_space_json.cpp
   synth_command.cpp
   blend_command.cpp
   clip_request.cpp
@@ -24,7 +27,7 @@ add_executable(reachdb
   eval_command.cpp
   training_source.cpp
 )
-target_link_libraries(reachdb PRIVATE reachdb_db reachdb_exporters reachdb_generate CLI11::CLI11)
+target_link_libraries(reachdb PRIVATE reachdb_db reachdb_exporters reachdb_preview reachdb_viewer reachdb_generate CLI11::CLI11)
 target_link_libraries(reachdb PRIVATE reachdb_nn_ik reachdb_blend)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(reachdb PRIVATE nlohmann_json::nlohmann_json)
