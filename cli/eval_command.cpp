@@ -83,7 +83,6 @@ json summary_json(const nn::MotionErrorSummary& s) {
     return {{"motions", s.motions},
             {"pose_mse", spread_json(s.pose_mse)},
             {"jerk_mps3", spread_json(s.jerk_mps3)},
-            {"seconds_per_motion", number(s.seconds_per_motion)},
             {"failed", s.failed},
             {"hand_position_m", spread_json(s.hand_position_m)},
             {"hand_rotation_rad", spread_json(s.hand_rotation_rad)},
@@ -100,6 +99,14 @@ json summary_json(const nn::MotionErrorSummary& s) {
             {"gaze_leads_rate", number(s.gaze_leads_rate)},
             {"trunk_toward_rate", number(s.trunk_toward_rate)},
             {"free_arm_natural_rate", number(s.free_arm_natural_rate)}};
+}
+
+// With the wall time per motion: for the method comparison only, so the
+// model's stored summary stays the same for the same model and data.
+json timed_summary_json(const nn::MotionErrorSummary& s) {
+    json j = summary_json(s);
+    j["seconds_per_motion"] = number(s.seconds_per_motion);
+    return j;
 }
 
 std::string fixed(double v, int digits) {
@@ -349,8 +356,8 @@ void run_comparison(const EvalCli& cli) {
     }
     json methods = json::object();
     for (const MethodResult& r : results)
-        methods[r.name] = {{"raw", summary_json(r.e.before)},
-                           {"after_ik", cli.no_ik ? json(nullptr) : summary_json(r.e.after)}};
+        methods[r.name] = {{"raw", timed_summary_json(r.e.before)},
+                           {"after_ik", cli.no_ik ? json(nullptr) : timed_summary_json(r.e.after)}};
     const json j = {{"library", cli.library},
                     {"model", cli.model.empty() ? json(nullptr) : json(cli.model)},
                     {"split", split},
