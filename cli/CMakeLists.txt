@@ -19,6 +19,8 @@ add_executable(reachdb
   blend_space.cpp
   blend_space_json.cpp
   synth_command.cpp
+  blend_command.cpp
+  clip_request.cpp
   sweep_command.cpp
   sweep_spec.cpp
   train_command.cpp
@@ -26,7 +28,7 @@ add_executable(reachdb
   training_source.cpp
 )
 target_link_libraries(reachdb PRIVATE reachdb_db reachdb_exporters reachdb_preview reachdb_viewer reachdb_generate CLI11::CLI11)
-target_link_libraries(reachdb PRIVATE reachdb_nn_ik)
+target_link_libraries(reachdb PRIVATE reachdb_nn_ik reachdb_blend)
 # The model synth, sweep and eval use when given none (cli/model_option.hpp).
 target_compile_definitions(reachdb PRIVATE
   REACHDB_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/models/reach-chain.rdbn")

@@ -16,6 +16,7 @@ void add_generate_command(CLI::App& app);
 void add_train_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
 void add_synth_command(CLI::App& app);
+void add_blend_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
 void add_query_command(CLI::App& app);
 void add_info_command(CLI::App& app);

@@ -1,6 +1,7 @@
 #include "core/nn/synthesis_evaluation.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <optional>
 #include <utility>
@@ -17,7 +18,8 @@ namespace {
 struct MotionFigures {
     bool ok = false;
     double hand_position_m = NAN, hand_rotation_rad = NAN, joint_position_m = NAN,
-           foot_slide_m = NAN, min_clearance_m = NAN, limit_violation_rad = NAN;
+           foot_slide_m = NAN, min_clearance_m = NAN, limit_violation_rad = NAN, pose_mse = NAN,
+           jerk_mps3 = NAN;
     double head_goal_angle_rad = NAN, end_hand_speed_mps = NAN, end_drift_m = NAN,
            knee_first_step_rad = NAN;
     // 1 or 0; NaN where not measured (trunk: a lean too small to judge).
@@ -60,6 +62,8 @@ constexpr std::pair<double MotionFigures::*, Spread MotionErrorSummary::*> kSpre
     {&MotionFigures::foot_slide_m, &MotionErrorSummary::foot_slide_m},
     {&MotionFigures::min_clearance_m, &MotionErrorSummary::min_clearance_m},
     {&MotionFigures::limit_violation_rad, &MotionErrorSummary::limit_violation_rad},
+    {&MotionFigures::pose_mse, &MotionErrorSummary::pose_mse},
+    {&MotionFigures::jerk_mps3, &MotionErrorSummary::jerk_mps3},
     {&MotionFigures::head_goal_angle_rad, &MotionErrorSummary::head_goal_angle_rad},
     {&MotionFigures::end_hand_speed_mps, &MotionErrorSummary::end_hand_speed_mps},
     {&MotionFigures::end_drift_m, &MotionErrorSummary::end_drift_m},
@@ -106,26 +110,78 @@ Result<WorldPose> world_of(const Skeleton& sk, const PoseVector& v) {
     return forward_kinematics(sk, pose);
 }
 
+// The two dense frames around keyframe time k/10 of a motion and the weight of the second.
+struct FramePair {
+    std::size_t f0, f1;
+    double w;
+};
+FramePair frames_at_keyframe(const Motion& m, int k) {
+    const std::size_t n = m.frames.size();
+    const double at = double(k) / double(kKeyframeCount - 1) * double(n - 1);
+    const std::size_t f0 = std::min(std::size_t(std::floor(at)), n - 1);
+    return {f0, std::min(f0 + 1, n - 1), at - double(f0)};
+}
+
+// The joint world positions at keyframe time k/10 of the dense frames.
+Result<std::array<Vec3, kJointCount>> joints_at_keyframe(const Skeleton& sk, const Motion& m,
+                                                         int k) {
+    const FramePair at = frames_at_keyframe(m, k);
+    REACHDB_ASSIGN_OR_RETURN(auto a, world_of(sk, m.frames[at.f0]));
+    REACHDB_ASSIGN_OR_RETURN(auto b, world_of(sk, m.frames[at.f1]));
+    std::array<Vec3, kJointCount> p;
+    for (std::size_t j = 0; j < p.size(); ++j)
+        p[j] = (1 - at.w) * a.position_ws[j] + at.w * b.position_ws[j];
+    return p;
+}
+
+// The pose vector at keyframe time k/10: of the keyframes when the motion
+// has no dense frames (a library's training data), else of the frames.
+PoseVector pose_at_keyframe(const Motion& m, int k) {
+    if (m.frames.empty()) return m.keyframes[std::size_t(k)];
+    const FramePair at = frames_at_keyframe(m, k);
+    PoseVector v;
+    for (std::size_t c = 0; c < v.size(); ++c)
+        v[c] = float((1 - at.w) * m.frames[at.f0][c] + at.w * m.frames[at.f1][c]);
+    return v;
+}
+
 // Mean joint distance at the keyframe times (see the header).
 Result<double> joint_position_error_m(const Skeleton& sk, const Motion& truth,
                                       const Motion& synth) {
-    const std::size_t n = synth.frames.size();
     double sum = 0;
     for (int k = 0; k < kKeyframeCount; ++k) {
-        REACHDB_ASSIGN_OR_RETURN(auto gt, world_of(sk, truth.keyframes[std::size_t(k)]));
-        const double at = double(k) / double(kKeyframeCount - 1) * double(n - 1);
-        const std::size_t f0 = std::min(std::size_t(std::floor(at)), n - 1);
-        const std::size_t f1 = std::min(f0 + 1, n - 1);
-        const double w = at - double(f0);
-        REACHDB_ASSIGN_OR_RETURN(auto a, world_of(sk, synth.frames[f0]));
-        REACHDB_ASSIGN_OR_RETURN(auto b, world_of(sk, synth.frames[f1]));
-        for (int j = 0; j < kJointCount; ++j) {
-            const Vec3 p =
-                (1 - w) * a.position_ws[std::size_t(j)] + w * b.position_ws[std::size_t(j)];
-            sum += (p - gt.position_ws[std::size_t(j)]).norm();
+        std::array<Vec3, kJointCount> gt;
+        if (truth.frames.empty()) {
+            REACHDB_ASSIGN_OR_RETURN(auto w, world_of(sk, truth.keyframes[std::size_t(k)]));
+            for (std::size_t j = 0; j < gt.size(); ++j) gt[j] = w.position_ws[j];
+        } else {
+            REACHDB_ASSIGN_OR_RETURN(gt, joints_at_keyframe(sk, truth, k));
         }
+        REACHDB_ASSIGN_OR_RETURN(auto p, joints_at_keyframe(sk, synth, k));
+        for (std::size_t j = 0; j < gt.size(); ++j) sum += (p[j] - gt[j]).norm();
     }
     return sum / double(kKeyframeCount * kJointCount);
+}
+
+// Pose-vector MSE at the keyframe times 1..10 (see the header).
+double pose_mse(const Motion& truth, const Motion& synth) {
+    double sum = 0;
+    for (int k = 1; k < kKeyframeCount; ++k) {
+        const PoseVector gt = pose_at_keyframe(truth, k);
+        PoseVector v = pose_at_keyframe(synth, k);
+        for (int j = 0; j < kJointCount; ++j) {
+            const std::size_t q = std::size_t(joint_quat_index(j));
+            double dot = 0;
+            for (std::size_t c = 0; c < 4; ++c) dot += double(v[q + c]) * gt[q + c];
+            if (dot < 0)
+                for (std::size_t c = 0; c < 4; ++c) v[q + c] = -v[q + c];
+        }
+        for (int c = 0; c < kPoseDims; ++c) {
+            const double d = double(v[std::size_t(c)]) - gt[std::size_t(c)];
+            sum += d * d;
+        }
+    }
+    return sum / double((kKeyframeCount - 1) * kPoseDims);
 }
 
 Result<MotionFigures> measure(const Motion& truth, const Motion& synth) {
@@ -141,6 +197,8 @@ Result<MotionFigures> measure(const Motion& truth, const Motion& synth) {
     f.foot_slide_m = metrics.max_foot_slide_m;
     f.min_clearance_m = metrics.min_clearance_m;
     f.limit_violation_rad = metrics.limit_violation_rad;
+    f.pose_mse = pose_mse(truth, synth);
+    f.jerk_mps3 = metrics.jerk_mps3;
     f.head_goal_angle_rad = natural.head_goal_angle_end_rad;
     f.end_hand_speed_mps = natural.end_palm_speed_mps;
     f.end_drift_m = natural.end_drift_m;
@@ -155,22 +213,21 @@ Result<MotionFigures> measure(const Motion& truth, const Motion& synth) {
 
 // Synthesized motions of a batch of requests; a batch the corrector refuses
 // is redone one motion at a time, so one hard request costs only itself.
-std::vector<std::optional<SynthesizedMotion>> synthesize_each(const NetworkChain& chain,
+std::vector<std::optional<SynthesizedMotion>> synthesize_each(const MotionMaker& maker,
                                                               std::span<const ReachParams> requests,
                                                               const SynthesisParams& sp) {
     std::vector<std::optional<SynthesizedMotion>> out(requests.size());
-    auto all = synthesize(chain, requests, sp);
+    auto all = maker(requests, sp);
     if (all) {
         for (std::size_t i = 0; i < requests.size(); ++i) out[i] = std::move((*all)[i]);
         return out;
     }
     for (std::size_t i = 0; i < requests.size(); ++i)
-        if (auto one = synthesize(chain, requests.subspan(i, 1), sp)) out[i] = std::move((*one)[0]);
+        if (auto one = maker(requests.subspan(i, 1), sp)) out[i] = std::move((*one)[0]);
     return out;
 }
 
-Result<MotionErrorSummary> evaluate_one_way(const NetworkChain& chain,
-                                            std::span<const Motion> truth,
+Result<MotionErrorSummary> evaluate_one_way(const MotionMaker& maker, std::span<const Motion> truth,
                                             const CorrectorFactory& corrector,
                                             const SynthesisEvaluationParams& p) {
     SynthesisParams sp;
@@ -178,11 +235,14 @@ Result<MotionErrorSummary> evaluate_one_way(const NetworkChain& chain,
     sp.corrector = corrector;
     sp.post_process = bool(corrector);
     std::vector<MotionFigures> figures(truth.size());
+    double making_s = 0;
     for (std::size_t start = 0; start < truth.size(); start += std::size_t(p.batch)) {
         const std::size_t n = std::min(std::size_t(p.batch), truth.size() - start);
         std::vector<ReachParams> requests;
         for (std::size_t i = 0; i < n; ++i) requests.push_back(truth[start + i].params);
-        const auto synth = synthesize_each(chain, requests, sp);
+        const auto begin = std::chrono::steady_clock::now();
+        const auto synth = synthesize_each(maker, requests, sp);
+        making_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
         std::vector<Status> status(n);
 #pragma omp parallel for schedule(dynamic, 8)
         for (long i = 0; i < long(n); ++i) {
@@ -198,7 +258,9 @@ Result<MotionErrorSummary> evaluate_one_way(const NetworkChain& chain,
             if (!status[i].ok())
                 return Error{cat("motion ", start + i, ": ", status[i].error().message)};
     }
-    return summarise(figures, p);
+    MotionErrorSummary s = summarise(figures, p);
+    if (!truth.empty()) s.seconds_per_motion = making_s / double(truth.size());
+    return s;
 }
 
 }  // namespace
@@ -220,16 +282,24 @@ Result<SynthesisEvaluation> evaluate_synthesis(const NetworkChain& chain,
                                                std::span<const Motion> truth,
                                                const CorrectorFactory& corrector,
                                                const SynthesisEvaluationParams& params) {
+    REACHDB_TRY(chain.validate_shape());
+    return evaluate_synthesis(chain_maker(chain), truth, corrector, params);
+}
+
+Result<SynthesisEvaluation> evaluate_synthesis(const MotionMaker& maker,
+                                               std::span<const Motion> truth,
+                                               const CorrectorFactory& corrector,
+                                               const SynthesisEvaluationParams& params) {
     REACHDB_TRY(params.validate());
     for (std::size_t i = 0; i < truth.size(); ++i)
         if (truth[i].keyframes.size() != std::size_t(kKeyframeCount))
             return Error{cat("motion ", i, " has ", truth[i].keyframes.size(),
                              " keyframes: valid is ", kKeyframeCount)};
     SynthesisEvaluation e;
-    REACHDB_ASSIGN_OR_RETURN(auto before, evaluate_one_way(chain, truth, {}, params));
+    REACHDB_ASSIGN_OR_RETURN(auto before, evaluate_one_way(maker, truth, {}, params));
     e.before = before;
     if (corrector) {
-        REACHDB_ASSIGN_OR_RETURN(auto after, evaluate_one_way(chain, truth, corrector, params));
+        REACHDB_ASSIGN_OR_RETURN(auto after, evaluate_one_way(maker, truth, corrector, params));
         e.after = after;
     }
     std::vector<MotionFigures> reference;
@@ -242,6 +312,8 @@ Result<SynthesisEvaluation> evaluate_synthesis(const NetworkChain& chain,
         f.foot_slide_m = m.metrics.max_foot_slide_m;
         f.min_clearance_m = m.metrics.min_clearance_m;
         f.limit_violation_rad = m.metrics.limit_violation_rad;
+        f.pose_mse = 0;
+        f.jerk_mps3 = m.metrics.jerk_mps3;
         f.head_goal_angle_rad = m.metrics.head_goal_angle_rad;
         f.end_hand_speed_mps = m.metrics.end_hand_speed_mps;
         reference.push_back(f);
