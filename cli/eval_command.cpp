@@ -19,10 +19,10 @@
 #include <optional>
 
 #include "cli/commands.hpp"
-#include "cli/model_option.hpp"
 #include "cli/fps_option.hpp"
 #include "cli/integer_option.hpp"
 #include "cli/json_text.hpp"
+#include "cli/model_option.hpp"
 #include "cli/training_source.hpp"
 #include "core/blend/blend_method.hpp"
 #include "core/blend/generator_maker.hpp"

@@ -18,9 +18,9 @@
 #include <optional>
 
 #include "cli/commands.hpp"
-#include "cli/model_option.hpp"
 #include "cli/duration_text.hpp"
 #include "cli/integer_option.hpp"
+#include "cli/model_option.hpp"
 #include "cli/new_library_guard.hpp"
 #include "cli/sweep_spec.hpp"
 #include "core/blend/generator_maker.hpp"
@@ -255,7 +255,8 @@ void add_sweep_command(CLI::App& app) {
     SweepOptions& s = o->spec;
     cmd->add_option("library", o->library, "Library file (created when missing)")
         ->capture_default_str();
-    cmd->add_option("--model", o->model, "Model file (reachdb train; default: the shipped model), for --method network");
+    cmd->add_option("--model", o->model,
+                    "Model file (reachdb train; default: the shipped model), for --method network");
     cmd->add_option("--method", o->method,
                     "What makes the motions: network (the chain of --model) or generator (the "
                     "ground-truth pipeline for each item)")
