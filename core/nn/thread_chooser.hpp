@@ -2,7 +2,7 @@
 // The automatic thread count (--threads 0) for work made of many like units
 // (training batches): all cores when they are free, one thread when another
 // process holds a core and the threads' barriers would wait for it (measured
-// 4x slower than one thread, docs/RESULTS.md "Automatic threads"). It
+// 3-4x slower than one thread, docs/RESULTS.md "Automatic threads"). It
 // decides by measuring, again and again as the load changes: each window of
 // units starts with a few at one thread and a few at all, and runs the rest
 // at the faster. The work must give the same result on any thread count
