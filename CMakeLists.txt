@@ -49,6 +49,10 @@ find_package(Catch2 2.13 REQUIRED)
 
 add_compile_definitions(REACHDB_VERSION="${PROJECT_VERSION}")
 
+# Before any find_package of the libraries: CGAL's config declares
+# BUILD_TESTING with a default of OFF, which would silently drop the tests.
+include(CTest)
+
 add_subdirectory(core)
 add_subdirectory(core/generate)
 add_subdirectory(core/blend)
@@ -56,7 +60,6 @@ add_subdirectory(exporters)
 add_subdirectory(db)
 add_subdirectory(cli)
 
-include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
