@@ -377,18 +377,15 @@ void run_eval(const EvalCli& cli) {
     if (cli.limit < 0)
         fail(Error{cat("--limit ", cli.limit, " is invalid: valid is 0 (all) or more")});
     check_fps_option(cli.fps);
+    const std::optional<nn::WeightPrecision> weights =
+        cli.weights.empty() ? std::nullopt : std::optional(weights_option(cli.weights));
     auto chain = unwrap(load_model(cli.model));
-    const bool rounded =
-        !cli.weights.empty() && cli.weights != nn::weight_precision_name(chain.weights);
-    if (!cli.weights.empty()) {
-        auto precision = nn::parse_weight_precision(cli.weights);
-        if (!precision)
-            fail(Error{
-                cat("--weights '", cli.weights, "' is invalid: valid is float32 or float16")});
-        if (rounded && *precision == nn::WeightPrecision::kFloat32)
+    const bool rounded = weights && *weights != chain.weights;
+    if (rounded) {
+        if (*weights == nn::WeightPrecision::kFloat32)
             fail(Error{cat("--weights float32: ", cli.model,
                            " stores float16 weights; their float32 values are gone")});
-        nn::round_weights(chain, *precision);
+        nn::round_weights(chain, *weights);
     }
     const TrainingSet set = load_training_set(cli.library, filter_from_label(chain.dataset.label));
     nn::HeldOut held_out = nn::held_out_rows(chain, set.dataset);

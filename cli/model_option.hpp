@@ -7,6 +7,7 @@
 #include <string>
 
 #include "cli/command_failed.hpp"
+#include "core/nn/network_chain.hpp"
 #include "core/text.hpp"
 
 namespace reachdb::cli {
@@ -21,6 +22,14 @@ inline std::string model_or_default(const std::string& given) {
                           env && *env ? " ($REACHDB_MODEL)" : "",
                           ": pass --model FILE (reachdb train makes one)")));
     return path;
+}
+
+// --weights of train and eval: float32 or float16.
+inline nn::WeightPrecision weights_option(const std::string& text) {
+    auto precision = nn::parse_weight_precision(text);
+    if (!precision)
+        fail(Error{cat("--weights '", text, "' is invalid: valid is float32 or float16")});
+    return *precision;
 }
 
 }  // namespace reachdb::cli

@@ -15,6 +15,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/integer_option.hpp"
+#include "cli/model_option.hpp"
 #include "cli/training_source.hpp"
 #include "core/nn/chain_trainer.hpp"
 #include "core/text.hpp"
@@ -231,8 +232,7 @@ void print_summary(const nn::NetworkChain& chain, std::ostream& out) {
 void run_train(const TrainCli& cli) {
     const nn::TrainParams params = train_params(cli);
     if (cli.output.empty()) fail(Error{"-o/--output is required: the model file to write"});
-    if (!nn::parse_weight_precision(cli.weights))
-        fail(Error{cat("--weights '", cli.weights, "' is invalid: valid is float32 or float16")});
+    const nn::WeightPrecision weights = weights_option(cli.weights);
     const std::string checkpoint = cli.checkpoint.empty() ? cli.output + ".ckpt" : cli.checkpoint;
     check_writable("-o", cli.output);
     check_writable("--checkpoint", checkpoint);
@@ -298,7 +298,7 @@ void run_train(const TrainCli& cli) {
     }
 
     auto chain = unwrap(nn::finish_chain(state));
-    nn::round_weights(chain, *nn::parse_weight_precision(cli.weights));  // checked at the start
+    nn::round_weights(chain, weights);
     check(save_model(cli.output, chain));
     auto lib = unwrap(db::Library::open(cli.library, {.access = db::Access::kReadWrite}));
     auto id = db::register_model(lib, cli.output, chain, cli.name);
