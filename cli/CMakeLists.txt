@@ -3,6 +3,7 @@ add_executable(reachdb
   skeleton_command.cpp
   check_command.cpp
   generate_command.cpp
+  progress_line.cpp
   generate_spec.cpp
   integer_option.cpp
   merge_command.cpp

@@ -37,9 +37,14 @@ void run_blend(const BlendCli& cli) {
                                               std::span(&request.params, 1), request.synthesis));
     const nn::MeasuredMotion& m = out.front();
     if (!m.motion) fail(Error{cat("blending failed: ", m.failure)});
-    write_and_report(cli.clip, request, m);
-    std::cout << "blended " << weights.examples.size() << " of " << set.size()
-              << " example motions by " << cli.method << "\n";
+    ResultOutput result(cli.clip.json);
+    write_and_report(cli.clip, request, m, result);
+    result.line(cat("blended ", weights.examples.size(), " of ", set.size(), " example motions by ",
+                    cli.method));
+    result.fields()["method"] = cli.method;
+    result.fields()["examples_blended"] = weights.examples.size();
+    result.fields()["examples"] = set.size();
+    result.finish();
 }
 
 }  // namespace

@@ -46,6 +46,7 @@ void add_clip_request_options(CLI::App* cmd, ClipRequestCli& o, const std::strin
         "thumb up, wrist mid-range)");
     cmd->add_option("--fps", o.fps, "Dense frame rate, frames/s")->capture_default_str();
     cmd->add_flag("--no-ik", o.no_ik, cat("No IK post-processing (", what, " as it is)"));
+    add_json_flag(cmd, o.json);
     cmd->add_option("-o,--out", o.out, "Clip file: .bvh, .fbx or .glb")->required();
 }
 
@@ -90,25 +91,38 @@ void write_clip_of(const ClipRequestCli& cli, const ClipRequest& request, const 
                      poses, motion.fps));
 }
 
-void report_clip(const ClipRequestCli& cli, const nn::MeasuredMotion& m) {
+nlohmann::ordered_json residuals_json(const nn::SynthesisResiduals& r) {
+    return {{"hand_position_m", r.hand_position_m},
+            {"hand_rotation_rad", r.hand_rotation_rad},
+            {"foot_slide_m", r.foot_slide_m}};
+}
+
+void report_clip(const ClipRequestCli& cli, const nn::MeasuredMotion& m, ResultOutput& out) {
     const Motion& motion = *m.motion;
-    std::cout << cli.out << ": " << motion.frames.size() << " frames at " << motion.fps << " fps, "
-              << motion.duration_s << " s\n"
-              << "hand to goal: " << mm(m.before.hand_position_m) << ", rotation "
-              << deg(m.before.hand_rotation_rad) << ", foot slide " << mm(m.before.foot_slide_m)
-              << " before IK\n";
+    out.line(cat(cli.out, ": ", motion.frames.size(), " frames at ", motion.fps, " fps, ",
+                 motion.duration_s, " s"));
+    out.line(cat("hand to goal: ", mm(m.before.hand_position_m), ", rotation ",
+                 deg(m.before.hand_rotation_rad), ", foot slide ", mm(m.before.foot_slide_m),
+                 " before IK"));
     if (m.post_processed)
-        std::cout << "hand to goal: " << mm(m.after.hand_position_m) << ", rotation "
-                  << deg(m.after.hand_rotation_rad) << ", foot slide " << mm(m.after.foot_slide_m)
-                  << " after IK\n";
+        out.line(cat("hand to goal: ", mm(m.after.hand_position_m), ", rotation ",
+                     deg(m.after.hand_rotation_rad), ", foot slide ", mm(m.after.foot_slide_m),
+                     " after IK"));
     else
-        std::cout << "no IK post-processing (--no-ik)\n";
+        out.line("no IK post-processing (--no-ik)");
+    auto& j = out.fields();
+    j["clip"] = cli.out;
+    j["frames"] = motion.frames.size();
+    j["fps"] = motion.fps;
+    j["duration_s"] = motion.duration_s;
+    j["before_ik"] = residuals_json(m.before);
+    j["after_ik"] = m.post_processed ? residuals_json(m.after) : nlohmann::ordered_json(nullptr);
 }
 
 void write_and_report(const ClipRequestCli& cli, const ClipRequest& request,
-                      const nn::MeasuredMotion& m) {
+                      const nn::MeasuredMotion& m, ResultOutput& out) {
     write_clip_of(cli, request, *m.motion);
-    report_clip(cli, m);
+    report_clip(cli, m, out);
 }
 
 }  // namespace reachdb::cli

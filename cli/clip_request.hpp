@@ -8,6 +8,7 @@
 #include <string>
 
 #include "cli/export_preset.hpp"
+#include "cli/result_output.hpp"
 #include "core/nn/measured_synthesis.hpp"
 
 namespace reachdb::cli {
@@ -18,6 +19,7 @@ struct ClipRequestCli {
     std::string goal, goal_rot, out;
     double fps = 30;
     bool no_ik = false;
+    bool json = false;
 };
 
 // The options on a subcommand; `what` names the maker in --no-ik's help.
@@ -33,11 +35,11 @@ struct ClipRequest {
 // goal outside the workspace of the training data is warned about.
 ClipRequest clip_request(const ClipRequestCli& cli);
 
-// Writes the motion's clip and prints its frames and residuals.
+// Writes the motion's clip and reports its frames and residuals.
 void write_and_report(const ClipRequestCli& cli, const ClipRequest& request,
-                      const nn::MeasuredMotion& m);
+                      const nn::MeasuredMotion& m, ResultOutput& out);
 // The clip alone (for synth, which commits a library around it).
 void write_clip_of(const ClipRequestCli& cli, const ClipRequest& request, const Motion& motion);
-void report_clip(const ClipRequestCli& cli, const nn::MeasuredMotion& m);
+void report_clip(const ClipRequestCli& cli, const nn::MeasuredMotion& m, ResultOutput& out);
 
 }  // namespace reachdb::cli

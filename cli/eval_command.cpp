@@ -23,6 +23,7 @@
 #include "cli/integer_option.hpp"
 #include "cli/json_text.hpp"
 #include "cli/model_option.hpp"
+#include "cli/progress_line.hpp"
 #include "cli/training_source.hpp"
 #include "core/blend/blend_method.hpp"
 #include "core/blend/generator_maker.hpp"
@@ -47,6 +48,7 @@ struct EvalCli {
     std::string library;
     std::string model;
     bool json = false;
+    bool quiet = false;
     std::int64_t limit = 0;  // 0: every held-out motion
     bool no_ik = false;
     double fps = 30;
@@ -322,7 +324,13 @@ void run_comparison(const EvalCli& cli) {
     for (long r : held) requests.push_back(set.data.motions[std::size_t(r)].params);
     nn::SynthesisParams gp;
     gp.fps = cli.fps;
+    const std::size_t passes = cli.no_ik ? 1 : 2;  // raw, and after IK
+    ProgressLine progress(static_cast<int64_t>(requests.size() * (1 + passes * cli.methods.size())),
+                          0, "motions", cli.quiet);
+    int64_t done = 0;
     const auto generated = unwrap(nn::synthesize_measured(blend::generator_maker(), requests, gp));
+    done += static_cast<int64_t>(requests.size());
+    progress.update(done, "ground truth");
     std::vector<Motion> truth;
     for (const nn::MeasuredMotion& m : generated)
         if (m.motion) truth.push_back(*m.motion);
@@ -333,12 +341,17 @@ void run_comparison(const EvalCli& cli) {
     const auto set_of = unwrap(blend::ExampleSet::make(examples));
     nn::SynthesisEvaluationParams sp;
     sp.fps = cli.fps;
+    const char* current = "";
+    sp.on_batch = [&](std::size_t n) {
+        done += static_cast<int64_t>(n);
+        progress.update(done, current);
+    };
     const nn::CorrectorFactory corrector =
         cli.no_ik ? nn::CorrectorFactory{} : nn::make_ik_corrector();
     std::vector<MethodResult> results;
     for (const char* name : kMethodNames) {
         if (std::find(cli.methods.begin(), cli.methods.end(), name) == cli.methods.end()) continue;
-        std::cerr << "reachdb: " << name << "\n";
+        current = name;
         MethodResult r;
         r.name = name;
         const std::string n = name;
@@ -353,6 +366,7 @@ void run_comparison(const EvalCli& cli) {
         }
         results.push_back(std::move(r));
     }
+    progress.finish();
     json methods = json::object();
     for (const MethodResult& r : results)
         methods[r.name] = {{"raw", timed_summary_json(r.e.before)},
@@ -400,8 +414,16 @@ void run_eval(const EvalCli& cli) {
     for (long r : rows) truth.push_back(set.data.motions[std::size_t(r)]);
     nn::SynthesisEvaluationParams sp;
     sp.fps = cli.fps;
+    ProgressLine progress(static_cast<int64_t>(truth.size() * (cli.no_ik ? 1 : 2)), 0, "motions",
+                          cli.quiet);
+    int64_t done = 0;
+    sp.on_batch = [&](std::size_t n) {
+        done += static_cast<int64_t>(n);
+        progress.update(done, "synthesized and measured");
+    };
     auto syn = unwrap(nn::evaluate_synthesis(
         chain, truth, cli.no_ik ? nn::CorrectorFactory{} : nn::make_ik_corrector(), sp));
+    progress.finish();
     const double eval_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -476,6 +498,7 @@ void add_eval_command(CLI::App& app) {
     cmd->add_option("--threads", o->threads, "With --methods: threads, 0: all cores")
         ->capture_default_str();
     cmd->add_flag("--json", o->json, "Print the summary as JSON");
+    cmd->add_flag("--quiet", o->quiet, "No progress lines");
     cmd->add_option("--limit", o->limit, "Evaluate only the first N held-out motions (0: all)")
         ->capture_default_str()
         ->check(int64_in(0, std::numeric_limits<std::int64_t>::max()));

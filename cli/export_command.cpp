@@ -21,6 +21,8 @@
 #include "cli/export_preset.hpp"
 #include "cli/json_text.hpp"
 #include "cli/motion_filter_options.hpp"
+#include "cli/progress_line.hpp"
+#include "cli/result_output.hpp"
 #include "core/resample.hpp"
 #include "core/text.hpp"
 #include "db/catalog.hpp"
@@ -56,6 +58,8 @@ struct ExportOptions {
     std::string preset, blend_space, fps;
     std::string bvh_root_offset = "zero";
     bool force = false;
+    bool quiet = false;
+    bool json = false;
     bool normalize_time = false;
 };
 
@@ -252,7 +256,9 @@ void run_export(const ExportOptions& o, const MotionFilterOptions& filters) {
 
     std::vector<std::string> files;
     std::map<int64_t, std::string> model_names;
+    ProgressLine progress(static_cast<int64_t>(motions.size()), 0, "clips", o.quiet);
     for (size_t i = 0; i < motions.size(); ++i) {
+        progress.update(static_cast<int64_t>(i));
         const db::MotionSummary& m = motions[i];
         const BlendSpace* space = spaces.empty() ? nullptr : &spaces[space_of[i]];
         std::optional<double> duration_s;
@@ -282,6 +288,8 @@ void run_export(const ExportOptions& o, const MotionFilterOptions& filters) {
         }
         manifest.clips.push_back(std::move(w.clip));
     }
+    progress.update(static_cast<int64_t>(motions.size()), {}, true);
+    progress.finish();
 
     manifest.created_at = db::utc_timestamp();
     manifest.library = o.library;
@@ -298,6 +306,14 @@ void run_export(const ExportOptions& o, const MotionFilterOptions& filters) {
                             json_text(manifest_json(manifest)) + "\n"));
     files.push_back(kManifestName);  // last: a manifest means every clip is there
     check(folder.publish(files, o.force));
+    ResultOutput result(o.json);
+    result.fields() = {{"out", out.string()},
+                       {"manifest", (out / kManifestName).string()},
+                       {"format", format_name(settings.format)},
+                       {"clips", manifest.clips.size()},
+                       {"blend_spaces", spaces.size()},
+                       {"skipped", manifest.skipped.size()}};
+    if (o.json) return result.finish();
     std::cout << "reachdb: exported " << manifest.clips.size() << " "
               << format_name(settings.format) << " clips";
     if (!spaces.empty())
@@ -329,6 +345,8 @@ void add_export_command(CLI::App& app) {
                   "Resample the clips of each blend space to its mean duration (engines that "
                   "blend at absolute time, Godot 3)");
     cmd->add_flag("--force", o->force, "Replace files of the same names in --out");
+    cmd->add_flag("--quiet", o->quiet, "No progress lines");
+    add_json_flag(cmd, o->json);
     auto filters = add_motion_filter_options(cmd);
     cmd->callback([o, filters] { run_export(*o, *filters); });
 }

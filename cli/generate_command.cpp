@@ -2,7 +2,6 @@
 // (section 2.3) into a library, on all cores, batch by batch in BEGIN
 // IMMEDIATE transactions, resumable. Motion i is made from (seed, i) alone,
 // so thread count, batch size, shards and interruptions never change the rows.
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -11,10 +10,11 @@
 #include <optional>
 
 #include "cli/commands.hpp"
-#include "cli/duration_text.hpp"
 #include "cli/generate_spec.hpp"
 #include "cli/integer_option.hpp"
 #include "cli/new_library_guard.hpp"
+#include "cli/progress_line.hpp"
+#include "cli/result_output.hpp"
 #include "core/generate/batch.hpp"
 #include "core/text.hpp"
 #include "db/catalog.hpp"
@@ -30,8 +30,6 @@ namespace {
 // generation, small enough that an interruption loses seconds of work.
 constexpr int kDefaultBatch = 512;
 constexpr int kMaxBatch = 100'000;
-// Progress redraws at most this often (seconds) on a terminal.
-constexpr double kProgressPeriodS = 0.5;
 
 struct GenerateCli {
     std::string library = std::string(db::kDefaultLibraryPath);
@@ -48,6 +46,7 @@ struct GenerateCli {
     SamplingOptions sampling;
     GenerateOptions generate;
     bool quiet = false;
+    bool json = false;
 };
 
 std::string rejection_text(const std::array<std::int64_t, kRejectReasonCount>& rejected) {
@@ -157,9 +156,9 @@ void run_generate(const GenerateCli& cli) {
         return o;
     };
 
-    const bool tty = !cli.quiet && isatty(STDERR_FILENO);
+    ProgressLine progress(static_cast<int64_t>(item_count), static_cast<int64_t>(done_before),
+                          "indices", cli.quiet);
     const auto start = std::chrono::steady_clock::now();
-    auto last_draw = start - std::chrono::hours(1);
     std::uint64_t done_now = 0;
     auto elapsed_s = [&] {
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -178,22 +177,10 @@ void run_generate(const GenerateCli& cli) {
         guard.keep();  // a resumable job is under way
         done_now += static_cast<std::uint64_t>(run.size());
         run = following;
-        const double t = elapsed_s();
-        if (tty &&
-            (t - std::chrono::duration<double>(last_draw - start).count() >= kProgressPeriodS ||
-             run.empty())) {
-            last_draw = std::chrono::steady_clock::now();
-            const double rate = static_cast<double>(done_now) / t;
-            const double eta = static_cast<double>(left_before - done_now) / rate;
-            std::cerr << "\r\033[K" << done_before + done_now << "/" << item_count << " ("
-                      << static_cast<int>(100.0 * static_cast<double>(done_before + done_now) /
-                                          static_cast<double>(item_count))
-                      << "%)  " << static_cast<long long>(rate) << " indices/s  ETA "
-                      << format_duration(eta) << "  rejected: " << rejection_text(rejected)
-                      << std::flush;
-        }
+        progress.update(static_cast<int64_t>(done_now), cat("rejected: ", rejection_text(rejected)),
+                        run.empty());
     }
-    if (tty && done_now > 0) std::cerr << "\n";
+    progress.finish();
     std::int64_t rejected_total = 0;
     for (auto n : rejected) rejected_total += n;
     const double t = elapsed_s();
@@ -208,6 +195,19 @@ void run_generate(const GenerateCli& cli) {
         std::cerr << "; this run " << done_now << " in " << cat(std::round(t * 10) / 10) << " s, "
                   << static_cast<long long>(static_cast<double>(done_now) / t) << " indices/s";
     std::cerr << "\n";
+    ResultOutput result(cli.json);
+    nlohmann::ordered_json reasons = nlohmann::ordered_json::object();
+    for (int r = 0; r < kRejectReasonCount; ++r)
+        reasons[std::string(reject_reason_name(static_cast<RejectReason>(r)))] = rejected[r];
+    result.fields() = {{"library", cli.library},
+                       {"seed", spec.seed},
+                       {"shard", cat(spec.shard_index, "/", spec.shard_count)},
+                       {"indices", total_done},
+                       {"accepted", static_cast<std::int64_t>(total_done) - rejected_total},
+                       {"rejected", reasons},
+                       {"this_run_indices", done_now},
+                       {"this_run_s", t}};
+    result.finish();
 }
 
 }  // namespace
@@ -234,7 +234,8 @@ void add_generate_command(CLI::App& app) {
         ->capture_default_str();
     cmd->add_option("--threads", o->threads, "Worker threads, 0: all cores")->capture_default_str();
     cmd->add_option("--batch", o->batch, "Motion indices per transaction")->capture_default_str();
-    cmd->add_flag("--quiet", o->quiet, "No progress line on a terminal");
+    cmd->add_flag("--quiet", o->quiet, "No progress lines");
+    add_json_flag(cmd, o->json);
     SamplingOptions& s = o->sampling;
     GenerateOptions& g = o->generate;
     auto* sampling = "Sampling";

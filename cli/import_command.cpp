@@ -7,6 +7,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/new_library_guard.hpp"
+#include "cli/result_output.hpp"
 #include "core/text.hpp"
 #include "core/utf8.hpp"
 #include "db/frame_blob.hpp"
@@ -23,6 +24,7 @@ struct ImportOptions {
     std::vector<std::string> files;
     std::string units = "cm";
     std::vector<std::string> tags;
+    bool json = false;
 };
 
 std::string read_file(const std::string& path) {
@@ -55,13 +57,16 @@ db::ImportedClip to_imported(const BvhClip& clip, std::string name, std::string 
 void run_import(const ImportOptions& o) {
     NewLibraryGuard guard(o.library);
     auto lib = unwrap(db::Library::open(o.library, {.access = db::Access::kCreate}));
+    ResultOutput out(o.json);
+    nlohmann::ordered_json skipped = nlohmann::ordered_json::array();
     std::vector<db::ImportedClip> clips;
     for (const std::string& path : o.files) {
         std::string bytes = read_file(path);
         auto earlier = unwrap(db::find_imported(lib, bytes));
         if (earlier) {
-            std::cout << "reachdb: " << printable(path) << " is already motion " << *earlier
-                      << ", skipped\n";
+            out.line(
+                cat("reachdb: ", printable(path), " is already motion ", *earlier, ", skipped"));
+            skipped.push_back({{"file", printable(path)}, {"motion", *earlier}});
             continue;
         }
         auto clip = parse_bvh(
@@ -75,11 +80,23 @@ void run_import(const ImportOptions& o) {
     // All files in one transaction: a bad file imports none of them.
     auto ids = unwrap(db::import_clips(lib, clips));
     guard.keep();
-    for (size_t i = 0; i < clips.size(); ++i)
-        std::cout << "reachdb: imported " << printable(clips[i].file.file_name) << " as motion "
-                  << ids[i] << " (" << clips[i].skeleton.joint_names.size() << " joints, "
-                  << clips[i].channel_values.size() / std::max(clips[i].channel_count, 1)
-                  << " frames at " << clips[i].fps << " fps)\n";
+    nlohmann::ordered_json imported = nlohmann::ordered_json::array();
+    for (size_t i = 0; i < clips.size(); ++i) {
+        const db::ImportedClip& c = clips[i];
+        const int64_t frames =
+            static_cast<int64_t>(c.channel_values.size()) / std::max(c.channel_count, 1);
+        out.line(cat("reachdb: imported ", printable(c.file.file_name), " as motion ", ids[i], " (",
+                     c.skeleton.joint_names.size(), " joints, ", frames, " frames at ", c.fps,
+                     " fps)"));
+        imported.push_back({{"file", printable(c.file.file_name)},
+                            {"motion", ids[i]},
+                            {"joints", c.skeleton.joint_names.size()},
+                            {"frames", frames},
+                            {"fps", c.fps}});
+    }
+    out.fields() = {
+        {"library", printable(o.library)}, {"imported", imported}, {"skipped", skipped}};
+    out.finish();
 }
 
 }  // namespace
@@ -94,6 +111,7 @@ void add_import_command(CLI::App& app) {
         ->capture_default_str();
     cmd->add_option("--tag", o->tags, "Tag every imported clip (repeatable)")
         ->allow_extra_args(false);
+    add_json_flag(cmd, o->json);
     cmd->callback([o] { run_import(*o); });
 }
 

@@ -15,6 +15,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/new_library_guard.hpp"
+#include "cli/result_output.hpp"
 #include "core/text.hpp"
 #include "db/catalog.hpp"
 #include "db/job.hpp"
@@ -34,6 +35,7 @@ constexpr std::string_view kShardMark = " shard ";
 struct MergeCli {
     std::string out;
     std::vector<std::string> parts;
+    bool json = false;
 };
 
 struct Entry {
@@ -219,6 +221,13 @@ void run_merge(const MergeCli& cli) {
     std::cerr << "reachdb: merged " << entries.size() << " motions of " << sweeps.size() << " sweep"
               << (sweeps.size() == 1 ? "" : "s") << " from " << parts.size() << " parts into "
               << cli.out << " (" << rejected_total << " rejected indices counted)\n";
+    ResultOutput result(cli.json);
+    result.fields() = {{"library", cli.out},
+                       {"motions", entries.size()},
+                       {"sweeps", sweeps.size()},
+                       {"parts", parts.size()},
+                       {"rejected", rejected_total}};
+    result.finish();
 }
 
 }  // namespace
@@ -231,6 +240,7 @@ void add_merge_command(CLI::App& app) {
     auto o = std::make_shared<MergeCli>();
     cmd->add_option("out", o->out, "Output library (new or empty)")->required();
     cmd->add_option("parts", o->parts, "Shard libraries, every shard of each run")->required();
+    add_json_flag(cmd, o->json);
     cmd->callback([o] { run_merge(*o); });
 }
 

@@ -105,7 +105,9 @@ std::shared_ptr<MotionFilterOptions> add_motion_filter_options(CLI::App* cmd) {
     cmd->add_option("--radius", o->radius, "With --goal-near: goals within this distance, m")
         ->group(g);
     cmd->add_option("--k", o->k, "With --goal-near: the k nearest goals")->group(g);
-    cmd->add_option("--source", o->source, "ground-truth, network or imported")->group(g);
+    cmd->add_option("--source", o->source,
+                    "ground-truth, network, imported, or a blending method: knn, rbf, barycentric")
+        ->group(g);
     cmd->add_option("--hand", o->hand, "right or left: the reaching hand")->group(g);
     cmd->add_option("--model", o->model, "Motions of this model (id or name)")->group(g);
     cmd->add_option("--sweep", o->sweep, "Motions of the sweep of this name (any text, \"1\" too)")

@@ -28,7 +28,7 @@ struct MotionFilterOptions {
     std::string goal_near;  // "X,Y,Z"
     std::string radius;     // metres, with goal_near
     std::string k;          // count of nearest goals, with goal_near
-    std::string source;     // ground-truth, network, imported
+    std::string source;     // ground-truth, network, imported, knn, rbf, barycentric
     std::string hand;       // right, left
     std::string model;      // id or name
     std::string sweep;      // name

@@ -6,6 +6,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/motion_filter_options.hpp"
+#include "cli/result_output.hpp"
 #include "core/text.hpp"
 #include "db/imported_clip.hpp"
 #include "db/library.hpp"
@@ -26,6 +27,7 @@ struct PreviewOptions {
     std::string out;
     std::string view = "three-quarter";
     bool plot = false, gaze = false;
+    bool json = false;
 };
 
 double view_yaw_deg(const std::string& view) {
@@ -60,8 +62,11 @@ void run_preview(const PreviewOptions& o, const MotionFilterOptions& filters) {
         strip.row_titles.push_back(cat("motion ", m.id, " (", source_name(m.source), ")"));
     }
     check(write_keyframe_strip_png(o.out, motions, strip));
-    std::cout << "reachdb: drew " << motions.size()
-              << (motions.size() == 1 ? " motion" : " motions") << " to " << o.out << "\n";
+    ResultOutput out(o.json);
+    out.line(cat("reachdb: drew ", motions.size(), motions.size() == 1 ? " motion" : " motions",
+                 " to ", o.out));
+    out.fields() = {{"png", o.out}, {"motions", motions.size()}};
+    out.finish();
 }
 
 }  // namespace
@@ -73,6 +78,7 @@ void add_preview_command(CLI::App& app) {
     auto o = std::make_shared<PreviewOptions>();
     cmd->add_option("library", o->library, "Library file")->required();
     cmd->add_option("-o,--out", o->out, "PNG file to write")->required();
+    add_json_flag(cmd, o->json);
     cmd->add_option("--ids", o->ids, "Motion ids (commas or spaces; - reads them from stdin)");
     cmd->add_flag("--plot", o->plot,
                   "Add the palm path and its speed profile beside minimum jerk to each row");

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "cli/commands.hpp"
+#include "cli/result_output.hpp"
 #include "core/demo_motion.hpp"
 #include "core/motion.hpp"
 #include "core/postures.hpp"
@@ -25,6 +26,7 @@ struct SkeletonOptions {
     std::string root_offset = "zero";
     double fps = 30.0;
     bool demo_motion = false;
+    bool json = false;
 };
 
 void run_skeleton(const SkeletonOptions& o) {
@@ -40,8 +42,14 @@ void run_skeleton(const SkeletonOptions& o) {
         o.demo_motion ? demo_motion(skeleton, o.fps) : std::vector<Pose>{rest_pose(skeleton)};
     const BvhClip clip = humanoid_clip(skeleton, poses, o.fps, units, root_offset);
     check(write_file_atomic(o.output, format_bvh(clip)));
-    std::cout << "reachdb: wrote " << o.output << " (" << clip.frames.size() << " frame"
-              << (clip.frames.size() == 1 ? "" : "s") << ", " << o.units << ")\n";
+    ResultOutput out(o.json);
+    out.line(cat("reachdb: wrote ", o.output, " (", clip.frames.size(), " frame",
+                 clip.frames.size() == 1 ? "" : "s", ", ", o.units, ")"));
+    out.fields() = {{"bvh", o.output},
+                    {"height_m", o.height_m},
+                    {"frames", clip.frames.size()},
+                    {"units", o.units}};
+    out.finish();
 }
 }  // namespace
 
@@ -52,6 +60,7 @@ void add_skeleton_command(CLI::App& app) {
                     cat("Body height in metres (", kMinHeightM, " to ", kMaxHeightM, ")"))
         ->capture_default_str();
     cmd->add_option("-o,--output", o->output, "BVH file to write")->required();
+    add_json_flag(cmd, o->json);
     cmd->add_option("--units", o->units, "Length unit of the file")
         ->check(CLI::IsMember({"cm", "m"}))
         ->capture_default_str();

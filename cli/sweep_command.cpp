@@ -1,12 +1,12 @@
 // reachdb sweep: a parameter-swept set of network motions into a library
 // (docs/sweep.md): the model registered, the sweep recorded, a resumable job
 // over the sweep's items, each batch synthesized at once through the chain
-// (or, --method generator, made by the ground-truth generator),
+// (or made by the ground-truth generator, --method generator, or blended
+// from a library's ground-truth examples, --method knn|rbf|barycentric),
 // measured, and inserted with its job items in one transaction. Item i's
 // motion depends only on the spec, the model and i's synthesis chunk, so a
 // resumed run stores the same rows as an uninterrupted one.
 #include <omp.h>
-#include <unistd.h>
 
 #include <Eigen/Core>
 #include <chrono>
@@ -18,11 +18,13 @@
 #include <optional>
 
 #include "cli/commands.hpp"
-#include "cli/duration_text.hpp"
 #include "cli/integer_option.hpp"
 #include "cli/model_option.hpp"
 #include "cli/new_library_guard.hpp"
+#include "cli/progress_line.hpp"
+#include "cli/result_output.hpp"
 #include "cli/sweep_spec.hpp"
+#include "core/blend/blend_method.hpp"
 #include "core/blend/generator_maker.hpp"
 #include "core/nn/ik_correction.hpp"
 #include "core/nn/measured_synthesis.hpp"
@@ -33,6 +35,7 @@
 #include "db/model_registry.hpp"
 #include "db/motion_store.hpp"
 #include "db/sha256.hpp"
+#include "db/training_data.hpp"
 #include "exporters/model_file.hpp"
 
 namespace reachdb::cli {
@@ -41,16 +44,17 @@ namespace {
 
 constexpr int kDefaultBatch = 2000;
 constexpr int kMaxBatch = 100'000;
-constexpr double kProgressPeriodS = 0.5;  // progress redraws at most this often on a terminal
 
 struct SweepCli {
     std::string library = std::string(db::kDefaultLibraryPath);
     std::string model, name, method = "network";
+    std::string examples;  // blending: the examples' library (default: the sweep's own)
     SweepOptions spec;
     int batch = kDefaultBatch;
     int threads = 0;
     bool no_ik = false;
     bool quiet = false;
+    bool json = false;
 };
 
 // One transaction's work: the items it marks done and the rows it stores.
@@ -98,7 +102,7 @@ PreparedBatch prepare(const SweepContext& c, std::vector<int64_t> items) {
             r.sweep_id = c.sweep_id;
             r.gen_index = request_items[k];
             // The generator's motions are ground truth for training, not held out.
-            if (!c.model_id) r.validation = false;
+            if (r.motion.source == MotionSource::kGroundTruth) r.validation = false;
             if (c.spec->random > 0) r.seed = static_cast<int64_t>(c.spec->seed);
             if (auto s = r.validate(); !s) m.failure = s.error().message;
         }
@@ -125,6 +129,30 @@ std::string read_bytes(const std::string& path) {
     return bytes;
 }
 
+// The ground-truth right-hand motions a blending sweep draws from: those of
+// --examples, else of the sweep's own library.
+db::TrainingData load_examples(db::Library& lib, const SweepCli& cli) {
+    db::TrainingData data;
+    if (cli.examples.empty()) {
+        data = unwrap(db::load_training_data(lib));
+    } else {
+        auto from = unwrap(db::Library::open(cli.examples, {.access = db::Access::kReadOnly}));
+        data = unwrap(db::load_training_data(from));
+    }
+    if (data.motions.empty())
+        fail(Error{cat(cli.examples.empty() ? cli.library : cli.examples,
+                       " holds no right-hand ground-truth motions to blend: generate some "
+                       "(reachdb generate) or name a library that has them with --examples")});
+    return data;
+}
+
+// The ids as one line of text, for their checksum.
+std::string cat_ids(const std::vector<int64_t>& ids) {
+    std::string text;
+    for (int64_t id : ids) text += cat(id, "\n");
+    return text;
+}
+
 void run_sweep(const SweepCli& cli) {
     SweepOptions so = cli.spec;
     so.ik = !cli.no_ik;
@@ -134,18 +162,20 @@ void run_sweep(const SweepCli& cli) {
     if (cli.threads < 0 || cli.threads > 1024)
         fail(Error{
             cat("--threads ", cli.threads, " is out of range: valid is 0 (all cores) to 1024")});
-    // Blended motions would need a motion source of their own in the schema.
-    if (cli.method == "knn" || cli.method == "rbf" || cli.method == "barycentric")
-        fail(unsupported_error(cat("--method ", cli.method,
-                                   ": the library has no motion source for blended motions yet; "
-                                   "valid here are network and generator (reachdb blend makes "
-                                   "one blended clip, reachdb eval --methods measures them)")));
-    if (cli.method != "network" && cli.method != "generator")
-        fail(Error{cat("--method '", cli.method,
-                       "' is unknown: valid are network, generator, knn, rbf, barycentric")});
     const bool network = cli.method == "network";
+    const bool generator = cli.method == "generator";
+    std::optional<blend::MethodKind> blending;
+    if (!network && !generator) {
+        auto kind = blend::parse_method(cli.method);
+        if (!kind)
+            fail(Error{cat("--method '", cli.method,
+                           "' is unknown: valid are network, generator, knn, rbf, barycentric")});
+        blending = *kind;
+    }
     if (!network && !cli.model.empty())
         fail(Error{cat("--model is for --method network, not ", cli.method)});
+    if (!blending && !cli.examples.empty())
+        fail(Error{cat("--examples is for --method knn, rbf or barycentric, not ", cli.method)});
     spec.method = cli.method;
     std::optional<nn::NetworkChain> chain;
     if (network) {
@@ -161,6 +191,19 @@ void run_sweep(const SweepCli& cli) {
     auto lib = unwrap(db::Library::open(cli.library, {.access = db::Access::kCreate}));
     std::optional<int64_t> model_id;
     if (chain) model_id = unwrap(db::register_model(lib, cli.model, *chain));
+    // Blending: the examples, their parameter space and the method, which
+    // the maker below refers to. Their ids enter the configuration, so other
+    // examples make another sweep and job.
+    db::TrainingData examples;
+    std::optional<blend::ExampleSet> example_set;
+    std::unique_ptr<blend::BlendMethod> method;
+    if (blending) {
+        examples = load_examples(lib, cli);
+        example_set = unwrap(blend::ExampleSet::make(examples.motions));
+        method = unwrap(blend::make_method(*blending, *example_set));
+        spec.example_count = static_cast<int64_t>(examples.ids.size());
+        spec.examples_sha256 = db::sha256_hex(cat_ids(examples.ids));
+    }
     const std::string config = spec.config_json();
     const std::string name = cli.name.empty() ? spec.default_name() : cli.name;
     auto sweep_id = unwrap(db::add_sweep(lib, {name,
@@ -175,7 +218,9 @@ void run_sweep(const SweepCli& cli) {
 
     SweepContext ctx;
     ctx.spec = &spec;
-    ctx.maker = chain ? nn::chain_maker(*chain) : blend::generator_maker();
+    ctx.maker = chain    ? nn::chain_maker(*chain)
+                : method ? blend::blend_maker(*method, *example_set)
+                         : blend::generator_maker();
     ctx.synthesis.fps = spec.fps;
     ctx.synthesis.post_process = spec.ik;
     if (spec.ik) ctx.synthesis.corrector = nn::make_ik_corrector();
@@ -190,12 +235,11 @@ void run_sweep(const SweepCli& cli) {
         return items;
     };
 
-    const bool tty = !cli.quiet && isatty(STDERR_FILENO);
+    ProgressLine progress(item_count, done_before, "items", cli.quiet);
     const auto start = std::chrono::steady_clock::now();
     auto elapsed_s = [&] {
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     };
-    double last_draw_s = -1e9;
     int64_t done_now = 0, stored_now = 0, outside_now = 0, failed_now = 0;
     std::string first_failure;
     // The next batch is synthesized on worker threads while this one is written.
@@ -213,19 +257,11 @@ void run_sweep(const SweepCli& cli) {
         outside_now += b.outside;
         failed_now += b.failed;
         if (first_failure.empty()) first_failure = b.first_failure;
-        const double t = elapsed_s();
-        if (tty && (t - last_draw_s >= kProgressPeriodS || batch.empty())) {
-            last_draw_s = t;
-            const double rate = static_cast<double>(done_now) / t;
-            const double eta = static_cast<double>(left_before - done_now) / rate;
-            std::cerr << "\r\033[K" << done_before + done_now << "/" << item_count << " ("
-                      << 100 * (done_before + done_now) / std::max<int64_t>(1, item_count) << "%)  "
-                      << static_cast<long long>(rate) << " items/s  ETA " << format_duration(eta)
-                      << "  skipped " << outside_now << " outside workspace, " << failed_now
-                      << " failed" << std::flush;
-        }
+        progress.update(done_now,
+                        cat("skipped ", outside_now, " outside workspace, ", failed_now, " failed"),
+                        batch.empty());
     }
-    if (tty && done_now > 0) std::cerr << "\n";
+    progress.finish();
     const double t = elapsed_s();
     auto stored = unwrap(db::sweep_motion_count(lib, sweep_id));
     const int64_t in_sweep = stored;
@@ -240,6 +276,18 @@ void run_sweep(const SweepCli& cli) {
                   << static_cast<long long>(static_cast<double>(done_now) / t) << " items/s";
     std::cerr << "\n";
     if (!first_failure.empty()) std::cerr << "reachdb: first failure: " << first_failure << "\n";
+    ResultOutput result(cli.json);
+    result.fields() = {{"library", cli.library},
+                       {"sweep", name},
+                       {"method", cli.method},
+                       {"items", item_count},
+                       {"stored", in_sweep},
+                       {"this_run_stored", stored_now},
+                       {"this_run_outside_workspace", outside_now},
+                       {"this_run_failed", failed_now},
+                       {"this_run_s", t}};
+    if (!first_failure.empty()) result.fields()["first_failure"] = first_failure;
+    result.finish();
 }
 
 }  // namespace
@@ -258,9 +306,13 @@ void add_sweep_command(CLI::App& app) {
     cmd->add_option("--model", o->model,
                     "Model file (reachdb train; default: the shipped model), for --method network");
     cmd->add_option("--method", o->method,
-                    "What makes the motions: network (the chain of --model) or generator (the "
-                    "ground-truth pipeline for each item)")
+                    "What makes the motions: network (the chain of --model), generator (the "
+                    "ground-truth pipeline for each item) or a blend of ground-truth examples: "
+                    "knn, rbf, barycentric (docs/blend.md)")
         ->capture_default_str();
+    cmd->add_option("--examples", o->examples,
+                    "For knn, rbf and barycentric: the library whose ground-truth motions are "
+                    "the examples (default: the sweep's library)");
     cmd->add_option("--heights", s.heights, "Body heights, metres (1.40 to 2.10)")->required();
     cmd->add_option("--velocities", s.velocities, "Peak hand speeds, m/s")->required();
     cmd->add_option("--goal-x", s.goal_x, "Goal X, metres (+X is the character's left)");
@@ -291,7 +343,8 @@ void add_sweep_command(CLI::App& app) {
                     "Motions synthesized at once and committed per transaction")
         ->capture_default_str();
     cmd->add_option("--threads", o->threads, "Threads, 0: all cores")->capture_default_str();
-    cmd->add_flag("--quiet", o->quiet, "No progress line on a terminal");
+    cmd->add_flag("--quiet", o->quiet, "No progress lines");
+    add_json_flag(cmd, o->json);
     cmd->callback([o] {
         if (o->method == "network") o->model = model_or_default(o->model);
         run_sweep(*o);

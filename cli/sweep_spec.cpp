@@ -207,6 +207,8 @@ std::string SweepSpec::config_json() const {
     j["model_sha256"] = model_sha256;
     // Only when not the chain: a network sweep's configuration (and its job) stays as it was.
     if (method != "network") j["method"] = method;
+    if (example_count > 0)
+        j["examples"] = {{"count", example_count}, {"ids_sha256", examples_sha256}};
     j["mode"] = random > 0 ? "random" : "grid";
     if (random > 0) j["random"] = {{"count", random}, {"seed", seed}};
     j["heights_m"] = axis_json(heights);

@@ -68,7 +68,9 @@ struct SweepSpec {
     bool ik = true;
     SamplingOptions workspace;       // the sampler's workspace, its defaults
     std::string model_sha256;        // of the model file: another model makes other rows
-    std::string method = "network";  // or "generator": what makes the motions
+    std::string method = "network";  // or "generator", "knn", "rbf", "barycentric"
+    int64_t example_count = 0;       // blending: the examples,
+    std::string examples_sha256;     // and the checksum of their ids
 
     std::uint64_t item_count() const;
     // The parameters of item i (grid: heights outermost, then velocities, x,

@@ -63,8 +63,11 @@ void run_synth(const SynthCli& cli) {
         }
         guard->keep();
     }
-    report_clip(cli.clip, m);
-    if (stored) std::cout << "stored as motion " << *stored << " in " << cli.library << "\n";
+    ResultOutput result(cli.clip.json);
+    report_clip(cli.clip, m, result);
+    if (stored) result.line(cat("stored as motion ", *stored, " in ", cli.library));
+    result.fields()["stored_motion"] = stored ? nlohmann::ordered_json(*stored) : nullptr;
+    result.finish();
 }
 
 }  // namespace

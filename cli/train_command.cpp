@@ -16,6 +16,7 @@
 #include "cli/commands.hpp"
 #include "cli/integer_option.hpp"
 #include "cli/model_option.hpp"
+#include "cli/result_output.hpp"
 #include "cli/training_source.hpp"
 #include "core/nn/chain_trainer.hpp"
 #include "core/text.hpp"
@@ -38,6 +39,7 @@ struct TrainCli {
     std::string library;
     std::string output;
     std::string checkpoint;  // default: <output>.ckpt
+    bool json = false;
     int epochs = 100;
     int batch = 128;
     std::string optimizer = "sgd";
@@ -308,6 +310,21 @@ void run_train(const TrainCli& cli) {
     std::error_code ec;
     std::filesystem::remove(checkpoint, ec);
 
+    if (cli.json) {
+        ResultOutput out(true);
+        nlohmann::ordered_json networks = nlohmann::ordered_json::array();
+        for (const nn::NetworkMetrics& m : chain.metrics)
+            networks.push_back({{"best_validation_loss", m.validation_loss},
+                                {"best_epoch", m.best_epoch + 1},
+                                {"epochs_run", m.epochs_run},
+                                {"early_stopped", m.early_stopped}});
+        out.fields() = {
+            {"model", cli.output},    {"model_id", *id},
+            {"library", cli.library}, {"epochs_this_run", epochs_this_run},
+            {"training_s", seconds},  {"samples_per_s", seconds > 0 ? samples / seconds : 0.0},
+            {"networks", networks}};
+        return out.finish();
+    }
     print_summary(chain, std::cout);
     std::cout << "trained " << epochs_this_run << " epochs in this run, " << std::fixed
               << std::setprecision(1) << seconds << " s of training, " << std::setprecision(0)
@@ -325,6 +342,7 @@ void add_train_command(CLI::App& app) {
     auto o = std::make_shared<TrainCli>();
     cmd->add_option("library", o->library, "Library file with ground-truth motions")->required();
     cmd->add_option("-o,--output", o->output, "Model file to write (.rdbn)")->required();
+    add_json_flag(cmd, o->json);
     cmd->add_option("--checkpoint", o->checkpoint,
                     "Checkpoint file, saved after every epoch (default: <output>.ckpt)");
     cmd->add_option("--epochs", o->epochs, "Epochs per network (paper: 100)")

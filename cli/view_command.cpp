@@ -5,6 +5,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/motion_filter_options.hpp"
+#include "cli/result_output.hpp"
 #include "core/text.hpp"
 #include "db/imported_clip.hpp"
 #include "db/library.hpp"
@@ -21,6 +22,7 @@ struct ViewOptions {
     std::string library;
     std::vector<std::string> ids;
     std::string out;
+    bool json = false;
 };
 
 ViewerClip viewer_clip(db::Library& lib, const db::MotionSummary& m) {
@@ -66,8 +68,11 @@ void run_view(const ViewOptions& o, const MotionFilterOptions& filters) {
                        ") is an imported clip; the viewer plays generated and network reaches: "
                        "select them with --source ground-truth or network")});
     check(write_viewer_html(o.out, page));
-    std::cout << "reachdb: wrote " << page.clips.size()
-              << (page.clips.size() == 1 ? " clip" : " clips") << " to " << o.out << "\n";
+    ResultOutput out(o.json);
+    out.line(cat("reachdb: wrote ", page.clips.size(), page.clips.size() == 1 ? " clip" : " clips",
+                 " to ", o.out));
+    out.fields() = {{"html", o.out}, {"clips", page.clips.size()}};
+    out.finish();
 }
 
 }  // namespace
@@ -80,6 +85,7 @@ void add_view_command(CLI::App& app) {
     auto o = std::make_shared<ViewOptions>();
     cmd->add_option("library", o->library, "Library file")->required();
     cmd->add_option("-o,--out", o->out, "HTML file to write")->required();
+    add_json_flag(cmd, o->json);
     cmd->add_option("--ids", o->ids, "Motion ids (commas or spaces; - reads them from stdin)");
     auto filters = add_motion_filter_options(cmd);
     cmd->callback([o, filters] { run_view(*o, *filters); });

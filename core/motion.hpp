@@ -16,7 +16,13 @@ namespace reachdb {
 inline constexpr int kKeyframeCount = 11;
 inline constexpr int kNetworkCount = kKeyframeCount - 1;
 
-enum class MotionSource { kGroundTruth, kNetwork, kImported };
+// How a motion was made: the ground-truth generator, the network chain, an
+// imported file, or blended from example motions by a classic method
+// (core/blend: k nearest neighbours, radial basis functions, barycentric).
+enum class MotionSource { kGroundTruth, kNetwork, kImported, kKnn, kRbf, kBarycentric };
+inline constexpr MotionSource kMotionSources[] = {
+    MotionSource::kGroundTruth, MotionSource::kNetwork, MotionSource::kImported,
+    MotionSource::kKnn,         MotionSource::kRbf,     MotionSource::kBarycentric};
 
 inline std::string_view source_name(MotionSource s) {
     switch (s) {
@@ -26,17 +32,23 @@ inline std::string_view source_name(MotionSource s) {
             return "network";
         case MotionSource::kImported:
             return "imported";
+        case MotionSource::kKnn:
+            return "knn";
+        case MotionSource::kRbf:
+            return "rbf";
+        case MotionSource::kBarycentric:
+            return "barycentric";
     }
     return "";
 }
 
 // The source source_name gives this text; any other text is refused.
 inline Result<MotionSource> parse_source(std::string_view text) {
-    for (MotionSource s :
-         {MotionSource::kGroundTruth, MotionSource::kNetwork, MotionSource::kImported})
+    for (MotionSource s : kMotionSources)
         if (source_name(s) == text) return s;
-    return Error{
-        cat("motion source '", text, "' is unknown: valid are ground-truth, network, imported")};
+    return Error{cat("motion source '", text,
+                     "' is unknown: valid are ground-truth, network, imported, knn, rbf, "
+                     "barycentric")};
 }
 
 // Quality of a motion; NaN where not measured.

@@ -197,8 +197,85 @@ DROP INDEX motions_speed;
 CREATE INDEX motions_velocity ON motions(velocity_mps);
 )sql";
 
+// Version 7: the gaze and the hand's speed, measured on every motion.
+constexpr std::string_view kSchemaV7 = R"sql(
+ALTER TABLE motions ADD COLUMN head_goal_angle_rad REAL;
+ALTER TABLE motions ADD COLUMN peak_hand_speed_mps REAL;
+ALTER TABLE motions ADD COLUMN end_hand_speed_mps REAL;
+)sql";
+
+// Version 8: motions blended from example motions by a classic method
+// (source knn, rbf or barycentric: reachdb sweep --method). SQLite cannot
+// change a CHECK in place, so the motions table is rebuilt by the procedure
+// of https://www.sqlite.org/lang_altertable.html#otheralter: a new table,
+// the rows copied, the old dropped, the new renamed, its indexes and
+// triggers made again. It runs with foreign keys off (migrate() turns them
+// off), else dropping the old table would delete the frames, tags and
+// imported files of every motion.
+constexpr std::string_view kSchemaV8 = R"sql(
+CREATE TABLE motions_v8 (
+  id INTEGER PRIMARY KEY,
+  source TEXT NOT NULL CHECK (source IN ('ground-truth', 'network', 'imported', 'knn', 'rbf', 'barycentric')),
+  skeleton_id INTEGER NOT NULL REFERENCES skeletons(id),
+  model_id INTEGER REFERENCES models(id),
+  sweep_id INTEGER REFERENCES sweeps(id),
+  seed INTEGER,
+  height_m REAL,
+  velocity_mps REAL,                   -- reach velocity: peak hand speed
+  goal_x REAL, goal_y REAL, goal_z REAL,             -- palm centre at the end, start frame, metres
+  goal_qw REAL, goal_qx REAL, goal_qy REAL, goal_qz REAL,  -- RightHand world rotation at the end
+  duration_s REAL NOT NULL,
+  fps REAL NOT NULL,
+  keyframe_count INTEGER NOT NULL,
+  frame_count INTEGER NOT NULL,        -- dense frames
+  created_at TEXT NOT NULL,            -- ISO 8601 UTC
+  hand_position_error_m REAL,
+  hand_rotation_error_rad REAL,
+  min_clearance_m REAL,
+  max_foot_slide_m REAL,
+  limit_violation_rad REAL,
+  com_margin_m REAL,
+  jerk_mps3 REAL,
+  path_straightness REAL,
+  gen_index INTEGER CHECK (gen_index >= 0),
+  is_validation INTEGER CHECK (is_validation IN (0, 1)),
+  hand TEXT NOT NULL DEFAULT 'right' CHECK (hand IN ('right', 'left')),
+  uncorrected_hand_position_error_m REAL,
+  uncorrected_hand_rotation_error_rad REAL,
+  uncorrected_foot_slide_m REAL,
+  head_goal_angle_rad REAL,
+  peak_hand_speed_mps REAL,
+  end_hand_speed_mps REAL,
+  CHECK (source <> 'network' OR model_id IS NOT NULL),
+  CHECK (source = 'imported' OR (height_m IS NOT NULL AND velocity_mps IS NOT NULL AND goal_x IS NOT NULL
+         AND goal_y IS NOT NULL AND goal_z IS NOT NULL AND goal_qw IS NOT NULL))
+);
+INSERT INTO motions_v8 SELECT id, source, skeleton_id, model_id, sweep_id, seed, height_m, velocity_mps,
+  goal_x, goal_y, goal_z, goal_qw, goal_qx, goal_qy, goal_qz, duration_s, fps, keyframe_count, frame_count,
+  created_at, hand_position_error_m, hand_rotation_error_rad, min_clearance_m, max_foot_slide_m,
+  limit_violation_rad, com_margin_m, jerk_mps3, path_straightness, gen_index, is_validation, hand,
+  uncorrected_hand_position_error_m, uncorrected_hand_rotation_error_rad, uncorrected_foot_slide_m,
+  head_goal_angle_rad, peak_hand_speed_mps, end_hand_speed_mps FROM motions;
+DROP TABLE motions;
+ALTER TABLE motions_v8 RENAME TO motions;
+CREATE INDEX motions_height ON motions(height_m);
+CREATE INDEX motions_velocity ON motions(velocity_mps);
+CREATE INDEX motions_sweep ON motions(sweep_id);
+CREATE INDEX motions_model ON motions(model_id);
+CREATE UNIQUE INDEX motions_sweep_index ON motions(sweep_id, gen_index) WHERE gen_index IS NOT NULL;
+CREATE TRIGGER motions_goal_delete AFTER DELETE ON motions BEGIN
+  DELETE FROM motion_goals WHERE id = OLD.id;
+END;
+CREATE TRIGGER motions_goal_update AFTER UPDATE OF goal_x, goal_y, goal_z ON motions BEGIN
+  DELETE FROM motion_goals WHERE id = OLD.id;
+  INSERT INTO motion_goals SELECT NEW.id, NEW.goal_x, NEW.goal_x, NEW.goal_y, NEW.goal_y, NEW.goal_z, NEW.goal_z,
+                                  NEW.goal_x, NEW.goal_y, NEW.goal_z WHERE NEW.goal_x IS NOT NULL;
+END;
+)sql";
+
 constexpr Migration kMigrations[] = {
-    {1, kSchemaV1}, {2, kSchemaV2}, {3, kSchemaV3}, {4, kSchemaV4}, {5, kSchemaV5}, {6, kSchemaV6},
+    {1, kSchemaV1}, {2, kSchemaV2}, {3, kSchemaV3}, {4, kSchemaV4},
+    {5, kSchemaV5}, {6, kSchemaV6}, {7, kSchemaV7}, {8, kSchemaV8},
 };
 static_assert(std::size(kMigrations) == kWrittenSchemaVersion);
 
@@ -207,9 +284,20 @@ static_assert(std::size(kMigrations) == kWrittenSchemaVersion);
 std::span<const Migration> schema_migrations() { return kMigrations; }
 
 Status migrate(Connection& conn, std::span<const Migration> migrations, int target_version) {
-    REACHDB_TRY(conn.exec("BEGIN IMMEDIATE"));
+    // Foreign keys off (a no-op inside a transaction, so before it): a
+    // migration that rebuilds a table drops the old one, which with them on
+    // would delete the rows that reference it. foreign_key_check proves the
+    // result consistent before the commit.
+    REACHDB_ASSIGN_OR_RETURN(const int64_t foreign_keys, conn.query_int("PRAGMA foreign_keys"));
+    REACHDB_TRY(conn.exec("PRAGMA foreign_keys = OFF"));
+    auto restore = [&] { (void)conn.exec(cat("PRAGMA foreign_keys = ", foreign_keys)); };
+    if (auto s = conn.exec("BEGIN IMMEDIATE"); !s) {
+        restore();
+        return s;
+    }
     auto fail = [&](Error e) -> Status {
         (void)conn.exec("ROLLBACK");
+        restore();
         return e;
     };
     auto current = conn.query_int("PRAGMA user_version");
@@ -226,9 +314,20 @@ Status migrate(Connection& conn, std::span<const Migration> migrations, int targ
                               s.error().kind});
         if (auto s = conn.exec(cat("PRAGMA user_version = ", version)); !s) return fail(s.error());
     }
+    {
+        auto check = conn.prepare("PRAGMA foreign_key_check");
+        if (!check) return fail(check.error());
+        auto row = check->step();
+        if (!row) return fail(row.error());
+        if (*row)
+            return fail(corrupt_error(cat("migration to schema version ", target_version,
+                                          " left table ", check->column_text(0),
+                                          " referring to missing rows, library unchanged")));
+    }
     if (auto s = conn.exec(cat("PRAGMA application_id = ", kApplicationId)); !s)
         return fail(s.error());
     if (auto s = conn.exec("COMMIT"); !s) return fail(s.error());
+    restore();
     return {};
 }
 

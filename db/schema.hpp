@@ -17,7 +17,7 @@ namespace reachdb::db {
 inline constexpr int32_t kApplicationId = 0x72656163;  // "reac"
 // The last version whose migration is written out in db/schema.cpp; a metric
 // of a later since_version makes its own (ALTER TABLE motions ADD COLUMN).
-inline constexpr int kWrittenSchemaVersion = 6;
+inline constexpr int kWrittenSchemaVersion = 8;
 inline constexpr int kSchemaVersion = [] {
     int v = kWrittenSchemaVersion;
     for (const MetricColumn& m : kMetricColumns) v = std::max(v, m.since_version);

@@ -39,6 +39,7 @@ struct Cell {
 
 class BarycentricBlend : public BlendMethod {
   public:
+    MethodKind kind() const override { return MethodKind::kBarycentric; }
     BarycentricBlend(const ExampleSet& set, const BlendOptions& options)
         : set_(set), options_(options) {
         double hmin = INFINITY, hmax = -INFINITY, vmin = INFINITY, vmax = -INFINITY;

@@ -25,6 +25,18 @@ Result<MethodKind> parse_method(std::string_view text) {
     return Error{cat("blending method '", text, "' is unknown: valid are knn, rbf, barycentric")};
 }
 
+MotionSource blended_source(MethodKind kind) {
+    switch (kind) {
+        case MethodKind::kKnn:
+            return MotionSource::kKnn;
+        case MethodKind::kRbf:
+            return MotionSource::kRbf;
+        case MethodKind::kBarycentric:
+            return MotionSource::kBarycentric;
+    }
+    return MotionSource::kKnn;
+}
+
 Status BlendOptions::validate() const {
     if (knn_k < 1) return Error{cat("knn k ", knn_k, " is invalid: valid is at least 1")};
     if (!(knn_power > 0) || !std::isfinite(knn_power))
@@ -56,7 +68,11 @@ nn::MotionMaker blend_maker(const BlendMethod& method, const ExampleSet& set) {
         std::vector<nn::KeyframeRequest> blended(requests.size());
         for (std::size_t i = 0; i < requests.size(); ++i)
             blended[i] = blend_keyframes(set, method.weights(requests[i]), requests[i]);
-        return nn::synthesize_keyframes(blended, sp);
+        auto motions = nn::synthesize_keyframes(blended, sp);
+        if (motions)
+            for (nn::SynthesizedMotion& m : *motions)
+                m.motion.source = blended_source(method.kind());
+        return motions;
     };
 }
 

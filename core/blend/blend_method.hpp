@@ -36,6 +36,7 @@ struct BlendOptions {
 class BlendMethod {
   public:
     virtual ~BlendMethod() = default;
+    virtual MethodKind kind() const = 0;
     // Weights summing to one; non-negative for knn and barycentric (rbf's
     // cardinal weights may be negative: it extrapolates linearly).
     virtual BlendWeights weights(const ReachParams& request) const = 0;
@@ -47,7 +48,11 @@ class BlendMethod {
 Result<std::unique_ptr<BlendMethod>> make_method(MethodKind kind, const ExampleSet& set,
                                                  const BlendOptions& options = {});
 
-// The method as a maker of motions (both must outlive the maker).
+// The motion source of a method's motions in a library.
+MotionSource blended_source(MethodKind kind);
+
+// The method as a maker of motions (both must outlive the maker), each
+// motion's source the method's.
 nn::MotionMaker blend_maker(const BlendMethod& method, const ExampleSet& set);
 
 }  // namespace reachdb::blend

@@ -11,6 +11,7 @@ constexpr double kSameDistance = 1e-12;
 
 class KnnBlend : public BlendMethod {
   public:
+    MethodKind kind() const override { return MethodKind::kKnn; }
     KnnBlend(const ExampleSet& set, const BlendOptions& options) : set_(set), options_(options) {}
     BlendWeights weights(const ReachParams& request) const override {
         std::vector<std::size_t> index;

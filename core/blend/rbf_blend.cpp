@@ -9,6 +9,7 @@ double phi(double r) { return r * r * r; }
 
 class RbfBlend : public BlendMethod {
   public:
+    MethodKind kind() const override { return MethodKind::kRbf; }
     RbfBlend(const ExampleSet& set, const BlendOptions& options) : set_(set), options_(options) {}
     BlendWeights weights(const ReachParams& request) const override {
         const ParamPoint q = set_.scaled(request);

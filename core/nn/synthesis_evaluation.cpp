@@ -257,6 +257,7 @@ Result<MotionErrorSummary> evaluate_one_way(const MotionMaker& maker, std::span<
         for (std::size_t i = 0; i < n; ++i)
             if (!status[i].ok())
                 return Error{cat("motion ", start + i, ": ", status[i].error().message)};
+        if (p.on_batch) p.on_batch(n);
     }
     MotionErrorSummary s = summarise(figures, p);
     if (!truth.empty()) s.seconds_per_motion = making_s / double(truth.size());

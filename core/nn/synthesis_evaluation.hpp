@@ -21,6 +21,7 @@
 // dense frames' component-wise linear interpolation (the ground truth's
 // too when it has dense frames), each joint quaternion first put in the
 // ground truth's hemisphere (q and -q are one rotation).
+#include <functional>
 #include <span>
 
 #include "core/nn/synthesis.hpp"
@@ -37,6 +38,9 @@ struct SynthesisEvaluationParams {
     // generator's leg tolerance, small next to any visible over-bend.
     double limit_tolerance_rad = 1.745e-3;
     int batch = 512;  // motions synthesized at once
+    // Called after each batch with the motions made in it (progress lines);
+    // once per batch before and once after the IK correction.
+    std::function<void(std::size_t motions)> on_batch;
 
     Status validate() const;
 };

@@ -31,9 +31,15 @@ set(no_model_error "^reachdb: no model given and the default '.*absent.rdbn' is 
 reachdb_expect(blend_cli:eval-network-default-model 3 "${no_model_error}"
   ${no_model} eval ${missing} --methods network,knn)
 reachdb_expect(blend_cli:eval-default-model 3 "${no_model_error}" ${no_model} eval ${missing})
-reachdb_expect(blend_cli:sweep-blend-unsupported 2
-  "^reachdb: --method knn: the library has no motion source for blended motions yet; valid here are network and generator .*\n$"
-  ${exe} sweep ${work}/never.db --method knn --heights 1.75 --velocities 1.2 --goal-x=-0.3 --goal-y 1.1 --goal-z 0.4)
+reachdb_expect(blend_cli:sweep-bad-method 2
+  "^reachdb: --method 'idw' is unknown: valid are network, generator, knn, rbf, barycentric\n$"
+  ${exe} sweep ${work}/never.db --method idw --heights 1.75 --velocities 1.2 --goal-x=-0.3 --goal-y 1.1 --goal-z 0.4)
+reachdb_expect(blend_cli:sweep-examples-not-blending 2
+  "^reachdb: --examples is for --method knn, rbf or barycentric, not generator\n$"
+  ${exe} sweep ${work}/never.db --method generator --examples ${missing} --heights 1.75 --velocities 1.2 --goal-x=-0.3 --goal-y 1.1 --goal-z 0.4)
+reachdb_expect(blend_cli:sweep-no-examples 2
+  "^reachdb: .*no_examples.db holds no right-hand ground-truth motions to blend: generate some \\(reachdb generate\\) or name a library that has them with --examples\n$"
+  ${exe} sweep ${work}/no_examples.db --method knn --heights 1.75 --velocities 1.2 --goal-x=-0.3 --goal-y 1.1 --goal-z 0.4)
 reachdb_expect(blend_cli:sweep-generator-no-model 2
   "^reachdb: --model is for --method network, not generator\n$"
   ${exe} sweep ${work}/never.db --method generator --model ${work}/m.rdbn --heights 1.75 --velocities 1.2 --goal-x=-0.3 --goal-y 1.1 --goal-z 0.4)

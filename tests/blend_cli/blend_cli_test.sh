@@ -40,6 +40,33 @@ case $mode in
     "$exe" sweep "$out" --method generator --heights 1.75 --velocities 1.2 --goal-x=-0.3 \
       --goal-y 1.0,1.2 --goal-z 0.35,0.45 --threads 1 --quiet 2> "$work/again.txt"
     grep -q "job already complete" "$work/again.txt"
+    # Each blending method fills the examples' own library with its source's
+    # rows; its examples stay the ground truth (blended rows never join them).
+    grid="--heights 1.75 --velocities 1.2 --goal-x=-0.3 --goal-y 1.0,1.2 --goal-z 0.35,0.45"
+    truth=$(sqlite3 "$lib" "SELECT count(*) FROM motions WHERE source = 'ground-truth'")
+    for method in knn rbf barycentric; do
+      # shellcheck disable=SC2086
+      "$exe" sweep "$lib" --method $method $grid --threads 1 --quiet 2> "$work/$method.txt"
+      grep -q "4 motions stored of 4 items" "$work/$method.txt"
+      [ "$("$exe" query "$lib" --source $method --ids | wc -l)" -eq 4 ]
+      count=$(sqlite3 "$lib" "SELECT json_extract(config, '\$.examples.count') FROM sweeps
+                              WHERE json_extract(config, '\$.method') = '$method'")
+      [ "$count" = "$truth" ] || { echo "$method: $count examples, $truth ground truth"; exit 1; }
+    done
+    # --examples names another library: the same rows as blending in place.
+    # shellcheck disable=SC2086
+    "$exe" sweep "$work/elsewhere.db" --method rbf --examples "$lib" $grid --threads 1 --quiet
+    for db in "$lib" "$work/elsewhere.db"; do
+      sqlite3 "$db" "SELECT height_m, velocity_mps, goal_x, goal_y, goal_z, duration_s,
+                     hand_position_error_m, jerk_mps3, hex(f.frames) FROM motions m
+                     JOIN motion_frames f ON f.motion_id = m.id WHERE source = 'rbf'
+                     ORDER BY gen_index"
+    done > "$work/both.txt"
+    half=$(($(wc -l < "$work/both.txt") / 2))
+    [ "$half" -eq 4 ]
+    head -n $half "$work/both.txt" > "$work/in_place.txt"
+    tail -n $half "$work/both.txt" > "$work/elsewhere.txt"
+    cmp "$work/in_place.txt" "$work/elsewhere.txt"
     ;;
   *) echo "unknown mode $mode"; exit 2 ;;
 esac

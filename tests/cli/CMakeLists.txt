@@ -82,3 +82,10 @@ reachdb_cli_error(bad-root-offset
 add_test(NAME cli:library-busy-exit-4
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/busy_library.py ${reachdb_exe} ${cli_out}/busy)
 set_tests_properties(cli:library-busy-exit-4 PROPERTIES TIMEOUT 120)
+
+# --json on every command, progress lines on a terminal (issue 17).
+find_program(SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+add_test(NAME cli:json-and-progress
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/json_and_progress_test.sh ${reachdb_exe} ${SYSTEM_PYTHON3}
+          ${cli_out}/json_and_progress)
+set_tests_properties(cli:json-and-progress PROPERTIES TIMEOUT 300)

@@ -234,6 +234,36 @@ TEST_CASE("a version 4 library migrates to the current version and keeps its row
     CHECK(report->ok());
 }
 
+TEST_CASE("version 8 rebuilds motions with the blending sources and keeps what refers to them",
+          "[db][schema][migration]") {
+    TempDir dir;
+    auto lib = open_fixture(dir, 4);
+    // The frames of both motions survived the rebuild (foreign keys were off
+    // while the old table was dropped), and still follow their motion.
+    CHECK(pragma(*lib, "SELECT count(*) FROM motion_frames") == 2);
+    CHECK(pragma(*lib, "SELECT count(*) FROM pragma_foreign_key_check") == 0);
+    CHECK(pragma(*lib, "PRAGMA foreign_keys") == 1);
+    // Indexes and triggers are back on the new table.
+    for (const char* name : {"motions_height", "motions_velocity", "motions_sweep", "motions_model",
+                             "motions_sweep_index", "motions_goal_delete", "motions_goal_update"})
+        CHECK(pragma(*lib, cat("SELECT count(*) FROM sqlite_schema WHERE name = '", name,
+                               "' AND tbl_name = 'motions'")
+                               .c_str()) == 1);
+    CHECK(pragma(*lib, "SELECT count(*) FROM sqlite_schema WHERE name = 'motions_v8'") == 0);
+    // A blending method is a source now; other text is still refused.
+    REQUIRE(lib->connection().exec("UPDATE motions SET source = 'rbf' WHERE id = 8").ok());
+    auto m = read_motion(*lib, 8);
+    REQUIRE(m.ok());
+    CHECK(m->record.motion.source == MotionSource::kRbf);
+    auto bad = lib->connection().exec("UPDATE motions SET source = 'mocap' WHERE id = 8");
+    REQUIRE_FALSE(bad.ok());
+    CHECK_THAT(bad.error().message, Catch::Contains("CHECK constraint failed"));
+    // Deleting a motion cascades to its frames and its goal, as before.
+    REQUIRE(lib->connection().exec("DELETE FROM motions WHERE id = 8").ok());
+    CHECK(pragma(*lib, "SELECT count(*) FROM motion_frames") == 1);
+    CHECK(pragma(*lib, "SELECT count(*) FROM motion_goals WHERE id = 8") == 0);
+}
+
 TEST_CASE("a failing migration rolls back to the version before", "[db][schema][migration]") {
     TempDir dir;
     auto c = Connection::open((dir / "m.db").string(), Connection::Mode::kReadWriteCreate);

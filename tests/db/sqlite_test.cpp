@@ -140,7 +140,8 @@ TEST_CASE("source and hand text other than the known names is refused", "[db][sq
     auto source = parse_source("mocap");
     REQUIRE_FALSE(source.ok());
     CHECK(source.error().message ==
-          "motion source 'mocap' is unknown: valid are ground-truth, network, imported");
+          "motion source 'mocap' is unknown: valid are ground-truth, network, imported, knn, "
+          "rbf, barycentric");
     auto hand = parse_hand("both");
     REQUIRE_FALSE(hand.ok());
     CHECK(hand.error().message == "hand 'both' is unknown: valid are right, left");
