@@ -4,6 +4,7 @@ add_executable(reachdb
   check_command.cpp
   generate_command.cpp
   generate_spec.cpp
+  shard_option.cpp
   integer_option.cpp
   merge_command.cpp
   import_command.cpp

@@ -134,12 +134,11 @@ void run_generate(const GenerateCli& cli) {
     auto sweep_id = unwrap(db::add_sweep(
         lib,
         {sweep_name, cat("reachdb generate --count ", spec.count, " --seed ", spec.seed), config}));
-    const std::string key = cat(config, " shard ", spec.shard_index, "/", spec.shard_count);
+    const std::string key = cat(config, " shard ", spec.shard.text());
     const std::uint64_t first_index = spec.shard_first();
     const std::uint64_t item_count = spec.shard_end() - first_index;
-    auto job =
-        unwrap(db::open_job(lib, key, static_cast<std::int64_t>(item_count),
-                            cat(sweep_name, " shard ", spec.shard_index, "/", spec.shard_count)));
+    auto job = unwrap(db::open_job(lib, key, static_cast<std::int64_t>(item_count),
+                                   cat(sweep_name, " shard ", spec.shard.text())));
     auto remaining = unwrap(db::remaining_items(lib, job));
     auto rejected = stored_rejections(lib, job);
     const std::uint64_t left_before = static_cast<std::uint64_t>(remaining.count());
@@ -200,8 +199,8 @@ void run_generate(const GenerateCli& cli) {
     const auto total_done = done_before + done_now;
     std::cerr << "reachdb: " << (left_before == 0 ? "job already complete: " : "generated ")
               << total_done << " of " << item_count << " indices " << first_index << ".."
-              << spec.shard_end() << " (shard " << spec.shard_index << "/" << spec.shard_count
-              << ", seed " << spec.seed << ") into " << cli.library << ": "
+              << spec.shard_end() << " (shard " << spec.shard.text() << ", seed " << spec.seed
+              << ") into " << cli.library << ": "
               << static_cast<std::int64_t>(total_done) - rejected_total << " accepted, "
               << rejected_total << " rejected (" << rejection_text(rejected) << ")";
     if (done_now > 0)

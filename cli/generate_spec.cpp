@@ -14,8 +14,6 @@ namespace reachdb::cli {
 
 namespace {
 
-// Beyond this many shards a slice is a handful of motions: a typo, not a cluster.
-constexpr std::uint64_t kMaxShards = 1'000'000;
 // Seeds are stored in an SQLite INTEGER (signed 64 bits).
 constexpr std::uint64_t kMaxSeed =
     static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
@@ -48,18 +46,7 @@ std::vector<double> parse_range(const std::string& option, const std::string& te
     return out;
 }
 
-std::uint64_t parse_count(const std::string& text, const std::string& shard) {
-    if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos ||
-        text.size() > 7)
-        fail(Error{
-            cat("--shard '", shard, "' is invalid: valid is K/N with 0 <= K < N <= ", kMaxShards)});
-    return std::stoull(text);
-}
-
 }  // namespace
-
-std::uint64_t GenerateSpec::shard_first() const { return count * shard_index / shard_count; }
-std::uint64_t GenerateSpec::shard_end() const { return count * (shard_index + 1) / shard_count; }
 
 std::string GenerateSpec::config_json() const {
     const SamplingOptions& s = sampling;
@@ -116,16 +103,7 @@ GenerateSpec make_generate_spec(std::uint64_t count, std::uint64_t seed, const s
         fail(Error{cat("--seed ", seed, " is too large: valid is 0 to ", kMaxSeed)});
     spec.count = count;
     spec.seed = seed;
-    const size_t slash = shard.find('/');
-    if (slash == std::string::npos)
-        fail(Error{
-            cat("--shard '", shard, "' is invalid: valid is K/N with 0 <= K < N <= ", kMaxShards)});
-    spec.shard_index = parse_count(shard.substr(0, slash), shard);
-    spec.shard_count = parse_count(shard.substr(slash + 1), shard);
-    if (spec.shard_count < 1 || spec.shard_count > kMaxShards ||
-        spec.shard_index >= spec.shard_count)
-        fail(Error{
-            cat("--shard '", shard, "' is invalid: valid is K/N with 0 <= K < N <= ", kMaxShards)});
+    spec.shard = parse_shard(shard);
 
     spec.sampling = sampling;
     auto h = parse_range("--heights", heights, 2, 3, "MIN:MAX or MIN:MAX:STEP in metres");

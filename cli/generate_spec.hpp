@@ -5,24 +5,25 @@
 #include <cstdint>
 #include <string>
 
+#include "cli/shard_option.hpp"
 #include "core/generate/batch.hpp"
 
 namespace reachdb::cli {
 
-// count * the shard limit (1,000,000) must fit in 64 bits (the shard bounds).
+// count * kMaxShards must fit in 64 bits (the shard bounds).
 inline constexpr std::uint64_t kMaxGenerateCount = 1'000'000'000'000;
+static_assert(kMaxGenerateCount <= UINT64_MAX / kMaxShards);
 
 struct GenerateSpec {
     std::uint64_t count = 0;
     std::uint64_t seed = 1;
-    std::uint64_t shard_index = 0;  // K of --shard K/N
-    std::uint64_t shard_count = 1;  // N
+    Shard shard;  // --shard K/N
     SamplingOptions sampling;
     GenerateOptions generate;
 
     // Shard K of N: the contiguous indices [count*K/N, count*(K+1)/N).
-    std::uint64_t shard_first() const;
-    std::uint64_t shard_end() const;
+    std::uint64_t shard_first() const { return shard.first(count); }
+    std::uint64_t shard_end() const { return shard.end(count); }
     // Everything that decides the rows, not the shard, threads or batch size.
     std::string config_json() const;
     std::string sweep_name() const;  // "generate-" + 12 hex digits of the config's SHA-256

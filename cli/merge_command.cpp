@@ -1,8 +1,9 @@
-// reachdb merge: the shard files of `reachdb generate --shard K/N` into one
-// library with the rows a single-machine run makes: motions in index order
-// (so the same ids), skeletons created in that order (the same ids), frame
-// BLOBs copied bit for bit, and the finished job with its rejection counts,
-// so re-running the unsharded generate command on the result does nothing.
+// reachdb merge: the shard files of `reachdb generate --shard K/N` and
+// `reachdb sweep --shard K/N` into one library with the rows a single-machine
+// run makes: motions in index order (so the same ids), skeletons and models
+// created in that order (the same ids), frame BLOBs copied bit for bit, and
+// the finished job with its rejection counts, so re-running the unsharded
+// command on the result does nothing.
 // Atomic: the output appears whole when the merge succeeds, or not at all.
 #include <algorithm>
 #include <cstdio>
@@ -15,12 +16,14 @@
 
 #include "cli/commands.hpp"
 #include "cli/new_library_guard.hpp"
+#include "cli/shard_option.hpp"
 #include "core/text.hpp"
 #include "db/catalog.hpp"
 #include "db/job.hpp"
 #include "db/library.hpp"
 #include "db/library_check.hpp"
 #include "db/motion_store.hpp"
+#include "db/provenance.hpp"
 #include "exporters/owned_temp.hpp"
 
 namespace reachdb::cli {
@@ -45,11 +48,42 @@ struct Entry {
 
 struct SweepInfo {
     std::string description, config;
+    std::string command;             // of the jobs found: "generate" or "sweep"
     std::set<uint64_t> shards_seen;  // K of each K/N job found
     uint64_t shard_count = 0;
     int64_t item_total = 0;
     std::map<std::string, int64_t> rejections;
 };
+
+// A job of generate or sweep, from its key: the config JSON, then " shard K/N"
+// (generate: always; sweep: for a shard, the unsharded key is the config alone).
+struct ShardJob {
+    std::string command, config;
+    Shard shard;
+};
+std::optional<ShardJob> shard_job(const std::string& key) {
+    ShardJob j;
+    for (const char* command : {"generate", "sweep"})
+        if (key.starts_with(cat("{\"command\":\"", command, "\""))) j.command = command;
+    if (j.command.empty()) return std::nullopt;
+    const size_t mark = key.rfind(kShardMark);
+    if (mark == std::string::npos) {
+        if (j.command != "sweep") return std::nullopt;
+        j.config = key;
+        return j;
+    }
+    unsigned long long k = 0, n = 0;
+    if (std::sscanf(key.c_str() + mark + kShardMark.size(), "%llu/%llu", &k, &n) != 2 || n == 0)
+        return std::nullopt;
+    j.config = key.substr(0, mark);
+    j.shard = {k, n};
+    return j;
+}
+
+// The key of the finished single-run job merge leaves.
+std::string single_run_key(const SweepInfo& info) {
+    return info.command == "sweep" ? info.config : cat(info.config, kShardMark, "0/1");
+}
 
 // The value of a library read, or stop with its error naming the library.
 template <class T>
@@ -96,41 +130,40 @@ void run_merge(const MergeCli& cli) {
         db::Library& lib = parts[k];
         for (db::SweepRecord& sweep : unwrap_from(lib, db::list_sweeps(lib))) {
             SweepInfo& info = sweeps[sweep.name];
+            if (!info.config.empty() && info.config != sweep.config_json)
+                fail(Error{cat(lib.path(), ": sweep ", sweep.name,
+                               " has another configuration than in the other parts: merge takes "
+                               "the shards of one run")});
             info.description = std::move(sweep.description);
             info.config = std::move(sweep.config_json);
         }
         for (const db::MotionOrigin& o : unwrap_from(lib, db::motion_origins(lib))) {
             if (!o.gen_index || !o.sweep)
                 fail(Error{cat(lib.path(), ": motion ", o.id,
-                               " is not from reachdb generate (no sweep or index): merge "
-                               "takes generate shards only")});
+                               " is not from reachdb generate or sweep (no sweep or index): merge "
+                               "takes their shards only")});
             entries.push_back({*o.sweep, *o.gen_index, k, o.id});
         }
         // The jobs that made the shard: all must be finished.
         for (const db::JobProgress& p : unwrap_from(lib, db::list_jobs(lib))) {
-            const std::string& key = p.job.key;
-            const size_t mark = key.rfind(kShardMark);
-            if (mark == std::string::npos || key.rfind("{\"command\":\"generate\"", 0) != 0)
-                continue;
+            const std::optional<ShardJob> job = shard_job(p.job.key);
+            if (!job) continue;
             if (p.done_count != p.job.item_count)
-                fail(Error{cat(lib.path(), ": generate job ", p.job.id, " is unfinished (",
-                               p.done_count, " of ", p.job.item_count,
-                               " indices): re-run its command to finish it first")});
-            const std::string config = key.substr(0, mark);
-            unsigned long long shard_k = 0, shard_n = 0;
-            if (std::sscanf(key.c_str() + mark + kShardMark.size(), "%llu/%llu", &shard_k,
-                            &shard_n) != 2)
-                continue;
+                fail(Error{cat(lib.path(), ": ", job->command, " job ", p.job.id,
+                               " is unfinished (", p.done_count, " of ", p.job.item_count,
+                               " items): re-run its command to finish it first")});
             SweepInfo* info = nullptr;
             for (auto& [name, i] : sweeps)
-                if (i.config == config) info = &i;
+                if (i.config == job->config) info = &i;
             if (!info) continue;
-            if (info->shard_count != 0 && info->shard_count != shard_n)
-                fail(Error{cat(lib.path(), ": shard ", shard_k, "/", shard_n,
+            const Shard& shard = job->shard;
+            if (info->shard_count != 0 && info->shard_count != shard.count)
+                fail(Error{cat(lib.path(), ": shard ", shard.text(),
                                " does not match the other parts' ", info->shard_count, " shards")});
-            info->shard_count = shard_n;
-            if (!info->shards_seen.insert(shard_k).second)
-                fail(Error{cat(lib.path(), ": shard ", shard_k, "/", shard_n, " is given twice")});
+            info->shard_count = shard.count;
+            info->command = job->command;
+            if (!info->shards_seen.insert(shard.index).second)
+                fail(Error{cat(lib.path(), ": shard ", shard.text(), " is given twice")});
             info->item_total += p.job.item_count;
             for (const auto& [reason, count] : unwrap_from(lib, db::job_rejections(lib, p.job)))
                 info->rejections[reason] += count;
@@ -179,6 +212,16 @@ void run_merge(const MergeCli& cli) {
         sweep_ids[name] = id;
     }
 
+    // A part's model as the output's, added when first used: in index order,
+    // as a single run registers it before its first motion.
+    std::map<std::pair<size_t, int64_t>, int64_t> model_ids;
+    auto output_model = [&](size_t part, int64_t model_id) {
+        auto [at, added] = model_ids.try_emplace({part, model_id}, 0);
+        if (added)
+            at->second = unwrap(db::add_model(
+                out, unwrap_from(parts[part], db::read_model(parts[part], model_id))));
+        return at->second;
+    };
     std::vector<db::MotionRecord> batch;
     for (size_t i = 0; i < entries.size(); ++i) {
         const Entry& e = entries[i];
@@ -187,6 +230,7 @@ void run_merge(const MergeCli& cli) {
         db::MotionRecord r = std::move(m->record);
         r.skeleton_id.reset();  // the humanoid of its height in the output
         r.sweep_id = sweep_ids.at(e.sweep);
+        if (r.model_id) r.model_id = output_model(e.part, *r.model_id);
         batch.push_back(std::move(r));
         if (batch.size() == kMergeBatch || i + 1 == entries.size()) {
             unwrap(db::insert_motions(out, batch));
@@ -197,8 +241,8 @@ void run_merge(const MergeCli& cli) {
     // The unsharded job, finished, as a single run leaves it.
     int64_t rejected_total = 0;
     for (const auto& [name, info] : sweeps) {
-        auto job = unwrap(db::open_job(out, cat(info.config, kShardMark, "0/1"), info.item_total,
-                                       cat(name, " shard 0/1")));
+        auto job = unwrap(db::open_job(out, single_run_key(info), info.item_total,
+                                       info.command == "sweep" ? name : cat(name, " shard 0/1")));
         std::vector<int64_t> items(static_cast<size_t>(info.item_total));
         for (size_t k = 0; k < items.size(); ++k) items[k] = static_cast<int64_t>(k);
         auto txn = unwrap(db::WriteTransaction::begin(out));
@@ -226,7 +270,7 @@ void run_merge(const MergeCli& cli) {
 void add_merge_command(CLI::App& app) {
     auto* cmd = app.add_subcommand(
         "merge",
-        "Merge the shards of `generate --shard K/N` into one library\n"
+        "Merge the shards of `generate --shard K/N` or `sweep --shard K/N` into one library\n"
         "A new library, identical in rows and frame bytes to a single-machine run");
     auto o = std::make_shared<MergeCli>();
     cmd->add_option("out", o->out, "Output library (new or empty)")->required();

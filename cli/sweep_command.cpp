@@ -67,18 +67,22 @@ struct SweepContext {
     nn::SynthesisParams synthesis;
     std::optional<int64_t> model_id;  // network motions
     int64_t sweep_id = 0;
+    // The shard's first sweep item: job item j is sweep item first_item + j.
+    int64_t first_item = 0;
     int threads = 0;
 };
 
-// Synthesizes the batch's requests at once. A motion does not depend on which
-// other requests share the batch, to the bit (docs/sweep.md, "Determinism").
+// Synthesizes the requests of the batch's job items at once. A motion does not
+// depend on which other requests share the batch, to the bit (docs/sweep.md,
+// "Determinism").
 PreparedBatch prepare(const SweepContext& c, std::vector<int64_t> items) {
     if (c.threads > 0) omp_set_num_threads(c.threads);  // per thread: this may run on a worker
     PreparedBatch b;
     WorkspaceCache workspaces;
     std::vector<ReachParams> requests;
     std::vector<int64_t> request_items;
-    for (int64_t item : items) {
+    for (int64_t job_item : items) {
+        const int64_t item = c.first_item + job_item;
         const ReachParams p = c.spec->request(static_cast<std::uint64_t>(item), workspaces);
         if (!workspaces.at(p.height_m).contains(p.goal_ws)) {
             ++b.outside;
@@ -167,8 +171,10 @@ void run_sweep(const SweepCli& cli) {
                                                network ? cat("reachdb sweep --model ", cli.model)
                                                        : cat("reachdb sweep --method ", cli.method),
                                                config}));
-    const auto item_count = static_cast<int64_t>(spec.item_count());
-    auto job = unwrap(db::open_job(lib, config, item_count, name));
+    const auto first_item = static_cast<int64_t>(spec.shard_first());
+    const auto item_count = static_cast<int64_t>(spec.shard_end()) - first_item;
+    const std::string shard_text = spec.shard.count == 1 ? "" : cat(" shard ", spec.shard.text());
+    auto job = unwrap(db::open_job(lib, spec.job_key(), item_count, cat(name, shard_text)));
     auto remaining = unwrap(db::remaining_items(lib, job));
     const int64_t left_before = remaining.count();
     const int64_t done_before = item_count - left_before;
@@ -181,6 +187,7 @@ void run_sweep(const SweepCli& cli) {
     if (spec.ik) ctx.synthesis.corrector = nn::make_ik_corrector();
     ctx.model_id = model_id;
     ctx.sweep_id = sweep_id;
+    ctx.first_item = first_item;
     ctx.threads = cli.threads;
     // Each batch is a run of consecutive remaining items, taken as it is due.
     auto next_batch = [&] {
@@ -230,8 +237,9 @@ void run_sweep(const SweepCli& cli) {
     auto stored = unwrap(db::sweep_motion_count(lib, sweep_id));
     const int64_t in_sweep = stored;
     std::cerr << "reachdb: " << (left_before == 0 ? "job already complete: " : "") << "sweep '"
-              << name << "' in " << cli.library << ": " << in_sweep << " motions stored of "
-              << item_count << " items, " << item_count - in_sweep - left_before + done_now
+              << name << "'" << shard_text << " in " << cli.library << ": " << in_sweep
+              << " motions stored of " << item_count << " items, "
+              << item_count - in_sweep - left_before + done_now
               << " skipped (goal outside the workspace or synthesis failed)";
     if (done_now > 0)
         std::cerr << "; this run " << stored_now << " stored, " << outside_now
@@ -282,6 +290,10 @@ void add_sweep_command(CLI::App& app) {
     cmd->add_option("--seed", s.seed, "Seed of the random draws")
         ->capture_default_str()
         ->check(seed_value());
+    cmd->add_option("--shard", s.shard,
+                    "K/N: only the sweep's items [n*K/N, n*(K+1)/N) of its n; merge the N files "
+                    "with `reachdb merge`")
+        ->capture_default_str();
     cmd->add_option("--fps", s.fps, "Dense frame rate, frames/s")->capture_default_str();
     cmd->add_flag("--no-ik", o->no_ik, "No IK post-processing");
     cmd->add_flag("--yes", s.yes, cat("Allow more than ", kMaxSweepWithoutYes, " motions"));

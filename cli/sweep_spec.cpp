@@ -239,6 +239,10 @@ std::string SweepSpec::default_name() const {
     return cat("sweep-", db::sha256_hex(config_json()).substr(0, 12));
 }
 
+std::string SweepSpec::job_key() const {
+    return shard.count == 1 ? config_json() : cat(config_json(), " shard ", shard.text());
+}
+
 SweepSpec make_sweep_spec(const SweepOptions& o) {
     SweepSpec spec;
     if (o.random < 0)
@@ -247,6 +251,7 @@ SweepSpec make_sweep_spec(const SweepOptions& o) {
     const bool random = o.random > 0;
     spec.random = static_cast<std::uint64_t>(o.random);
     spec.seed = static_cast<std::uint64_t>(o.seed);
+    spec.shard = parse_shard(o.shard);
     check_fps_option(o.fps);
     spec.fps = o.fps;
     spec.ik = o.ik;

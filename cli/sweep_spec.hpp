@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/shard_option.hpp"
 #include "core/generate/reach_sampler.hpp"
 #include "core/pose.hpp"
 
@@ -30,6 +31,7 @@ struct SweepOptions {
     std::string goal_rot = "natural";  // natural | sampled | w,x,y,z[;w,x,y,z...]
     std::int64_t random = 0;           // 0: grid mode
     std::int64_t seed = 1;
+    std::string shard = "0/1";  // --shard K/N: a slice of the items (cli/shard_option.hpp)
     double fps = 30;
     bool ik = true;
     bool yes = false;  // allow more than kMaxSweepWithoutYes motions
@@ -64,6 +66,7 @@ struct SweepSpec {
     std::vector<Quat> rotations;  // kList
     std::uint64_t random = 0;     // 0: grid
     std::uint64_t seed = 1;
+    Shard shard;  // this run's slice of the items; not in the config
     double fps = 30;
     bool ik = true;
     SamplingOptions workspace;       // the sampler's workspace, its defaults
@@ -71,12 +74,18 @@ struct SweepSpec {
     std::string method = "network";  // or "generator": what makes the motions
 
     std::uint64_t item_count() const;
+    // This shard's items [shard_first(), shard_end()) of 0..item_count()-1.
+    std::uint64_t shard_first() const { return shard.first(item_count()); }
+    std::uint64_t shard_end() const { return shard.end(item_count()); }
     // The parameters of item i (grid: heights outermost, then velocities, x,
     // y, z, rotations); the goal may lie outside the workspace.
     ReachParams request(std::uint64_t item, WorkspaceCache& cache) const;
     // Everything that decides the rows, the model's checksum included; not threads or batch size.
     std::string config_json() const;
     std::string default_name() const;  // "sweep-" + 12 hex digits of the config's SHA-256
+    // The resumable job's key: the config, and " shard K/N" after it for a
+    // shard (unsharded, the key stays as it was before shards).
+    std::string job_key() const;
 };
 
 // Throws CommandFailed (cli/command_failed.hpp) with a one-line message naming the bad option and

@@ -42,6 +42,7 @@ add_subdirectory(generate_cli)
 add_subdirectory(godot)
 add_subdirectory(models)
 add_subdirectory(sweep_cli)
+add_subdirectory(slurm_cli)
 add_subdirectory(train_cli)
 
 # CONTRIBUTING.md: one formatting style, checked (scripts/check-format; clang-format from bootstrap).

@@ -65,4 +65,5 @@ reachdb_expect(generate_cli:merge-missing-part 3 "^reachdb: .*missing.db' does n
 # The option checks and shard bounds without the binary.
 find_package(nlohmann_json 3 REQUIRED)
 reachdb_add_tests(generate_cli_tests generate_spec_test.cpp ${PROJECT_SOURCE_DIR}/cli/generate_spec.cpp
+  ${PROJECT_SOURCE_DIR}/cli/shard_option.cpp
   LIBS reachdb_db reachdb_generate CLI11::CLI11 nlohmann_json::nlohmann_json)

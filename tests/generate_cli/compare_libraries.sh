@@ -1,8 +1,8 @@
 #!/bin/sh
 # compare_libraries.sh SQLITE3 A.db B.db: exit 0 when the two libraries hold
 # the same motions (every column but created_at, exact REAL values), the same
-# frame BLOB bytes, skeletons, sweeps and job rejection counts; else print the
-# first differences and exit 1.
+# frame BLOB bytes, skeletons, models, sweeps, jobs with their done counts and
+# job rejection counts; else print the first differences and exit 1.
 set -eu
 sqlite3=$1
 dump() {
@@ -10,7 +10,9 @@ dump() {
   "$sqlite3" "$1" "SELECT $cols FROM motions ORDER BY id;" \
     "SELECT motion_id, hex(keyframes), hex(frames) FROM motion_frames ORDER BY motion_id;" \
     "SELECT id, kind, quote(height_m), joint_count, joint_names, joint_parents, hex(offsets) FROM skeletons ORDER BY id;" \
+    "SELECT id, name, file_sha256, training_config, validation_metrics FROM models ORDER BY id;" \
     "SELECT id, name, description, config FROM sweeps ORDER BY id;" \
+    "SELECT id, key, description, item_count, (SELECT count(*) FROM job_items i WHERE i.job_id = j.id) FROM jobs j ORDER BY id;" \
     "SELECT reason, count FROM job_rejections ORDER BY reason;"
 }
 dump "$2" > "$2.dump"

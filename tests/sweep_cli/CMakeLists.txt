@@ -12,7 +12,7 @@ set(script ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cli_test.sh)
 
 add_test(NAME sweep_cli:model COMMAND sh ${script} model ${exe} ${tool} ${SQLITE3_SHELL} ${work}/model)
 set_tests_properties(sweep_cli:model PROPERTIES FIXTURES_SETUP sweep_model TIMEOUT 300)
-foreach(mode synth grid interrupt query-export)
+foreach(mode synth grid interrupt shards query-export)
   add_test(NAME sweep_cli:${mode} COMMAND sh ${script} ${mode} ${exe} ${tool} ${SQLITE3_SHELL} ${work}/${mode})
   set_tests_properties(sweep_cli:${mode} PROPERTIES FIXTURES_REQUIRED sweep_model TIMEOUT 300)
 endforeach()
@@ -60,6 +60,13 @@ reachdb_sweep_error(synth-goal-x "^reachdb: --goal X value 5 is out of range: va
   synth ${work}/model/model.rdbn --goal=5,1.1,0.4 -o clip.bvh)
 reachdb_sweep_error(synth-fps "^reachdb: --fps 1001 is out of range: valid is above 0 to 1000 frames/s\n$"
   synth ${work}/model/model.rdbn --fps 1001 --goal=-0.3,1.1,0.4 -o clip.bvh)
+# --shard as generate takes it.
+reachdb_sweep_error(bad-shard "^reachdb: --shard '3/2' is invalid: valid is K/N with 0 <= K < N <= 1000000\n$"
+  sweep ${never} ${m} --heights 1.7 --velocities 1 ${ok_goals} --shard 3/2)
+reachdb_sweep_error(bad-shard-zero "^reachdb: --shard '0/0' is invalid: valid is K/N with 0 <= K < N <= 1000000\n$"
+  sweep ${never} ${m} --heights 1.7 --velocities 1 ${ok_goals} --shard 0/0)
+reachdb_sweep_error(bad-shard-text "^reachdb: --shard 'half' is invalid: valid is K/N with 0 <= K < N <= 1000000\n$"
+  sweep ${never} ${m} --heights 1.7 --velocities 1 ${ok_goals} --shard half)
 # A missing file is the file system refusing (ErrorKind::kIo): exit 3.
 reachdb_expect(sweep_cli:missing-model 3 "^reachdb: .*absent.rdbn.*\n$" ${exe}
   sweep ${never} --model ${work}/absent.rdbn --heights 1.7 --velocities 1 ${ok_goals})
@@ -67,4 +74,5 @@ reachdb_expect(sweep_cli:missing-model 3 "^reachdb: .*absent.rdbn.*\n$" ${exe}
 # The spec's grammar, grid order and canonical JSON without the binary.
 find_package(nlohmann_json 3 REQUIRED)
 reachdb_add_tests(sweep_cli_tests sweep_spec_test.cpp ${PROJECT_SOURCE_DIR}/cli/sweep_spec.cpp
+  ${PROJECT_SOURCE_DIR}/cli/shard_option.cpp
   LIBS reachdb_db reachdb_generate CLI11::CLI11 nlohmann_json::nlohmann_json)

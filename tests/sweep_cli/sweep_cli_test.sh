@@ -100,6 +100,30 @@ EOT
     "$exe" sweep "$work/killed.db" --model "$model" $big --quiet --threads 2 --batch 37
     sh "$here/../generate_cli/compare_libraries.sh" "$sqlite3" "$work/ref.db" "$work/killed.db"
     ;;
+  shards)
+    # A grid and random draws in each of 3 shards (other threads and batch
+    # sizes), merged in another order: equal to one run of both row for row
+    # (motions, frames, skeletons, the model, sweeps, the finished jobs).
+    random="--random 20 --seed 3 --heights 1.6:1.9 --velocities 0.8:2.0 --goal-rot sampled"
+    "$exe" sweep "$work/ref.db" --model "$model" $grid --name a-grid --quiet --threads 1
+    "$exe" sweep "$work/ref.db" --model "$model" $random --name b-random --quiet --threads 1
+    for k in 0 1 2; do
+      "$exe" sweep "$work/part$k.db" --model "$model" $grid --name a-grid --quiet --shard $k/3 --threads 2 --batch 3
+      "$exe" sweep "$work/part$k.db" --model "$model" $random --name b-random --quiet --shard $k/3 --batch 4
+    done
+    [ "$(q "$work/part1.db" "SELECT group_concat(gen_index) FROM motions WHERE sweep_id = 1")" = "5,6,7,8,9" ] \
+      || fail "shard 1/3 of 16 items is not items 5..9"
+    "$exe" merge "$work/merged.db" "$work/part2.db" "$work/part0.db" "$work/part1.db"
+    sh "$here/../generate_cli/compare_libraries.sh" "$sqlite3" "$work/ref.db" "$work/merged.db"
+    # The merged file holds the finished single-run jobs; a missing shard is refused.
+    "$exe" sweep "$work/merged.db" --model "$model" $grid --name a-grid --quiet 2>&1 | grep -q "job already complete" \
+      || fail "the merged grid is not the finished job"
+    if "$exe" merge "$work/partial.db" "$work/part0.db" "$work/part2.db" 2> "$work/err.txt"; then fail "merged 2 of 3 shards"; fi
+    grep -q "2 of 3 shards given: merge needs every shard" "$work/err.txt" || { cat "$work/err.txt"; fail "missing shard message"; }
+    # A re-run of a finished shard writes nothing.
+    "$exe" sweep "$work/part1.db" --model "$model" $grid --name a-grid --quiet --shard 1/3 2>&1 | grep -q "job already complete" \
+      || fail "a finished shard ran again"
+    ;;
   query-export)
     "$exe" sweep "$work/qe.db" --model "$model" $grid --name qe --quiet
     "$exe" query "$work/qe.db" --sweep qe --ids > "$work/ids.txt"

@@ -4,6 +4,7 @@
 #include <set>
 
 #include "cli/commands.hpp"
+#include "core/text.hpp"
 
 using namespace reachdb;
 using namespace reachdb::cli;
@@ -97,6 +98,22 @@ TEST_CASE("the sweep config is canonical and names the sweep", "[cli][sweep]") {
     CHECK(make_sweep_spec(b).config_json() != sa.config_json());
 }
 
+TEST_CASE("sweep shards are contiguous slices of the items, keyed apart", "[cli][sweep][shard]") {
+    SweepOptions o = grid_options();  // 36 items
+    const std::string config = make_sweep_spec(o).config_json();
+    CHECK(make_sweep_spec(o).job_key() == config);  // unsharded: the key before shards
+    std::uint64_t next = 0;
+    for (int k = 0; k < 5; ++k) {
+        o.shard = cat(k, "/5");
+        const SweepSpec s = make_sweep_spec(o);
+        CHECK(s.config_json() == config);  // the shard is not in the config (one sweep row)
+        CHECK(s.job_key() == cat(config, " shard ", k, "/5"));
+        CHECK(s.shard_first() == next);
+        next = s.shard_end();
+    }
+    CHECK(next == 36);
+}
+
 TEST_CASE("bad sweep specs are refused naming the value", "[cli][sweep]") {
     auto error = [](auto change) {
         SweepOptions o = grid_options();
@@ -131,6 +148,10 @@ TEST_CASE("bad sweep specs are refused naming the value", "[cli][sweep]") {
           "--fps 0 is out of range: valid is above 0 to 1000 frames/s");
     CHECK(error([](SweepOptions& o) { o.random = -2; }) ==
           "--random -2 is invalid: valid is at least 1 draw");
+    CHECK(error([](SweepOptions& o) { o.shard = "3/2"; }) ==
+          "--shard '3/2' is invalid: valid is K/N with 0 <= K < N <= 1000000");
+    CHECK(error([](SweepOptions& o) { o.shard = "1"; }) ==
+          "--shard '1' is invalid: valid is K/N with 0 <= K < N <= 1000000");
     CHECK(error([](SweepOptions& o) { o.heights = "1:2:3:4"; }) ==
           "--heights '1:2:3:4' is invalid: valid is MIN:MAX:STEP, A,B,C or one value");
     CHECK(error([](SweepOptions& o) { o.goal_x = "-1:1:0.0000001"; }) ==
