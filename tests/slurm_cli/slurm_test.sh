@@ -1,103 +1,26 @@
 #!/bin/sh
-# slurm_test.sh REACHDB SQLITE3 REPO: a single-node Slurm cluster (slurmctld and
-# slurmd of Debian's slurm-wlm, on 127.0.0.1, auth/none, no cgroups) from a
-# slurm.conf generated in a temporary folder, started here and stopped on
-# every exit. scripts/slurm/submit runs a tiny generate and a tiny sweep as
-# 4-task arrays with the merge as a dependent job; each merged library equals
-# a single-machine run row for row. A failing array cancels its merge.
-# If the daemons cannot run here the test fails, saying why: it never skips.
+# slurm_test.sh REACHDB SQLITE3 REPO WORKDIR, run by scripts/slurm/local-cluster
+# (a real single-node Slurm of Debian's slurm-wlm, started for the test and
+# stopped after): scripts/slurm/submit runs a tiny generate and a tiny sweep
+# as 4-task arrays with the merge as a dependent job; each merged library
+# equals a single-machine run row for row, and a failing array cancels its
+# merge. Never skips: without a cluster it fails, saying why.
 set -eu
-exe=$1 sqlite3=$2 repo=$3
-# Under the CTest TIMEOUT (120 s), so that the cleanup below always runs.
+exe=$1 sqlite3=$2 repo=$3 work=$4
+# Under the CTest TIMEOUT, so that local-cluster's cleanup always runs.
 deadline_s=90
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/reachdb-slurm.XXXXXX")
-export SLURM_CONF="$tmp/slurm.conf" REACHDB="$exe"
-ctld_pid="" slurmd_pid=""
+[ -n "${SLURM_CONF:-}" ] || { echo "FAIL: no SLURM_CONF: run me under scripts/slurm/local-cluster"; exit 1; }
+export REACHDB="$exe"
+rm -rf "$work"
+mkdir -p "$work"
+cd "$work"
 start=$(date +%s)
+elapsed_s() { echo $(($(date +%s) - start)); }
 fail() {
   echo "FAIL: $*"
-  for log in "$tmp"/slurmctld.log "$tmp"/slurmd.log "$tmp"/*-shards/*.out; do
-    [ -f "$log" ] && { echo "--- $log"; tail -n 15 "$log"; }
-  done
+  for log in "$work"/*-shards/*.out; do [ -f "$log" ] && { echo "--- $log"; tail -n 5 "$log"; }; done
   exit 1
 }
-# Jobs cancelled, then the daemons stopped (killed when they do not stop), then the folder removed.
-cleanup() {
-  rc=$?
-  trap - EXIT INT TERM
-  if [ -n "$ctld_pid" ] && kill -0 "$ctld_pid" 2>/dev/null; then
-    jobs=$(squeue -h -o %A 2>/dev/null || true)
-    # shellcheck disable=SC2086
-    [ -z "$jobs" ] || scancel $jobs 2>/dev/null || true
-    i=0
-    while [ $i -lt 50 ] && [ -n "$(squeue -h -o %A 2>/dev/null || true)" ]; do sleep 0.1; i=$((i + 1)); done
-  fi
-  for pid in $slurmd_pid $ctld_pid; do
-    kill "$pid" 2>/dev/null || continue
-    i=0
-    while [ $i -lt 50 ] && kill -0 "$pid" 2>/dev/null; do sleep 0.1; i=$((i + 1)); done
-    kill -9 "$pid" 2>/dev/null || true
-    wait "$pid" 2>/dev/null || true
-  done
-  rm -rf "$tmp"
-  exit $rc
-}
-trap cleanup EXIT
-trap 'exit 1' INT TERM
-elapsed_s() { echo $(($(date +%s) - start)); }
-
-# Two free TCP ports on 127.0.0.1 for the daemons (another run may hold the usual 6817/6818).
-ports=$(python3 -c 'import socket
-s = [socket.socket() for _ in range(2)]
-for x in s: x.bind(("127.0.0.1", 0))
-print(*[x.getsockname()[1] for x in s])')
-set -- $ports
-ctld_port=$1 slurmd_port=$2
-mkdir -p "$tmp/state" "$tmp/spool"
-cpus=$(nproc)
-# proctrack/linuxproc and task/none: no cgroups, which containers often lack.
-cat > "$SLURM_CONF" <<CONF
-ClusterName=reachdb-test
-SlurmctldHost=$(uname -n | cut -d. -f1)(127.0.0.1)
-SlurmctldPort=$ctld_port
-SlurmdPort=$slurmd_port
-AuthType=auth/none
-CredType=cred/none
-SlurmUser=$(id -un)
-StateSaveLocation=$tmp/state
-SlurmdSpoolDir=$tmp/spool
-SlurmctldPidFile=$tmp/slurmctld.pid
-SlurmdPidFile=$tmp/slurmd.pid
-SlurmctldLogFile=$tmp/slurmctld.log
-SlurmdLogFile=$tmp/slurmd.log
-ProctrackType=proctrack/linuxproc
-TaskPlugin=task/none
-SelectType=select/cons_tres
-SelectTypeParameters=CR_CPU
-MpiDefault=none
-JobAcctGatherType=jobacct_gather/none
-AccountingStorageType=accounting_storage/none
-SchedulerType=sched/builtin
-ReturnToService=2
-NodeName=reachdb-node NodeAddr=127.0.0.1 CPUs=$cpus State=UNKNOWN
-PartitionName=reachdb Nodes=reachdb-node Default=YES MaxTime=INFINITE State=UP
-CONF
-command -v slurmctld >/dev/null || PATH=$PATH:/usr/sbin
-command -v slurmctld >/dev/null && command -v slurmd >/dev/null \
-  || fail "slurmctld or slurmd is not installed (scripts/bootstrap installs slurmctld, slurmd)"
-slurmctld -D -f "$SLURM_CONF" > "$tmp/slurmctld.out" 2>&1 &
-ctld_pid=$!
-slurmd -D -N reachdb-node -f "$SLURM_CONF" > "$tmp/slurmd.out" 2>&1 &
-slurmd_pid=$!
-# The node idle: both daemons up and registered.
-until [ "$(sinfo -h -N -o %T 2>/dev/null || true)" = idle ]; do
-  kill -0 $ctld_pid 2>/dev/null || fail "slurmctld exited: $(cat "$tmp/slurmctld.out")"
-  kill -0 $slurmd_pid 2>/dev/null || fail "slurmd exited: $(cat "$tmp/slurmd.out")"
-  [ "$(elapsed_s)" -lt 30 ] || fail "the node is not idle after 30 s: $(sinfo -N 2>&1 || true)"
-  sleep 0.2
-done
-echo "cluster up in $(elapsed_s) s: $cpus CPUs, ports $ctld_port $slurmd_port"
-
 # wait_job ID: $state becomes the job's end state (COMPLETED, FAILED, CANCELLED, ...).
 wait_job() {
   while :; do
@@ -110,7 +33,6 @@ wait_job() {
 
 gen="--count 40 --seed 7"
 grid="--heights 1.6,1.8 --velocities 1.0:1.4:0.4 --goal-x=-0.3,-0.2 --goal-y 1.1 --goal-z 0.35,0.45"
-cd "$tmp"
 set -- $("$repo/scripts/slurm/submit" generate gen.db 4 $gen)
 gen_array=$1 gen_merge=$2
 set -- $("$repo/scripts/slurm/submit" sweep sweep.db 4 $grid --name grid)
