@@ -5,6 +5,8 @@
 # as 4-task arrays with the merge as a dependent job; each merged library
 # equals a single-machine run row for row, and a failing array cancels its
 # merge. Never skips: without a cluster it fails, saying why.
+# Options in variables split into words on purpose:
+# shellcheck disable=SC2086
 set -eu
 exe=$1 sqlite3=$2 repo=$3 work=$4
 # Under the CTest TIMEOUT, so that local-cluster's cleanup always runs.
@@ -21,36 +23,29 @@ fail() {
   for log in "$work"/*-shards/*.out; do [ -f "$log" ] && { echo "--- $log"; tail -n 5 "$log"; }; done
   exit 1
 }
-# wait_job ID: $state becomes the job's end state (COMPLETED, FAILED, CANCELLED, ...).
-wait_job() {
-  while :; do
-    state=$(scontrol show job -o "$1" | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p')
-    case $state in PENDING | RUNNING | CONFIGURING | COMPLETING | '') ;; *) return ;; esac
-    [ "$(elapsed_s)" -lt $deadline_s ] || fail "job $1 still $state after $deadline_s s"
-    sleep 0.2
-  done
-}
-
 gen="--count 40 --seed 7"
 grid="--heights 1.6,1.8 --velocities 1.0:1.4:0.4 --goal-x=-0.3,-0.2 --goal-y 1.1 --goal-z 0.35,0.45"
-set -- $("$repo/scripts/slurm/submit" generate gen.db 4 $gen)
-gen_array=$1 gen_merge=$2
-set -- $("$repo/scripts/slurm/submit" sweep sweep.db 4 $grid --name grid)
-sweep_array=$1 sweep_merge=$2
-# --count 0 fails in every task: the merge must be cancelled, not run on partial shards.
-set -- $("$repo/scripts/slurm/submit" generate bad.db 4 --count 0)
-bad_merge=$2
-echo "submitted: generate $gen_array + merge $gen_merge, sweep $sweep_array + merge $sweep_merge"
+# Three submissions at once, each waiting for its merge; --count 0 fails in
+# every task, so its merge must be cancelled, not run on partial shards.
+submit() { "$repo/scripts/slurm/submit" --wait "$@"; }
+submit generate gen.db 4 $gen > gen.txt 2>&1 &
+gen_pid=$!
+submit sweep sweep.db 4 $grid --name grid > sweep.txt 2>&1 &
+sweep_pid=$!
+submit generate bad.db 4 --count 0 > bad.txt 2>&1 &
+bad_pid=$!
 # The single-machine runs, meanwhile.
 "$exe" generate ref-gen.db $gen --threads 1 --quiet
 "$exe" sweep ref-sweep.db $grid --name grid --threads 1 --quiet
-for job in $gen_merge $sweep_merge; do
-  wait_job $job
-  [ "$state" = COMPLETED ] || fail "merge job $job ended $state"
+while kill -0 $gen_pid 2>/dev/null || kill -0 $sweep_pid 2>/dev/null || kill -0 $bad_pid 2>/dev/null; do
+  [ "$(elapsed_s)" -lt $deadline_s ] || fail "the jobs are not done after $deadline_s s: $(squeue 2>&1)"
+  sleep 0.2
 done
-wait_job $bad_merge
-[ "$state" = CANCELLED ] || fail "the merge after a failed array ended $state, not CANCELLED"
-[ ! -e bad.db ] || fail "a merge ran after a failed array"
+wait $gen_pid || fail "generate: $(cat gen.txt)"
+wait $sweep_pid || fail "sweep: $(cat sweep.txt)"
+if wait $bad_pid; then fail "the merge after a failed array ran: $(cat bad.txt)"; fi
+grep -q "^merge job [0-9]* CANCELLED$" bad.txt || fail "the merge after a failed array: $(cat bad.txt)"
+[ ! -e bad.db ] || fail "a merge wrote bad.db after a failed array"
 echo "arrays and merges done in $(elapsed_s) s"
 
 for k in 0 1 2 3; do
