@@ -12,6 +12,17 @@ q() { "$sqlite3" "$1" "$2"; }
 fail() { echo "FAIL: $*"; exit 1; }
 # A grid of goals in front of the right shoulder (right is -X), inside the workspace of both bodies.
 grid="--heights 1.6,1.8 --velocities 1.0:1.4:0.4 --goal-x=-0.3,-0.2 --goal-y 1.1 --goal-z 0.35,0.45"
+# 120 items: long enough to be killed part-way.
+big="--heights 1.5:1.9:0.1 --velocities 0.8,1.2,1.6,2.0 --goal-x=-0.35:-0.15:0.1 --goal-y 1.0,1.2 --goal-z 0.4"
+# Wait until the run PID has committed a batch into LIBRARY (or has ended).
+first_batch() {
+  n=0
+  while [ "$n" -eq 0 ]; do
+    sleep 0.05
+    n=$(q "$2" "SELECT count(*) FROM job_items" 2>/dev/null || echo 0)
+    kill -0 "$1" 2>/dev/null || break
+  done
+}
 case $mode in
   model)
     # Ground truth from the real generator, then a tiny chain trained on it.
@@ -78,19 +89,13 @@ EOT
     "$exe" check "$db" >/dev/null
     ;;
   interrupt)
-    big="--heights 1.5:1.9:0.1 --velocities 0.8,1.2,1.6,2.0 --goal-x=-0.35:-0.15:0.1 --goal-y 1.0,1.2 --goal-z 0.4"
     "$exe" sweep "$work/ref.db" --model "$model" $big --quiet --threads 1 --batch 6
     total=$(q "$work/ref.db" "SELECT item_count FROM jobs")
     # Threads and batch size do not change the rows (synthesis pads the chain's
     # products to whole SIMD packets): killed with one, resumed with others.
     "$exe" sweep "$work/killed.db" --model "$model" $big --quiet --threads 1 --batch 4 &
     pid=$!
-    n=0
-    while [ "$n" -eq 0 ]; do
-      sleep 0.05
-      n=$(q "$work/killed.db" "SELECT count(*) FROM job_items" 2>/dev/null || echo 0)
-      kill -0 $pid 2>/dev/null || break
-    done
+    first_batch $pid "$work/killed.db"
     kill -9 $pid 2>/dev/null || fail "run finished before it could be killed"
     wait $pid || true
     done_items=$(q "$work/killed.db" "SELECT count(*) FROM job_items")
@@ -101,27 +106,39 @@ EOT
     sh "$here/../generate_cli/compare_libraries.sh" "$sqlite3" "$work/ref.db" "$work/killed.db"
     ;;
   shards)
-    # A grid and random draws in each of 3 shards (other threads and batch
-    # sizes), merged in another order: equal to one run of both row for row
-    # (motions, frames, skeletons, the model, sweeps, the finished jobs).
+    # A 120-item grid and 20 random draws, each in 3 shards (other threads and
+    # batch sizes; shard 1 of the grid killed with kill -9 after its first
+    # batch and resumed), merged in another order: equal to one run of both
+    # row for row (motions, frames, skeletons, the model, sweeps, the finished jobs).
     random="--random 20 --seed 3 --heights 1.6:1.9 --velocities 0.8:2.0 --goal-rot sampled"
-    "$exe" sweep "$work/ref.db" --model "$model" $grid --name a-grid --quiet --threads 1
+    "$exe" sweep "$work/ref.db" --model "$model" $big --name a-grid --quiet --threads 1
     "$exe" sweep "$work/ref.db" --model "$model" $random --name b-random --quiet --threads 1
+    for k in 0 2; do
+      "$exe" sweep "$work/part$k.db" --model "$model" $big --name a-grid --quiet --shard $k/3 --threads 2 --batch 7
+    done
+    "$exe" sweep "$work/part1.db" --model "$model" $big --name a-grid --quiet --shard 1/3 --threads 1 --batch 2 &
+    pid=$!
+    first_batch $pid "$work/part1.db"
+    kill -9 $pid 2>/dev/null || fail "shard 1 finished before it could be killed"
+    wait $pid || true
+    done_items=$(q "$work/part1.db" "SELECT count(*) FROM job_items")
+    echo "shard 1/3 killed after $done_items of 40 items"
+    [ "$done_items" -lt 40 ] || fail "shard 1 not interrupted"
+    "$exe" sweep "$work/part1.db" --model "$model" $big --name a-grid --quiet --shard 1/3 --threads 2 --batch 5
+    [ "$(q "$work/part1.db" "SELECT min(gen_index) || '-' || max(gen_index) FROM motions")" = "40-79" ] \
+      || fail "shard 1/3 of 120 items is not items 40..79"
     for k in 0 1 2; do
-      "$exe" sweep "$work/part$k.db" --model "$model" $grid --name a-grid --quiet --shard $k/3 --threads 2 --batch 3
       "$exe" sweep "$work/part$k.db" --model "$model" $random --name b-random --quiet --shard $k/3 --batch 4
     done
-    [ "$(q "$work/part1.db" "SELECT group_concat(gen_index) FROM motions WHERE sweep_id = 1")" = "5,6,7,8,9" ] \
-      || fail "shard 1/3 of 16 items is not items 5..9"
     "$exe" merge "$work/merged.db" "$work/part2.db" "$work/part0.db" "$work/part1.db"
     sh "$here/../generate_cli/compare_libraries.sh" "$sqlite3" "$work/ref.db" "$work/merged.db"
     # The merged file holds the finished single-run jobs; a missing shard is refused.
-    "$exe" sweep "$work/merged.db" --model "$model" $grid --name a-grid --quiet 2>&1 | grep -q "job already complete" \
+    "$exe" sweep "$work/merged.db" --model "$model" $big --name a-grid --quiet 2>&1 | grep -q "job already complete" \
       || fail "the merged grid is not the finished job"
     if "$exe" merge "$work/partial.db" "$work/part0.db" "$work/part2.db" 2> "$work/err.txt"; then fail "merged 2 of 3 shards"; fi
     grep -q "2 of 3 shards given: merge needs every shard" "$work/err.txt" || { cat "$work/err.txt"; fail "missing shard message"; }
     # A re-run of a finished shard writes nothing.
-    "$exe" sweep "$work/part1.db" --model "$model" $grid --name a-grid --quiet --shard 1/3 2>&1 | grep -q "job already complete" \
+    "$exe" sweep "$work/part1.db" --model "$model" $big --name a-grid --quiet --shard 1/3 2>&1 | grep -q "job already complete" \
       || fail "a finished shard ran again"
     ;;
   query-export)
