@@ -14,14 +14,24 @@ fail() { echo "FAIL: $*"; exit 1; }
 grid="--heights 1.6,1.8 --velocities 1.0:1.4:0.4 --goal-x=-0.3,-0.2 --goal-y 1.1 --goal-z 0.35,0.45"
 # 120 items: long enough to be killed part-way.
 big="--heights 1.5:1.9:0.1 --velocities 0.8,1.2,1.6,2.0 --goal-x=-0.35:-0.15:0.1 --goal-y 1.0,1.2 --goal-z 0.4"
-# Wait until the run PID has committed a batch into LIBRARY (or has ended).
-first_batch() {
+# killed_run LIBRARY TOTAL ARGS...: `reachdb sweep LIBRARY ARGS...` killed with
+# kill -9 after its first committed batch; fails unless fewer than TOTAL items were done.
+killed_run() {
+  lib=$1 total=$2
+  shift 2
+  "$exe" sweep "$lib" "$@" &
+  pid=$!
   n=0
   while [ "$n" -eq 0 ]; do
     sleep 0.05
-    n=$(q "$2" "SELECT count(*) FROM job_items" 2>/dev/null || echo 0)
-    kill -0 "$1" 2>/dev/null || break
+    n=$(q "$lib" "SELECT count(*) FROM job_items" 2>/dev/null || echo 0)
+    kill -0 $pid 2>/dev/null || break
   done
+  kill -9 $pid 2>/dev/null || fail "$lib: the run finished before it could be killed"
+  wait $pid || true
+  done_items=$(q "$lib" "SELECT count(*) FROM job_items")
+  echo "$lib: killed after $done_items of $total items"
+  [ "$done_items" -lt "$total" ] || fail "$lib: not interrupted"
 }
 case $mode in
   model)
@@ -93,14 +103,7 @@ EOT
     total=$(q "$work/ref.db" "SELECT item_count FROM jobs")
     # Threads and batch size do not change the rows (synthesis pads the chain's
     # products to whole SIMD packets): killed with one, resumed with others.
-    "$exe" sweep "$work/killed.db" --model "$model" $big --quiet --threads 1 --batch 4 &
-    pid=$!
-    first_batch $pid "$work/killed.db"
-    kill -9 $pid 2>/dev/null || fail "run finished before it could be killed"
-    wait $pid || true
-    done_items=$(q "$work/killed.db" "SELECT count(*) FROM job_items")
-    echo "killed after $done_items of $total items"
-    [ "$done_items" -lt "$total" ] || fail "not interrupted"
+    killed_run "$work/killed.db" "$total" --model "$model" $big --quiet --threads 1 --batch 4
     "$exe" check "$work/killed.db" >/dev/null
     "$exe" sweep "$work/killed.db" --model "$model" $big --quiet --threads 2 --batch 37
     sh "$here/../generate_cli/compare_libraries.sh" "$sqlite3" "$work/ref.db" "$work/killed.db"
@@ -116,14 +119,7 @@ EOT
     for k in 0 2; do
       "$exe" sweep "$work/part$k.db" --model "$model" $big --name a-grid --quiet --shard $k/3 --threads 2 --batch 7
     done
-    "$exe" sweep "$work/part1.db" --model "$model" $big --name a-grid --quiet --shard 1/3 --threads 1 --batch 2 &
-    pid=$!
-    first_batch $pid "$work/part1.db"
-    kill -9 $pid 2>/dev/null || fail "shard 1 finished before it could be killed"
-    wait $pid || true
-    done_items=$(q "$work/part1.db" "SELECT count(*) FROM job_items")
-    echo "shard 1/3 killed after $done_items of 40 items"
-    [ "$done_items" -lt 40 ] || fail "shard 1 not interrupted"
+    killed_run "$work/part1.db" 40 --model "$model" $big --name a-grid --quiet --shard 1/3 --threads 1 --batch 2
     "$exe" sweep "$work/part1.db" --model "$model" $big --name a-grid --quiet --shard 1/3 --threads 2 --batch 5
     [ "$(q "$work/part1.db" "SELECT min(gen_index) || '-' || max(gen_index) FROM motions")" = "40-79" ] \
       || fail "shard 1/3 of 120 items is not items 40..79"
