@@ -80,9 +80,13 @@ std::optional<ShardJob> shard_job(const std::string& key) {
     return j;
 }
 
-// The key of the finished single-run job merge leaves.
-std::string single_run_key(const SweepInfo& info) {
-    return info.command == "sweep" ? info.config : cat(info.config, kShardMark, "0/1");
+// The finished single-run job merge leaves, keyed and described as the
+// unsharded command writes it.
+db::Job open_single_run_job(db::Library& out, const std::string& name, const SweepInfo& info) {
+    if (info.command == "sweep")
+        return unwrap(db::open_job(out, info.config, info.item_total, name));
+    return unwrap(db::open_job(out, cat(info.config, kShardMark, "0/1"), info.item_total,
+                               cat(name, kShardMark, "0/1")));
 }
 
 // The value of a library read, or stop with its error naming the library.
@@ -241,8 +245,7 @@ void run_merge(const MergeCli& cli) {
     // The unsharded job, finished, as a single run leaves it.
     int64_t rejected_total = 0;
     for (const auto& [name, info] : sweeps) {
-        auto job = unwrap(db::open_job(out, single_run_key(info), info.item_total,
-                                       info.command == "sweep" ? name : cat(name, " shard 0/1")));
+        const db::Job job = open_single_run_job(out, name, info);
         std::vector<int64_t> items(static_cast<size_t>(info.item_total));
         for (size_t k = 0; k < items.size(); ++k) items[k] = static_cast<int64_t>(k);
         auto txn = unwrap(db::WriteTransaction::begin(out));

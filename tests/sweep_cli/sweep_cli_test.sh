@@ -133,6 +133,12 @@ EOT
       || fail "the merged grid is not the finished job"
     if "$exe" merge "$work/partial.db" "$work/part0.db" "$work/part2.db" 2> "$work/err.txt"; then fail "merged 2 of 3 shards"; fi
     grep -q "2 of 3 shards given: merge needs every shard" "$work/err.txt" || { cat "$work/err.txt"; fail "missing shard message"; }
+    # A shard of another sweep under the same name is refused, exit 2, nothing written.
+    "$exe" sweep "$work/other1.db" --model "$model" $grid --name a-grid --quiet --shard 1/3
+    rc=0; "$exe" merge "$work/mixed.db" "$work/part0.db" "$work/other1.db" "$work/part2.db" 2> "$work/err.txt" || rc=$?
+    [ "$rc" -eq 2 ] && [ ! -e "$work/mixed.db" ] || { cat "$work/err.txt"; fail "merge of another sweep's shard: exit $rc"; }
+    grep -qx "reachdb: .*other1.db: sweep a-grid has another configuration than in the other parts: merge takes the shards of one run" "$work/err.txt" \
+      || { cat "$work/err.txt"; fail "another sweep's shard: message"; }
     # A re-run of a finished shard writes nothing.
     "$exe" sweep "$work/part1.db" --model "$model" $big --name a-grid --quiet --shard 1/3 2>&1 | grep -q "job already complete" \
       || fail "a finished shard ran again"
