@@ -5,6 +5,7 @@ add_executable(reachdb
   generate_command.cpp
   progress_line.cpp
   generate_spec.cpp
+  shard_option.cpp
   integer_option.cpp
   merge_command.cpp
   import_command.cpp

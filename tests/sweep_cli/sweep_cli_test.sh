@@ -12,6 +12,27 @@ q() { "$sqlite3" "$1" "$2"; }
 fail() { echo "FAIL: $*"; exit 1; }
 # A grid of goals in front of the right shoulder (right is -X), inside the workspace of both bodies.
 grid="--heights 1.6,1.8 --velocities 1.0:1.4:0.4 --goal-x=-0.3,-0.2 --goal-y 1.1 --goal-z 0.35,0.45"
+# 120 items: long enough to be killed part-way.
+big="--heights 1.5:1.9:0.1 --velocities 0.8,1.2,1.6,2.0 --goal-x=-0.35:-0.15:0.1 --goal-y 1.0,1.2 --goal-z 0.4"
+# killed_run LIBRARY TOTAL ARGS...: `reachdb sweep LIBRARY ARGS...` killed with
+# kill -9 after its first committed batch; fails unless fewer than TOTAL items were done.
+killed_run() {
+  lib=$1 total=$2
+  shift 2
+  "$exe" sweep "$lib" "$@" &
+  pid=$!
+  n=0
+  while [ "$n" -eq 0 ]; do
+    sleep 0.05
+    n=$(q "$lib" "SELECT count(*) FROM job_items" 2>/dev/null || echo 0)
+    kill -0 $pid 2>/dev/null || break
+  done
+  kill -9 $pid 2>/dev/null || fail "$lib: the run finished before it could be killed"
+  wait $pid || true
+  done_items=$(q "$lib" "SELECT count(*) FROM job_items")
+  echo "$lib: killed after $done_items of $total items"
+  [ "$done_items" -lt "$total" ] || fail "$lib: not interrupted"
+}
 case $mode in
   model)
     # Ground truth from the real generator, then a tiny chain trained on it.
@@ -78,27 +99,49 @@ EOT
     "$exe" check "$db" >/dev/null
     ;;
   interrupt)
-    big="--heights 1.5:1.9:0.1 --velocities 0.8,1.2,1.6,2.0 --goal-x=-0.35:-0.15:0.1 --goal-y 1.0,1.2 --goal-z 0.4"
     "$exe" sweep "$work/ref.db" --model "$model" $big --quiet --threads 1 --batch 6
     total=$(q "$work/ref.db" "SELECT item_count FROM jobs")
     # Threads and batch size do not change the rows (synthesis pads the chain's
     # products to whole SIMD packets): killed with one, resumed with others.
-    "$exe" sweep "$work/killed.db" --model "$model" $big --quiet --threads 1 --batch 4 &
-    pid=$!
-    n=0
-    while [ "$n" -eq 0 ]; do
-      sleep 0.05
-      n=$(q "$work/killed.db" "SELECT count(*) FROM job_items" 2>/dev/null || echo 0)
-      kill -0 $pid 2>/dev/null || break
-    done
-    kill -9 $pid 2>/dev/null || fail "run finished before it could be killed"
-    wait $pid || true
-    done_items=$(q "$work/killed.db" "SELECT count(*) FROM job_items")
-    echo "killed after $done_items of $total items"
-    [ "$done_items" -lt "$total" ] || fail "not interrupted"
+    killed_run "$work/killed.db" "$total" --model "$model" $big --quiet --threads 1 --batch 4
     "$exe" check "$work/killed.db" >/dev/null
     "$exe" sweep "$work/killed.db" --model "$model" $big --quiet --threads 2 --batch 37
     sh "$here/../generate_cli/compare_libraries.sh" "$sqlite3" "$work/ref.db" "$work/killed.db"
+    ;;
+  shards)
+    # A 120-item grid and 20 random draws, each in 3 shards (other threads and
+    # batch sizes; shard 1 of the grid killed with kill -9 after its first
+    # batch and resumed), merged in another order: equal to one run of both
+    # row for row (motions, frames, skeletons, the model, sweeps, the finished jobs).
+    random="--random 20 --seed 3 --heights 1.6:1.9 --velocities 0.8:2.0 --goal-rot sampled"
+    "$exe" sweep "$work/ref.db" --model "$model" $big --name a-grid --quiet --threads 1
+    "$exe" sweep "$work/ref.db" --model "$model" $random --name b-random --quiet --threads 1
+    for k in 0 2; do
+      "$exe" sweep "$work/part$k.db" --model "$model" $big --name a-grid --quiet --shard $k/3 --threads 2 --batch 7
+    done
+    killed_run "$work/part1.db" 40 --model "$model" $big --name a-grid --quiet --shard 1/3 --threads 1 --batch 2
+    "$exe" sweep "$work/part1.db" --model "$model" $big --name a-grid --quiet --shard 1/3 --threads 2 --batch 5
+    [ "$(q "$work/part1.db" "SELECT min(gen_index) || '-' || max(gen_index) FROM motions")" = "40-79" ] \
+      || fail "shard 1/3 of 120 items is not items 40..79"
+    for k in 0 1 2; do
+      "$exe" sweep "$work/part$k.db" --model "$model" $random --name b-random --quiet --shard $k/3 --batch 4
+    done
+    "$exe" merge "$work/merged.db" "$work/part2.db" "$work/part0.db" "$work/part1.db"
+    sh "$here/../generate_cli/compare_libraries.sh" "$sqlite3" "$work/ref.db" "$work/merged.db"
+    # The merged file holds the finished single-run jobs; a missing shard is refused.
+    "$exe" sweep "$work/merged.db" --model "$model" $big --name a-grid --quiet 2>&1 | grep -q "job already complete" \
+      || fail "the merged grid is not the finished job"
+    if "$exe" merge "$work/partial.db" "$work/part0.db" "$work/part2.db" 2> "$work/err.txt"; then fail "merged 2 of 3 shards"; fi
+    grep -q "2 of 3 shards given: merge needs every shard" "$work/err.txt" || { cat "$work/err.txt"; fail "missing shard message"; }
+    # A shard of another sweep under the same name is refused, exit 2, nothing written.
+    "$exe" sweep "$work/other1.db" --model "$model" $grid --name a-grid --quiet --shard 1/3
+    rc=0; "$exe" merge "$work/mixed.db" "$work/part0.db" "$work/other1.db" "$work/part2.db" 2> "$work/err.txt" || rc=$?
+    [ "$rc" -eq 2 ] && [ ! -e "$work/mixed.db" ] || { cat "$work/err.txt"; fail "merge of another sweep's shard: exit $rc"; }
+    grep -qx "reachdb: .*other1.db: sweep a-grid has another configuration than in the other parts: merge takes the shards of one run" "$work/err.txt" \
+      || { cat "$work/err.txt"; fail "another sweep's shard: message"; }
+    # A re-run of a finished shard writes nothing.
+    "$exe" sweep "$work/part1.db" --model "$model" $big --name a-grid --quiet --shard 1/3 2>&1 | grep -q "job already complete" \
+      || fail "a finished shard ran again"
     ;;
   query-export)
     "$exe" sweep "$work/qe.db" --model "$model" $grid --name qe --quiet
