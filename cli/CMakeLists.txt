@@ -13,6 +13,7 @@ add_executable(reachdb
   query_command.cpp
   clip_writer.cpp
   export_command.cpp
+  export_model_command.cpp
   preview_command.cpp
   view_command.cpp
   export_preset.cpp
@@ -28,7 +29,7 @@ add_executable(reachdb
   training_source.cpp
 )
 target_link_libraries(reachdb PRIVATE reachdb_db reachdb_exporters reachdb_preview reachdb_viewer reachdb_generate CLI11::CLI11)
-target_link_libraries(reachdb PRIVATE reachdb_nn_ik reachdb_blend)
+target_link_libraries(reachdb PRIVATE reachdb_nn_ik reachdb_blend reachdb_onnx)
 # The model synth, sweep and eval use when given none (cli/model_option.hpp).
 target_compile_definitions(reachdb PRIVATE
   REACHDB_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/models/reach-chain.rdbn")

@@ -21,6 +21,7 @@ void add_sweep_command(CLI::App& app);
 void add_query_command(CLI::App& app);
 void add_info_command(CLI::App& app);
 void add_export_command(CLI::App& app);
+void add_export_model_command(CLI::App& app);
 void add_preview_command(CLI::App& app);
 void add_view_command(CLI::App& app);
 void add_import_command(CLI::App& app);

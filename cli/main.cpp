@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
     cli::add_query_command(app);
     cli::add_info_command(app);
     cli::add_export_command(app);
+    cli::add_export_model_command(app);
     cli::add_preview_command(app);
     cli::add_view_command(app);
     cli::add_import_command(app);

@@ -24,6 +24,16 @@ add_library(reachdb_exporters
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(reachdb_exporters PUBLIC reachdb_core reachdb_nn nlohmann_json::nlohmann_json)
 
+# reachdb_onnx: the network chain as one ONNX graph for engine runtimes
+# (`reachdb export-model`, docs/onnx.md), on the protobuf classes of Debian's
+# libonnx-dev. libonnx-dev's config names protobuf::libprotobuf without
+# finding it; both GLOBAL, so tests/exporters reads the files back with
+# libonnx's checker.
+find_package(Protobuf REQUIRED GLOBAL)
+find_package(ONNX CONFIG REQUIRED GLOBAL)
+add_library(reachdb_onnx onnx_chain.cpp onnx_graph.cpp)
+target_link_libraries(reachdb_onnx PUBLIC reachdb_exporters PRIVATE onnx_proto)
+
 # reachdb_preview: PNG pictures of motions (cairo), for docs and inspection.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)

@@ -8,7 +8,7 @@ set_tests_properties(cli:version PROPERTIES PASS_REGULAR_EXPRESSION "^reachdb ${
 
 # Every command in workflow order, one line each (issue 17).
 set(help_list "Subcommands:\n")
-foreach(command generate train eval synth blend sweep query info export preview view import merge check skeleton)
+foreach(command generate train eval synth blend sweep query info export export-model preview view import merge check skeleton)
   string(APPEND help_list "  ${command} +[^\n]+\n")
 endforeach()
 add_test(NAME cli:help COMMAND ${reachdb_exe} --help)
@@ -82,3 +82,10 @@ reachdb_cli_error(bad-root-offset
 add_test(NAME cli:library-busy-exit-4
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/busy_library.py ${reachdb_exe} ${cli_out}/busy)
 set_tests_properties(cli:library-busy-exit-4 PROPERTIES TIMEOUT 120)
+
+# export-model (docs/onnx.md): a file that is not .onnx is refused before the
+# model is read; a missing model is the environment's fault (3).
+reachdb_expect(cli:export-model-extension 2 "^reachdb: -o '[^\n]*/chain.txt' has extension '.txt': valid is .onnx\n$"
+  ${reachdb_exe} export-model -o ${cli_out}/chain.txt)
+reachdb_expect(cli:export-model-missing 3 "^reachdb: .*absent.rdbn.*\n$"
+  ${reachdb_exe} export-model ${cli_out}/absent.rdbn -o ${cli_out}/chain.onnx)

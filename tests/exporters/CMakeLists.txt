@@ -1,4 +1,5 @@
 reachdb_add_tests(exporters_tests
   bvh_test.cpp
-  LIBS reachdb_exporters
+  onnx_chain_test.cpp
+  LIBS reachdb_onnx onnx
 )

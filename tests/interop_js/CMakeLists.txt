@@ -32,3 +32,18 @@ endforeach()
 reachdb_js_test(interop_js:threejs:reachdb-exports "interop_motions" reachdb_exports.mjs
                 $<TARGET_FILE:reachdb> $<TARGET_FILE:export_test_library>
                 ${CMAKE_CURRENT_BINARY_DIR}/work ${motions}/demo.json)
+
+# `reachdb export-model` in onnxruntime-node: the shipped chain (float16
+# weights, goal from the palm, predicted changes; export-model given no model)
+# and the sweep tests' tiny float32 chain (world goal, whole poses) against
+# chain_reference's run_chain keyframes for 300 sampled requests.
+add_executable(chain_reference chain_reference.cpp)
+target_link_libraries(chain_reference PRIVATE reachdb_exporters reachdb_generate reachdb_nn)
+set(onnx_work ${CMAKE_CURRENT_BINARY_DIR}/onnx)
+reachdb_js_test(interop_js:onnx:shipped "" onnx_chain.mjs $<TARGET_FILE:reachdb>
+                $<TARGET_FILE:chain_reference> ${PROJECT_SOURCE_DIR}/models/reach-chain.rdbn
+                ${onnx_work}/shipped 300 default)
+reachdb_js_test(interop_js:onnx:tiny sweep_model onnx_chain.mjs $<TARGET_FILE:reachdb>
+                $<TARGET_FILE:chain_reference> ${CMAKE_BINARY_DIR}/tests/sweep_cli/out/model/model.rdbn
+                ${onnx_work}/tiny 300)
+set_tests_properties(interop_js:onnx:shipped interop_js:onnx:tiny PROPERTIES LABELS "interop;onnx")

@@ -10,13 +10,13 @@
 //    validator errors and warnings, and the unreal glb's capsule mesh
 //    following its joints.
 //   node reachdb_exports.mjs REACHDB EXPORT_TEST_LIBRARY WORK DEMO_FK.json
-import { execFileSync } from 'node:child_process';
 import { mkdirSync, readFileSync, rmSync } from 'node:fs';
 import { join } from 'node:path';
 import { Matrix4, Vector3 } from 'three';
 import { compareWithReference, distance, kToleranceM, referenceSamples } from './fk_reference.mjs';
 import { describe, validateGlb } from './gltf_validate.mjs';
 import { loadClip, worldPositions } from './three_clip.mjs';
+import { check, failures, run } from './checks.mjs';
 
 const [reachdb, testLibraryTool, work, demoReference] = process.argv.slice(2);
 if (!demoReference) {
@@ -26,16 +26,6 @@ if (!demoReference) {
 const kMinSharedFrames = 3;  // at 24 fps the demo keeps its 30 fps frames 0, 10, 20, 45 of the 8 checked
 const kDemoHeightM = 1.8;    // interop_writer's demo skeleton
 const kHumanoidJoints = 22;
-let failures = 0;
-
-function check(ok, message) {
-  console.log(`${ok ? '' : 'FAILED '}${message}`);
-  if (!ok) ++failures;
-}
-
-function run(exe, args) {
-  return execFileSync(exe, args, { encoding: 'utf8', stdio: ['ignore', 'pipe', 'pipe'] });
-}
 
 async function checkAgainstFk(file, metresPerUnit, label) {
   const { samples } = referenceSamples(demoReference, file);
@@ -161,5 +151,5 @@ async function checkBodyMesh(path, label) {
         `${label}: body mesh of ${position.count} vertices on ${bones.length} bones follows its joints within ${worst.toExponential(2)} m`);
 }
 
-console.log(failures ? `FAILED: ${failures} checks` : 'OK: three.js and the glTF Validator agree with reachdb exports');
-process.exit(failures ? 1 : 0);
+console.log(failures() ? `FAILED: ${failures()} checks` : 'OK: three.js and the glTF Validator agree with reachdb exports');
+process.exit(failures() ? 1 : 0);
