@@ -35,13 +35,14 @@ struct Shared {
     std::string quats_shape, quats_flat_shape;  // batch x 22 x 4, batch x 88
     std::string identity_quat;                  // 1 0 0 0
     std::string min_norm, zero_float;           // scalars
-    std::string hand_quat_columns;            // 8 x 4 pose columns of the hand chain's quaternions
+    std::string hand_quat_columns;  // 8 x 4: the pose columns of the hand chain's quaternions
     std::string outer_shape, rotation_shape;  // batch x 8 x 16, batch x 8 x 3 x 3
     std::string outer_to_rotation;            // 16 x 9
-    std::string palm_ls, goal_pads, one_by_three;  // unit height; Pad to the request; batch x 3
+    std::string palm_ls;                      // 3 x 1: the palm from RightHand for a height of 1 m
+    std::string goal_pads;  // Pad of the palm (batch x 3) to the request's goal columns
     std::array<std::string, nn::kHandChainLength> joint_index;  // scalar k
-    std::array<std::string, nn::kHandChainLength>
-        offset_ls;  // [k]: joint k from joint k - 1, 3 x 1
+    // [k], k > 0: joint k of the hand chain from joint k - 1 for a height of 1 m, 3 x 1.
+    std::array<std::string, nn::kHandChainLength> offset_ls;
 };
 
 Shared add_shared(OnnxGraphBuilder& g) {
