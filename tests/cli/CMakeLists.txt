@@ -8,7 +8,7 @@ set_tests_properties(cli:version PROPERTIES PASS_REGULAR_EXPRESSION "^reachdb ${
 
 # Every command in workflow order, one line each (issue 17).
 set(help_list "Subcommands:\n")
-foreach(command generate train eval synth blend sweep query info export preview view import merge check skeleton)
+foreach(command generate train eval synth blend sweep query info export export-model preview view import merge check skeleton)
   string(APPEND help_list "  ${command} +[^\n]+\n")
 endforeach()
 add_test(NAME cli:help COMMAND ${reachdb_exe} --help)
@@ -89,3 +89,10 @@ add_test(NAME cli:json-and-progress
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/json_and_progress_test.sh ${reachdb_exe} ${SYSTEM_PYTHON3}
           ${cli_out}/json_and_progress)
 set_tests_properties(cli:json-and-progress PROPERTIES TIMEOUT 300)
+
+# export-model (docs/onnx.md): a file that is not .onnx is refused before the
+# model is read; a missing model is the environment's fault (3).
+reachdb_expect(cli:export-model-extension 2 "^reachdb: -o '[^\n]*/chain.txt' has extension '.txt': valid is .onnx\n$"
+  ${reachdb_exe} export-model -o ${cli_out}/chain.txt)
+reachdb_expect(cli:export-model-missing 3 "^reachdb: .*absent.rdbn.*\n$"
+  ${reachdb_exe} export-model ${cli_out}/absent.rdbn -o ${cli_out}/chain.onnx)
