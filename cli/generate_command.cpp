@@ -200,7 +200,7 @@ void run_generate(const GenerateCli& cli) {
         reasons[std::string(reject_reason_name(static_cast<RejectReason>(r)))] = rejected[r];
     result.fields() = {{"library", cli.library},
                        {"seed", spec.seed},
-                       {"shard", cat(spec.shard_index, "/", spec.shard_count)},
+                       {"shard", spec.shard.text()},
                        {"indices", total_done},
                        {"accepted", static_cast<std::int64_t>(total_done) - rejected_total},
                        {"rejected", reasons},

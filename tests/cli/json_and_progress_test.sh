@@ -51,6 +51,8 @@ keys view.json html clips
 keys skeleton.json bvh frames
 "$exe" import a.db rest.bvh --json > import.json
 keys import.json imported skipped
+"$exe" export-model tiny.rdbn -o tiny.onnx --json > export-model.json
+keys export-model.json onnx bytes opset
 "$exe" check a.db --json > check.json
 keys check.json ok problems motions_checked
 
