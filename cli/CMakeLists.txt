@@ -25,6 +25,8 @@ add_executable(reachdb
   sweep_spec.cpp
   train_command.cpp
   eval_command.cpp
+  dataset_command.cpp
+  recipe_options.cpp
   training_source.cpp
 )
 target_link_libraries(reachdb PRIVATE reachdb_db reachdb_exporters reachdb_preview reachdb_viewer reachdb_generate CLI11::CLI11)

@@ -15,6 +15,7 @@ struct CommandExit {
 void add_generate_command(CLI::App& app);
 void add_train_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
+void add_dataset_command(CLI::App& app);
 void add_synth_command(CLI::App& app);
 void add_blend_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);

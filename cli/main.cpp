@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
     cli::add_generate_command(app);
     cli::add_train_command(app);
     cli::add_eval_command(app);
+    cli::add_dataset_command(app);
     cli::add_synth_command(app);
     cli::add_blend_command(app);
     cli::add_sweep_command(app);

@@ -16,6 +16,7 @@
 #include "cli/commands.hpp"
 #include "cli/integer_option.hpp"
 #include "cli/model_option.hpp"
+#include "cli/recipe_options.hpp"
 #include "cli/training_source.hpp"
 #include "core/nn/chain_trainer.hpp"
 #include "core/text.hpp"
@@ -43,9 +44,7 @@ struct TrainCli {
     std::string optimizer = "sgd";
     double learning_rate = NAN;  // default: the optimizer's (sgd 0.01, momentum 0.01, adam 0.001)
     std::string schedule = "constant";
-    std::string inputs = "chained";
-    std::string outputs = "pose";
-    std::string goal_input = "world";
+    RecipeOptions recipe;
     std::string hand_loss = "0,0";
     std::string hand_loss_from = "root";
     std::string weights = "float32";
@@ -113,19 +112,7 @@ nn::TrainParams train_params(const TrainCli& cli) {
     auto schedule = nn::parse_schedule(cli.schedule);
     if (!schedule)
         fail(Error{cat("--schedule: ", schedule.error().message), schedule.error().kind});
-    if (cli.inputs == "chained")
-        p.inputs = nn::TrainingInputs::kChained;
-    else if (cli.inputs != "ground-truth")
-        fail(
-            Error{cat("--inputs '", cli.inputs, "' is invalid: valid is ground-truth or chained")});
-    if (cli.outputs == "change")
-        p.outputs = nn::TrainingOutputs::kChange;
-    else if (cli.outputs != "pose")
-        fail(Error{cat("--outputs '", cli.outputs, "' is invalid: valid is pose or change")});
-    if (cli.goal_input == "palm")
-        p.goal_input = nn::GoalInput::kFromPalm;
-    else if (cli.goal_input != "world")
-        fail(Error{cat("--goal-input '", cli.goal_input, "' is invalid: valid is world or palm")});
+    apply_recipe_options(cli.recipe, p);
     p.hand_loss = parse_hand_loss(cli.hand_loss);
     auto from = nn::parse_hand_loss_from(cli.hand_loss_from);
     if (!from)
@@ -346,18 +333,7 @@ void add_train_command(CLI::App& app) {
             "RATE > 0"));
     cmd->add_option("--schedule", o->schedule, "Learning-rate schedule: constant, step or cosine")
         ->capture_default_str();
-    cmd->add_option("--inputs", o->inputs,
-                    "Input pose of networks 2-10: chained (the previous networks' prediction, as "
-                    "in synthesis) or ground-truth (the paper's teacher forcing)")
-        ->capture_default_str();
-    cmd->add_option("--outputs", o->outputs,
-                    "What each network predicts: pose (the next keyframe, the paper's) or change "
-                    "(its change from the input keyframe)")
-        ->capture_default_str();
-    cmd->add_option("--goal-input", o->goal_input,
-                    "The goal position each network sees: world (the paper's) or palm (from the "
-                    "input pose's palm)")
-        ->capture_default_str();
+    add_recipe_options(cmd, o->recipe);
     cmd->add_option("--hand-loss", o->hand_loss,
                     "POSITION,ROTATION weights of the palm position and hand rotation error "
                     "(through forward kinematics) beside the pose MSE; 0,0 is the paper's loss")

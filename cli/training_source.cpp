@@ -20,6 +20,15 @@ void add_training_filter_options(CLI::App* cmd, TrainingFilter& f) {
     cmd->add_option("--limit", f.limit, "Only the first N ground-truth motions (by id)")->group(g);
 }
 
+std::vector<std::string> training_filter_arguments(const TrainingFilter& f) {
+    std::vector<std::string> args;
+    if (!f.height.empty()) args.insert(args.end(), {"--height", f.height});
+    if (!f.velocity.empty()) args.insert(args.end(), {"--velocity", f.velocity});
+    for (const std::string& tag : f.tags) args.insert(args.end(), {"--tag", tag});
+    if (!f.limit.empty()) args.insert(args.end(), {"--limit", f.limit});
+    return args;
+}
+
 std::string training_label(const std::string& library_path, const TrainingFilter& f) {
     nlohmann::json j = {
         {"library", library_path}, {"source", "ground-truth"}, {"split", "library"}};

@@ -27,6 +27,9 @@ struct TrainingFilter {
 // --height, --velocity, --tag, --limit on a subcommand.
 void add_training_filter_options(CLI::App* command, TrainingFilter& filter);
 
+// The filter as the options that give it: {"--height", "1.6:1.8", "--tag", "a", ...}.
+std::vector<std::string> training_filter_arguments(const TrainingFilter& filter);
+
 // {"library": "x.db", "source": "ground-truth", "split": "library", "height": "1.6:1.8", ...}
 std::string training_label(const std::string& library_path, const TrainingFilter& filter);
 // The filter of a label written by training_label; an empty filter for a

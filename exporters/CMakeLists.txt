@@ -5,6 +5,7 @@
 # manifest.json, StagedFolder) and whole-or-nothing file writes (atomic_file).
 add_library(reachdb_exporters
   atomic_file.cpp
+  dataset_folder.cpp
   body_mesh.cpp
   bvh.cpp
   bvh_humanoid.cpp
@@ -18,6 +19,7 @@ add_library(reachdb_exporters
   gltf_writer.cpp
   model_file.cpp
   motion_poses.cpp
+  npy_file.cpp
   owned_temp.cpp
   staged_folder.cpp
 )

@@ -43,6 +43,7 @@ add_subdirectory(godot)
 add_subdirectory(models)
 add_subdirectory(sweep_cli)
 add_subdirectory(train_cli)
+add_subdirectory(pytorch_cli)
 
 # CONTRIBUTING.md: one formatting style, checked (scripts/check-format; clang-format from bootstrap).
 add_test(NAME style:clang-format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format)

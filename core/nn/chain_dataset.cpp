@@ -123,4 +123,38 @@ SupervisedSet network_set(const ChainDataset& d, int network, std::span<const lo
     return s;
 }
 
+SupervisedSet recipe_set(const ChainDataset& d, int network, std::span<const long> rows,
+                         const TrainParams& recipe, const MatrixRM* input_poses) {
+    SupervisedSet s =
+        input_poses ? network_set(d, network, rows, *input_poses) : network_set(d, network, rows);
+    if (recipe.goal_input == GoalInput::kFromPalm) goal_from_palm(s.inputs);
+    if (recipe.outputs == TrainingOutputs::kChange) s.targets -= s.inputs.leftCols(kPoseDims);
+    return s;
+}
+
+DataNormalizers data_normalizers(const ChainDataset& d, const DataSplit& split,
+                                 const TrainParams& recipe) {
+    const auto unknown = [](int dims) {
+        const RowVector nan = RowVector::Constant(dims, NAN);
+        return Normalizer{nan, nan};
+    };
+    DataNormalizers n;
+    for (int i = 0; i < kNetworkCount; ++i) {
+        // Network 0's input is the standing start whatever the recipe.
+        const bool exact_input = i == 0 || recipe.inputs == TrainingInputs::kGroundTruth;
+        const bool exact_target = exact_input || recipe.outputs == TrainingOutputs::kPose;
+        if (!exact_input && !exact_target) {
+            n.inputs.push_back(unknown(kInputDims));
+            n.targets.push_back(unknown(kPoseDims));
+            continue;
+        }
+        // With chained inputs and pose outputs the target is the true keyframe i + 1
+        // whatever the input: the teacher-forced set gives it.
+        const SupervisedSet s = recipe_set(d, i, split.training, recipe);
+        n.inputs.push_back(exact_input ? fit_normalizer(s.inputs) : unknown(kInputDims));
+        n.targets.push_back(fit_normalizer(s.targets));
+    }
+    return n;
+}
+
 }  // namespace reachdb::nn

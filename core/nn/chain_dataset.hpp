@@ -62,4 +62,23 @@ SupervisedSet network_set(const ChainDataset& dataset, int network, std::span<co
 SupervisedSet network_set(const ChainDataset& dataset, int network, std::span<const long> rows,
                           const MatrixRM& input_poses);
 
+// Network i's set as `recipe` trains it: network_set (input_poses null: the
+// true keyframe i), the goal made relative to the input's palm
+// (GoalInput::kFromPalm) and targets as their change from the input pose
+// (TrainingOutputs::kChange).
+SupervisedSet recipe_set(const ChainDataset& dataset, int network, std::span<const long> rows,
+                         const TrainParams& recipe, const MatrixRM* input_poses = nullptr);
+
+// The normalisers of every network that the data fixes before any training,
+// fitted on the training rows as start_training fits them: all of them with
+// ground-truth inputs; with chained inputs network 0's input (its start pose
+// is exact) and, for pose outputs, every target's. The others depend on the
+// trained predecessors' predictions: their means and deviations are NaN.
+struct DataNormalizers {
+    std::vector<Normalizer> inputs;   // kNetworkCount, kInputDims each
+    std::vector<Normalizer> targets;  // kNetworkCount, kPoseDims each
+};
+DataNormalizers data_normalizers(const ChainDataset& dataset, const DataSplit& split,
+                                 const TrainParams& recipe);
+
 }  // namespace reachdb::nn

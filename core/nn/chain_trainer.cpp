@@ -29,9 +29,6 @@ void advance_inputs(const ChainDataset& dataset, const ChainTrainingState& state
     }
 }
 
-// Targets as their change from the input pose (TrainingOutputs::kChange).
-void to_changes(SupervisedSet& set) { set.targets -= set.inputs.leftCols(kPoseDims); }
-
 std::string hex(std::uint64_t v) {
     std::ostringstream out;
     out << "0x" << std::hex << std::setw(16) << std::setfill('0') << v;
@@ -100,19 +97,9 @@ Status train_chain(const ChainDataset& dataset, ChainTrainingState& state,
         const int i = state.current;
         const bool chained = p.inputs == TrainingInputs::kChained;
         if (chained) advance_inputs(dataset, state, i, chained_poses, chained_through);
-        SupervisedSet train = chained ? network_set(dataset, i, split.training, chained_poses)
-                                      : network_set(dataset, i, split.training);
-        SupervisedSet validation = chained
-                                       ? network_set(dataset, i, split.validation, chained_poses)
-                                       : network_set(dataset, i, split.validation);
-        if (p.goal_input == GoalInput::kFromPalm) {
-            goal_from_palm(train.inputs);
-            goal_from_palm(validation.inputs);
-        }
-        if (p.outputs == TrainingOutputs::kChange) {
-            to_changes(train);
-            to_changes(validation);
-        }
+        const MatrixRM* inputs = chained ? &chained_poses : nullptr;
+        const SupervisedSet train = recipe_set(dataset, i, split.training, p, inputs);
+        const SupervisedSet validation = recipe_set(dataset, i, split.validation, p, inputs);
         const std::uint64_t seed = network_seed(p.seed, i);
         if (int(state.networks.size()) <= i) {
             REACHDB_ASSIGN_OR_RETURN(auto fresh, start_training(train, p, seed));

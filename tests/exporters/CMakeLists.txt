@@ -1,4 +1,5 @@
 reachdb_add_tests(exporters_tests
   bvh_test.cpp
+  npy_file_test.cpp
   LIBS reachdb_exporters
 )

@@ -1,5 +1,6 @@
 reachdb_add_tests(nn_tests
   chain_test.cpp
+  chain_dataset_test.cpp
   hand_loss_test.cpp
   keyframe_spline_test.cpp
   mlp_test.cpp
