@@ -8,6 +8,8 @@
 #include "core/text.hpp"
 #include "exporters/atomic_file.hpp"
 
+// python/reachdb_torch/model_file.py reads and writes the same model layout
+// (tests/pytorch_cli): a new version changes it too.
 namespace reachdb {
 
 static_assert(std::endian::native == std::endian::little,

@@ -110,8 +110,10 @@ PY
     # with the same weights, and synth makes a clip with it.
     # shellcheck disable=SC2086
     # --redirects 2 --tee 2: Debian's torchrun (torch 1.13 on Python 3.11)
-    # fails on its own defaults, 0 (docs/pytorch.md).
-    "$torchrun" --redirects 2 --tee 2 --standalone --nproc_per_node 2 "$py/train_chain.py" "$data" -o "$work/t.rdbn" \
+    # fails on its own defaults, 0 (docs/pytorch.md). A free port, not
+    # --standalone's fixed 29400, which another torchrun may hold.
+    port=$("$python3" -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+    "$torchrun" --redirects 2 --tee 2 --nproc_per_node 2 --master_port "$port" "$py/train_chain.py" "$data" -o "$work/t.rdbn" \
       $tiny --threads 1 --quiet --report "$work/report.json" > "$work/ddp.txt"
     held=$("$python3" -c 'import json, sys; print(json.load(open(sys.argv[1]))["validation_motions"])' "$data/dataset.json")
     grep -q "^validation MSE on $held held-out motions (as reachdb eval): chained raw " "$work/ddp.txt"
