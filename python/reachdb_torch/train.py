@@ -124,6 +124,8 @@ class Ranks:
             self.rank, self.size = 0, 1
         local = int(os.environ.get("LOCAL_RANK", 0))
         self.device = torch.device(f"cuda:{local}" if device == "cuda" else device)
+        if self.device.type == "cuda":
+            torch.cuda.set_device(self.device)  # nccl's collectives run on the current device
 
     def sum(self, values):
         """Sum over the processes of a list of floats (float64)."""
@@ -133,9 +135,12 @@ class Ranks:
         return t.tolist()
 
     def broadcast(self, tensor):
-        if self.distributed:
-            dist.broadcast(tensor, 0)
-        return tensor
+        """Rank 0's tensor on every process (through the device: nccl takes no CPU tensors)."""
+        if not self.distributed:
+            return tensor
+        t = tensor.to(self.device)
+        dist.broadcast(t, 0)
+        return t.to(tensor.device)
 
 
 def network_seed(seed, network, what):

@@ -24,6 +24,11 @@ case $mode in
     grep -q "^reachdb: '$data/dataset.json' exists: write into another folder or pass --force to replace it$" "$work/again.txt"
     [ "$(sha256sum "$data"/* | sha256sum)" = "$before" ]
     "$exe" dataset "$lib" -o "$work/gt" --inputs ground-truth --outputs change --height 1.7: > /dev/null
+    # The PyTorch trainer has no forward kinematics: a palm-goal dataset is refused.
+    "$exe" dataset "$lib" -o "$work/palm" --goal-input palm > /dev/null
+    if "$python3" "$py/train_chain.py" "$work/palm" -o "$work/palm.rdbn" 2> "$work/palm.txt"; then exit 1; fi
+    grep -q "^train_chain: goal input 'palm' needs the palm by forward kinematics" "$work/palm.txt"
+    [ ! -e "$work/palm.rdbn" ]
     "$sqlite3" -separator ' ' "$lib" "SELECT id, is_validation, height_m FROM motions WHERE source = 'ground-truth' ORDER BY id" > "$work/rows.txt"
     "$python3" - "$data" "$work/gt" "$work/rows.txt" "$py" <<'PY'
 import hashlib, json, sys
