@@ -8,7 +8,7 @@ set_tests_properties(cli:version PROPERTIES PASS_REGULAR_EXPRESSION "^reachdb ${
 
 # Every command in workflow order, one line each (issue 17).
 set(help_list "Subcommands:\n")
-foreach(command generate train eval synth blend sweep query info export preview view import merge check skeleton)
+foreach(command generate train eval dataset synth blend sweep query info export preview view import merge check skeleton)
   string(APPEND help_list "  ${command} +[^\n]+\n")
 endforeach()
 add_test(NAME cli:help COMMAND ${reachdb_exe} --help)
