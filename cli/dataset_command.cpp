@@ -9,6 +9,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/recipe_options.hpp"
+#include "cli/result_output.hpp"
 #include "cli/training_source.hpp"
 #include "core/text.hpp"
 #include "db/sha256.hpp"
@@ -24,6 +25,7 @@ struct DatasetCli {
     RecipeOptions recipe;
     TrainingFilter filter;
     bool force = false;
+    bool json = false;
 };
 
 std::string sha256_of(const nn::MatrixRM& m) {
@@ -66,10 +68,17 @@ void run_dataset(const DatasetCli& cli) {
           {"conditions", sha256_of(set.dataset.conditions)}}},
     };
     check(write_dataset_folder(cli.output, folder, cli.force));
-    std::cout << "wrote " << set.dataset.size() << " motions (" << set.split.training.size()
-              << " training, " << set.split.validation.size() << " held out by the library) to "
-              << cli.output << "/" << kDatasetHeaderName
-              << "; the matching train options: " << printable(joined(train_options)) << "\n";
+    ResultOutput result(cli.json);
+    result.line(cat("wrote ", set.dataset.size(), " motions (", set.split.training.size(),
+                    " training, ", set.split.validation.size(), " held out by the library) to ",
+                    cli.output, "/", kDatasetHeaderName,
+                    "; the matching train options: ", printable(joined(train_options))));
+    result.fields() = {{"folder", cli.output},
+                       {"motions", set.dataset.size()},
+                       {"training", set.split.training.size()},
+                       {"validation", set.split.validation.size()},
+                       {"train_options", train_options}};
+    result.finish();
 }
 
 }  // namespace
@@ -85,6 +94,7 @@ void add_dataset_command(CLI::App& app) {
     cmd->add_option("-o,--output", o->output, "Folder to write (created when missing)")->required();
     add_recipe_options(cmd, o->recipe);
     cmd->add_flag("--force", o->force, "Replace a dataset already in the folder");
+    add_json_flag(cmd, o->json);
     add_training_filter_options(cmd, o->filter);
     cmd->callback([o] { run_dataset(*o); });
 }

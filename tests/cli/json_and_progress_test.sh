@@ -28,6 +28,8 @@ keys generate.json library accepted rejected indices
 keys merge.json library motions parts
 "$exe" train a.db -o tiny.rdbn --epochs 1 --threads 1 --quiet --json > train.json
 keys train.json model model_id epochs_this_run networks
+"$exe" dataset a.db -o data --json > dataset.json
+keys dataset.json folder motions train_options
 "$exe" eval a.db --model tiny.rdbn --quiet --json > eval.json
 keys eval.json mse synthesis
 "$exe" synth tiny.rdbn --goal=-0.3,1.1,0.4 -o clip.bvh --json > synth.json
