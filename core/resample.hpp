@@ -22,4 +22,13 @@ std::vector<Pose> resample_poses(std::span<const Pose> in, double fps_in, double
 // count is at least 2.
 std::vector<Pose> resample_to_count(std::span<const Pose> in, std::size_t count);
 
+// Where each frame of resample_poses falls in its input: between in[k] and
+// in[k + 1] at fraction a (0..1), for any per-frame data resampled the same
+// way (exporters/export_rig.hpp). in_count is at least 2.
+struct ResampleStep {
+    std::size_t k;
+    double a;
+};
+std::vector<ResampleStep> resample_steps(std::size_t in_count, double fps_in, double fps_out);
+
 }  // namespace reachdb

@@ -8,6 +8,7 @@ add_library(reachdb_exporters
   body_mesh.cpp
   bvh.cpp
   bvh_humanoid.cpp
+  bvh_rig.cpp
   clip_names.cpp
   export_manifest.cpp
   godot_import.cpp
@@ -16,9 +17,11 @@ add_library(reachdb_exporters
   fbx_scene.cpp
   fbx_writer.cpp
   gltf_writer.cpp
+  humanoid_rig.cpp
   model_file.cpp
   motion_poses.cpp
   owned_temp.cpp
+  skinned_mesh.cpp
   staged_folder.cpp
 )
 find_package(nlohmann_json 3 REQUIRED)

@@ -2,16 +2,12 @@
 #include <cassert>
 #include <cmath>
 
-#include "core/euler.hpp"
 #include "core/text.hpp"
 #include "exporters/bvh.hpp"
+#include "exporters/bvh_rig.hpp"
+#include "exporters/humanoid_rig.hpp"
 
 namespace reachdb {
-
-namespace {
-// BVH's usual rotation order, "Zrotation Xrotation Yrotation": R = Rz Rx Ry.
-constexpr EulerOrder kZxy = {2, 0, 1};
-}  // namespace
 
 std::string_view root_offset_name(BvhRootOffset root_offset) {
     return root_offset == BvhRootOffset::kRest ? "rest" : "zero";
@@ -26,39 +22,11 @@ Result<BvhRootOffset> parse_root_offset(std::string_view name) {
 BvhClip humanoid_clip(const Skeleton& skeleton, std::span<const Pose> poses, double fps,
                       BvhUnits units, BvhRootOffset root_offset) {
     assert(fps > 0);
-    BvhClip clip;
-    clip.metres_per_unit = metres_per_unit(units);
-    clip.frame_time_s = 1.0 / fps;
-    const double units_per_m = 1.0 / clip.metres_per_unit;
-    for (int j = 0; j < kJointCount; ++j) {
-        BvhJoint joint;
-        joint.name = std::string(kJointNames[j]);
-        joint.parent = kJointParents[j];
-        joint.offset = skeleton.offset_ls[j] * units_per_m;
-        if (joint.parent < 0) {
-            if (root_offset == BvhRootOffset::kZero) joint.offset = Vec3::Zero();
-            joint.channels = {BvhChannel::kXposition, BvhChannel::kYposition,
-                              BvhChannel::kZposition};
-        }
-        joint.channels.insert(joint.channels.end(), {BvhChannel::kZrotation, BvhChannel::kXrotation,
-                                                     BvhChannel::kYrotation});
-        if (is_leaf(j)) joint.end_site = skeleton.end_site_ls[j] * units_per_m;
-        clip.joints.push_back(std::move(joint));
-    }
-    std::array<EulerAngles, kJointCount> previous_rad;
-    previous_rad.fill(EulerAngles::Zero());
-    for (const Pose& pose : poses) {
-        std::vector<double> values;
-        values.reserve(3 + 3 * kJointCount);
-        for (int a = 0; a < 3; ++a) values.push_back(pose.root_ws[a] * units_per_m);
-        for (int j = 0; j < kJointCount; ++j) {
-            // Nearest to the previous frame's angles: no 360-degree jumps.
-            previous_rad[j] = euler_from_quat_near(pose.local[j], kZxy, previous_rad[j]);
-            for (int a = 0; a < 3; ++a) values.push_back(rad_to_deg(previous_rad[j][a]));
-        }
-        clip.frames.push_back(std::move(values));
-    }
-    return clip;
+    RigClip clip;
+    clip.rig = humanoid_rig(skeleton);
+    clip.fps = fps;
+    for (const Pose& pose : poses) clip.frames.push_back(humanoid_rig_frame(skeleton, pose));
+    return rig_bvh_clip(clip, units, root_offset);
 }
 
 Vec3 humanoid_rest_hips_m(const BvhClip& clip) {

@@ -5,9 +5,8 @@
 #include "core/euler.hpp"
 #include "core/text.hpp"
 #include "exporters/atomic_file.hpp"
-#include "exporters/body_mesh.hpp"
-#include "exporters/export_rig.hpp"
 #include "exporters/fbx_scene.hpp"
+#include "exporters/humanoid_rig.hpp"
 
 namespace reachdb {
 
@@ -21,21 +20,21 @@ constexpr int kGeometryVersion = 124;
 
 class Builder {
   public:
-    Builder(const Skeleton& skeleton, std::span<const Pose> frames, double fps,
-            const FbxOptions& options)
-        : skeleton_(skeleton),
-          frames_(frames),
-          fps_(fps),
+    Builder(const RigClip& clip, const FbxOptions& options)
+        : clip_(clip),
+          rig_(clip.rig),
           options_(options),
-          rig_(make_export_rig(skeleton, options.with_root_joint)),
           scale_(options.units == FbxUnits::kCentimetres ? 100.0 : 1.0),
-          stop_(fbx_frame_time(static_cast<std::int64_t>(frames.size()) - 1, fps)),
-          scene_(options.clip_name, fps, stop_,
-                 options.units == FbxUnits::kCentimetres ? 1.0 : 100.0) {}
+          stop_(fbx_frame_time(static_cast<std::int64_t>(clip.frames.size()) - 1, clip.fps)),
+          scene_(options.clip_name, clip.fps, stop_,
+                 options.units == FbxUnits::kCentimetres ? 1.0 : 100.0) {
+        for (int r = 0; r < rig_.joint_count(); ++r)
+            translates_.push_back(translation_animated(clip_, r));
+    }
 
     std::vector<FbxNode> build() {
         add_skeleton();
-        if (options_.with_mesh) add_mesh();
+        if (options_.with_mesh && clip_.mesh) add_mesh(*clip_.mesh);
         add_animation();
         return scene_.finish();
     }
@@ -60,8 +59,7 @@ class Builder {
             fbx_prop_enum(p70, "RotationOrder", 0);  // XYZ
             fbx_prop_enum(p70, "InheritType", 1);    // RSrs: parent scale does not shear children
             fbx_prop_int(p70, "DefaultAttributeIndex", 0);
-            const bool moves = rig_.parents[r] < 0 || rig_.humanoid_joint[r] == kHips;
-            fbx_prop_vec3(p70, "Lcl Translation", scale_ * rig_.rest_offset_m[r], moves);
+            fbx_prop_vec3(p70, "Lcl Translation", scale_ * rig_.rest_offset_m[r], translates_[r]);
             fbx_prop_vec3(p70, "Lcl Rotation",
                           fbx_degrees(euler_from_quat(rig_.rest_rotation[r], kFbxXyz)), true);
             fbx_prop_vec3(p70, "Lcl Scaling", Vec3::Ones(), false);
@@ -75,15 +73,14 @@ class Builder {
         }
     }
 
-    void add_mesh() {
-        const BodyMesh mesh = make_body_mesh(skeleton_);
+    void add_mesh(const SkinnedMesh& mesh) {
         const std::int64_t geometry = scene_.new_id();
         FbxNode& g = scene_.add_object(
-            "Geometry", {geometry, fbx_name_class("Body", "Geometry"), std::string("Mesh")});
+            "Geometry", {geometry, fbx_name_class(mesh.name, "Geometry"), std::string("Mesh")});
         g.add("Properties70");
         g.add("GeometryVersion", {std::int32_t{kGeometryVersion}});
         std::vector<double> vertices;
-        for (const Vec3& v : mesh.vertex_ws)
+        for (const Vec3& v : mesh.position_m)
             for (int k = 0; k < 3; ++k) vertices.push_back(scale_ * v[k]);
         std::vector<std::int32_t> polygons;
         for (const auto& face : mesh.faces)
@@ -92,10 +89,11 @@ class Builder {
                                                         : face[k]);  // last index negated - 1
         g.add("Vertices", {std::move(vertices)});
         g.add("PolygonVertexIndex", {std::move(polygons)});
+        add_layers(g, mesh);  // g is not used below: adding objects may move it
 
         const std::int64_t body = scene_.new_id();
         FbxNode& m = scene_.add_object(
-            "Model", {body, fbx_name_class("Body", "Model"), std::string("Mesh")});
+            "Model", {body, fbx_name_class(mesh.name, "Model"), std::string("Mesh")});
         m.add("Version", {std::int32_t{kModelVersion}});
         FbxNode& p70 = m.add("Properties70");
         fbx_prop_int(p70, "DefaultAttributeIndex", 0);
@@ -106,24 +104,26 @@ class Builder {
         m.add("Culling", {std::string("CullingOff")});
         scene_.connect(geometry, body);
         scene_.connect(body, 0);
+        if (mesh.base_colour) add_material(body, mesh.name, *mesh.base_colour);
 
-        // Bind pose: the T-pose, every joint's world transform.
-        const std::vector<Eigen::Isometry3d> rest_ws = rig_rest_world(rig_);
+        // Bind pose: every joint's world transform when the mesh was bound.
+        const std::vector<Eigen::Isometry3d> bind_ws = mesh_bind_world(clip_);
 
         const std::int64_t skin = scene_.new_id();
         FbxNode& s = scene_.add_object(
-            "Deformer", {skin, fbx_name_class("Body", "Deformer"), std::string("Skin")});
+            "Deformer", {skin, fbx_name_class(mesh.name, "Deformer"), std::string("Skin")});
         s.add("Version", {std::int32_t{101}});
         s.add("Link_DeformAcuracy", {50.0});
         scene_.connect(skin, geometry);
         for (int r = 0; r < rig_.joint_count(); ++r) {
             std::vector<std::int32_t> indexes;
             std::vector<double> weights;
-            for (std::size_t v = 0; v < mesh.vertex_joint.size(); ++v)
-                if (rig_.index_of(mesh.vertex_joint[v]) == r) {
-                    indexes.push_back(static_cast<std::int32_t>(v));
-                    weights.push_back(1.0);
-                }
+            for (int v = 0; v < mesh.vertex_count(); ++v)
+                for (int k = 0; k < 4; ++k)
+                    if (mesh.joint[v][k] == r && mesh.weight[v][k] > 0) {
+                        indexes.push_back(v);
+                        weights.push_back(mesh.weight[v][k]);
+                    }
             const std::int64_t cluster = scene_.new_id();
             FbxNode& c = scene_.add_object(
                 "Deformer",
@@ -135,15 +135,15 @@ class Builder {
                 c.add("Weights", {std::move(weights)});
             }
             // Transform: mesh to bone space at bind time; TransformLink: bone to world.
-            c.add("Transform", {fbx_matrix(rest_ws[r].inverse(), scale_)});
-            c.add("TransformLink", {fbx_matrix(rest_ws[r], scale_)});
+            c.add("Transform", {fbx_matrix(bind_ws[r].inverse(), scale_)});
+            c.add("TransformLink", {fbx_matrix(bind_ws[r], scale_)});
             scene_.connect(cluster, skin);
             scene_.connect(model_ids_[r], cluster);
         }
 
         const std::int64_t pose = scene_.new_id();
         FbxNode& p = scene_.add_object(
-            "Pose", {pose, fbx_name_class("Body", "Pose"), std::string("BindPose")});
+            "Pose", {pose, fbx_name_class(mesh.name, "Pose"), std::string("BindPose")});
         p.add("Type", {std::string("BindPose")});
         p.add("Version", {std::int32_t{100}});
         p.add("NbPoseNodes", {std::int32_t{rig_.joint_count() + 1}});
@@ -153,8 +153,58 @@ class Builder {
         for (int r = 0; r < rig_.joint_count(); ++r) {
             FbxNode& pn = p.add("PoseNode");
             pn.add("Node", {model_ids_[r]});
-            pn.add("Matrix", {fbx_matrix(rest_ws[r], scale_)});
+            pn.add("Matrix", {fbx_matrix(bind_ws[r], scale_)});
         }
+    }
+
+    // The normals and the material index of the mesh, when it has them, and
+    // the Layer that makes importers read them (FBX 7.4 LayerElementNormal
+    // ByVertice, LayerElementMaterial AllSame, as Blender's exporter writes).
+    static void add_layers(FbxNode& geometry, const SkinnedMesh& mesh) {
+        std::vector<std::string> elements;
+        if (!mesh.normal.empty()) {
+            FbxNode& le = geometry.add("LayerElementNormal", {std::int32_t{0}});
+            le.add("Version", {std::int32_t{101}});
+            le.add("Name", {std::string()});
+            le.add("MappingInformationType", {std::string("ByVertice")});
+            le.add("ReferenceInformationType", {std::string("Direct")});
+            std::vector<double> values;
+            for (const Vec3& n : mesh.normal) values.insert(values.end(), {n.x(), n.y(), n.z()});
+            le.add("Normals", {std::move(values)});
+            elements.emplace_back("LayerElementNormal");
+        }
+        if (mesh.base_colour) {
+            FbxNode& le = geometry.add("LayerElementMaterial", {std::int32_t{0}});
+            le.add("Version", {std::int32_t{101}});
+            le.add("Name", {std::string()});
+            le.add("MappingInformationType", {std::string("AllSame")});
+            le.add("ReferenceInformationType", {std::string("IndexToDirect")});
+            le.add("Materials", {std::vector<std::int32_t>{0}});
+            elements.emplace_back("LayerElementMaterial");
+        }
+        if (elements.empty()) return;
+        FbxNode& layer = geometry.add("Layer", {std::int32_t{0}});
+        layer.add("Version", {std::int32_t{100}});
+        for (const std::string& type : elements) {
+            FbxNode& element = layer.add("LayerElement");
+            element.add("Type", {type});
+            element.add("TypedIndex", {std::int32_t{0}});
+        }
+    }
+
+    // A Lambert material of the base colour, on the mesh model (the
+    // geometry's LayerElementMaterial puts it on every polygon).
+    void add_material(std::int64_t model, const std::string& name, const Vec3& colour) {
+        const std::int64_t material = scene_.new_id();
+        FbxNode& m = scene_.add_object("Material",
+                                       {material, fbx_name_class(name, "Material"), std::string()});
+        m.add("Version", {std::int32_t{102}});
+        m.add("ShadingModel", {std::string("lambert")});
+        m.add("MultiLayer", {std::int32_t{0}});
+        FbxNode& p70 = m.add("Properties70");
+        fbx_prop(p70, "DiffuseColor", "Color", "", "A", {colour.x(), colour.y(), colour.z()});
+        fbx_prop_double(p70, "DiffuseFactor", 1.0);
+        scene_.connect(material, model);
     }
 
     void add_curve_node(std::int64_t layer, std::int64_t model, const char* short_name,
@@ -204,14 +254,14 @@ class Builder {
         scene_.connect(layer, stack);
 
         const int n = rig_.joint_count();
-        const std::size_t count = frames_.size();
+        const std::size_t count = clip_.frames.size();
         std::vector<std::int64_t> times(count);
         for (std::size_t f = 0; f < count; ++f)
-            times[f] = fbx_frame_time(static_cast<std::int64_t>(f), fps_);
+            times[f] = fbx_frame_time(static_cast<std::int64_t>(f), clip_.fps);
         std::vector<std::vector<std::array<double, 3>>> rotation_deg(n), translation(n);
         std::vector<EulerAngles> previous(n);  // Z, Y, X angles of the last frame, for unwrapping
         for (std::size_t f = 0; f < count; ++f) {
-            const RigFrame frame = rig_frame(rig_, skeleton_, frames_[f]);
+            const RigFrame& frame = clip_.frames[f];
             for (int r = 0; r < n; ++r) {
                 const EulerAngles zyx =
                     f == 0 ? euler_from_quat(frame.rotation[r], kFbxXyz)
@@ -224,20 +274,18 @@ class Builder {
             }
         }
         for (int r = 0; r < n; ++r) {
-            const bool moves = rig_.parents[r] < 0 || rig_.humanoid_joint[r] == kHips;
-            if (moves)
+            if (translates_[r])
                 add_curve_node(layer, model_ids_[r], "T", "Lcl Translation", translation[r], times);
             add_curve_node(layer, model_ids_[r], "R", "Lcl Rotation", rotation_deg[r], times);
         }
     }
 
-    const Skeleton& skeleton_;
-    std::span<const Pose> frames_;
-    double fps_;
+    const RigClip& clip_;
+    const ExportRig& rig_;
     const FbxOptions& options_;
-    ExportRig rig_;
-    double scale_;       // file units per metre
-    std::int64_t stop_;  // the last frame's FBX time
+    std::vector<bool> translates_;  // #joints: translation curves written
+    double scale_;                  // file units per metre
+    std::int64_t stop_;             // the last frame's FBX time
     FbxScene scene_;
     std::vector<std::int64_t> model_ids_;
 };
@@ -258,11 +306,26 @@ Status FbxOptions::validate() const {
     return Status::success();
 }
 
+Result<std::string> encode_fbx(const RigClip& clip, const FbxOptions& options) {
+    REACHDB_TRY(options.validate());
+    REACHDB_TRY(clip.validate());
+    if (!options.with_root_joint) return encode_fbx_binary(Builder(clip, options).build());
+    REACHDB_ASSIGN_OR_RETURN(const RigClip rooted, with_root_joint(clip));
+    return encode_fbx_binary(Builder(rooted, options).build());
+}
+
+Status write_fbx(const std::filesystem::path& path, const RigClip& clip,
+                 const FbxOptions& options) {
+    REACHDB_ASSIGN_OR_RETURN(auto bytes, encode_fbx(clip, options));
+    return write_file_atomic(path, bytes);
+}
+
 Result<std::string> encode_fbx(const Skeleton& skeleton, std::span<const Pose> frames, double fps,
                                const FbxOptions& options) {
     REACHDB_TRY(options.validate());
-    REACHDB_TRY(validate_clip(frames, fps));
-    return encode_fbx_binary(Builder(skeleton, frames, fps, options).build());
+    REACHDB_ASSIGN_OR_RETURN(const RigClip clip,
+                             humanoid_rig_clip(skeleton, frames, fps, options.with_mesh));
+    return encode_fbx(clip, options);
 }
 
 Status write_fbx(const std::filesystem::path& path, const Skeleton& skeleton,

@@ -1,10 +1,12 @@
 #pragma once
-// The humanoid and one clip as a binary FBX 7.4 file: LimbNode models with
-// Skeleton node attributes in the T-pose, one AnimationStack with Euler
-// rotation curves on every joint and translation curves on the top joint(s),
-// a key at every frame. Optionally a capsule body skinned to the joints, so
-// that an engine (Unreal) can create its Skeleton asset from the first file,
-// and a ground-level "root" joint carrying the horizontal motion.
+// One clip on any rig (exporters/export_rig.hpp) as a binary FBX 7.4 file:
+// LimbNode models with Skeleton node attributes in the rest pose, one
+// AnimationStack with Euler rotation curves on every joint and translation
+// curves on the top joint(s) and on every joint that moves off its rest
+// offset, a key at every frame. Optionally the clip's skinned mesh, so that
+// an engine (Unreal) can create its Skeleton asset from the first file, and
+// a ground-level "root" joint carrying the horizontal motion. The humanoid
+// overloads write reachdb's humanoid (exporters/humanoid_rig.hpp) this way.
 #include <filesystem>
 #include <span>
 #include <string>
@@ -12,6 +14,7 @@
 #include "core/pose.hpp"
 #include "core/result.hpp"
 #include "core/skeleton.hpp"
+#include "exporters/export_rig.hpp"
 
 namespace reachdb {
 
@@ -23,18 +26,26 @@ enum class FbxUnits {
 struct FbxOptions {
     FbxUnits units = FbxUnits::kCentimetres;
     std::string clip_name = "reach";  // AnimationStack and Take name
-    bool with_mesh = false;           // capsule body skinned to the joints, plus a BindPose
-    bool with_root_joint = false;     // "root" on the ground, parent of Hips, carrying x and z
+    bool with_mesh = false;        // the clip's skinned mesh (the humanoid's: the capsule body) and
+                                   // its BindPose
+    bool with_root_joint = false;  // "root" on the ground above the top joint, carrying x and z
+                                   // (exporters/export_rig.hpp with_root_joint)
 
     Status validate() const;
 };
 
-// The file's bytes: frames are the clip at fps, frame 0 at time 0; the time
-// span is exactly (frames - 1) / fps.
+// The file's bytes: frame 0 at time 0, the time span exactly (frames - 1) /
+// fps. The clip and options are validated first.
+Result<std::string> encode_fbx(const RigClip& clip, const FbxOptions& options = {});
+
+// encode_fbx, written atomically.
+Status write_fbx(const std::filesystem::path& path, const RigClip& clip,
+                 const FbxOptions& options = {});
+
+// The humanoid: humanoid_rig_clip of the poses, then as above.
 Result<std::string> encode_fbx(const Skeleton& skeleton, std::span<const Pose> frames, double fps,
                                const FbxOptions& options = {});
 
-// encode_fbx, written atomically.
 Status write_fbx(const std::filesystem::path& path, const Skeleton& skeleton,
                  std::span<const Pose> frames, double fps, const FbxOptions& options = {});
 

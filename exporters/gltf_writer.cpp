@@ -7,8 +7,7 @@
 
 #include "core/text.hpp"
 #include "exporters/atomic_file.hpp"
-#include "exporters/body_mesh.hpp"
-#include "exporters/export_rig.hpp"
+#include "exporters/humanoid_rig.hpp"
 
 namespace reachdb {
 
@@ -29,6 +28,7 @@ void put_u32(std::string& out, std::uint32_t v) {
 
 // glTF 2.0 accessor component types and buffer view targets (the GL enums).
 constexpr int kUnsignedByte = 5121;
+constexpr int kUnsignedShort = 5123;
 constexpr int kUnsignedInt = 5125;
 constexpr int kFloat = 5126;
 constexpr int kArrayBuffer = 34962;
@@ -79,10 +79,15 @@ class BinBuilder {
         return push(std::move(accessor));
     }
 
-    // Vertex joint indices: 4 bytes per vertex (VEC4 of UNSIGNED_BYTE).
-    int add_joints(const std::vector<std::uint8_t>& values) {
+    // Vertex joint indices, 4 per vertex: VEC4 of UNSIGNED_BYTE for up to
+    // 256 joints, else of UNSIGNED_SHORT (glTF 2.0 3.7.3.1).
+    int add_joints(const std::vector<std::uint16_t>& values, int joint_count) {
+        if (joint_count > 256)
+            return push(view(values.data(), values.size() * sizeof(std::uint16_t), kUnsignedShort,
+                             values.size() / 4, 4, kArrayBuffer));
+        const std::vector<std::uint8_t> bytes(values.begin(), values.end());
         return push(
-            view(values.data(), values.size(), kUnsignedByte, values.size() / 4, 4, kArrayBuffer));
+            view(bytes.data(), bytes.size(), kUnsignedByte, bytes.size() / 4, 4, kArrayBuffer));
     }
 
     // Triangle vertex indices (SCALAR UNSIGNED_INT).
@@ -121,31 +126,44 @@ class BinBuilder {
     std::string bin_;
 };
 
-// The capsule body as mesh 0, each vertex bound with weight 1 to its joint
-// (JOINTS_0 indexes the skin's joints, which are the rig joints in order).
-// Vertices are in the T-pose world frame, which is the bind pose of the
-// inverse bind matrices, so the mesh node needs no transform.
-json body_mesh(BinBuilder& bin, const Skeleton& skeleton, const ExportRig& rig) {
-    const BodyMesh mesh = make_body_mesh(skeleton);
-    std::vector<float> positions, weights;
-    std::vector<std::uint8_t> joints;
-    for (std::size_t v = 0; v < mesh.vertex_ws.size(); ++v) {
-        const Vec3& p = mesh.vertex_ws[v];
+// The clip's mesh as mesh 0 (JOINTS_0 indexes the skin's joints, which are
+// the rig joints in order). Vertices are in the rig's world frame at bind
+// time, the pose of the inverse bind matrices, so the mesh node needs no
+// transform.
+json skinned_mesh(BinBuilder& bin, json& doc, const SkinnedMesh& mesh, int joint_count) {
+    std::vector<float> positions, normals, weights;
+    std::vector<std::uint16_t> joints;
+    for (int v = 0; v < mesh.vertex_count(); ++v) {
+        const Vec3& p = mesh.position_m[v];
         positions.insert(positions.end(), {float(p.x()), float(p.y()), float(p.z())});
-        joints.insert(joints.end(),
-                      {static_cast<std::uint8_t>(rig.index_of(mesh.vertex_joint[v])), 0, 0, 0});
-        weights.insert(weights.end(), {1.0f, 0.0f, 0.0f, 0.0f});
+        if (!mesh.normal.empty()) {
+            const Vec3 n = mesh.normal[v].normalized();
+            normals.insert(normals.end(), {float(n.x()), float(n.y()), float(n.z())});
+        }
+        for (int k = 0; k < 4; ++k) {
+            joints.push_back(static_cast<std::uint16_t>(mesh.joint[v][k]));
+            weights.push_back(static_cast<float>(mesh.weight[v][k]));
+        }
     }
     std::vector<std::uint32_t> indices;
-    for (const auto& face : mesh.faces)  // fans of counter-clockwise polygons
+    for (const auto& face : mesh.faces)  // fans of convex counter-clockwise polygons
         for (std::size_t k = 1; k + 1 < face.size(); ++k)
             indices.insert(indices.end(), {std::uint32_t(face[0]), std::uint32_t(face[k]),
                                            std::uint32_t(face[k + 1])});
-    const json attributes = {{"POSITION", bin.add(positions, 3, true, kArrayBuffer)},
-                             {"JOINTS_0", bin.add_joints(joints)},
-                             {"WEIGHTS_0", bin.add(weights, 4, false, kArrayBuffer)}};
-    const json primitive = {{"attributes", attributes}, {"indices", bin.add_indices(indices)}};
-    return {{"name", "Body"}, {"primitives", json::array({primitive})}};
+    json attributes = {{"POSITION", bin.add(positions, 3, true, kArrayBuffer)},
+                       {"JOINTS_0", bin.add_joints(joints, joint_count)},
+                       {"WEIGHTS_0", bin.add(weights, 4, false, kArrayBuffer)}};
+    if (!normals.empty()) attributes["NORMAL"] = bin.add(normals, 3, false, kArrayBuffer);
+    json primitive = {{"attributes", attributes}, {"indices", bin.add_indices(indices)}};
+    if (mesh.base_colour) {
+        const Vec3& c = *mesh.base_colour;
+        doc["materials"] = {
+            {{"name", mesh.name},
+             {"pbrMetallicRoughness",
+              {{"baseColorFactor", {c.x(), c.y(), c.z(), 1.0}}, {"metallicFactor", 0.0}}}}};
+        primitive["material"] = 0;
+    }
+    return {{"name", mesh.name}, {"primitives", json::array({primitive})}};
 }
 
 std::string glb(const json& doc, std::string bin) {
@@ -165,20 +183,11 @@ std::string glb(const json& doc, std::string bin) {
     return out;
 }
 
-}  // namespace
-
-Status GltfOptions::validate() const {
-    if (clip_name.empty() || clip_name.size() > 200)
-        return Error{cat("clip name '", clip_name, "': valid is 1 to 200 characters")};
-    return Status::success();
-}
-
-Result<std::string> encode_glb(const Skeleton& skeleton, std::span<const Pose> frames, double fps,
-                               const GltfOptions& options) {
-    REACHDB_TRY(options.validate());
-    REACHDB_TRY(validate_clip(frames, fps));
-    const ExportRig rig = make_export_rig(skeleton, options.with_root_joint);
+// The file of a validated clip.
+std::string glb_of(const RigClip& clip, const GltfOptions& options) {
+    const ExportRig& rig = clip.rig;
     const int n = rig.joint_count();
+    const bool with_mesh = options.with_mesh && clip.mesh;
 
     json doc;
     doc["asset"] = {{"version", "2.0"}, {"generator", cat("reachdb ", REACHDB_VERSION)}};
@@ -202,13 +211,13 @@ Result<std::string> encode_glb(const Skeleton& skeleton, std::span<const Pose> f
     doc["nodes"] = std::move(nodes);
 
     BinBuilder bin(doc);
-    // Inverse bind matrices: the inverse T-pose world transform of each joint,
-    // column-major (glTF 2.0 5.28).
-    const std::vector<Eigen::Isometry3d> rest_ws = rig_rest_world(rig);
+    // Inverse bind matrices: the inverse bind-time world transform of each
+    // joint (the rest pose without a mesh), column-major (glTF 2.0 5.28).
+    const std::vector<Eigen::Isometry3d> bind_ws = mesh_bind_world(clip);
     std::vector<float> inverse_bind;
     json joints = json::array();
     for (int r = 0; r < n; ++r) {
-        const Eigen::Matrix4d m = rest_ws[r].inverse().matrix();
+        const Eigen::Matrix4d m = bind_ws[r].inverse().matrix();
         for (int k = 0; k < 16; ++k) inverse_bind.push_back(static_cast<float>(m.data()[k]));
         joints.push_back(r + 1);
     }
@@ -216,22 +225,23 @@ Result<std::string> encode_glb(const Skeleton& skeleton, std::span<const Pose> f
                      {"joints", joints},
                      {"skeleton", 1},
                      {"inverseBindMatrices", bin.add(inverse_bind, 16)}}};
-    if (options.with_mesh) {
+    if (with_mesh) {
         // A skinned mesh node is a scene root without a transform: its
         // joints place it, and the glTF Validator warns otherwise
         // (NODE_SKINNED_MESH_NON_ROOT, NODE_SKINNED_MESH_LOCAL_TRANSFORMS).
-        doc["meshes"] = json::array({body_mesh(bin, skeleton, rig)});
-        doc["nodes"].push_back({{"name", "Body"}, {"mesh", 0}, {"skin", 0}});
+        doc["meshes"] = json::array({skinned_mesh(bin, doc, *clip.mesh, n)});
+        doc["nodes"].push_back({{"name", clip.mesh->name}, {"mesh", 0}, {"skin", 0}});
         doc["scenes"][0]["nodes"].push_back(n + 1);
     }
 
-    std::vector<float> times(frames.size());
-    for (std::size_t f = 0; f < frames.size(); ++f) times[f] = static_cast<float>(f / fps);
+    const std::size_t count = clip.frames.size();
+    std::vector<float> times(count);
+    for (std::size_t f = 0; f < count; ++f) times[f] = static_cast<float>(f / clip.fps);
     const int input = bin.add(times, 1, true);
     std::vector<std::vector<float>> rotation(n), translation(n);
     std::vector<Quat> previous(n, Quat::Identity());
-    for (std::size_t f = 0; f < frames.size(); ++f) {
-        const RigFrame frame = rig_frame(rig, skeleton, frames[f]);
+    for (std::size_t f = 0; f < count; ++f) {
+        const RigFrame& frame = clip.frames[f];
         for (int r = 0; r < n; ++r) {
             Quat q = frame.rotation[r].normalized();
             if (f > 0 && q.dot(previous[r]) < 0) q.coeffs() = -q.coeffs();  // continuous sign
@@ -249,14 +259,45 @@ Result<std::string> encode_glb(const Skeleton& skeleton, std::span<const Pose> f
         samplers.push_back({{"input", input}, {"output", output}, {"interpolation", "LINEAR"}});
     };
     for (int r = 0; r < n; ++r) {
-        if (rig.parents[r] < 0 || rig.humanoid_joint[r] == kHips)
-            channel(r, "translation", bin.add(translation[r], 3));
+        if (translation_animated(clip, r)) channel(r, "translation", bin.add(translation[r], 3));
         channel(r, "rotation", bin.add(rotation[r], 4));
     }
     doc["animations"] = {
         {{"name", options.clip_name}, {"samplers", samplers}, {"channels", channels}}};
     doc["buffers"] = {{{"byteLength", bin.bytes().size()}}};
     return glb(doc, bin.bytes());
+}
+
+}  // namespace
+
+Status GltfOptions::validate() const {
+    if (clip_name.empty() || clip_name.size() > 200)
+        return Error{cat("clip name '", clip_name, "': valid is 1 to 200 characters")};
+    return Status::success();
+}
+
+Result<std::string> encode_glb(const RigClip& clip, const GltfOptions& options) {
+    REACHDB_TRY(options.validate());
+    REACHDB_TRY(clip.validate());
+    if (options.with_root_joint) {
+        REACHDB_ASSIGN_OR_RETURN(const RigClip rooted, with_root_joint(clip));
+        return glb_of(rooted, options);
+    }
+    return glb_of(clip, options);
+}
+
+Status write_glb(const std::filesystem::path& path, const RigClip& clip,
+                 const GltfOptions& options) {
+    REACHDB_ASSIGN_OR_RETURN(auto bytes, encode_glb(clip, options));
+    return write_file_atomic(path, bytes);
+}
+
+Result<std::string> encode_glb(const Skeleton& skeleton, std::span<const Pose> frames, double fps,
+                               const GltfOptions& options) {
+    REACHDB_TRY(options.validate());
+    REACHDB_ASSIGN_OR_RETURN(const RigClip clip,
+                             humanoid_rig_clip(skeleton, frames, fps, options.with_mesh));
+    return encode_glb(clip, options);
 }
 
 Status write_glb(const std::filesystem::path& path, const Skeleton& skeleton,

@@ -1,8 +1,8 @@
 find_package(assimp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
-add_library(exporters_fbx_test_clip OBJECT test_clip.cpp)
-target_link_libraries(exporters_fbx_test_clip PUBLIC reachdb_core)
+add_library(exporters_fbx_test_clip OBJECT test_clip.cpp test_rig.cpp)
+target_link_libraries(exporters_fbx_test_clip PUBLIC reachdb_exporters)
 
 reachdb_add_tests(exporters_fbx_tests
   assimp_sampling.cpp
@@ -11,6 +11,7 @@ reachdb_add_tests(exporters_fbx_tests
   fbx_writer_test.cpp
   gltf_writer_test.cpp
   motion_poses_test.cpp
+  rig_writer_test.cpp
   $<TARGET_OBJECTS:exporters_fbx_test_clip>
   LIBS reachdb_exporters assimp::assimp nlohmann_json::nlohmann_json
 )
