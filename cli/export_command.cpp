@@ -31,6 +31,7 @@
 #include "db/query.hpp"
 #include "exporters/atomic_file.hpp"
 #include "exporters/bvh.hpp"
+#include "exporters/bvh_rig.hpp"
 #include "exporters/clip_names.hpp"
 #include "exporters/export_manifest.hpp"
 #include "exporters/export_rig.hpp"
@@ -129,18 +130,33 @@ Result<WrittenClip> write_imported(db::Library& lib, const db::MotionSummary& m,
         REACHDB_TRY(write_file_atomic(dir / w.clip.file, file.bytes));
         return w;
     }
-    auto poses = humanoid_poses(*clip);
-    if (!poses) {
-        w.skip_reason = cat("imported clip is not the reachdb 22-joint humanoid (",
-                            poses.error().message, "): only BVH export keeps it");
+    w.clip.fps = s.fps.value_or(fps);
+    w.clip.units = clip_units(s.format, s.preset);
+    if (auto poses = humanoid_poses(*clip)) {
+        const std::vector<Pose> frames = resample_poses(*poses, fps, w.clip.fps);
+        w.clip.frame_count = static_cast<int64_t>(frames.size());
+        REACHDB_TRY(write_clip(dir / w.clip.file, s.format, s.preset, s.bvh_root_offset,
+                               humanoid_skeleton_of(*clip), frames, w.clip.fps));
         return w;
     }
-    w.clip.fps = s.fps.value_or(fps);
-    const std::vector<Pose> frames = resample_poses(*poses, fps, w.clip.fps);
-    w.clip.frame_count = static_cast<int64_t>(frames.size());
-    w.clip.units = clip_units(s.format, s.preset);
-    REACHDB_TRY(write_clip(dir / w.clip.file, s.format, s.preset, s.bvh_root_offset,
-                           humanoid_skeleton_of(*clip), frames, w.clip.fps));
+    // Any other skeleton: its own joints and every channel (position channels
+    // below the root too), in the file's own axes.
+    RigClip rig = bvh_rig_clip(*clip);
+    rig.frames = resample_rig_frames(rig.frames, fps, w.clip.fps);
+    rig.fps = w.clip.fps;
+    w.clip.frame_count = static_cast<int64_t>(rig.frames.size());
+    w.clip.axes_unknown = true;
+    if (const Status valid = rig.validate(); !valid) {
+        w.skip_reason = cat("imported skeleton cannot be written: ", valid.error().message);
+        return w;
+    }
+    if (s.preset.root_joint && std::find(rig.rig.names.begin(), rig.rig.names.end(),
+                                         kRootJointName) != rig.rig.names.end()) {
+        w.skip_reason = cat("imported skeleton has a joint named '", kRootJointName,
+                            "': the preset's root joint needs the name");
+        return w;
+    }
+    REACHDB_TRY(write_clip(dir / w.clip.file, s.format, s.preset, s.bvh_root_offset, rig));
     return w;
 }
 

@@ -152,6 +152,24 @@ Result<RigClip> with_root_joint(RigClip clip) {
     return clip;
 }
 
+void turn_joint_frame(RigClip& clip, int r, const Quat& turn) {
+    ExportRig& rig = clip.rig;
+    const Quat undo = turn.conjugate();
+    rig.rest_rotation[r] = rig.rest_rotation[r] * turn;
+    for (RigFrame& f : clip.frames) f.rotation[r] = f.rotation[r] * turn;
+    for (int c = r + 1; c < rig.joint_count(); ++c) {
+        if (rig.parents[c] != r) continue;
+        rig.rest_offset_m[c] = undo * rig.rest_offset_m[c];
+        rig.rest_rotation[c] = undo * rig.rest_rotation[c];
+        for (RigFrame& f : clip.frames) {
+            f.translation_m[c] = undo * f.translation_m[c];
+            f.rotation[c] = undo * f.rotation[c];
+        }
+    }
+    if (!rig.end_site_m.empty() && rig.end_site_m[r]) rig.end_site_m[r] = undo * *rig.end_site_m[r];
+    if (clip.mesh && !clip.mesh->bind_ws.empty()) clip.mesh->bind_ws[r].rotate(turn);
+}
+
 std::vector<Vec3> rig_world_positions(const ExportRig& rig, const RigFrame& frame) {
     std::vector<Vec3> position(rig.names.size());
     std::vector<Quat> rotation(rig.names.size());

@@ -68,6 +68,11 @@ Result<RigClip> with_root_joint(RigClip clip);
 
 inline constexpr const char* kRootJointName = "root";
 
+// Joint r's frame turned by `turn` (its world orientation becomes world *
+// turn) with its children, End Site and bind pose expressed in the turned
+// frame: every joint's world position and the skinned mesh stay the same.
+void turn_joint_frame(RigClip& clip, int r, const Quat& turn);
+
 // World positions of every rig joint (metres), composed from a RigFrame.
 std::vector<Vec3> rig_world_positions(const ExportRig& rig, const RigFrame& frame);
 

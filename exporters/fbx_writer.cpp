@@ -290,6 +290,36 @@ class Builder {
     std::vector<std::int64_t> model_ids_;
 };
 
+// Blender's FBX importer aims each bone along its local +Y, as long as the
+// mean distance to its child bones, connects a child whose head lies at that
+// tail, and then drops the child's translation animation (a connected bone
+// cannot move). A joint with such a moving child gets its frame turned +90
+// degrees about X, as the root joint's is, so its +Y points away from the
+// child; world positions and the skin do not change.
+constexpr double kConnectRelTolerance = 1e-4;  // Blender compares to 1e-6 relative
+
+RigClip unconnected(RigClip clip) {
+    const ExportRig& rig = clip.rig;
+    for (int p = 0; p < rig.joint_count(); ++p) {
+        double length = 0;
+        int children = 0;
+        for (int c = p + 1; c < rig.joint_count(); ++c)
+            if (rig.parents[c] == p) {
+                length += rig.rest_offset_m[c].norm();
+                ++children;
+            }
+        if (children == 0) continue;
+        const Vec3 tail = Vec3::UnitY() * (length / children);
+        bool connects = false;
+        for (int c = p + 1; c < rig.joint_count(); ++c)
+            connects = connects ||
+                       (rig.parents[c] == p && translation_animated(clip, c) &&
+                        (rig.rest_offset_m[c] - tail).norm() <= kConnectRelTolerance * tail.norm());
+        if (connects) turn_joint_frame(clip, p, axis_rotation(0, kPi / 2));
+    }
+    return clip;
+}
+
 }  // namespace
 
 std::int64_t fbx_frame_time(std::int64_t frame, double fps) {
@@ -309,9 +339,10 @@ Status FbxOptions::validate() const {
 Result<std::string> encode_fbx(const RigClip& clip, const FbxOptions& options) {
     REACHDB_TRY(options.validate());
     REACHDB_TRY(clip.validate());
-    if (!options.with_root_joint) return encode_fbx_binary(Builder(clip, options).build());
-    REACHDB_ASSIGN_OR_RETURN(const RigClip rooted, with_root_joint(clip));
-    return encode_fbx_binary(Builder(rooted, options).build());
+    if (!options.with_root_joint)
+        return encode_fbx_binary(Builder(unconnected(clip), options).build());
+    REACHDB_ASSIGN_OR_RETURN(RigClip rooted, with_root_joint(clip));
+    return encode_fbx_binary(Builder(unconnected(std::move(rooted)), options).build());
 }
 
 Status write_fbx(const std::filesystem::path& path, const RigClip& clip,

@@ -192,13 +192,14 @@ def case_imported():
     out = fresh("imported-fbx")
     p = run(["export", LIB, "--source", "imported", "--format", "fbx", "--out", out])
     m = manifest(out)
-    if len(m["clips"]) != 1 or not m["clips"][0]["file"].startswith("imported_000009_demo"):
-        fail("the demo humanoid is written to FBX: %s" % m["clips"])
-    if len(m["skipped"]) != 1 or "not the reachdb 22-joint humanoid" not in m["skipped"][0]["reason"]:
-        fail("the mocap arm is skipped with a reason: %s" % m["skipped"])
-    if "motion 10 skipped" not in p.stderr:
-        fail("no skip message: %s" % p.stderr)
-    print("ok: imported BVH byte for byte; non-humanoid skipped: %s" % m["skipped"][0]["reason"])
+    files = [c["file"] for c in m["clips"]]
+    if len(files) != 2 or not files[0].startswith("imported_000009_demo") or \
+            not files[1].startswith("imported_000010_mocap_arm") or m["skipped"] or "skipped" in p.stderr:
+        fail("the demo humanoid and the mocap arm are written to FBX: %s, skipped %s" % (files, m["skipped"]))
+    # The mocap arm on its own skeleton, in the file's own axes (tests/mocap_cli reads such clips back).
+    if m["clips"][1]["axes"] is not None or m["clips"][0]["axes"] is None:
+        fail("imported clips' axes: %s" % [c["axes"] for c in m["clips"]])
+    print("ok: imported BVH byte for byte; humanoid and non-humanoid written to FBX: %s" % files)
 
 
 def case_presets():

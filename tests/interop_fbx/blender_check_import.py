@@ -3,7 +3,7 @@
 # one armature, one action spanning the clip's frames at its frame rate, and
 # every joint's world head position within 1 mm at the sample frames.
 #   blender -b --factory-startup --python-exit-code 1 --python blender_check_import.py -- \
-#       <file> <reference.json>
+#       <file> <reference.json> [<tolerance in metres>]
 import json
 import os
 import sys
@@ -25,9 +25,10 @@ def fail(message):
 
 def main():
     argv = sys.argv[sys.argv.index("--") + 1:]
-    if len(argv) != 2:
-        fail("usage: ... -- <file> <reference.json>")
-    path, reference_path = argv
+    if len(argv) not in (2, 3):
+        fail("usage: ... -- <file> <reference.json> [<tolerance in metres>]")
+    path, reference_path = argv[:2]
+    tolerance_m = float(argv[2]) if len(argv) == 3 else TOLERANCE_M
     with open(reference_path) as f:
         reference = json.load(f)[os.path.basename(path)]
     fps = reference["fps"]
@@ -86,7 +87,7 @@ def main():
             got = (head.x, head.z, -head.y)
             error = sum((g - e) ** 2 for g, e in zip(got, expected)) ** 0.5
             worst = max(worst, error)
-            if error > TOLERANCE_M:
+            if error > tolerance_m:
                 fail("frame %d joint %s at %s: expected %s (error %.6f m)" % (frame, name, got, expected, error))
     print("OK: %s: %d bones, frames %g..%g at %g fps, worst joint error %.3g m"
           % (os.path.basename(path), len(arm.pose.bones), start, end, scene_fps, worst))
