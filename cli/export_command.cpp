@@ -100,6 +100,14 @@ std::string file_name(const std::string& stem, ExportFormat f) {
     return cat(stem, ".", format_name(f));
 }
 
+// The skeleton of a clip of `joints` joints as written in the settings' format
+// (a preset's root joint is added in FBX and glb).
+ManifestSkeleton written_skeleton(std::size_t joints, bool humanoid, const ExportSettings& s) {
+    const bool root = s.preset.root_joint && s.format != ExportFormat::kBvh;
+    return {static_cast<int>(joints) + (root ? 1 : 0),
+            humanoid ? kHumanoidJointNames : kFileJointNames};
+}
+
 // A clip written into the staging folder, or skipped with the reason.
 struct WrittenClip {
     ManifestClip clip;
@@ -124,6 +132,8 @@ Result<WrittenClip> write_imported(db::Library& lib, const db::MotionSummary& m,
     if (std::abs(fps - std::round(fps)) < kWholeFpsTolerance) fps = std::round(fps);
     w.clip.fps = fps;
     w.clip.frame_count = static_cast<int64_t>(clip->frames.size());
+    auto poses = humanoid_poses(*clip);
+    w.clip.skeleton = written_skeleton(clip->joints.size(), poses.ok(), s);
     if (s.format == ExportFormat::kBvh) {
         // Written back as imported, byte for byte: no unit, axis or rate change.
         w.clip.axes_unknown = true;
@@ -132,7 +142,7 @@ Result<WrittenClip> write_imported(db::Library& lib, const db::MotionSummary& m,
     }
     w.clip.fps = s.fps.value_or(fps);
     w.clip.units = clip_units(s.format, s.preset);
-    if (auto poses = humanoid_poses(*clip)) {
+    if (poses) {
         const std::vector<Pose> frames = resample_poses(*poses, fps, w.clip.fps);
         w.clip.frame_count = static_cast<int64_t>(frames.size());
         REACHDB_TRY(write_clip(dir / w.clip.file, s.format, s.preset, s.bvh_root_offset,
@@ -174,6 +184,7 @@ Result<WrittenClip> write_generated(db::Library& lib, const db::MotionSummary& m
         return Error{cat("motion ", m.id, ": ", skeleton.error().message), skeleton.error().kind};
     WrittenClip w;
     w.clip.file = file_name(reach_clip_stem(m.id, m.height_m, m.velocity_mps, m.goal_ws), s.format);
+    w.clip.skeleton = written_skeleton(kJointCount, true, s);
     w.clip.fps = s.fps.value_or(motion.fps);
     const std::vector<Pose> frames =
         duration_s ? resample_to_count(

@@ -43,6 +43,8 @@ json clip_json(const ManifestClip& m) {
     c["frame_count"] = m.frame_count;
     c["units"] = m.units;
     c["axes"] = m.axes_unknown ? json(nullptr) : world_axes_json();
+    c["skeleton"] = {{"joint_count", m.skeleton.joint_count},
+                     {"joint_names", m.skeleton.joint_names}};
     c["metrics"] = metrics_json(m.metrics);
     c["import_settings"] = text_or_null(m.import_settings);
     if (!m.blend_coordinates.empty()) {

@@ -15,7 +15,8 @@ namespace reachdb {
 
 inline constexpr const char* kManifestName = "manifest.json";
 // 2: blend_space holds one or more blend spaces (issue 20); clips' import_settings.
-inline constexpr int kManifestVersion = 2;
+// 3: clips' skeleton (issue 18: imported clips of any skeleton in FBX and glb).
+inline constexpr int kManifestVersion = 3;
 
 // The frame every writer writes: Y up, the character facing +Z, its left on +X.
 nlohmann::ordered_json world_axes_json();
@@ -24,6 +25,14 @@ struct ManifestModel {
     int64_t id = 0;
     std::string name;  // empty when the library no longer has it
 };
+
+// The skeleton a clip is written on.
+struct ManifestSkeleton {
+    int joint_count = 0;      // joints in the file, a preset's root joint included
+    std::string joint_names;  // kHumanoidJointNames, or kFileJointNames: the imported file's own
+};
+inline constexpr const char* kHumanoidJointNames = "reachdb-humanoid";
+inline constexpr const char* kFileJointNames = "imported-file";
 
 struct ManifestClip {
     std::string file;
@@ -38,7 +47,8 @@ struct ManifestClip {
     double fps = 0;  // as written
     int64_t frame_count = 0;
     std::string units;          // "cm" or "m"
-    bool axes_unknown = false;  // written back byte for byte as imported: null
+    bool axes_unknown = false;  // written in the imported file's own axes: null
+    ManifestSkeleton skeleton;
     MotionMetrics metrics;
     std::vector<double> blend_coordinates;  // with a blend space only
     std::string blend_space;                // its name, with a blend space only

@@ -111,7 +111,7 @@ def case_blend_space():
          "--preset", "unity"])
     m = manifest(out)
     b = m["blend_space"]
-    if m["version"] != 2 or b["axes"] != ["height", "goal.y"] or b["split_by"] != [] or len(b["spaces"]) != 1:
+    if m["version"] != 3 or b["axes"] != ["height", "goal.y"] or b["split_by"] != [] or len(b["spaces"]) != 1:
         fail("one blend space of the whole grid: %s" % b)
     space = b["spaces"][0]
     axes = {a["name"]: a for a in space["axes"]}
@@ -199,6 +199,10 @@ def case_imported():
     # The mocap arm on its own skeleton, in the file's own axes (tests/mocap_cli reads such clips back).
     if m["clips"][1]["axes"] is not None or m["clips"][0]["axes"] is None:
         fail("imported clips' axes: %s" % [c["axes"] for c in m["clips"]])
+    skeletons = [c["skeleton"] for c in m["clips"]]
+    if skeletons != [{"joint_count": 22, "joint_names": "reachdb-humanoid"},
+                     {"joint_count": 6, "joint_names": "imported-file"}]:
+        fail("imported clips' skeletons: %s" % skeletons)
     print("ok: imported BVH byte for byte; humanoid and non-humanoid written to FBX: %s" % files)
 
 

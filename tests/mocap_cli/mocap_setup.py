@@ -187,6 +187,9 @@ def main():
         if manifest["skipped"] or len(manifest["clips"]) != 1:
             sys.exit("%s: the mocap clip is not written: %s" % (out, manifest["skipped"]))
         clip = manifest["clips"][0]
+        skeleton = {"joint_count": len(JOINTS) + (preset == "unreal"), "joint_names": "imported-file"}
+        if clip["skeleton"] != skeleton or clip["axes"] is not None:
+            sys.exit("%s: skeleton %s, axes %s" % (out, clip["skeleton"], clip["axes"]))
         step = FPS // (fps or FPS)
         if clip["fps"] != (fps or FPS) or clip["frame_count"] != (FRAMES - 1) // step + 1:
             sys.exit("%s: %s fps, %s frames" % (out, clip["fps"], clip["frame_count"]))
