@@ -38,7 +38,7 @@ Status write_clip(const std::filesystem::path& path, ExportFormat format,
             fo.units = preset.fbx_units == LengthUnit::kMetres ? FbxUnits::kMetres
                                                                : FbxUnits::kCentimetres;
             fo.clip_name = clip_name;
-            fo.with_mesh = preset.body_mesh;
+            fo.with_mesh = clip.mesh.has_value();
             fo.with_root_joint = preset.root_joint;
             return write_fbx(path, clip, fo);
         }
@@ -46,7 +46,7 @@ Status write_clip(const std::filesystem::path& path, ExportFormat format,
             GltfOptions go;
             go.clip_name = clip_name;
             go.with_root_joint = preset.root_joint;
-            go.with_mesh = preset.body_mesh;
+            go.with_mesh = clip.mesh.has_value();
             return write_glb(path, clip, go);
         }
     }

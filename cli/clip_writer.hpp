@@ -20,11 +20,12 @@ std::string_view clip_units(ExportFormat format, const ExportPreset& preset);
 
 // Writes the clip atomically (exporters/atomic_file.hpp); its name inside
 // FBX and glb files is the file's stem; root_offset is for BVH only. FBX and
-// glb carry the clip's mesh when the preset has body_mesh.
+// glb carry the clip's mesh when it has one (BVH has no mesh).
 Status write_clip(const std::filesystem::path& path, ExportFormat format,
                   const ExportPreset& preset, BvhRootOffset root_offset, const RigClip& clip);
 
-// The humanoid's poses as humanoid_rig_clip, then as above.
+// The humanoid's poses as humanoid_rig_clip, with the capsule body when the
+// preset has body_mesh, then as above.
 Status write_clip(const std::filesystem::path& path, ExportFormat format,
                   const ExportPreset& preset, BvhRootOffset root_offset, const Skeleton& skeleton,
                   std::span<const Pose> poses, double fps);

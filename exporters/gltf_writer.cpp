@@ -141,7 +141,10 @@ json skinned_mesh(BinBuilder& bin, json& doc, const SkinnedMesh& mesh, int joint
             normals.insert(normals.end(), {float(n.x()), float(n.y()), float(n.z())});
         }
         for (int k = 0; k < 4; ++k) {
-            joints.push_back(static_cast<std::uint16_t>(mesh.joint[v][k]));
+            // An unused slot names joint 0 (the Validator warns otherwise:
+            // ACCESSOR_JOINTS_USED_ZERO_WEIGHT).
+            const int joint = mesh.weight[v][k] > 0 ? mesh.joint[v][k] : 0;
+            joints.push_back(static_cast<std::uint16_t>(joint));
             weights.push_back(static_cast<float>(mesh.weight[v][k]));
         }
     }

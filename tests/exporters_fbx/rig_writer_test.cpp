@@ -213,3 +213,27 @@ TEST_CASE("bad rigs and meshes are refused with the reason", "[exporters][rig]")
     c.mesh->name = "chest";
     CHECK_THAT(message(c), Catch::Contains("is a joint's name too"));
 }
+
+TEST_CASE("rig frames resample over the same span, a joint's frame turns in place",
+          "[exporters][rig]") {
+    const RigClip clip = test::make_test_rig_clip(121, 120, 8, true);
+    const std::vector<RigFrame> at_50 = resample_rig_frames(clip.frames, 120, 50);
+    REQUIRE(at_50.size() == 51);  // 1 s at 50 fps
+    // Frame 1 at 50 fps is 2.4 source frames: 0.4 of the way from frame 2 to 3.
+    const Vec3 expected =
+        0.6 * clip.frames[2].translation_m[0] + 0.4 * clip.frames[3].translation_m[0];
+    CHECK((at_50[1].translation_m[0] - expected).norm() < 1e-12);
+    CHECK(at_50[1].rotation[2].angularDistance(
+              clip.frames[2].rotation[2].slerp(0.4, clip.frames[3].rotation[2])) < 1e-9);
+    CHECK(at_50.back().translation_m[4].isApprox(clip.frames.back().translation_m[4], 1e-12));
+
+    RigClip turned = clip;
+    turn_joint_frame(turned, 2, Quat(Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized())));
+    CHECK_FALSE(turned.rig.rest_rotation[2].isApprox(clip.rig.rest_rotation[2]));
+    for (std::size_t f = 0; f < clip.frames.size(); f += 30) {
+        const auto before = rig_world_positions(clip.rig, clip.frames[f]);
+        const auto after = rig_world_positions(turned.rig, turned.frames[f]);
+        for (int r = 0; r < clip.rig.joint_count(); ++r)
+            CHECK((after[r] - before[r]).norm() < 1e-12);
+    }
+}
