@@ -201,6 +201,19 @@ def main():
             "root_joint": preset == "unreal",
             "frames": {str(k): fk[k * step] for k in range(clip["frame_count"])},
         }
+    # A skeleton whose top joint is already named "root" (CMU's ASF name) keeps
+    # its name: skipped with the reason under the unreal preset's root joint.
+    rooted = os.path.join(work, "root_named.bvh")
+    with open(bvh) as f, open(rooted, "w") as out:
+        out.write(f.read().replace("ROOT Hips", "ROOT root", 1))
+    run(reachdb, "import", os.path.join(work, "root_named.db"), rooted)
+    out = os.path.join(work, "root_named_unreal")
+    p = run(reachdb, "export", os.path.join(work, "root_named.db"), "--format", "fbx", "--preset",
+            "unreal", "--out", out)
+    with open(os.path.join(out, "manifest.json")) as f:
+        skipped = json.load(f)["skipped"]
+    if len(skipped) != 1 or "joint named 'root'" not in skipped[0]["reason"] or "skipped" not in p.stderr:
+        sys.exit("a skeleton with a joint named root under the unreal preset: %s" % skipped)
     with open(os.path.join(work, "reference.json"), "w") as f:
         json.dump(reference, f)
     print("OK: %s imported and exported as %s" % (os.path.basename(bvh), ", ".join(sorted(reference))))
