@@ -33,6 +33,7 @@
 #include "db/query.hpp"
 #include "exporters/atomic_file.hpp"
 #include "exporters/bvh.hpp"
+#include "exporters/bvh_rig.hpp"
 #include "exporters/clip_names.hpp"
 #include "exporters/export_manifest.hpp"
 #include "exporters/export_rig.hpp"
@@ -103,6 +104,14 @@ std::string file_name(const std::string& stem, ExportFormat f) {
     return cat(stem, ".", format_name(f));
 }
 
+// The skeleton of a clip of `joints` joints as written in the settings' format
+// (a preset's root joint is added in FBX and glb).
+ManifestSkeleton written_skeleton(std::size_t joints, bool humanoid, const ExportSettings& s) {
+    const bool root = s.preset.root_joint && s.format != ExportFormat::kBvh;
+    return {static_cast<int>(joints) + (root ? 1 : 0),
+            humanoid ? kHumanoidJointNames : kFileJointNames};
+}
+
 // A clip written into the staging folder, or skipped with the reason.
 struct WrittenClip {
     ManifestClip clip;
@@ -127,24 +136,41 @@ Result<WrittenClip> write_imported(db::Library& lib, const db::MotionSummary& m,
     if (std::abs(fps - std::round(fps)) < kWholeFpsTolerance) fps = std::round(fps);
     w.clip.fps = fps;
     w.clip.frame_count = static_cast<int64_t>(clip->frames.size());
+    auto poses = humanoid_poses(*clip);
+    w.clip.skeleton = written_skeleton(clip->joints.size(), poses.ok(), s);
     if (s.format == ExportFormat::kBvh) {
         // Written back as imported, byte for byte: no unit, axis or rate change.
         w.clip.axes_unknown = true;
         REACHDB_TRY(write_file_atomic(dir / w.clip.file, file.bytes));
         return w;
     }
-    auto poses = humanoid_poses(*clip);
-    if (!poses) {
-        w.skip_reason = cat("imported clip is not the reachdb 22-joint humanoid (",
-                            poses.error().message, "): only BVH export keeps it");
+    w.clip.fps = s.fps.value_or(fps);
+    w.clip.units = clip_units(s.format, s.preset);
+    if (poses) {
+        const std::vector<Pose> frames = resample_poses(*poses, fps, w.clip.fps);
+        w.clip.frame_count = static_cast<int64_t>(frames.size());
+        REACHDB_TRY(write_clip(dir / w.clip.file, s.format, s.preset, s.bvh_root_offset,
+                               humanoid_skeleton_of(*clip), frames, w.clip.fps));
         return w;
     }
-    w.clip.fps = s.fps.value_or(fps);
-    const std::vector<Pose> frames = resample_poses(*poses, fps, w.clip.fps);
-    w.clip.frame_count = static_cast<int64_t>(frames.size());
-    w.clip.units = clip_units(s.format, s.preset);
-    REACHDB_TRY(write_clip(dir / w.clip.file, s.format, s.preset, s.bvh_root_offset,
-                           humanoid_skeleton_of(*clip), frames, w.clip.fps));
+    // Any other skeleton: its own joints and every channel (position channels
+    // below the root too), in the file's own axes.
+    RigClip rig = bvh_rig_clip(*clip);
+    rig.frames = resample_rig_frames(rig.frames, fps, w.clip.fps);
+    rig.fps = w.clip.fps;
+    w.clip.frame_count = static_cast<int64_t>(rig.frames.size());
+    w.clip.axes_unknown = true;
+    if (const Status valid = rig.validate(); !valid) {
+        w.skip_reason = cat("imported skeleton cannot be written: ", valid.error().message);
+        return w;
+    }
+    if (s.preset.root_joint && std::find(rig.rig.names.begin(), rig.rig.names.end(),
+                                         kRootJointName) != rig.rig.names.end()) {
+        w.skip_reason = cat("imported skeleton has a joint named '", kRootJointName,
+                            "': the preset's root joint needs the name");
+        return w;
+    }
+    REACHDB_TRY(write_clip(dir / w.clip.file, s.format, s.preset, s.bvh_root_offset, rig));
     return w;
 }
 
@@ -162,6 +188,7 @@ Result<WrittenClip> write_generated(db::Library& lib, const db::MotionSummary& m
         return Error{cat("motion ", m.id, ": ", skeleton.error().message), skeleton.error().kind};
     WrittenClip w;
     w.clip.file = file_name(reach_clip_stem(m.id, m.height_m, m.velocity_mps, m.goal_ws), s.format);
+    w.clip.skeleton = written_skeleton(kJointCount, true, s);
     w.clip.fps = s.fps.value_or(motion.fps);
     const std::vector<Pose> frames =
         duration_s ? resample_to_count(
