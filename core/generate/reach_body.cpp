@@ -1,8 +1,7 @@
-#include "core/generate/reach_body.hpp"
-
 #include <algorithm>
 #include <cmath>
 
+#include "core/generate/skeleton_body.hpp"
 #include "core/generate/two_bone_ik.hpp"
 #include "core/joint_limits.hpp"
 #include "core/postures.hpp"
@@ -34,11 +33,14 @@ Status PelvisTravel::validate() const {
 }
 
 Result<ReachBody> make_reach_body(double height_m, const PelvisTravel& travel) {
+    REACHDB_ASSIGN_OR_RETURN(auto skeleton, make_skeleton(height_m));
+    return make_reach_body(skeleton, travel);
+}
+
+Result<ReachBody> make_reach_body(const Skeleton& skeleton, const PelvisTravel& travel) {
     REACHDB_TRY(travel.validate());
-    auto skeleton = make_skeleton(height_m);
-    REACHDB_TRY(skeleton);
     ReachBody b;
-    b.skeleton = *skeleton;
+    b.skeleton = skeleton;
     const Skeleton& s = b.skeleton;
     const double h = s.height_m;
     b.capsules = make_body_capsules(s);

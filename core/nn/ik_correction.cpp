@@ -4,6 +4,7 @@
 
 #include "core/generate/clearance.hpp"
 #include "core/generate/reach_generator.hpp"
+#include "core/generate/skeleton_body.hpp"
 #include "core/joint_limits.hpp"
 #include "core/limit_projection.hpp"
 
@@ -418,7 +419,7 @@ CorrectorFactory make_ik_corrector(const IkOptions& options) {
     return [options](const Skeleton& skeleton,
                      const ReachParams& params) -> Result<std::unique_ptr<MotionCorrector>> {
         REACHDB_TRY(options.validate());
-        REACHDB_ASSIGN_OR_RETURN(auto body, make_reach_body(skeleton.height_m));
+        REACHDB_ASSIGN_OR_RETURN(auto body, make_reach_body(skeleton));
         return std::unique_ptr<MotionCorrector>(new IkCorrector(std::move(body), params, options));
     };
 }

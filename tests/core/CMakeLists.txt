@@ -6,6 +6,7 @@ reachdb_add_tests(core_tests
   joint_limits_test.cpp
   pose_test.cpp
   resample_test.cpp
+  retarget_test.cpp
   result_test.cpp
   skeleton_test.cpp
   utf8_test.cpp
