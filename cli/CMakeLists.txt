@@ -11,6 +11,7 @@ add_executable(reachdb
   motion_filter_options.cpp
   motion_output.cpp
   query_command.cpp
+  character_clip.cpp
   clip_writer.cpp
   export_command.cpp
   preview_command.cpp

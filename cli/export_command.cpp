@@ -16,6 +16,7 @@
 
 #include "cli/blend_space.hpp"
 #include "cli/blend_space_json.hpp"
+#include "cli/character_clip.hpp"
 #include "cli/clip_writer.hpp"
 #include "cli/commands.hpp"
 #include "cli/export_preset.hpp"
@@ -57,6 +58,7 @@ struct ExportOptions {
     std::string bvh_root_offset = "zero";
     bool force = false;
     bool normalize_time = false;
+    CharacterCli character;
 };
 
 struct ExportSettings {
@@ -66,6 +68,7 @@ struct ExportSettings {
     std::vector<BlendAxis> blend_axes;
     BvhRootOffset bvh_root_offset = BvhRootOffset::kZero;
     bool normalize_time = false;  // each blend space's clips resampled to its mean duration
+    std::optional<LoadedCharacter> character;  // --character: clips on the user's skeleton
 };
 
 ExportSettings to_settings(const ExportOptions& o) {
@@ -92,6 +95,7 @@ ExportSettings to_settings(const ExportOptions& o) {
             Error{"--normalize-time needs --blend-space: it resamples the clips of each blend "
                   "space to one duration"});
     s.normalize_time = o.normalize_time;
+    s.character = load_character(o.character);
     return s;
 }
 
@@ -103,12 +107,19 @@ std::string file_name(const std::string& stem, ExportFormat f) {
 struct WrittenClip {
     ManifestClip clip;
     std::optional<std::string> skip_reason;
+    std::optional<MotionMetrics> metrics;  // measured on the character, over the library's
 };
 
 Result<WrittenClip> write_imported(db::Library& lib, const db::MotionSummary& m,
                                    const ExportSettings& s, const fs::path& dir) {
-    REACHDB_ASSIGN_OR_RETURN(auto file, db::read_imported_file(lib, m.id));
     WrittenClip w;
+    if (s.character) {
+        w.skip_reason =
+            "imported clips have no reach goal to re-solve: --character retargets "
+            "reachdb's motions only";
+        return w;
+    }
+    REACHDB_ASSIGN_OR_RETURN(auto file, db::read_imported_file(lib, m.id));
     w.clip.file = file_name(imported_clip_stem(m.id, file.file_name), s.format);
     auto clip = parse_bvh(file.bytes, 0.01);
     if (!clip)
@@ -150,7 +161,9 @@ Result<WrittenClip> write_generated(db::Library& lib, const db::MotionSummary& m
                                     const ExportSettings& s, const fs::path& dir,
                                     std::optional<double> duration_s) {
     REACHDB_ASSIGN_OR_RETURN(auto stored, db::read_motion(lib, m.id));
-    const Motion& motion = stored.record.motion;
+    // On a character: re-solved on its proportions, its metrics measured there.
+    const Motion motion =
+        s.character ? on_character(*s.character, stored.record.motion) : stored.record.motion;
     auto poses = motion_poses(motion);
     if (!poses) return Error{cat("motion ", m.id, ": ", poses.error().message), poses.error().kind};
     auto skeleton = make_skeleton(motion.params.height_m);
@@ -165,6 +178,12 @@ Result<WrittenClip> write_generated(db::Library& lib, const db::MotionSummary& m
                    : resample_poses(*poses, motion.fps, w.clip.fps);
     w.clip.frame_count = static_cast<int64_t>(frames.size());
     w.clip.units = clip_units(s.format, s.preset);
+    if (s.character) {
+        w.metrics = motion.metrics;
+        REACHDB_TRY(write_character_clip(dir / w.clip.file, s.format, s.preset, *s.character,
+                                         frames, w.clip.fps));
+        return w;
+    }
     REACHDB_TRY(write_clip(dir / w.clip.file, s.format, s.preset, s.bvh_root_offset, *skeleton,
                            frames, w.clip.fps));
     return w;
@@ -267,6 +286,7 @@ void run_export(const ExportOptions& o, const MotionFilterOptions& filters) {
             continue;
         }
         describe(w.clip, lib, m, model_names);
+        if (w.metrics) w.clip.metrics = *w.metrics;
         if (space) {
             for (BlendAxis a : settings.blend_axes)
                 w.clip.blend_coordinates.push_back(axis_value(a, m));
@@ -291,6 +311,7 @@ void run_export(const ExportOptions& o, const MotionFilterOptions& filters) {
     manifest.units = clip_units(settings.format, settings.preset);
     manifest.fps = settings.fps;
     manifest.sweeps = sweeps_of(lib, manifest.clips);
+    if (settings.character) manifest.character = settings.character->manifest;
     if (!settings.blend_axes.empty())
         manifest.blend_space =
             blend_space_json(settings.blend_axes, spaces, clip_files, settings.normalize_time);
@@ -329,6 +350,7 @@ void add_export_command(CLI::App& app) {
                   "Resample the clips of each blend space to its mean duration (engines that "
                   "blend at absolute time, Godot 3)");
     cmd->add_flag("--force", o->force, "Replace files of the same names in --out");
+    add_character_options(cmd, o->character);
     auto filters = add_motion_filter_options(cmd);
     cmd->callback([o, filters] { run_export(*o, *filters); });
 }

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <optional>
 
+#include "cli/character_clip.hpp"
 #include "cli/clip_request.hpp"
 #include "cli/commands.hpp"
 #include "cli/model_option.hpp"
@@ -14,6 +15,7 @@
 #include "db/model_registry.hpp"
 #include "db/motion_store.hpp"
 #include "exporters/model_file.hpp"
+#include "exporters/motion_poses.hpp"
 
 namespace reachdb::cli {
 
@@ -25,10 +27,15 @@ struct SynthCli {
     std::string model;
     ClipRequestCli clip;
     std::string library;
+    CharacterCli character;
 };
 
 void run_synth(const SynthCli& cli) {
-    const ClipRequest request = clip_request(cli.clip);
+    // The character first: its height is the request's.
+    const std::optional<LoadedCharacter> character = load_character(cli.character);
+    ClipRequestCli clip = cli.clip;
+    if (character) clip.height_m = character->proxy.skeleton.height_m;
+    const ClipRequest request = clip_request(clip);
 
     // The library before any work: a refused library writes no clip.
     std::optional<NewLibraryGuard> guard;
@@ -54,7 +61,14 @@ void run_synth(const SynthCli& cli) {
         record.model_id = unwrap(db::register_model(*lib, cli.model, chain));
         stored = unwrap(db::insert_motions_in_transaction(*lib, std::span(&record, 1))).front();
     }
-    write_clip_of(cli.clip, request, *m.motion);
+    if (character) {
+        const Motion on = on_character(*character, *m.motion);
+        check(write_character_clip(cli.clip.out, request.format, default_preset(), *character,
+                                   unwrap(motion_poses(on)), on.fps));
+        report_character(*character, on);
+    } else {
+        write_clip_of(cli.clip, request, *m.motion);
+    }
     if (txn) {
         if (Status committed = txn->commit(); !committed) {
             std::error_code ec;
@@ -77,6 +91,7 @@ void add_synth_command(CLI::App& app) {
     add_clip_request_options(cmd, o->clip, "the network's motion");
     cmd->add_option("--library", o->library,
                     "Also store the motion in this library (created when missing)");
+    add_character_options(cmd, o->character)->excludes(cmd->get_option("--height"));
     cmd->callback([o] {
         o->model = model_or_default(o->model);
         run_synth(*o);

@@ -8,6 +8,8 @@ add_library(reachdb_exporters
   body_mesh.cpp
   bvh.cpp
   bvh_humanoid.cpp
+  character_reader.cpp
+  mapping_file.cpp
   clip_names.cpp
   export_manifest.cpp
   godot_import.cpp
@@ -22,7 +24,10 @@ add_library(reachdb_exporters
   staged_folder.cpp
 )
 find_package(nlohmann_json 3 REQUIRED)
-target_link_libraries(reachdb_exporters PUBLIC reachdb_core reachdb_nn nlohmann_json::nlohmann_json)
+# Assimp reads users' characters (character_reader.cpp).
+find_package(assimp REQUIRED)
+target_link_libraries(reachdb_exporters PUBLIC reachdb_core reachdb_nn nlohmann_json::nlohmann_json
+  PRIVATE assimp::assimp)
 
 # reachdb_preview: PNG pictures of motions (cairo), for docs and inspection.
 find_package(PkgConfig REQUIRED)

@@ -58,6 +58,18 @@ json world_axes_json() {
     return {{"up", "+Y"}, {"forward", "+Z"}, {"left", "+X"}, {"handedness", "right"}};
 }
 
+json character_json(const ManifestCharacter& c) {
+    json joints = json::object();
+    for (const auto& [joint, bone] : c.joints) joints[joint] = text_or_null(bone);
+    return {{"file", c.file},
+            {"sha256", c.sha256},
+            {"mapping_file", text_or_null(c.mapping_file)},
+            {"convention", c.convention},
+            {"reach_point", c.reach_point},
+            {"height_m", c.height_m},
+            {"joints", std::move(joints)}};
+}
+
 json manifest_json(const ExportManifest& m) {
     json out;
     out["format"] = "reachdb-export";
@@ -86,6 +98,7 @@ json manifest_json(const ExportManifest& m) {
     }
     out["sweeps"] = std::move(sweeps);
     if (!m.blend_space.is_null()) out["blend_space"] = m.blend_space;
+    if (m.character) out["character"] = character_json(*m.character);
     return out;
 }
 

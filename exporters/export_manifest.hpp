@@ -55,6 +55,18 @@ struct ManifestSweep {
     std::string name, description, config_json;  // config as stored (JSON, else kept as text)
 };
 
+// The user's character the clips are on (--character, docs/retarget.md).
+struct ManifestCharacter {
+    std::string file, sha256;  // as given; hex SHA-256 of its bytes
+    std::string mapping_file;  // --mapping, empty: null
+    std::string convention;    // the naming convention the bones matched
+    std::string reach_point;   // "palm" or "hand-end"
+    double height_m = NAN;     // the body height the reach was solved for
+    // Every reachdb joint and the bone that plays it, "" for none (null).
+    std::vector<std::pair<std::string, std::string>> joints;
+};
+nlohmann::ordered_json character_json(const ManifestCharacter& character);
+
 struct ExportManifest {
     std::string created_at, library, clip_format;
     std::string preset, preset_note;  // empty: null
@@ -64,6 +76,7 @@ struct ExportManifest {
     std::vector<ManifestSkipped> skipped;
     std::vector<ManifestSweep> sweeps;
     nlohmann::ordered_json blend_space;  // null without --blend-space (cli/blend_space_json.hpp)
+    std::optional<ManifestCharacter> character;  // written only with --character
 };
 
 nlohmann::ordered_json manifest_json(const ExportManifest& manifest);

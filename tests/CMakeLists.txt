@@ -41,6 +41,7 @@ add_subdirectory(failure_cli)
 add_subdirectory(generate_cli)
 add_subdirectory(godot)
 add_subdirectory(models)
+add_subdirectory(retarget_cli)
 add_subdirectory(sweep_cli)
 add_subdirectory(train_cli)
 

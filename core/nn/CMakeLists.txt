@@ -21,5 +21,6 @@ add_library(reachdb_nn
 target_link_libraries(reachdb_nn PUBLIC reachdb_core reachdb_generate OpenMP::OpenMP_CXX)
 
 # The synthesis post-processing on the generator's whole-body IK.
-add_library(reachdb_nn_ik ik_correction.cpp measured_synthesis.cpp synthesis_evaluation.cpp)
+add_library(reachdb_nn_ik character_resolve.cpp ik_correction.cpp measured_synthesis.cpp
+  synthesis_evaluation.cpp)
 target_link_libraries(reachdb_nn_ik PUBLIC reachdb_nn reachdb_generate)

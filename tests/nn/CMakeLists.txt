@@ -1,4 +1,5 @@
 reachdb_add_tests(nn_tests
+  character_resolve_test.cpp
   chain_test.cpp
   hand_loss_test.cpp
   keyframe_spline_test.cpp
