@@ -8,6 +8,7 @@ add_library(reachdb_exporters
   body_mesh.cpp
   bvh.cpp
   bvh_humanoid.cpp
+  bvh_rig.cpp
   character_reader.cpp
   mapping_file.cpp
   clip_names.cpp
@@ -18,9 +19,11 @@ add_library(reachdb_exporters
   fbx_scene.cpp
   fbx_writer.cpp
   gltf_writer.cpp
+  humanoid_rig.cpp
   model_file.cpp
   motion_poses.cpp
   owned_temp.cpp
+  skinned_mesh.cpp
   staged_folder.cpp
 )
 find_package(nlohmann_json 3 REQUIRED)
