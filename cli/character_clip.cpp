@@ -10,7 +10,10 @@
 #include "core/text.hpp"
 #include "db/sha256.hpp"
 #include "exporters/atomic_file.hpp"
+#include "exporters/bvh_rig.hpp"
 #include "exporters/character_reader.hpp"
+#include "exporters/fbx_writer.hpp"
+#include "exporters/gltf_writer.hpp"
 #include "exporters/mapping_file.hpp"
 
 namespace reachdb::cli {
@@ -25,55 +28,39 @@ std::string file_sha256(const std::string& path) {
     return db::sha256_hex(bytes.str());
 }
 
-// BVH of any hierarchy: each bone's OFFSET its rest translation, rotations
-// (ZXY) its local rotation whole (BVH has no rest rotation), position
-// channels on the top bones and on the bone that carries the hips, whose
-// OFFSET is then 0 0 0 so that readers that replace OFFSET by the channels
-// (Blender, Assimp) and those that add them (three.js) agree (docs/bvh.md).
-BvhClip character_bvh(const CharacterProxy& proxy, std::span<const Pose> poses, double fps,
-                      BvhUnits units) {
-    const CharacterRig& rig = proxy.rig;
-    const double per_m = 1.0 / metres_per_unit(units);
-    BvhClip clip;
-    clip.metres_per_unit = metres_per_unit(units);
-    clip.frame_time_s = 1.0 / fps;
-    for (int b = 0; b < rig.bone_count(); ++b) {
-        BvhJoint j;
-        j.name = rig.names[std::size_t(b)];
-        j.parent = rig.parents[std::size_t(b)];
-        j.offset = rig.rest_translation_m[std::size_t(b)] * per_m;
-        if (j.parent < 0 || b == proxy.mapping.bone[kHips]) {
-            j.channels = {BvhChannel::kXposition, BvhChannel::kYposition, BvhChannel::kZposition};
-            j.offset = Vec3::Zero();
+// The clip on the character's own bones: its rig, one frame per pose.
+RigClip character_rig_clip(const LoadedCharacter& c, std::span<const Pose> poses, double fps) {
+    const CharacterRig& rig = c.proxy.rig;
+    RigClip clip;
+    clip.rig.names = rig.names;
+    clip.rig.parents = rig.parents;
+    clip.rig.rest_offset_m = rig.rest_translation_m;
+    clip.rig.rest_rotation = rig.rest_rotation;
+    clip.fps = fps;
+    clip.mesh = c.mesh;
+    for (const Pose& pose : poses) {
+        RigFrame f;
+        for (const RigTransform& t : character_pose(c.proxy, pose)) {
+            f.translation_m.push_back(t.translation_m);
+            f.rotation.push_back(t.rotation);
         }
-        for (BvhChannel c :
-             {BvhChannel::kZrotation, BvhChannel::kXrotation, BvhChannel::kYrotation})
-            j.channels.push_back(c);
-        clip.joints.push_back(std::move(j));
-    }
-    std::vector<Vec3> previous(rig.names.size(), Vec3::Zero());
-    for (std::size_t f = 0; f < poses.size(); ++f) {
-        const std::vector<RigTransform> local = character_pose(proxy, poses[f]);
-        std::vector<double> values;
-        for (std::size_t b = 0; b < local.size(); ++b) {
-            if (clip.joints[b].channels.size() == 6)
-                for (int k = 0; k < 3; ++k) values.push_back(local[b].translation_m[k] * per_m);
-            // R = Rz * Rx * Ry; the representative nearest the previous frame's.
-            Vec3 zxy = local[b].rotation.toRotationMatrix().eulerAngles(2, 0, 1);
-            const Vec3 flipped(zxy[0] + kPi, kPi - zxy[1], zxy[2] + kPi);
-            auto unwrap_near = [&](Vec3 a) {
-                for (int k = 0; k < 3; ++k)
-                    a[k] -= 2 * kPi * std::round((a[k] - previous[b][k]) / (2 * kPi));
-                return a;
-            };
-            const Vec3 a = unwrap_near(zxy), c = unwrap_near(flipped);
-            zxy = f == 0 || (a - previous[b]).norm() <= (c - previous[b]).norm() ? a : c;
-            previous[b] = zxy;
-            for (int k = 0; k < 3; ++k) values.push_back(rad_to_deg(zxy[k]));
-        }
-        clip.frames.push_back(std::move(values));
+        clip.frames.push_back(std::move(f));
     }
     return clip;
+}
+
+// The file's mesh (with a bind transform per bone, as read_character gives
+// it) turned into reachdb's axes with the rig.
+std::optional<SkinnedMesh> in_reachdb_axes(std::optional<SkinnedMesh> mesh,
+                                           const RigTransform& to_reachdb) {
+    if (!mesh) return mesh;
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.linear() = to_reachdb.rotation.toRotationMatrix();
+    t.translation() = to_reachdb.translation_m;
+    for (Vec3& p : mesh->position_m) p = t * p;
+    for (Vec3& n : mesh->normal) n = to_reachdb.rotation * n;
+    for (Eigen::Isometry3d& b : mesh->bind_ws) b = t * b;
+    return mesh;
 }
 
 }  // namespace
@@ -99,7 +86,8 @@ std::optional<LoadedCharacter> load_character(const CharacterCli& cli) {
     const ReachPoint point = unwrap(parse_reach_point(cli.reach_point));
     std::vector<MappingOverride> overrides;
     if (!cli.mapping.empty()) overrides = unwrap(read_mapping_file(cli.mapping));
-    const CharacterRig rig = unwrap(read_character(cli.file));
+    Character file = unwrap(read_character(cli.file));
+    const CharacterRig& rig = file.rig;
     auto mapping = map_joints(rig, overrides);
     if (!mapping) fail(Error{cat(printable(cli.file), ": ", mapping.error().message)});
     auto proxy = make_character_proxy(rig, *mapping, point);
@@ -107,7 +95,8 @@ std::optional<LoadedCharacter> load_character(const CharacterCli& cli) {
     std::cout << printable(cli.file) << ": " << rig.bone_count() << " bones, "
               << proxy->skeleton.height_m << " m tall\n"
               << mapping_table(rig, *mapping);
-    LoadedCharacter c{std::move(*proxy), {}};
+    std::optional<SkinnedMesh> mesh = in_reachdb_axes(std::move(file.mesh), proxy->to_reachdb);
+    LoadedCharacter c{std::move(*proxy), std::move(mesh), {}};
     ManifestCharacter& m = c.manifest;
     m.file = cli.file;
     m.sha256 = file_sha256(cli.file);
@@ -138,19 +127,34 @@ void report_character(const LoadedCharacter& character, const Motion& on) {
 Status write_character_clip(const std::filesystem::path& path, ExportFormat format,
                             const ExportPreset& preset, const LoadedCharacter& character,
                             std::span<const Pose> poses, double fps) {
+    const RigClip clip = character_rig_clip(character, poses, fps);
     switch (format) {
         case ExportFormat::kBvh: {
             const BvhUnits units = preset.bvh_units == LengthUnit::kMetres ? BvhUnits::kMetres
                                                                            : BvhUnits::kCentimetres;
-            return write_file_atomic(path,
-                                     format_bvh(character_bvh(character.proxy, poses, fps, units)));
+            // The hips bone's position channels hold its whole translation; its
+            // OFFSET 0 0 0, as the top joints', so that readers that add OFFSET
+            // and channels (three.js) agree with those that replace (docs/bvh.md).
+            RigClip bvh = clip;
+            bvh.rig.rest_offset_m[std::size_t(character.proxy.mapping.bone[kHips])] = Vec3::Zero();
+            return write_file_atomic(path, format_bvh(rig_bvh_clip(bvh, units)));
         }
-        case ExportFormat::kFbx:
-        case ExportFormat::kGlb:
-            break;
+        case ExportFormat::kFbx: {
+            FbxOptions fo;
+            fo.units = preset.fbx_units == LengthUnit::kMetres ? FbxUnits::kMetres
+                                                               : FbxUnits::kCentimetres;
+            fo.clip_name = path.stem().string();
+            fo.with_mesh = clip.mesh.has_value();
+            return write_fbx(path, clip, fo);
+        }
+        case ExportFormat::kGlb: {
+            GltfOptions go;
+            go.clip_name = path.stem().string();
+            go.with_mesh = clip.mesh.has_value();
+            return write_glb(path, clip, go);
+        }
     }
-    return unsupported_error(
-        cat(format_name(format), " clips on a character are not written by this build: use .bvh"));
+    return Error{"unknown clip format"};
 }
 
 }  // namespace reachdb::cli

@@ -12,8 +12,8 @@
 #include "cli/export_preset.hpp"
 #include "core/motion.hpp"
 #include "core/retarget.hpp"
-#include "exporters/bvh.hpp"
 #include "exporters/export_manifest.hpp"
+#include "exporters/skinned_mesh.hpp"
 
 namespace reachdb::cli {
 
@@ -26,7 +26,8 @@ CLI::Option* add_character_options(CLI::App* cmd, CharacterCli& o);
 
 struct LoadedCharacter {
     CharacterProxy proxy;
-    ManifestCharacter manifest;  // file, SHA-256, mapping file, the mapping, reach point
+    std::optional<SkinnedMesh> mesh;  // the character's skin, in reachdb's axes (proxy.rig's)
+    ManifestCharacter manifest;       // file, SHA-256, mapping file, the mapping, reach point
 };
 
 // Reads, maps and checks the character before any file is written, and
@@ -40,7 +41,9 @@ Motion on_character(const LoadedCharacter& character, const Motion& motion);
 void report_character(const LoadedCharacter& character, const Motion& on);
 
 // The clip of poses of the character's proxy (already re-solved), written
-// on the character's own skeleton in the format and units of the preset.
+// on the character's own skeleton, with its skinned mesh in FBX and glb, in
+// the format and units of the preset. The character's hierarchy is written
+// as it is: the preset's ground-level root joint is not added.
 Status write_character_clip(const std::filesystem::path& path, ExportFormat format,
                             const ExportPreset& preset, const LoadedCharacter& character,
                             std::span<const Pose> poses, double fps);

@@ -9,6 +9,7 @@ find_program(BLENDER blender REQUIRED)
 
 set(chars ${CMAKE_CURRENT_BINARY_DIR}/characters)
 set(clips ${CMAKE_CURRENT_BINARY_DIR}/clips)
+file(MAKE_DIRECTORY ${clips})
 set(reachdb $<TARGET_FILE:reachdb>)
 add_test(NAME retarget:make-characters
   COMMAND ${BLENDER} -b --factory-startup --python-exit-code 1
@@ -30,7 +31,7 @@ set(cases
   "ue5.fbx|hand_r|foot_l,foot_r"
   "ue5.glb|hand_r|foot_l,foot_r"
   "cmu.bvh|RightHand|LeftFoot,RightFoot")
-set(formats bvh)
+set(formats bvh fbx glb)
 set(checks "")
 foreach(case ${cases})
   string(REPLACE "|" ";" parts "${case}")
@@ -45,7 +46,7 @@ foreach(case ${cases})
               --goal=${goal} --fps ${fps} -o ${clip})
     set_tests_properties(retarget:synth:${character}:${format} PROPERTIES
       FIXTURES_REQUIRED retarget_characters FIXTURES_SETUP retarget_clips
-      PASS_REGULAR_EXPRESSION "RightForeArm +->  [^\n]+\n.*hand to goal")
+      PASS_REGULAR_EXPRESSION "on [^ ]+: hand to goal")
     add_test(NAME retarget:assimp:${character}:${format}
       COMMAND assimp_check_retarget ${clip} ${hand} ${goal} ${feet})
     set_tests_properties(retarget:assimp:${character}:${format} PROPERTIES
@@ -69,6 +70,15 @@ add_test(NAME retarget:threejs
           ${CMAKE_CURRENT_BINARY_DIR}/checks.json)
 set_tests_properties(retarget:threejs PROPERTIES FIXTURES_REQUIRED retarget_clips TIMEOUT 300
   PASS_REGULAR_EXPRESSION "OK: " FAIL_REGULAR_EXPRESSION "FAILED")
+
+# export --character: a library motion in the three formats, the manifest
+# against the schema, each clip read back by Assimp.
+add_test(NAME retarget:export
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/export_character.py ${reachdb}
+          $<TARGET_FILE:assimp_check_retarget> ${PROJECT_SOURCE_DIR}/schemas/export-manifest.schema.json
+          ${chars} ${CMAKE_CURRENT_BINARY_DIR}/export)
+set_tests_properties(retarget:export PROPERTIES FIXTURES_REQUIRED retarget_characters TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "OK: export --character" FAIL_REGULAR_EXPRESSION "FAILED|Traceback")
 
 # The forearm no convention names: refused with the missing joint and the
 # name expected, then mapped by a file.
