@@ -228,8 +228,9 @@ Result<Character> read_character(const std::filesystem::path& path) {
     if (!std::ifstream(path, std::ios::binary)) return io_error(cat(shown, ": cannot be opened"));
     Assimp::Importer importer;
     importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, false);
-    const aiScene* scene =
-        importer.ReadFile(path.string(), aiProcess_ValidateDataStructure | aiProcess_Triangulate);
+    // Assimp makes a mesh of bone shapes for a skeleton without one (BVH): no skin of the user's.
+    importer.SetPropertyBool(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, true);
+    const aiScene* scene = importer.ReadFile(path.string(), aiProcess_Triangulate);
     if (!scene || !scene->mRootNode)
         return corrupt_error(cat(shown, ": Assimp cannot read it: ", importer.GetErrorString()));
     Walker w;

@@ -51,7 +51,12 @@ foreach(case ${cases})
       COMMAND assimp_check_retarget ${clip} ${hand} ${goal} ${feet})
     set_tests_properties(retarget:assimp:${character}:${format} PROPERTIES
       FIXTURES_REQUIRED retarget_clips PASS_REGULAR_EXPRESSION "OK")
-    string(APPEND checks "${sep}{\"clip\": \"${clip}\", \"hand\": \"${hand}\", \"goal\": ${goal_json}, \"feet\": [\"${feet_json}\"], \"fps\": ${fps}}")
+    # The skin travels with the clip in FBX and glb; BVH has none (nor has cmu.bvh).
+    set(meshes 1)
+    if(format STREQUAL "bvh" OR character STREQUAL "cmu.bvh")
+      set(meshes 0)
+    endif()
+    string(APPEND checks "${sep}{\"clip\": \"${clip}\", \"hand\": \"${hand}\", \"goal\": ${goal_json}, \"feet\": [\"${feet_json}\"], \"fps\": ${fps}, \"meshes\": ${meshes}}")
     set(sep ",\n ")
   endforeach()
 endforeach()

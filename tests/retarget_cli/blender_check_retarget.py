@@ -2,9 +2,11 @@
 # (BVH, FBX or glb) and checks the issue's promise on what Blender plays:
 # at the last frame the hand bone's end (the mean of its child bones' heads,
 # --reach-point hand-end) within 1 mm of the goal, and the feet planted (each
-# foot bone's head within 1 mm of where it is at the first frame).
+# foot bone's head within 1 mm of where it is at the first frame), and the
+# character's skinned mesh there in FBX and glb.
 #   blender -b --factory-startup --python blender_check_retarget.py -- <checks.json>
-# checks.json: a list of {"clip", "hand", "goal" (reachdb axes, m), "feet", "fps"}.
+# checks.json: a list of {"clip", "hand", "goal" (reachdb axes, m), "feet", "fps",
+# "meshes" (1: the character's skin, 0: none, as in BVH)}.
 import builtins
 import json
 import os
@@ -25,7 +27,7 @@ def fail(message):
     os._exit(1)
 
 
-def check(path, hand, goal, feet, fps):
+def check(path, hand, goal, feet, fps, meshes_expected):
     bpy.ops.wm.read_factory_settings(use_empty=True)
     scene = bpy.context.scene
     scene.render.fps = round(fps)
@@ -77,6 +79,8 @@ def check(path, hand, goal, feet, fps):
           "from the goal, feet moved %.3f mm" % (os.path.basename(path), len(arm.pose.bones),
                                                  len(meshes), start, end, error * 1e3,
                                                  slide * 1e3))
+    if len(meshes) != meshes_expected:
+        fail("%d meshes imported: expected %d" % (len(meshes), meshes_expected))
     if error > TOLERANCE_M:
         fail("hand end %s, goal %s: %.3f mm apart" % (end_point, goal, error * 1e3))
     if slide > TOLERANCE_M:
@@ -87,7 +91,7 @@ def main():
     with _open(sys.argv[sys.argv.index("--") + 1]) as f:
         checks = json.load(f)
     for c in checks:
-        check(c["clip"], c["hand"], c["goal"], c["feet"], c["fps"])
+        check(c["clip"], c["hand"], c["goal"], c["feet"], c["fps"], c["meshes"])
     print("blender_check_retarget: %d clips OK" % len(checks))
     sys.stdout.flush()
     os._exit(0)
