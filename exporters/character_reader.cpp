@@ -230,6 +230,8 @@ Result<Character> read_character(const std::filesystem::path& path) {
     importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, false);
     // Assimp makes a mesh of bone shapes for a skeleton without one (BVH): no skin of the user's.
     importer.SetPropertyBool(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, true);
+    // Collada nodes by their name attribute (the bone names), not their ids.
+    importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_USE_COLLADA_NAMES, true);
     const aiScene* scene = importer.ReadFile(path.string(), aiProcess_Triangulate);
     if (!scene || !scene->mRootNode)
         return corrupt_error(cat(shown, ": Assimp cannot read it: ", importer.GetErrorString()));

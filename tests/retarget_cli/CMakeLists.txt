@@ -1,5 +1,5 @@
 # Issue 18 end to end: characters made by Blender (a Mixamo rig in T-pose
-# with fingers, a UE5-mannequin rig in A-pose with twist bones and other
+# with fingers, as FBX, glb and Collada, a UE5-mannequin rig in A-pose with twist bones and other
 # proportions, a CMU-named BVH skeleton), each retargeted by the real
 # `reachdb synth --character`, the clips read back by Blender and Assimp: the
 # hand's end within 1 mm of the goal at the last frame and the feet planted.
@@ -28,6 +28,7 @@ set(fps 30)
 set(cases
   "mixamo.fbx|mixamorig:RightHand|mixamorig:LeftFoot,mixamorig:RightFoot"
   "mixamo.glb|mixamorig:RightHand|mixamorig:LeftFoot,mixamorig:RightFoot"
+  "mixamo.dae|mixamorig:RightHand|mixamorig:LeftFoot,mixamorig:RightFoot"
   "ue5.fbx|hand_r|foot_l,foot_r"
   "ue5.glb|hand_r|foot_l,foot_r"
   "cmu.bvh|RightHand|LeftFoot,RightFoot")

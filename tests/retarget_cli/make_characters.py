@@ -1,6 +1,6 @@
 # Blender 3.4 headless: builds the test characters of issue 18 and exports
 # them as a user's tool would (docs/retarget.md, "Tests"):
-#   mixamo.fbx / mixamo.glb  a Mixamo-named rig ("mixamorig:" prefix), T-pose,
+#   mixamo.fbx / .glb / .dae a Mixamo-named rig ("mixamorig:" prefix), T-pose,
 #                            1.80 m, three fingers per hand, a skinned mesh
 #   ue5.fbx / ue5.glb        a UE5-mannequin-named rig, A-pose (arms 45 deg
 #                            down), 1.64 m, longer forearms and shanks, twist
@@ -210,6 +210,8 @@ def export(arm, folder, stem, formats):
     if 'glb' in formats:
         bpy.ops.export_scene.gltf(filepath=os.path.join(folder, stem + '.glb'),
                                   export_format='GLB', export_animations=False)
+    if 'dae' in formats:
+        bpy.ops.wm.collada_export(filepath=os.path.join(folder, stem + '.dae'))
     if 'bvh' in formats:
         scene = bpy.context.scene
         scene.frame_start = scene.frame_end = 1
@@ -220,7 +222,7 @@ def export(arm, folder, stem, formats):
 def main():
     folder = sys.argv[sys.argv.index('--') + 1]
     os.makedirs(folder, exist_ok=True)
-    for stem, bones, mesh, formats in (('mixamo', mixamo_bones, True, ('fbx', 'glb')),
+    for stem, bones, mesh, formats in (('mixamo', mixamo_bones, True, ('fbx', 'glb', 'dae')),
                                        ('ue5', ue5_bones, True, ('fbx', 'glb')),
                                        ('ue5_elbow', ue5_elbow_bones, False, ('glb',)),
                                        ('cmu', cmu_bones, False, ('bvh',))):
