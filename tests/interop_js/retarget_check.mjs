@@ -2,10 +2,12 @@
 // (tests/retarget_cli, docs/retarget.md) with its own loaders and an
 // AnimationMixer: at the last key the hand bone's end (the mean of its child
 // bones' world positions, --reach-point hand-end) within 1 mm of the goal,
-// and each foot within 1 mm of where it is at the first key.
+// and each foot within 1 mm of where it is at the first key; every glb
+// without an error or a warning from the Khronos glTF Validator.
 //   node retarget_check.mjs <checks.json>   (a list of {clip, hand, goal, feet})
 import { readFileSync } from 'node:fs';
 import { PropertyBinding } from 'three';
+import { validateGlb } from './gltf_validate.mjs';
 import { loadClip, worldPositions } from './three_clip.mjs';
 
 const kToleranceM = 1e-3;  // the issue's 1 mm
@@ -46,9 +48,15 @@ for (const c of checks) {
   }
   const end = [0, 1, 2].map((k) => children.reduce((s, n) => s + last[n.name][k], 0) / children.length);
   const error = distance(end, c.goal);
-  const ok = error <= kToleranceM && slide <= kToleranceM;
+  let issues = '';
+  if (c.clip.endsWith('.glb')) {
+    const v = await validateGlb(c.clip);
+    if (v.numErrors || v.numWarnings)
+      issues = `, validator: ${v.numErrors} errors, ${v.numWarnings} warnings (${v.messages[0].code})`;
+  }
+  const ok = error <= kToleranceM && slide <= kToleranceM && !issues;
   console.log(`${ok ? 'ok' : 'FAILED'}: ${c.clip}: hand end ${(error * 1e3).toFixed(3)} mm from the goal, ` +
-              `feet moved ${(slide * 1e3).toFixed(3)} mm`);
+              `feet moved ${(slide * 1e3).toFixed(3)} mm${issues}`);
   failed += ok ? 0 : 1;
 }
 if (!failed) console.log(`OK: ${checks.length - skipped} clips (${skipped} skipped)`);
