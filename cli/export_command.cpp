@@ -207,6 +207,7 @@ Result<WrittenClip> write_generated(db::Library& lib, const db::MotionSummary& m
     w.clip.units = clip_units(s.format, s.preset);
     if (s.character) {
         w.metrics = motion.metrics;
+        w.clip.skeleton = {s.character->proxy.rig.bone_count(), kCharacterJointNames};
         REACHDB_TRY(write_character_clip(dir / w.clip.file, s.format, s.preset, *s.character,
                                          frames, w.clip.fps));
         return w;

@@ -29,10 +29,13 @@ struct ManifestModel {
 // The skeleton a clip is written on.
 struct ManifestSkeleton {
     int joint_count = 0;      // joints in the file, a preset's root joint included
-    std::string joint_names;  // kHumanoidJointNames, or kFileJointNames: the imported file's own
+    std::string joint_names;  // kHumanoidJointNames, kFileJointNames (the imported file's own)
+                              // or kCharacterJointNames
 };
 inline constexpr const char* kHumanoidJointNames = "reachdb-humanoid";
 inline constexpr const char* kFileJointNames = "imported-file";
+// The user's character's bones (--character; the manifest's "character" maps them).
+inline constexpr const char* kCharacterJointNames = "character";
 
 struct ManifestClip {
     std::string file;

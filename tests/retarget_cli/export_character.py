@@ -48,6 +48,7 @@ for fmt in ('fbx', 'glb', 'bvh'):
     assert c['sha256'] == sha and c['file'] == character, c
     assert c['joints']['RightForeArm'] == 'lowerarm_r' and c['reach_point'] == 'hand-end', c
     (clip,) = manifest['clips']
+    assert clip['skeleton'] == {'joint_count': 39, 'joint_names': 'character'}, clip['skeleton']
     # Measured on the character: the 1 mm and planted feet.
     assert clip['metrics']['hand_position_error_m'] < 1e-3, clip['metrics']
     assert clip['metrics']['max_foot_slide_m'] < 1e-3, clip['metrics']
