@@ -65,7 +65,7 @@ TEST_CASE("joints map by name for each convention", "[core][retarget]") {
     CHECK(mapping_table(ue5, *u).find("RightForeArm   ->  lowerarm_r") != std::string::npos);
 }
 
-TEST_CASE("a rig missing an arm bone is refused; a mapping fixes it", "[core][retarget]") {
+TEST_CASE("a rig missing an arm bone is refused, and a mapping fixes it", "[core][retarget]") {
     const auto joints = humanoid_joints(1.75, 1.0, 1.0, 0.0);
     const CharacterRig rig =
         without(make_test_rig(ue5_bones(joints), Quat::Identity(), 3), "lowerarm_r", "elbow_r");
