@@ -13,6 +13,7 @@ add_executable(reachdb
   motion_filter_options.cpp
   motion_output.cpp
   query_command.cpp
+  character_clip.cpp
   clip_writer.cpp
   export_command.cpp
   export_model_command.cpp

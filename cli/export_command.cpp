@@ -16,6 +16,7 @@
 
 #include "cli/blend_space.hpp"
 #include "cli/blend_space_json.hpp"
+#include "cli/character_clip.hpp"
 #include "cli/clip_writer.hpp"
 #include "cli/commands.hpp"
 #include "cli/export_preset.hpp"
@@ -62,6 +63,7 @@ struct ExportOptions {
     bool quiet = false;
     bool json = false;
     bool normalize_time = false;
+    CharacterCli character;
 };
 
 struct ExportSettings {
@@ -71,6 +73,7 @@ struct ExportSettings {
     std::vector<BlendAxis> blend_axes;
     BvhRootOffset bvh_root_offset = BvhRootOffset::kZero;
     bool normalize_time = false;  // each blend space's clips resampled to its mean duration
+    std::optional<LoadedCharacter> character;  // --character: clips on the user's skeleton
 };
 
 ExportSettings to_settings(const ExportOptions& o) {
@@ -97,6 +100,7 @@ ExportSettings to_settings(const ExportOptions& o) {
             Error{"--normalize-time needs --blend-space: it resamples the clips of each blend "
                   "space to one duration"});
     s.normalize_time = o.normalize_time;
+    s.character = load_character(o.character);
     return s;
 }
 
@@ -116,12 +120,19 @@ ManifestSkeleton written_skeleton(std::size_t joints, bool humanoid, const Expor
 struct WrittenClip {
     ManifestClip clip;
     std::optional<std::string> skip_reason;
+    std::optional<MotionMetrics> metrics;  // measured on the character, over the library's
 };
 
 Result<WrittenClip> write_imported(db::Library& lib, const db::MotionSummary& m,
                                    const ExportSettings& s, const fs::path& dir) {
-    REACHDB_ASSIGN_OR_RETURN(auto file, db::read_imported_file(lib, m.id));
     WrittenClip w;
+    if (s.character) {
+        w.skip_reason =
+            "imported clips have no reach goal to re-solve: --character retargets "
+            "reachdb's motions only";
+        return w;
+    }
+    REACHDB_ASSIGN_OR_RETURN(auto file, db::read_imported_file(lib, m.id));
     w.clip.file = file_name(imported_clip_stem(m.id, file.file_name), s.format);
     auto clip = parse_bvh(file.bytes, 0.01);
     if (!clip)
@@ -180,7 +191,9 @@ Result<WrittenClip> write_generated(db::Library& lib, const db::MotionSummary& m
                                     const ExportSettings& s, const fs::path& dir,
                                     std::optional<double> duration_s) {
     REACHDB_ASSIGN_OR_RETURN(auto stored, db::read_motion(lib, m.id));
-    const Motion& motion = stored.record.motion;
+    // On a character: re-solved on its proportions, its metrics measured there.
+    const Motion motion =
+        s.character ? on_character(*s.character, stored.record.motion) : stored.record.motion;
     auto poses = motion_poses(motion);
     if (!poses) return Error{cat("motion ", m.id, ": ", poses.error().message), poses.error().kind};
     auto skeleton = make_skeleton(motion.params.height_m);
@@ -196,6 +209,13 @@ Result<WrittenClip> write_generated(db::Library& lib, const db::MotionSummary& m
                    : resample_poses(*poses, motion.fps, w.clip.fps);
     w.clip.frame_count = static_cast<int64_t>(frames.size());
     w.clip.units = clip_units(s.format, s.preset);
+    if (s.character) {
+        w.metrics = motion.metrics;
+        w.clip.skeleton = {s.character->proxy.rig.bone_count(), kCharacterJointNames};
+        REACHDB_TRY(write_character_clip(dir / w.clip.file, s.format, s.preset, *s.character,
+                                         frames, w.clip.fps));
+        return w;
+    }
     REACHDB_TRY(write_clip(dir / w.clip.file, s.format, s.preset, s.bvh_root_offset, *skeleton,
                            frames, w.clip.fps));
     return w;
@@ -300,6 +320,7 @@ void run_export(const ExportOptions& o, const MotionFilterOptions& filters) {
             continue;
         }
         describe(w.clip, lib, m, model_names);
+        if (w.metrics) w.clip.metrics = *w.metrics;
         if (space) {
             for (BlendAxis a : settings.blend_axes)
                 w.clip.blend_coordinates.push_back(axis_value(a, m));
@@ -326,6 +347,7 @@ void run_export(const ExportOptions& o, const MotionFilterOptions& filters) {
     manifest.units = clip_units(settings.format, settings.preset);
     manifest.fps = settings.fps;
     manifest.sweeps = sweeps_of(lib, manifest.clips);
+    if (settings.character) manifest.character = settings.character->manifest;
     if (!settings.blend_axes.empty())
         manifest.blend_space =
             blend_space_json(settings.blend_axes, spaces, clip_files, settings.normalize_time);
@@ -374,6 +396,7 @@ void add_export_command(CLI::App& app) {
     cmd->add_flag("--force", o->force, "Replace files of the same names in --out");
     cmd->add_flag("--quiet", o->quiet, "No progress lines");
     add_json_flag(cmd, o->json);
+    add_character_options(cmd, o->character);
     auto filters = add_motion_filter_options(cmd);
     cmd->callback([o, filters] { run_export(*o, *filters); });
 }

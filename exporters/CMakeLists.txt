@@ -10,6 +10,8 @@ add_library(reachdb_exporters
   bvh.cpp
   bvh_humanoid.cpp
   bvh_rig.cpp
+  character_reader.cpp
+  mapping_file.cpp
   clip_names.cpp
   export_manifest.cpp
   godot_import.cpp
@@ -27,7 +29,10 @@ add_library(reachdb_exporters
   staged_folder.cpp
 )
 find_package(nlohmann_json 3 REQUIRED)
-target_link_libraries(reachdb_exporters PUBLIC reachdb_core reachdb_nn nlohmann_json::nlohmann_json)
+# Assimp reads users' characters (character_reader.cpp).
+find_package(assimp REQUIRED)
+target_link_libraries(reachdb_exporters PUBLIC reachdb_core reachdb_nn nlohmann_json::nlohmann_json
+  PRIVATE assimp::assimp)
 
 # reachdb_onnx: the network chain as one ONNX graph for engine runtimes
 # (`reachdb export-model`, docs/onnx.md), on the protobuf classes of Debian's
