@@ -94,10 +94,15 @@ void run_info(const InfoOptions& o) {
     }
     out << info.path << ": schema version " << info.schema_version << ", " << info.motion_count
         << " motion" << (info.motion_count == 1 ? "" : "s") << '\n';
-    for (const char* source : {"ground-truth", "network", "imported"}) {
+    // The first three always; a blending method's when the library holds its motions.
+    for (MotionSource s : kMotionSources) {
+        const std::string source(source_name(s));
         auto it = info.count_by_source.find(source);
-        out << "  " << source << ": " << (it == info.count_by_source.end() ? 0 : it->second)
-            << '\n';
+        const int64_t count = it == info.count_by_source.end() ? 0 : it->second;
+        const bool blended =
+            s == MotionSource::kKnn || s == MotionSource::kRbf || s == MotionSource::kBarycentric;
+        if (blended && count == 0) continue;
+        out << "  " << source << ": " << count << '\n';
     }
     for (const char* hand : {"right", "left"}) {
         auto it = info.count_by_hand.find(hand);

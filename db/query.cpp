@@ -366,14 +366,18 @@ Result<std::vector<MotionSummary>> run_query(Library& library, const Query& q) {
     // The k nearest, then in the order asked (default: by distance).
     if (q.order_by && *q.order_by != QueryField::kGoalDistance) {
         const QueryField f = *q.order_by;
-        // NULLs (NaN) first as in SQLite's ascending order.
+        // NULLs (NaN) first as in SQLite's ascending order; ties by id, so
+        // the order is total and std::sort gives the one result. Not
+        // std::stable_sort: its temporary buffer (plain operator new) need
+        // not meet the 32-byte alignment of a row's Eigen quaternion under
+        // AVX, and the moves into it crashed (db_tests "order and limit").
         auto less = [f](const MotionSummary& a, const MotionSummary& b) {
             const double va = a.value(f), vb = b.value(f);
             if (std::isnan(va) != std::isnan(vb)) return std::isnan(va);
             if (va != vb) return va < vb;
             return a.id < b.id;
         };
-        std::stable_sort(rows.begin(), rows.end(), less);
+        std::sort(rows.begin(), rows.end(), less);
     }
     if (q.descending) std::reverse(rows.begin(), rows.end());
     if (q.limit && rows.size() > static_cast<size_t>(*q.limit))

@@ -53,6 +53,9 @@ case $mode in
                               WHERE json_extract(config, '\$.method') = '$method'")
       [ "$count" = "$truth" ] || { echo "$method: $count examples, $truth ground truth"; exit 1; }
     done
+    # info counts each blending method's rows under its source.
+    "$exe" info "$lib" > "$work/info.txt"
+    for method in knn rbf barycentric; do grep -q "^  $method: 4$" "$work/info.txt"; done
     # --examples names another library: the same rows as blending in place.
     # shellcheck disable=SC2086
     "$exe" sweep "$work/elsewhere.db" --method rbf --examples "$lib" $grid --threads 1 --quiet

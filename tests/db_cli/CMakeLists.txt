@@ -47,7 +47,7 @@ reachdb_db_cli(query-two-formats 2 "excludes" query ${lib} --json --csv)
 reachdb_db_cli(query-missing 3 "^reachdb: library '.*missing.db' does not exist\n$" query ${out}/missing.db)
 reachdb_db_cli(query-not-library 2 "is not a reachdb library \\(file is not a database\\)"
   query ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt)
-reachdb_db_cli(info 0 "schema version 7, 200 motions\n  ground-truth: 200\n.*  right hand: 150\n  left hand: 50\n.*goal-error \\(m\\) +200 .*uncorrected-foot-slide \\(m\\) +50 .*jobs: \n  1  db_test_writer  200 of 200 items done"
+reachdb_db_cli(info 0 "schema version 8, 200 motions\n  ground-truth: 200\n.*  right hand: 150\n  left hand: 50\n.*goal-error \\(m\\) +200 .*uncorrected-foot-slide \\(m\\) +50 .*jobs: \n  1  db_test_writer  200 of 200 items done"
   info ${lib})
 reachdb_db_cli(info-json 0 "\"motions\": 200,\n  \"by_source\": {\n    \"ground-truth\": 200" info ${lib} --json)
 reachdb_db_cli(check-ok 0 "ok \\(200 motions, 3200 frames checked\\)" check ${lib})
