@@ -3,6 +3,8 @@
 // else the code of the error that stopped it (cli/exit_codes.hpp).
 #include <memory>
 
+#include <iostream>
+
 #include "cli/commands.hpp"
 #include "cli/exit_codes.hpp"
 #include "cli/result_output.hpp"
@@ -17,10 +19,17 @@ namespace {
 struct CheckOptions {
     std::string library = std::string(db::kDefaultLibraryPath);
     bool json = false;
+    bool migrate = false;
 };
 
 // The number of problems; the library is closed on return.
 size_t run_check(const CheckOptions& o) {
+    if (o.migrate) {
+        // A writing open migrates an older schema in one transaction (db/schema.hpp).
+        auto writer = unwrap(db::Library::open(o.library, {.access = db::Access::kReadWrite}));
+        std::cerr << "reachdb: " << o.library << " is at schema version " << writer.schema_version()
+                  << "\n";
+    }
     auto lib = unwrap(db::Library::open(o.library, {.access = db::Access::kReadOnly}));
     auto report = unwrap(db::check_library(lib));
     ResultOutput out(o.json);
@@ -49,6 +58,9 @@ void add_check_command(CLI::App& app) {
         "check", "Check a library: integrity, finite values, unit quaternions, frame BLOBs");
     auto o = std::make_shared<CheckOptions>();
     cmd->add_option("library", o->library, "Library file")->capture_default_str();
+    cmd->add_flag("--migrate", o->migrate,
+                  "First migrate a library of an older schema to this build's (in one "
+                  "transaction), then check it");
     add_json_flag(cmd, o->json);
     cmd->callback([o] {
         if (run_check(*o) > 0) throw CommandExit{kExitProblemsFound};

@@ -130,7 +130,7 @@ Result<Library> Library::open(const std::filesystem::path& path, const OpenOptio
         if (*version < kSchemaVersion)
             return unsupported_error(cat("library '", name, "' has schema version ", *version,
                                          ", older than ", kSchemaVersion,
-                                         ": open it once with a writing command to migrate it"));
+                                         ": migrate it with reachdb check --migrate (or any writing command)"));
         REACHDB_TRY(lib.conn_.exec(
             cat("PRAGMA foreign_keys = ON; PRAGMA query_only = ON; PRAGMA temp_store = MEMORY; "
                 "PRAGMA mmap_size = ",

@@ -82,6 +82,10 @@ add_test(NAME db_cli:read-only-file-system
 # Terminal control bytes from a file are escaped in the message that quotes them.
 add_test(NAME db_cli:control-bytes-escaped
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/control_bytes.sh ${exe} ${out}/control-bytes)
+# An older library: refused by readers with the way out, migrated by check --migrate.
+add_test(NAME db_cli:check-migrate
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/migrate_old_library.sh ${exe} ${SQLITE3_SHELL}
+          ${PROJECT_SOURCE_DIR}/tests/db/fixtures/library_v4.sql ${out}/check-migrate)
 # --sweep selects by name (also a name like "1"), --sweep-id by id.
 add_test(NAME db_cli:sweep-by-name
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/sweep_by_name.sh ${exe} ${SQLITE3_SHELL} ${out}/sweep-by-name)
