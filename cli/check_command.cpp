@@ -1,9 +1,8 @@
 // reachdb check: SQLite's integrity check plus the domain checks of
 // db/library_check.hpp. Exit 0 when sound, 1 with the problems listed,
 // else the code of the error that stopped it (cli/exit_codes.hpp).
-#include <memory>
-
 #include <iostream>
+#include <memory>
 
 #include "cli/commands.hpp"
 #include "cli/exit_codes.hpp"

@@ -128,9 +128,10 @@ Result<Library> Library::open(const std::filesystem::path& path, const OpenOptio
 
     if (options.access == Access::kReadOnly) {
         if (*version < kSchemaVersion)
-            return unsupported_error(cat("library '", name, "' has schema version ", *version,
-                                         ", older than ", kSchemaVersion,
-                                         ": migrate it with reachdb check --migrate (or any writing command)"));
+            return unsupported_error(
+                cat("library '", name, "' has schema version ", *version, ", older than ",
+                    kSchemaVersion,
+                    ": migrate it with reachdb check --migrate (or any writing command)"));
         REACHDB_TRY(lib.conn_.exec(
             cat("PRAGMA foreign_keys = ON; PRAGMA query_only = ON; PRAGMA temp_store = MEMORY; "
                 "PRAGMA mmap_size = ",
