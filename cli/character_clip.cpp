@@ -92,7 +92,8 @@ std::optional<LoadedCharacter> load_character(const CharacterCli& cli) {
     if (!mapping) fail(Error{cat(printable(cli.file), ": ", mapping.error().message)});
     auto proxy = make_character_proxy(rig, *mapping, point);
     if (!proxy) fail(Error{cat(printable(cli.file), ": ", proxy.error().message)});
-    std::cout << printable(cli.file) << ": " << rig.bone_count() << " bones, "
+    // On stderr, before anything is written: stdout keeps the results (--json).
+    std::cerr << printable(cli.file) << ": " << rig.bone_count() << " bones, "
               << proxy->skeleton.height_m << " m tall\n"
               << mapping_table(rig, *mapping);
     std::optional<SkinnedMesh> mesh = in_reachdb_axes(std::move(file.mesh), proxy->to_reachdb);
@@ -115,13 +116,20 @@ Motion on_character(const LoadedCharacter& character, const Motion& motion) {
     return unwrap(nn::resolve_on_character(motion, character.proxy.skeleton));
 }
 
-void report_character(const LoadedCharacter& character, const Motion& on) {
+void report_character(const LoadedCharacter& character, const Motion& on, ResultOutput& out) {
     const MotionMetrics& m = on.metrics;
-    std::cout << "on " << printable(character.manifest.file) << ": hand to goal "
-              << m.hand_position_error_m * 1000 << " mm, rotation "
-              << rad_to_deg(m.hand_rotation_error_rad) << " deg, foot slide "
-              << m.max_foot_slide_m * 1000 << " mm, joint-range excess "
-              << rad_to_deg(m.limit_violation_rad) << " deg\n";
+    out.line(cat("on ", printable(character.manifest.file), ": hand to goal ",
+                 m.hand_position_error_m * 1000, " mm, rotation ",
+                 rad_to_deg(m.hand_rotation_error_rad), " deg, foot slide ",
+                 m.max_foot_slide_m * 1000, " mm, joint-range excess ",
+                 rad_to_deg(m.limit_violation_rad), " deg"));
+    out.fields()["character"] = {{"file", printable(character.manifest.file)},
+                                 {"convention", character.manifest.convention},
+                                 {"height_m", character.manifest.height_m},
+                                 {"hand_position_m", m.hand_position_error_m},
+                                 {"hand_rotation_rad", m.hand_rotation_error_rad},
+                                 {"foot_slide_m", m.max_foot_slide_m},
+                                 {"limit_violation_rad", m.limit_violation_rad}};
 }
 
 Status write_character_clip(const std::filesystem::path& path, ExportFormat format,

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "cli/export_preset.hpp"
+#include "cli/result_output.hpp"
 #include "core/motion.hpp"
 #include "core/retarget.hpp"
 #include "exporters/export_manifest.hpp"
@@ -38,7 +39,7 @@ std::optional<LoadedCharacter> load_character(const CharacterCli& cli);
 Motion on_character(const LoadedCharacter& character, const Motion& motion);
 
 // Prints the re-solved motion's residuals on the character.
-void report_character(const LoadedCharacter& character, const Motion& on);
+void report_character(const LoadedCharacter& character, const Motion& on, ResultOutput& out);
 
 // The clip of poses of the character's proxy (already re-solved), written
 // on the character's own skeleton, with its skinned mesh in FBX and glb, in

@@ -61,11 +61,12 @@ void run_synth(const SynthCli& cli) {
         record.model_id = unwrap(db::register_model(*lib, cli.model, chain));
         stored = unwrap(db::insert_motions_in_transaction(*lib, std::span(&record, 1))).front();
     }
+    ResultOutput result(cli.clip.json);
     if (character) {
         const Motion on = on_character(*character, *m.motion);
         check(write_character_clip(cli.clip.out, request.format, default_preset(), *character,
                                    unwrap(motion_poses(on)), on.fps));
-        report_character(*character, on);
+        report_character(*character, on, result);
     } else {
         write_clip_of(cli.clip, request, *m.motion);
     }
@@ -77,7 +78,6 @@ void run_synth(const SynthCli& cli) {
         }
         guard->keep();
     }
-    ResultOutput result(cli.clip.json);
     report_clip(cli.clip, m, result);
     if (stored) result.line(cat("stored as motion ", *stored, " in ", cli.library));
     result.fields()["stored_motion"] = stored ? nlohmann::ordered_json(*stored) : nullptr;

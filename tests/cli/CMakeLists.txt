@@ -87,8 +87,9 @@ set_tests_properties(cli:library-busy-exit-4 PROPERTIES TIMEOUT 120)
 find_program(SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 add_test(NAME cli:json-and-progress
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/json_and_progress_test.sh ${reachdb_exe} ${SYSTEM_PYTHON3}
-          ${cli_out}/json_and_progress)
-set_tests_properties(cli:json-and-progress PROPERTIES TIMEOUT 300)
+          ${cli_out}/json_and_progress ${CMAKE_BINARY_DIR}/tests/retarget_cli/characters)
+set_tests_properties(cli:json-and-progress PROPERTIES TIMEOUT 300
+  FIXTURES_REQUIRED retarget_characters)
 
 # export-model (docs/onnx.md): a file that is not .onnx is refused before the
 # model is read; a missing model is the environment's fault (3).

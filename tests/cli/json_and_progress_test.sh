@@ -1,10 +1,10 @@
 #!/bin/sh
-# json_and_progress_test.sh REACHDB PYTHON3 WORKDIR: every command with --json
+# json_and_progress_test.sh REACHDB PYTHON3 WORKDIR CHARACTERS: every command with --json
 # prints one JSON object on stdout holding its results (checked by key), and
 # the long commands draw progress with a rate and an ETA on a terminal (a
 # pseudo-terminal from script(1)), none with --quiet.
 set -eu
-exe=$1 python3=$2 work=$3
+exe=$1 python3=$2 work=$3 characters=$4
 rm -rf "$work"
 mkdir -p "$work"
 cd "$work"
@@ -34,6 +34,10 @@ keys dataset.json folder motions train_options
 keys eval.json mse synthesis
 "$exe" synth tiny.rdbn --goal=-0.3,1.1,0.4 -o clip.bvh --json > synth.json
 keys synth.json clip frames before_ik after_ik
+# With --character the joint table goes to stderr; stdout stays one object.
+"$exe" synth tiny.rdbn --character "$characters/ue5.fbx" --goal=-0.3,1.1,0.4 -o hero.glb --json \
+  > character.json
+keys character.json clip character
 "$exe" blend a.db --method knn --goal=-0.3,1.1,0.4 -o blend.bvh --json > blend.json
 keys blend.json clip method examples
 "$exe" sweep a.db --model tiny.rdbn --heights 1.75 --velocities 1.2 --goal-x=-0.3 --goal-y 1.1 \

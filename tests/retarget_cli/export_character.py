@@ -24,10 +24,10 @@ def run(*args):
     if r.returncode != 0:
         print(f"FAILED: {' '.join(args)}: exit {r.returncode}\n{r.stdout}{r.stderr}")
         sys.exit(1)
-    return r.stdout
+    return r.stdout, r.stderr
 
 
-run(reachdb, 'synth', '--goal=-0.25,1.05,0.40', '--height', '1.75', '-o',
+_ = run(reachdb, 'synth', '--goal=-0.25,1.05,0.40', '--height', '1.75', '-o',
     os.path.join(work, 'stored.bvh'), '--library', library)
 character = os.path.join(chars, 'ue5.fbx')
 with open(character, 'rb') as f:
@@ -36,10 +36,10 @@ with open(schema_path) as f:
     schema = json.load(f)
 for fmt in ('fbx', 'glb', 'bvh'):
     out = os.path.join(work, fmt)
-    printed = run(reachdb, 'export', library, '--ids', '1', '--format', fmt, '--out', out,
+    _, printed = run(reachdb, 'export', library, '--ids', '1', '--format', fmt, '--out', out,
                   '--character', character, '--reach-point', 'hand-end')
     if 'RightForeArm   ->  lowerarm_r' not in printed:
-        print(f"FAILED: {fmt}: no mapping table in\n{printed}")
+        print(f"FAILED: {fmt}: no mapping table on stderr in\n{printed}")
         sys.exit(1)
     with open(os.path.join(out, 'manifest.json')) as f:
         manifest = json.load(f)
@@ -53,5 +53,5 @@ for fmt in ('fbx', 'glb', 'bvh'):
     assert clip['metrics']['hand_position_error_m'] < 1e-3, clip['metrics']
     assert clip['metrics']['max_foot_slide_m'] < 1e-3, clip['metrics']
     print(run(checker, os.path.join(out, clip['file']), 'hand_r', '-0.25,1.05,0.40',
-              'foot_l,foot_r').strip())
+              'foot_l,foot_r')[0].strip())
 print("OK: export --character: fbx, glb, bvh")
