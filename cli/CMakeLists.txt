@@ -40,3 +40,9 @@ target_compile_definitions(reachdb PRIVATE
   REACHDB_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/models/reach-chain.rdbn")
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(reachdb PRIVATE nlohmann_json::nlohmann_json)
+# cli/ is glue: parsing options, printing, looping over batches that core/
+# and db/ make; none of its own code is on a hot path. At -O1 its files,
+# which parse CLI11 and nlohmann/json, compile in 11 s instead of 16.5 s
+# each (view_command.cpp, 2026-12-17), a third of the largest part of a
+# fresh build (docs/RESULTS.md, "Build time").
+target_compile_options(reachdb PRIVATE $<$<CONFIG:Release>:-O1>)
