@@ -23,7 +23,7 @@ killed_run() {
   pid=$!
   n=0
   while [ "$n" -eq 0 ]; do
-    sleep 0.05
+    sleep 0.01
     n=$(q "$lib" "SELECT count(*) FROM job_items" 2>/dev/null || echo 0)
     kill -0 $pid 2>/dev/null || break
   done
@@ -109,20 +109,23 @@ EOT
     sh "$here/../generate_cli/compare_libraries.sh" "$sqlite3" "$work/ref.db" "$work/killed.db"
     ;;
   shards)
-    # A 120-item grid and 20 random draws, each in 3 shards (other threads and
+    # A 600-item grid and 20 random draws, each in 3 shards (other threads and
     # batch sizes; shard 1 of the grid killed with kill -9 after its first
     # batch and resumed), merged in another order: equal to one run of both
     # row for row (motions, frames, skeletons, the model, sweeps, the finished jobs).
     random="--random 20 --seed 3 --heights 1.6:1.9 --velocities 0.8:2.0 --goal-rot sampled"
+    # 600 items, so the killed shard's 100 transactions of 2 outlast the
+    # polling even on an idle machine (at 40 items it finished in 60 ms).
+    big="--heights 1.5:1.9:0.1 --velocities 0.8,1.2,1.6,2.0 --goal-x=-0.35:-0.15:0.1 --goal-y 1.0,1.2 --goal-z 0.3:0.5:0.05"
     "$exe" sweep "$work/ref.db" --model "$model" $big --name a-grid --quiet --threads 1
     "$exe" sweep "$work/ref.db" --model "$model" $random --name b-random --quiet --threads 1
     for k in 0 2; do
       "$exe" sweep "$work/part$k.db" --model "$model" $big --name a-grid --quiet --shard $k/3 --threads 2 --batch 7
     done
-    killed_run "$work/part1.db" 40 --model "$model" $big --name a-grid --quiet --shard 1/3 --threads 1 --batch 2
+    killed_run "$work/part1.db" 200 --model "$model" $big --name a-grid --quiet --shard 1/3 --threads 1 --batch 2
     "$exe" sweep "$work/part1.db" --model "$model" $big --name a-grid --quiet --shard 1/3 --threads 2 --batch 5
-    [ "$(q "$work/part1.db" "SELECT min(gen_index) || '-' || max(gen_index) FROM motions")" = "40-79" ] \
-      || fail "shard 1/3 of 120 items is not items 40..79"
+    [ "$(q "$work/part1.db" "SELECT min(gen_index) || '-' || max(gen_index) FROM motions")" = "200-399" ] \
+      || fail "shard 1/3 of 600 items is not items 200..399"
     for k in 0 1 2; do
       "$exe" sweep "$work/part$k.db" --model "$model" $random --name b-random --quiet --shard $k/3 --batch 4
     done
