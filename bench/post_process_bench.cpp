@@ -8,7 +8,9 @@
 //      difference (wall and CPU time in one run).
 //   post_process_bench LIBRARY MODEL [--motions N] [--no-ik]
 // With SHOW_OFF_GOAL=1 in the environment it lists the motions whose palm
-// ends more than 5 mm off the goal.
+// ends more than 5 mm off the goal, and those that do not settle (issue 13:
+// last-frame palm speed above 0.03 m/s or drift above 1 mm over the last
+// 0.1 s) or whose free arm neither hangs nor counter-swings.
 // The library is opened for writing so an older schema migrates: pass a copy.
 
 #include <chrono>
@@ -20,6 +22,7 @@
 
 #include "bench/process_cpu.hpp"
 #include "core/generate/clearance.hpp"
+#include "core/generate/naturalness.hpp"
 #include "core/generate/reach_body.hpp"
 #include "core/joint_limits.hpp"
 #include "core/nn/ik_correction.hpp"
@@ -35,6 +38,8 @@ namespace {
 
 constexpr double kLimitToleranceRad = 1.745e-3;  // 0.1 degree, as reachdb eval counts
 constexpr double kMarginM = 0.005;               // the generator's clearance margin
+// A settled end (issue 13): last-frame palm speed and drift over the last 0.1 s.
+constexpr double kSettledMps = 0.03, kSettledM = 0.001;
 
 void die(const std::string& m) {
     std::fprintf(stderr, "post_process_bench: %s\n", m.c_str());
@@ -132,6 +137,23 @@ void report(const char* label, const std::vector<SynthesizedMotion>& motions) {
                 1e3 * sm.after.hand_position_m, 1e3 * sm.before.hand_position_m,
                 sm.motion.params.goal_ws.x(), sm.motion.params.goal_ws.y(),
                 sm.motion.params.goal_ws.z(), sm.motion.params.height_m);
+        if (std::getenv("SHOW_OFF_GOAL") && motion_kink > 1.0)
+            std::printf("    pop: %s %.1f deg, goal %.2f %.2f %.2f, height %.2f\n",
+                        kJointNames[kink_joint].data(), rad_to_deg(motion_kink),
+                        sm.motion.params.goal_ws.x(), sm.motion.params.goal_ws.y(),
+                        sm.motion.params.goal_ws.z(), sm.motion.params.height_m);
+        if (std::getenv("SHOW_OFF_GOAL")) {
+            const auto n = measure_naturalness(body->skeleton, sm.motion);
+            if (n && (n->end_palm_speed_mps > kSettledMps || n->end_drift_m > kSettledM ||
+                      !n->free_arm_natural))
+                std::printf(
+                    "    unsettled or stiff: end speed %.3f m/s, drift %.1f mm, free arm %s, "
+                    "goal %.2f %.2f %.2f, height %.2f\n",
+                    n->end_palm_speed_mps, 1e3 * n->end_drift_m,
+                    n->free_arm_natural ? "natural" : "not natural", sm.motion.params.goal_ws.x(),
+                    sm.motion.params.goal_ws.y(), sm.motion.params.goal_ws.z(),
+                    sm.motion.params.height_m);
+        }
         worst_goal_m = std::max(worst_goal_m, sm.after.hand_position_m);
         step_sum += motion_step;
         kink_sum += motion_kink;

@@ -5,6 +5,7 @@ find_package(Threads REQUIRED)
 add_library(reachdb_generate
   batch.cpp
   body_language.cpp
+  lean_toward.cpp
   clearance.cpp
   min_jerk.cpp
   motion_metrics.cpp

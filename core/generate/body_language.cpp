@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/euler.hpp"
+#include "core/generate/min_jerk.hpp"
 #include "core/joint_limits.hpp"
 #include "core/text.hpp"
 
@@ -27,6 +29,11 @@ Status BodyLanguageOptions::validate() const {
     return {};
 }
 
+// The head faces at most this far above or below the horizontal (the neck's
+// 45 deg and a leaning trunk; the eyes look further), found to 1/16/1024 of the turn.
+constexpr double kMaxElevationRad = deg_to_rad(75);
+constexpr int kElevationSteps = 16, kElevationBisections = 10;
+
 Quat gaze_end_rotation_ws(const Quat& start_ws, const Vec3& eye_ws, const Vec3& goal_ws,
                           const BodyLanguageOptions& o) {
     const Vec3 to_goal = goal_ws - eye_ws;
@@ -36,20 +43,45 @@ Quat gaze_end_rotation_ws(const Quat& start_ws, const Vec3& eye_ws, const Vec3& 
     const Vec3 d = to_goal.normalized();
     const double shift = std::acos(std::clamp(forward.dot(d), -1.0, 1.0));
     if (shift <= o.eye_only_rad) return start_ws;
-    const double head = o.head_share * (shift - o.eye_only_rad);
-    // Fick gimbal (azimuth about the vertical, then elevation): the head
-    // turns and nods, it does not roll; each angle takes the same share.
-    const auto azimuth = [](const Vec3& v) { return std::atan2(v.x(), v.z()); };
+    // The head's share of the shift, along the great circle from its facing
+    // to the goal (the shortest turn), no further than kMaxElevationRad up or
+    // down: a goal below and behind the eyes is looked at over the front, not
+    // by turning round, and the facing never passes the vertical, where its
+    // turn about the vertical is undefined.
+    const Vec3 axis = forward.cross(d);
+    constexpr double kParallel = 1e-9;  // a goal straight behind: no great circle
+    if (axis.norm() < kParallel) return start_ws;
+    const Eigen::AngleAxisd toward(1.0, axis.normalized());
     const auto elevation = [](const Vec3& v) {
         return std::atan2(v.y(), std::hypot(v.x(), v.z()));
     };
-    double turn = azimuth(d) - azimuth(forward);
-    turn = std::remainder(turn, 2 * kPi);
-    const double share = head / shift;
-    const double az = azimuth(forward) + share * turn;
-    const double el = elevation(forward) + share * (elevation(d) - elevation(forward));
-    // +X turns +Z down, so an elevation up is a negative turn about X.
-    return (axis_rotation(1, az) * axis_rotation(0, -el)).normalized();
+    const auto facing = [&](double angle_rad) {
+        return Eigen::AngleAxisd(angle_rad, toward.axis()) * forward;
+    };
+    double head = o.head_share * (shift - o.eye_only_rad);
+    // The first angle along the circle past the bound: a step that crosses
+    // it, then bisection within the step (beyond the circle's lowest point
+    // the elevation falls again, so the end alone does not tell).
+    const auto beyond = [&](double angle_rad) {
+        return std::abs(elevation(facing(angle_rad))) > kMaxElevationRad;
+    };
+    for (int k = 1; k <= kElevationSteps; ++k) {
+        double hi = head * k / kElevationSteps;
+        if (!beyond(hi)) continue;
+        double lo = head * (k - 1) / kElevationSteps;
+        for (int i = 0; i < kElevationBisections; ++i) {
+            const double mid = 0.5 * (lo + hi);
+            (beyond(mid) ? hi : lo) = mid;
+        }
+        head = lo;
+        break;
+    }
+    // As a Fick gimbal (azimuth about the vertical, then elevation): the head
+    // turns and nods, it does not roll. +X turns +Z down, so an elevation up
+    // is a negative turn about X.
+    const Vec3 f = facing(head);
+    return (axis_rotation(1, std::atan2(f.x(), f.z())) * axis_rotation(0, -elevation(f)))
+        .normalized();
 }
 
 void set_head_rotation(Pose& p, const Quat& head_ws) {
@@ -90,6 +122,30 @@ void hang_free_arm(Pose& p, const FreeArm& arm, const Quat& chest_turn_ws) {
     const Quat girdle_ws = chest_rotation_ws(p) * p.local[kLeftShoulder];
     p.local[kLeftArm] = clamp_to_limits(
         kLeftArm, canonical(girdle_ws.conjugate() * swing * carried_ws).normalized());
+}
+
+Pose BodyLanguage::apply(const Pose& reaching, double t_s) const {
+    Pose p = reaching;
+    set_head_rotation(p, head_start_ws.slerp(min_jerk_fraction(t_s / head_turn_s), head_end_ws));
+    hang_free_arm(p, free_arm, chest_rotation_ws(p));
+    return p;
+}
+
+BodyLanguage plan_body_language(const Skeleton& skeleton, const WorldPose& standing,
+                                const WorldPose& end, const Vec3& goal_ws,
+                                const ReachTiming& timing, const BodyLanguageOptions& o) {
+    BodyLanguage b;
+    b.head_start_ws = standing.rotation_ws[kHead];
+    b.free_arm.standing_arm_ws = standing.rotation_ws[kLeftArm];
+    b.free_arm.follow = o.free_arm_follow;
+    Vec3 to_goal = goal_ws - standing.position_ws[kHips];
+    to_goal.y() = 0;
+    if (to_goal.norm() > 0) b.free_arm.away_ws = -to_goal.normalized();
+    b.head_turn_s =
+        std::min(timing.duration_s(),
+                 std::max(o.min_head_turn_s, timing.lead_s + o.head_turn_fraction * timing.hand_s));
+    b.head_end_ws = gaze_end_rotation_ws(b.head_start_ws, mid_eye_ws(skeleton, end), goal_ws, o);
+    return b;
 }
 
 }  // namespace reachdb

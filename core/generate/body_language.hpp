@@ -6,6 +6,7 @@
 // body is solved and move the palm not at all. Sources: shared reference
 // figures in docs/generator.md ("Body language").
 #include "core/forward_kinematics.hpp"
+#include "core/generate/reach_timing.hpp"
 #include "core/math.hpp"
 #include "core/pose.hpp"
 #include "core/result.hpp"
@@ -63,5 +64,29 @@ void hang_free_arm(Pose& pose, const FreeArm& arm, const Quat& chest_turn_ws);
 
 // The chest's (Spine2) world rotation of a pose.
 Quat chest_rotation_ws(const Pose& pose);
+
+// The head and free arm of one reach, planned once and set on every frame
+// over the reaching body. The generator and the synthesis post-processing
+// share it, so a synthesized reach looks and hangs as the ground truth does.
+struct BodyLanguage {
+    Quat head_start_ws = Quat::Identity(), head_end_ws = Quat::Identity();
+    FreeArm free_arm;
+    double head_turn_s = 0;
+
+    // `reaching` at clip time t_s with its head and free arm set.
+    Pose apply(const Pose& reaching, double t_s) const;
+};
+
+// The plan from the standing pose, the reaching body's end posture (its head
+// still as at standing relative to the chest: near enough for the eyes'
+// direction to the goal), the goal and the clip's timing. No counter-swing:
+// the caller sets free_arm.counter_swing where hanging would touch the body.
+BodyLanguage plan_body_language(const Skeleton& skeleton, const WorldPose& standing,
+                                const WorldPose& end, const Vec3& goal_ws,
+                                const ReachTiming& timing, const BodyLanguageOptions& options);
+
+// The counter-swings the free arm tries, in order, when hanging would bring
+// it within the clearance margin of the body.
+inline constexpr double kCounterSwingSteps[] = {0.35, 0.6, 1.0};
 
 }  // namespace reachdb

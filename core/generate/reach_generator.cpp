@@ -4,6 +4,7 @@
 #include <cmath>
 #include <optional>
 
+#include "core/generate/lean_toward.hpp"
 #include "core/generate/min_jerk.hpp"
 #include "core/generate/motion_metrics.hpp"
 #include "core/joint_limits.hpp"
@@ -31,71 +32,6 @@ ActiveConfig comfort_config(const ReachBody& body) {
 }
 
 Rejected reject(RejectReason r, std::string detail) { return {r, std::move(detail)}; }
-
-// The trunk turns and bends only toward the goal (Kaminski, Bock & Gentile
-// 1995; shared reference "Trunk recruitment"): per reach, the pelvis
-// rotation and spine angles that would lean or turn it away are bounded at
-// standing, and the pelvis shifts only toward the goal's side and barely
-// forward. Balance then comes from the hips moving back, not from leaning
-// away; the shoulder girdle does not shrug. A sideways bend (roll) is allowed for lateral goals
-// only, and only with allow_roll: rolled after a turn, the trunk can tip backward.
-ReachBody lean_toward(const ReachBody& body, const Vec3& goal_ws, bool allow_roll,
-                      double max_shrug_rad) {
-    ReachBody b = body;
-    // The shoulder girdle elevates (its second angle, negative up) no further
-    // than a person would shrug.
-    b.lower[kDofClavicle + 1] = std::max(b.lower[kDofClavicle + 1], -max_shrug_rad);
-    const Vec3 hips = body.standing_world.position_ws[kHips];
-    const double h = body.skeleton.height_m;
-    constexpr double kMidlineH = 0.03;     // goals this near the midline may take either side
-    constexpr double kLateralH = 0.10;     // goals this far to a side may bend the trunk sideways
-    constexpr double kMaxForwardH = 0.01;  // pelvis travel forward
-    const double side = goal_ws.x() - hips.x();  // + toward the left (+X)
-    auto at_least_standing = [&](int dof) { b.lower[dof] = std::max(b.lower[dof], 0.0); };
-    auto at_most_standing = [&](int dof) { b.upper[dof] = std::min(b.upper[dof], 0.0); };
-    b.upper[kDofRoot + 2] = std::min(b.upper[kDofRoot + 2], kMaxForwardH * h);
-    // Pitch (+ forward): Hips' second angle, the spine's first.
-    if (goal_ws.z() > hips.z()) {
-        at_least_standing(kDofHips + 1);
-        at_least_standing(kDofSpine + 0);
-    }
-    // Yaw (+ turns the front toward +X): Hips' first angle, the spine's third.
-    // Roll (+ bends toward -X): Hips' third angle, the spine's second.
-    const double front = goal_ws.z() - hips.z();
-    const bool roll = allow_roll && std::abs(side) > std::max(kLateralH * h, std::abs(front));
-    if (side < -kMidlineH * h) {
-        at_most_standing(kDofRoot + 0);
-        at_most_standing(kDofHips + 0);
-        at_most_standing(kDofSpine + 2);
-        at_least_standing(kDofHips + 2);
-        at_least_standing(kDofSpine + 1);
-    } else if (side > kMidlineH * h) {
-        at_least_standing(kDofRoot + 0);
-        at_least_standing(kDofHips + 0);
-        at_least_standing(kDofSpine + 2);
-        at_most_standing(kDofHips + 2);
-        at_most_standing(kDofSpine + 1);
-    }
-    if (!roll) {
-        for (int dof : {kDofHips + 2, kDofSpine + 1}) {
-            at_least_standing(dof);
-            at_most_standing(dof);
-        }
-    }
-    return b;
-}
-
-// Whether the chest of a posture leans more than a few degrees, horizontally
-// away from the goal (more than 90 deg from the goal's direction from the hips).
-bool leans_away(const ReachBody& body, const ActiveConfig& q, const Vec3& goal_ws) {
-    constexpr double kLeanRad = deg_to_rad(5);  // less is standing, not leaning
-    const Vec3 up0 = body.standing_world.rotation_ws[kSpine2] * Vec3::UnitY();
-    const Vec3 up = pose_body(body, q).world.rotation_ws[kSpine2] * Vec3::UnitY();
-    if (up.dot(up0) > std::cos(kLeanRad)) return false;
-    const Vec3 to_goal = goal_ws - body.standing_world.position_ws[kHips];
-    const Vec3 lean = up - up0;
-    return lean.x() * to_goal.x() + lean.z() * to_goal.z() < 0;
-}
 
 // Configurations along a path with palm arc length, for retiming.
 struct TimedPath {
@@ -301,41 +237,6 @@ class ReachingBody {
     IkOptions arm_ik_;
 };
 
-// The head and free arm over the reaching body (core/generate/body_language.hpp).
-struct BodyLanguage {
-    Quat head_start_ws, head_end_ws;
-    FreeArm free_arm;
-    double head_turn_s = 0;
-
-    Pose apply(const Pose& reaching, double t) const {
-        Pose p = reaching;
-        set_head_rotation(p, head_start_ws.slerp(min_jerk_fraction(t / head_turn_s), head_end_ws));
-        hang_free_arm(p, free_arm, chest_rotation_ws(p));
-        return p;
-    }
-};
-
-BodyLanguage plan_body_language(const ReachBody& body, const ReachParams& params,
-                                const ActiveConfig& goal, const ReachTiming& timing,
-                                const BodyLanguageOptions& o) {
-    BodyLanguage b;
-    b.head_start_ws = body.standing_world.rotation_ws[kHead];
-    b.free_arm.standing_arm_ws = body.standing_world.rotation_ws[kLeftArm];
-    b.free_arm.follow = o.free_arm_follow;
-    Vec3 to_goal = params.goal_ws - body.standing_world.position_ws[kHips];
-    to_goal.y() = 0;
-    if (to_goal.norm() > 0) b.free_arm.away_ws = -to_goal.normalized();
-    b.head_turn_s =
-        std::min(timing.duration_s(),
-                 std::max(o.min_head_turn_s, timing.lead_s + o.head_turn_fraction * timing.hand_s));
-    // The eyes of the end posture, the head still as at standing relative to
-    // the chest: near enough for the direction to the goal.
-    const WorldPose end = pose_body(body, goal).world;
-    b.head_end_ws =
-        gaze_end_rotation_ws(b.head_start_ws, mid_eye_ws(body.skeleton, end), params.goal_ws, o);
-    return b;
-}
-
 // Keyframes and dense frames of the whole clip; empty when a frame's arm
 // cannot follow the trunk ahead.
 std::optional<Motion> retime(const ReachingBody& reaching, const ReachBody& body,
@@ -539,13 +440,13 @@ ReachOutcome generate_reach(const ReachBody& standing_body, const ReachParams& p
                           o.body_language.gaze_lead_s, o.timing);
     out.timing = timing;
     const ReachingBody reaching(*body, path->timed, timing, o.ik);
-    BodyLanguage language =
-        plan_body_language(*body, params, g.track.goal.config, timing, o.body_language);
+    BodyLanguage language = plan_body_language(body->skeleton, body->standing_world,
+                                               pose_body(*body, g.track.goal.config).world,
+                                               params.goal_ws, timing, o.body_language);
     // The trunk ahead of the hand and the free arm hanging where they can; a
     // free arm that would touch the body swings away from the goal instead,
     // further on each retry; the trunk falls back to the hand's own phase
     // where the arm cannot keep up.
-    constexpr double kCounterSwingSteps[] = {0.35, 0.6, 1.0};
     Rejected last = reject(RejectReason::kFrameCheck, "no frames");
     for (bool trunk_ahead : {true, false}) {
         language.free_arm.counter_swing = 0;

@@ -1,8 +1,12 @@
 #include "core/nn/ik_correction.hpp"
 
 #include <algorithm>
+#include <array>
+#include <optional>
 
+#include "core/generate/body_language.hpp"
 #include "core/generate/clearance.hpp"
+#include "core/generate/lean_toward.hpp"
 #include "core/generate/reach_generator.hpp"
 #include "core/generate/skeleton_body.hpp"
 #include "core/joint_limits.hpp"
@@ -23,8 +27,9 @@ constexpr int kLegRepairBisections = 10;  // the pelvis share found to 1/1024
 // The pelvis DOFs of an ActiveConfig: translation then Hips rotation, before the spine.
 constexpr int kPelvisDofs = kDofSpine;
 
-// Self-collision: the generator's margin (GenerateOptions::clearance_margin_m).
-const double kClearanceMarginM = GenerateOptions{}.clearance_margin_m;
+// The generator's defaults: its self-collision margin, shrug bound and body language.
+const GenerateOptions kGenerator;
+const double kClearanceMarginM = kGenerator.clearance_margin_m;
 // The left arm is not an IK DOF: frames where it comes nearer than the
 // margin to the body are lifted sideways (shoulder abduction, +Z of the
 // arm's parent frame) until it is this far, a millimetre past the IK's own
@@ -50,6 +55,15 @@ constexpr int kMinFadeFrames = 2;
 // of which the soft-kneed standing start is the fixed point, so the first
 // frames do not dip and the knees never lock straight.
 constexpr double kLegSoftZoneM = kKneeSlackM;
+
+Result<std::vector<Pose>> unpack_frames(const std::vector<PoseVector>& frames) {
+    std::vector<Pose> poses(frames.size());
+    for (std::size_t f = 0; f < frames.size(); ++f) {
+        REACHDB_ASSIGN_OR_RETURN(auto p, unpack_pose(frames[f]));
+        poses[f] = p;
+    }
+    return poses;
+}
 
 void copy_legs(const Pose& from, Pose& to) {
     to.root_ws = from.root_ws;
@@ -157,7 +171,10 @@ Quat abduction(double lift_rad) { return axis_rotation(2, lift_rad); }
 class IkCorrector final : public MotionCorrector {
   public:
     IkCorrector(ReachBody body, const ReachParams& params, const IkOptions& options)
-        : body_(std::move(body)), options_(options) {
+        : body_(std::move(body)),
+          toward_{lean_toward(body_, params.goal_ws, true, kGenerator.max_shrug_rad),
+                  lean_toward(body_, params.goal_ws, false, kGenerator.max_shrug_rad)},
+          options_(options) {
         options_.leg_soft_zone_m = kLegSoftZoneM;  // the last frame's legs
         target_.palm_ws = params.goal_ws;
         target_.hand_ws = params.goal_rot;
@@ -167,19 +184,23 @@ class IkCorrector final : public MotionCorrector {
     }
 
     Result<Pose> correct_end(const Pose& end_pose) override {
-        const ActiveConfig seed =
-            legs_in_range(body_, config_from_pose(body_, end_pose, true), kLegSoftZoneM);
-        // The network's own end pose is the null-space rest posture: the IK
-        // moves only as far from it as the goal requires.
-        IkResult r = solve_whole_body_ik(body_, target_, seed, seed, options_);
-        if (!r.converged) {
-            // The network's end pose can lie in another basin than the goal's
-            // (goals against the body or behind its plane): a fresh solve from
-            // standing, as the generator retries, kept when it ends nearer.
-            const IkResult fresh = solve_whole_body_ik(body_, target_, body_.standing_config, seed,
-                                                       options_, 2 * options_.max_iterations);
-            if (fresh.position_error_m < r.position_error_m) r = fresh;
+        // As the generator's goal posture: the trunk leaning only toward the
+        // goal, with a sideways bend, then without (a bend after a turn tips
+        // it back), then the whole range (goals against the body). The first
+        // solve that converges without leaning away is kept, else the best.
+        std::optional<IkResult> kept;
+        for (int level = 0; level < 3; ++level) {
+            const ReachBody& b = level < 2 ? toward_[std::size_t(level)] : body_;
+            const IkResult r = solve_end(b, end_pose);
+            if (r.converged && (level == 2 || !leans_away(b, r.config, target_.palm_ws))) {
+                kept = r;
+                break;
+            }
+            if (!kept || (r.converged && !kept->converged) ||
+                (r.converged == kept->converged && r.position_error_m < kept->position_error_m))
+                kept = r;
         }
+        const IkResult& r = *kept;
         const BodyState st = pose_body(body_, r.config, kLegSoftZoneM);
         Pose out = end_pose;
         copy_legs(st.pose, out);
@@ -206,11 +227,7 @@ class IkCorrector final : public MotionCorrector {
     Status push_apart(std::vector<PoseVector>& frames, double fps) override {
         const std::size_t n = frames.size();
         if (n < 2) return {};
-        std::vector<Pose> poses(n);
-        for (std::size_t f = 0; f < n; ++f) {
-            REACHDB_ASSIGN_OR_RETURN(auto p, unpack_pose(frames[f]));
-            poses[f] = p;
-        }
+        REACHDB_ASSIGN_OR_RETURN(std::vector<Pose> poses, unpack_frames(frames));
         // Most motions have no frame below the margin: one clearance per frame.
         std::vector<char> low(n, 0);
         bool any = false;
@@ -244,7 +261,53 @@ class IkCorrector final : public MotionCorrector {
         return {};
     }
 
+    Status set_body_language(std::vector<PoseVector>& frames, double fps,
+                             const ReachTiming& timing) override {
+        const std::size_t n = frames.size();
+        if (n < 2) return {};
+        REACHDB_ASSIGN_OR_RETURN(std::vector<Pose> reaching, unpack_frames(frames));
+        // The eyes of the end posture with the head as at standing relative
+        // to the chest, as the generator plans from its goal posture.
+        Pose end = reaching.back();
+        end.local[kNeck] = body_.standing.local[kNeck];
+        end.local[kHead] = body_.standing.local[kHead];
+        BodyLanguage language = plan_body_language(
+            body_.skeleton, body_.standing_world, forward_kinematics(body_.skeleton, end),
+            target_.palm_ws, timing, kGenerator.body_language);
+        // The free arm hangs where it can; where hanging would touch the body
+        // it swings away from the goal, further on each try (the generator's
+        // steps); what still touches is push_apart's.
+        std::vector<Pose> set(n);
+        for (std::size_t attempt = 0;; ++attempt) {
+            bool clear = true;
+            for (std::size_t f = 1; f < n; ++f) {
+                set[f] = language.apply(reaching[f], double(f) / fps);
+                clear = clear && left_arm_clearance_m(set[f]) >= kClearanceMarginM;
+            }
+            if (clear || attempt >= std::size(kCounterSwingSteps)) break;
+            language.free_arm.counter_swing = kCounterSwingSteps[attempt];
+        }
+        for (std::size_t f = 1; f < n; ++f) frames[f] = pack_pose(set[f]);
+        return {};
+    }
+
   private:
+    // The end pose solved onto the goal within `b`'s bounds, seeded from the
+    // network's pose (also the null-space rest posture: the IK moves only as
+    // far from it as the goal requires). The network's end pose can lie in
+    // another basin than the goal's (goals against the body or behind its
+    // plane): a fresh solve from standing, as the generator retries, is kept
+    // when it ends nearer.
+    IkResult solve_end(const ReachBody& b, const Pose& end_pose) const {
+        const ActiveConfig seed =
+            legs_in_range(b, config_from_pose(b, end_pose, true), kLegSoftZoneM);
+        IkResult r = solve_whole_body_ik(b, target_, seed, seed, options_);
+        if (r.converged) return r;
+        const IkResult fresh = solve_whole_body_ik(b, target_, b.standing_config, seed, options_,
+                                                   2 * options_.max_iterations);
+        return fresh.position_error_m < r.position_error_m ? fresh : r;
+    }
+
     // A planted frame with the pelvis where plant_feet found it. Soft planting
     // lowers a pelvis it is given anew (it is not idempotent, as hard
     // planting is), so what push_apart changes is re-planted, and seeds its
@@ -393,6 +456,7 @@ class IkCorrector final : public MotionCorrector {
     }
 
     ReachBody body_;
+    std::array<ReachBody, 2> toward_;  // lean_toward's bounds, with and without a sideways bend
     IkOptions options_, push_options_;
     IkTarget target_;
     std::vector<Vec3> pelvis_shift_m_;  // per frame: unplanted minus planted root, plant_feet's

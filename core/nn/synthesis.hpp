@@ -11,7 +11,8 @@
 // inverse kinematics") projects every frame into the joint ranges, corrects
 // the end pose so the palm meets the goal, blends that correction in over
 // the motion with the minimum-jerk weight so nothing pops, re-plants the feet
-// in every frame and pushes self-colliding frames apart.
+// in every frame, sets the head and free arm as the ground truth does and
+// pushes self-colliding frames apart.
 #include <functional>
 #include <memory>
 #include <span>
@@ -41,6 +42,14 @@ class MotionCorrector {
     // out over the neighbouring frames; the last frame's palm stays on the
     // goal. The default leaves the frames as they are.
     virtual Status push_apart(std::vector<PoseVector>& /*frames*/, double /*fps*/) { return {}; }
+    // The head and free arm of every frame but the first set as the ground
+    // truth sets them over its reaching body (core/generate/body_language.hpp:
+    // the gaze leads and turns toward the goal, the free arm hangs or swings
+    // clear of the body), frame f at t = f / fps. The default leaves the frames.
+    virtual Status set_body_language(std::vector<PoseVector>& /*frames*/, double /*fps*/,
+                                     const ReachTiming& /*timing*/) {
+        return {};
+    }
 };
 
 // Makes the corrector of one request; called from several threads at once.

@@ -93,6 +93,44 @@ TEST_CASE("the head turns toward the goal before the hand moves and ends looking
     CHECK(head < hand);
 }
 
+TEST_CASE("a goal low behind the hip is looked at over the front, the head turning smoothly",
+          "[generate][body][gaze]") {
+    // Nearly straight below the eyes and a little behind them, to the right:
+    // the goal's azimuth flips with a centimetre of the eyes' position, and a
+    // head turned by azimuth and elevation turned left round toward it and
+    // popped 60-140 deg in one frame where the neck's range clamped it.
+    const Skeleton s = *make_skeleton(2.0);
+    Pose p = standing_pose(s);
+    const WorldPose standing = forward_kinematics(s, p);
+    const Vec3 goal(-0.25, 0.74, -0.09);
+    const BodyLanguageOptions o;
+    const Quat start = standing.rotation_ws[kHead];
+    const Vec3 eye = mid_eye_ws(s, standing);
+    for (double dx_m : {-0.02, 0.0, 0.02}) {  // the eyes a little to either side
+        const Quat end = gaze_end_rotation_ws(start, eye + Vec3(dx_m, 0, 0), goal, o);
+        const Vec3 look = end * Vec3::UnitZ();
+        INFO("eyes moved " << dx_m << " m, facing " << look.transpose());
+        CHECK(look.x() < 0);  // toward the goal's side
+        CHECK(look.z() > 0);  // over the front, not turned round
+        CHECK(std::asin(-look.y()) <= deg_to_rad(75) + 1e-9);
+    }
+    // Along the turn, with the trunk turned and bent toward the goal as a
+    // reach to it bends it, the head's world rotation moves by small steps.
+    p.local[kSpine2] = axis_rotation(1, deg_to_rad(-20)) * axis_rotation(2, deg_to_rad(-20));
+    const Quat end = gaze_end_rotation_ws(start, eye, goal, o);
+    Quat previous = start;
+    double largest_rad = 0;
+    constexpr int kSteps = 30;
+    for (int k = 1; k <= kSteps; ++k) {
+        Pose q = p;
+        set_head_rotation(q, start.slerp(double(k) / kSteps, end));
+        const Quat head_ws = forward_kinematics(s, q).rotation_ws[kHead];
+        if (k > 1) largest_rad = std::max(largest_rad, rotation_angle_between(head_ws, previous));
+        previous = head_ws;
+    }
+    CHECK(largest_rad < deg_to_rad(10));
+}
+
 TEST_CASE("a low reach bends the trunk toward the goal and the free arm keeps hanging",
           "[generate][body][trunk]") {
     const Motion m = generated(reach_to(Vec3(-0.05, -0.75, 0.4)));

@@ -5,6 +5,7 @@
 
 #include "core/body_capsules.hpp"
 #include "core/forward_kinematics.hpp"
+#include "core/generate/naturalness.hpp"
 #include "core/generate/reach_generator.hpp"
 #include "core/generate/reach_sampler.hpp"
 #include "core/joint_limits.hpp"
@@ -346,4 +347,46 @@ TEST_CASE("post-processed synthesis keeps the limits, the clearance and the goal
     }
     // The set-up tests something: the rough chain leaves the ranges.
     CHECK(raw_violating > 0);
+}
+
+TEST_CASE("post-processing sets the head and free arm as the ground truth does",
+          "[nn][post_processing]") {
+    // A motion whose head and free arm ride the trunk, as a network trained
+    // on the old generator made them: the ground truth with Neck, Head and
+    // the left arm kept at standing relative to their parents.
+    int tried = 0;
+    for (std::uint64_t i = 0; tried < 3; ++i) {
+        const ReachParams p = sample_reach(9, i);
+        const auto gt = generate_reach(p, GenerateOptions{}, i);
+        REQUIRE(gt.ok());
+        if (!gt->accepted()) continue;
+        ++tried;
+        const Motion& truth = gt->motion();
+        const Skeleton sk = *make_skeleton(p.height_m);
+        const Pose standing = standing_pose(sk);
+        Motion stiff = truth;
+        for (PoseVector& f : stiff.frames) {
+            Pose q = *unpack_pose(f);
+            for (int j : {kNeck, kHead, kLeftArm}) q.local[j] = standing.local[j];
+            f = pack_pose(q);
+        }
+        auto corrector = make_ik_corrector()(sk, p);
+        REQUIRE(corrector.ok());
+        Motion set = stiff;
+        REQUIRE((*corrector)->set_body_language(set.frames, truth.fps, gt->timing).ok());
+        const auto before = *measure_naturalness(sk, stiff);
+        const auto after = *measure_naturalness(sk, set);
+        const auto want = *measure_naturalness(sk, truth);
+        INFO("request " << i << ": head to goal " << rad_to_deg(before.head_goal_angle_end_rad)
+                        << " -> " << rad_to_deg(after.head_goal_angle_end_rad) << " deg (truth "
+                        << rad_to_deg(want.head_goal_angle_end_rad) << ")");
+        CHECK(after.head_goal_angle_end_rad <= want.head_goal_angle_end_rad + deg_to_rad(1));
+        CHECK(after.gaze_leads);
+        CHECK(after.free_arm_natural);
+        CHECK(set.frames.front() == stiff.frames.front());  // the start pose stays
+        // The palm is the reaching body's: not moved.
+        const WorldPose a = forward_kinematics(sk, *unpack_pose(set.frames.back()));
+        const WorldPose b = forward_kinematics(sk, *unpack_pose(stiff.frames.back()));
+        CHECK((palm_position_ws(sk, a) - palm_position_ws(sk, b)).norm() < 1e-6);
+    }
 }

@@ -1,0 +1,23 @@
+#pragma once
+// The trunk turns and bends only toward the goal (Kaminski, Bock & Gentile
+// 1995; shared reference "Trunk recruitment"). The generator solves its goal
+// posture under these bounds, and the synthesis post-processing its end
+// correction, so neither leans a reach away from its target.
+#include "core/generate/reach_body.hpp"
+
+namespace reachdb {
+
+// The body with, per reach, the pelvis rotation and spine angles that would
+// lean or turn the trunk away from goal_ws bounded at standing, the pelvis
+// shifting only toward the goal's side and barely forward (balance then
+// comes from the hips moving back), and the shoulder girdle elevating at
+// most max_shrug_rad. A sideways bend (roll) is allowed for lateral goals
+// only, and only with allow_roll: rolled after a turn, the trunk can tip backward.
+ReachBody lean_toward(const ReachBody& body, const Vec3& goal_ws, bool allow_roll,
+                      double max_shrug_rad);
+
+// Whether the chest of a posture leans more than a few degrees, horizontally
+// away from the goal (more than 90 deg from the goal's direction from the hips).
+bool leans_away(const ReachBody& body, const ActiveConfig& q, const Vec3& goal_ws);
+
+}  // namespace reachdb
