@@ -53,7 +53,8 @@ Result<Motion> resolve_right(Motion m, const Skeleton& character) {
         blend_end_correction(m.frames, pack_pose(corrected), m.fps, timing);
         REACHDB_TRY(project_frames_to_limits(m.frames, 1, long(m.frames.size()) - 1));
         REACHDB_TRY(corrector->plant_feet(m.frames, m.fps));
-        REACHDB_TRY(corrector->push_apart(m.frames, m.fps));
+        REACHDB_TRY(corrector->set_body_language(m.frames, m.fps, timing));
+        REACHDB_TRY(corrector->push_apart(m.frames, m.fps, timing));
     }
     const MotionMetrics before = m.metrics;
     REACHDB_ASSIGN_OR_RETURN(m.metrics, measure_motion(body, m));

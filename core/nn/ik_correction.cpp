@@ -50,6 +50,8 @@ constexpr double kEndHandToleranceRad = deg_to_rad(0.2);
 // shortest reaches, long enough that no frame-to-frame step stands out.
 constexpr double kFadeS = 0.15;
 constexpr int kMinFadeFrames = 2;
+// A frame time this near a phase boundary counts as on it (float rounding).
+constexpr double kSameFrameTolerance = 1e-9;
 
 // The planted legs' soft zone: the generator's (kKneeSlackM, core/postures.hpp),
 // of which the soft-kneed standing start is the fixed point, so the first
@@ -224,9 +226,14 @@ class IkCorrector final : public MotionCorrector {
         return {};
     }
 
-    Status push_apart(std::vector<PoseVector>& frames, double fps) override {
+    Status push_apart(std::vector<PoseVector>& frames, double fps,
+                      const ReachTiming& timing) override {
         const std::size_t n = frames.size();
         if (n < 2) return {};
+        // The settle: the frames at rest on the goal, from the hand's arrival.
+        const auto arrival = std::size_t(
+            std::max(1.0, std::ceil((timing.lead_s + timing.hand_s) * fps - kSameFrameTolerance)));
+        const std::size_t settle = std::min(arrival, n - 1);
         REACHDB_ASSIGN_OR_RETURN(std::vector<Pose> poses, unpack_frames(frames));
         // Most motions have no frame below the margin: one clearance per frame.
         std::vector<char> low(n, 0);
@@ -249,7 +256,7 @@ class IkCorrector final : public MotionCorrector {
         constexpr int kIkPasses = 2;
         for (int pass = 0; pass < kIkPasses; ++pass) {
             std::vector<char> moved(n, 0);
-            if (!separate_with_ik(poses, fade, check, moved)) break;
+            if (!separate_with_ik(poses, fade, settle, check, moved)) break;
             for (std::size_t f = 1; f < n; ++f) changed[f] = changed[f] || moved[f];
             check = moved;
         }
@@ -383,17 +390,21 @@ class IkCorrector final : public MotionCorrector {
     // from the frame; the change spread over the neighbours as turns of the
     // joints, exact at the solved frames.
     // Returns whether any frame needed it.
-    bool separate_with_ik(std::vector<Pose>& poses, int fade, const std::vector<char>& check,
-                          std::vector<char>& changed) const {
+    bool separate_with_ik(std::vector<Pose>& poses, int fade, std::size_t settle,
+                          const std::vector<char>& check, std::vector<char>& changed) const {
         const std::size_t n = poses.size();
         std::vector<Correction> at(n);
         std::vector<char> known(n, 0);
         known[0] = 1;
-        known[n - 1] = 1;  // no correction unless one that keeps the palm on the goal
+        // The settle (frames settle .. n - 1, at rest on the goal) takes the
+        // last frame's correction, and none unless it keeps the palm on the
+        // goal: pushed apart one by one, its frames left the goal and the
+        // last one snapped back.
+        for (std::size_t f = settle; f < n; ++f) known[f] = 1;
         bool any = false;
         ActiveConfig carried = ActiveConfig::Zero();
         for (std::size_t f = 1; f < n; ++f) {
-            if (!check[f]) continue;
+            if (!check[f] || (f >= settle && f + 1 < n)) continue;
             const WorldPose w = forward_kinematics(body_.skeleton, poses[f]);
             const CapsulesWs ws = capsules_ws(body_.capsules, w);
             const Clearance c = fast_min_clearance(body_.capsules, ws);
@@ -425,6 +436,7 @@ class IkCorrector final : public MotionCorrector {
             known[f] = 1;
             any = true;
         }
+        for (std::size_t f = settle; f + 1 < n; ++f) at[f] = at[n - 1];
         if (!any) return false;
         const std::vector<Mix> mix = spread_corrections(known, fade);
         for (std::size_t f = 1; f < n; ++f) {

@@ -172,7 +172,7 @@ Status synthesize_one(const Skeleton& sk, const ReachParams& p, const PoseVector
         // first frame is the standing start, already planted.
         REACHDB_TRY(corrector->plant_feet(m.frames, params.fps));
         REACHDB_TRY(corrector->set_body_language(m.frames, params.fps, timing));
-        REACHDB_TRY(corrector->push_apart(m.frames, params.fps));
+        REACHDB_TRY(corrector->push_apart(m.frames, params.fps, timing));
         REACHDB_ASSIGN_OR_RETURN(auto after, residuals_of(sk, p, m.frames));
         out.after = after;
         out.post_processed = true;

@@ -39,9 +39,13 @@ class MotionCorrector {
     virtual Status plant_feet(std::vector<PoseVector>& frames, double fps) = 0;
     // Frames (all but the first, the start pose) whose self-collision
     // clearance is below the margin pushed apart, the change faded in and
-    // out over the neighbouring frames; the last frame's palm stays on the
-    // goal. The default leaves the frames as they are.
-    virtual Status push_apart(std::vector<PoseVector>& /*frames*/, double /*fps*/) { return {}; }
+    // out over the neighbouring frames; the palm stays on the goal through
+    // the settle (timing.settle_s at the end). The default leaves the frames
+    // as they are.
+    virtual Status push_apart(std::vector<PoseVector>& /*frames*/, double /*fps*/,
+                              const ReachTiming& /*timing*/) {
+        return {};
+    }
     // The head and free arm of every frame but the first set as the ground
     // truth sets them over its reaching body (core/generate/body_language.hpp:
     // the gaze leads and turns toward the goal, the free arm hangs or swings

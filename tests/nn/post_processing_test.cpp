@@ -193,7 +193,9 @@ TEST_CASE("colliding frames are pushed apart without a pop", "[nn][collision]") 
     auto corrector = make_ik_corrector()(sk, params);
     REQUIRE(corrector.ok());
     std::vector<PoseVector> pushed = frames;
-    REQUIRE((*corrector)->push_apart(pushed, kFps).ok());
+    ReachTiming no_settle;  // the hand travels to the last frame
+    no_settle.hand_s = double(frames.size() - 1) / kFps;
+    REQUIRE((*corrector)->push_apart(pushed, kFps, no_settle).ok());
     INFO("clearance " << min_clearance_m(sk, frames) << " -> " << min_clearance_m(sk, pushed));
     CHECK(min_clearance_m(sk, pushed) >= kMarginM);
     CHECK(pushed.front() == frames.front());  // the start pose stays
@@ -389,4 +391,50 @@ TEST_CASE("post-processing sets the head and free arm as the ground truth does",
         const WorldPose b = forward_kinematics(sk, *unpack_pose(stiff.frames.back()));
         CHECK((palm_position_ws(sk, a) - palm_position_ws(sk, b)).norm() < 1e-6);
     }
+}
+
+TEST_CASE("a clip that ends against the body stays at rest on the goal through the settle",
+          "[nn][collision]") {
+    ReachParams params;
+    params.height_m = 1.75;
+    params.velocity_mps = 1.0;
+    const Skeleton sk = *make_skeleton(params.height_m);
+    const Pose start = standing_pose(sk);
+    // The right arm pressed across the front of the body and held there: 20
+    // frames of travel, then 10 of settle on the same pose, which collides.
+    constexpr int kTravel = 20, kSettle = 10;
+    constexpr double kFps = 30;
+    std::vector<PoseVector> frames;
+    for (int f = 0; f <= kTravel + kSettle; ++f) {
+        const double w = min_jerk_weight(std::min(1.0, double(f) / kTravel));
+        Pose p = start;
+        p.local[kRightArm] =
+            axis_rotation(1, 0.15 * w) * axis_rotation(2, 0.15 * w) * start.local[kRightArm];
+        frames.push_back(pack_pose(p));
+    }
+    const WorldPose end_w = forward_kinematics(sk, *unpack_pose(frames.back()));
+    params.goal_ws = palm_position_ws(sk, end_w);
+    params.goal_rot = palm_rotation_ws(end_w);
+    REQUIRE(min_clearance_m(sk, {frames.back()}) < kMarginM);  // the end really collides
+
+    auto corrector = make_ik_corrector()(sk, params);
+    REQUIRE(corrector.ok());
+    ReachTiming timing;
+    timing.hand_s = kTravel / kFps;
+    timing.settle_s = kSettle / kFps;
+    std::vector<PoseVector> pushed = frames;
+    REQUIRE((*corrector)->push_apart(pushed, kFps, timing).ok());
+    // The travel is pushed apart; the settle moves not at all, whether the
+    // push kept the palm on the goal or gave up for the goal's sake.
+    CHECK(min_clearance_m(sk, {pushed.begin(), pushed.begin() + kTravel / 2}) >= kMarginM);
+    const Vec3 last = palm_position_ws(sk, forward_kinematics(sk, *unpack_pose(pushed.back())));
+    CHECK((last - params.goal_ws).norm() < kHandOnGoalM);
+    double drift_m = 0;
+    for (int f = kTravel; f <= kTravel + kSettle; ++f)
+        drift_m = std::max(
+            drift_m,
+            (palm_position_ws(sk, forward_kinematics(sk, *unpack_pose(pushed[std::size_t(f)]))) -
+             last)
+                .norm());
+    CHECK(drift_m < 1e-5);
 }
