@@ -40,6 +40,8 @@ constexpr double kLimitToleranceRad = 1.745e-3;  // 0.1 degree, as reachdb eval 
 constexpr double kMarginM = 0.005;               // the generator's clearance margin
 // A settled end (issue 13): last-frame palm speed and drift over the last 0.1 s.
 constexpr double kSettledMps = 0.03, kSettledM = 0.001;
+// A joint whose frame-to-frame turn changes by more than this in one frame pops.
+constexpr double kPopReportRad = 0.5;
 
 void die(const std::string& m) {
     std::fprintf(stderr, "post_process_bench: %s\n", m.c_str());
@@ -137,7 +139,7 @@ void report(const char* label, const std::vector<SynthesizedMotion>& motions) {
                 1e3 * sm.after.hand_position_m, 1e3 * sm.before.hand_position_m,
                 sm.motion.params.goal_ws.x(), sm.motion.params.goal_ws.y(),
                 sm.motion.params.goal_ws.z(), sm.motion.params.height_m);
-        if (std::getenv("SHOW_OFF_GOAL") && motion_kink > 1.0)
+        if (std::getenv("SHOW_OFF_GOAL") && motion_kink > kPopReportRad)
             std::printf("    pop: %s %.1f deg, goal %.2f %.2f %.2f, height %.2f\n",
                         kJointNames[kink_joint].data(), rad_to_deg(motion_kink),
                         sm.motion.params.goal_ws.x(), sm.motion.params.goal_ws.y(),

@@ -84,11 +84,60 @@ Quat gaze_end_rotation_ws(const Quat& start_ws, const Vec3& eye_ws, const Vec3& 
         .normalized();
 }
 
+namespace {
+// Neck and Head from their own Euler angles (each joint's order, 3 + 3).
+using CervicalAngles = Eigen::Matrix<double, 6, 1>;
+Quat cervical_rotation(const CervicalAngles& a) {
+    return quat_from_euler(a.head<3>(), joint_limits(kNeck).order) *
+           quat_from_euler(a.tail<3>(), joint_limits(kHead).order);
+}
+
+// Where the wanted turn is beyond the cervical range, the facing nearest
+// the wanted one within it: a few damped Gauss-Newton steps on the six
+// angles, bounded by their ranges, from the clamped split. The lateral bend
+// lets a head turned toward a low goal beside the hip tilt further down
+// toward it, as people do; the damping keeps the tilt about the facing
+// (which the facing does not decide) where the clamped split had it.
+CervicalAngles nearest_facing(CervicalAngles a, const Vec3& facing) {
+    const JointLimits& neck = joint_limits(kNeck);
+    const JointLimits& head = joint_limits(kHead);
+    CervicalAngles lo, hi;
+    lo << neck.min_rad, head.min_rad;
+    hi << neck.max_rad, head.max_rad;
+    const CervicalAngles start = a;
+    constexpr int kSteps = 8;
+    constexpr double kDamping = 1e-3;  // per rad^2 of change, against facing errors ~ rad^2
+    constexpr double kDerivativeStep = 1e-6;
+    for (int step = 0; step < kSteps; ++step) {
+        const Vec3 e = cervical_rotation(a) * Vec3::UnitZ() - facing;
+        Eigen::Matrix<double, 3, 6> j;
+        for (int i = 0; i < 6; ++i) {
+            CervicalAngles b = a;
+            b[i] += kDerivativeStep;
+            j.col(i) = (cervical_rotation(b) * Vec3::UnitZ() - facing - e) / kDerivativeStep;
+        }
+        const Eigen::Matrix<double, 6, 6> m =
+            j.transpose() * j + kDamping * Eigen::Matrix<double, 6, 6>::Identity();
+        const CervicalAngles g = j.transpose() * e + kDamping * (a - start);
+        a = (a - m.ldlt().solve(g)).cwiseMax(lo).cwiseMin(hi);
+    }
+    return a;
+}
+}  // namespace
+
 void set_head_rotation(Pose& p, const Quat& head_ws) {
     const Quat cervical = canonical(chest_rotation_ws(p).conjugate() * head_ws);
     const Quat half = Quat::Identity().slerp(0.5, cervical);
     p.local[kNeck] = clamp_to_limits(kNeck, half);
     p.local[kHead] = clamp_to_limits(kHead, (p.local[kNeck].conjugate() * cervical).normalized());
+    // Within the range the split is exact; beyond it, face as near the goal as the range allows.
+    constexpr double kExactRad = 1e-9;
+    if (rotation_angle_between(p.local[kNeck] * p.local[kHead], cervical) < kExactRad) return;
+    CervicalAngles a;
+    a << angles_nearest_range(kNeck, p.local[kNeck]), angles_nearest_range(kHead, p.local[kHead]);
+    a = nearest_facing(a, cervical * Vec3::UnitZ());
+    p.local[kNeck] = quat_from_euler(a.head<3>(), joint_limits(kNeck).order);
+    p.local[kHead] = quat_from_euler(a.tail<3>(), joint_limits(kHead).order);
 }
 
 // A counterbalancing arm swings no further than this beyond the trunk's carry
