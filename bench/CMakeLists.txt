@@ -15,7 +15,7 @@ target_link_libraries(synth_bench PRIVATE reachdb_nn_ik reachdb_db reachdb_expor
 add_executable(post_process_bench post_process_bench.cpp)
 target_link_libraries(post_process_bench PRIVATE reachdb_nn_ik reachdb_db reachdb_exporters)
 add_executable(natural_strip natural_strip.cpp)
-target_link_libraries(natural_strip PRIVATE reachdb_generate reachdb_preview)
+target_link_libraries(natural_strip PRIVATE reachdb_generate reachdb_nn_ik reachdb_exporters reachdb_preview)
 add_executable(naturalness_bench naturalness_bench.cpp)
 target_link_libraries(naturalness_bench PRIVATE reachdb_generate reachdb_nn_ik reachdb_exporters)
 # The chain, the generator and the blending methods over the example library's size (plots by cairo).

@@ -3,9 +3,11 @@
 // ground truth looks (issue 13; docs/img/natural-before-*.png). The requests
 // are fixed here, not sampled, so pictures of one generator and the next
 // show the same reaches.
-// usage: natural_strip <out_prefix> [seed=1]
+// usage: natural_strip <out_prefix> [seed=1] [model.rdbn]
 // writes <out_prefix>-side.png and <out_prefix>-34.png and prints each
-// reach's naturalness figures (core/generate/naturalness.hpp).
+// reach's naturalness figures (core/generate/naturalness.hpp). With a model,
+// the rows are the chain's synthesized twins of the same requests,
+// post-processed as reachdb synth makes them.
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -14,6 +16,9 @@
 #include "core/generate/naturalness.hpp"
 #include "core/generate/reach_generator.hpp"
 #include "core/generate/reach_sampler.hpp"
+#include "core/nn/ik_correction.hpp"
+#include "core/nn/synthesis.hpp"
+#include "exporters/model_file.hpp"
 #include "exporters/preview_png.hpp"
 
 using namespace reachdb;
@@ -59,11 +64,12 @@ std::vector<Request> requests() {
 
 int main(int argc, char** argv) {
     if (argc < 2) {
-        std::fprintf(stderr, "usage: natural_strip <out_prefix> [seed]\n");
+        std::fprintf(stderr, "usage: natural_strip <out_prefix> [seed] [model.rdbn]\n");
         return 2;
     }
     const std::uint64_t seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1;
     std::vector<Motion> rows;
+    std::vector<const char*> names;
     StripOptions o;
     o.cell_width_px = 210;
     o.draw_gaze = true;
@@ -90,23 +96,47 @@ int main(int argc, char** argv) {
                          out->rejected().detail.c_str());
             continue;
         }
-        const Motion& m = out->motion();
+        rows.push_back(out->motion());
+        names.push_back(r.name);
+        o.row_titles.push_back(title);
+    }
+    if (argc > 3) {
+        auto chain = load_model(argv[3]);
+        if (!chain) {
+            std::fprintf(stderr, "natural_strip: %s\n", chain.error().message.c_str());
+            return 2;
+        }
+        std::vector<ReachParams> requests;
+        for (const Motion& m : rows) requests.push_back(m.params);
+        nn::SynthesisParams sp;
+        sp.corrector = nn::make_ik_corrector();
+        auto out = nn::synthesize(*chain, requests, sp);
+        if (!out) {
+            std::fprintf(stderr, "natural_strip: %s\n", out.error().message.c_str());
+            return 2;
+        }
+        for (std::size_t i = 0; i < rows.size(); ++i) {
+            rows[i] = (*out)[i].motion;  // drawn at the keyframe times from the dense frames
+            o.row_titles[i] += " (synthesized)";
+        }
+    }
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        const Motion& m = rows[i];
+        const char* name = names[i];
         const auto n = measure_naturalness(*make_skeleton(m.params.height_m), m);
         if (!n) {
-            std::fprintf(stderr, "natural_strip: %s: %s\n", r.name, n.error().message.c_str());
+            std::fprintf(stderr, "natural_strip: %s: %s\n", name, n.error().message.c_str());
             return 2;
         }
         std::printf(
             "%-24s %.2f s: head-goal %.0f deg, gaze %s, trunk lean %.1f deg at %.0f deg from the "
             "goal, free arm up to %.0f deg from vertical (%s), knees min %.1f end %.1f deg, end "
             "speed %.3f m/s, drift %.2f mm\n",
-            r.name, m.duration_s, rad_to_deg(n->head_goal_angle_end_rad),
+            name, m.duration_s, rad_to_deg(n->head_goal_angle_end_rad),
             n->gaze_leads ? "leads" : "does not lead", rad_to_deg(n->trunk_lean_rad),
             rad_to_deg(n->trunk_lean_goal_angle_rad), rad_to_deg(n->free_arm_from_vertical_max_rad),
             n->free_arm_natural ? "natural" : "not natural", rad_to_deg(n->knee_flexion_min_rad),
             rad_to_deg(n->knee_flexion_end_rad), n->end_palm_speed_mps, 1000 * n->end_drift_m);
-        rows.push_back(m);
-        o.row_titles.push_back(title);
     }
     const std::string prefix = argv[1];
     for (const auto& [suffix, yaw_deg] :
