@@ -80,11 +80,6 @@ ActiveConfig config_at_arc(const TimedPath& t, double arc) {
 
 // --- Goal posture --------------------------------------------------------
 
-struct GoalPosture {
-    StraightTrack track;  // the tracked straight line ending at the goal posture
-    IkTarget target;
-};
-
 // Tracks the straight palm line; when the arm alone cannot get there, the
 // whole trunk joins; a fresh solve from standing can escape a local minimum.
 GoalPosture solve_goal_posture(const ReachBody& body, const ReachParams& params,
@@ -369,6 +364,27 @@ double arm_reach_m(const Skeleton& s) {
            s.end_site_ls[kRightHand].norm();
 }
 
+GoalPosture solve_natural_goal_posture(const ReachBody& standing_body, const ReachParams& params,
+                                       const GenerateOptions& o,
+                                       const StateConstraints& constraints) {
+    // The trunk leaning only toward the goal first, without a sideways bend
+    // if that leans it away; a goal it cannot reach so (against the body) is
+    // tried with the whole range.
+    GoalPosture g;
+    for (int level = 0; level < 3; ++level) {
+        const ReachBody body =
+            level < 2 ? lean_toward(standing_body, params.goal_ws, level == 0, o.max_shrug_rad)
+                      : standing_body;
+        GoalPosture found = solve_goal_posture(body, params, o, constraints);
+        found.body = body;
+        g = std::move(found);
+        if (g.track.goal.converged &&
+            (level == 2 || !leans_away(g.body, g.track.goal.config, params.goal_ws)))
+            break;
+    }
+    return g;
+}
+
 Result<ReachOutcome> generate_reach(const ReachParams& params, const GenerateOptions& options,
                                     std::uint64_t seed) {
     REACHDB_TRY(params.validate());
@@ -397,21 +413,8 @@ ReachOutcome generate_reach(const ReachBody& standing_body, const ReachParams& p
     StateConstraints constraints;
     constraints.clearance_margin_m = o.clearance_margin_m;
 
-    // The trunk leaning only toward the goal first, without a sideways bend
-    // if that leans it away; a goal it cannot reach so (against the body) is
-    // tried with the whole range.
-    std::optional<ReachBody> toward;
-    const ReachBody* body = &standing_body;
-    GoalPosture g;
-    for (int level = 0; level < 3; ++level) {
-        if (level < 2)
-            toward = lean_toward(standing_body, params.goal_ws, level == 0, o.max_shrug_rad);
-        body = level < 2 ? &*toward : &standing_body;
-        g = solve_goal_posture(*body, params, o, constraints);
-        if (g.track.goal.converged &&
-            (level == 2 || !leans_away(*body, g.track.goal.config, params.goal_ws)))
-            break;
-    }
+    GoalPosture g = solve_natural_goal_posture(standing_body, params, o, constraints);
+    const ReachBody* body = &g.body;
     out.trunk_use = g.target.trunk_use;
     if (!g.track.goal.converged) {
         constexpr double kFarFromGoalM = 0.01;  // a stall this far off means out of reach

@@ -79,6 +79,19 @@ struct ReachOutcome {
     const Rejected& rejected() const { return std::get<Rejected>(result); }
 };
 
+// The generator's goal posture for a request (docs/generator.md step 3):
+// the straight palm line tracked from standing, the trunk leaning only
+// toward the goal (lean_toward) where it can. `body` holds the bounds it was
+// solved in; `track.goal.converged` says whether it reached the goal.
+struct GoalPosture {
+    ReachBody body;
+    StraightTrack track;  // the tracked straight line ending at the goal posture
+    IkTarget target;
+};
+GoalPosture solve_natural_goal_posture(const ReachBody& standing_body, const ReachParams& params,
+                                       const GenerateOptions& options,
+                                       const StateConstraints& constraints);
+
 // Bad parameters or options are an Error; an unreachable or colliding reach is
 // a Rejected outcome. `seed` drives the RRT fallback only.
 Result<ReachOutcome> generate_reach(const ReachParams& params, const GenerateOptions& options,

@@ -174,6 +174,7 @@ class IkCorrector final : public MotionCorrector {
   public:
     IkCorrector(ReachBody body, const ReachParams& params, const IkOptions& options)
         : body_(std::move(body)),
+          params_(params),
           toward_{lean_toward(body_, params.goal_ws, true, kGenerator.max_shrug_rad),
                   lean_toward(body_, params.goal_ws, false, kGenerator.max_shrug_rad)},
           options_(options) {
@@ -201,6 +202,14 @@ class IkCorrector final : public MotionCorrector {
             if (!kept || (r.converged && !kept->converged) ||
                 (r.converged == kept->converged && r.position_error_m < kept->position_error_m))
                 kept = r;
+        }
+        if (!kept->converged) {
+            // Goals the network's pose and standing both stall short of (far
+            // to the side behind the shoulder, overhead behind the head): the
+            // generator's own goal posture, tracked along the straight palm
+            // line from standing, kept when it ends nearer.
+            const GoalPosture g = solve_natural_goal_posture(body_, params_, kGenerator, {});
+            if (g.track.goal.position_error_m < kept->position_error_m) kept = g.track.goal;
         }
         const IkResult& r = *kept;
         const BodyState st = pose_body(body_, r.config, kLegSoftZoneM);
@@ -468,6 +477,7 @@ class IkCorrector final : public MotionCorrector {
     }
 
     ReachBody body_;
+    ReachParams params_;
     std::array<ReachBody, 2> toward_;  // lean_toward's bounds, with and without a sideways bend
     IkOptions options_, push_options_;
     IkTarget target_;
