@@ -24,6 +24,7 @@ add_executable(reachdb
   blend_space_json.cpp
   synth_command.cpp
   blend_command.cpp
+  blend_examples.cpp
   clip_request.cpp
   sweep_command.cpp
   sweep_spec.cpp

@@ -5,6 +5,7 @@
 // same IK post-processing) and written as a clip like `reachdb synth`.
 #include <iostream>
 
+#include "cli/blend_examples.hpp"
 #include "cli/clip_request.hpp"
 #include "cli/commands.hpp"
 #include "core/blend/blend_method.hpp"
@@ -26,9 +27,8 @@ void run_blend(const BlendCli& cli) {
     const blend::MethodKind kind = unwrap(blend::parse_method(cli.method));
     const ClipRequest request = clip_request(cli.clip);
     auto lib = unwrap(db::Library::open(cli.library, {.access = db::Access::kReadOnly}));
-    const db::TrainingData data = unwrap(db::load_training_data(lib));
-    if (data.motions.empty())
-        fail(Error{cat(cli.library, " holds no right-hand ground-truth motions to blend")});
+    const db::TrainingData data =
+        load_blend_examples(lib, cli.library, "generate some (reachdb generate)");
     const auto set = unwrap(blend::ExampleSet::make(data.motions));
     const auto method = unwrap(blend::make_method(kind, set));
     const blend::BlendWeights weights = method->weights(request.params);

@@ -17,6 +17,7 @@
 #include <numeric>
 #include <optional>
 
+#include "cli/blend_examples.hpp"
 #include "cli/commands.hpp"
 #include "cli/integer_option.hpp"
 #include "cli/model_option.hpp"
@@ -136,18 +137,11 @@ std::string read_bytes(const std::string& path) {
 // The ground-truth right-hand motions a blending sweep draws from: those of
 // --examples, else of the sweep's own library.
 db::TrainingData load_examples(db::Library& lib, const SweepCli& cli) {
-    db::TrainingData data;
-    if (cli.examples.empty()) {
-        data = unwrap(db::load_training_data(lib));
-    } else {
-        auto from = unwrap(db::Library::open(cli.examples, {.access = db::Access::kReadOnly}));
-        data = unwrap(db::load_training_data(from));
-    }
-    if (data.motions.empty())
-        fail(Error{cat(cli.examples.empty() ? cli.library : cli.examples,
-                       " holds no right-hand ground-truth motions to blend: generate some "
-                       "(reachdb generate) or name a library that has them with --examples")});
-    return data;
+    constexpr std::string_view kWhatToDo =
+        "generate some (reachdb generate) or name a library that has them with --examples";
+    if (cli.examples.empty()) return load_blend_examples(lib, cli.library, kWhatToDo);
+    auto from = unwrap(db::Library::open(cli.examples, {.access = db::Access::kReadOnly}));
+    return load_blend_examples(from, cli.examples, kWhatToDo);
 }
 
 // The ids as one line of text, for their checksum.
