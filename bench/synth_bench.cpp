@@ -17,9 +17,10 @@
 // stage prints the ground truth's frames per motion for comparison;
 // --model loads a trained chain instead (docs/sweep.md).
 //   synth_bench [--quick] [--motions N] [--threads T] [--save-model FILE] [--model FILE]
-//               [--train-indices N] [--train-epochs E] [--chain-only]
+//               [--train-indices N] [--train-epochs E] [--chain-only] [--single-only]
 // --save-model keeps the trained chain, e.g. to time `reachdb sweep` with it;
-// --chain-only stops after the keyframes stage (for profiling the products).
+// --chain-only stops after the keyframes stage (for profiling the products);
+// --single-only runs the single-motion stage alone (for profiling it).
 #include <omp.h>
 #include <unistd.h>
 
@@ -76,6 +77,45 @@ int failures(const std::vector<MeasuredMotion>& ms) {
     return n;
 }
 
+// 30 fps, with the IK post-processing or none.
+SynthesisParams synthesis_params(bool ik) {
+    SynthesisParams p;
+    if (ik)
+        p.corrector = make_ik_corrector();
+    else
+        p.post_process = false;
+    return p;
+}
+
+// 4. Single-motion latency (one thread's worth: a batch of one), and the
+// chain's share of it: one row through the ten networks. Request i % #requests.
+void single_motions(const NetworkChain& chain, std::span<const ReachParams> requests,
+                    const MatrixRM& starts, const MatrixRM& conditions, int singles) {
+    const SynthesisParams plain = synthesis_params(false), with_ik = synthesis_params(true);
+    {
+        MatrixRM one_kf;
+        const auto t0 = Clock::now();
+        const double c0 = bench::process_cpu_seconds();
+        for (int i = 0; i < singles; ++i) {
+            const long r = i % starts.rows();
+            run_chain(chain, starts.middleRows(r, 1), conditions.middleRows(r, 1), one_kf);
+        }
+        std::printf("single motion, keyframes only: %.3f ms, %.3f CPU-ms\n",
+                    seconds_since(t0) / singles * 1e3,
+                    (bench::process_cpu_seconds() - c0) / singles * 1e3);
+    }
+    for (bool ik : {false, true}) {
+        const auto t0 = Clock::now();
+        const double c0 = bench::process_cpu_seconds();
+        for (int i = 0; i < singles; ++i)
+            (void)synthesize(chain, requests.subspan(std::size_t(i) % requests.size(), 1),
+                             ik ? with_ik : plain);
+        std::printf("single motion, %s IK: %.2f ms, %.2f CPU-ms\n", ik ? "with" : "no",
+                    seconds_since(t0) / singles * 1e3,
+                    (bench::process_cpu_seconds() - c0) / singles * 1e3);
+    }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -83,7 +123,7 @@ int main(int argc, char** argv) {
     int motions_n = 4000, threads = 0, batch_n = 2000, train_indices = 3000, train_epochs = 4;
     const char* keep_model = nullptr;
     const char* load_path = nullptr;
-    bool chain_only = false;
+    bool chain_only = false, single_only = false;
     for (int i = 1; i < argc; ++i) {
         if (!std::strcmp(argv[i], "--quick"))
             quick = true;
@@ -101,6 +141,8 @@ int main(int argc, char** argv) {
             train_epochs = std::atoi(argv[++i]);
         else if (!std::strcmp(argv[i], "--chain-only"))
             chain_only = true;
+        else if (!std::strcmp(argv[i], "--single-only"))
+            single_only = true;
         else
             die(std::string("unknown argument ") + argv[i]);
     }
@@ -155,6 +197,10 @@ int main(int argc, char** argv) {
         for (int c = 0; c < kPoseDims; ++c) starts(i, c) = start[std::size_t(c)];
         conditions.row(i) = condition_row(requests[std::size_t(i)]);
     }
+    if (single_only) {
+        single_motions(chain, requests, starts, conditions, 2000);
+        return 0;
+    }
     run_chain(chain, starts, conditions, keyframes);  // warm-up
     t0 = Clock::now();
     c0 = bench::process_cpu_seconds();
@@ -167,10 +213,7 @@ int main(int argc, char** argv) {
     if (chain_only) return 0;
 
     // 2. Full synthesis, 30 fps.
-    SynthesisParams plain;
-    plain.post_process = false;
-    SynthesisParams with_ik;
-    with_ik.corrector = make_ik_corrector();
+    const SynthesisParams plain = synthesis_params(false), with_ik = synthesis_params(true);
     t0 = Clock::now();
     c0 = bench::process_cpu_seconds();
     const auto raw = must(synthesize(chain, requests, plain));
@@ -242,29 +285,7 @@ int main(int argc, char** argv) {
     std::filesystem::remove(path + "-shm");
     std::filesystem::remove(model_path);
 
-    // 4. Single-motion latency (one thread's worth: a batch of one), and the
-    // chain's share of it: one row through the ten networks.
-    const int singles = quick ? 10 : 50;
-    {
-        MatrixRM one_kf;
-        t0 = Clock::now();
-        c0 = bench::process_cpu_seconds();
-        for (int i = 0; i < singles; ++i)
-            run_chain(chain, starts.middleRows(i, 1), conditions.middleRows(i, 1), one_kf);
-        std::printf("single motion, keyframes only: %.3f ms, %.3f CPU-ms\n",
-                    seconds_since(t0) / singles * 1e3,
-                    (bench::process_cpu_seconds() - c0) / singles * 1e3);
-    }
-    for (bool ik : {false, true}) {
-        t0 = Clock::now();
-        c0 = bench::process_cpu_seconds();
-        for (int i = 0; i < singles; ++i)
-            (void)synthesize(chain, std::span(requests).subspan(std::size_t(i), 1),
-                             ik ? with_ik : plain);
-        std::printf("single motion, %s IK: %.2f ms, %.2f CPU-ms\n", ik ? "with" : "no",
-                    seconds_since(t0) / singles * 1e3,
-                    (bench::process_cpu_seconds() - c0) / singles * 1e3);
-    }
+    single_motions(chain, requests, starts, conditions, quick ? 50 : 200);
 
     // 5. The ground-truth generator on the same requests, all threads.
     const int gt_n = quick ? 50 : 200;

@@ -24,14 +24,25 @@ using EluBlock = Eigen::Array<float, kEluBlock, 1>;
 
 void elu_block(EluBlock& z) { z = z.max(0.0f) + (z.min(0.0f).exp() - 1.0f); }
 
-void elu_inplace(MatrixRM& z) {
-    float* p = z.data();
-    const long n = z.size(), whole = n / kEluBlock;
-#pragma omp parallel for schedule(static) if (n >= kParallelMinElements)
-    for (long b = 0; b < whole; ++b) {
+// `count` blocks of kEluBlock floats from p, in place.
+void elu_blocks(float* p, long count) {
+    for (long b = 0; b < count; ++b) {
         EluBlock block = Eigen::Map<const EluBlock>(p + b * kEluBlock);
         elu_block(block);
         Eigen::Map<EluBlock>(p + b * kEluBlock) = block;
+    }
+}
+
+void elu_inplace(MatrixRM& z) {
+    float* p = z.data();
+    const long n = z.size(), whole = n / kEluBlock;
+    // Not `parallel for if (...)`: a region that runs on one thread still
+    // enters the OpenMP runtime, two futex calls each (strace), 20 per motion.
+    if (n >= kParallelMinElements) {
+#pragma omp parallel for schedule(static)
+        for (long b = 0; b < whole; ++b) elu_blocks(p + b * kEluBlock, 1);
+    } else {
+        elu_blocks(p, whole);
     }
     if (const long rest = n - whole * kEluBlock; rest > 0) {
         EluBlock block = EluBlock::Zero();

@@ -103,54 +103,75 @@ void run_chain(const NetworkChain& chain, const MatrixRM& starts, const MatrixRM
     run_networks(chain.networks, chain.params, starts, conditions, keyframes);
 }
 
+namespace {
+// One thread's buffers through the chain, kept from network to network.
+struct ChunkScratch {
+    MatrixRM input, output, relative;
+    MlpBuffers buffers;
+};
+
+// Rows r0 .. r0 + rows - 1 through every network: keyframes' columns of
+// keyframe i + 1 from those of keyframe i.
+void run_chunk(std::span<const NetworkModel> networks, const TrainParams& recipe,
+               const MatrixRM& conditions, long r0, long rows, MatrixRM& keyframes,
+               ChunkScratch& s) {
+    for (std::size_t i = 0; i < networks.size(); ++i) {
+        const NetworkModel& net = networks[i];
+        const long from = long(i) * kPoseDims;
+        // As predict: normalised inputs, raw outputs, in the same operations.
+        const Eigen::Matrix<float, 1, kInputDims> inv = net.input_norm.stddev.cwiseInverse();
+        s.input.resize(rows, kInputDims);
+        s.input.leftCols(kPoseDims) =
+            (keyframes.block(r0, from, rows, kPoseDims).array().rowwise() -
+             net.input_norm.mean.head(kPoseDims).array())
+                .rowwise() *
+            inv.head<kPoseDims>().array();
+        const bool from_palm = recipe.goal_input == GoalInput::kFromPalm;
+        if (from_palm) {  // the raw input, its goal made relative to the pose's palm
+            s.relative.resize(rows, kInputDims);
+            s.relative << keyframes.block(r0, from, rows, kPoseDims),
+                conditions.middleRows(r0, rows);
+            goal_from_palm(s.relative);
+        }
+        const Eigen::Ref<const MatrixRM> condition =
+            from_palm ? Eigen::Ref<const MatrixRM>(s.relative.rightCols(kConditionDims))
+                      : Eigen::Ref<const MatrixRM>(conditions.middleRows(r0, rows));
+        s.input.rightCols(kConditionDims) =
+            (condition.array().rowwise() - net.input_norm.mean.tail(kConditionDims).array())
+                .rowwise() *
+            inv.tail<kConditionDims>().array();
+        mlp_forward(net.mlp, s.input, s.output, s.buffers);
+        net.output_norm.denormalize(s.output);
+        if (recipe.outputs == TrainingOutputs::kChange)
+            s.output += keyframes.block(r0, from, rows, kPoseDims);
+        renormalize_quaternions(s.output);
+        keyframes.block(r0, from + kPoseDims, rows, kPoseDims) = s.output;
+    }
+}
+}  // namespace
+
 void run_networks(std::span<const NetworkModel> networks, const TrainParams& recipe,
                   const MatrixRM& starts, const MatrixRM& conditions, MatrixRM& keyframes) {
     const long n = starts.rows();
-    const int count = int(networks.size());
-    keyframes.resize(n, (count + 1) * kPoseDims);
+    keyframes.resize(n, long(networks.size() + 1) * kPoseDims);
     keyframes.leftCols(kPoseDims) = starts;
     const long chunks = (n + kChainChunkRows - 1) / kChainChunkRows;
+    if (chunks <= 1) {  // no OpenMP region: even on one thread it costs futex calls
+        ChunkScratch s;
+        run_chunk(networks, recipe, conditions, 0, n, keyframes, s);
+        return;
+    }
     // Chunks of rows, each through all ten networks by one thread: no barrier
     // between the 30 products and their ELU passes, and a chunk's activations
     // stay in cache from layer to layer.
-#pragma omp parallel if (chunks > 1)
+#pragma omp parallel
     {
-        MatrixRM input, output, relative;
-        MlpBuffers buffers;
+        ChunkScratch s;
 #pragma omp for schedule(dynamic, 1)
         for (long c = 0; c < chunks; ++c) {
-            const long r0 = c * kChainChunkRows, rows = std::min(kChainChunkRows, n - r0);
-            for (int i = 0; i < count; ++i) {
-                const NetworkModel& net = networks[std::size_t(i)];
-                // As predict: normalised inputs, raw outputs, in the same operations.
-                const RowVector inv = net.input_norm.stddev.cwiseInverse();
-                input.resize(rows, kInputDims);
-                input.leftCols(kPoseDims) =
-                    (keyframes.block(r0, i * kPoseDims, rows, kPoseDims).array().rowwise() -
-                     net.input_norm.mean.head(kPoseDims).array())
-                        .rowwise() *
-                    inv.head(kPoseDims).array();
-                const bool from_palm = recipe.goal_input == GoalInput::kFromPalm;
-                if (from_palm) {  // the raw input, its goal made relative to the pose's palm
-                    relative.resize(rows, kInputDims);
-                    relative << keyframes.block(r0, i * kPoseDims, rows, kPoseDims),
-                        conditions.middleRows(r0, rows);
-                    goal_from_palm(relative);
-                }
-                const Eigen::Ref<const MatrixRM> condition =
-                    from_palm ? Eigen::Ref<const MatrixRM>(relative.rightCols(kConditionDims))
-                              : Eigen::Ref<const MatrixRM>(conditions.middleRows(r0, rows));
-                input.rightCols(kConditionDims) =
-                    (condition.array().rowwise() - net.input_norm.mean.tail(kConditionDims).array())
-                        .rowwise() *
-                    inv.tail(kConditionDims).array();
-                mlp_forward(net.mlp, input, output, buffers);
-                net.output_norm.denormalize(output);
-                if (recipe.outputs == TrainingOutputs::kChange)
-                    output += keyframes.block(r0, i * kPoseDims, rows, kPoseDims);
-                renormalize_quaternions(output);
-                keyframes.block(r0, (i + 1) * kPoseDims, rows, kPoseDims) = output;
-            }
+            const long r0 = c * kChainChunkRows;
+            run_chunk(networks, recipe, conditions, r0, std::min(kChainChunkRows, n - r0),
+                      keyframes, s);
         }
     }
 }

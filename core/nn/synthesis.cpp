@@ -317,13 +317,19 @@ Result<std::vector<SynthesizedMotion>> synthesize_keyframes(
     }
     std::vector<SynthesizedMotion> out(requests.size());
     std::vector<Status> status(requests.size());
-    // Motions are independent; each is computed whole by one thread.
-#pragma omp parallel for schedule(dynamic, 16) if (n >= kParallelMinMotions)
-    for (long i = 0; i < n; ++i) {
+    const auto one = [&](long i) {
         const KeyframeRequest& r = requests[std::size_t(i)];
         status[std::size_t(i)] =
             synthesize_one(skeletons[std::size_t(i)], r.params, r.keyframes.data(), r.duration_s,
                            params, out[std::size_t(i)]);
+    };
+    // Motions are independent; each is computed whole by one thread. A few
+    // run without an OpenMP region (even on one thread it costs futex calls).
+    if (n >= kParallelMinMotions) {
+#pragma omp parallel for schedule(dynamic, 16)
+        for (long i = 0; i < n; ++i) one(i);
+    } else {
+        for (long i = 0; i < n; ++i) one(i);
     }
     for (long i = 0; i < n; ++i)
         if (!status[std::size_t(i)].ok())
