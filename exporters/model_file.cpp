@@ -62,6 +62,9 @@ class Writer {
     void halves(const float* p, long n) {
         for (long i = 0; i < n; ++i) put(Eigen::numext::bit_cast<std::uint16_t>(Eigen::half(p[i])));
     }
+    void halves(const Eigen::half* p, long n) {
+        if (n > 0) out.append(reinterpret_cast<const char*>(p), std::size_t(n) * 2);
+    }
     std::string out;
 };
 
@@ -114,6 +117,11 @@ class Reader {
         }
         pos_ += std::size_t(n) * 2;
     }
+    void halves(Eigen::half* p, long n, const char* what) {
+        if (n == 0 || !need(std::size_t(n) * 2, what)) return;
+        std::memcpy(static_cast<void*>(p), b_.data() + pos_, std::size_t(n) * 2);
+        pos_ += std::size_t(n) * 2;
+    }
     std::size_t remaining() const { return b_.size() - pos_; }
 
   private:
@@ -141,7 +149,12 @@ void put_mlp(Writer& w, const nn::Mlp& mlp,
     w.u32(std::uint32_t(dims.size()));
     for (int d : dims) w.u32(std::uint32_t(d));
     for (const nn::Layer& l : mlp.layers) {
-        if (precision == nn::WeightPrecision::kFloat16)
+        const bool half = precision == nn::WeightPrecision::kFloat16;
+        if (l.halves.size() > 0 && half)
+            w.halves(l.halves.data(), l.halves.size());
+        else if (l.halves.size() > 0)
+            w.floats(l.float_weights().data(), l.halves.size());
+        else if (half)
             w.halves(l.weights.data(), l.weights.size());
         else
             w.floats(l.weights.data(), l.weights.size());
@@ -170,11 +183,17 @@ nn::Mlp get_mlp(Reader& r, nn::WeightPrecision precision = nn::WeightPrecision::
                        " needs ", bytes, " bytes, ", r.remaining(), " left"));
             break;
         }
-        nn::Layer layer{MatrixRM(dims[l], dims[l + 1]), RowVector(dims[l + 1])};
-        if (precision == nn::WeightPrecision::kFloat16)
+        nn::Layer layer{MatrixRM(), RowVector(dims[l + 1])};
+        if (precision == nn::WeightPrecision::kFloat16 && nn::kFloat16Products) {
+            layer.halves.resize(dims[l], dims[l + 1]);  // kept as float16 (mlp.hpp)
+            r.halves(layer.halves.data(), layer.halves.size(), "weights");
+        } else if (precision == nn::WeightPrecision::kFloat16) {
+            layer.weights.resize(dims[l], dims[l + 1]);
             r.halves(layer.weights.data(), layer.weights.size(), "weights");
-        else
+        } else {
+            layer.weights.resize(dims[l], dims[l + 1]);
             r.floats(layer.weights.data(), layer.weights.size(), "weights");
+        }
         r.floats(layer.bias.data(), layer.bias.size(), "biases");
         mlp.layers.push_back(std::move(layer));
     }

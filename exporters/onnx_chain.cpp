@@ -186,8 +186,9 @@ std::string network(OnnxGraphBuilder& g, const Shared& s, const nn::NetworkModel
     const std::size_t layers = net.mlp.layers.size();
     for (std::size_t l = 0; l < layers; ++l) {
         const nn::Layer& layer = net.mlp.layers[l];
-        const std::string w = g.floats(cat(prefix, "w", l), values_of(layer.weights),
-                                       {layer.weights.rows(), layer.weights.cols()});
+        const nn::MatrixRM weights = layer.float_weights();  // ONNX's MatMul takes float
+        const std::string w =
+            g.floats(cat(prefix, "w", l), values_of(weights), {weights.rows(), weights.cols()});
         const std::string b =
             g.floats(cat(prefix, "b", l), values_of(layer.bias), {layer.bias.size()});
         x = g.node("Add", {g.node("MatMul", {x, w}, "xw"), b}, "z");

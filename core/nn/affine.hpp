@@ -13,5 +13,8 @@ namespace reachdb::nn {
 // x is #rows by w.rows(), w #inputs by #outputs, bias 1 by #outputs; z becomes
 // #rows by #outputs. Runs on the calling thread.
 void affine_rows(const MatrixRM& x, const MatrixRM& w, const RowVector& bias, MatrixRM& z);
+// The same on float16 weights, widened as they are read: the same bits as on
+// their float32 copy (fast where kFloat16Products, one by one elsewhere).
+void affine_rows(const MatrixRM& x, const HalfMatrixRM& w, const RowVector& bias, MatrixRM& z);
 
 }  // namespace reachdb::nn

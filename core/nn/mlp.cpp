@@ -83,17 +83,21 @@ void make_mask(MatrixRM& mask, long rows, long cols, float rate, std::uint64_t s
 }
 }  // namespace
 
+MatrixRM Layer::float_weights() const {
+    return halves.size() > 0 ? MatrixRM(halves.cast<float>()) : weights;
+}
+
 std::vector<int> Mlp::dims() const {
     std::vector<int> d;
     if (layers.empty()) return d;
     d.push_back(input_dims());
-    for (const Layer& l : layers) d.push_back(int(l.weights.cols()));
+    for (const Layer& l : layers) d.push_back(int(l.outputs()));
     return d;
 }
 
 long Mlp::parameter_count() const {
     long n = 0;
-    for (const Layer& l : layers) n += l.weights.size() + l.bias.size();
+    for (const Layer& l : layers) n += l.inputs() * l.outputs() + l.bias.size();
     return n;
 }
 
@@ -101,7 +105,7 @@ Mlp Mlp::zeros_like() const {
     Mlp z;
     for (const Layer& l : layers)
         z.layers.push_back(
-            {MatrixRM::Zero(l.weights.rows(), l.weights.cols()), RowVector::Zero(l.bias.size())});
+            {MatrixRM::Zero(l.inputs(), l.outputs()), RowVector::Zero(l.bias.size())});
     return z;
 }
 
@@ -144,7 +148,11 @@ void mlp_forward(const Mlp& mlp, const MatrixRM& x, MatrixRM& y, MlpBuffers& buf
     for (std::size_t l = 0; l < n_layers; ++l) {
         const bool last = l + 1 == n_layers;
         MatrixRM& z = last ? y : (l % 2 == 0 ? buffers.a : buffers.b);
-        affine_rows(*a, mlp.layers[l].weights, mlp.layers[l].bias, z);
+        const Layer& layer = mlp.layers[l];
+        if (layer.halves.size() > 0)
+            affine_rows(*a, layer.halves, layer.bias, z);
+        else
+            affine_rows(*a, layer.weights, layer.bias, z);
         if (!last) elu_inplace(z);
         a = &z;
     }

@@ -16,13 +16,32 @@ namespace reachdb::nn {
 
 using MatrixRM = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 using RowVector = Eigen::Matrix<float, 1, Eigen::Dynamic>;
+using HalfMatrixRM = Eigen::Matrix<Eigen::half, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// Whether this build's products load float16 weights as fast as float32
+// (F16C / AVX-512 conversions): then a chain of float16 weights keeps them
+// as float16 in memory (Layer::halves); else they are widened at load.
+#if defined(__F16C__) && defined(__AVX__)
+inline constexpr bool kFloat16Products = true;
+#else
+inline constexpr bool kFloat16Products = false;
+#endif
 
 // Layer widths of the paper's networks, input first.
 inline constexpr int kPaperLayerDims[] = {100, 800, 600, 91};
 
 struct Layer {
-    MatrixRM weights;  // #inputs by #outputs
+    MatrixRM weights;  // #inputs by #outputs; empty when `halves` holds them
     RowVector bias;    // 1 by #outputs
+    // The weights as float16 instead: an inference chain of float16 weights
+    // where kFloat16Products (round_weights, a float16 model file), so a
+    // product reads half the bytes. Training never sees one.
+    HalfMatrixRM halves = {};
+
+    long inputs() const { return halves.size() > 0 ? halves.rows() : weights.rows(); }
+    long outputs() const { return halves.size() > 0 ? halves.cols() : weights.cols(); }
+    // The weights as float32, widened (exactly) if held as float16.
+    MatrixRM float_weights() const;
 };
 
 enum class WeightInit {
@@ -33,8 +52,8 @@ enum class WeightInit {
 struct Mlp {
     std::vector<Layer> layers;
 
-    int input_dims() const { return layers.empty() ? 0 : int(layers.front().weights.rows()); }
-    int output_dims() const { return layers.empty() ? 0 : int(layers.back().weights.cols()); }
+    int input_dims() const { return layers.empty() ? 0 : int(layers.front().inputs()); }
+    int output_dims() const { return layers.empty() ? 0 : int(layers.back().outputs()); }
     // Widths, input first: {100, 800, 600, 91} for the paper.
     std::vector<int> dims() const;
     long parameter_count() const;

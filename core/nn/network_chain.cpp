@@ -19,6 +19,10 @@ constexpr float kMinQuaternionNorm = 1e-6f;
 constexpr long kChainChunkRows = 96;
 
 bool finite(const Normalizer& n) { return n.mean.allFinite() && n.stddev.allFinite(); }
+bool finite(const HalfMatrixRM& h) {
+    return std::all_of(h.data(), h.data() + h.size(),
+                       [](Eigen::half v) { return Eigen::numext::isfinite(v); });
+}
 }  // namespace
 
 Status NetworkChain::validate() const {
@@ -26,7 +30,7 @@ Status NetworkChain::validate() const {
     for (int i = 0; i < kNetworkCount; ++i) {
         const NetworkModel& m = networks[std::size_t(i)];
         for (const Layer& layer : m.mlp.layers)
-            if (!layer.weights.allFinite() || !layer.bias.allFinite())
+            if (!layer.weights.allFinite() || !finite(layer.halves) || !layer.bias.allFinite())
                 return Error{cat("network ", i, " has non-finite weights")};
         if (!finite(m.input_norm) || !finite(m.output_norm) ||
             (m.input_norm.stddev.array() <= 0).any() || (m.output_norm.stddev.array() <= 0).any())
@@ -49,15 +53,15 @@ Status NetworkChain::validate_shape() const {
                              m.mlp.output_dims(), " outputs: valid is ", kInputDims, " to ",
                              kPoseDims)};
         for (std::size_t l = 0; l + 1 < m.mlp.layers.size(); ++l)
-            if (m.mlp.layers[l].weights.cols() != m.mlp.layers[l + 1].weights.rows())
+            if (m.mlp.layers[l].outputs() != m.mlp.layers[l + 1].inputs())
                 return Error{cat("network ", i, " layer ", l + 1, " has ",
-                                 m.mlp.layers[l + 1].weights.rows(), " inputs after ",
-                                 m.mlp.layers[l].weights.cols(), " outputs")};
+                                 m.mlp.layers[l + 1].inputs(), " inputs after ",
+                                 m.mlp.layers[l].outputs(), " outputs")};
         for (std::size_t l = 0; l < m.mlp.layers.size(); ++l)
-            if (m.mlp.layers[l].bias.size() != m.mlp.layers[l].weights.cols())
+            if (m.mlp.layers[l].bias.size() != m.mlp.layers[l].outputs())
                 return Error{cat("network ", i, " layer ", l + 1, " has ",
                                  m.mlp.layers[l].bias.size(), " biases for ",
-                                 m.mlp.layers[l].weights.cols(), " outputs")};
+                                 m.mlp.layers[l].outputs(), " outputs")};
         if (m.input_norm.dims() != kInputDims || m.output_norm.dims() != kPoseDims ||
             m.input_norm.stddev.size() != kInputDims || m.output_norm.stddev.size() != kPoseDims)
             return Error{cat("network ", i, " normalisers have ", m.input_norm.dims(), " and ",
@@ -81,8 +85,15 @@ void round_weights(NetworkChain& chain, WeightPrecision precision) {
     chain.weights = precision;
     if (precision == WeightPrecision::kFloat32) return;
     for (NetworkModel& m : chain.networks)
-        for (Layer& l : m.mlp.layers)
-            l.weights = l.weights.unaryExpr([](float w) { return float(Eigen::half(w)); });
+        for (Layer& l : m.mlp.layers) {
+            if (l.halves.size() > 0) continue;  // float16 already
+            if (kFloat16Products) {
+                l.halves = l.weights.cast<Eigen::half>();  // to the nearest, as the file
+                l.weights = MatrixRM();
+            } else {
+                l.weights = l.weights.unaryExpr([](float w) { return float(Eigen::half(w)); });
+            }
+        }
 }
 
 void renormalize_quaternions(Eigen::Ref<MatrixRM> poses) {

@@ -19,9 +19,10 @@ struct NetworkMetrics {
     bool early_stopped = false;
 };
 
-// How a chain's weights are stored: float16 halves the file (and what a
-// single motion reads); the chain computes in float32 either way, on the
-// stored values.
+// How a chain's weights are stored: float16 halves the file and, where the
+// build has float16 loads (kFloat16Products), the memory and what a single
+// motion reads; the chain computes in float32 either way, on the stored
+// values.
 enum class WeightPrecision : std::uint8_t { kFloat32, kFloat16 };
 Result<WeightPrecision> parse_weight_precision(std::string_view text);
 std::string_view weight_precision_name(WeightPrecision precision);
@@ -41,7 +42,8 @@ struct NetworkChain {
 };
 
 // Every weight rounded to the nearest float16 value (biases and normalisers
-// kept): the chain a float16 model file holds, to the bit.
+// kept): the chain a float16 model file holds, to the bit, and held as
+// float16 where kFloat16Products (Layer::halves).
 void round_weights(NetworkChain& chain, WeightPrecision precision);
 
 // In place, every pose row of a #rows by kPoseDims block: unit quaternions with w >= 0.

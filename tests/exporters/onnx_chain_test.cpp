@@ -76,7 +76,7 @@ TEST_CASE("float16 weights become float32 initialisers of the same values", "[ex
     onnx::ModelProto model;
     REQUIRE(model.ParseFromString(*encode_onnx_chain(chain)));
     for (int i : {0, 9}) {
-        const nn::MatrixRM& w = chain.networks[std::size_t(i)].mlp.layers[1].weights;
+        const nn::MatrixRM w = chain.networks[std::size_t(i)].mlp.layers[1].float_weights();
         const onnx::TensorProto* t = initializer(model.graph(), "net" + std::to_string(i) + "_w1");
         REQUIRE(t);
         CHECK(t->data_type() == onnx::TensorProto::FLOAT);

@@ -161,3 +161,60 @@ TEST_CASE("affine_rows is x W + b, each row alone the same bits", "[nn][affine]"
         }
     }
 }
+
+TEST_CASE("float16 weights give the bits of their float32 copy, at every row count",
+          "[nn][affine]") {
+    // Rows 1 to 20 run every path: the streamed groups of few rows (1, 2, 4),
+    // the register tiles of many (12, 4, 1) and the padded tail columns
+    // (91 = 5 x 16 + 11, 7 < one packet); 37 inputs are not a whole number
+    // of the stream's blocks of 4 rows of W.
+    const long shapes[][2] = {{37, 91}, {100, 7}, {9, 40}};
+    constexpr long kMaxRows = 20;
+    for (const auto& [inputs, outputs] : shapes) {
+        // float16-exact weights: the float32 copy holds the same values.
+        const HalfMatrixRM halves = random_matrix(inputs, outputs, 5).cast<Eigen::half>();
+        const MatrixRM floats = halves.cast<float>();
+        const RowVector b = random_matrix(1, outputs, 6);
+        const MatrixRM x = random_matrix(kMaxRows, inputs, 7);
+        MatrixRM one;
+        std::vector<MatrixRM> alone;  // each row through the product by itself
+        for (long r = 0; r < kMaxRows; ++r) {
+            affine_rows(x.row(r), floats, b, one);
+            alone.push_back(one);
+        }
+        for (long rows = 1; rows <= kMaxRows; ++rows) {
+            INFO(rows << " rows x " << inputs << " x " << outputs);
+            const MatrixRM xr = x.topRows(rows);
+            MatrixRM from_halves, from_floats;
+            affine_rows(xr, halves, b, from_halves);
+            affine_rows(xr, floats, b, from_floats);
+            CHECK(from_halves == from_floats);
+            for (long r = 0; r < rows; ++r) CHECK(from_floats.row(r) == alone[std::size_t(r)]);
+            const Eigen::MatrixXd reference =
+                (xr.cast<double>() * floats.cast<double>()).rowwise() + b.cast<double>();
+            constexpr double kFloatSumTolerance = 1e-3;  // as above, for 100 terms at most
+            CHECK((from_halves.cast<double>() - reference).cwiseAbs().maxCoeff() <
+                  kFloatSumTolerance);
+        }
+    }
+}
+
+TEST_CASE("a network of float16 weights infers the bits of its float32 copy", "[nn][affine]") {
+    Mlp wide = *make_mlp(std::vector<int>{21, 48, 33, 9}, WeightInit::kHeNormal, 8);
+    Mlp narrow = wide;
+    for (std::size_t l = 0; l < wide.layers.size(); ++l) {
+        narrow.layers[l].halves = wide.layers[l].weights.cast<Eigen::half>();
+        narrow.layers[l].weights = MatrixRM();
+        wide.layers[l].weights = narrow.layers[l].float_weights();
+        wide.layers[l].bias = random_matrix(1, wide.layers[l].bias.size(), 9);
+        narrow.layers[l].bias = wide.layers[l].bias;
+    }
+    CHECK(narrow.dims() == wide.dims());
+    CHECK(narrow.parameter_count() == wide.parameter_count());
+    const MatrixRM x = random_matrix(13, 21, 10);
+    MatrixRM a, b;
+    mlp_forward(wide, x, a);
+    mlp_forward(narrow, x, b);
+    CHECK(a == b);
+    CHECK(a.allFinite());
+}

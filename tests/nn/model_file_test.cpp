@@ -293,8 +293,12 @@ TEST_CASE("a float16 model file holds the float16-rounded chain, in about half t
     bool changed = false;
     for (std::size_t i = 0; i < c.networks.size(); ++i)
         for (std::size_t l = 0; l < c.networks[i].mlp.layers.size(); ++l) {
-            const MatrixRM& got = loaded->networks[i].mlp.layers[l].weights;
-            CHECK(got == h.networks[i].mlp.layers[l].weights);  // to the bit
+            const Layer& layer = loaded->networks[i].mlp.layers[l];
+            // Held as float16 where the build's products read them (mlp.hpp).
+            CHECK((layer.halves.size() > 0) == kFloat16Products);
+            CHECK((layer.weights.size() == 0) == kFloat16Products);  // one copy, not both
+            const MatrixRM got = layer.float_weights();
+            CHECK(got == h.networks[i].mlp.layers[l].float_weights());  // to the bit
             changed = changed || got != c.networks[i].mlp.layers[l].weights;
             CHECK((got - c.networks[i].mlp.layers[l].weights).cwiseAbs().maxCoeff() <=
                   c.networks[i].mlp.layers[l].weights.cwiseAbs().maxCoeff() / 1024);
