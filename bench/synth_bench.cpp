@@ -77,6 +77,46 @@ int failures(const std::vector<MeasuredMotion>& ms) {
     return n;
 }
 
+// The chain with every weight held as float32 (a float16 chain widened).
+NetworkChain widened(NetworkChain chain) {
+    for (NetworkModel& m : chain.networks)
+        for (Layer& l : m.mlp.layers) l.weights = l.float_weights(), l.halves = {};
+    return chain;
+}
+
+// The limit of a single motion: one pass over `bytes` of memory, as a plain
+// sum (8 accumulators, so the adds keep up with the loads), in ms, the mean
+// of `passes` back to back (the cache as the single motions leave it).
+double sum_pass_ms(long bytes, int passes) {
+    using Packet = Eigen::internal::packet_traits<float>::type;
+    constexpr long kLanes = Eigen::internal::packet_traits<float>::size, kSums = 8;
+    const long n = bytes / 4 / (kLanes * kSums) * (kLanes * kSums);
+    const Eigen::ArrayXf data = Eigen::ArrayXf::LinSpaced(n, 0.0f, 1.0f);
+    float total = 0;
+    Clock::time_point t0;
+    for (int pass = -1; pass < passes; ++pass) {  // pass -1 warms up
+        if (pass == 0) t0 = Clock::now();
+        Packet sums[kSums];
+        for (Packet& p : sums) p = Eigen::internal::pset1<Packet>(0.0f);
+        for (long i = 0; i < n; i += kLanes * kSums)
+            for (long j = 0; j < kSums; ++j)
+                sums[j] = Eigen::internal::padd(
+                    sums[j], Eigen::internal::ploadu<Packet>(data.data() + i + j * kLanes));
+        for (long j = 1; j < kSums; ++j) sums[0] = Eigen::internal::padd(sums[0], sums[j]);
+        total += Eigen::internal::predux(sums[0]);
+    }
+    const double ms = seconds_since(t0) / passes * 1e3;
+    if (!(total > 0)) die("the sum pass summed nothing");  // keeps the loop
+    return ms;
+}
+
+long weight_count(const NetworkChain& chain) {
+    long n = 0;
+    for (const NetworkModel& m : chain.networks)
+        for (const Layer& l : m.mlp.layers) n += l.inputs() * l.outputs();
+    return n;
+}
+
 // 30 fps, with the IK post-processing or none.
 SynthesisParams synthesis_params(bool ik) {
     SynthesisParams p;
@@ -92,18 +132,29 @@ SynthesisParams synthesis_params(bool ik) {
 void single_motions(const NetworkChain& chain, std::span<const ReachParams> requests,
                     const MatrixRM& starts, const MatrixRM& conditions, int singles) {
     const SynthesisParams plain = synthesis_params(false), with_ik = synthesis_params(true);
-    {
+    const auto keyframes_only = [&](const NetworkChain& c, const char* label) {
         MatrixRM one_kf;
         const auto t0 = Clock::now();
         const double c0 = bench::process_cpu_seconds();
         for (int i = 0; i < singles; ++i) {
             const long r = i % starts.rows();
-            run_chain(chain, starts.middleRows(r, 1), conditions.middleRows(r, 1), one_kf);
+            run_chain(c, starts.middleRows(r, 1), conditions.middleRows(r, 1), one_kf);
         }
-        std::printf("single motion, keyframes only: %.3f ms, %.3f CPU-ms\n",
+        std::printf("single motion, keyframes only%s: %.3f ms, %.3f CPU-ms\n", label,
                     seconds_since(t0) / singles * 1e3,
                     (bench::process_cpu_seconds() - c0) / singles * 1e3);
+    };
+    keyframes_only(chain, "");
+    if (chain.weights == WeightPrecision::kFloat16 && kFloat16Products) {
+        keyframes_only(widened(chain), ", float32 weights in memory");
+        keyframes_only(chain, "");  // again, after the float32 pass, for the noise
     }
+    const long weights = weight_count(chain);
+    std::printf(
+        "one pass over the weights' bytes (a plain sum): float16 %.1f MB %.3f ms, float32 "
+        "%.1f MB %.3f ms\n",
+        weights * 2e-6, sum_pass_ms(weights * 2, singles), weights * 4e-6,
+        sum_pass_ms(weights * 4, singles));
     for (bool ik : {false, true}) {
         const auto t0 = Clock::now();
         const double c0 = bench::process_cpu_seconds();
@@ -210,6 +261,18 @@ int main(int argc, char** argv) {
                  chain_cpu = (bench::process_cpu_seconds() - c0) / kChainRepeats;
     std::printf("keyframes only (chain, batch %d): %.0f motions/s, %.0f per CPU-s\n", motions_n,
                 motions_n / chain_s, motions_n / chain_cpu);
+    if (chain.weights == WeightPrecision::kFloat16 && kFloat16Products) {
+        const NetworkChain wide = widened(chain);
+        run_chain(wide, starts, conditions, keyframes);  // warm-up
+        t0 = Clock::now();
+        c0 = bench::process_cpu_seconds();
+        for (int r = 0; r < kChainRepeats; ++r) run_chain(wide, starts, conditions, keyframes);
+        std::printf(
+            "keyframes only (chain, batch %d), float32 weights in memory: %.0f motions/s, %.0f per "
+            "CPU-s\n",
+            motions_n, motions_n * kChainRepeats / seconds_since(t0),
+            motions_n * kChainRepeats / (bench::process_cpu_seconds() - c0));
+    }
     if (chain_only) return 0;
 
     // 2. Full synthesis, 30 fps.

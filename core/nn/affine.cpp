@@ -1,6 +1,7 @@
 #include "core/nn/affine.hpp"
 
 #include <algorithm>
+#include <type_traits>
 
 #if defined(__F16C__) || defined(EIGEN_VECTORIZE_AVX512)
 #include <immintrin.h>
@@ -26,10 +27,15 @@ constexpr long kLanes = Eigen::internal::packet_traits<float>::size;
 constexpr bool kManyRegisters = EIGEN_ARCH_DEFAULT_NUMBER_OF_REGISTERS >= 32;
 constexpr long kTileRows = kManyRegisters ? 12 : 3;
 constexpr long kTilePackets = kManyRegisters ? 2 : 4;
-// Fewer rows than this stream W instead (stream_rows): groups of
-// kStreamGroup rows, kStreamDepth rows of W per pass over their sums
+// Fewer rows than kStreamMaxRows stream W instead (stream_rows): groups of
+// up to kStreamGroup rows, kStreamDepth rows of W per pass over their sums
 // (4 x 4 broadcasts + 4 sums + 1 W packet in 32 registers; 2 x 4 in 16).
-constexpr long kStreamMaxRows = kTileRows;
+// The chain's 30 layers with AVX-512 near idle, tiles / stream time
+// (docs/RESULTS.md): float16 2.5x at 1 row, 2.0 at 2-4, 1.1-1.2 at 8-12, 0.9
+// at 24; float32 1.0-1.1x at 1 row, 0.7-1.0 from 2 on (4 bytes a weight: the
+// tiles' reuse from L2 beats the stream).
+template <class W>
+constexpr long kStreamMaxRows = std::is_same_v<W, float> ? 2 : kTileRows;
 constexpr long kStreamGroup = kManyRegisters ? 4 : 2;
 constexpr long kStreamDepth = 4;
 
@@ -195,10 +201,12 @@ void affine(const MatrixRM& x, const W* w, long depth, long outputs, const RowVe
     const long rows = x.rows();
     z.resize(rows, outputs);
     const Operands<W> o{x.data(), w, bias.data(), z.data(), depth, outputs};
-    if (rows >= kStreamMaxRows) return tiled_rows(o, rows);
+    if (rows >= kStreamMaxRows<W>) return tiled_rows(o, rows);
     long r = 0;
     for (; r + kStreamGroup <= rows; r += kStreamGroup) stream_rows<kStreamGroup>(o, r);
-    for (; r < rows; ++r) stream_rows<1>(o, r);
+    if constexpr (kStreamGroup > 2)
+        if (r + 2 <= rows) stream_rows<2>(o, r), r += 2;
+    if (r < rows) stream_rows<1>(o, r);
 }
 }  // namespace
 
