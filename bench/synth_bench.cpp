@@ -149,6 +149,22 @@ void single_motions(const NetworkChain& chain, std::span<const ReachParams> requ
         keyframes_only(widened(chain), ", float32 weights in memory");
         keyframes_only(chain, "");  // again, after the float32 pass, for the noise
     }
+    // Few rows together, per row: below 12 rows affine_rows streams float16
+    // weights (once per group of up to 4 rows), from 12 on it tiles.
+    const NetworkChain wide = widened(chain);
+    for (const long rows : {1, 2, 4, 8, 11, 12, 16, 24}) {
+        double ms[2];
+        for (int f32 = 0; f32 < 2; ++f32) {
+            MatrixRM kf;
+            const auto t0 = Clock::now();
+            const int repeats = std::max(1, singles / int(rows));
+            for (int i = 0; i < repeats; ++i)
+                run_chain(f32 ? wide : chain, starts.topRows(rows), conditions.topRows(rows), kf);
+            ms[f32] = seconds_since(t0) / repeats / double(rows) * 1e3;
+        }
+        std::printf("keyframes only, %ld rows together: %.3f ms per row, float32 copy %.3f\n", rows,
+                    ms[0], ms[1]);
+    }
     const long weights = weight_count(chain);
     std::printf(
         "one pass over the weights' bytes (a plain sum): float16 %.1f MB %.3f ms, float32 "

@@ -38,6 +38,10 @@ template <class W>
 constexpr long kStreamMaxRows = std::is_same_v<W, float> ? 2 : kTileRows;
 constexpr long kStreamGroup = kManyRegisters ? 4 : 2;
 constexpr long kStreamDepth = 4;
+// The stream asks for W this many rows ahead: the hardware prefetcher alone
+// left a single motion's products 20-25 % slower while another process
+// shared the L3 (one thread, the chain's 30 layers, docs/RESULTS.md).
+constexpr long kPrefetchRows = 2 * kStreamDepth;
 
 // kLanes weights from p as floats. Widening a float16 is exact, so a product
 // on float16 weights is the same bits as on their float32 copy.
@@ -158,6 +162,7 @@ void stream_block(const Operands<W>& o, long r0, long k0) {
         for (long d = 0; d < Depth; ++d) xk[r][d] = pset1<Packet>(o.x[(r0 + r) * o.depth + k0 + d]);
     const W* w = o.w + k0 * o.outputs;
     float* z = o.z + r0 * o.outputs;
+    const bool ahead = k0 + Depth + kPrefetchRows <= o.depth;  // rows to prefetch exist
     const auto add = [&](long c, auto load_w, auto load_z, auto store_z) {
         Packet acc[Rows];
         for (long r = 0; r < Rows; ++r) acc[r] = load_z(z + r * o.outputs + c);
@@ -170,7 +175,11 @@ void stream_block(const Operands<W>& o, long r0, long k0) {
     long c = 0;
     for (; c + kLanes <= o.outputs; c += kLanes)
         add(
-            c, [](const W* p) { return load_weights(p); },
+            c,
+            [&](const W* p) {
+                if (ahead) Eigen::internal::prefetch(p + kPrefetchRows * o.outputs);
+                return load_weights(p);
+            },
             [](const float* p) { return ploadu<Packet>(p); },
             [](float* p, const Packet& v) { pstoreu(p, v); });
     if (const long n = o.outputs - c; n > 0)
@@ -181,8 +190,8 @@ void stream_block(const Operands<W>& o, long r0, long k0) {
 }
 
 // Few rows (a single motion is one): W read once per group of rows, row by
-// row and so in storage order, which the hardware prefetcher streams; the
-// sums wait in z (L1) between blocks of rows of W. Each output is still bias
+// row and so in storage order, asked for kPrefetchRows ahead; the sums wait
+// in z (L1) between blocks of rows of W. Each output is still bias
 // + x0 W0c + x1 W1c + ..., the same operations as tile.
 template <long Rows, class W>
 void stream_rows(const Operands<W>& o, long r0) {
