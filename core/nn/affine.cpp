@@ -69,8 +69,8 @@ Packet load_first(const T* p, long n) {
     else
         return _mm512_cvtph_ps(_mm256_maskz_loadu_epi16(m, p));
 #else
-    alignas(64) T t[kLanes] = {};
-    std::copy(p, p + n, t);
+    T t[kLanes];
+    std::fill(std::copy(p, p + n, t), t + kLanes, T(0.0f));  // Eigen::half() is uninitialised
     return load_weights(t);
 #endif
 }
