@@ -33,12 +33,14 @@ void elu_blocks(float* p, long count) {
     }
 }
 
-void elu_inplace(MatrixRM& z) {
+// On the OpenMP threads if `threaded` and the pass is large; inference runs
+// on the calling thread (mlp_forward; the chain shares its chunks instead).
+void elu_inplace(MatrixRM& z, bool threaded) {
     float* p = z.data();
     const long n = z.size(), whole = n / kEluBlock;
     // Not `parallel for if (...)`: a region that runs on one thread still
     // enters the OpenMP runtime, two futex calls each (strace), 20 per motion.
-    if (n >= kParallelMinElements) {
+    if (threaded && n >= kParallelMinElements) {
 #pragma omp parallel for schedule(static)
         for (long b = 0; b < whole; ++b) elu_blocks(p + b * kEluBlock, 1);
     } else {
@@ -54,8 +56,9 @@ void elu_inplace(MatrixRM& z) {
 
 // z = x W + b (ELU'd if hidden).
 void layer_forward(const Layer& layer, const MatrixRM& x, bool hidden, MatrixRM& z) {
+    assert(layer.halves.size() == 0);  // training holds float32 (Layer::halves)
     block_product(x, layer.weights, Transpose::kNone, z, &layer.bias);
-    if (hidden) elu_inplace(z);
+    if (hidden) elu_inplace(z, true);
 }
 
 // delta *= elu'(z), written with the activation h = elu(z) = a * inv_scale (a is h after
@@ -153,7 +156,7 @@ void mlp_forward(const Mlp& mlp, const MatrixRM& x, MatrixRM& y, MlpBuffers& buf
             affine_rows(*a, layer.halves, layer.bias, z);
         else
             affine_rows(*a, layer.weights, layer.bias, z);
-        if (!last) elu_inplace(z);
+        if (!last) elu_inplace(z, false);
         a = &z;
     }
 }
