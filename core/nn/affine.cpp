@@ -30,7 +30,7 @@ constexpr long kTilePackets = kManyRegisters ? 2 : 4;
 // Fewer rows than kStreamMaxRows stream W instead (stream_rows): groups of
 // up to kStreamGroup rows, kStreamDepth rows of W per pass over their sums
 // (4 x 4 broadcasts + 4 sums + 1 W packet in 32 registers; 2 x 4 in 16).
-// The chain's 30 layers with AVX-512 near idle, tiles / stream time
+// The chain's 30 layers with AVX-512 at load 4, tiles / stream time
 // (docs/RESULTS.md): float16 2.5x at 1 row, 2.0 at 2-4, 1.1-1.2 at 8-12, 0.9
 // at 24; float32 1.0-1.1x at 1 row, 0.7-1.0 from 2 on (4 bytes a weight: the
 // tiles' reuse from L2 beats the stream).
@@ -61,17 +61,23 @@ Packet load_weights(const Eigen::half* p) {
 // The first n < kLanes values from p, the other lanes zero (a zero weight
 // adds x * 0 = 0 to a lane nobody stores), and their store.
 template <class T>
-Packet load_first(const T* p, long n) {
-#if defined(EIGEN_VECTORIZE_AVX512)
-    const __mmask16 m = __mmask16((1u << n) - 1);
-    if constexpr (std::is_same_v<T, float>)
-        return _mm512_maskz_loadu_ps(m, p);
-    else
-        return _mm512_cvtph_ps(_mm256_maskz_loadu_epi16(m, p));
-#else
+Packet load_first_copied(const T* p, long n) {
     T t[kLanes];
     std::fill(std::copy(p, p + n, t), t + kLanes, T(0.0f));  // Eigen::half() is uninitialised
     return load_weights(t);
+}
+Packet load_first(const float* p, long n) {
+#if defined(EIGEN_VECTORIZE_AVX512)
+    return _mm512_maskz_loadu_ps(__mmask16((1u << n) - 1), p);
+#else
+    return load_first_copied(p, n);
+#endif
+}
+Packet load_first(const Eigen::half* p, long n) {
+#if defined(EIGEN_VECTORIZE_AVX512) && defined(__AVX512BW__) && defined(__AVX512VL__)
+    return _mm512_cvtph_ps(_mm256_maskz_loadu_epi16(__mmask16((1u << n) - 1), p));
+#else
+    return load_first_copied(p, n);
 #endif
 }
 void store_first(float* p, const Packet& v, long n) {
