@@ -20,7 +20,7 @@
 //               [--train-indices N] [--train-epochs E] [--chain-only] [--single-only]
 // --save-model keeps the trained chain, e.g. to time `reachdb sweep` with it;
 // --chain-only stops after the keyframes stage (for profiling the products);
-// --single-only runs the single-motion stage alone (for profiling it).
+// --single-only runs the three single-motion figures alone (for profiling them).
 #include <omp.h>
 #include <unistd.h>
 
@@ -127,31 +127,32 @@ SynthesisParams synthesis_params(bool ik) {
     return p;
 }
 
-// 4. Single-motion latency (one thread's worth: a batch of one), and the
-// chain's share of it: one row through the ten networks. Request i % #requests.
-void single_motions(const NetworkChain& chain, std::span<const ReachParams> requests,
-                    const MatrixRM& starts, const MatrixRM& conditions, int singles) {
-    const SynthesisParams plain = synthesis_params(false), with_ik = synthesis_params(true);
-    const auto keyframes_only = [&](const NetworkChain& c, const char* label) {
-        MatrixRM one_kf;
-        const auto t0 = Clock::now();
-        const double c0 = bench::process_cpu_seconds();
-        for (int i = 0; i < singles; ++i) {
-            const long r = i % starts.rows();
-            run_chain(c, starts.middleRows(r, 1), conditions.middleRows(r, 1), one_kf);
-        }
-        std::printf("single motion, keyframes only%s: %.3f ms, %.3f CPU-ms\n", label,
-                    seconds_since(t0) / singles * 1e3,
-                    (bench::process_cpu_seconds() - c0) / singles * 1e3);
-    };
-    keyframes_only(chain, "");
-    if (chain.weights == WeightPrecision::kFloat16 && kFloat16Products) {
-        keyframes_only(widened(chain), ", float32 weights in memory");
-        keyframes_only(chain, "");  // again, after the float32 pass, for the noise
+// Mean ms (and CPU-ms) of one motion's keyframes, request i % #requests.
+void single_keyframes(const NetworkChain& chain, const MatrixRM& starts, const MatrixRM& conditions,
+                      int singles, const char* label) {
+    MatrixRM one_kf;
+    const auto t0 = Clock::now();
+    const double c0 = bench::process_cpu_seconds();
+    for (int i = 0; i < singles; ++i) {
+        const long r = i % starts.rows();
+        run_chain(chain, starts.middleRows(r, 1), conditions.middleRows(r, 1), one_kf);
     }
-    // Few rows together, per row: below 12 rows affine_rows streams float16
-    // weights (once per group of up to 4 rows), from 12 on it tiles.
+    std::printf("single motion, keyframes only%s: %.3f ms, %.3f CPU-ms\n", label,
+                seconds_since(t0) / singles * 1e3,
+                (bench::process_cpu_seconds() - c0) / singles * 1e3);
+}
+
+// What bounds a single motion: its keyframes on a float32 copy of a float16
+// chain, few rows together (below 12 rows affine_rows streams float16
+// weights, once per group of up to 4 rows; from 12 on it tiles), and one
+// pass over the weights' bytes.
+void single_motion_limits(const NetworkChain& chain, const MatrixRM& starts,
+                          const MatrixRM& conditions, int singles) {
     const NetworkChain wide = widened(chain);
+    if (chain.weights == WeightPrecision::kFloat16 && kFloat16Products) {
+        single_keyframes(wide, starts, conditions, singles, ", float32 weights in memory");
+        single_keyframes(chain, starts, conditions, singles, "");  // again, for the noise
+    }
     for (const long rows : {1, 2, 4, 8, 11, 12, 16, 24}) {
         double ms[2];
         for (int f32 = 0; f32 < 2; ++f32) {
@@ -171,6 +172,15 @@ void single_motions(const NetworkChain& chain, std::span<const ReachParams> requ
         "%.1f MB %.3f ms\n",
         weights * 2e-6, sum_pass_ms(weights * 2, singles), weights * 4e-6,
         sum_pass_ms(weights * 4, singles));
+}
+
+// 4. Single-motion latency (one thread's worth: a batch of one), and the
+// chain's share of it: one row through the ten networks. Request i % #requests.
+void single_motions(const NetworkChain& chain, std::span<const ReachParams> requests,
+                    const MatrixRM& starts, const MatrixRM& conditions, int singles, bool limits) {
+    single_keyframes(chain, starts, conditions, singles, "");
+    if (limits) single_motion_limits(chain, starts, conditions, singles);
+    const SynthesisParams plain = synthesis_params(false), with_ik = synthesis_params(true);
     for (bool ik : {false, true}) {
         const auto t0 = Clock::now();
         const double c0 = bench::process_cpu_seconds();
@@ -265,7 +275,7 @@ int main(int argc, char** argv) {
         conditions.row(i) = condition_row(requests[std::size_t(i)]);
     }
     if (single_only) {
-        single_motions(chain, requests, starts, conditions, 2000);
+        single_motions(chain, requests, starts, conditions, 2000, false);
         return 0;
     }
     run_chain(chain, starts, conditions, keyframes);  // warm-up
@@ -364,7 +374,7 @@ int main(int argc, char** argv) {
     std::filesystem::remove(path + "-shm");
     std::filesystem::remove(model_path);
 
-    single_motions(chain, requests, starts, conditions, quick ? 50 : 200);
+    single_motions(chain, requests, starts, conditions, quick ? 50 : 200, true);
 
     // 5. The ground-truth generator on the same requests, all threads.
     const int gt_n = quick ? 50 : 200;
