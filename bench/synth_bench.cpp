@@ -143,8 +143,8 @@ void single_keyframes(const NetworkChain& chain, const MatrixRM& starts, const M
 }
 
 // What bounds a single motion: its keyframes on a float32 copy of a float16
-// chain, few rows together (below 12 rows affine_rows streams float16
-// weights, once per group of up to 4 rows; from 12 on it tiles), and one
+// chain, few rows together (below 16 rows affine_rows streams float16
+// weights, once per group of up to 4 rows; from 16 on it tiles), and one
 // pass over the weights' bytes.
 void single_motion_limits(const NetworkChain& chain, const MatrixRM& starts,
                           const MatrixRM& conditions, int singles) {

@@ -32,10 +32,12 @@ constexpr long kTilePackets = kManyRegisters ? 2 : 4;
 // (4 x 4 broadcasts + 4 sums + 1 W packet in 32 registers; 2 x 4 in 16).
 // The chain's 30 layers with AVX-512 at load 4, tiles / stream time
 // (docs/RESULTS.md): float16 2.5x at 1 row, 2.0 at 2-4, 1.1-1.2 at 8-12, 0.9
-// at 24; float32 1.0-1.1x at 1 row, 0.7-1.0 from 2 on (4 bytes a weight: the
-// tiles' reuse from L2 beats the stream).
+// at 24, about even at 16; float32 1.0-1.1x at 1 row, 0.7-1.0 from 2 on (4
+// bytes a weight: the tiles' reuse from L2 beats the stream).
 template <class W>
-constexpr long kStreamMaxRows = std::is_same_v<W, float> ? 2 : kTileRows;
+constexpr long kStreamMaxRows = std::is_same_v<W, float> ? 2
+                                : kManyRegisters         ? 16
+                                                         : kTileRows;
 constexpr long kStreamGroup = kManyRegisters ? 4 : 2;
 constexpr long kStreamDepth = 4;
 // The stream asks for W this many rows ahead: the hardware prefetcher alone
