@@ -391,15 +391,18 @@ void run_eval(const EvalCli& cli) {
     if (cli.limit < 0)
         fail(Error{cat("--limit ", cli.limit, " is invalid: valid is 0 (all) or more")});
     check_fps_option(cli.fps);
-    const std::optional<nn::WeightPrecision> weights =
-        cli.weights.empty() ? std::nullopt : std::optional(weights_option(cli.weights));
+    // Not a std::optional: GCC 12 at -O1 (cli/) flags reading it as maybe
+    // uninitialised, which stops the portable build.
+    const bool given = !cli.weights.empty();
+    const nn::WeightPrecision weights =
+        given ? weights_option(cli.weights) : nn::WeightPrecision::kFloat32;
     auto chain = unwrap(load_model(cli.model));
-    const bool rounded = weights && *weights != chain.weights;
+    const bool rounded = given && weights != chain.weights;
     if (rounded) {
-        if (*weights == nn::WeightPrecision::kFloat32)
+        if (weights == nn::WeightPrecision::kFloat32)
             fail(Error{cat("--weights float32: ", cli.model,
                            " stores float16 weights; their float32 values are gone")});
-        nn::round_weights(chain, *weights);
+        nn::round_weights(chain, weights);
     }
     const TrainingSet set = load_training_set(cli.library, filter_from_label(chain.dataset.label));
     nn::HeldOut held_out = nn::held_out_rows(chain, set.dataset);
