@@ -1,11 +1,13 @@
 #pragma once
 // z = x W + b for inference, one row at a time in the same operations: every
 // output is bias + x(r, 0) W(0, c) + x(r, 1) W(1, c) + ... in that order, so a
-// row's bits do not depend on the other rows, their count, the chunking or
-// the thread count (docs/sweep.md, "Determinism"). W is read unpacked from
-// its row-major storage, once per block of rows: a single motion costs one
-// pass over the weights, where Eigen's GEMM first copies ("packs") all of W
-// (docs/network.md, "Where the time goes").
+// row's bits do not depend on the other rows, their count, the chunking, the
+// thread count or whether W is held as float16 (docs/sweep.md,
+// "Determinism"). W is read unpacked from its row-major storage: streamed in
+// storage order for a few rows (a single motion: one pass over the weights),
+// in register tiles kept in L2 for many, where Eigen's GEMM first copies
+// ("packs") all of W (docs/network.md, "Inference: where one motion's time
+// goes").
 #include "core/nn/mlp.hpp"
 
 namespace reachdb::nn {
