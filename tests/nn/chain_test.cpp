@@ -254,27 +254,39 @@ TEST_CASE("a briefly trained chain beats predicting the mean", "[nn][chain]") {
     }
 }
 
-TEST_CASE("a row's keyframes do not depend on the rows chained with it", "[nn][chain]") {
-    // An untrained chain of the right shape: many chunks of run_chain (96
-    // rows), so chunks, threads and the last partial chunk all occur; hidden
-    // widths 24 and 16 take affine_rows' whole-packet and padded-tail paths.
+namespace {
+// An untrained chain of the right shape (hidden widths 24 and 16 take
+// affine_rows' whole-packet and padded-tail paths) and the starts and
+// conditions of `rows` random requests.
+struct ChainRows {
     NetworkChain chain;
+    MatrixRM starts, conditions;
+};
+ChainRows untrained_chain_rows(long rows, Rng& rng) {
+    ChainRows out{{}, MatrixRM(rows, kPoseDims), MatrixRM(rows, kConditionDims)};
     const int dims[] = {kInputDims, 24, 16, kPoseDims};
     for (int i = 0; i < kNetworkCount; ++i) {
-        chain.networks.push_back({*make_mlp(dims, WeightInit::kHeNormal, std::uint64_t(i)),
-                                  identity_normalizer(kInputDims), identity_normalizer(kPoseDims)});
-        chain.metrics.emplace_back();
+        out.chain.networks.push_back({*make_mlp(dims, WeightInit::kHeNormal, std::uint64_t(i)),
+                                      identity_normalizer(kInputDims),
+                                      identity_normalizer(kPoseDims)});
+        out.chain.metrics.emplace_back();
     }
-    REQUIRE(chain.validate().ok());
-    Rng rng(9);
-    constexpr long kRows = 600;
-    MatrixRM starts(kRows, kPoseDims), conditions(kRows, kConditionDims);
-    for (long r = 0; r < kRows; ++r) {
+    for (long r = 0; r < rows; ++r) {
         const ReachParams p = test::random_request(rng);
         const PoseVector start = pack_pose(standing_pose(*make_skeleton(p.height_m)));
-        for (int c = 0; c < kPoseDims; ++c) starts(r, c) = start[std::size_t(c)];
-        conditions.row(r) = condition_row(p);
+        for (int c = 0; c < kPoseDims; ++c) out.starts(r, c) = start[std::size_t(c)];
+        out.conditions.row(r) = condition_row(p);
     }
+    return out;
+}
+}  // namespace
+
+TEST_CASE("a row's keyframes do not depend on the rows chained with it", "[nn][chain]") {
+    // Many chunks of run_chain (96 rows), so chunks, threads and the last
+    // partial chunk all occur.
+    Rng rng(9);
+    const auto [chain, starts, conditions] = untrained_chain_rows(600, rng);
+    REQUIRE(chain.validate().ok());
     MatrixRM all;
     run_chain(chain, starts, conditions, all);
     // Blocks of any size anywhere in the batch, on one thread and on two.
@@ -301,6 +313,28 @@ TEST_CASE("a row's keyframes do not depend on the rows chained with it", "[nn][c
         REQUIRE(alone.ok());
         CHECK((*alone)[0].motion.keyframes == (*batch)[i].motion.keyframes);
         CHECK((*alone)[0].motion.frames == (*batch)[i].motion.frames);
+    }
+}
+
+TEST_CASE("a float16 chain's keyframes are the bits of its float32 copy, in any block of rows",
+          "[nn][chain]") {
+    Rng rng(10);
+    auto [chain, starts, conditions] = untrained_chain_rows(200, rng);
+    round_weights(chain, WeightPrecision::kFloat16);  // held as float16 where the build can
+    NetworkChain wide = chain;                        // the same values as float32
+    for (NetworkModel& m : wide.networks)
+        for (Layer& l : m.mlp.layers) l.weights = l.float_weights(), l.halves = {};
+    MatrixRM all;
+    run_chain(wide, starts, conditions, all);
+    for (int threads : {1, 2}) {
+        const ThreadScope scope(threads);
+        // 1-15 rows stream the weights, 16 and more tile them, 200 are 3 chunks.
+        for (long count : {1L, 2L, 3L, 7L, 15L, 16L, 29L, 200L}) {
+            MatrixRM part;
+            run_chain(chain, starts.topRows(count), conditions.topRows(count), part);
+            INFO(threads << " threads, " << count << " rows");
+            CHECK(part == all.topRows(count));
+        }
     }
 }
 
