@@ -17,9 +17,10 @@
 // stage prints the ground truth's frames per motion for comparison;
 // --model loads a trained chain instead (docs/sweep.md).
 //   synth_bench [--quick] [--motions N] [--threads T] [--save-model FILE] [--model FILE]
-//               [--train-indices N] [--train-epochs E] [--chain-only]
+//               [--train-indices N] [--train-epochs E] [--chain-only] [--single-only]
 // --save-model keeps the trained chain, e.g. to time `reachdb sweep` with it;
-// --chain-only stops after the keyframes stage (for profiling the products).
+// --chain-only stops after the keyframes stage (for profiling the products);
+// --single-only runs the three single-motion figures alone (for profiling them).
 #include <omp.h>
 #include <unistd.h>
 
@@ -76,6 +77,122 @@ int failures(const std::vector<MeasuredMotion>& ms) {
     return n;
 }
 
+// The chain with every weight held as float32 (a float16 chain widened).
+NetworkChain widened(NetworkChain chain) {
+    for (NetworkModel& m : chain.networks)
+        for (Layer& l : m.mlp.layers) l.weights = l.float_weights(), l.halves = {};
+    return chain;
+}
+
+// The limit of a single motion: one pass over `bytes` of memory, as a plain
+// sum (8 accumulators, so the adds keep up with the loads), in ms, the mean
+// of `passes` back to back (the cache as the single motions leave it).
+double sum_pass_ms(long bytes, int passes) {
+    using Packet = Eigen::internal::packet_traits<float>::type;
+    constexpr long kLanes = Eigen::internal::packet_traits<float>::size, kSums = 8;
+    const long n = bytes / 4 / (kLanes * kSums) * (kLanes * kSums);
+    const Eigen::ArrayXf data = Eigen::ArrayXf::LinSpaced(n, 0.0f, 1.0f);
+    float total = 0;
+    Clock::time_point t0;
+    for (int pass = -1; pass < passes; ++pass) {  // pass -1 warms up
+        if (pass == 0) t0 = Clock::now();
+        Packet sums[kSums];
+        for (Packet& p : sums) p = Eigen::internal::pset1<Packet>(0.0f);
+        for (long i = 0; i < n; i += kLanes * kSums)
+            for (long j = 0; j < kSums; ++j)
+                sums[j] = Eigen::internal::padd(
+                    sums[j], Eigen::internal::ploadu<Packet>(data.data() + i + j * kLanes));
+        for (long j = 1; j < kSums; ++j) sums[0] = Eigen::internal::padd(sums[0], sums[j]);
+        total += Eigen::internal::predux(sums[0]);
+    }
+    const double ms = seconds_since(t0) / passes * 1e3;
+    if (!(total > 0)) die("the sum pass summed nothing");  // keeps the loop
+    return ms;
+}
+
+long weight_count(const NetworkChain& chain) {
+    long n = 0;
+    for (const NetworkModel& m : chain.networks)
+        for (const Layer& l : m.mlp.layers) n += l.inputs() * l.outputs();
+    return n;
+}
+
+// 30 fps, with the IK post-processing or none.
+SynthesisParams synthesis_params(bool ik) {
+    SynthesisParams p;
+    if (ik)
+        p.corrector = make_ik_corrector();
+    else
+        p.post_process = false;
+    return p;
+}
+
+// Mean ms (and CPU-ms) of one motion's keyframes, request i % #requests.
+void single_keyframes(const NetworkChain& chain, const MatrixRM& starts, const MatrixRM& conditions,
+                      int singles, const char* label) {
+    MatrixRM one_kf;
+    const auto t0 = Clock::now();
+    const double c0 = bench::process_cpu_seconds();
+    for (int i = 0; i < singles; ++i) {
+        const long r = i % starts.rows();
+        run_chain(chain, starts.middleRows(r, 1), conditions.middleRows(r, 1), one_kf);
+    }
+    std::printf("single motion, keyframes only%s: %.3f ms, %.3f CPU-ms\n", label,
+                seconds_since(t0) / singles * 1e3,
+                (bench::process_cpu_seconds() - c0) / singles * 1e3);
+}
+
+// What bounds a single motion: its keyframes on a float32 copy of a float16
+// chain, few rows together (below 16 rows affine_rows streams float16
+// weights, once per group of up to 4 rows; from 16 on it tiles), and one
+// pass over the weights' bytes.
+void single_motion_limits(const NetworkChain& chain, const MatrixRM& starts,
+                          const MatrixRM& conditions, int singles) {
+    const NetworkChain wide = widened(chain);
+    if (chain.weights == WeightPrecision::kFloat16 && kFloat16Products) {
+        single_keyframes(wide, starts, conditions, singles, ", float32 weights in memory");
+        single_keyframes(chain, starts, conditions, singles, "");  // again, for the noise
+    }
+    for (const long rows : {1, 2, 4, 8, 11, 12, 16, 24}) {
+        double ms[2];
+        for (int f32 = 0; f32 < 2; ++f32) {
+            MatrixRM kf;
+            const auto t0 = Clock::now();
+            const int repeats = std::max(1, singles / int(rows));
+            for (int i = 0; i < repeats; ++i)
+                run_chain(f32 ? wide : chain, starts.topRows(rows), conditions.topRows(rows), kf);
+            ms[f32] = seconds_since(t0) / repeats / double(rows) * 1e3;
+        }
+        std::printf("keyframes only, %ld rows together: %.3f ms per row, float32 copy %.3f\n", rows,
+                    ms[0], ms[1]);
+    }
+    const long weights = weight_count(chain);
+    std::printf(
+        "one pass over the weights' bytes (a plain sum): float16 %.1f MB %.3f ms, float32 "
+        "%.1f MB %.3f ms\n",
+        weights * 2e-6, sum_pass_ms(weights * 2, singles), weights * 4e-6,
+        sum_pass_ms(weights * 4, singles));
+}
+
+// 4. Single-motion latency (one thread's worth: a batch of one), and the
+// chain's share of it: one row through the ten networks. Request i % #requests.
+void single_motions(const NetworkChain& chain, std::span<const ReachParams> requests,
+                    const MatrixRM& starts, const MatrixRM& conditions, int singles, bool limits) {
+    single_keyframes(chain, starts, conditions, singles, "");
+    if (limits) single_motion_limits(chain, starts, conditions, singles);
+    const SynthesisParams plain = synthesis_params(false), with_ik = synthesis_params(true);
+    for (bool ik : {false, true}) {
+        const auto t0 = Clock::now();
+        const double c0 = bench::process_cpu_seconds();
+        for (int i = 0; i < singles; ++i)
+            (void)synthesize(chain, requests.subspan(std::size_t(i) % requests.size(), 1),
+                             ik ? with_ik : plain);
+        std::printf("single motion, %s IK: %.2f ms, %.2f CPU-ms\n", ik ? "with" : "no",
+                    seconds_since(t0) / singles * 1e3,
+                    (bench::process_cpu_seconds() - c0) / singles * 1e3);
+    }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -83,7 +200,7 @@ int main(int argc, char** argv) {
     int motions_n = 4000, threads = 0, batch_n = 2000, train_indices = 3000, train_epochs = 4;
     const char* keep_model = nullptr;
     const char* load_path = nullptr;
-    bool chain_only = false;
+    bool chain_only = false, single_only = false;
     for (int i = 1; i < argc; ++i) {
         if (!std::strcmp(argv[i], "--quick"))
             quick = true;
@@ -101,6 +218,8 @@ int main(int argc, char** argv) {
             train_epochs = std::atoi(argv[++i]);
         else if (!std::strcmp(argv[i], "--chain-only"))
             chain_only = true;
+        else if (!std::strcmp(argv[i], "--single-only"))
+            single_only = true;
         else
             die(std::string("unknown argument ") + argv[i]);
     }
@@ -155,6 +274,10 @@ int main(int argc, char** argv) {
         for (int c = 0; c < kPoseDims; ++c) starts(i, c) = start[std::size_t(c)];
         conditions.row(i) = condition_row(requests[std::size_t(i)]);
     }
+    if (single_only) {
+        single_motions(chain, requests, starts, conditions, 2000, false);
+        return 0;
+    }
     run_chain(chain, starts, conditions, keyframes);  // warm-up
     t0 = Clock::now();
     c0 = bench::process_cpu_seconds();
@@ -164,13 +287,22 @@ int main(int argc, char** argv) {
                  chain_cpu = (bench::process_cpu_seconds() - c0) / kChainRepeats;
     std::printf("keyframes only (chain, batch %d): %.0f motions/s, %.0f per CPU-s\n", motions_n,
                 motions_n / chain_s, motions_n / chain_cpu);
+    if (chain.weights == WeightPrecision::kFloat16 && kFloat16Products) {
+        const NetworkChain wide = widened(chain);
+        run_chain(wide, starts, conditions, keyframes);  // warm-up
+        t0 = Clock::now();
+        c0 = bench::process_cpu_seconds();
+        for (int r = 0; r < kChainRepeats; ++r) run_chain(wide, starts, conditions, keyframes);
+        std::printf(
+            "keyframes only (chain, batch %d), float32 weights in memory: %.0f motions/s, %.0f per "
+            "CPU-s\n",
+            motions_n, motions_n * kChainRepeats / seconds_since(t0),
+            motions_n * kChainRepeats / (bench::process_cpu_seconds() - c0));
+    }
     if (chain_only) return 0;
 
     // 2. Full synthesis, 30 fps.
-    SynthesisParams plain;
-    plain.post_process = false;
-    SynthesisParams with_ik;
-    with_ik.corrector = make_ik_corrector();
+    const SynthesisParams plain = synthesis_params(false), with_ik = synthesis_params(true);
     t0 = Clock::now();
     c0 = bench::process_cpu_seconds();
     const auto raw = must(synthesize(chain, requests, plain));
@@ -242,29 +374,7 @@ int main(int argc, char** argv) {
     std::filesystem::remove(path + "-shm");
     std::filesystem::remove(model_path);
 
-    // 4. Single-motion latency (one thread's worth: a batch of one), and the
-    // chain's share of it: one row through the ten networks.
-    const int singles = quick ? 10 : 50;
-    {
-        MatrixRM one_kf;
-        t0 = Clock::now();
-        c0 = bench::process_cpu_seconds();
-        for (int i = 0; i < singles; ++i)
-            run_chain(chain, starts.middleRows(i, 1), conditions.middleRows(i, 1), one_kf);
-        std::printf("single motion, keyframes only: %.3f ms, %.3f CPU-ms\n",
-                    seconds_since(t0) / singles * 1e3,
-                    (bench::process_cpu_seconds() - c0) / singles * 1e3);
-    }
-    for (bool ik : {false, true}) {
-        t0 = Clock::now();
-        c0 = bench::process_cpu_seconds();
-        for (int i = 0; i < singles; ++i)
-            (void)synthesize(chain, std::span(requests).subspan(std::size_t(i), 1),
-                             ik ? with_ik : plain);
-        std::printf("single motion, %s IK: %.2f ms, %.2f CPU-ms\n", ik ? "with" : "no",
-                    seconds_since(t0) / singles * 1e3,
-                    (bench::process_cpu_seconds() - c0) / singles * 1e3);
-    }
+    single_motions(chain, requests, starts, conditions, quick ? 50 : 200, true);
 
     // 5. The ground-truth generator on the same requests, all threads.
     const int gt_n = quick ? 50 : 200;

@@ -24,14 +24,27 @@ using EluBlock = Eigen::Array<float, kEluBlock, 1>;
 
 void elu_block(EluBlock& z) { z = z.max(0.0f) + (z.min(0.0f).exp() - 1.0f); }
 
-void elu_inplace(MatrixRM& z) {
-    float* p = z.data();
-    const long n = z.size(), whole = n / kEluBlock;
-#pragma omp parallel for schedule(static) if (n >= kParallelMinElements)
-    for (long b = 0; b < whole; ++b) {
+// `count` blocks of kEluBlock floats from p, in place.
+void elu_blocks(float* p, long count) {
+    for (long b = 0; b < count; ++b) {
         EluBlock block = Eigen::Map<const EluBlock>(p + b * kEluBlock);
         elu_block(block);
         Eigen::Map<EluBlock>(p + b * kEluBlock) = block;
+    }
+}
+
+// On the OpenMP threads if `threaded` and the pass is large; inference runs
+// on the calling thread (mlp_forward; the chain shares its chunks instead).
+void elu_inplace(MatrixRM& z, bool threaded) {
+    float* p = z.data();
+    const long n = z.size(), whole = n / kEluBlock;
+    // Not `parallel for if (...)`: a region that runs on one thread still
+    // enters the OpenMP runtime, two futex calls each (strace), 20 per motion.
+    if (threaded && n >= kParallelMinElements) {
+#pragma omp parallel for schedule(static)
+        for (long b = 0; b < whole; ++b) elu_blocks(p + b * kEluBlock, 1);
+    } else {
+        elu_blocks(p, whole);
     }
     if (const long rest = n - whole * kEluBlock; rest > 0) {
         EluBlock block = EluBlock::Zero();
@@ -43,8 +56,9 @@ void elu_inplace(MatrixRM& z) {
 
 // z = x W + b (ELU'd if hidden).
 void layer_forward(const Layer& layer, const MatrixRM& x, bool hidden, MatrixRM& z) {
+    assert(layer.halves.size() == 0);  // training holds float32 (Layer::halves)
     block_product(x, layer.weights, Transpose::kNone, z, &layer.bias);
-    if (hidden) elu_inplace(z);
+    if (hidden) elu_inplace(z, true);
 }
 
 // delta *= elu'(z), written with the activation h = elu(z) = a * inv_scale (a is h after
@@ -72,17 +86,21 @@ void make_mask(MatrixRM& mask, long rows, long cols, float rate, std::uint64_t s
 }
 }  // namespace
 
+MatrixRM Layer::float_weights() const {
+    return halves.size() > 0 ? MatrixRM(halves.cast<float>()) : weights;
+}
+
 std::vector<int> Mlp::dims() const {
     std::vector<int> d;
     if (layers.empty()) return d;
     d.push_back(input_dims());
-    for (const Layer& l : layers) d.push_back(int(l.weights.cols()));
+    for (const Layer& l : layers) d.push_back(int(l.outputs()));
     return d;
 }
 
 long Mlp::parameter_count() const {
     long n = 0;
-    for (const Layer& l : layers) n += l.weights.size() + l.bias.size();
+    for (const Layer& l : layers) n += l.inputs() * l.outputs() + l.bias.size();
     return n;
 }
 
@@ -90,7 +108,7 @@ Mlp Mlp::zeros_like() const {
     Mlp z;
     for (const Layer& l : layers)
         z.layers.push_back(
-            {MatrixRM::Zero(l.weights.rows(), l.weights.cols()), RowVector::Zero(l.bias.size())});
+            {MatrixRM::Zero(l.inputs(), l.outputs()), RowVector::Zero(l.bias.size())});
     return z;
 }
 
@@ -133,8 +151,12 @@ void mlp_forward(const Mlp& mlp, const MatrixRM& x, MatrixRM& y, MlpBuffers& buf
     for (std::size_t l = 0; l < n_layers; ++l) {
         const bool last = l + 1 == n_layers;
         MatrixRM& z = last ? y : (l % 2 == 0 ? buffers.a : buffers.b);
-        affine_rows(*a, mlp.layers[l].weights, mlp.layers[l].bias, z);
-        if (!last) elu_inplace(z);
+        const Layer& layer = mlp.layers[l];
+        if (layer.halves.size() > 0)
+            affine_rows(*a, layer.halves, layer.bias, z);
+        else
+            affine_rows(*a, layer.weights, layer.bias, z);
+        if (!last) elu_inplace(z, false);
         a = &z;
     }
 }
