@@ -241,16 +241,12 @@ TEST_CASE("a briefly trained chain beats predicting the mean", "[nn][chain]") {
                   max_step((*out)[i].motion.frames) + kPopFraction * m.before.hand_position_m);
         }
 
-        // The same request alone gives the same motion as in the batch, up to
-        // float rounding: a 1-row product takes another kernel than a 6-row one.
+        // The same request alone gives the same motion as in the batch, bit
+        // for bit: a 1-row product streams the weights where a 6-row one
+        // tiles them, in the same operations per output (core/nn/affine.hpp).
         const auto single = synthesize(chain, std::span(requests).subspan(2, 1), sp);
         REQUIRE(single.ok());
-        const auto& a = (*single)[0].motion.frames;
-        const auto& b = (*out)[2].motion.frames;
-        REQUIRE(a.size() == b.size());
-        constexpr float kBatchRounding = 1e-4f;
-        for (std::size_t f = 0; f < a.size(); ++f)
-            for (int c = 0; c < kPoseDims; ++c) CHECK(std::abs(a[f][c] - b[f][c]) < kBatchRounding);
+        CHECK((*single)[0].motion.frames == (*out)[2].motion.frames);
     }
 }
 
