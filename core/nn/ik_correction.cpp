@@ -50,6 +50,10 @@ constexpr double kEndHandToleranceRad = deg_to_rad(0.2);
 // shortest reaches, long enough that no frame-to-frame step stands out.
 constexpr double kFadeS = 0.15;
 constexpr int kMinFadeFrames = 2;
+// An end solve this far off the goal has stalled (the generator accepts a
+// motion within 1 mm and 0.5 deg): the generator's own goal posture is tried.
+constexpr double kStalledM = 0.001;
+constexpr double kStalledRad = deg_to_rad(0.5);
 // A frame time this near a phase boundary counts as on it (float rounding).
 constexpr double kSameFrameTolerance = 1e-9;
 
@@ -203,7 +207,7 @@ class IkCorrector final : public MotionCorrector {
                 (r.converged == kept->converged && r.position_error_m < kept->position_error_m))
                 kept = r;
         }
-        if (!kept->converged) {
+        if (kept->position_error_m > kStalledM || kept->rotation_error_rad > kStalledRad) {
             // Goals the network's pose and standing both stall short of (far
             // to the side behind the shoulder, overhead behind the head): the
             // generator's own goal posture, tracked along the straight palm
