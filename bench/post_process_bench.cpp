@@ -73,6 +73,7 @@ Timed run(const NetworkChain& chain, const std::vector<ReachParams>& requests, b
 }
 
 void report(const char* label, const std::vector<SynthesizedMotion>& motions) {
+    const bool show = std::getenv("SHOW_OFF_GOAL") != nullptr;
     // [joint][angle]: motions beyond tolerance, sum of the largest excess.
     std::array<std::array<long, 3>, kJointCount> count{};
     std::array<std::array<double, 3>, kJointCount> worst_sum{};
@@ -133,18 +134,18 @@ void report(const char* label, const std::vector<SynthesizedMotion>& motions) {
         violating += any;
         constexpr double kOffGoalM = 0.005;  // the tests' bar for a palm on the goal
         off_goal += sm.after.hand_position_m > kOffGoalM;
-        if (std::getenv("SHOW_OFF_GOAL") && sm.after.hand_position_m > kOffGoalM)
+        if (show && sm.after.hand_position_m > kOffGoalM)
             std::printf(
                 "    off goal: %.1f mm (network %.1f mm), goal %.2f %.2f %.2f, height %.2f\n",
                 1e3 * sm.after.hand_position_m, 1e3 * sm.before.hand_position_m,
                 sm.motion.params.goal_ws.x(), sm.motion.params.goal_ws.y(),
                 sm.motion.params.goal_ws.z(), sm.motion.params.height_m);
-        if (std::getenv("SHOW_OFF_GOAL") && motion_kink > kPopReportRad)
+        if (show && motion_kink > kPopReportRad)
             std::printf("    pop: %s %.1f deg, goal %.2f %.2f %.2f, height %.2f\n",
                         kJointNames[kink_joint].data(), rad_to_deg(motion_kink),
                         sm.motion.params.goal_ws.x(), sm.motion.params.goal_ws.y(),
                         sm.motion.params.goal_ws.z(), sm.motion.params.height_m);
-        if (std::getenv("SHOW_OFF_GOAL")) {
+        if (show) {
             const auto n = measure_naturalness(body->skeleton, sm.motion);
             if (n && (n->end_palm_speed_mps > kSettledMps || n->end_drift_m > kSettledM ||
                       !n->free_arm_natural))

@@ -48,15 +48,15 @@ Quat gaze_end_rotation_ws(const Quat& start_ws, const Vec3& eye_ws, const Vec3& 
     // down: a goal below and behind the eyes is looked at over the front, not
     // by turning round, and the facing never passes the vertical, where its
     // turn about the vertical is undefined.
-    const Vec3 axis = forward.cross(d);
+    const Vec3 normal = forward.cross(d);
     constexpr double kParallel = 1e-9;  // a goal straight behind: no great circle
-    if (axis.norm() < kParallel) return start_ws;
-    const Eigen::AngleAxisd toward(1.0, axis.normalized());
+    if (normal.norm() < kParallel) return start_ws;
+    const Vec3 axis = normal.normalized();
     const auto elevation = [](const Vec3& v) {
         return std::atan2(v.y(), std::hypot(v.x(), v.z()));
     };
     const auto facing = [&](double angle_rad) {
-        return Eigen::AngleAxisd(angle_rad, toward.axis()) * forward;
+        return Eigen::AngleAxisd(angle_rad, axis) * forward;
     };
     double head = o.head_share * (shift - o.eye_only_rad);
     // The first angle along the circle past the bound: a step that crosses

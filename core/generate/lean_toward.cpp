@@ -61,4 +61,13 @@ bool leans_away(const ReachBody& body, const ActiveConfig& q, const Vec3& goal_w
     return lean.x() * to_goal.x() + lean.z() * to_goal.z() < 0;
 }
 
+ReachBody lean_level(const ReachBody& body, const Vec3& goal_ws, int level, double max_shrug_rad) {
+    return level + 1 < kLeanLevels ? lean_toward(body, goal_ws, level == 0, max_shrug_rad) : body;
+}
+
+bool ends_lean_search(const ReachBody& level_body, int level, bool converged, const ActiveConfig& q,
+                      const Vec3& goal_ws) {
+    return converged && (level + 1 == kLeanLevels || !leans_away(level_body, q, goal_ws));
+}
+
 }  // namespace reachdb

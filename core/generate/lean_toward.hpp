@@ -20,4 +20,15 @@ ReachBody lean_toward(const ReachBody& body, const Vec3& goal_ws, bool allow_rol
 // away from the goal (more than 90 deg from the goal's direction from the hips).
 bool leans_away(const ReachBody& body, const ActiveConfig& q, const Vec3& goal_ws);
 
+// The bounds a goal posture is tried in, in order: leaning only toward the
+// goal with a sideways bend (level 0), without it (1: a bend after a turn
+// tips the trunk back), then the whole range (2: goals against the body).
+inline constexpr int kLeanLevels = 3;
+ReachBody lean_level(const ReachBody& body, const Vec3& goal_ws, int level, double max_shrug_rad);
+
+// Whether a posture solved at `level` ends the search: it converged, and
+// does not lean away from the goal unless solved in the whole range.
+bool ends_lean_search(const ReachBody& level_body, int level, bool converged, const ActiveConfig& q,
+                      const Vec3& goal_ws);
+
 }  // namespace reachdb

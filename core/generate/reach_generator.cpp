@@ -367,19 +367,13 @@ double arm_reach_m(const Skeleton& s) {
 GoalPosture solve_natural_goal_posture(const ReachBody& standing_body, const ReachParams& params,
                                        const GenerateOptions& o,
                                        const StateConstraints& constraints) {
-    // The trunk leaning only toward the goal first, without a sideways bend
-    // if that leans it away; a goal it cannot reach so (against the body) is
-    // tried with the whole range.
     GoalPosture g;
-    for (int level = 0; level < 3; ++level) {
-        const ReachBody body =
-            level < 2 ? lean_toward(standing_body, params.goal_ws, level == 0, o.max_shrug_rad)
-                      : standing_body;
-        GoalPosture found = solve_goal_posture(body, params, o, constraints);
-        found.body = body;
-        g = std::move(found);
-        if (g.track.goal.converged &&
-            (level == 2 || !leans_away(g.body, g.track.goal.config, params.goal_ws)))
+    for (int level = 0; level < kLeanLevels; ++level) {
+        ReachBody body = lean_level(standing_body, params.goal_ws, level, o.max_shrug_rad);
+        g = solve_goal_posture(body, params, o, constraints);
+        g.body = std::move(body);
+        if (ends_lean_search(g.body, level, g.track.goal.converged, g.track.goal.config,
+                             params.goal_ws))
             break;
     }
     return g;

@@ -1,7 +1,6 @@
 #include "core/nn/ik_correction.hpp"
 
 #include <algorithm>
-#include <array>
 #include <optional>
 
 #include "core/generate/body_language.hpp"
@@ -177,11 +176,7 @@ Quat abduction(double lift_rad) { return axis_rotation(2, lift_rad); }
 class IkCorrector final : public MotionCorrector {
   public:
     IkCorrector(ReachBody body, const ReachParams& params, const IkOptions& options)
-        : body_(std::move(body)),
-          params_(params),
-          toward_{lean_toward(body_, params.goal_ws, true, kGenerator.max_shrug_rad),
-                  lean_toward(body_, params.goal_ws, false, kGenerator.max_shrug_rad)},
-          options_(options) {
+        : body_(std::move(body)), params_(params), options_(options) {
         options_.leg_soft_zone_m = kLegSoftZoneM;  // the last frame's legs
         target_.palm_ws = params.goal_ws;
         target_.hand_ws = params.goal_rot;
@@ -191,15 +186,13 @@ class IkCorrector final : public MotionCorrector {
     }
 
     Result<Pose> correct_end(const Pose& end_pose) override {
-        // As the generator's goal posture: the trunk leaning only toward the
-        // goal, with a sideways bend, then without (a bend after a turn tips
-        // it back), then the whole range (goals against the body). The first
-        // solve that converges without leaning away is kept, else the best.
+        // In the generator's trunk bounds (lean_level): the first solve that
+        // converges without leaning away is kept, else the best.
         std::optional<IkResult> kept;
-        for (int level = 0; level < 3; ++level) {
-            const ReachBody& b = level < 2 ? toward_[std::size_t(level)] : body_;
+        for (int level = 0; level < kLeanLevels; ++level) {
+            const ReachBody b = lean_level(body_, target_.palm_ws, level, kGenerator.max_shrug_rad);
             const IkResult r = solve_end(b, end_pose);
-            if (r.converged && (level == 2 || !leans_away(b, r.config, target_.palm_ws))) {
+            if (ends_lean_search(b, level, r.converged, r.config, target_.palm_ws)) {
                 kept = r;
                 break;
             }
@@ -299,12 +292,13 @@ class IkCorrector final : public MotionCorrector {
         // steps); what still touches is push_apart's.
         std::vector<Pose> set(n);
         for (std::size_t attempt = 0;; ++attempt) {
+            const bool last_try = attempt >= std::size(kCounterSwingSteps);
             bool clear = true;
-            for (std::size_t f = 1; f < n; ++f) {
+            for (std::size_t f = 1; f < n && (clear || last_try); ++f) {
                 set[f] = language.apply(reaching[f], double(f) / fps);
                 clear = clear && left_arm_clearance_m(set[f]) >= kClearanceMarginM;
             }
-            if (clear || attempt >= std::size(kCounterSwingSteps)) break;
+            if (clear || last_try) break;
             language.free_arm.counter_swing = kCounterSwingSteps[attempt];
         }
         for (std::size_t f = 1; f < n; ++f) frames[f] = pack_pose(set[f]);
@@ -482,7 +476,6 @@ class IkCorrector final : public MotionCorrector {
 
     ReachBody body_;
     ReachParams params_;
-    std::array<ReachBody, 2> toward_;  // lean_toward's bounds, with and without a sideways bend
     IkOptions options_, push_options_;
     IkTarget target_;
     std::vector<Vec3> pelvis_shift_m_;  // per frame: unplanted minus planted root, plant_feet's
