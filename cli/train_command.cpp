@@ -49,6 +49,7 @@ struct TrainCli {
     RecipeOptions recipe;
     std::string hand_loss = "0,0";
     std::string hand_loss_from = "root";
+    int hand_loss_networks = kNetworkCount;
     std::string weights = "float32";
     int patience = 10;
     std::string hidden = "800,600";
@@ -121,6 +122,11 @@ nn::TrainParams train_params(const TrainCli& cli) {
         fail(Error{cat("--hand-loss-from '", cli.hand_loss_from,
                        "' is invalid: valid is root, pelvis or spine")});
     p.hand_loss.from = *from;
+    p.hand_loss.networks = cli.hand_loss_networks;
+    if (!p.hand_loss.validate())
+        fail(Error{cat("--hand-loss-networks ", cli.hand_loss_networks,
+                       " is invalid: valid is 1 to ", kNetworkCount,
+                       " (the last networks of the chain)")});
     if (cli.epochs < 1)
         fail(Error{cat("--epochs ", cli.epochs, " is invalid: valid is at least 1")});
     if (cli.batch < 1) fail(Error{cat("--batch ", cli.batch, " is invalid: valid is at least 1")});
@@ -360,6 +366,10 @@ void add_train_command(CLI::App& app) {
                     "What the hand loss may move: root (the root position and the chain to the "
                     "hand), pelvis (not the root position) or spine (the trunk and arm only; the "
                     "legs and pelvis follow the pose MSE)")
+        ->capture_default_str();
+    cmd->add_option("--hand-loss-networks", o->hand_loss_networks,
+                    "How many of the chain's last networks the hand loss trains (the ones "
+                    "before learn the pose MSE alone)")
         ->capture_default_str();
     cmd->add_option("--weights", o->weights,
                     "How the model file stores the weights: float32, or float16 (half the "

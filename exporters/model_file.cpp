@@ -243,6 +243,7 @@ void put_params(Writer& w, const nn::TrainParams& p) {
     w.f64(p.hand_loss.position_weight);
     w.f64(p.hand_loss.rotation_weight);
     w.u32(std::uint32_t(p.hand_loss.from));
+    w.u32(std::uint32_t(p.hand_loss.networks));
     w.u32(std::uint32_t(p.optimizer.kind));
     w.f64(p.optimizer.learning_rate);
     w.f64(p.optimizer.momentum);
@@ -280,6 +281,8 @@ nn::TrainParams get_params(Reader& r, std::uint32_t version) {
     }
     if (version >= 5)  // before: the hand loss moved the root too
         p.hand_loss.from = nn::HandLossFrom(r.bounded("hand loss from", 2));
+    if (version >= 7)  // before: the hand loss trained every network
+        p.hand_loss.networks = int(r.bounded("hand loss networks", kNetworkCount));
     p.optimizer.kind = nn::OptimizerKind(r.bounded("optimizer", 2));
     p.optimizer.learning_rate = r.f64("learning rate");
     p.optimizer.momentum = r.f64("momentum");

@@ -21,11 +21,13 @@ namespace reachdb {
 // training outputs (pose or change), the goal input (world or from the
 // palm) and the hand loss weights, version 5 what the hand loss moves,
 // version 6 the weights' precision (float32 or float16; biases and
-// normalisers always float32);
+// normalisers always float32), version 7 how many of the last networks the
+// hand loss trained;
 // older files still load (their split is the seeded one, their inputs the
 // ground truth, their outputs whole poses from the world goal, trained on
-// the pose MSE alone, a hand loss that moved the root).
-inline constexpr std::uint32_t kModelFileVersion = 6;
+// the pose MSE alone, a hand loss that moved the root and trained every
+// network).
+inline constexpr std::uint32_t kModelFileVersion = 7;
 inline constexpr std::uint32_t kOldestModelFileVersion = 1;
 
 std::string encode_model(const nn::NetworkChain& chain);

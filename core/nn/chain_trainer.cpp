@@ -98,15 +98,18 @@ Status train_chain(const ChainDataset& dataset, ChainTrainingState& state,
         const bool chained = p.inputs == TrainingInputs::kChained;
         if (chained) advance_inputs(dataset, state, i, chained_poses, chained_through);
         const MatrixRM* inputs = chained ? &chained_poses : nullptr;
-        const SupervisedSet train = recipe_set(dataset, i, split.training, p, inputs);
-        const SupervisedSet validation = recipe_set(dataset, i, split.validation, p, inputs);
+        TrainParams network_params = p;
+        network_params.hand_loss = p.hand_loss.for_network(i);
+        const SupervisedSet train = recipe_set(dataset, i, split.training, network_params, inputs);
+        const SupervisedSet validation =
+            recipe_set(dataset, i, split.validation, network_params, inputs);
         const std::uint64_t seed = network_seed(p.seed, i);
         if (int(state.networks.size()) <= i) {
-            REACHDB_ASSIGN_OR_RETURN(auto fresh, start_training(train, p, seed));
+            REACHDB_ASSIGN_OR_RETURN(auto fresh, start_training(train, network_params, seed));
             state.networks.push_back(std::move(fresh));
         }
         TrainerState& ts = state.networks[std::size_t(i)];
-        NetworkTrainer trainer(train, validation, p, seed, ts);
+        NetworkTrainer trainer(train, validation, network_params, seed, ts);
         while (!ts.finished) {
             ChainProgress report;
             report.network = i;

@@ -41,7 +41,16 @@ Status HandLossParams::validate() const {
         return Error{cat("hand position weight ", position_weight, ": valid is >= 0")};
     if (!finite_weight(rotation_weight))
         return Error{cat("hand rotation weight ", rotation_weight, ": valid is >= 0")};
+    if (networks < 1 || networks > kNetworkCount)
+        return Error{cat("hand loss networks ", networks, ": valid is 1 to ", kNetworkCount)};
     return {};
+}
+
+HandLossParams HandLossParams::for_network(int index) const {
+    if (index >= kNetworkCount - networks) return *this;
+    HandLossParams off = *this;
+    off.position_weight = off.rotation_weight = 0;
+    return off;
 }
 
 Result<HandLossFrom> parse_hand_loss_from(std::string_view text) {

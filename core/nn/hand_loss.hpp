@@ -10,6 +10,7 @@
 #include <span>
 #include <string_view>
 
+#include "core/motion.hpp"
 #include "core/nn/mlp.hpp"
 #include "core/skeleton.hpp"
 
@@ -44,7 +45,12 @@ struct HandLossParams {
     double position_weight = 0;  // per (kHandLossLengthM)^2 of squared palm error
     double rotation_weight = 0;  // per (kHandLossAngleRad)^2 of squared hand angle error
     HandLossFrom from = HandLossFrom::kRoot;
+    // The hand terms train the last `networks` networks of the chain (all by
+    // default); those before them learn the pose MSE alone, as the paper's.
+    int networks = kNetworkCount;
     bool enabled() const { return position_weight > 0 || rotation_weight > 0; }
+    // These terms for network `index` of the chain (0-based): off before the last `networks`.
+    HandLossParams for_network(int index) const;
     Status validate() const;
 };
 

@@ -57,10 +57,13 @@ std::string recipe_text(const TrainParams& p) {
     return cat("inputs ", training_inputs_name(p.inputs), ", goal from ",
                goal_input_name(p.goal_input), ", outputs ", training_outputs_name(p.outputs),
                ", hand loss ", p.hand_loss.position_weight, ",", p.hand_loss.rotation_weight,
-               " from ", hand_loss_from_name(p.hand_loss.from), ", hidden ", hidden, ", dropout ",
-               p.dropout_rate, ", ", optimizer_name(p.optimizer.kind), " ",
-               p.optimizer.learning_rate, " ", schedule_name(p.optimizer.schedule), ", ", p.epochs,
-               " epochs");
+               " from ", hand_loss_from_name(p.hand_loss.from),
+               p.hand_loss.networks < kNetworkCount
+                   ? cat(" on the last ", p.hand_loss.networks, " networks")
+                   : std::string(),
+               ", hidden ", hidden, ", dropout ", p.dropout_rate, ", ",
+               optimizer_name(p.optimizer.kind), " ", p.optimizer.learning_rate, " ",
+               schedule_name(p.optimizer.schedule), ", ", p.epochs, " epochs");
 }
 
 Status TrainParams::validate() const {

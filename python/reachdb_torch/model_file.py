@@ -1,16 +1,17 @@
-"""reachdb's network model file (.rdbn, version 6) read and written in Python.
+"""reachdb's network model file (.rdbn, versions 6 and 7) read and written in Python.
 
 The layout is exporters/model_file.cpp's (docs/network.md, "Model file"), all
 little-endian: magic b"RDBNNMDL", u32 version, u32 reserved (0), u64 payload
 size, the payload, u64 FNV-1a 64 of everything before it. The payload: u32
 inputs (100), u32 outputs (91), u32 networks (10); the training configuration
-(PARAM_FIELDS in order); the dataset identity; u32 weight precision (0
+(PARAM_FIELDS in order; version 6 lacks hand_loss_networks); the dataset identity; u32 weight precision (0
 float32, 1 float16); per network its metrics (METRIC_FIELDS), the input and
 output normalisers (u32 size, means, deviations: float32) and the MLP (u32
 layer count, u32 widths, then per layer the weights #inputs x #outputs
 row-major in the file's precision and the biases as float32).
 
-Every field read is kept, so a model read and written again is the same bytes.
+Every field read is kept, the version too, so a model read and written again
+is the same bytes.
 """
 import os
 import struct
@@ -19,7 +20,8 @@ import tempfile
 import numpy as np
 
 MAGIC = b"RDBNNMDL"
-VERSION = 6
+VERSION = 7  # what reachdb writes; VERSIONS are read
+VERSIONS = (6, 7)
 INPUTS, OUTPUTS, NETWORKS = 100, 91, 10
 
 # TrainParams as put_params writes it (after the hidden widths), name and struct code.
@@ -27,7 +29,7 @@ PARAM_FIELDS = [
     ("epochs", "i"), ("batch_size", "i"), ("dropout_rate", "f"), ("input_dropout_rate", "f"),
     ("inputs", "I"), ("outputs", "I"), ("goal_input", "I"),
     ("hand_position_weight", "d"), ("hand_rotation_weight", "d"), ("hand_loss_from", "I"),
-    ("optimizer", "I"), ("learning_rate", "d"), ("momentum", "d"), ("beta1", "d"), ("beta2", "d"),
+    ("hand_loss_networks", "I"), ("optimizer", "I"), ("learning_rate", "d"), ("momentum", "d"), ("beta1", "d"), ("beta2", "d"),
     ("epsilon", "d"), ("schedule", "I"), ("step_epochs", "i"), ("step_factor", "d"),
     ("min_fraction", "d"), ("init", "I"), ("patience", "i"), ("validation_fraction", "d"),
     ("seed", "Q"), ("threads", "i"),
@@ -45,7 +47,7 @@ PRECISION_NAMES = ["float32", "float16"]
 
 
 class ModelFileError(Exception):
-    """A file that is not a version 6 reachdb network model."""
+    """A file that is not a version 6 or 7 reachdb network model."""
 
 
 def default_params():
@@ -53,7 +55,7 @@ def default_params():
     return {"hidden_dims": [800, 600], "epochs": 100, "batch_size": 128, "dropout_rate": 0.5,
             "input_dropout_rate": 0.0, "inputs": 1, "outputs": 0, "goal_input": 0,
             "hand_position_weight": 0.0, "hand_rotation_weight": 0.0, "hand_loss_from": 0,
-            "optimizer": 0, "learning_rate": 0.01, "momentum": 0.9, "beta1": 0.9, "beta2": 0.999,
+            "hand_loss_networks": NETWORKS, "optimizer": 0, "learning_rate": 0.01, "momentum": 0.9, "beta1": 0.9, "beta2": 0.999,
             "epsilon": 1e-7, "schedule": 0, "step_epochs": 30, "step_factor": 0.1,
             "min_fraction": 0.01, "init": 0, "patience": 10, "validation_fraction": 0.1,
             "seed": 1, "threads": 0}
@@ -107,9 +109,10 @@ def decode(data, name="model"):
     if len(data) < 32 or data[:8] != MAGIC:
         raise ModelFileError(f"{name}: is not a reachdb network model (bad magic number)")
     version, reserved, payload = struct.unpack("<IIQ", data[8:24])
-    if version != VERSION:
+    if version not in VERSIONS:
         raise ModelFileError(f"{name}: is network model file version {version}: this reader "
-                             f"reads version {VERSION} (re-save it with this build's reachdb)")
+                             f"reads versions {VERSIONS[0]} to {VERSIONS[-1]} (re-save it with this "
+                             "build's reachdb)")
     if reserved != 0 or len(data) != 24 + payload + 8:
         raise ModelFileError(f"{name}: is corrupt (header or size)")
     if struct.unpack("<Q", data[24 + payload:])[0] != fnv1a64(data[:24 + payload]):
@@ -120,8 +123,9 @@ def decode(data, name="model"):
         raise ModelFileError(f"{name}: is a chain of {shape[2]} networks of {shape[0]} -> "
                              f"{shape[1]}: valid is {NETWORKS} of {INPUTS} -> {OUTPUTS}")
     params = {"hidden_dims": [r.get("I", "hidden width") for _ in range(r.get("I", "hidden"))]}
-    for field, code in PARAM_FIELDS:
+    for field, code in _param_fields(version):
         params[field] = r.get(code, field)
+    params.setdefault("hand_loss_networks", NETWORKS)  # version 6: every network
     dataset = {"hash": r.get("Q", "dataset hash"), "motions": r.get("q", "motions"),
                "training_motions": r.get("q", "training motions"),
                "validation_motions": r.get("q", "validation motions")}
@@ -137,7 +141,12 @@ def decode(data, name="model"):
         networks.append(net)
     if r.pos != len(r.data):
         raise ModelFileError(f"{name}: has {len(r.data) - r.pos} unread payload bytes")
-    return {"params": params, "dataset": dataset, "weights": precision, "networks": networks}
+    return {"version": version, "params": params, "dataset": dataset, "weights": precision,
+            "networks": networks}
+
+
+def _param_fields(version):
+    return [f for f in PARAM_FIELDS if version >= 7 or f[0] != "hand_loss_networks"]
 
 
 def _f32(values):
@@ -150,7 +159,8 @@ def encode(model):
     out = [struct.pack("<III", INPUTS, OUTPUTS, NETWORKS),
            struct.pack("<I", len(p["hidden_dims"])),
            struct.pack(f"<{len(p['hidden_dims'])}I", *p["hidden_dims"])]
-    out += [struct.pack("<" + code, p[field]) for field, code in PARAM_FIELDS]
+    version = model.get("version", VERSION)
+    out += [struct.pack("<" + code, p[field]) for field, code in _param_fields(version)]
     label = d["label"].encode("utf-8", "surrogateescape")
     out += [struct.pack("<Qqqq", d["hash"], d["motions"], d["training_motions"],
                         d["validation_motions"]),
@@ -172,7 +182,7 @@ def encode(model):
                        .tobytes())
             out.append(_f32(b))
     payload = b"".join(out)
-    head = MAGIC + struct.pack("<IIQ", VERSION, 0, len(payload)) + payload
+    head = MAGIC + struct.pack("<IIQ", version, 0, len(payload)) + payload
     return head + struct.pack("<Q", fnv1a64(head))
 
 

@@ -135,6 +135,27 @@ TEST_CASE("a briefly trained chain beats predicting the mean", "[nn][chain]") {
         CHECK(hand.params.hand_loss.position_weight == 10);
     }
 
+    SECTION("the hand loss on the last network leaves the networks before as the pose MSE's") {
+        TrainParams ph = p;
+        ph.hand_loss = {10, 1};
+        ph.hand_loss.networks = 1;
+        const NetworkChain last = train_quick(d, ph);
+        const auto same = [](const NetworkModel& a, const NetworkModel& b) {
+            for (std::size_t l = 0; l < a.mlp.layers.size(); ++l)
+                if (a.mlp.layers[l].weights != b.mlp.layers[l].weights ||
+                    a.mlp.layers[l].bias != b.mlp.layers[l].bias)
+                    return false;
+            return true;
+        };
+        for (int i = 0; i + 1 < kNetworkCount; ++i) {
+            INFO("network " << i + 1);
+            CHECK(same(last.networks[std::size_t(i)], chain.networks[std::size_t(i)]));
+        }
+        CHECK_FALSE(same(last.networks.back(), chain.networks.back()));
+        CHECK(mean_end_palm_error_m(last, motions, held_out) <
+              mean_end_palm_error_m(chain, motions, held_out));
+    }
+
     SECTION("change outputs and the goal from the palm: as the chain runs them") {
         TrainParams pc = p;
         pc.outputs = TrainingOutputs::kChange;

@@ -314,7 +314,7 @@ TEST_CASE("the model file keeps the recipe: training outputs and hand loss weigh
     NetworkChain c = small_chain();
     c.params.outputs = TrainingOutputs::kChange;
     c.params.goal_input = GoalInput::kFromPalm;
-    c.params.hand_loss = {0.5, 2, HandLossFrom::kPelvis};
+    c.params.hand_loss = {0.5, 2, HandLossFrom::kPelvis, 3};
     const auto loaded = decode_model(encode_model(c), "m.rnn");
     REQUIRE(loaded.ok());
     CHECK(loaded->params.outputs == TrainingOutputs::kChange);
@@ -322,7 +322,8 @@ TEST_CASE("the model file keeps the recipe: training outputs and hand loss weigh
     CHECK(loaded->params.hand_loss.position_weight == 0.5);
     CHECK(loaded->params.hand_loss.rotation_weight == 2);
     CHECK(loaded->params.hand_loss.from == HandLossFrom::kPelvis);
+    CHECK(loaded->params.hand_loss.networks == 3);
     CHECK(recipe_text(loaded->params)
-              .find("goal from palm, outputs change, hand loss 0.5,2 from pelvis") !=
-          std::string::npos);
+              .find("goal from palm, outputs change, hand loss 0.5,2 from pelvis on the last 3 "
+                    "networks") != std::string::npos);
 }

@@ -55,6 +55,8 @@ reachdb_train_error(bad-weights "^reachdb: --weights 'half' is invalid: valid is
   train ${work}/missing.db -o ${never}.rdbn --weights half)
 reachdb_train_error(bad-hand-loss-from "^reachdb: --hand-loss-from 'legs' is invalid: valid is root, pelvis or spine\n$"
   train ${work}/missing.db -o ${never}.rdbn --hand-loss 1,1 --hand-loss-from legs)
+reachdb_train_error(bad-hand-loss-networks "^reachdb: --hand-loss-networks 11 is invalid: valid is 1 to 10 \\(the last networks of the chain\\)\n$"
+  train ${work}/missing.db -o ${never}.rdbn --hand-loss 1,1 --hand-loss-networks 11)
 reachdb_train_error(unwritable-output "^reachdb: -o '/nonexistent/m.rdbn' cannot be written: folder '/nonexistent' does not exist or is not writable\n$"
   train ${work}/missing.db -o /nonexistent/m.rdbn)
 # A missing file is the file system refusing (ErrorKind::kIo): exit 3.
