@@ -94,6 +94,12 @@ PY
     "$exe" train "$lib" -o "$work/h.rdbn" --hidden 16,16 --epochs 1 --threads 1 --quiet --weights float16 > /dev/null
     "$python3" "$py/rdbn_copy.py" "$work/h.rdbn" "$work/h-copy.rdbn"
     cmp "$work/h.rdbn" "$work/h-copy.rdbn"
+    # The float32 chain copied as float16 is the file training with float16 writes.
+    "$python3" "$py/rdbn_copy.py" "$work/r.rdbn" "$work/r-half.rdbn" --weights float16
+    cmp "$work/h.rdbn" "$work/r-half.rdbn"
+    if "$python3" "$py/rdbn_copy.py" "$work/r.rdbn" "$work/x.rdbn" --weights half 2> "$work/half.txt"; then exit 1; fi
+    grep -q "^rdbn_copy: --weights 'half' is invalid: valid is float32 or float16$" "$work/half.txt"
+    test ! -e "$work/x.rdbn"
     "$python3" - "$work/r.rdbn" "$data" "$py" <<'PY'
 import sys
 sys.path.insert(0, sys.argv[3])
