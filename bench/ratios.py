@@ -17,6 +17,8 @@ the build for any x86-64. Runs, back to back:
   threads_bench --samples 64000 --epochs 2        (automatic threads against one)
   reachdb sweep (2,187 items) --threads 1 and 0 (all cores), alone and
                                                   with a busy loop on a core
+  reachdb sweep (the same items) --method network and --method generator,
+                                                  1 and 2 threads: items/s as the sweep reports them
 
 then prints the table. Each bench's own output goes to stderr. Figures:
 docs/RESULTS.md ("Issue 15's ratios in one run").
@@ -71,6 +73,22 @@ def sweep_seconds(build, model, threads, folder):
     return seconds
 
 
+def sweep_items_per_s(build, model, method, threads):
+    """Items per second of one sweep into a new library, as its summary line gives them
+    (the sweep's own clock: no process start or model load)."""
+    with tempfile.TemporaryDirectory() as folder:
+        chain = ["--model", model] if method == "network" else []
+        cmd = [f"{build}/cli/reachdb", "sweep", os.path.join(folder, "s.db"), *chain,
+               "--method", method, *SWEEP, "--threads", str(threads)]
+        print("$", " ".join(cmd), file=sys.stderr, flush=True)
+        # Exit 2 when some items failed (the generator rejects some): the summary still counts.
+        done = subprocess.run(cmd, capture_output=True, text=True)
+        print(done.stderr, file=sys.stderr, flush=True)
+        if done.returncode not in (0, 2):
+            sys.exit(f"bench/ratios.py: the sweep exited {done.returncode}")
+        return figure(done.stderr, r"in [\d.]+ s, " + NUMBER + " items/s")
+
+
 def sweep_threads(build, model, busy_loop):
     """(one thread, automatic) sweep seconds, with a CPU-bound process beside or not."""
     busy = subprocess.Popen([sys.executable, "-c", "while True: pass"]) if busy_loop else None
@@ -120,6 +138,8 @@ def main():
     threads = run(default, "threads_bench", "--samples", "64000", "--epochs", "2")
     sweep_alone = sweep_threads(default, model, False)
     sweep_busy = sweep_threads(default, model, True)
+    sweeps = {(method, threads): sweep_items_per_s(default, model, method, threads)
+              for method in ("network", "generator") for threads in (1, 2)}
     with open("/proc/loadavg") as f:
         load_end = f.read().split()[0]
 
@@ -155,6 +175,10 @@ def main():
         ("written with IK + metrics ÷ generator, 2 threads",
          f"{d2['written_ik']:,.0f}/s vs {1000 / d2['generator_ms']:,.0f}/s",
          d2["written_over_generator"], "≥ 10", d2["written_over_generator"] >= 10),
+        *[(f"sweep of 2,187 items written, network ÷ generator, {t} thread{'s' if t > 1 else ''}",
+           f"{sweeps['network', t]:,.0f} / {sweeps['generator', t]:,.0f} items/s",
+           sweeps["network", t] / sweeps["generator", t], "≥ 10",
+           sweeps["network", t] / sweeps["generator", t] >= 10) for t in (1, 2)],
         ("reachdb ÷ PyTorch 1.13: training samples/s, 2 threads",
          f"{ours:,.0f} / {theirs:,.0f}", ours / theirs, "> 1", ours > theirs),
         ("automatic threads ÷ one thread, training, a busy loop beside",
