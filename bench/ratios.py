@@ -146,6 +146,7 @@ def main():
     best = r"samples/s \(best epoch\): reachdb " + NUMBER + ", pytorch " + NUMBER
     ours, theirs = figure(torch, best, 1), figure(torch, best, 2)
     paper_h = figure(nn_default, r"x \d+ epochs x \d+ networks = " + NUMBER + " h")
+    train_default, train_portable = figure(nn_default, train_rate), figure(nn_portable, train_rate)
     busy = re.search(r"with a busy loop beside\s+" + r"\s+".join([NUMBER + " s/s"] * 3), threads)
     alone = re.search(r"alone \(as the machine is\)\s+" + r"\s+".join([NUMBER + " s/s"] * 3),
                       threads)
@@ -160,9 +161,8 @@ def main():
          f"{d1['one_ik_ms']:.2f} / {p1['one_ik_ms']:.2f} ms",
          p1["one_ik_ms"] / d1["one_ik_ms"], "> 1", p1["one_ik_ms"] > d1["one_ik_ms"]),
         ("default ÷ portable build: training, 1 network (speed)",
-         f"{figure(nn_default, train_rate):,.0f} / {figure(nn_portable, train_rate):,.0f} samples/s",
-         figure(nn_default, train_rate) / figure(nn_portable, train_rate), "> 1",
-         figure(nn_default, train_rate) > figure(nn_portable, train_rate)),
+         f"{train_default:,.0f} / {train_portable:,.0f} samples/s",
+         train_default / train_portable, "> 1", train_default > train_portable),
         ("one motion without IK", f"{d1['one_no_ik_ms']:.2f} ms", 1 / d1["one_no_ik_ms"],
          "≤ 1 ms (ratio: 1 ms ÷ it)", d1["one_no_ik_ms"] <= 1),
         ("one motion with IK", f"{d1['one_ik_ms']:.2f} ms", 2 / d1["one_ik_ms"],
@@ -200,10 +200,11 @@ def main():
     ]
     print(f"load average {load_start} at the start, {load_end} at the end; "
           f"{time.time() - start:.0f} s; REACHDB_NATIVE {flags[0]} / {flags[1]}")
-    print(f"| {'figure':<62} | {'measured':<30} | {'ratio':>7} | {'target':<28} | met |")
-    print(f"|{'-' * 64}|{'-' * 32}|{'-' * 9}|{'-' * 30}|-----|")
+    print(f"| {'figure':<72} | {'measured':<30} | {'ratio':>7} | {'target':<28} | met |")
+    print(f"|{'-' * 74}|{'-' * 32}|{'-' * 9}|{'-' * 30}|-----|")
     for name, value, ratio, target, met in rows:
-        print(f"| {name:<62} | {value:<30} | {ratio:7.2f} | {target:<28} | {'yes' if met else 'NO':<3} |")
+        verdict = "yes" if met else "NO"
+        print(f"| {name:<72} | {value:<30} | {ratio:7.2f} | {target:<28} | {verdict:<3} |")
 
 
 if __name__ == "__main__":

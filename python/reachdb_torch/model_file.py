@@ -4,11 +4,12 @@ The layout is exporters/model_file.cpp's (docs/network.md, "Model file"), all
 little-endian: magic b"RDBNNMDL", u32 version, u32 reserved (0), u64 payload
 size, the payload, u64 FNV-1a 64 of everything before it. The payload: u32
 inputs (100), u32 outputs (91), u32 networks (10); the training configuration
-(PARAM_FIELDS in order; version 6 lacks hand_loss_networks); the dataset identity; u32 weight precision (0
-float32, 1 float16); per network its metrics (METRIC_FIELDS), the input and
-output normalisers (u32 size, means, deviations: float32) and the MLP (u32
-layer count, u32 widths, then per layer the weights #inputs x #outputs
-row-major in the file's precision and the biases as float32).
+(PARAM_FIELDS in order; version 6 lacks hand_loss_networks); the dataset
+identity; u32 weight precision (0 float32, 1 float16); per network its
+metrics (METRIC_FIELDS), the input and output normalisers (u32 size, means,
+deviations: float32) and the MLP (u32 layer count, u32 widths, then per layer
+the weights #inputs x #outputs row-major in the file's precision and the
+biases as float32).
 
 Every field read is kept, the version too, so a model read and written again
 is the same bytes.
@@ -29,10 +30,10 @@ PARAM_FIELDS = [
     ("epochs", "i"), ("batch_size", "i"), ("dropout_rate", "f"), ("input_dropout_rate", "f"),
     ("inputs", "I"), ("outputs", "I"), ("goal_input", "I"),
     ("hand_position_weight", "d"), ("hand_rotation_weight", "d"), ("hand_loss_from", "I"),
-    ("hand_loss_networks", "I"), ("optimizer", "I"), ("learning_rate", "d"), ("momentum", "d"), ("beta1", "d"), ("beta2", "d"),
-    ("epsilon", "d"), ("schedule", "I"), ("step_epochs", "i"), ("step_factor", "d"),
-    ("min_fraction", "d"), ("init", "I"), ("patience", "i"), ("validation_fraction", "d"),
-    ("seed", "Q"), ("threads", "i"),
+    ("hand_loss_networks", "I"), ("optimizer", "I"), ("learning_rate", "d"), ("momentum", "d"),
+    ("beta1", "d"), ("beta2", "d"), ("epsilon", "d"), ("schedule", "I"), ("step_epochs", "i"),
+    ("step_factor", "d"), ("min_fraction", "d"), ("init", "I"), ("patience", "i"),
+    ("validation_fraction", "d"), ("seed", "Q"), ("threads", "i"),
 ]
 METRIC_FIELDS = [("train_loss", "d"), ("validation_loss", "d"), ("best_epoch", "i"),
                  ("epochs_run", "i"), ("early_stopped", "B")]
@@ -55,10 +56,10 @@ def default_params():
     return {"hidden_dims": [800, 600], "epochs": 100, "batch_size": 128, "dropout_rate": 0.5,
             "input_dropout_rate": 0.0, "inputs": 1, "outputs": 0, "goal_input": 0,
             "hand_position_weight": 0.0, "hand_rotation_weight": 0.0, "hand_loss_from": 0,
-            "hand_loss_networks": NETWORKS, "optimizer": 0, "learning_rate": 0.01, "momentum": 0.9, "beta1": 0.9, "beta2": 0.999,
-            "epsilon": 1e-7, "schedule": 0, "step_epochs": 30, "step_factor": 0.1,
-            "min_fraction": 0.01, "init": 0, "patience": 10, "validation_fraction": 0.1,
-            "seed": 1, "threads": 0}
+            "hand_loss_networks": NETWORKS, "optimizer": 0, "learning_rate": 0.01,
+            "momentum": 0.9, "beta1": 0.9, "beta2": 0.999, "epsilon": 1e-7, "schedule": 0,
+            "step_epochs": 30, "step_factor": 0.1, "min_fraction": 0.01, "init": 0,
+            "patience": 10, "validation_fraction": 0.1, "seed": 1, "threads": 0}
 
 
 def fnv1a64(data):
@@ -111,8 +112,8 @@ def decode(data, name="model"):
     version, reserved, payload = struct.unpack("<IIQ", data[8:24])
     if version not in VERSIONS:
         raise ModelFileError(f"{name}: is network model file version {version}: this reader "
-                             f"reads versions {VERSIONS[0]} to {VERSIONS[-1]} (re-save it with this "
-                             "build's reachdb)")
+                             f"reads versions {VERSIONS[0]} to {VERSIONS[-1]} (re-save it with "
+                             "this build's reachdb)")
     if reserved != 0 or len(data) != 24 + payload + 8:
         raise ModelFileError(f"{name}: is corrupt (header or size)")
     if struct.unpack("<Q", data[24 + payload:])[0] != fnv1a64(data[:24 + payload]):
