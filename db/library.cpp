@@ -1,6 +1,7 @@
 #include "db/library.hpp"
 
 #include <sys/statvfs.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <ctime>
@@ -42,6 +43,13 @@ bool on_read_only_file_system(const std::filesystem::path& path, bool exists) {
     struct statvfs st {};
     return statvfs(probe.c_str(), &st) == 0 && (st.f_flag & ST_RDONLY) != 0;
 }
+
+// We may write the library file and create files beside it (the -wal and
+// -shm a WAL connection keeps while open).
+bool writable_here(const std::filesystem::path& path) {
+    const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : ".";
+    return ::access(path.c_str(), W_OK) == 0 && ::access(folder.c_str(), W_OK) == 0;
+}
 }  // namespace
 
 Status OpenOptions::validate() const {
@@ -67,9 +75,15 @@ Result<Library> Library::open(const std::filesystem::path& path, const OpenOptio
     if (exists && std::filesystem::is_directory(path, ec))
         return io_error(cat("library '", name, "' is a directory, not a file"));
 
-    auto mode = options.access == Access::kReadOnly    ? Connection::Mode::kReadOnly
-                : options.access == Access::kReadWrite ? Connection::Mode::kReadWrite
-                                                       : Connection::Mode::kReadWriteCreate;
+    // A reader opens the file read-write where it may, and keeps to queries
+    // with PRAGMA query_only: a read-only SQLite connection cannot remove
+    // the -wal and -shm files when it closes, and would leave them beside
+    // the library after every query.
+    const bool read_write_reader = options.access == Access::kReadOnly && writable_here(path);
+    auto mode = options.access == Access::kReadOnly && !read_write_reader
+                    ? Connection::Mode::kReadOnly
+                : options.access == Access::kCreate ? Connection::Mode::kReadWriteCreate
+                                                    : Connection::Mode::kReadWrite;
     // SQLite cannot read a WAL library where it cannot create the -shm file,
     // unless told the file cannot change, which a read-only mount guarantees.
     if (on_read_only_file_system(path, exists)) {

@@ -92,6 +92,25 @@ TEST_CASE("reopening keeps the library; NORMAL durability is an option", "[db][s
     CHECK_FALSE(WriteTransaction::begin(*ro).ok());
 }
 
+TEST_CASE("a reader keeps to queries and leaves nothing beside the library", "[db][schema]") {
+    TempDir dir;
+    const auto path = dir / "a.db";
+    { REQUIRE(Library::open(path, {.access = Access::kCreate}).ok()); }
+    CHECK_FALSE(std::filesystem::exists(dir / "a.db-wal"));
+    const std::string before = read_bytes(path);
+    {
+        auto ro = Library::open(path, {.access = Access::kReadOnly});
+        REQUIRE(ro.ok());
+        CHECK(pragma(*ro, "PRAGMA query_only") == 1);
+        CHECK(pragma(*ro, "SELECT count(*) FROM motions") == 0);
+        CHECK_FALSE(ro->connection().exec("CREATE TABLE t (x)").ok());
+        CHECK(std::filesystem::exists(dir / "a.db-shm"));  // open: SQLite's WAL index
+    }
+    CHECK_FALSE(std::filesystem::exists(dir / "a.db-wal"));
+    CHECK_FALSE(std::filesystem::exists(dir / "a.db-shm"));
+    CHECK(read_bytes(path) == before);
+}
+
 TEST_CASE("opening what is not a reachdb library fails and changes nothing", "[db][schema]") {
     TempDir dir;
     SECTION("missing file without create") {
