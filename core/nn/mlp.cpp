@@ -1,5 +1,6 @@
 #include "core/nn/mlp.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/nn/affine.hpp"
@@ -12,6 +13,11 @@ namespace reachdb::nn {
 namespace {
 // Below this many elements an elementwise pass is not worth waking threads for.
 constexpr long kParallelMinElements = 1 << 14;
+// Rows a thread takes through a whole network at once (mlp_forward on many
+// rows): as the chain's chunks (network_chain.cpp), the widest activation
+// of 96 rows stays in L2. One buffer for 4,096 validation rows was 13 MB,
+// mapped anew and page-faulted on every call: 18 % of an epoch (perf).
+constexpr long kForwardChunkRows = 96;
 
 // ELU with alpha = 1 (Clevert et al. 2015): z for z > 0, exp(z) - 1 otherwise,
 // written max(z, 0) + (exp(min(z, 0)) - 1) so it vectorises: Eigen 3.4 has no
@@ -161,9 +167,26 @@ void mlp_forward(const Mlp& mlp, const MatrixRM& x, MatrixRM& y, MlpBuffers& buf
     }
 }
 
-void mlp_forward(const Mlp& mlp, const MatrixRM& x, MatrixRM& y) {
-    MlpBuffers buffers;
-    mlp_forward(mlp, x, y, buffers);
+void mlp_forward(const Mlp& mlp, Eigen::Ref<const MatrixRM> x, MatrixRM& y) {
+    const long n = x.rows();
+    if (mlp.layers.empty()) {
+        y = x;
+        return;
+    }
+    y.resize(n, mlp.output_dims());
+    const long chunks = (n + kForwardChunkRows - 1) / kForwardChunkRows;
+#pragma omp parallel if (chunks > 1)
+    {
+        MlpBuffers buffers;  // each thread's, kept from chunk to chunk
+        MatrixRM in, out;
+#pragma omp for schedule(dynamic, 1)
+        for (long c = 0; c < chunks; ++c) {
+            const long r0 = c * kForwardChunkRows, rows = std::min(kForwardChunkRows, n - r0);
+            in = x.middleRows(r0, rows);
+            mlp_forward(mlp, in, out, buffers);
+            y.middleRows(r0, rows) = out;
+        }
+    }
 }
 
 void mlp_forward_train(const Mlp& mlp, const MatrixRM& x, const DropoutParams& dropout,

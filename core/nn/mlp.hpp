@@ -64,11 +64,11 @@ struct Mlp {
 // A network with initialised weights and zero biases; dims has at least two entries.
 Result<Mlp> make_mlp(std::span<const int> dims, WeightInit init, std::uint64_t seed);
 
-// Inference: y = f(x), no dropout, on the calling thread. x is #samples by
-// input_dims. A row's outputs do not depend on the other rows (affine_rows;
-// docs/sweep.md, "Determinism"); training's forward pass uses Eigen's
-// threaded GEMM, whose last bits differ.
-void mlp_forward(const Mlp& mlp, const MatrixRM& x, MatrixRM& y);
+// Inference: y = f(x), no dropout, in chunks of rows on the OpenMP threads.
+// x is #samples by input_dims. A row's outputs do not depend on the other
+// rows nor on the thread (affine_rows; docs/sweep.md, "Determinism");
+// training's forward pass uses Eigen's threaded GEMM, whose last bits differ.
+void mlp_forward(const Mlp& mlp, Eigen::Ref<const MatrixRM> x, MatrixRM& y);
 
 // Hidden activations of mlp_forward, kept between calls so repeated inference
 // (the chain's ten networks) does not allocate.

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "core/nn/affine.hpp"
+#include "core/nn/network_model.hpp"
 #include "core/nn/random.hpp"
 #include "core/nn/trainer.hpp"
 
@@ -217,4 +218,24 @@ TEST_CASE("a network of float16 weights infers the bits of its float32 copy", "[
     mlp_forward(narrow, x, b);
     CHECK(a == b);
     CHECK(a.allFinite());
+}
+
+TEST_CASE("inference on many rows, in chunks on the threads, gives each row's own bits",
+          "[nn][mlp]") {
+    const Mlp mlp = *make_mlp(std::vector<int>{100, 800, 600, 91}, WeightInit::kHeNormal, 12);
+    const MatrixRM x = random_matrix(500, 100, 13);  // five chunks and a part
+    const int threads = thread_count();
+    set_thread_count(2);
+    MatrixRM all;
+    mlp_forward(mlp, x, all);
+    set_thread_count(threads);
+    REQUIRE(all.rows() == x.rows());
+    REQUIRE(all.cols() == 91);
+    MlpBuffers buffers;
+    for (long r : {0L, 95L, 96L, 250L, 499L}) {
+        MatrixRM one;
+        mlp_forward(mlp, MatrixRM(x.row(r)), one, buffers);
+        INFO("row " << r);
+        CHECK(one == all.row(r));
+    }
 }
