@@ -14,7 +14,7 @@ the build for any x86-64. Runs, back to back:
   synth_bench --quick --model MODEL --threads 2   in the default build
   reachdb_nn_bench                                in both builds
   nn_torch_bench --motions 20000 --epochs 2       (reachdb against PyTorch)
-  threads_bench --samples 64000 --epochs 2        (automatic threads against one)
+  threads_bench --samples 64000 --epochs 1 --rounds 3 (automatic threads against one)
   reachdb sweep (2,187 items) --threads 1 and 0 (all cores), alone and
                                                   with a busy loop on a core
   reachdb sweep (the same items) --method network and --method generator,
@@ -135,7 +135,8 @@ def main():
     nn_default = run(default, "reachdb_nn_bench")
     nn_portable = run(portable, "reachdb_nn_bench")
     torch = run(default, "nn_torch_bench", "--motions", "20000", "--epochs", "2")
-    threads = run(default, "threads_bench", "--samples", "64000", "--epochs", "2")
+    threads = run(default, "threads_bench", "--samples", "64000", "--epochs", "1",
+                  "--rounds", "3")
     sweep_alone = sweep_threads(default, model, False)
     sweep_busy = sweep_threads(default, model, True)
     sweeps = {(method, threads): sweep_items_per_s(default, model, method, threads)

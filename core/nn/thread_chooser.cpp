@@ -17,15 +17,20 @@ int ThreadChooser::next() const {
     return chosen_;
 }
 
+namespace {
+template <std::size_t N>
+double median(std::array<double, N> v) {
+    std::nth_element(v.begin(), v.begin() + N / 2, v.end());
+    return v[N / 2];
+}
+}  // namespace
+
 void ThreadChooser::record(double seconds) {
     if (!measure_) return;
-    if (unit_ > 0 && unit_ < kProbe) one_s_ += seconds;
-    if (unit_ > kProbe && unit_ < 2 * kProbe) all_s_ += seconds;
-    if (unit_ == 2 * kProbe - 1) chosen_ = all_s_ < one_s_ ? max_ : 1;
-    if (++unit_ == kWindow) {
-        unit_ = 0;
-        one_s_ = all_s_ = 0;
-    }
+    if (unit_ > 0 && unit_ < kProbe) one_s_[std::size_t(unit_ - 1)] = seconds;
+    if (unit_ > kProbe && unit_ < 2 * kProbe) all_s_[std::size_t(unit_ - kProbe - 1)] = seconds;
+    if (unit_ == 2 * kProbe - 1) chosen_ = median(all_s_) < kAllMustWin * median(one_s_) ? max_ : 1;
+    if (++unit_ == kWindow) unit_ = 0;
 }
 
 }  // namespace reachdb::nn

@@ -5,9 +5,11 @@
 // 3-4x slower than one thread, docs/RESULTS.md "Automatic threads"). It
 // decides by measuring, again and again as the load changes: each window of
 // units starts with a few at one thread and a few at all, and runs the rest
-// at the faster. The work must give the same result on any thread count
+// at the faster (all cores only when clearly faster). The work must give the same result on any thread count
 // (block_product.hpp), so the choice changes the speed only.
 #include <vector>
+
+#include <array>
 
 namespace reachdb::nn {
 
@@ -18,6 +20,11 @@ class ThreadChooser {
     // count costs at most (kProbe - 1) * 3 units of a 4x slowdown: 3 % of
     // the window.
     static constexpr int kWindow = 500, kProbe = 6;
+    // All cores are chosen only when their median unit beats one thread's by
+    // this factor: when the two are close (another process on a core), one
+    // thread loses nothing to itself, and a median of five shrugs off a unit
+    // the scheduler preempted.
+    static constexpr double kAllMustWin = 0.9;
 
     // Measures between 1 and max_threads (>= 1; 1 never probes).
     static ThreadChooser automatic(int max_threads);
@@ -34,7 +41,7 @@ class ThreadChooser {
     int max_;
     bool measure_;
     int unit_ = 0;  // in the window
-    double one_s_ = 0, all_s_ = 0;
+    std::array<double, kProbe - 1> one_s_{}, all_s_{};  // the timed units of each probe
     int chosen_;
 };
 

@@ -203,6 +203,18 @@ TEST_CASE("the automatic thread count runs on whichever count was measured faste
     // And back when they are free again.
     counts = run(idle, C::kWindow, 0.04, 0.012);
     CHECK(counts.back() == 4);
+    // All cores only a little faster: one thread, which loses nothing to itself.
+    counts = run(idle, C::kWindow, 0.04, 0.038);
+    CHECK(counts.back() == 1);
+    // One probe unit preempted (twenty times its time) does not decide the window.
+    C noisy = C::automatic(4);
+    counts.clear();
+    for (int u = 0; u < C::kWindow; ++u) {
+        counts.push_back(noisy.next());
+        const bool preempted = u == C::kProbe + 2;
+        noisy.record(counts.back() == 1 ? 0.04 : (preempted ? 0.25 : 0.012));
+    }
+    CHECK(counts.back() == 4);
     C fixed = C::fixed(3);
     counts = run(fixed, C::kWindow, 0.01, 1.0);
     CHECK(std::count(counts.begin(), counts.end(), 3) == C::kWindow);
