@@ -5,10 +5,9 @@
 // 3-4x slower than one thread, docs/RESULTS.md "Automatic threads"). It
 // decides by measuring, again and again as the load changes: each window of
 // units starts with a few at one thread and a few at all, and runs the rest
-// at the faster (all cores only when clearly faster). The work must give the same result on any thread count
-// (block_product.hpp), so the choice changes the speed only.
-#include <vector>
-
+// at the faster (all cores only when clearly faster). The work must give
+// the same result on any thread count (block_product.hpp), so the choice
+// changes the speed only.
 #include <array>
 
 namespace reachdb::nn {
@@ -40,7 +39,7 @@ class ThreadChooser {
     ThreadChooser(int max_threads, bool measure);
     int max_;
     bool measure_;
-    int unit_ = 0;  // in the window
+    int unit_ = 0;                                      // in the window
     std::array<double, kProbe - 1> one_s_{}, all_s_{};  // the timed units of each probe
     int chosen_;
 };
