@@ -200,6 +200,39 @@ Status SweepRecord::validate() const {
     return check_json_text("sweep configuration", config_json);
 }
 
+namespace {
+// A value as the message shows it: strings and numbers whole up to 24
+// characters, longer ones cut with an ellipsis.
+std::string shown(std::string v) {
+    constexpr std::size_t kShownChars = 24;
+    return v.size() <= kShownChars ? v : v.substr(0, kShownChars) + "…";
+}
+
+// The error for a sweep name taken by another configuration, naming the
+// first top-level setting that differs (SQLite's json_each on both).
+Error sweep_conflict(Library& library, const SweepRecord& sweep, const std::string& stored) {
+    std::string detail;
+    auto diff = library.connection().prepare(
+        "SELECT a.key, a.value, b.value FROM json_each(?1) a LEFT JOIN json_each(?2) b "
+        "ON b.key = a.key WHERE b.value IS NOT a.value "
+        "UNION ALL SELECT b.key, NULL, b.value FROM json_each(?2) b "
+        "WHERE b.key NOT IN (SELECT key FROM json_each(?1)) LIMIT 1");
+    if (diff) {
+        diff->bind(1, stored);
+        diff->bind(2, sweep.config_json);
+        if (auto row = diff->step(); row && *row) {
+            const auto text = [&](int c) {
+                return diff->is_null(c) ? std::string("none") : shown(diff->column_text(c));
+            };
+            detail = cat(" (", diff->column_text(0), ": ", text(1), " there, ", text(2), " here)");
+        }
+    }
+    return Error{cat("sweep '", sweep.name, "' already exists in '", library.path(),
+                     "' with another configuration", detail,
+                     ": give this run another sweep name (--name) or use another library")};
+}
+}  // namespace
+
 Result<int64_t> add_sweep(Library& library, const SweepRecord& sweep) {
     REACHDB_TRY(sweep.validate());
     auto find = library.cached("SELECT id, config FROM sweeps WHERE name = ?1");
@@ -211,9 +244,7 @@ Result<int64_t> add_sweep(Library& library, const SweepRecord& sweep) {
         const int64_t id = (*find)->column_int(0);
         const std::string config = (*find)->column_text(1);
         (*find)->reset();
-        if (config != sweep.config_json)
-            return Error{cat("sweep '", sweep.name, "' already exists with another configuration: ",
-                             config.substr(0, 80))};
+        if (config != sweep.config_json) return sweep_conflict(library, sweep, config);
         return id;
     }
     (*find)->reset();

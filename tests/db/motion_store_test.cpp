@@ -247,7 +247,15 @@ TEST_CASE("models and sweeps are get-or-create and validated", "[db][store][cata
     CHECK_THAT(add_sweep(lib, {.name = "s", .description = "", .config_json = "{\"a\": 2}"})
                    .error()
                    .message,
-               Catch::Contains("already exists with another configuration"));
+               Catch::Contains("already exists in") &&
+                   Catch::Contains("with another configuration") &&
+                   Catch::Contains("(a: 1 there, 2 here)") &&
+                   Catch::Contains("another sweep name (--name)"));
+    CHECK_THAT(
+        add_sweep(lib, {.name = "s", .description = "", .config_json = "{\"a\": 1, \"b\": 3}"})
+            .error()
+            .message,
+        Catch::Contains("(b: none there, 3 here)"));
     CHECK(*find_model(lib, "mlp") == *a);
     CHECK(*find_model(lib, std::to_string(*a)) == *a);
     CHECK_FALSE(find_sweep(lib, "nope")->has_value());
