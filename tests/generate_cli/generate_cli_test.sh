@@ -34,6 +34,15 @@ case $mode in
     # Another seed gives other motions.
     "$exe" generate "$work/other.db" --count $count --seed 8 --quiet
     if compare "$work/ref.db" "$work/other.db" >/dev/null; then echo "seed 8 = seed 7"; exit 1; fi
+    # A larger count of the same seed would store indices 0..count-1 again:
+    # refused, exit 2, nothing written; its indices past the first run's
+    # (the second half of the larger count) are not the first run's.
+    cp "$work/again.db" "$work/before.db"
+    rc=0; "$exe" generate "$work/again.db" --count $((2 * count)) --seed 7 --quiet 2>"$work/err.txt" || rc=$?
+    [ "$rc" -eq 2 ] || { echo "a larger count of the same seed: exit $rc"; cat "$work/err.txt"; exit 1; }
+    grep -qx "reachdb: '.*again.db' already holds [0-9]* motions of indices [0-9]*\.\.[0-9]* from 'reachdb generate --count $count --seed 7' (same seed and options): --count $((2 * count)) would store them again; use another --seed for new motions, or that run's --count to resume it" "$work/err.txt"
+    compare "$work/before.db" "$work/again.db"
+    "$exe" generate "$work/again.db" --count $((2 * count)) --seed 7 --shard 1/2 --quiet
     ;;
   shards)
     for k in 0 1 2; do run "$work/part$k.db" --shard $k/3 --threads 2 --batch 16; done
