@@ -107,29 +107,6 @@ void write_batch(db::Library& lib, const db::Job& job, std::int64_t sweep_id, st
     for (int r = 0; r < kRejectReasonCount; ++r) rejected[r] += batch_rejected[r];
 }
 
-// Index i is generated from (seed, i) alone, so an earlier generate of the
-// same seed and options but another --count already holds this run's
-// motions for the indices both cover: refuse rather than store them twice
-// (duplicates would fall on both sides of a train/validation split).
-void refuse_duplicate_indices(db::Library& lib, const GenerateSpec& spec) {
-    auto q = unwrap(lib.connection().prepare(
-        "SELECT s.description, count(*), min(m.gen_index), max(m.gen_index) "
-        "FROM sweeps s JOIN motions m ON m.sweep_id = s.id "
-        "WHERE json_valid(s.config) AND json_extract(s.config, '$.command') = 'generate' "
-        "AND s.config <> ?1 AND json_remove(s.config, '$.count') = json_remove(?1, '$.count') "
-        "AND m.gen_index >= ?2 AND m.gen_index < ?3 GROUP BY s.id LIMIT 1"));
-    const std::string config = spec.config_json();
-    q.bind(1, config);
-    q.bind(2, static_cast<std::int64_t>(spec.shard_first()));
-    q.bind(3, static_cast<std::int64_t>(spec.shard_end()));
-    if (!unwrap(q.step())) return;
-    fail(Error{cat("'", lib.path(), "' already holds ", q.column_int(1), " motions of indices ",
-                   q.column_int(2), "..", q.column_int(3), " from '", q.column_text(0),
-                   "' (same seed and options): --count ", spec.count,
-                   " would store them again; use another --seed for new motions, or that "
-                   "run's --count to resume it")});
-}
-
 void run_generate(const GenerateCli& cli) {
     if (cli.count < 1)
         fail(Error{cat("--count ", cli.count, " is invalid: valid is at least 1 motion index")});
@@ -151,8 +128,17 @@ void run_generate(const GenerateCli& cli) {
 
     NewLibraryGuard guard(cli.library);
     auto lib = unwrap(db::Library::open(cli.library, {.access = db::Access::kCreate}));
-    refuse_duplicate_indices(lib, spec);
     const std::string config = spec.config_json();
+    // Refused rather than stored twice: duplicates would fall on both sides
+    // of a train/validation split.
+    if (const auto stored = unwrap(db::generated_by_another_count(
+            lib, config, static_cast<std::int64_t>(spec.shard_first()),
+            static_cast<std::int64_t>(spec.shard_end()))))
+        fail(Error{cat("'", lib.path(), "' already holds ", stored->motions, " motions of indices ",
+                       stored->first, "..", stored->last, " from '", stored->description,
+                       "' (same seed and options): --count ", spec.count,
+                       " would store them again; use another --seed for new motions, or that "
+                       "run's --count to resume it")});
     const std::string sweep_name = spec.sweep_name();
     auto sweep_id = unwrap(db::add_sweep(
         lib,

@@ -204,6 +204,10 @@ void run_sweep(const SweepCli& cli) {
     }
     const std::string config = spec.config_json();
     const std::string name = cli.name.empty() ? spec.default_name() : cli.name;
+    if (const auto other = unwrap(db::other_sweep_of_config(lib, config, name)))
+        fail(Error{cat("this configuration was already swept into '", lib.path(), "' as '", *other,
+                       "': its motions are that sweep's (query or export --sweep ", *other,
+                       "); change a setting for another sweep")});
     auto sweep_id = unwrap(db::add_sweep(lib, {name,
                                                network ? cat("reachdb sweep --model ", cli.model)
                                                        : cat("reachdb sweep --method ", cli.method),

@@ -329,4 +329,37 @@ Result<std::vector<SweepRecord>> list_sweeps(Library& library) {
     return out;
 }
 
+Result<std::optional<std::string>> other_sweep_of_config(Library& library,
+                                                         const std::string& config_json,
+                                                         const std::string& name) {
+    REACHDB_ASSIGN_OR_RETURN(
+        Statement s, library.connection().prepare(
+                         "SELECT name FROM sweeps WHERE config = ?1 AND name <> ?2 LIMIT 1"));
+    s.bind(1, config_json);
+    s.bind(2, name);
+    REACHDB_ASSIGN_OR_RETURN(const bool row, s.step());
+    if (!row) return std::optional<std::string>{};
+    return std::optional<std::string>{s.column_text(0)};
+}
+
+Result<std::optional<GeneratedIndices>> generated_by_another_count(Library& library,
+                                                                   const std::string& config_json,
+                                                                   int64_t first, int64_t end) {
+    REACHDB_ASSIGN_OR_RETURN(
+        Statement s,
+        library.connection().prepare(
+            "SELECT s.description, count(*), min(m.gen_index), max(m.gen_index) "
+            "FROM sweeps s JOIN motions m ON m.sweep_id = s.id "
+            "WHERE json_valid(s.config) AND json_extract(s.config, '$.command') = 'generate' "
+            "AND s.config <> ?1 AND json_remove(s.config, '$.count') = json_remove(?1, '$.count') "
+            "AND m.gen_index >= ?2 AND m.gen_index < ?3 GROUP BY s.id LIMIT 1"));
+    s.bind(1, config_json);
+    s.bind(2, first);
+    s.bind(3, end);
+    REACHDB_ASSIGN_OR_RETURN(const bool row, s.step());
+    if (!row) return std::optional<GeneratedIndices>{};
+    return std::optional<GeneratedIndices>{
+        GeneratedIndices{s.column_text(0), s.column_int(1), s.column_int(2), s.column_int(3)}};
+}
+
 }  // namespace reachdb::db

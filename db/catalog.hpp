@@ -58,6 +58,22 @@ struct SweepRecord {
 Result<int64_t> add_sweep(Library& library, const SweepRecord& sweep);
 // Every sweep, by id.
 Result<std::vector<SweepRecord>> list_sweeps(Library& library);
+// The name of a sweep of this configuration other than `name`, if any: a
+// configuration's job is shared, so a second name would store nothing.
+Result<std::optional<std::string>> other_sweep_of_config(Library& library,
+                                                         const std::string& config_json,
+                                                         const std::string& name);
+
+// Motions that a generate run of the same seed and options but another
+// --count (`config_json` with its "count" removed) stored for indices
+// [first, end): index i is the same motion whatever the count.
+struct GeneratedIndices {
+    std::string description;  // that run's sweep description
+    int64_t motions = 0, first = 0, last = 0;
+};
+Result<std::optional<GeneratedIndices>> generated_by_another_count(Library& library,
+                                                                   const std::string& config_json,
+                                                                   int64_t first, int64_t end);
 
 Result<int64_t> tag_id(Library& library, const std::string& name);
 Status tag_motion(Library& library, int64_t motion_id, const std::string& tag);

@@ -86,6 +86,18 @@ EOT
     # Re-running finds the finished job.
     "$exe" sweep "$db" --model "$model" $grid --name grid16 --quiet 2>&1 | grep -q "job already complete"
     [ "$(q "$db" "SELECT count(*) FROM motions")" = 16 ] || fail "re-run added rows"
+    # The same configuration under another name is refused (its job is
+    # grid16's: it would store nothing), and so is grid16 of another grid.
+    rc=0; "$exe" sweep "$db" --model "$model" $grid --name copy --quiet 2> "$work/copy.txt" || rc=$?
+    [ "$rc" = 2 ] || fail "another name: exit $rc"
+    grep -qx "reachdb: this configuration was already swept into '.*' as 'grid16': its motions are that sweep's (query or export --sweep grid16); change a setting for another sweep" "$work/copy.txt" \
+      || { cat "$work/copy.txt"; fail "another name's message"; }
+    rc=0; "$exe" sweep "$db" --model "$model" --heights 1.7 --velocities 1.0 --goal-x=-0.3 --goal-y 1.1 \
+      --goal-z 0.4 --name grid16 --quiet 2> "$work/taken.txt" || rc=$?
+    [ "$rc" = 2 ] || fail "a taken name: exit $rc"
+    grep -q "sweep 'grid16' already exists in '.*' with another configuration (heights_m: \[1.6,1.8\] there, \[1.7\] here)" "$work/taken.txt" \
+      || { cat "$work/taken.txt"; fail "a taken name's message"; }
+    [ "$(q "$db" "SELECT count(*) FROM sweeps WHERE name = 'copy'")" = 0 ] || fail "the refused sweep was added"
     # Goals beyond reach are skipped and counted, never stored.
     "$exe" sweep "$db" --model "$model" --heights 1.7 --velocities 1.0 --goal-x=-0.3 --goal-y 1.1 \
       --goal-z 0.4,2.5 --name far --quiet 2> "$work/far.txt"
